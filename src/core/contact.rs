@@ -1,0 +1,226 @@
+//! Foot contacts: when each foot is on the ground, from joint speed and height.
+//!
+//! The report's rule (section 3.1): a foot whose speed, averaged over a few frames, is under a threshold is on the
+//! ground, and a short fast blip between two slow spans is noise, so the spans merge. Added here: a height gate
+//! against the local floor, and ankle and toe read together so a heel-off with the toe still planted stays contact.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// A half-open range of frames `[start, end)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Span {
+    /// First frame.
+    pub start: usize,
+    /// One past the last frame.
+    pub end: usize,
+}
+
+impl Span {
+    /// Number of frames.
+    pub fn len(&self) -> usize {
+        self.end - self.start
+    }
+
+    /// True for an empty span.
+    pub fn is_empty(&self) -> bool {
+        self.end <= self.start
+    }
+
+    /// True if `frame` lies inside.
+    pub fn contains(&self, frame: usize) -> bool {
+        (self.start..self.end).contains(&frame)
+    }
+}
+
+/// Contact detection parameters, in physical units so one set works at any frame rate and scale.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactParams {
+    /// A joint slower than this (after averaging) may be on the ground, m/s.
+    pub speed_threshold_mps: f32,
+    /// Width of the centred moving average of speed, s.
+    pub speed_window_s: f32,
+    /// Fast gaps shorter than this between two contacts are noise and get merged, s.
+    pub merge_gap_s: f32,
+    /// Contacts shorter than this are dropped, s.
+    pub min_contact_s: f32,
+    /// A slow joint higher than this above its local floor is not on the ground, m.
+    pub height_tolerance_m: f32,
+}
+
+impl Default for ContactParams {
+    /// Defaults checked on every bundled skeleton and rate (30, 60 and 120 fps): a walking foot's swing averages well
+    /// over 1 m/s and a planted one under 0.1 m/s, so 0.35 m/s separates them with margin for mocap jitter; 0.1 s
+    /// of averaging is 3 frames at 30 fps; gaps under 0.1 s are shorter than any real swing (about 0.35–0.45 s).
+    fn default() -> Self {
+        Self {
+            speed_threshold_mps: 0.35,
+            speed_window_s: 0.1,
+            merge_gap_s: 0.1,
+            min_contact_s: 0.05,
+            height_tolerance_m: 0.05,
+        }
+    }
+}
+
+/// Runs of `true` in a mask.
+pub fn spans_of(mask: &[bool]) -> Vec<Span> {
+    let mut spans = Vec::new();
+    let mut start = None;
+    for (i, &m) in mask.iter().enumerate() {
+        match (m, start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                spans.push(Span { start: s, end: i });
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        spans.push(Span { start: s, end: mask.len() });
+    }
+    spans
+}
+
+/// Speed of a track in m/s: central differences, one-sided at the ends.
+pub fn speeds(track: &[Vec3], dt: f32) -> Vec<f32> {
+    let n = track.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            if a == b { 0.0 } else { track[a].distance(track[b]) / ((b - a) as f32 * dt) }
+        })
+        .collect()
+}
+
+/// Centred moving average over `width` frames (shrinking at the ends).
+pub fn moving_average(values: &[f32], width: usize) -> Vec<f32> {
+    let half = width / 2;
+    let mut prefix = Vec::with_capacity(values.len() + 1);
+    prefix.push(0.0f64);
+    for &v in values {
+        prefix.push(prefix.last().copied().unwrap_or(0.0) + v as f64);
+    }
+    (0..values.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(values.len()));
+            ((prefix[b] - prefix[a]) / (b - a) as f64) as f32
+        })
+        .collect()
+}
+
+/// Fills gaps shorter than `max_gap` frames that lie between two true runs.
+pub fn merge_gaps(mask: &mut [bool], max_gap: usize) {
+    let spans = spans_of(mask);
+    for pair in spans.windows(2) {
+        if pair[1].start - pair[0].end < max_gap {
+            mask[pair[0].end..pair[1].start].fill(true);
+        }
+    }
+}
+
+/// Clears true runs shorter than `min_len` frames.
+pub fn drop_short(mask: &mut [bool], min_len: usize) {
+    for s in spans_of(mask) {
+        if s.len() < min_len {
+            mask[s.start..s.end].fill(false);
+        }
+    }
+}
+
+fn frames(seconds: f32, dt: f32) -> usize {
+    (seconds / dt).round().max(0.0) as usize
+}
+
+/// Frames where one joint is on the ground.
+pub fn joint_contact_mask(track: &[Vec3], dt: f32, params: &ContactParams) -> Vec<bool> {
+    let width = frames(params.speed_window_s, dt).max(1);
+    let speed = moving_average(&speeds(track, dt), width);
+    let mut mask: Vec<bool> = speed.iter().map(|&v| v < params.speed_threshold_mps).collect();
+    merge_gaps(&mut mask, frames(params.merge_gap_s, dt));
+    // Height gate against the local floor: the lowest point this joint reaches during the slow span. A box top is
+    // floor for a foot resting on it; a foot slowing down as it lands, or still slow as it lifts, is not yet on it.
+    for s in spans_of(&mask) {
+        let floor = track[s.start..s.end].iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+        for f in s.start..s.end {
+            mask[f] = track[f].y <= floor + params.height_tolerance_m;
+        }
+    }
+    mask
+}
+
+/// Contact spans of a foot: ankle or toe on the ground, gaps merged, short contacts dropped.
+pub fn foot_contacts(ankle: &[Vec3], toe: Option<&[Vec3]>, dt: f32, params: &ContactParams) -> Vec<Span> {
+    let mut mask = joint_contact_mask(ankle, dt, params);
+    if let Some(toe) = toe {
+        for (m, t) in mask.iter_mut().zip(joint_contact_mask(toe, dt, params)) {
+            *m |= t;
+        }
+    }
+    merge_gaps(&mut mask, frames(params.merge_gap_s, dt));
+    drop_short(&mut mask, frames(params.min_contact_s, dt).max(1));
+    spans_of(&mask)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A foot that is planted, swings 0.7 m forward in `swing` frames, and plants again, at `fps`.
+    fn walk(fps: f32, noise_blip: bool) -> Vec<Vec3> {
+        let dt = 1.0 / fps;
+        let n = (1.6 * fps) as usize;
+        (0..n)
+            .map(|i| {
+                let t = i as f32 * dt;
+                let (x, y) = if t < 0.5 {
+                    (0.0, 0.08)
+                } else if t < 0.9 {
+                    let u = (t - 0.5) / 0.4;
+                    (0.7 * (u - (u * std::f32::consts::TAU).sin() / std::f32::consts::TAU), 0.08 + 0.1 * (u * std::f32::consts::PI).sin())
+                } else {
+                    (0.7, 0.08)
+                };
+                let blip = if noise_blip && (t - 1.2).abs() < 0.02 { 0.03 } else { 0.0 };
+                Vec3::new(x + blip, y, 0.0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn finds_the_swing_at_every_rate() {
+        for fps in [30.0, 60.0, 120.0] {
+            let spans = foot_contacts(&walk(fps, true), None, 1.0 / fps, &ContactParams::default());
+            assert_eq!(spans.len(), 2, "{fps} fps: {spans:?}");
+            let liftoff = spans[0].end as f32 / fps;
+            let touchdown = spans[1].start as f32 / fps;
+            assert!((0.5..0.65).contains(&liftoff), "{fps}: liftoff {liftoff}");
+            assert!((0.75..0.95).contains(&touchdown), "{fps}: touchdown {touchdown}");
+        }
+    }
+
+    #[test]
+    fn height_gate_splits_slow_hover_from_floor() {
+        let fps = 60.0;
+        // Planted, then lifted 20 cm straight up slowly (0.2 m/s), held, and lowered: slow all along.
+        let track: Vec<Vec3> = (0..120)
+            .map(|i| {
+                let t = i as f32 / fps;
+                let y = if t < 0.5 { 0.0 } else if t < 1.5 { (0.2 * (t - 0.5)).min(0.2) } else { 0.2 };
+                Vec3::new(0.0, y, 0.0)
+            })
+            .collect();
+        let mask = joint_contact_mask(&track, 1.0 / fps, &ContactParams::default());
+        assert!(mask[10] && !mask[110], "the raised foot is not on the ground");
+    }
+
+    #[test]
+    fn merges_short_gaps_only() {
+        let mut m = vec![true, true, false, true, true, false, false, false, true];
+        merge_gaps(&mut m, 2);
+        assert_eq!(m, vec![true, true, true, true, true, false, false, false, true]);
+        drop_short(&mut m, 2);
+        assert_eq!(m.last(), Some(&false));
+    }
+}

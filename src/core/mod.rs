@@ -1,0 +1,17 @@
+//! The motion core: plain CPU code with no GPU or window dependency.
+
+pub mod bvh;
+pub mod clip;
+pub mod contact;
+pub mod error;
+pub mod feet;
+pub mod ground;
+pub mod kinematics;
+pub mod library;
+pub mod report;
+pub mod skeleton;
+pub mod steps;
+pub mod take;
+pub mod units;
+
+pub use error::Error;

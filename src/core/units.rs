@@ -1,0 +1,118 @@
+//! Length units of motion files, and inferring them from a skeleton's proportions.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+/// A length unit a capture may be written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Units {
+    /// Metres.
+    M,
+    /// Centimetres.
+    Cm,
+    /// Millimetres.
+    Mm,
+    /// Inches.
+    In,
+    /// The CMU database's unit: 1/0.45 inch (about 5.64 cm).
+    Cmu,
+}
+
+/// Typical length from the pelvis joint to the ankle of an adult, metres (hip joint offset plus thigh and shin).
+pub const TYPICAL_LEG_LENGTH_M: f32 = 0.95;
+
+impl Units {
+    /// Every unit, in the order inference considers them.
+    pub const ALL: [Units; 5] = [Units::M, Units::Cm, Units::Mm, Units::In, Units::Cmu];
+
+    /// Metres in one of this unit.
+    pub fn metres(self) -> f32 {
+        match self {
+            Units::M => 1.0,
+            Units::Cm => 0.01,
+            Units::Mm => 0.001,
+            Units::In => 0.0254,
+            Units::Cmu => 0.0254 / 0.45,
+        }
+    }
+
+    /// Short name, as the CLI takes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::M => "m",
+            Units::Cm => "cm",
+            Units::Mm => "mm",
+            Units::In => "in",
+            Units::Cmu => "cmu",
+        }
+    }
+
+    /// The unit that makes `leg_length` (in file units) closest to a human leg, on a log scale so that a factor of
+    /// two too long and too short weigh the same. `None` for a length that is not positive.
+    pub fn infer_from_leg(leg_length: f32) -> Option<Units> {
+        if !(leg_length.is_finite() && leg_length > 0.0) {
+            return None;
+        }
+        let miss = |u: Units| (leg_length * u.metres() / TYPICAL_LEG_LENGTH_M).ln().abs();
+        Self::ALL.into_iter().min_by(|a, b| miss(*a).total_cmp(&miss(*b)))
+    }
+}
+
+impl fmt::Display for Units {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Units {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|u| u.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| format!("unknown unit '{s}', expected one of m, cm, mm, in, cmu"))
+    }
+}
+
+/// Which axis points up in the file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum UpAxis {
+    /// Y up (BVH's usual convention and footfall's own).
+    #[default]
+    Y,
+    /// Z up (some exporters); rotated to Y up on load.
+    Z,
+}
+
+impl FromStr for UpAxis {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "y" => Ok(UpAxis::Y),
+            "z" => Ok(UpAxis::Z),
+            _ => Err(format!("unknown up axis '{s}', expected y or z")),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn infers_bundled_units() {
+        // Pelvis-to-ankle chains read off the bundled files' rest poses.
+        assert_eq!(Units::infer_from_leg(107.0), Some(Units::Cm)); // CMU 07/03 on the CC_Base rig
+        assert_eq!(Units::infer_from_leg(16.4), Some(Units::Cmu)); // CMU 131, original skeleton
+        assert_eq!(Units::infer_from_leg(0.9), Some(Units::M));
+        assert_eq!(Units::infer_from_leg(36.0), Some(Units::In));
+        assert_eq!(Units::infer_from_leg(950.0), Some(Units::Mm));
+        assert_eq!(Units::infer_from_leg(0.0), None);
+        assert_eq!("CMU".parse::<Units>(), Ok(Units::Cmu));
+        assert!("furlong".parse::<Units>().is_err());
+    }
+}

@@ -1,0 +1,128 @@
+//! Figures drawn with plotters into PNG files (no GPU).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+
+use crate::core::Error;
+use crate::core::feet::Side;
+use crate::core::library::{Library, write_atomically};
+
+/// Embedded so figures have text on any machine, without system fonts (DejaVu Sans, see assets/fonts).
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The embedded font is known to parse; a failure would only lose text, never the figure.
+        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// Colour of steps whose support (stance) foot is `side`.
+pub fn stance_colour(side: Side) -> RGBColor {
+    match side {
+        Side::Left => RGBColor(31, 90, 200),
+        Side::Right => RGBColor(215, 70, 40),
+    }
+}
+
+fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Io { path: path.into(), message: format!("cannot draw the figure: {e}"), is_input: false }
+}
+
+/// Encodes an RGB buffer as PNG and writes it atomically.
+pub fn write_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> Result<(), Error> {
+    let mut bytes = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
+    image::ImageEncoder::write_image(encoder, rgb, width, height, image::ExtendedColorType::Rgb8)
+        .map_err(|e| plot_error(path, e))?;
+    write_atomically(path, &bytes)
+}
+
+/// The report's Figures 1-2: every step's pelvis path seen from above, relative to its support foot (at the origin,
+/// facing +X); one line per step, coloured by support side, with the swing foot's landing as a dot.
+pub fn plot_steps(library: &Library, title: Option<&str>, path: &Path) -> Result<(), Error> {
+    ensure_font();
+    let (width, height) = (900u32, 760u32);
+    let mut rgb = vec![255u8; (width * height * 3) as usize];
+    let mut names: Vec<&str> = Vec::new();
+    for s in &library.sources {
+        if !names.contains(&s.dataset.as_str()) {
+            names.push(&s.dataset);
+        }
+    }
+    let heading = title.map_or_else(|| names.join(", "), str::to_string);
+    let caption = format!(
+        "{heading}: {} steps ({} left stance, {} right stance)",
+        library.steps.len(),
+        library.count(Side::Right),
+        library.count(Side::Left)
+    );
+    // Plot forward (+X) to the right and the character's left (−Z) up, as seen from above.
+    let mut bounds = (-0.3f32, 0.9f32, -0.6f32, 0.6f32);
+    for s in &library.steps {
+        for p in s.root.iter().chain([&s.swing_end.position]) {
+            bounds = (bounds.0.min(p.x), bounds.1.max(p.x), bounds.2.min(-p.y), bounds.3.max(-p.y));
+        }
+    }
+    let pad = 0.1;
+    // Equal metres per pixel on both axes, so step shapes are not distorted: widen the short side.
+    let (plot_w, plot_h) = ((width - 32 - 56) as f32, (height - 32 - 44 - 30) as f32);
+    let (span_x, span_y) = (bounds.1 - bounds.0 + 2.0 * pad, bounds.3 - bounds.2 + 2.0 * pad);
+    let per_px = (span_x / plot_w).max(span_y / plot_h);
+    let (grow_x, grow_y) = (0.5 * (per_px * plot_w - span_x), 0.5 * (per_px * plot_h - span_y));
+    bounds = (bounds.0 - grow_x, bounds.1 + grow_x, bounds.2 - grow_y, bounds.3 + grow_y);
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(56)
+            .build_cartesian_2d((bounds.0 - pad)..(bounds.1 + pad), (bounds.2 - pad)..(bounds.3 + pad))
+            .map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc("forward x (m), support foot at 0 facing +x")
+            .y_desc("left −z (m)")
+            .label_style(("sans-serif", 14))
+            .light_line_style(RGBColor(238, 238, 238))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        for s in &library.steps {
+            let colour = stance_colour(s.support());
+            chart
+                .draw_series(LineSeries::new(s.root.iter().map(|p| (p.x, -p.y)), colour.mix(0.55).stroke_width(1)))
+                .map_err(|e| plot_error(path, e))?;
+            let land = s.swing_end.position;
+            chart
+                .draw_series(std::iter::once(Circle::new((land.x, -land.y), 2, colour.mix(0.8).filled())))
+                .map_err(|e| plot_error(path, e))?;
+        }
+        for side in [Side::Left, Side::Right] {
+            let colour = stance_colour(side);
+            chart
+                .draw_series(std::iter::once(Circle::new((0.0f32, 0.0f32), 0, colour)))
+                .map_err(|e| plot_error(path, e))?
+                .label(format!("{} stance", side.name()))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(3)));
+        }
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new((0.0f32, 0.0f32), 7, BLACK.filled())))
+            .map_err(|e| plot_error(path, e))?
+            .label("support foot")
+            .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, BLACK.filled()));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    write_png(path, &rgb, width, height)
+}

@@ -1,0 +1,148 @@
+//! The motion core on the bundled real captures (assets/mocap): every data set, skeleton, unit and frame rate.
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use footfall::core::feet::Side;
+use footfall::core::ground::{ground, yaw_of};
+use footfall::core::library::{BuildOptions, Library};
+use footfall::core::units::Units;
+
+fn assets() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap")
+}
+
+fn library() -> &'static Library {
+    static LIB: OnceLock<Library> = OnceLock::new();
+    LIB.get_or_init(|| Library::build(&[assets()], &BuildOptions::default(), &|_| {}).expect("bundled data builds").0)
+}
+
+fn steps_in(dataset: &str) -> Vec<&'static footfall::core::steps::Step> {
+    let lib = library();
+    lib.steps.iter().filter(|s| lib.sources[s.source].dataset == dataset).collect()
+}
+
+#[test]
+fn every_dataset_parses_and_yields_steps() {
+    let lib = library();
+    assert_eq!(lib.sources.len(), 12 + 2 + 2 + 24);
+    // Lower bounds a little under what the figures show (47, 5, 19, 224): losing a few steps to a parameter change
+    // is fine, losing a data set's worth is a bug.
+    for (dataset, min_steps) in [("cmu-07", 40), ("cmu-03", 4), ("cmu-131", 12), ("bandai", 190)] {
+        let n = steps_in(dataset).len();
+        assert!(n >= min_steps, "{dataset}: {n} steps, expected at least {min_steps}");
+        let left = steps_in(dataset).iter().filter(|s| s.swing == Side::Left).count();
+        assert!(left * 3 >= n && left * 3 <= 2 * n, "{dataset}: {left} of {n} steps swing left");
+    }
+}
+
+#[test]
+fn units_and_rates_are_found_per_skeleton() {
+    for src in &library().sources {
+        let (units, fps) = match src.dataset.as_str() {
+            "cmu-131" => (Units::Cmu, 120.0),
+            "bandai" => (Units::Cm, 30.0),
+            _ => (Units::Cm, 60.0),
+        };
+        assert_eq!(src.units, units, "{}", src.path.display());
+        assert!(src.units_inferred);
+        assert!((src.fps - fps).abs() < 0.1, "{}: {} fps", src.path.display(), src.fps);
+        // A human pelvis-to-ankle chain, whichever unit the file was written in.
+        let leg = src.skeleton.chain_length(src.feet.pelvis, src.feet.foot(Side::Left).ankle);
+        assert!((0.75..1.15).contains(&leg), "{}: leg {leg} m", src.path.display());
+    }
+}
+
+#[test]
+fn t_pose_frames_of_subject_07_are_dropped() {
+    for src in library().sources.iter().filter(|s| s.dataset == "cmu-07") {
+        let name = src.path.file_name().unwrap().to_string_lossy().into_owned();
+        let expected = if name == "007_01.bvh" || name == "007_02.bvh" { 0 } else { 1 };
+        assert_eq!(src.dropped_frames, expected, "{name}");
+    }
+    assert!(library().sources.iter().filter(|s| s.dataset != "cmu-07").all(|s| s.dropped_frames == 0));
+}
+
+#[test]
+fn walking_steps_are_human_sized() {
+    for dataset in ["cmu-07", "bandai", "cmu-03"] {
+        for s in steps_in(dataset) {
+            let (len, dur) = (s.length_m(), s.duration_s());
+            assert!((0.2..1.2).contains(&len), "{dataset} step {}..{}: length {len} m", s.first_frame, s.end_frame);
+            assert!((0.2..1.5).contains(&dur), "{dataset} step {}..{}: duration {dur} s", s.first_frame, s.end_frame);
+        }
+    }
+    // Subject 131 shuffles, crouches and stops: its steps may be short, but never longer than a stride or a pause.
+    for s in steps_in("cmu-131") {
+        assert!(s.length_m() < 1.2 && (0.1..1.5).contains(&s.duration_s()), "131 step {}: {} m {} s", s.first_frame, s.length_m(), s.duration_s());
+    }
+}
+
+#[test]
+fn sides_alternate_within_a_trial() {
+    let lib = library();
+    let (mut chained, mut double_taps) = (0, 0);
+    for (i, src) in lib.sources.iter().enumerate() {
+        let steps: Vec<_> = lib.steps_of(i).collect();
+        for pair in steps.windows(2) {
+            assert!(pair[0].end_frame <= pair[1].first_frame, "{}: steps overlap at {}", src.path.display(), pair[1].first_frame);
+            if pair[0].end_frame != pair[1].first_frame {
+                continue;
+            }
+            chained += 1;
+            if pair[0].swing == pair[1].swing {
+                // Only subject 131, who shuffles and stops, taps one foot twice while the other stays down.
+                assert_eq!(src.dataset, "cmu-131", "{}: same side twice at frame {}", src.path.display(), pair[1].first_frame);
+                double_taps += 1;
+            }
+        }
+    }
+    // Most steps of these walks follow one another without a gap.
+    assert!(chained * 10 >= (lib.steps.len() - lib.sources.len()) * 8, "{chained} of {} steps chain", lib.steps.len());
+    assert!(double_taps <= 3, "{double_taps} double taps");
+}
+
+#[test]
+fn normalised_steps_start_on_the_support_foot_facing_x() {
+    let lib = library();
+    for s in &lib.steps {
+        let src = &lib.sources[s.source];
+        let foot = src.feet.foot(s.support());
+        let first = s.joint_positions(&src.skeleton, &src.translating_joints, 0);
+        let mid = s.joint_positions(&src.skeleton, &src.translating_joints, (s.touchdown_frame - s.first_frame) / 2);
+        // The footprint is the ankle's mean over the whole stance; a planted ankle stays within a few cm of it.
+        for (when, pose) in [("first frame", &first), ("mid swing", &mid)] {
+            let at = ground(pose[foot.ankle]);
+            assert!(at.length() < 0.08, "{}: support ankle {at} m from the origin at {when}", src.path.display());
+        }
+        let toe = ground(mid[foot.toe.unwrap()] - mid[foot.ankle]);
+        // Subject 131 pivots on its planted feet as it turns and crouches; the footprint holds its mean yaw.
+        let max_yaw = if src.dataset == "cmu-131" { 0.8 } else { 0.2 };
+        assert!(yaw_of(toe).abs() < max_yaw, "{}: support foot yaw {} rad", src.path.display(), yaw_of(toe));
+        // And the floor under it is at height 0: flat at mid swing, maybe still rolling onto the toes at the start.
+        for (pose, above) in [(&mid, 0.04), (&first, 0.08)] {
+            let low = pose[foot.ankle].y.min(pose[foot.toe.unwrap()].y);
+            assert!((-1e-4..above).contains(&low), "{} step {}: support foot {low} m above its floor", src.path.display(), s.first_frame);
+        }
+        // The stored root path is the replayed pelvis.
+        assert!((ground(first[src.feet.pelvis]) - s.root[0]).length() < 1e-4);
+    }
+}
+
+#[test]
+fn saved_library_round_trips() {
+    let lib = library();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("all.fflib");
+    lib.save(&path).unwrap();
+    assert!(Library::is_library_file(&path));
+    assert_eq!(&Library::load(&path).unwrap(), lib);
+    // A damaged file is refused with a clear error, never a panic.
+    let mut bytes = std::fs::read(&path).unwrap();
+    bytes.truncate(bytes.len() / 2);
+    let e = Library::from_bytes(&bytes, &path).unwrap_err().to_string();
+    assert!(e.contains("corrupt library"), "{e}");
+    bytes[8] = 99;
+    let e = Library::from_bytes(&bytes, &path).unwrap_err().to_string();
+    assert!(e.contains("format version 99"), "{e}");
+}
