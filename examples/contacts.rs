@@ -13,7 +13,14 @@ fn main() -> anyhow::Result<()> {
     let take = Take::load(&path, &LoadOptions::default())?;
     let dt = take.clip.frame_time_s;
     let names = &take.clip.skeleton.names;
-    println!("{}: {} frames at {:.0} fps, units {}, segments {:?}", path.display(), take.poses.frame_count(), 1.0 / dt, take.units, take.segments);
+    println!(
+        "{}: {} frames at {:.0} fps, units {}, segments {:?}",
+        path.display(),
+        take.poses.frame_count(),
+        1.0 / dt,
+        take.units,
+        take.segments
+    );
     for side in [Side::Left, Side::Right] {
         let foot = take.feet.foot(side);
         println!(
@@ -38,7 +45,20 @@ fn main() -> anyhow::Result<()> {
         let c = |s: Side| if take.contacts[s.index()].iter().any(|c| c.contains(f)) { '#' } else { '.' };
         println!(
             "{f:5} {:5.2} | {:6.2} {:5.2} {:6.2} | {:5.3} {:5.2} | {:5.3} {:5.2} | {:5.3} {:5.2} | {:5.3} {:5.2} | {} {}",
-            f as f32 * dt, pelvis[f].x, pelvis[f].y, pelvis[f].z, la[f].y, lsa[f], lt[f].y, lst[f], ra[f].y, rsa[f], rt[f].y, rst[f], c(Side::Left), c(Side::Right)
+            f as f32 * dt,
+            pelvis[f].x,
+            pelvis[f].y,
+            pelvis[f].z,
+            la[f].y,
+            lsa[f],
+            lt[f].y,
+            lst[f],
+            ra[f].y,
+            rsa[f],
+            rt[f].y,
+            rst[f],
+            c(Side::Left),
+            c(Side::Right)
         );
     }
     Ok(())

@@ -15,7 +15,14 @@ fn main() -> anyhow::Result<()> {
     for s in &x.steps {
         println!(
             "  {:>5} swing {:<5} frames {:>4}..{:<4} touchdown {:>4}  {:.2} s  length {:.2} m  turn {:+.0} deg",
-            s.source, s.swing.name(), s.first_frame, s.end_frame, s.touchdown_frame, s.duration_s(), s.length_m(), s.turn().to_degrees()
+            s.source,
+            s.swing.name(),
+            s.first_frame,
+            s.end_frame,
+            s.touchdown_frame,
+            s.duration_s(),
+            s.length_m(),
+            s.turn().to_degrees()
         );
     }
     println!("  kept {}, cut off {}, no support {}", x.steps.len(), x.cut_off, x.no_support);

@@ -12,10 +12,14 @@ use footfall::core::feet::FeetOverride;
 use footfall::core::library::{BuildOptions, Library};
 use footfall::core::report::ExtractReport;
 use footfall::core::take::LoadOptions;
-use footfall::core::units::{UpAxis, Units};
+use footfall::core::units::{Units, UpAxis};
 
 #[derive(Parser)]
-#[command(name = "footfall", version, about = "Make a character walk a drawn path with real human steps from motion capture")]
+#[command(
+    name = "footfall",
+    version,
+    about = "Make a character walk a drawn path with real human steps from motion capture"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -116,7 +120,8 @@ fn build_library(paths: &[PathBuf], read: &ReadArgs) -> Result<(Library, Vec<Str
         indicatif::ProgressBar::hidden()
     };
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let result = Library::build(&files, &read.build_options(), &|p: &Path| {
         bar.set_message(p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default());

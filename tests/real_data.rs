@@ -74,7 +74,13 @@ fn walking_steps_are_human_sized() {
     }
     // Subject 131 shuffles, crouches and stops: its steps may be short, but never longer than a stride or a pause.
     for s in steps_in("cmu-131") {
-        assert!(s.length_m() < 1.2 && (0.1..1.5).contains(&s.duration_s()), "131 step {}: {} m {} s", s.first_frame, s.length_m(), s.duration_s());
+        assert!(
+            s.length_m() < 1.2 && (0.1..1.5).contains(&s.duration_s()),
+            "131 step {}: {} m {} s",
+            s.first_frame,
+            s.length_m(),
+            s.duration_s()
+        );
     }
 }
 
@@ -85,14 +91,25 @@ fn sides_alternate_within_a_trial() {
     for (i, src) in lib.sources.iter().enumerate() {
         let steps: Vec<_> = lib.steps_of(i).collect();
         for pair in steps.windows(2) {
-            assert!(pair[0].end_frame <= pair[1].first_frame, "{}: steps overlap at {}", src.path.display(), pair[1].first_frame);
+            assert!(
+                pair[0].end_frame <= pair[1].first_frame,
+                "{}: steps overlap at {}",
+                src.path.display(),
+                pair[1].first_frame
+            );
             if pair[0].end_frame != pair[1].first_frame {
                 continue;
             }
             chained += 1;
             if pair[0].swing == pair[1].swing {
                 // Only subject 131, who shuffles and stops, taps one foot twice while the other stays down.
-                assert_eq!(src.dataset, "cmu-131", "{}: same side twice at frame {}", src.path.display(), pair[1].first_frame);
+                assert_eq!(
+                    src.dataset,
+                    "cmu-131",
+                    "{}: same side twice at frame {}",
+                    src.path.display(),
+                    pair[1].first_frame
+                );
                 double_taps += 1;
             }
         }
@@ -122,7 +139,12 @@ fn normalised_steps_start_on_the_support_foot_facing_x() {
         // And the floor under it is at height 0: flat at mid swing, maybe still rolling onto the toes at the start.
         for (pose, above) in [(&mid, 0.04), (&first, 0.08)] {
             let low = pose[foot.ankle].y.min(pose[foot.toe.unwrap()].y);
-            assert!((-1e-4..above).contains(&low), "{} step {}: support foot {low} m above its floor", src.path.display(), s.first_frame);
+            assert!(
+                (-1e-4..above).contains(&low),
+                "{} step {}: support foot {low} m above its floor",
+                src.path.display(),
+                s.first_frame
+            );
         }
         // The stored root path is the replayed pelvis.
         assert!((ground(first[src.feet.pelvis]) - s.root[0]).length() < 1e-4);

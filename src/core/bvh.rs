@@ -120,7 +120,9 @@ impl Bvh {
 
         match lexer.next() {
             Some((tok, _)) if tok.eq_ignore_ascii_case("HIERARCHY") => {}
-            Some((tok, line)) => return Err(err(line, BvhErrorKind::Expected { what: "HIERARCHY", found: tok.into() })),
+            Some((tok, line)) => {
+                return Err(err(line, BvhErrorKind::Expected { what: "HIERARCHY", found: tok.into() }));
+            }
             None => return Err(err(1, BvhErrorKind::Empty)),
         }
 
@@ -151,11 +153,13 @@ struct Lexer<'a> {
     text: &'a str,
     pos: usize,
     line: usize,
+    /// Line of the last token or non-empty line read, where "file ends too early" points.
+    last_content_line: usize,
 }
 
 impl<'a> Lexer<'a> {
     fn new(text: &'a str) -> Self {
-        Self { text, pos: 0, line: 1 }
+        Self { text, pos: 0, line: 1, last_content_line: 1 }
     }
 
     fn skip_whitespace(&mut self) {
@@ -178,7 +182,11 @@ impl<'a> Lexer<'a> {
         while self.pos < bytes.len() && !bytes[self.pos].is_ascii_whitespace() {
             self.pos += 1;
         }
-        (self.pos > start).then(|| (&self.text[start..self.pos], self.line))
+        if self.pos == start {
+            return None;
+        }
+        self.last_content_line = self.line;
+        Some((&self.text[start..self.pos], self.line))
     }
 
     /// The rest of the current line, trimmed (for joint names, which may contain spaces).
@@ -210,7 +218,7 @@ impl<'a> Lexer<'a> {
     }
 
     fn last_line(&self) -> usize {
-        self.line
+        self.last_content_line
     }
 
     fn expect_token(&mut self, path: &Path, what: &'static str) -> Result<(&'a str, usize), BvhError> {
@@ -288,7 +296,11 @@ fn parse_hierarchy(lexer: &mut Lexer<'_>, path: &Path) -> Result<Vec<BvhJoint>, 
             "ROOT" | "JOINT" => {
                 let is_root = keyword == "ROOT";
                 if is_root != stack.is_empty() {
-                    let what = if is_root { "JOINT inside a joint (ROOT only at top level)" } else { "ROOT (JOINT needs an enclosing joint)" };
+                    let what = if is_root {
+                        "JOINT inside a joint (ROOT only at top level)"
+                    } else {
+                        "ROOT (JOINT needs an enclosing joint)"
+                    };
                     return Err(err(line, BvhErrorKind::Expected { what, found: tok.into() }));
                 }
                 if stack.last().is_some_and(|b| b.end_site) {
@@ -320,7 +332,10 @@ fn parse_hierarchy(lexer: &mut Lexer<'_>, path: &Path) -> Result<Vec<BvhJoint>, 
                 let joint = top.joint;
                 let (site, site_line) = lexer.expect_token(path, "'Site'")?;
                 if !site.eq_ignore_ascii_case("Site") {
-                    return Err(err(site_line, BvhErrorKind::Expected { what: "'Site' after 'End'", found: site.into() }));
+                    return Err(err(
+                        site_line,
+                        BvhErrorKind::Expected { what: "'Site' after 'End'", found: site.into() },
+                    ));
                 }
                 let (brace, brace_line) = lexer.expect_token(path, "'{'")?;
                 if brace != "{" {
@@ -342,7 +357,10 @@ fn parse_hierarchy(lexer: &mut Lexer<'_>, path: &Path) -> Result<Vec<BvhJoint>, 
             }
             "CHANNELS" => {
                 let Some(top) = stack.last().filter(|b| !b.end_site) else {
-                    return Err(err(line, BvhErrorKind::Expected { what: "CHANNELS only inside a joint", found: tok.into() }));
+                    return Err(err(
+                        line,
+                        BvhErrorKind::Expected { what: "CHANNELS only inside a joint", found: tok.into() },
+                    ));
                 };
                 let joint = top.joint;
                 if !joints[joint].channels.is_empty() {
@@ -356,7 +374,8 @@ fn parse_hierarchy(lexer: &mut Lexer<'_>, path: &Path) -> Result<Vec<BvhJoint>, 
                 let mut channels = Vec::with_capacity(count);
                 for _ in 0..count {
                     let (name, name_line) = lexer.expect_token(path, "a channel name")?;
-                    let channel = Channel::parse(name).ok_or_else(|| err(name_line, BvhErrorKind::UnknownChannel(name.into())))?;
+                    let channel = Channel::parse(name)
+                        .ok_or_else(|| err(name_line, BvhErrorKind::UnknownChannel(name.into())))?;
                     if channels.contains(&channel) {
                         return Err(err(name_line, BvhErrorKind::UnknownChannel(format!("{name} (given twice)"))));
                     }
@@ -400,7 +419,11 @@ fn parse_motion(
     // The rest of the "Frame Time:" line must be empty.
     let rest = lexer.rest_of_line();
     if !rest.is_empty() {
-        return Err(BvhError::new(path, lexer.last_line(), BvhErrorKind::Expected { what: "end of line after Frame Time", found: rest.into() }));
+        return Err(BvhError::new(
+            path,
+            lexer.last_line(),
+            BvhErrorKind::Expected { what: "end of line after Frame Time", found: rest.into() },
+        ));
     }
     lexer.next_line();
     // A header can announce any count; reserve no more than the remaining text could hold.
@@ -412,6 +435,7 @@ fn parse_motion(
         if line_text.is_empty() {
             continue;
         }
+        lexer.last_content_line = line;
         if seen == frames {
             return Err(BvhError::new(path, line, BvhErrorKind::ExtraFrames { announced: frames, frames_line }));
         }
@@ -426,12 +450,20 @@ fn parse_motion(
         }
         let found = values.len() - before;
         if found != channel_count {
-            return Err(BvhError::new(path, line, BvhErrorKind::FrameWidth { frame: seen, found, expected: channel_count }));
+            return Err(BvhError::new(
+                path,
+                line,
+                BvhErrorKind::FrameWidth { frame: seen, found, expected: channel_count },
+            ));
         }
         seen += 1;
     }
     if seen < frames {
-        return Err(BvhError::new(path, lexer.last_line(), BvhErrorKind::MissingFrames { found: seen, announced: frames, frames_line }));
+        return Err(BvhError::new(
+            path,
+            lexer.last_line(),
+            BvhErrorKind::MissingFrames { found: seen, announced: frames, frames_line },
+        ));
     }
     Ok(values)
 }
@@ -537,7 +569,10 @@ impl fmt::Display for BvhErrorKind {
                 write!(f, "missing '}}': joint '{name}' opened on line {line} is not closed before MOTION")
             }
             Self::UnknownChannel(c) => {
-                write!(f, "unknown channel '{c}', expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation")
+                write!(
+                    f,
+                    "unknown channel '{c}', expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation"
+                )
             }
             Self::BadChannelCount(c) => write!(f, "expected a channel count from 0 to 6, found '{c}'"),
             Self::DuplicateChannels(j) => write!(f, "joint '{j}' has a second CHANNELS line"),
@@ -550,10 +585,9 @@ impl fmt::Display for BvhErrorKind {
                 let how = if found < expected { "too few" } else { "too many" };
                 write!(f, "frame {frame} has {found} values ({how}), expected {expected} (one per channel)")
             }
-            Self::MissingFrames { found, announced, frames_line } => write!(
-                f,
-                "file ends after {found} frames, but Frames: on line {frames_line} announces {announced}"
-            ),
+            Self::MissingFrames { found, announced, frames_line } => {
+                write!(f, "file ends after {found} frames, but Frames: on line {frames_line} announces {announced}")
+            }
             Self::ExtraFrames { announced, frames_line } => {
                 write!(f, "more frame lines than the {announced} announced by Frames: on line {frames_line}")
             }
@@ -588,7 +622,8 @@ mod tests {
 
     #[test]
     fn accepts_crlf_bom_tabs_and_glued_labels() {
-        let dirty = format!("\u{feff}{}", TINY.replace('\n', "\r\n").replace(' ', "\t").replace("Frames:\t2", "Frames:2"));
+        let dirty =
+            format!("\u{feff}{}", TINY.replace('\n', "\r\n").replace(' ', "\t").replace("Frames:\t2", "Frames:2"));
         let clean = parse(TINY).unwrap();
         assert_eq!(parse(&dirty).unwrap(), Bvh { joints: parse(&dirty).unwrap().joints, ..clean.clone() });
         assert_eq!(parse(&dirty).unwrap().joints[1].name, "Left\tLeg");
@@ -597,7 +632,7 @@ mod tests {
     #[test]
     fn errors_name_their_line() {
         let cases: &[(&str, &str, usize, &str)] = &[
-            ("Frames: 2", "Frames: 3", 21, "announces 3"),
+            ("Frames: 2", "Frames: 3", 20, "announces 3"),
             ("Frames: 2", "Frames: 1", 20, "more frame lines"),
             ("Frames: 2", "Frames: 0", 17, "no frames"),
             ("Frame Time: 0.5", "Frame Time: -1", 18, "positive Frame Time"),
@@ -623,7 +658,15 @@ mod tests {
         let ends: Vec<usize> = TINY.match_indices('\n').map(|(i, _)| i + 1).collect();
         for &cut in &ends[..ends.len() - 1] {
             let e = parse(&TINY[..cut]).unwrap_err();
-            assert!(matches!(e.kind, BvhErrorKind::Truncated { .. } | BvhErrorKind::MissingFrames { .. } | BvhErrorKind::FrameWidth { .. }), "{cut}: {e}");
+            assert!(
+                matches!(
+                    e.kind,
+                    BvhErrorKind::Truncated { .. }
+                        | BvhErrorKind::MissingFrames { .. }
+                        | BvhErrorKind::FrameWidth { .. }
+                ),
+                "{cut}: {e}"
+            );
         }
     }
 
@@ -638,7 +681,8 @@ mod tests {
         text.push_str("MOTION\nFrames: 1\nFrame Time: 0.1\n\n");
         // No channels: the one frame is an empty line, which the reader treats as missing.
         assert!(parse(&text).is_err());
-        let text = text.replace("CHANNELS 0", "CHANNELS 1 Xrotation").replace("Frame Time: 0.1\n\n", "Frame Time: 0.1\n0\n");
+        let text =
+            text.replace("CHANNELS 0", "CHANNELS 1 Xrotation").replace("Frame Time: 0.1\n\n", "Frame Time: 0.1\n0\n");
         assert_eq!(parse(&text).unwrap().joints.len(), depth + 1);
     }
 }

@@ -56,7 +56,12 @@ pub fn file_skeleton(bvh: &Bvh) -> Skeleton {
         .iter()
         .map(|j| {
             if j.parent.is_some() && j.channels.iter().any(|c| c.is_position()) {
-                local_translation(j.offset, &j.channels, &first[j.first_channel..j.first_channel + j.channels.len()], false)
+                local_translation(
+                    j.offset,
+                    &j.channels,
+                    &first[j.first_channel..j.first_channel + j.channels.len()],
+                    false,
+                )
             } else {
                 j.offset
             }

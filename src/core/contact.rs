@@ -178,7 +178,10 @@ mod tests {
                     (0.0, 0.08)
                 } else if t < 0.9 {
                     let u = (t - 0.5) / 0.4;
-                    (0.7 * (u - (u * std::f32::consts::TAU).sin() / std::f32::consts::TAU), 0.08 + 0.1 * (u * std::f32::consts::PI).sin())
+                    (
+                        0.7 * (u - (u * std::f32::consts::TAU).sin() / std::f32::consts::TAU),
+                        0.08 + 0.1 * (u * std::f32::consts::PI).sin(),
+                    )
                 } else {
                     (0.7, 0.08)
                 };
@@ -207,7 +210,13 @@ mod tests {
         let track: Vec<Vec3> = (0..120)
             .map(|i| {
                 let t = i as f32 / fps;
-                let y = if t < 0.5 { 0.0 } else if t < 1.5 { (0.2 * (t - 0.5)).min(0.2) } else { 0.2 };
+                let y = if t < 0.5 {
+                    0.0
+                } else if t < 1.5 {
+                    (0.2 * (t - 0.5)).min(0.2)
+                } else {
+                    0.2
+                };
                 Vec3::new(0.0, y, 0.0)
             })
             .collect();

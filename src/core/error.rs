@@ -12,12 +12,12 @@ pub enum Error {
     #[error(transparent)]
     Bvh(#[from] BvhError),
     /// The feet of a skeleton could not be found.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {problem}", path.display())]
     Feet {
         /// The capture.
         path: PathBuf,
         /// What was missing.
-        source: FeetError,
+        problem: FeetError,
     },
     /// Input that parsed but cannot be used (no steps, unknown units, a bad library file, …).
     #[error("{}: {message}", path.display())]

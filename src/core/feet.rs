@@ -174,14 +174,14 @@ fn best_match(skeleton: &Skeleton, side: Side, parts: &[&str], below: Option<usi
 
 fn candidates(skeleton: &Skeleton) -> String {
     const HINTS: &[&str] = &["foot", "ankle", "toe", "leg", "knee", "calf", "shin", "thigh", "hip"];
-    let hinted: Vec<&str> = skeleton
-        .names
-        .iter()
-        .filter(|n| {
-            let lower = n.to_lowercase();
-            HINTS.iter().any(|h| lower.contains(h))
+    // Names that hint at legs, and the ends of chains (a foot is usually at or next to one).
+    let is_leaf = |j: usize| !skeleton.parents.contains(&Some(j));
+    let hinted: Vec<&str> = (0..skeleton.joint_count())
+        .filter(|&j| {
+            let lower = skeleton.names[j].to_lowercase();
+            is_leaf(j) || HINTS.iter().any(|h| lower.contains(h))
         })
-        .map(String::as_str)
+        .map(|j| skeleton.names[j].as_str())
         .collect();
     let list: Vec<&str> = if hinted.is_empty() { skeleton.names.iter().map(String::as_str).collect() } else { hinted };
     let shown: Vec<&str> = list.iter().take(24).copied().collect();
@@ -190,7 +190,11 @@ fn candidates(skeleton: &Skeleton) -> String {
 }
 
 fn named(skeleton: &Skeleton, name: &str, what: &'static str) -> Result<usize, FeetError> {
-    skeleton.find(name).ok_or_else(|| FeetError::NoSuchJoint { name: name.into(), what, candidates: candidates(skeleton) })
+    skeleton.find(name).ok_or_else(|| FeetError::NoSuchJoint {
+        name: name.into(),
+        what,
+        candidates: candidates(skeleton),
+    })
 }
 
 /// Finds both feet, their toes and the pelvis, by name or by the override.
@@ -241,7 +245,11 @@ pub fn find_feet(skeleton: &Skeleton, overrides: &FeetOverride) -> Result<Feet, 
         chain.reverse();
         let below: Vec<usize> = chain.into_iter().skip_while(|&j| j != pelvis).skip(1).collect();
         let pelvis_at = rest[pelvis];
-        below.iter().copied().find(|&j| rest[j].distance(pelvis_at) > 1e-3 * skeleton.chain_length(pelvis, ankle)).unwrap_or(ankle)
+        below
+            .iter()
+            .copied()
+            .find(|&j| rest[j].distance(pelvis_at) > 1e-3 * skeleton.chain_length(pelvis, ankle))
+            .unwrap_or(ankle)
     };
     let foot = |(ankle, toe): (usize, Option<usize>)| Foot { ankle, toe, hip: hip(ankle) };
     Ok(Feet { feet: [foot(found[0]), foot(found[1])], pelvis })
@@ -314,7 +322,8 @@ mod tests {
         let s = rig(&["pelvis", "thigh_a", "shin_a", "thigh_b", "shin_b"], &[None, Some(0), Some(1), Some(0), Some(3)]);
         let e = find_feet(&s, &FeetOverride::default()).unwrap_err().to_string();
         assert!(e.contains("shin_a") && e.contains("--left-foot"), "{e}");
-        let o = FeetOverride { left_foot: Some("shin_a".into()), right_foot: Some("shin_b".into()), ..Default::default() };
+        let o =
+            FeetOverride { left_foot: Some("shin_a".into()), right_foot: Some("shin_b".into()), ..Default::default() };
         let feet = find_feet(&s, &o).unwrap();
         assert_eq!((feet.foot(Side::Left).ankle, feet.foot(Side::Right).ankle, feet.pelvis), (2, 4, 0));
         let o = FeetOverride { left_foot: Some("nope".into()), ..Default::default() };

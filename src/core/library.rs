@@ -198,17 +198,23 @@ impl Library {
     /// Parses bytes written by [`Self::to_bytes`]; `path` labels errors.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, Error> {
         if bytes.len() < 12 || &bytes[..8] != MAGIC {
-            return Err(Error::input(path, "not a footfall library (expected a file written by `footfall extract --out`)"));
+            return Err(Error::input(
+                path,
+                "not a footfall library (expected a file written by `footfall extract --out`)",
+            ));
         }
         let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
         if version != FORMAT_VERSION {
             return Err(Error::input(
                 path,
-                format!("library format version {version}, expected {FORMAT_VERSION}: rebuild it with `footfall extract --out`"),
+                format!(
+                    "library format version {version}, expected {FORMAT_VERSION}: rebuild it with `footfall extract --out`"
+                ),
             ));
         }
-        let library: Library = postcard::from_bytes(&bytes[12..])
-            .map_err(|e| Error::input(path, format!("corrupt library ({e}); rebuild it with `footfall extract --out`")))?;
+        let library: Library = postcard::from_bytes(&bytes[12..]).map_err(|e| {
+            Error::input(path, format!("corrupt library ({e}); rebuild it with `footfall extract --out`"))
+        })?;
         library.validate(path)?;
         Ok(library)
     }
@@ -217,9 +223,12 @@ impl Library {
     fn validate(&self, path: &Path) -> Result<(), Error> {
         for (i, s) in self.steps.iter().enumerate() {
             let Some(source) = self.sources.get(s.source) else {
-                return Err(Error::input(path, format!("step {i} names source {} of {}", s.source, self.sources.len())));
+                return Err(Error::input(
+                    path,
+                    format!("step {i} names source {} of {}", s.source, self.sources.len()),
+                ));
             };
-            let n = s.end_frame.checked_sub(s.first_frame).unwrap_or(0);
+            let n = s.end_frame.saturating_sub(s.first_frame);
             let joints = source.skeleton.joint_count();
             if n == 0
                 || s.root.len() != n

@@ -155,15 +155,27 @@ impl ExtractReport {
             let _ = writeln!(
                 out,
                 "{:<44} {:>6} {:>4.0} {:>6.2} {:>5} {:>4} {:>4} {:>4} {:>7.3} {:>7.3}",
-                name, f.frames, f.fps, f.duration_s, f.units, f.dropped_frames, f.steps_left, f.steps_right,
-                f.mean_step_length_m, f.mean_step_duration_s
+                name,
+                f.frames,
+                f.fps,
+                f.duration_s,
+                f.units,
+                f.dropped_frames,
+                f.steps_left,
+                f.steps_right,
+                f.mean_step_length_m,
+                f.mean_step_duration_s
             );
             for w in &f.warnings {
                 let _ = writeln!(out, "    warning: {w}");
             }
         }
         let _ = writeln!(out);
-        let _ = writeln!(out, "{:<12} {:>5} {:>6} {:>4} {:>4} {:>7} {:>7}", "dataset", "files", "steps", "L", "R", "len_m", "step_s");
+        let _ = writeln!(
+            out,
+            "{:<12} {:>5} {:>6} {:>4} {:>4} {:>7} {:>7}",
+            "dataset", "files", "steps", "L", "R", "len_m", "step_s"
+        );
         for d in &self.datasets {
             let _ = writeln!(
                 out,
@@ -171,7 +183,11 @@ impl ExtractReport {
                 d.name, d.files, d.steps, d.steps_left, d.steps_right, d.mean_step_length_m, d.mean_step_duration_s
             );
         }
-        let _ = writeln!(out, "total: {} steps ({} left swing, {} right swing)", self.total_steps, self.steps_left, self.steps_right);
+        let _ = writeln!(
+            out,
+            "total: {} steps ({} left swing, {} right swing)",
+            self.total_steps, self.steps_left, self.steps_right
+        );
         for s in &self.skipped {
             let _ = writeln!(out, "skipped: {s}");
         }

@@ -154,8 +154,10 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
             }
             let (liftoff, touchdown) = (before.end, after.start);
             let overlap = |c: &Span| c.end.min(touchdown).saturating_sub(c.start.max(liftoff));
-            let held = take.contacts[support.index()].iter().filter(|c| segment.contains(c.start)).max_by_key(|c| overlap(c));
-            let Some(&held) = held.filter(|c| overlap(c) as f32 >= params.min_support_fraction * (touchdown - liftoff) as f32)
+            let held =
+                take.contacts[support.index()].iter().filter(|c| segment.contains(c.start)).max_by_key(|c| overlap(c));
+            let Some(&held) =
+                held.filter(|c| overlap(c) as f32 >= params.min_support_fraction * (touchdown - liftoff) as f32)
             else {
                 out.no_support += 1;
                 continue;
@@ -260,7 +262,12 @@ fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
 impl Step {
     /// World positions of every joint at `frame` (0-based within the step), in the step's frame: support foot at the
     /// origin facing +X, its floor at height 0. `skeleton` and `translating` are the source's.
-    pub fn joint_positions(&self, skeleton: &super::skeleton::Skeleton, translating: &[usize], frame: usize) -> Vec<Vec3> {
+    pub fn joint_positions(
+        &self,
+        skeleton: &super::skeleton::Skeleton,
+        translating: &[usize],
+        frame: usize,
+    ) -> Vec<Vec3> {
         let n = skeleton.joint_count();
         let mut translations = skeleton.rest_translations.clone();
         let k = translating.len();

@@ -10,7 +10,7 @@ use super::contact::{ContactParams, Span, foot_contacts};
 use super::error::Error;
 use super::feet::{Feet, FeetOverride, Side, find_feet};
 use super::kinematics::{Poses, forward_kinematics};
-use super::units::{UpAxis, Units};
+use super::units::{Units, UpAxis};
 
 /// How to read a capture.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -88,7 +88,7 @@ impl Take {
     pub fn from_bvh(bvh: &Bvh, path: &Path, options: &LoadOptions) -> Result<Self, Error> {
         let mut warnings = Vec::new();
         let raw = file_skeleton(bvh);
-        let feet = find_feet(&raw, &options.feet).map_err(|source| Error::Feet { path: path.into(), source })?;
+        let feet = find_feet(&raw, &options.feet).map_err(|problem| Error::Feet { path: path.into(), problem })?;
         let (units, units_inferred) = match options.units {
             Some(u) => (u, false),
             None => {
@@ -96,7 +96,10 @@ impl Take {
                     * (raw.chain_length(feet.pelvis, feet.foot(Side::Left).ankle)
                         + raw.chain_length(feet.pelvis, feet.foot(Side::Right).ankle));
                 let u = Units::infer_from_leg(leg).ok_or_else(|| {
-                    Error::input(path, format!("cannot infer the length unit: the legs have length {leg}; pass --units"))
+                    Error::input(
+                        path,
+                        format!("cannot infer the length unit: the legs have length {leg}; pass --units"),
+                    )
                 })?;
                 (u, true)
             }
@@ -197,7 +200,8 @@ mod tests {
 
     #[test]
     fn a_jump_in_the_middle_splits() {
-        let root: Vec<Vec3> = (0..200).map(|i| Vec3::new(i as f32 * 0.02 + if i >= 120 { 3.0 } else { 0.0 }, 1.0, 0.0)).collect();
+        let root: Vec<Vec3> =
+            (0..200).map(|i| Vec3::new(i as f32 * 0.02 + if i >= 120 { 3.0 } else { 0.0 }, 1.0, 0.0)).collect();
         let (segments, dropped) = continuous_segments(&root, 1.0 / 60.0, &CleaningParams::default());
         assert_eq!(segments, vec![Span { start: 0, end: 120 }, Span { start: 120, end: 200 }]);
         assert!(dropped.is_empty());

@@ -1,0 +1,121 @@
+//! A corpus of malformed BVH files (tests/bvh_bad): each gives its own error, naming its line, and the CLI exits 2
+//! with that error on one line of stderr.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use footfall::core::take::{LoadOptions, Take};
+
+struct Case {
+    path: PathBuf,
+    line: usize,
+    message: String,
+}
+
+fn corpus() -> Vec<Case> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad");
+    let manifest = std::fs::read_to_string(dir.join("EXPECTED.tsv")).unwrap();
+    let cases: Vec<Case> = manifest
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let mut parts = l.split('\t');
+            let (file, line, message) = (parts.next().unwrap(), parts.next().unwrap(), parts.next().unwrap());
+            Case { path: dir.join(file), line: line.parse().unwrap(), message: message.into() }
+        })
+        .collect();
+    // Every file in the folder is listed, so a new bad file cannot go untested.
+    let files = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "bvh"))
+        .count();
+    assert_eq!(files, cases.len(), "tests/bvh_bad has files missing from EXPECTED.tsv");
+    cases
+}
+
+#[test]
+fn each_malformed_file_gets_its_own_error() {
+    let mut messages = Vec::new();
+    for case in corpus() {
+        let err = Take::load(&case.path, &LoadOptions::default()).expect_err(&case.path.display().to_string());
+        let text = err.to_string();
+        assert!(text.contains(&case.message), "{}: got '{text}', expected '{}'", case.path.display(), case.message);
+        assert!(err.is_bad_input());
+        if case.line > 0 {
+            let at = format!("{}:{}:", case.path.display(), case.line);
+            assert!(text.starts_with(&at), "{}: got '{text}', expected it to start with '{at}'", case.path.display());
+        }
+        messages.push(text);
+    }
+    messages.sort();
+    messages.dedup();
+    assert_eq!(messages.len(), corpus().len(), "two files gave the same error");
+}
+
+#[test]
+fn the_cli_exits_2_with_one_line() {
+    for case in corpus() {
+        let out = Command::new(env!("CARGO_BIN_EXE_footfall")).arg("extract").arg(&case.path).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{}", case.path.display());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{}: {stderr}", case.path.display());
+        assert!(stderr.starts_with("error: ") && stderr.contains(&case.message), "{}: {stderr}", case.path.display());
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn feet_not_found_lists_candidates() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/no_feet.bvh");
+    let e = Take::load(&path, &LoadOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("LeftPaw") && e.contains("LeftUpLeg") && e.contains("--left-foot"), "{e}");
+    // Naming the joints makes the same file load.
+    let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["extract", "--left-foot", "LeftPaw", "--right-foot", "RightPaw", "--json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn usage_errors_and_missing_files_exit_2() {
+    let bin = env!("CARGO_BIN_EXE_footfall");
+    let out = Command::new(bin).args(["extract", "--units", "furlong"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = Command::new(bin).args(["extract", "no/such/file.bvh"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.bvh"));
+    let out = Command::new(bin).arg("frobnicate").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn a_failed_save_leaves_no_file_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_good_tiny.bvh");
+    // The output's folder does not exist: exit 1 (not the input's fault), and nothing is written anywhere.
+    let target = dir.path().join("missing/lib.fflib");
+    let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .arg("extract")
+        .arg(&good)
+        .arg("--out")
+        .arg(&target)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    // A bad input never replaces an existing output.
+    let existing = dir.path().join("lib.fflib");
+    std::fs::write(&existing, b"keep me").unwrap();
+    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/truncated.bvh");
+    let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .arg("extract")
+        .arg(&bad)
+        .arg("--out")
+        .arg(&existing)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read(&existing).unwrap(), b"keep me");
+}
