@@ -1,4 +1,4 @@
-//! The `footfall` command line: extract steps from captures and draw them.
+//! The `footfall` command line: extract steps from captures, fit them to paths, and draw both.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -9,7 +9,9 @@ use clap::{Args, Parser, Subcommand};
 use footfall::core::Error;
 use footfall::core::contact::ContactParams;
 use footfall::core::feet::FeetOverride;
-use footfall::core::library::{BuildOptions, Library};
+use footfall::core::fit::Method;
+use footfall::core::library::{BuildOptions, Library, collect_bvh_files};
+use footfall::core::path::PathFile;
 use footfall::core::report::ExtractReport;
 use footfall::core::take::LoadOptions;
 use footfall::core::units::{Units, UpAxis};
@@ -50,6 +52,43 @@ enum Command {
         /// Figure title (default: the data sets' names).
         #[arg(long)]
         title: Option<String>,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
+    /// Chain library steps along a path (the report's section 3.1) and score the result.
+    Fit {
+        /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+        #[arg(long, num_args = 1..)]
+        library: Vec<PathBuf>,
+        /// A built-in path (line, spiral, long) or a path JSON file.
+        #[arg(long)]
+        path: String,
+        /// Planner.
+        #[arg(long, default_value = "greedy")]
+        method: Method,
+        /// Save the plan as JSON.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Draw the plan over the path as PNG (the report's Figures 3-5).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Print the metrics as JSON instead of text.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
+    /// The report's experiment: every bundled data set on every built-in path, as a table and figures.
+    Experiment {
+        /// Folder whose subfolders are the data sets.
+        #[arg(long)]
+        mocap: Option<PathBuf>,
+        /// Where the table (table.md) and figures go.
+        #[arg(long, default_value = "docs/experiment")]
+        out_dir: PathBuf,
+        /// Planner.
+        #[arg(long, default_value = "greedy")]
+        method: Method,
         #[command(flatten)]
         read: ReadArgs,
     },
@@ -139,6 +178,26 @@ fn library_from_inputs(inputs: &[PathBuf], read: &ReadArgs) -> Result<Library, E
     }
 }
 
+/// The data sets under `mocap`: each subfolder holding BVH files, by name, plus everything together as "all".
+fn dataset_libraries(mocap: &Path, read: &ReadArgs) -> Result<Vec<(String, Library)>, Error> {
+    let mut folders: Vec<PathBuf> = std::fs::read_dir(mocap)
+        .map_err(|e| Error::read(mocap, &e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    folders.sort();
+    let mut out = Vec::new();
+    for folder in folders {
+        if collect_bvh_files(std::slice::from_ref(&folder))?.is_empty() {
+            continue;
+        }
+        let name = folder.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        out.push((name, build_library(&[folder], read)?.0));
+    }
+    out.push(("all".to_string(), build_library(&[mocap.to_path_buf()], read)?.0));
+    Ok(out)
+}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Extract { paths, out, json, read } => {
@@ -160,6 +219,74 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let library = library_from_inputs(&inputs, &read)?;
             footfall::plot::plot_steps(&library, title.as_deref(), &out)?;
             println!("{} steps drawn to {}", library.steps.len(), out.display());
+        }
+        Command::Fit { library, path, method, out, plot, json, read } => {
+            let path = PathFile::resolve(&path)?;
+            let library = library_from_inputs(&library, &read)?;
+            let (plan, metrics) = footfall::experiment::fit_and_measure(&library, &path, method)?;
+            if let Some(out) = &out {
+                plan.save(out)?;
+            }
+            if let Some(plot) = &plot {
+                let caption = format!(
+                    "{} on {}: {} steps, mean error {:.2} m",
+                    method.name(),
+                    path.name(),
+                    metrics.steps,
+                    metrics.mean_path_error_m
+                );
+                footfall::plot::plot_fit(&path, &plan, &caption, plot)?;
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&metrics).context("encoding the metrics")?);
+            } else {
+                println!(
+                    "{} on {} ({:.1} s, {:.1} m) with {} library steps: {} steps",
+                    metrics.method,
+                    path.name(),
+                    path.duration_s(),
+                    path.length_m(),
+                    library.steps.len(),
+                    metrics.steps
+                );
+                println!(
+                    "  path error mean {:.3} m, max {:.3} m; final error {:.3} m; heading error {:.1} deg",
+                    metrics.mean_path_error_m,
+                    metrics.max_path_error_m,
+                    metrics.final_error_m,
+                    metrics.mean_heading_error_deg
+                );
+                println!(
+                    "  root jump between steps mean {:.3} m, max {:.3} m",
+                    metrics.mean_seam_jump_m, metrics.max_seam_jump_m
+                );
+                println!(
+                    "  coverage {:.2}, reached {:.0}% of the path; planned in {:.2} ms",
+                    metrics.coverage,
+                    100.0 * metrics.reached_fraction,
+                    metrics.runtime_ms
+                );
+                for w in &metrics.warnings {
+                    eprintln!("warning: {w}");
+                }
+                for (what, file) in [("plan", &out), ("figure", &plot)] {
+                    if let Some(file) = file {
+                        println!("{what} written to {}", file.display());
+                    }
+                }
+            }
+        }
+        Command::Experiment { mocap, out_dir, method, read } => {
+            let mocap = mocap.unwrap_or_else(default_mocap);
+            let libraries = dataset_libraries(&mocap, &read)?;
+            let paths: Vec<footfall::core::path::Path> =
+                footfall::core::path::BUILTIN_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
+            std::fs::create_dir_all(&out_dir).map_err(|e| Error::write(&out_dir, &e))?;
+            let rows = footfall::experiment::run(&libraries, &paths, method, Some(&out_dir))?;
+            let table = footfall::experiment::table(&rows);
+            footfall::core::library::write_atomically(&out_dir.join("table.md"), table.as_bytes())?;
+            print!("{table}");
+            println!("table and {} figures written to {}", rows.len(), out_dir.display());
         }
     }
     Ok(())

@@ -94,8 +94,10 @@ fn usage_errors_and_missing_files_exit_2() {
 fn a_failed_save_leaves_no_file_behind() {
     let dir = tempfile::tempdir().unwrap();
     let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_good_tiny.bvh");
-    // The output's folder does not exist: exit 1 (not the input's fault), and nothing is written anywhere.
-    let target = dir.path().join("missing/lib.fflib");
+    // The output's folder cannot be made (a file stands in its place): exit 1 (not the input's fault), and nothing
+    // else is written anywhere.
+    std::fs::write(dir.path().join("blocker"), b"").unwrap();
+    let target = dir.path().join("blocker/lib.fflib");
     let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
         .arg("extract")
         .arg(&good)
@@ -104,7 +106,7 @@ fn a_failed_save_leaves_no_file_behind() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     // A bad input never replaces an existing output.
     let existing = dir.path().join("lib.fflib");
     std::fs::write(&existing, b"keep me").unwrap();

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use super::bvh::BvhError;
 use super::feet::FeetError;
+use super::fit::FitError;
 
 /// Anything that can go wrong reading captures or libraries.
 #[derive(Debug, thiserror::Error)]
@@ -19,6 +20,9 @@ pub enum Error {
         /// What was missing.
         problem: FeetError,
     },
+    /// A library that cannot be planned with.
+    #[error(transparent)]
+    Fit(#[from] FitError),
     /// Input that parsed but cannot be used (no steps, unknown units, a bad library file, …).
     #[error("{}: {message}", path.display())]
     Input {

@@ -1,45 +1,13 @@
-//! Figures drawn with plotters into PNG files (no GPU).
+//! The report's Figures 1-2: a library's steps seen from above.
 
 use std::path::Path;
 
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 
+use super::{ensure_font, equal_aspect, plot_error, stance_colour, write_png};
 use crate::core::Error;
 use crate::core::feet::Side;
-use crate::core::library::{Library, write_atomically};
-
-/// Embedded so figures have text on any machine, without system fonts (DejaVu Sans, see assets/fonts).
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-
-fn ensure_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        // The embedded font is known to parse; a failure would only lose text, never the figure.
-        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-}
-
-/// Colour of steps whose support (stance) foot is `side`.
-pub fn stance_colour(side: Side) -> RGBColor {
-    match side {
-        Side::Left => RGBColor(31, 90, 200),
-        Side::Right => RGBColor(215, 70, 40),
-    }
-}
-
-fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io { path: path.into(), message: format!("cannot draw the figure: {e}"), is_input: false }
-}
-
-/// Encodes an RGB buffer as PNG and writes it atomically.
-pub fn write_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> Result<(), Error> {
-    let mut bytes = Vec::new();
-    let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
-    image::ImageEncoder::write_image(encoder, rgb, width, height, image::ExtendedColorType::Rgb8)
-        .map_err(|e| plot_error(path, e))?;
-    write_atomically(path, &bytes)
-}
+use crate::core::library::Library;
 
 /// The report's Figures 1-2: every step's pelvis path seen from above, relative to its support foot (at the origin,
 /// facing +X); one line per step, coloured by support side, with the swing foot's landing as a dot.
@@ -67,13 +35,8 @@ pub fn plot_steps(library: &Library, title: Option<&str>, path: &Path) -> Result
             bounds = (bounds.0.min(p.x), bounds.1.max(p.x), bounds.2.min(-p.y), bounds.3.max(-p.y));
         }
     }
-    let pad = 0.1;
-    // Equal metres per pixel on both axes, so step shapes are not distorted: widen the short side.
-    let (plot_w, plot_h) = ((width - 32 - 56) as f32, (height - 32 - 44 - 30) as f32);
-    let (span_x, span_y) = (bounds.1 - bounds.0 + 2.0 * pad, bounds.3 - bounds.2 + 2.0 * pad);
-    let per_px = (span_x / plot_w).max(span_y / plot_h);
-    let (grow_x, grow_y) = (0.5 * (per_px * plot_w - span_x), 0.5 * (per_px * plot_h - span_y));
-    bounds = (bounds.0 - grow_x, bounds.1 + grow_x, bounds.2 - grow_y, bounds.3 + grow_y);
+    // Equal metres per pixel on both axes, so step shapes are not distorted.
+    let bounds = equal_aspect(bounds, 0.1, (width - 32 - 56) as f32, (height - 32 - 44 - 30) as f32);
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
@@ -82,7 +45,7 @@ pub fn plot_steps(library: &Library, title: Option<&str>, path: &Path) -> Result
             .margin(16)
             .x_label_area_size(44)
             .y_label_area_size(56)
-            .build_cartesian_2d((bounds.0 - pad)..(bounds.1 + pad), (bounds.2 - pad)..(bounds.3 + pad))
+            .build_cartesian_2d(bounds.0..bounds.1, bounds.2..bounds.3)
             .map_err(|e| plot_error(path, e))?;
         chart
             .configure_mesh()

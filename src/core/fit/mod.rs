@@ -1,0 +1,83 @@
+//! Planners: choose library steps that walk a path. Every planner returns a [`Plan`] scored by the shared metrics.
+
+mod greedy;
+
+pub use greedy::{GreedyFit, place_first_step};
+
+use super::feet::Side;
+use super::library::Library;
+use super::path::Path;
+use super::plan::Plan;
+
+/// Rate at which planners tabulate the path, Hz: 4 ms between samples, far finer than any capture's frames.
+pub const PATH_TABLE_HZ: f32 = 240.0;
+
+/// Why a library cannot be fitted to a path at all.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// Nothing to choose from.
+    #[error("the step library is empty: no captures gave any steps (check the files and --contact-speed)")]
+    EmptyLibrary,
+    /// Walking alternates feet, so both swing sides are needed.
+    #[error(
+        "the step library has {found} {} steps but no {} ones; walking alternates feet, so it needs steps of both sides",
+        have.name(),
+        have.other().name()
+    )]
+    OneSideOnly {
+        /// The side it has.
+        have: Side,
+        /// How many.
+        found: usize,
+    },
+}
+
+/// Which planner to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The report's greedy fit, one step at a time.
+    Greedy,
+}
+
+impl Method {
+    /// Every method, in the order they are reported.
+    pub const ALL: [Method; 1] = [Method::Greedy];
+
+    /// Its name on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Greedy => "greedy",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown method '{s}'; expected one of: {}", Self::ALL.map(Method::name).join(", ")))
+    }
+}
+
+/// Checks that `library` can be planned with: steps on both sides.
+pub fn check_library(library: &Library) -> Result<(), FitError> {
+    let left = library.count(Side::Left);
+    let right = library.steps.len() - left;
+    match (left, right) {
+        (0, 0) => Err(FitError::EmptyLibrary),
+        (0, found) => Err(FitError::OneSideOnly { have: Side::Right, found }),
+        (found, 0) => Err(FitError::OneSideOnly { have: Side::Left, found }),
+        _ => Ok(()),
+    }
+}
+
+/// Plans a walk along `path` with steps from `library`.
+pub fn fit(library: &Library, path: &Path, method: Method) -> Result<Plan, FitError> {
+    check_library(library)?;
+    Ok(match method {
+        Method::Greedy => GreedyFit::new(library).fit(path),
+    })
+}

@@ -1,0 +1,90 @@
+//! `footfall fit` end to end: bad paths and libraries exit 2 with one clear line; good runs print the metrics.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn footfall(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_footfall")).args(args).current_dir(root()).output().expect("runs")
+}
+
+fn stderr_of(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn each_degenerate_path_gets_its_own_error_and_exit_code_2() {
+    let dir = root().join("tests/paths_bad");
+    let manifest = std::fs::read_to_string(dir.join("EXPECTED.tsv")).expect("manifest");
+    let mut seen = 0;
+    // One small data set keeps this quick; the path is read before the library anyway.
+    for line in manifest.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+        let (file, expected) = line.split_once('\t').expect("file<TAB>text");
+        let path: PathBuf = dir.join(file);
+        let out = footfall(&["fit", "--library", "assets/mocap/cmu-03", "--path", path.to_str().expect("utf-8")]);
+        let err = stderr_of(&out);
+        assert_eq!(out.status.code(), Some(2), "{file}: {err}");
+        assert_eq!(err.lines().count(), 1, "{file}: one line expected, got {err}");
+        assert!(err.contains(file) && err.contains(expected), "{file}: expected '{expected}', got {err}");
+        seen += 1;
+    }
+    let files = std::fs::read_dir(&dir)
+        .expect("dir")
+        .filter(|e| e.as_ref().is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json")))
+        .count();
+    assert_eq!(seen, files, "every file in tests/paths_bad is listed in EXPECTED.tsv");
+}
+
+#[test]
+fn unknown_path_names_and_libraries_without_steps_exit_2() {
+    let out = footfall(&["fit", "--library", "assets/mocap/cmu-03", "--path", "circle"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_of(&out).contains("built-ins: line, spiral, long"), "{}", stderr_of(&out));
+    let out = footfall(&["fit", "--library", "tests/bvh_good_tiny.bvh", "--path", "line"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_of(&out).contains("the step library is empty"), "{}", stderr_of(&out));
+    let out = footfall(&["fit", "--path", "line", "--method", "magic"]);
+    assert_eq!(out.status.code(), Some(2), "usage errors exit 2");
+}
+
+#[test]
+fn json_report_has_the_documented_keys_and_outputs_are_written() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let plan = dir.path().join("plan.json");
+    let figure = dir.path().join("fit.png");
+    let out = footfall(&[
+        "fit",
+        "--library",
+        "assets/mocap/bandai",
+        "--path",
+        "line",
+        "--json",
+        "--out",
+        plan.to_str().expect("utf-8"),
+        "--plot",
+        figure.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    for key in [
+        "method",
+        "steps",
+        "mean_path_error_m",
+        "max_path_error_m",
+        "final_error_m",
+        "mean_heading_error_deg",
+        "coverage",
+        "runtime_ms",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key} in {v}");
+    }
+    assert_eq!(v["method"], "greedy");
+    assert!(v["steps"].as_u64().is_some_and(|n| n > 10));
+    let plan = footfall::core::plan::Plan::load(&plan).expect("plan written");
+    assert_eq!(plan.steps.len() as u64, v["steps"].as_u64().unwrap_or(0));
+    let png = image::open(&figure).expect("figure written");
+    assert_eq!((png.width(), png.height()), (820, 720));
+}
