@@ -1,8 +1,26 @@
 #!/usr/bin/env bash
-# Runs every test: the whole crate, then the motion core alone without the `render` feature.
-# Installs the system packages the tests need first (none yet for the motion core; lavapipe joins with the renderer).
+# Runs every test: the whole crate (GPU tests on Mesa lavapipe, software Vulkan), then the motion core alone without
+# the `render` feature. Installs the system packages the GPU tests need first, where they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+packages=(mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing ${missing[*]} (software Vulkan for the GPU tests)"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Mesa's drivers warn on stderr without a runtime dir; snapshots pin the Vulkan backend.
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}"
 
 cargo test --all-targets
 cargo test --no-default-features --lib --tests

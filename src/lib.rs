@@ -1,8 +1,11 @@
 //! footfall: make a character walk a drawn path using real human steps cut out of motion capture.
 //!
-//! [`core`] is the motion pipeline (BVH, kinematics, contacts, steps, library, paths, planners, metrics); [`plot`]
-//! draws figures of it; [`experiment`] reproduces the report's fitting experiment.
+//! [`core`] is the motion pipeline (BVH, kinematics, contacts, steps, library, paths, planners, metrics, characters,
+//! camera, scene description), plain CPU code; [`plot`] draws figures of it; [`experiment`] reproduces the report's
+//! fitting experiment; [`render`] (feature `render`) draws scenes with wgpu.
 
 pub mod core;
 pub mod experiment;
 pub mod plot;
+#[cfg(feature = "render")]
+pub mod render;

@@ -1,5 +1,8 @@
 //! The `footfall` command line: extract steps from captures, fit them to paths, and draw both.
 
+#[cfg(feature = "render")]
+mod render_cmd;
+
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -75,6 +78,14 @@ enum Command {
         /// Print the metrics as JSON instead of text.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
+    /// Draw the walk headless with the GPU renderer: a PNG frame, a sequence or a GIF.
+    #[cfg(feature = "render")]
+    Render {
+        #[command(flatten)]
+        args: render_cmd::RenderArgs,
         #[command(flatten)]
         read: ReadArgs,
     },
@@ -276,6 +287,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
             }
         }
+        #[cfg(feature = "render")]
+        Command::Render { args, read } => render_cmd::run(args, |inputs| library_from_inputs(inputs, &read))?,
         Command::Experiment { mocap, out_dir, method, read } => {
             let mocap = mocap.unwrap_or_else(default_mocap);
             let libraries = dataset_libraries(&mocap, &read)?;
@@ -292,7 +305,26 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Mesa's Vulkan and EGL drivers complain on stderr when `XDG_RUNTIME_DIR` is unset (as in CI and containers):
+/// point it at a private folder first.
+fn ensure_runtime_dir() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some() {
+        return;
+    }
+    let dir = std::env::temp_dir().join("footfall-runtime");
+    if std::fs::create_dir_all(&dir).is_ok() {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+        }
+        // SAFETY: called first thing in main, before any other thread exists to read the environment.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
 fn main() -> ExitCode {
+    ensure_runtime_dir();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

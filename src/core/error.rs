@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use super::bvh::BvhError;
+use super::character::CharacterError;
 use super::feet::FeetError;
 use super::fit::FitError;
 
@@ -20,6 +21,9 @@ pub enum Error {
         /// What was missing.
         problem: FeetError,
     },
+    /// A glTF file that cannot be used as a character.
+    #[error(transparent)]
+    Character(#[from] CharacterError),
     /// A library that cannot be planned with.
     #[error(transparent)]
     Fit(#[from] FitError),

@@ -133,6 +133,11 @@ pub fn name_words(name: &str) -> Vec<String> {
     words
 }
 
+/// The side a joint name says it is on (`LeftArm`, `leg_joint_R_1`, `hand.L`), if any.
+pub fn side_of_name(name: &str) -> Option<Side> {
+    name_words(name).iter().find_map(|w| side_of_word(w))
+}
+
 fn side_of_word(word: &str) -> Option<Side> {
     match word {
         "l" | "left" | "lft" => Some(Side::Left),

@@ -1,6 +1,8 @@
 //! The motion core: plain CPU code with no GPU or window dependency.
 
 pub mod bvh;
+pub mod camera;
+pub mod character;
 pub mod clip;
 pub mod contact;
 pub mod error;
@@ -13,6 +15,8 @@ pub mod metrics;
 pub mod path;
 pub mod plan;
 pub mod report;
+pub mod scene;
+pub mod scene_build;
 pub mod skeleton;
 pub mod steps;
 pub mod take;

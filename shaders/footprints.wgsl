@@ -1,0 +1,94 @@
+// Footprints: foot-shaped marks on the ground from a signed distance field (heel, ball, outer midfoot and toes),
+// oriented by yaw, mirrored for the right foot, anti-aliased, the current step highlighted with a rim.
+
+struct Camera {
+    clip_from_world: mat4x4<f32>,
+    // xyz: eye (m), w: tan(vertical fov / 2)
+    eye: vec4<f32>,
+    viewport: vec4<f32>,
+    light: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> camera: Camera;
+
+struct Footprint {
+    // x, z: ankle on the ground (m), z: yaw (rad), w: +1 left foot, -1 right foot
+    @location(0) place: vec4<f32>,
+    @location(1) color: vec4<f32>,
+    // x: 1 when highlighted
+    @location(2) flags: vec4<f32>,
+};
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    // Foot coordinates (m): x from the ankle towards the toes, y towards the little toe.
+    @location(0) local: vec2<f32>,
+    @location(1) @interpolate(flat) color: vec4<f32>,
+    @location(2) @interpolate(flat) highlight: f32,
+};
+
+// The quad covering the print, in foot coordinates (m).
+const HEEL_X: f32 = -0.09;
+const TOE_X: f32 = 0.2;
+const HALF_W: f32 = 0.065;
+const LIFT_M: f32 = 0.004;
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32, fp: Footprint) -> VsOut {
+    var xs = array<f32, 6>(HEEL_X, TOE_X, TOE_X, HEEL_X, TOE_X, HEEL_X);
+    var ys = array<f32, 6>(-HALF_W, -HALF_W, HALF_W, -HALF_W, HALF_W, HALF_W);
+    let local = vec2<f32>(xs[index], ys[index]);
+    let c = cos(fp.place.z);
+    let s = sin(fp.place.z);
+    // Yaw turns +x towards -z; the foot's outer side is its left for a left foot (-z when facing +x).
+    let side = local.y * fp.place.w;
+    let ground = fp.place.xy + vec2<f32>(c * local.x - s * side, -s * local.x - c * side);
+    var out: VsOut;
+    out.clip = camera.clip_from_world * vec4<f32>(ground.x, LIFT_M, ground.y, 1.0);
+    out.local = local;
+    out.color = fp.color;
+    out.highlight = fp.flags.x;
+    return out;
+}
+
+fn ellipse(p: vec2<f32>, centre: vec2<f32>, radii: vec2<f32>) -> f32 {
+    let q = (p - centre) / radii;
+    return (length(q) - 1.0) * min(radii.x, radii.y);
+}
+
+fn capsule(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>, r: f32) -> f32 {
+    let ab = b - a;
+    let t = clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+    return distance(p, a + ab * t) - r;
+}
+
+fn foot(p: vec2<f32>) -> f32 {
+    let heel = ellipse(p, vec2<f32>(-0.035, 0.004), vec2<f32>(0.05, 0.034));
+    let ball = ellipse(p, vec2<f32>(0.1, -0.004), vec2<f32>(0.05, 0.045));
+    let midfoot = capsule(p, vec2<f32>(-0.02, 0.012), vec2<f32>(0.09, 0.012), 0.026);
+    var d = min(min(heel, ball), midfoot);
+    // Toes, big toe on the inner side (negative y).
+    d = min(d, ellipse(p, vec2<f32>(0.17, -0.03), vec2<f32>(0.024, 0.018)));
+    d = min(d, length(p - vec2<f32>(0.162, 0.0)) - 0.012);
+    d = min(d, length(p - vec2<f32>(0.154, 0.02)) - 0.011);
+    d = min(d, length(p - vec2<f32>(0.143, 0.037)) - 0.01);
+    d = min(d, length(p - vec2<f32>(0.128, 0.051)) - 0.009);
+    return d;
+}
+
+@fragment
+fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
+    let d = foot(in.local);
+    let aa = max(fwidth(d), 1e-5);
+    let coverage = clamp(0.5 - d / aa, 0.0, 1.0);
+    if (coverage <= 0.0) {
+        discard;
+    }
+    var color = in.color.rgb;
+    if (in.highlight > 0.5) {
+        // A light rim 6 mm wide inside the outline.
+        let rim = clamp(0.5 - (-d - 0.006) / aa, 0.0, 1.0);
+        color = mix(color, vec3<f32>(1.0, 0.85, 0.2), rim);
+    }
+    return vec4<f32>(color, in.color.a * coverage);
+}

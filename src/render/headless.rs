@@ -1,0 +1,108 @@
+//! Offscreen frames: render a scene into a texture and read it back as RGBA8, for PNG files and tests.
+
+use super::context::{GpuContext, RenderError};
+use super::renderer::Renderer;
+use crate::core::scene::Scene;
+
+/// The format headless frames are drawn in (sRGB, so the bytes read back are what a PNG stores).
+pub const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// An RGBA8 frame, rows top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Width, px.
+    pub width: u32,
+    /// Height, px.
+    pub height: u32,
+    /// `width * height * 4` bytes.
+    pub rgba8: Vec<u8>,
+}
+
+/// A GPU context and renderer for offscreen frames.
+pub struct Headless {
+    /// The device.
+    pub ctx: GpuContext,
+    /// The renderer, drawing [`HEADLESS_FORMAT`].
+    pub renderer: Renderer,
+}
+
+impl Headless {
+    /// Opens the GPU (see [`GpuContext::headless`]) and builds the pipelines.
+    pub fn new() -> Result<Self, RenderError> {
+        Ok(Self::with_context(GpuContext::headless()?))
+    }
+
+    /// Builds the pipelines on an open device.
+    pub fn with_context(ctx: GpuContext) -> Self {
+        let renderer = Renderer::new(&ctx, HEADLESS_FORMAT);
+        Self { ctx, renderer }
+    }
+
+    /// Draws `scene` at `width` × `height` and reads the pixels back.
+    pub fn render(&mut self, scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
+        let max = self.ctx.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::Size { width, height, max });
+        }
+        let device = &self.ctx.device;
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("headless frame"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: HEADLESS_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        self.renderer.render_frame(&view, (width, height), scene);
+        // Rows in a texture-to-buffer copy are padded to 256 bytes.
+        let row = 4 * width;
+        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (padded * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        self.ctx.queue.submit([encoder.finish()]);
+        let slice = buffer.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = sender.send(r);
+        });
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let mapped = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+        let mut rgba8 = Vec::with_capacity((row * height) as usize);
+        for y in 0..height {
+            let start = (y * padded) as usize;
+            rgba8.extend_from_slice(&mapped[start..start + row as usize]);
+        }
+        drop(mapped);
+        buffer.unmap();
+        Ok(Frame { width, height, rgba8 })
+    }
+}

@@ -1,0 +1,11 @@
+//! The GPU renderer (wgpu, WGSL in `shaders/`): one draw path for the window and for headless PNG frames.
+
+pub mod context;
+pub mod gpu_data;
+pub mod headless;
+pub mod pipelines;
+pub mod renderer;
+
+pub use context::{GpuContext, LAVAPIPE_INSTALL, RenderError};
+pub use headless::{Frame, HEADLESS_FORMAT, Headless};
+pub use renderer::Renderer;

@@ -1,0 +1,49 @@
+//! Footprints (`shaders/footprints.wgsl`): one instanced quad per print, shaped in the fragment shader.
+
+use super::{Overlay, Targets};
+use crate::core::feet::Side;
+use crate::core::scene::{Rgba, Scene, srgb};
+use crate::render::gpu_data::FootprintInstance;
+
+/// Colour of a side's prints.
+pub fn footprint_color(side: Side) -> Rgba {
+    match side {
+        Side::Left => srgb(40, 90, 205, 0.92),
+        Side::Right => srgb(230, 115, 35, 0.92),
+    }
+}
+
+/// The footprints pipeline and its instance buffer.
+pub struct FootprintsPipeline(Overlay);
+
+/// The instances a scene's footprints become.
+pub fn footprint_instances(scene: &Scene) -> Vec<FootprintInstance> {
+    scene
+        .footprints
+        .iter()
+        .map(|f| FootprintInstance {
+            place: [f.position.x, f.position.y, f.yaw, if f.side == Side::Left { 1.0 } else { -1.0 }],
+            color: footprint_color(f.side),
+            flags: [if f.highlight { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+        })
+        .collect()
+}
+
+impl FootprintsPipeline {
+    /// Builds the pipeline.
+    pub fn new(t: &Targets) -> Self {
+        let source = include_str!("../../../shaders/footprints.wgsl");
+        let stride = size_of::<FootprintInstance>() as u64;
+        Self(Overlay::new(t, "footprints", source, stride, &FootprintInstance::ATTRIBUTES))
+    }
+
+    /// Uploads the scene's footprints.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+        self.0.upload(device, queue, &footprint_instances(scene));
+    }
+
+    /// Draws what was prepared.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+        self.0.draw(pass, camera);
+    }
+}

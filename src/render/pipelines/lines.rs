@@ -1,0 +1,52 @@
+//! Lines and dots (`shaders/lines.wgsl`): one instanced quad per segment.
+
+use super::{Overlay, Targets};
+use crate::core::scene::Scene;
+use crate::render::gpu_data::SegmentInstance;
+
+/// Height added to every line so ones drawn on the ground are not lost in it, m.
+const LIFT_M: f32 = 0.006;
+
+/// The lines pipeline and its instance buffer.
+pub struct LinesPipeline(Overlay);
+
+/// The segments a scene's polylines and dots become.
+pub fn segments(scene: &Scene) -> Vec<SegmentInstance> {
+    let mut out = Vec::new();
+    for line in &scene.lines {
+        for pair in line.points.windows(2) {
+            out.push(SegmentInstance {
+                start_width: [pair[0].x, pair[0].y + LIFT_M, pair[0].z, line.width_px],
+                end: [pair[1].x, pair[1].y + LIFT_M, pair[1].z, 0.0],
+                color: line.color,
+            });
+        }
+    }
+    for d in &scene.dots {
+        let p = [d.position.x, d.position.y + LIFT_M, d.position.z];
+        out.push(SegmentInstance {
+            start_width: [p[0], p[1], p[2], d.diameter_px],
+            end: [p[0], p[1], p[2], 0.0],
+            color: d.color,
+        });
+    }
+    out
+}
+
+impl LinesPipeline {
+    /// Builds the pipeline.
+    pub fn new(t: &Targets) -> Self {
+        let source = include_str!("../../../shaders/lines.wgsl");
+        Self(Overlay::new(t, "lines", source, size_of::<SegmentInstance>() as u64, &SegmentInstance::ATTRIBUTES))
+    }
+
+    /// Uploads the scene's segments.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+        self.0.upload(device, queue, &segments(scene));
+    }
+
+    /// Draws what was prepared.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+        self.0.draw(pass, camera);
+    }
+}

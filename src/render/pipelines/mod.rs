@@ -1,0 +1,179 @@
+//! One pipeline per WGSL file in `shaders/`.
+
+pub mod footprints;
+pub mod ground;
+pub mod lines;
+pub mod skinned;
+
+/// What every pipeline is built against.
+pub struct Targets<'a> {
+    /// The device.
+    pub device: &'a wgpu::Device,
+    /// Colour format of the frame.
+    pub format: wgpu::TextureFormat,
+    /// MSAA samples.
+    pub samples: u32,
+    /// Group 0: the camera uniform.
+    pub camera_layout: &'a wgpu::BindGroupLayout,
+}
+
+/// Depth format of every pass.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Compiles one WGSL file.
+pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
+/// A pipeline drawing a quad (6 vertices) per instance, alpha-blended over the depth of what is already drawn.
+pub fn instanced_overlay(
+    t: &Targets,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    instance_layout: wgpu::VertexBufferLayout,
+) -> wgpu::RenderPipeline {
+    let layout = t.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(t.camera_layout)],
+        immediate_size: 0,
+    });
+    t.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(instance_layout)],
+        },
+        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState { count: t.samples, ..Default::default() },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: t.format,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// Depth test and write for opaque geometry.
+pub fn opaque_depth() -> Option<wgpu::DepthStencilState> {
+    Some(wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::LessEqual),
+        stencil: Default::default(),
+        bias: Default::default(),
+    })
+}
+
+/// A uniform buffer binding.
+pub fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// An instanced quad pipeline with its instance buffer: what lines and footprints share.
+pub struct Overlay {
+    pipeline: wgpu::RenderPipeline,
+    instances: GrowingBuffer,
+    count: u32,
+}
+
+impl Overlay {
+    /// Builds the pipeline from `source` with instances of `stride` bytes laid out as `attributes`.
+    pub fn new(
+        t: &Targets,
+        label: &'static str,
+        source: &str,
+        stride: u64,
+        attributes: &[wgpu::VertexAttribute],
+    ) -> Self {
+        let module = shader(t.device, label, source);
+        let layout =
+            wgpu::VertexBufferLayout { array_stride: stride, step_mode: wgpu::VertexStepMode::Instance, attributes };
+        let pipeline = instanced_overlay(t, label, &module, layout);
+        Self { pipeline, instances: GrowingBuffer::new(label, wgpu::BufferUsages::VERTEX), count: 0 }
+    }
+
+    /// Uploads this frame's instances.
+    pub fn upload<T: bytemuck::Pod>(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, instances: &[T]) {
+        self.count = instances.len() as u32;
+        self.instances.write(device, queue, bytemuck::cast_slice(instances));
+    }
+
+    /// Draws what was uploaded.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+        let Some(buffer) = self.instances.buffer() else { return };
+        if self.count == 0 {
+            return;
+        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, camera, &[]);
+        pass.set_vertex_buffer(0, buffer.slice(..));
+        pass.draw(0..6, 0..self.count);
+    }
+}
+
+/// A vertex buffer that grows to fit what is written into it.
+pub struct GrowingBuffer {
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    buffer: Option<wgpu::Buffer>,
+}
+
+impl GrowingBuffer {
+    /// An empty buffer for `usage` (COPY_DST is added).
+    pub fn new(label: &'static str, usage: wgpu::BufferUsages) -> Self {
+        Self { label, usage: usage | wgpu::BufferUsages::COPY_DST, buffer: None }
+    }
+
+    /// The buffer, once something has been written.
+    pub fn buffer(&self) -> Option<&wgpu::Buffer> {
+        self.buffer.as_ref()
+    }
+
+    /// Writes `bytes`, reallocating to the next power of two when they do not fit.
+    pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> Option<&wgpu::Buffer> {
+        if bytes.is_empty() {
+            return None;
+        }
+        let needed = (bytes.len() as u64).next_power_of_two().max(256);
+        if self.buffer.as_ref().is_none_or(|b| b.size() < bytes.len() as u64) {
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: needed,
+                usage: self.usage,
+                mapped_at_creation: false,
+            }));
+        }
+        let buffer = self.buffer.as_ref()?;
+        queue.write_buffer(buffer, 0, bytes);
+        Some(buffer)
+    }
+}

@@ -1,0 +1,166 @@
+//! The one draw path: [`Renderer::render_frame`] draws a [`Scene`] into any texture view, for the window and for
+//! headless PNG frames alike.
+
+use glam::Vec3;
+
+use super::context::GpuContext;
+use super::gpu_data::CameraUniform;
+use super::pipelines::footprints::FootprintsPipeline;
+use super::pipelines::ground::GroundPipeline;
+use super::pipelines::lines::LinesPipeline;
+use super::pipelines::skinned::SkinnedPipeline;
+use super::pipelines::{DEPTH_FORMAT, Targets, uniform_entry};
+use crate::core::scene::Scene;
+
+/// Samples per pixel wanted; 1 where the format cannot do 4.
+pub const MSAA_SAMPLES: u32 = 4;
+/// Direction towards the key light: high, from the front left of a camera at yaw 0.
+const LIGHT_DIR: Vec3 = Vec3::new(0.45, 0.85, 0.3);
+/// Share of light that reaches surfaces facing away from it.
+const AMBIENT: f32 = 0.38;
+
+struct FrameTargets {
+    size: (u32, u32),
+    msaa: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+/// Pipelines for one colour format, and the frame-sized targets they draw into.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    format: wgpu::TextureFormat,
+    samples: u32,
+    camera: wgpu::Buffer,
+    camera_group: wgpu::BindGroup,
+    ground: GroundPipeline,
+    lines: LinesPipeline,
+    footprints: FootprintsPipeline,
+    skinned: SkinnedPipeline,
+    targets: Option<FrameTargets>,
+}
+
+impl Renderer {
+    /// Pipelines drawing into textures of `format` (an sRGB format gives correct colour).
+    pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
+        let device = ctx.device.clone();
+        let queue = ctx.queue.clone();
+        let samples = if ctx.adapter.get_texture_format_features(format).flags.sample_count_supported(MSAA_SAMPLES)
+            && ctx.adapter.get_texture_format_features(DEPTH_FORMAT).flags.sample_count_supported(MSAA_SAMPLES)
+        {
+            MSAA_SAMPLES
+        } else {
+            1
+        };
+        let camera_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("camera"),
+            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
+        });
+        let camera = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("camera"),
+            size: size_of::<CameraUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let camera_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("camera"),
+            layout: &camera_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() }],
+        });
+        let t = Targets { device: &device, format, samples, camera_layout: &camera_layout };
+        let ground = GroundPipeline::new(&t);
+        let lines = LinesPipeline::new(&t);
+        let footprints = FootprintsPipeline::new(&t);
+        let skinned = SkinnedPipeline::new(&t, &queue);
+        Self { device, queue, format, samples, camera, camera_group, ground, lines, footprints, skinned, targets: None }
+    }
+
+    /// The colour format it draws.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// Samples per pixel (4 with MSAA).
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    fn ensure_targets(&mut self, size: (u32, u32)) {
+        if self.targets.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let extent = wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 };
+        let make = |format, label| {
+            self.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: self.samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let msaa = (self.samples > 1).then(|| make(self.format, "msaa colour"));
+        let depth = make(DEPTH_FORMAT, "depth");
+        self.targets = Some(FrameTargets { size, msaa, depth });
+    }
+
+    /// Draws `scene` into `target` (a view of a `size` texture of this renderer's format) and submits the work.
+    pub fn render_frame(&mut self, target: &wgpu::TextureView, size: (u32, u32), scene: &Scene) {
+        let size = (size.0.max(1), size.1.max(1));
+        self.ensure_targets(size);
+        let aspect = size.0 as f32 / size.1 as f32;
+        let light = LIGHT_DIR.normalize();
+        let camera = CameraUniform {
+            clip_from_world: scene.camera.clip_from_world(aspect).to_cols_array_2d(),
+            eye: scene.camera.eye().extend((0.5 * scene.camera.fov_y).tan()).to_array(),
+            viewport: [size.0 as f32, size.1 as f32, 1.0 / size.0 as f32, 1.0 / size.1 as f32],
+            light: [light.x, light.y, light.z, AMBIENT],
+        };
+        self.queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&camera));
+        self.ground.prepare(&self.queue, scene);
+        self.lines.prepare(&self.device, &self.queue, scene);
+        self.footprints.prepare(&self.device, &self.queue, scene);
+        self.skinned.prepare(&self.device, &self.queue, scene);
+        let Some(targets) = &self.targets else { return };
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        {
+            let (view, resolve) = match &targets.msaa {
+                Some(msaa) => (msaa, Some(target)),
+                None => (target, None),
+            };
+            let [r, g, b, a] = scene.sky.map(f64::from);
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: resolve,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                        // The multisampled colour is only needed until it is resolved.
+                        store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            // Opaque first (ground, characters), then the marks and lines blended over their depth.
+            self.ground.draw(&mut pass, &self.camera_group);
+            self.skinned.draw(&mut pass, &self.camera_group);
+            self.footprints.draw(&mut pass, &self.camera_group);
+            self.lines.draw(&mut pass, &self.camera_group);
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+}

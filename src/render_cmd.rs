@@ -1,0 +1,213 @@
+//! `footfall render`: headless frames, sequences and GIFs of a walk through the one draw path.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Args;
+use footfall::core::Error;
+use footfall::core::camera::OrbitCamera;
+use footfall::core::character::Character;
+use footfall::core::fit::{Method, fit};
+use footfall::core::library::{Library, write_atomically};
+use footfall::core::path::PathFile;
+use footfall::core::scene::Scene;
+use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene, place_model};
+use footfall::render::{Frame, Headless};
+
+/// A frame size, `WxH`.
+#[derive(Clone, Copy, Debug)]
+pub struct Size(pub u32, pub u32);
+
+impl std::str::FromStr for Size {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT, e.g. 960x540"))?;
+        let parse = |v: &str| v.trim().parse::<u32>().ok().filter(|&n| (1..=8192).contains(&n));
+        match (parse(w), parse(h)) {
+            (Some(w), Some(h)) => Ok(Size(w, h)),
+            _ => Err(format!("'{s}': width and height must be whole numbers from 1 to 8192")),
+        }
+    }
+}
+
+/// A camera, `YAW,PITCH,DISTANCE` in degrees, degrees and metres.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraArg(pub f32, pub f32, pub f32);
+
+impl std::str::FromStr for CameraArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let v: Vec<f32> = s.split(',').filter_map(|x| x.trim().parse().ok()).filter(|x: &f32| x.is_finite()).collect();
+        match v[..] {
+            [yaw, pitch, dist] if dist > 0.0 => Ok(CameraArg(yaw, pitch, dist)),
+            _ => Err(format!("'{s}' is not YAW_DEG,PITCH_DEG,DISTANCE_M (e.g. -50,25,8)")),
+        }
+    }
+}
+
+/// Options of `footfall render`.
+#[derive(Args)]
+pub struct RenderArgs {
+    /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+    #[arg(long, num_args = 1..)]
+    pub library: Vec<PathBuf>,
+    /// A built-in path (line, spiral, long) or a path JSON file.
+    #[arg(long, default_value = "line")]
+    pub path: String,
+    /// Planner.
+    #[arg(long, default_value = "greedy")]
+    pub method: Method,
+    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+    #[arg(long)]
+    pub character: Option<PathBuf>,
+    /// Time shown, s.
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f32,
+    /// Frame size.
+    #[arg(long, default_value = "960x540")]
+    pub size: Size,
+    /// Camera as YAW_DEG,PITCH_DEG,DISTANCE_M around the scene's centre; default: everything framed.
+    #[arg(long)]
+    pub camera: Option<CameraArg>,
+    /// Centre the camera on the character instead of the whole walk.
+    #[arg(long)]
+    pub follow: bool,
+    /// Draw the skeleton as lines as well.
+    #[arg(long)]
+    pub skeleton: bool,
+    /// Write one frame (at --time) to this PNG.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write this many frames from --time on into --out-dir.
+    #[arg(long)]
+    pub frames: Option<u32>,
+    /// Frames per second of sequences and GIFs.
+    #[arg(long, default_value_t = 15.0)]
+    pub fps: f32,
+    /// Folder for a sequence (frame_0000.png, ...).
+    #[arg(long)]
+    pub out_dir: Option<PathBuf>,
+    /// Write the whole walk (or --frames frames) as an animated GIF.
+    #[arg(long)]
+    pub gif: Option<PathBuf>,
+    /// Print GPU set-up and per-frame times.
+    #[arg(long)]
+    pub timings: bool,
+}
+
+fn default_character() -> PathBuf {
+    let here = PathBuf::from("assets/characters/CesiumMan.glb");
+    if here.exists() { here } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/characters/CesiumMan.glb") }
+}
+
+fn write_frame(frame: &Frame, file: &Path) -> Result<(), Error> {
+    let rgb: Vec<u8> = frame.rgba8.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    footfall::plot::write_png(file, &rgb, frame.width, frame.height)
+}
+
+fn write_gif(frames: &[Frame], fps: f32, file: &Path) -> anyhow::Result<()> {
+    use image::codecs::gif::{GifEncoder, Repeat};
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = GifEncoder::new_with_speed(&mut bytes, 10);
+        encoder.set_repeat(Repeat::Infinite).context("GIF encoder")?;
+        let delay = image::Delay::from_numer_denom_ms((1000.0 / fps).round() as u32, 1);
+        for f in frames {
+            let img = image::RgbaImage::from_raw(f.width, f.height, f.rgba8.clone()).context("frame buffer size")?;
+            encoder.encode_frame(image::Frame::from_parts(img, 0, 0, delay)).context("encoding a GIF frame")?;
+        }
+    }
+    write_atomically(file, &bytes)?;
+    Ok(())
+}
+
+/// Runs `footfall render` with a library from `library`.
+pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, Error>) -> anyhow::Result<()> {
+    if args.out.is_none() && args.gif.is_none() && args.out_dir.is_none() {
+        bail!(Error::input(
+            "render",
+            "nothing to write: give --out FRAME.png, --out-dir DIR (with --frames) or --gif FILE"
+        ));
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0) {
+        bail!(Error::input("--fps", format!("{} is not a positive frame rate", args.fps)));
+    }
+    let path = PathFile::resolve(&args.path)?;
+    let library = library(&args.library)?;
+    let plan = fit(&library, &path, args.method).map_err(Error::from)?;
+    let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
+    for w in &character.warnings {
+        eprintln!("warning: {}: {w}", character.path.display());
+    }
+    let floor = character.rest_floor_m();
+    let start = path.at(path.start_s());
+    // Until stitching lands, the character plays its own first clip at the path's start.
+    let world_from_model = place_model(start.position, start.tangent, character.rest_facing_yaw(), floor);
+    let layers = Layers { skeleton: args.skeleton, ..Layers::default() };
+    let Size(width, height) = args.size;
+    let aspect = width as f32 / height as f32;
+    let scene_at = |t: f32, camera: OrbitCamera| -> Scene {
+        let posed = PosedCharacter { character: &character, pose: character.animated_pose(0, t), world_from_model };
+        let moment = Moment { path: Some(&path), plan: Some(&plan), character: Some(posed), time_s: t };
+        build_scene(&moment, &layers, camera)
+    };
+    // One camera for every frame, framed on the walk at --time.
+    let mut camera = OrbitCamera::default();
+    let first = scene_at(args.time, camera);
+    if args.follow {
+        let joints: Vec<glam::Vec3> = first.meshes.iter().flat_map(|m| m.joint_positions.iter().copied()).collect();
+        camera.frame_all(&joints, aspect);
+    } else {
+        camera.frame_all(&first.points(), aspect);
+    }
+    if let Some(CameraArg(yaw, pitch, dist)) = args.camera {
+        camera = OrbitCamera::new(camera.target, yaw.to_radians(), pitch.to_radians(), dist);
+    }
+    let setup = Instant::now();
+    let mut gpu = Headless::new()?;
+    let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
+    let mut frame_ms = Vec::new();
+    let mut render = |t: f32| -> anyhow::Result<Frame> {
+        let scene = scene_at(t, camera);
+        let start = Instant::now();
+        let frame = gpu.render(&scene, width, height)?;
+        frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        Ok(frame)
+    };
+    if let Some(out) = &args.out {
+        write_frame(&render(args.time)?, out)?;
+        println!("frame at {:.2} s ({width}x{height}) written to {}", args.time, out.display());
+    }
+    if let Some(dir) = &args.out_dir {
+        let n = args.frames.unwrap_or(1);
+        std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, &e))?;
+        for k in 0..n {
+            let frame = render(args.time + k as f32 / args.fps)?;
+            write_frame(&frame, &dir.join(format!("frame_{k:04}.png")))?;
+        }
+        println!("{n} frames at {} fps written to {}", args.fps, dir.display());
+    }
+    if let Some(gif) = &args.gif {
+        let duration = plan.duration_s().max(path.duration_s());
+        let n = args.frames.unwrap_or((duration * args.fps).ceil() as u32).max(1);
+        let frames: Vec<Frame> =
+            (0..n).map(|k| render(args.time + k as f32 / args.fps)).collect::<anyhow::Result<_>>()?;
+        write_gif(&frames, args.fps, gif)?;
+        println!("{n} frames ({:.1} s at {} fps) written to {}", n as f32 / args.fps, args.fps, gif.display());
+    }
+    if args.timings {
+        let mut sorted = frame_ms.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+        println!("GPU: {}", gpu.ctx.describe());
+        println!(
+            "set-up {setup_ms:.0} ms; {} frames at {width}x{height}: first {:.1} ms, median {median:.1} ms",
+            frame_ms.len(),
+            frame_ms.first().copied().unwrap_or(0.0)
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! `footfall render` end to end on the headless GPU: a frame, a sequence and a GIF of the requested sizes, and clear
+//! errors (exit code 2) for bad sizes, characters and missing outputs.
+#![cfg(feature = "render")]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn footfall(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("WGPU_BACKEND", "vulkan")
+        .output()
+        .expect("runs")
+}
+
+fn ok(out: &Output) {
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn arg(p: &Path) -> &str {
+    p.to_str().expect("utf-8 temp path")
+}
+
+#[test]
+fn writes_a_frame_a_sequence_and_a_gif() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("frame.png");
+    let seq = dir.path().join("seq");
+    let gif = dir.path().join("walk.gif");
+    let out = footfall(&[
+        "render",
+        "--library",
+        "assets/mocap/bandai",
+        "--path",
+        "line",
+        "--time",
+        "1.5",
+        "--size",
+        "160x100",
+        "--out",
+        arg(&png),
+        "--out-dir",
+        arg(&seq),
+        "--frames",
+        "2",
+        "--timings",
+    ]);
+    ok(&out);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("GPU: ") && stdout.contains("median"), "{stdout}");
+    let frame = image::open(&png).expect("PNG written");
+    assert_eq!((frame.width(), frame.height()), (160, 100));
+    for k in 0..2 {
+        let f = image::open(seq.join(format!("frame_{k:04}.png"))).expect("sequence frame");
+        assert_eq!((f.width(), f.height()), (160, 100));
+    }
+    let out = footfall(&[
+        "render",
+        "--library",
+        "assets/mocap/bandai",
+        "--size",
+        "96x64",
+        "--frames",
+        "3",
+        "--gif",
+        arg(&gif),
+    ]);
+    ok(&out);
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(std::fs::File::open(&gif).expect("gif")))
+        .expect("a GIF");
+    let frames = image::AnimationDecoder::into_frames(decoder).collect_frames().expect("frames");
+    assert_eq!(frames.len(), 3);
+    assert_eq!(frames[0].buffer().dimensions(), (96, 64));
+}
+
+#[test]
+fn bad_requests_exit_2_with_one_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("frame.png");
+    for (args, expected) in [
+        (vec!["render", "--size", "0x10", "--out", arg(&png)], "width and height must be whole numbers"),
+        (vec!["render", "--camera", "1,2", "--out", arg(&png)], "YAW_DEG,PITCH_DEG,DISTANCE_M"),
+        (vec!["render", "--character", "tests/gltf_bad/no_skin.gltf", "--out", arg(&png)], "has no skin"),
+        (vec!["render", "--character", "nowhere.glb", "--out", arg(&png)], "nowhere.glb"),
+        (vec!["render", "--library", "assets/mocap/cmu-03"], "nothing to write"),
+    ] {
+        let out = footfall(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: expected '{expected}' in {err}");
+        assert!(!png.exists(), "{args:?} left a file behind");
+    }
+}
