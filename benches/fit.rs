@@ -3,9 +3,12 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use footfall::core::character::Character;
 use footfall::core::fit::{Method, fit};
 use footfall::core::library::{BuildOptions, Library};
 use footfall::core::path::PathFile;
+use footfall::core::retarget::character_map;
+use footfall::core::stitch::{StitchOptions, stitch};
 
 fn bench_greedy(c: &mut Criterion) {
     let mocap = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap");
@@ -23,5 +26,23 @@ fn bench_greedy(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_greedy);
+fn bench_stitch(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (library, _) = Library::build(&[root.join("assets/mocap")], &BuildOptions::default(), &|_| {}).unwrap();
+    let path = PathFile::builtin("long").unwrap();
+    let plan = fit(&library, &path, Method::Greedy).unwrap();
+    let character = Character::load(&root.join("assets/characters/CesiumMan.glb")).unwrap();
+    let map = character_map(&character, None).unwrap();
+    let mut group = c.benchmark_group("stitch");
+    group.sample_size(20);
+    for lock in [true, false] {
+        let options = StitchOptions { lock_feet: lock, ..Default::default() };
+        group.bench_function(format!("long (60 s, 3600 frames) onto CesiumMan, locking {lock}"), |b| {
+            b.iter(|| stitch(&library, &plan, &character, &map, &options).unwrap().poses.len())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_greedy, bench_stitch);
 criterion_main!(benches);

@@ -17,6 +17,20 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# Khronos' glTF-Validator (npm) checks the exported walk in tests/walk.rs.
+if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
+  if ! command -v npm >/dev/null 2>&1; then
+    echo "installing nodejs and npm (for Khronos' glTF-Validator)"
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends nodejs npm
+  fi
+  mkdir -p target/gltf-validator
+  npm install --silent --no-audit --no-fund --prefix target/gltf-validator gltf-validator >/dev/null
+fi
+export FOOTFALL_GLTF_VALIDATOR="$PWD/target/gltf-validator"
+
 # Mesa's drivers warn on stderr without a runtime dir; snapshots pin the Vulkan backend.
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"

@@ -89,6 +89,39 @@ enum Command {
         #[command(flatten)]
         read: ReadArgs,
     },
+    /// Stitch the plan onto a glTF character, measure it, and export it (GLB) or draw it (GIF).
+    #[cfg(feature = "render")]
+    Walk {
+        /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+        #[arg(long, num_args = 1..)]
+        library: Vec<PathBuf>,
+        /// A built-in path (line, spiral, long) or a path JSON file.
+        #[arg(long, default_value = "line")]
+        path: String,
+        /// Planner.
+        #[arg(long, default_value = "greedy")]
+        method: Method,
+        /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+        #[arg(long)]
+        character: Option<PathBuf>,
+        /// A JSON bone map for the character (default: `<character>.bonemap.json` beside it, else found by name).
+        #[arg(long)]
+        bone_map: Option<PathBuf>,
+        /// Write the walk as a GLB: the character with one animation.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Draw the whole walk as an animated GIF.
+        #[arg(long)]
+        gif: Option<PathBuf>,
+        /// Stitch without foot locking.
+        #[arg(long)]
+        no_lock: bool,
+        /// Print the metrics as JSON.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
     /// The report's experiment: every bundled data set on every built-in path, as a table and figures.
     Experiment {
         /// Folder whose subfolders are the data sets.
@@ -289,6 +322,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         #[cfg(feature = "render")]
         Command::Render { args, read } => render_cmd::run(args, |inputs| library_from_inputs(inputs, &read))?,
+        #[cfg(feature = "render")]
+        Command::Walk { library, path, method, character, bone_map, out, gif, no_lock, json, read } => {
+            let args = render_cmd::WalkArgs { library, path, method, character, bone_map, out, gif, no_lock, json };
+            render_cmd::walk(args, |inputs| library_from_inputs(inputs, &read))?
+        }
         Command::Experiment { mocap, out_dir, method, read } => {
             let mocap = mocap.unwrap_or_else(default_mocap);
             let libraries = dataset_libraries(&mocap, &read)?;

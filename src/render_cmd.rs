@@ -8,11 +8,15 @@ use clap::Args;
 use footfall::core::Error;
 use footfall::core::camera::OrbitCamera;
 use footfall::core::character::Character;
+use footfall::core::export::write_glb;
 use footfall::core::fit::{Method, fit};
 use footfall::core::library::{Library, write_atomically};
 use footfall::core::path::PathFile;
+use footfall::core::retarget::character_map;
 use footfall::core::scene::Scene;
-use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene, place_model};
+use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene};
+use footfall::core::stitch::{StitchOptions, stitch};
+use footfall::core::walk_metrics::measure_walk;
 use footfall::render::{Frame, Headless};
 
 /// A frame size, `WxH`.
@@ -75,6 +79,15 @@ pub struct RenderArgs {
     /// Centre the camera on the character instead of the whole walk.
     #[arg(long)]
     pub follow: bool,
+    /// A JSON bone map for the character (`{"names": {"left_foot": "..."}, "indices": {"hips": 0}}`).
+    #[arg(long)]
+    pub bone_map: Option<PathBuf>,
+    /// Stitch without foot locking.
+    #[arg(long)]
+    pub no_lock: bool,
+    /// Hide the character's mesh (with --skeleton, shows the bones alone).
+    #[arg(long)]
+    pub no_mesh: bool,
     /// Draw the skeleton as lines as well.
     #[arg(long)]
     pub skeleton: bool,
@@ -96,6 +109,100 @@ pub struct RenderArgs {
     /// Print GPU set-up and per-frame times.
     #[arg(long)]
     pub timings: bool,
+}
+
+/// Options of `footfall walk`.
+pub struct WalkArgs {
+    /// Library inputs.
+    pub library: Vec<PathBuf>,
+    /// Path name or file.
+    pub path: String,
+    /// Planner.
+    pub method: Method,
+    /// Character file.
+    pub character: Option<PathBuf>,
+    /// Bone map override.
+    pub bone_map: Option<PathBuf>,
+    /// GLB output.
+    pub out: Option<PathBuf>,
+    /// GIF output.
+    pub gif: Option<PathBuf>,
+    /// No foot locking.
+    pub no_lock: bool,
+    /// JSON metrics.
+    pub json: bool,
+}
+
+/// Runs `footfall walk`.
+pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, Error>) -> anyhow::Result<()> {
+    if args.out.is_none() && args.gif.is_none() && !args.json {
+        bail!(Error::input("walk", "nothing to do: give --out WALK.glb, --gif WALK.gif or --json"));
+    }
+    let path = PathFile::resolve(&args.path)?;
+    let library = library(&args.library)?;
+    let plan = fit(&library, &path, args.method).map_err(Error::from)?;
+    let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
+    let map = character_map(&character, args.bone_map.as_deref())?;
+    let started = Instant::now();
+    let walk =
+        stitch(&library, &plan, &character, &map, &StitchOptions { lock_feet: !args.no_lock, ..Default::default() })?;
+    let stitch_ms = started.elapsed().as_secs_f64() * 1e3;
+    let metrics = measure_walk(&walk, &character, &path);
+    if let Some(out) = &args.out {
+        write_glb(&character, &walk, out)?;
+    }
+    if let Some(gif) = &args.gif {
+        let render = RenderArgs {
+            library: args.library.clone(),
+            path: args.path.clone(),
+            method: args.method,
+            character: args.character.clone(),
+            time: 0.0,
+            size: Size(480, 270),
+            camera: None,
+            follow: false,
+            bone_map: args.bone_map.clone(),
+            no_lock: args.no_lock,
+            no_mesh: false,
+            skeleton: false,
+            out: None,
+            frames: None,
+            fps: 15.0,
+            out_dir: None,
+            gif: Some(gif.clone()),
+            timings: false,
+        };
+        run(render, |_| Ok(library.clone()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&metrics).context("encoding the metrics")?);
+    } else {
+        let missing = map.missing();
+        println!(
+            "{} on {}: {} frames ({:.1} s at {} fps), stitched and retargeted in {stitch_ms:.0} ms",
+            character.path.display(),
+            path.name(),
+            metrics.frames,
+            metrics.duration_s,
+            walk.fps
+        );
+        println!(
+            "  foot skate {:.2} mm/frame (height-weighted sliding {:.2}), largest seam jump {:.2}x the median frame \
+             motion, path error {:.3} m, feet below floor {:.1} mm",
+            metrics.foot_skate_mm_per_frame,
+            metrics.foot_slide_mm_per_frame,
+            metrics.max_seam_jump_ratio,
+            metrics.mean_path_error_m,
+            metrics.feet_below_floor_mm
+        );
+        if !missing.is_empty() {
+            println!("  unmapped roles (keep their bind pose): {missing:?}");
+        }
+        if let Some(out) = &args.out {
+            println!("walk written to {}", out.display());
+        }
+    }
+    Ok(())
 }
 
 fn default_character() -> PathBuf {
@@ -142,15 +249,15 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
     for w in &character.warnings {
         eprintln!("warning: {}: {w}", character.path.display());
     }
-    let floor = character.rest_floor_m();
-    let start = path.at(path.start_s());
-    // Until stitching lands, the character plays its own first clip at the path's start.
-    let world_from_model = place_model(start.position, start.tangent, character.rest_facing_yaw(), floor);
-    let layers = Layers { skeleton: args.skeleton, ..Layers::default() };
+    let map = character_map(&character, args.bone_map.as_deref())?;
+    let walk =
+        stitch(&library, &plan, &character, &map, &StitchOptions { lock_feet: !args.no_lock, ..Default::default() })?;
+    let layers = Layers { skeleton: args.skeleton, mesh: !args.no_mesh, ..Layers::default() };
     let Size(width, height) = args.size;
     let aspect = width as f32 / height as f32;
     let scene_at = |t: f32, camera: OrbitCamera| -> Scene {
-        let posed = PosedCharacter { character: &character, pose: character.animated_pose(0, t), world_from_model };
+        let pose = walk.poses[walk.frame_at(t)].clone();
+        let posed = PosedCharacter { character: &character, pose, world_from_model: walk.world_from_model };
         let moment = Moment { path: Some(&path), plan: Some(&plan), character: Some(posed), time_s: t };
         build_scene(&moment, &layers, camera)
     };

@@ -1,8 +1,9 @@
 //! The real renderer, headless on lavapipe (or any adapter), against committed golden images.
 //!
-//! Goldens live in `tests/golden/`. A mismatch writes `NAME.new.png` and `NAME.diff.png` beside the golden; after
-//! looking at the new image, `UPDATE_SNAPSHOTS=1 cargo test --test render` makes it the golden. With no GPU adapter
-//! these tests fail, naming the packages to install: they never skip.
+//! Goldens live in `tests/snapshots/` (at most 320×180). A mismatch writes `NAME.new.png` and `NAME.diff.png` beside
+//! the golden and prints their paths; after looking at the new image, `UPDATE_SNAPSHOTS=1 cargo test --test render`
+//! makes it the golden. With no GPU adapter these tests fail with the packages to install; only an explicit
+//! `FOOTFALL_SKIP_GPU_TESTS=1` skips them, and says so.
 #![cfg(feature = "render")]
 
 use std::path::Path;
@@ -14,13 +15,24 @@ use footfall::core::feet::Side;
 use footfall::core::fit::{Method, fit};
 use footfall::core::library::{BuildOptions, Library};
 use footfall::core::path::PathFile;
+use footfall::core::retarget::character_map;
 use footfall::core::scene::{Dot, FootprintMark, Polyline, Scene, srgb};
 use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene, place_model};
+use footfall::core::stitch::{StitchOptions, stitch};
 use footfall::render::{Frame, GpuContext, Headless};
 use glam::{Vec2, Vec3};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// True (with a notice) when the person running the tests asked to skip GPU tests.
+fn skipped() -> bool {
+    let skip = std::env::var_os("FOOTFALL_SKIP_GPU_TESTS").is_some_and(|v| v == "1");
+    if skip {
+        eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: GPU snapshot test skipped on request");
+    }
+    skip
 }
 
 /// One GPU for every test in this file (lavapipe is slow to start and tests run in parallel).
@@ -45,12 +57,64 @@ fn save(frame: &Frame, file: &Path) {
     img.save(file).expect("writes PNG");
 }
 
-/// Compares with `tests/golden/NAME.png`: at most 0.5% of pixels may differ by more than 24 levels in a channel,
-/// and the mean difference must stay under 1 level (a different Mesa moves a few edge pixels, not the picture).
+/// CIELAB (D65) of an sRGB pixel.
+fn lab(p: &[u8]) -> [f32; 3] {
+    let lin = |c: u8| {
+        let c = c as f32 / 255.0;
+        if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    };
+    let (r, g, b) = (lin(p[0]), lin(p[1]), lin(p[2]));
+    let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.9505;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.089;
+    let f = |t: f32| if t > 0.008856 { t.cbrt() } else { 7.787 * t + 16.0 / 116.0 };
+    [116.0 * f(y) - 16.0, 500.0 * (f(x) - f(y)), 200.0 * (f(y) - f(z))]
+}
+
+/// Per-pixel perceptual difference (CIE76 ΔE) after a 3×3 box blur of both images, so a one-pixel shift of an
+/// anti-aliased edge costs little while a missing or recoloured shape costs a lot.
+fn delta_e(a: &[u8], b: &[u8], width: usize, height: usize) -> Vec<f32> {
+    let blurred = |img: &[u8]| -> Vec<[f32; 3]> {
+        let l: Vec<[f32; 3]> = img.chunks_exact(4).map(lab).collect();
+        (0..width * height)
+            .map(|i| {
+                let (x, y) = ((i % width) as isize, (i / width) as isize);
+                let mut sum = [0.0f32; 3];
+                let mut n = 0.0;
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let (xx, yy) = (x + dx, y + dy);
+                        if xx >= 0 && yy >= 0 && (xx as usize) < width && (yy as usize) < height {
+                            let v = l[yy as usize * width + xx as usize];
+                            (0..3).for_each(|c| sum[c] += v[c]);
+                            n += 1.0;
+                        }
+                    }
+                }
+                sum.map(|s| s / n)
+            })
+            .collect()
+    };
+    let (la, lb) = (blurred(a), blurred(b));
+    la.iter()
+        .zip(&lb)
+        .map(|(p, q)| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt())
+        .collect()
+}
+
+/// Mean ΔE allowed: 1 is about the smallest difference a viewer notices side by side; a Mesa update moving edge
+/// pixels stays well under it, a shape lost or recoloured goes well over.
+const MAX_MEAN_DELTA_E: f32 = 1.0;
+/// ΔE that 99.5% of pixels must stay under: 10 is a clearly visible change; 0.5% of a 320×180 frame (288 pixels)
+/// is less than one footprint, so any lost or moved mark fails.
+const MAX_P995_DELTA_E: f32 = 10.0;
+
+/// Compares with `tests/snapshots/NAME.png` by the perceptual limits above.
 fn assert_snapshot(name: &str, frame: &Frame) {
-    let dir = root().join("tests/golden");
+    assert!(frame.width <= 320 && frame.height <= 180, "{name}: snapshots are at most 320x180");
+    let dir = root().join("tests/snapshots");
     let golden = dir.join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
         save(frame, &golden);
         return;
     }
@@ -58,23 +122,29 @@ fn assert_snapshot(name: &str, frame: &Frame) {
         .unwrap_or_else(|e| panic!("{}: {e}; look at a new render, then UPDATE_SNAPSHOTS=1", golden.display()))
         .to_rgba8();
     assert_eq!((expected.width(), expected.height()), (frame.width, frame.height), "{name}: size");
-    let mut differing = 0usize;
-    let mut total = 0u64;
-    let mut diff = Vec::with_capacity(frame.rgba8.len());
-    for (a, b) in frame.rgba8.chunks_exact(4).zip(expected.as_raw().chunks_exact(4)) {
-        let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
-        total += d as u64;
-        differing += usize::from(d > 24);
-        let v = (d as u32 * 8).min(255) as u8;
-        diff.extend_from_slice(&[v, v, v, 255]);
-    }
-    let pixels = (frame.width * frame.height) as usize;
-    let mean = total as f64 / pixels as f64;
-    if differing * 200 > pixels || mean > 1.0 {
-        save(frame, &dir.join(format!("{name}.new.png")));
-        save(&Frame { width: frame.width, height: frame.height, rgba8: diff }, &dir.join(format!("{name}.diff.png")));
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    let de = delta_e(&frame.rgba8, expected.as_raw(), w, h);
+    let mean = de.iter().sum::<f32>() / de.len() as f32;
+    let mut sorted = de.clone();
+    sorted.sort_by(f32::total_cmp);
+    let p995 = sorted[(sorted.len() as f32 * 0.995) as usize].min(sorted[sorted.len() - 1]);
+    if mean > MAX_MEAN_DELTA_E || p995 > MAX_P995_DELTA_E {
+        let new = dir.join(format!("{name}.new.png"));
+        let diff_file = dir.join(format!("{name}.diff.png"));
+        save(frame, &new);
+        let diff: Vec<u8> = de
+            .iter()
+            .flat_map(|&d| {
+                let v = (d * 12.0).min(255.0) as u8;
+                [v, v, v, 255]
+            })
+            .collect();
+        save(&Frame { width: frame.width, height: frame.height, rgba8: diff }, &diff_file);
         panic!(
-            "{name}: {differing} of {pixels} pixels differ, mean difference {mean:.2}; see {name}.new.png and {name}.diff.png"
+            "{name}: mean ΔE {mean:.2} (limit {MAX_MEAN_DELTA_E}), 99.5th percentile {p995:.1} (limit \
+             {MAX_P995_DELTA_E}); see {} and {}",
+            new.display(),
+            diff_file.display()
         );
     }
 }
@@ -119,6 +189,9 @@ fn overlay_scene() -> Scene {
 
 #[test]
 fn overlays_draw_footprints_lines_and_dots() {
+    if skipped() {
+        return;
+    }
     let frame = render(&overlay_scene(), 256, 160);
     assert_snapshot("overlays", &frame);
     // Both sides' prints, the highlight rim, and the red dots are there in their colours.
@@ -132,6 +205,9 @@ fn overlays_draw_footprints_lines_and_dots() {
 
 #[test]
 fn rendering_is_deterministic_and_empty_scenes_show_ground_and_sky() {
+    if skipped() {
+        return;
+    }
     let scene = overlay_scene();
     assert_eq!(render(&scene, 128, 96).rgba8, render(&scene, 128, 96).rgba8);
     let empty = Scene::default();
@@ -146,7 +222,10 @@ fn cesium_man() -> Character {
 }
 
 #[test]
-fn cesium_man_is_skinned_textured_and_lit() {
+fn cesium_man_walking_is_skinned_textured_and_lit() {
+    if skipped() {
+        return;
+    }
     let c = cesium_man();
     let world_from_model = place_model(Vec2::ZERO, Vec2::X, c.rest_facing_yaw(), c.rest_floor_m());
     let moment = Moment {
@@ -155,15 +234,18 @@ fn cesium_man_is_skinned_textured_and_lit() {
     };
     let camera = OrbitCamera::new(Vec3::new(0.0, 0.75, 0.0), -1.2, 0.2, 2.6);
     let scene = build_scene(&moment, &Layers::default(), camera);
-    let frame = render(&scene, 200, 240);
-    assert_snapshot("cesium_man", &frame);
+    let frame = render(&scene, 160, 180);
+    assert_snapshot("cesium_man_walk", &frame);
     // The texture's white and blue, not the flat base colour, cover a good part of the frame.
     let figure = frame.rgba8.chunks_exact(4).filter(|p| p[2] > 170 && p[0] < 150).count();
-    assert!(figure > 500, "{figure} blue texture pixels");
+    assert!(figure > 300, "{figure} blue texture pixels");
 }
 
 #[test]
 fn the_walk_scene_from_real_data() {
+    if skipped() {
+        return;
+    }
     let mocap = root().join("assets/mocap");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
     let path = PathFile::builtin("line").expect("line");
@@ -180,13 +262,77 @@ fn the_walk_scene_from_real_data() {
     let camera = OrbitCamera::new(Vec3::new(1.6, 0.3, 0.0), -1.1, 0.8, 4.2);
     let scene = build_scene(&moment, &Layers::default(), camera);
     assert_eq!(scene.footprints.iter().filter(|f| f.highlight).count(), 2, "the step under way at 1 s");
-    let frame = render(&scene, 320, 200);
-    assert_snapshot("walk_line", &frame);
+    let frame = render(&scene, 320, 180);
+    assert_snapshot("orbit_walk_line", &frame);
+    // Top view of the same path and footprints, no character.
+    let top = Moment { character: None, ..moment };
+    let camera = OrbitCamera::new(Vec3::new(2.2, 0.0, 0.0), -std::f32::consts::FRAC_PI_2, 1.5, 4.2);
+    let frame = render(&build_scene(&top, &Layers::default(), camera), 320, 180);
+    assert_snapshot("top_path_footprints", &frame);
+    let prints = count(&frame, |r, g, b| (r > 190 && (95..160).contains(&g) && b < 110) || (b > 150 && r < 120));
+    assert!(prints > 150, "{prints} footprint pixels seen from above");
+}
+
+#[test]
+fn cesium_man_walks_the_plan_mid_walk() {
+    if skipped() {
+        return;
+    }
+    let mocap = root().join("assets/mocap");
+    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let path = PathFile::builtin("spiral").expect("spiral");
+    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let c = cesium_man();
+    let map = character_map(&c, None).expect("map");
+    let walk = stitch(&library, &plan, &c, &map, &StitchOptions::default()).expect("stitches");
+    let t = 6.0;
+    let pose = walk.poses[walk.frame_at(t)].clone();
+    let posed = PosedCharacter { character: &c, pose, world_from_model: walk.world_from_model };
+    let moment = Moment { path: Some(&path), plan: Some(&plan), character: Some(posed), time_s: t };
+    let hips = c.world_from_nodes(&walk.poses[walk.frame_at(t)], walk.world_from_model)[walk.legs[0][0]].w_axis;
+    let camera = OrbitCamera::new(Vec3::new(hips.x, 0.7, hips.z), -0.7, 0.3, 3.4);
+    let frame = render(&build_scene(&moment, &Layers::default(), camera), 320, 180);
+    assert_snapshot("cesium_man_walks_spiral", &frame);
+}
+
+#[test]
+fn cesium_man_in_bind_pose() {
+    if skipped() {
+        return;
+    }
+    let c = cesium_man();
+    let world_from_model = place_model(Vec2::ZERO, Vec2::X, c.rest_facing_yaw(), c.rest_floor_m());
+    let posed = PosedCharacter { character: &c, pose: c.rest_pose(), world_from_model };
+    let moment = Moment { character: Some(posed), ..Moment::default() };
+    let camera = OrbitCamera::new(Vec3::new(0.0, 0.75, 0.0), -0.6, 0.15, 2.9);
+    let frame = render(&build_scene(&moment, &Layers::default(), camera), 160, 180);
+    assert_snapshot("cesium_man_bind_pose", &frame);
 }
 
 #[test]
 fn impossible_sizes_are_errors_not_panics() {
+    if skipped() {
+        return;
+    }
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
     let err = gpu.render(&Scene::default(), 0, 10).expect_err("zero width");
     assert!(err.to_string().contains("0x10"), "{err}");
+}
+
+#[test]
+fn the_comparison_catches_a_missing_footprint_but_not_a_rerender() {
+    if skipped() {
+        return;
+    }
+    let full = render(&overlay_scene(), 256, 160);
+    let mut scene = overlay_scene();
+    scene.footprints.remove(1);
+    let less = render(&scene, 256, 160);
+    let (w, h) = (full.width as usize, full.height as usize);
+    let de = delta_e(&full.rgba8, &less.rgba8, w, h);
+    let mut sorted = de.clone();
+    sorted.sort_by(f32::total_cmp);
+    assert!(sorted[(sorted.len() as f32 * 0.995) as usize] > MAX_P995_DELTA_E, "one footprint fewer must fail");
+    let again = render(&overlay_scene(), 256, 160);
+    assert!(delta_e(&full.rgba8, &again.rgba8, w, h).iter().all(|&d| d < 1e-3));
 }

@@ -18,12 +18,23 @@ pub struct Frame {
     pub rgba8: Vec<u8>,
 }
 
+/// Where the time of the last frame went, ms.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameTimings {
+    /// Building and submitting the frame and waiting for the GPU to finish it.
+    pub render_ms: f64,
+    /// Copying it to a buffer, mapping it and stripping the row padding.
+    pub readback_ms: f64,
+}
+
 /// A GPU context and renderer for offscreen frames.
 pub struct Headless {
     /// The device.
     pub ctx: GpuContext,
     /// The renderer, drawing [`HEADLESS_FORMAT`].
     pub renderer: Renderer,
+    /// Timings of the last frame.
+    pub last: FrameTimings,
 }
 
 impl Headless {
@@ -35,7 +46,7 @@ impl Headless {
     /// Builds the pipelines on an open device.
     pub fn with_context(ctx: GpuContext) -> Self {
         let renderer = Renderer::new(&ctx, HEADLESS_FORMAT);
-        Self { ctx, renderer }
+        Self { ctx, renderer, last: FrameTimings::default() }
     }
 
     /// Draws `scene` at `width` × `height` and reads the pixels back.
@@ -56,7 +67,11 @@ impl Headless {
             view_formats: &[],
         });
         let view = texture.create_view(&Default::default());
+        let start = std::time::Instant::now();
         self.renderer.render_frame(&view, (width, height), scene);
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+        let rendered = std::time::Instant::now();
+        self.last.render_ms = (rendered - start).as_secs_f64() * 1e3;
         // Rows in a texture-to-buffer copy are padded to 256 bytes.
         let row = 4 * width;
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -103,6 +118,7 @@ impl Headless {
         }
         drop(mapped);
         buffer.unmap();
+        self.last.readback_ms = rendered.elapsed().as_secs_f64() * 1e3;
         Ok(Frame { width, height, rgba8 })
     }
 }

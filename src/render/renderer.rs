@@ -45,7 +45,10 @@ impl Renderer {
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
         let device = ctx.device.clone();
         let queue = ctx.queue.clone();
-        let samples = if ctx.adapter.get_texture_format_features(format).flags.sample_count_supported(MSAA_SAMPLES)
+        // FOOTFALL_MSAA=1 turns multisampling off (software rasterizers pay for every sample).
+        let wanted = std::env::var("FOOTFALL_MSAA").ok().and_then(|v| v.parse::<u32>().ok()).unwrap_or(MSAA_SAMPLES);
+        let samples = if wanted > 1
+            && ctx.adapter.get_texture_format_features(format).flags.sample_count_supported(MSAA_SAMPLES)
             && ctx.adapter.get_texture_format_features(DEPTH_FORMAT).flags.sample_count_supported(MSAA_SAMPLES)
         {
             MSAA_SAMPLES

@@ -115,7 +115,7 @@ impl Character {
             .map(|(k, a)| load_animation(&a, k, &buffers, &new_index, &mut warnings))
             .collect();
         let animations = merge_split_animations(animations);
-        Ok(Self { path: path.into(), nodes, joints, inverse_bind, meshes, animations, warnings })
+        Ok(Self { path: path.into(), nodes, joints, inverse_bind, meshes, animations, warnings, gltf_order: order })
     }
 }
 

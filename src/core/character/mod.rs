@@ -71,6 +71,8 @@ pub struct Character {
     pub animations: Vec<Animation>,
     /// Things loaded but not supported, reported once.
     pub warnings: Vec<String>,
+    /// Per node here, its index in the glTF file (nodes here are reordered parents first).
+    pub gltf_order: Vec<usize>,
 }
 
 impl Character {

@@ -1,0 +1,181 @@
+//! Stitching and retargeting on the bundled data: a skeleton retargeted onto itself, locked feet, smooth seams,
+//! export to GLB (checked by Khronos' glTF-Validator) and clear errors for rigs that cannot walk.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use footfall::core::character::{Character, Node, Transform};
+use footfall::core::export::write_glb;
+use footfall::core::fit::{Method, fit};
+use footfall::core::library::{BuildOptions, Library};
+use footfall::core::path::PathFile;
+use footfall::core::retarget::{BoneMap, Joints, Retargeter, Role, character_map};
+use footfall::core::stitch::{StitchOptions, Walk, stitch};
+use footfall::core::walk_metrics::{WalkMetrics, measure_walk};
+use glam::Mat4;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn library() -> &'static Library {
+    static LIB: OnceLock<Library> = OnceLock::new();
+    LIB.get_or_init(|| {
+        Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {}).expect("builds").0
+    })
+}
+
+fn cesium_man() -> Character {
+    Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads")
+}
+
+fn walk_on(character: &Character, path: &str, lock: bool) -> (Walk, WalkMetrics) {
+    let path = PathFile::builtin(path).expect("built-in");
+    let plan = fit(library(), &path, Method::Greedy).expect("plan");
+    let map = character_map(character, None).expect("map");
+    let walk = stitch(library(), &plan, character, &map, &StitchOptions { lock_feet: lock, ..Default::default() })
+        .expect("stitches");
+    let metrics = measure_walk(&walk, character, &path);
+    (walk, metrics)
+}
+
+#[test]
+fn a_skeleton_retargeted_onto_itself_keeps_its_joints_within_a_millimetre() {
+    // CMU subject 131's skeleton as a "character": same names, same bone lengths, its zero pose (a T-pose) as bind.
+    let lib = library();
+    let source = lib.sources.iter().position(|s| s.dataset == "cmu-131").expect("cmu-131");
+    let skeleton = &lib.sources[source].skeleton;
+    let nodes: Vec<Node> = (0..skeleton.joint_count())
+        .map(|j| Node {
+            name: skeleton.names[j].clone(),
+            parent: skeleton.parents[j],
+            rest: Transform { translation: skeleton.rest_translations[j], ..Transform::IDENTITY },
+        })
+        .collect();
+    let character = Character {
+        path: PathBuf::from("cmu-131 skeleton"),
+        nodes,
+        joints: (0..skeleton.joint_count()).collect(),
+        inverse_bind: vec![Mat4::IDENTITY; skeleton.joint_count()],
+        meshes: Vec::new(),
+        animations: Vec::new(),
+        warnings: Vec::new(),
+        gltf_order: (0..skeleton.joint_count()).collect(),
+    };
+    let map = BoneMap::find(&Joints { names: &skeleton.names, parents: &skeleton.parents });
+    let retargeter = Retargeter::new(skeleton, &map, &character, &map, 0.0).expect("retargets");
+    let mut worst = 0.0f32;
+    for step in lib.steps.iter().filter(|s| s.source == source).take(3) {
+        for f in (0..step.frame_count()).step_by(5) {
+            let positions = step.joint_positions(skeleton, &lib.sources[source].translating_joints, f);
+            let hips = positions[map.get(Role::Hips).expect("hips")];
+            let pose = retargeter.pose(&character, &positions, hips);
+            let world = character.world_from_nodes(&pose, retargeter.world_from_model);
+            for role in Role::ALL {
+                if let Some(j) = map.get(role) {
+                    let e = world[j].w_axis.truncate().distance(positions[j]);
+                    if e > 1e-3 && std::env::var_os("DEBUG_RETARGET").is_some() {
+                        eprintln!("{role:?} {} {:.1} mm", skeleton.names[j], e * 1e3);
+                    }
+                    worst = worst.max(e);
+                }
+            }
+        }
+    }
+    assert!(worst < 1e-3, "largest joint error {:.2} mm", worst * 1e3);
+}
+
+#[test]
+fn locked_feet_stay_put_and_seams_are_smooth() {
+    let c = cesium_man();
+    let (walk, locked) = walk_on(&c, "line", true);
+    let (_, free) = walk_on(&c, "line", false);
+    assert_eq!(walk.fps, 60.0);
+    assert!((locked.duration_s - walk.duration_s()).abs() < 1e-4 && locked.frames > 550, "{locked:?}");
+    // Inside a contact the IK holds the ankle exactly; only rounding remains, so 0.5 mm/frame is a generous bound
+    // that a lock which drifts with the body (several mm/frame, as unlocked) breaks.
+    assert!(locked.foot_skate_mm_per_frame < 0.5, "{locked:?}");
+    assert!(free.foot_skate_mm_per_frame > 1.0, "unlocked feet slide: {free:?}");
+    assert!(locked.max_seam_jump_ratio < 3.0, "{locked:?}");
+    assert!(locked.feet_below_floor_mm < 10.0, "{locked:?}");
+    assert!(locked.mean_path_error_m < 0.1, "{locked:?}");
+    // A planted foot's ankle is within 1 mm of where it was planted throughout each contact.
+    let ankle = footfall::core::stitch::node_track(&walk, &c, walk.legs[0][2]);
+    for span in &walk.planted[0] {
+        let first = ankle[span.start];
+        for (k, a) in ankle.iter().enumerate().take(span.end).skip(span.start) {
+            assert!(a.distance(first) < 1e-3, "frame {k} moved {:.2} mm", a.distance(first) * 1e3);
+        }
+    }
+}
+
+#[test]
+fn riggedfigure_walks_with_its_shipped_bone_map() {
+    let c = Character::load(&root().join("assets/characters/RiggedFigure/RiggedFigure.gltf")).expect("loads");
+    let map = character_map(&c, None).expect("the shipped map beside it");
+    assert!(map.missing().len() <= 2, "{:?}", map.missing());
+    let (_, m) = walk_on(&c, "spiral", true);
+    assert!(m.foot_skate_mm_per_frame < 0.5 && m.feet_below_floor_mm < 10.0, "{m:?}");
+}
+
+#[test]
+fn rigs_that_cannot_walk_say_why() {
+    let simple = Character::load(&root().join("assets/characters/RiggedSimple/RiggedSimple.gltf")).expect("loads");
+    let path = PathFile::builtin("line").expect("line");
+    let plan = fit(library(), &path, Method::Greedy).expect("plan");
+    let map = character_map(&simple, None).expect("a map, even if empty");
+    let err = stitch(library(), &plan, &simple, &map, &StitchOptions::default()).expect_err("no legs");
+    assert!(err.to_string().contains("no legs found"), "{err}");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, r#"{"names": {"left_foot": "NoSuchJoint"}}"#).expect("write");
+    let err = character_map(&cesium_man(), Some(&bad)).expect_err("unknown joint").to_string();
+    assert!(err.contains("no joint named 'NoSuchJoint'") && err.contains("bad.json"), "{err}");
+    std::fs::write(&bad, r#"{"indices": {"hips": 99}}"#).expect("write");
+    let err = character_map(&cesium_man(), Some(&bad)).expect_err("index past the skin").to_string();
+    assert!(err.contains("past the skin"), "{err}");
+}
+
+fn validator() -> Option<PathBuf> {
+    let dir = std::env::var_os("FOOTFALL_GLTF_VALIDATOR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target/gltf-validator"));
+    dir.join("node_modules/gltf-validator").exists().then_some(dir)
+}
+
+#[test]
+fn exported_glb_reads_back_and_passes_the_khronos_validator() {
+    let c = cesium_man();
+    let (walk, _) = walk_on(&c, "line", true);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let glb = dir.path().join("walk.glb");
+    write_glb(&c, &walk, &glb).expect("writes");
+    let back = Character::load(&glb).expect("reads back");
+    assert_eq!(back.animations.len(), 1);
+    assert!((back.animations[0].duration_s - (walk.poses.len() - 1) as f32 / walk.fps).abs() < 1e-3);
+    // The animation replays the walk: same ankle position at a frame in the middle.
+    let k = walk.poses.len() / 2;
+    let t = k as f32 / walk.fps;
+    let ours = c.world_from_nodes(&walk.poses[k], walk.world_from_model)[walk.legs[0][2]].w_axis.truncate();
+    let theirs = back.world_from_nodes(&back.animated_pose(0, t), Mat4::IDENTITY)[walk.legs[0][2]].w_axis.truncate();
+    assert!(ours.distance(theirs) < 1e-3, "{ours} vs {theirs}");
+    if std::env::var_os("FOOTFALL_SKIP_NODE_TESTS").is_some_and(|v| v == "1") {
+        eprintln!("FOOTFALL_SKIP_NODE_TESTS=1: glTF-Validator skipped on request");
+        return;
+    }
+    let modules = validator().unwrap_or_else(|| {
+        panic!("glTF-Validator not found: run ./scripts/test.sh (npm install --prefix target/gltf-validator gltf-validator)")
+    });
+    let out = std::process::Command::new("node")
+        .arg(root().join("tests/tools/validate_gltf.js"))
+        .arg(&glb)
+        .env("NODE_PATH", modules.join("node_modules"))
+        .output()
+        .expect("node runs");
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && report.contains("\"errors\":0"),
+        "{report}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
