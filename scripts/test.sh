@@ -31,6 +31,13 @@ if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
 fi
 export FOOTFALL_GLTF_VALIDATOR="$PWD/target/gltf-validator"
 
+# An independent BVH parser (PyPI bvhio) reads the exported BVH in tests/walk.rs.
+if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio" >/dev/null 2>&1; then
+  python3 -m venv target/py
+  target/py/bin/pip install --quiet --disable-pip-version-check bvhio
+fi
+export FOOTFALL_PYTHON="$PWD/target/py/bin/python"
+
 # Mesa's drivers warn on stderr without a runtime dir; snapshots pin the Vulkan backend.
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"

@@ -113,6 +113,9 @@ enum Command {
         /// Draw the whole walk as an animated GIF.
         #[arg(long)]
         gif: Option<PathBuf>,
+        /// Write the walk as BVH on the captures' own skeleton (the library must hold one skeleton).
+        #[arg(long)]
+        bvh: Option<PathBuf>,
         /// Stitch without foot locking.
         #[arg(long)]
         no_lock: bool,
@@ -323,8 +326,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         #[cfg(feature = "render")]
         Command::Render { args, read } => render_cmd::run(args, |inputs| library_from_inputs(inputs, &read))?,
         #[cfg(feature = "render")]
-        Command::Walk { library, path, method, character, bone_map, out, gif, no_lock, json, read } => {
-            let args = render_cmd::WalkArgs { library, path, method, character, bone_map, out, gif, no_lock, json };
+        Command::Walk { library, path, method, character, bone_map, out, gif, bvh, no_lock, json, read } => {
+            let args =
+                render_cmd::WalkArgs { library, path, method, character, bone_map, out, gif, bvh, no_lock, json };
             render_cmd::walk(args, |inputs| library_from_inputs(inputs, &read))?
         }
         Command::Experiment { mocap, out_dir, method, read } => {

@@ -8,7 +8,7 @@ use clap::Args;
 use footfall::core::Error;
 use footfall::core::camera::OrbitCamera;
 use footfall::core::character::Character;
-use footfall::core::export::write_glb;
+use footfall::core::export::{stitch_skeleton, write_bvh, write_glb};
 use footfall::core::fit::{Method, fit};
 use footfall::core::library::{Library, write_atomically};
 use footfall::core::path::PathFile;
@@ -127,6 +127,8 @@ pub struct WalkArgs {
     pub out: Option<PathBuf>,
     /// GIF output.
     pub gif: Option<PathBuf>,
+    /// BVH output on the source skeleton.
+    pub bvh: Option<PathBuf>,
     /// No foot locking.
     pub no_lock: bool,
     /// JSON metrics.
@@ -135,8 +137,8 @@ pub struct WalkArgs {
 
 /// Runs `footfall walk`.
 pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, Error>) -> anyhow::Result<()> {
-    if args.out.is_none() && args.gif.is_none() && !args.json {
-        bail!(Error::input("walk", "nothing to do: give --out WALK.glb, --gif WALK.gif or --json"));
+    if args.out.is_none() && args.gif.is_none() && args.bvh.is_none() && !args.json {
+        bail!(Error::input("walk", "nothing to do: give --out WALK.glb, --bvh WALK.bvh, --gif WALK.gif or --json"));
     }
     let path = PathFile::resolve(&args.path)?;
     let library = library(&args.library)?;
@@ -150,6 +152,9 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
     let metrics = measure_walk(&walk, &character, &path);
     if let Some(out) = &args.out {
         write_glb(&character, &walk, out)?;
+    }
+    if let Some(bvh) = &args.bvh {
+        write_bvh(&stitch_skeleton(&library, &plan, walk.fps, StitchOptions::default().blend_s)?, bvh)?;
     }
     if let Some(gif) = &args.gif {
         let render = RenderArgs {
@@ -198,8 +203,8 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
         if !missing.is_empty() {
             println!("  unmapped roles (keep their bind pose): {missing:?}");
         }
-        if let Some(out) = &args.out {
-            println!("walk written to {}", out.display());
+        for file in [&args.out, &args.bvh].into_iter().flatten() {
+            println!("walk written to {}", file.display());
         }
     }
     Ok(())

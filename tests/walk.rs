@@ -12,7 +12,7 @@ use footfall::core::path::PathFile;
 use footfall::core::retarget::{BoneMap, Joints, Retargeter, Role, character_map};
 use footfall::core::stitch::{StitchOptions, Walk, stitch};
 use footfall::core::walk_metrics::{WalkMetrics, measure_walk};
-use glam::Mat4;
+use glam::{Mat4, Vec3};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -178,4 +178,58 @@ fn exported_glb_reads_back_and_passes_the_khronos_validator() {
         "{report}{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+fn skeleton_fk(walk: &footfall::core::export::SkeletonWalk, frame: usize) -> Vec<Vec3> {
+    let s = &walk.skeleton;
+    let mut translations = s.rest_translations.clone();
+    for (i, &j) in walk.translating.iter().enumerate() {
+        translations[j] = walk.translations[frame][i];
+    }
+    let (mut p, mut r) = (vec![Vec3::ZERO; s.joint_count()], vec![glam::Quat::IDENTITY; s.joint_count()]);
+    footfall::core::kinematics::pose_frame(s, &translations, &walk.rotations[frame], &mut p, &mut r);
+    p
+}
+
+#[test]
+fn exported_bvh_reads_back_in_footfall_and_in_bvhio() {
+    use footfall::core::export::{stitch_skeleton, write_bvh};
+    let mocap = root().join("assets/mocap/cmu-131");
+    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("builds");
+    let path = PathFile::builtin("spiral").expect("spiral");
+    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let walk = stitch_skeleton(&library, &plan, 60.0, 0.25).expect("one skeleton");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("walk.bvh");
+    write_bvh(&walk, &file).expect("writes");
+    let options =
+        footfall::core::take::LoadOptions { units: Some(footfall::core::units::Units::M), ..Default::default() };
+    let take = footfall::core::take::Take::load(&file, &options).expect("footfall reads it");
+    assert_eq!(take.clip.frame_count(), walk.rotations.len());
+    let ankle = walk.skeleton.find("LeftAnkle").expect("LeftAnkle");
+    for frame in [0, 100, 600] {
+        let expected = skeleton_fk(&walk, frame);
+        let got = take.poses.position(frame, ankle);
+        assert!(got.distance(expected[ankle]) < 1e-3, "frame {frame}: {got} vs {}", expected[ankle]);
+    }
+    if std::env::var_os("FOOTFALL_SKIP_PYTHON_TESTS").is_some_and(|v| v == "1") {
+        eprintln!("FOOTFALL_SKIP_PYTHON_TESTS=1: bvhio check skipped on request");
+        return;
+    }
+    let python =
+        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
+    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with bvhio)", python.display());
+    let script = "import bvhio, sys\nc = bvhio.readAsBvh(sys.argv[1])\nroot = bvhio.readAsHierarchy(sys.argv[1])\n\
+                  root.loadPose(100)\nj = [x[0] for x in root.layout() if x[0].Name == 'LeftAnkle'][0]\n\
+                  p = j.PositionWorld\nprint(c.FrameCount, len(root.layout()), p.x, p.y, p.z)";
+    let out = std::process::Command::new(&python).arg("-c").arg(script).arg(&file).output().expect("python runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    let v: Vec<f64> = text.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+    assert_eq!(v.len(), 5, "{text}");
+    assert_eq!(v[0] as usize, walk.rotations.len());
+    assert_eq!(v[1] as usize, walk.skeleton.joint_count());
+    let expected = skeleton_fk(&walk, 100)[ankle];
+    let got = Vec3::new(v[2] as f32, v[3] as f32, v[4] as f32);
+    assert!(got.distance(expected) < 1e-3, "bvhio: {got} vs {expected}");
 }
