@@ -4,6 +4,7 @@
 //! camera, scene description), plain CPU code; [`plot`] draws figures of it; [`experiment`] reproduces the report's
 //! fitting experiment; [`render`] (feature `render`) draws scenes with wgpu.
 
+pub mod app;
 pub mod core;
 pub mod experiment;
 pub mod plot;

@@ -125,6 +125,31 @@ enum Command {
         #[command(flatten)]
         read: ReadArgs,
     },
+    /// Open the interactive viewer: draw a path on the ground and watch the character walk it.
+    #[cfg(feature = "render")]
+    View {
+        /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+        #[arg(long, num_args = 1..)]
+        library: Vec<PathBuf>,
+        /// The path to start from: a built-in (line, spiral, long) or a path JSON file.
+        #[arg(long, default_value = "line")]
+        path: String,
+        /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+        #[arg(long)]
+        character: Option<PathBuf>,
+        /// A JSON bone map for the character.
+        #[arg(long)]
+        bone_map: Option<PathBuf>,
+        /// Start with no control points (click on the ground to add them).
+        #[arg(long)]
+        empty: bool,
+        /// Actions run one per frame, `;`-separated: `add X,Z`, `play`, `time T`, `frame`, `wait N`,
+        /// `screenshot FILE`, `quit` (for tests and scripted screenshots).
+        #[arg(long)]
+        script: Option<String>,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
     /// The report's experiment: every bundled data set on every built-in path, as a table and figures.
     Experiment {
         /// Folder whose subfolders are the data sets.
@@ -330,6 +355,28 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let args =
                 render_cmd::WalkArgs { library, path, method, character, bone_map, out, gif, bvh, no_lock, json };
             render_cmd::walk(args, |inputs| library_from_inputs(inputs, &read))?
+        }
+        #[cfg(feature = "render")]
+        Command::View { library, path, character, bone_map, empty, script, read } => {
+            let path = PathFile::resolve(&path)?;
+            let library = std::sync::Arc::new(library_from_inputs(&library, &read)?);
+            let character = footfall::core::character::Character::load(
+                &character
+                    .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/characters/CesiumMan.glb")),
+            )
+            .map_err(Error::from)?;
+            let map = footfall::core::retarget::character_map(&character, bone_map.as_deref())?;
+            let script: Vec<String> =
+                script.unwrap_or_default().split(';').map(|c| c.trim().to_string()).filter(|c| !c.is_empty()).collect();
+            let points = if empty { Vec::new() } else { path.points().iter().map(|p| p.position).collect() };
+            let inputs = footfall::app::window::ViewerInputs {
+                library,
+                character: std::sync::Arc::new(character),
+                map,
+                points,
+                script,
+            };
+            footfall::app::window::run(inputs)?;
         }
         Command::Experiment { mocap, out_dir, method, read } => {
             let mocap = mocap.unwrap_or_else(default_mocap);

@@ -51,11 +51,27 @@ impl Headless {
 
     /// Draws `scene` at `width` × `height` and reads the pixels back.
     pub fn render(&mut self, scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
-        let max = self.ctx.device.limits().max_texture_dimension_2d;
+        let (frame, timings) = render_offscreen(&self.ctx, &mut self.renderer, scene, width, height)?;
+        self.last = timings;
+        Ok(frame)
+    }
+}
+
+/// Draws `scene` with `renderer` (of [`HEADLESS_FORMAT`]) into a texture of `ctx`'s device and reads it back.
+pub fn render_offscreen(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> Result<(Frame, FrameTimings), RenderError> {
+    let mut last = FrameTimings::default();
+    {
+        let max = ctx.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size { width, height, max });
         }
-        let device = &self.ctx.device;
+        let device = &ctx.device;
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("headless frame"),
             size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
@@ -68,10 +84,10 @@ impl Headless {
         });
         let view = texture.create_view(&Default::default());
         let start = std::time::Instant::now();
-        self.renderer.render_frame(&view, (width, height), scene);
+        renderer.render_frame(&view, (width, height), scene);
         device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
         let rendered = std::time::Instant::now();
-        self.last.render_ms = (rendered - start).as_secs_f64() * 1e3;
+        last.render_ms = (rendered - start).as_secs_f64() * 1e3;
         // Rows in a texture-to-buffer copy are padded to 256 bytes.
         let row = 4 * width;
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -99,7 +115,7 @@ impl Headless {
             },
             wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
-        self.ctx.queue.submit([encoder.finish()]);
+        ctx.queue.submit([encoder.finish()]);
         let slice = buffer.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -118,7 +134,7 @@ impl Headless {
         }
         drop(mapped);
         buffer.unmap();
-        self.last.readback_ms = rendered.elapsed().as_secs_f64() * 1e3;
-        Ok(Frame { width, height, rgba8 })
+        last.readback_ms = rendered.elapsed().as_secs_f64() * 1e3;
+        Ok((Frame { width, height, rgba8 }, last))
     }
 }

@@ -1,0 +1,244 @@
+//! The viewer's state and its edits, with no window: path editing with undo, picking, playback and refit
+//! scheduling, all unit tested.
+
+use glam::Vec2;
+
+use crate::core::path::{ControlPoint, Path, PathError};
+use crate::core::scene_build::Layers;
+
+/// How control points are timed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Timing {
+    /// A fixed time between consecutive points, s (the report's one second).
+    Spacing(f32),
+    /// One speed for the whole path, m/s: times follow the distance between points.
+    Speed(f32),
+}
+
+/// Everything the viewer edits and shows, apart from GPU and computed results.
+#[derive(Clone, Debug)]
+pub struct AppState {
+    /// Control points on the ground.
+    pub points: Vec<Vec2>,
+    /// Their timing.
+    pub timing: Timing,
+    /// Index of the selected point.
+    pub selected: Option<usize>,
+    /// Playback time, s.
+    pub time_s: f32,
+    /// Playing.
+    pub playing: bool,
+    /// Playback rate (1 = real time).
+    pub playback_speed: f32,
+    /// Start again at the end.
+    pub looping: bool,
+    /// What is drawn.
+    pub layers: Layers,
+    /// When the path last changed without a refit since (app clock, s).
+    pub dirty_since: Option<f64>,
+    undo: Vec<Vec<Vec2>>,
+    redo: Vec<Vec<Vec2>>,
+}
+
+/// Time after the last edit before a refit starts, s: a drag refits when the hand pauses, not on every pixel.
+pub const REFIT_DEBOUNCE_S: f64 = 0.15;
+
+impl AppState {
+    /// A state with `points`, one second apart.
+    pub fn new(points: Vec<Vec2>) -> Self {
+        Self {
+            points,
+            timing: Timing::Spacing(1.0),
+            selected: None,
+            time_s: 0.0,
+            playing: false,
+            playback_speed: 1.0,
+            looping: true,
+            layers: Layers::default(),
+            dirty_since: Some(0.0),
+            undo: Vec::new(),
+            redo: Vec::new(),
+        }
+    }
+
+    /// The path the points make, or why they make none.
+    pub fn path(&self) -> Result<Path, PathError> {
+        let mut t = 0.0;
+        let mut points = Vec::with_capacity(self.points.len());
+        for (i, &p) in self.points.iter().enumerate() {
+            if i > 0 {
+                t += match self.timing {
+                    Timing::Spacing(s) => s.max(0.05),
+                    Timing::Speed(v) => p.distance(self.points[i - 1]) / v.max(0.05),
+                };
+            }
+            points.push(ControlPoint { position: p, time_s: t });
+        }
+        Path::new("drawn", points)
+    }
+
+    fn record(&mut self, now: f64) {
+        self.undo.push(self.points.clone());
+        self.redo.clear();
+        self.dirty_since = Some(now);
+    }
+
+    /// Adds a point at the end.
+    pub fn add_point(&mut self, p: Vec2, now: f64) {
+        self.record(now);
+        self.points.push(p);
+        self.selected = Some(self.points.len() - 1);
+    }
+
+    /// Inserts a point into the segment nearest to it.
+    pub fn insert_point(&mut self, p: Vec2, now: f64) {
+        let Some(after) = self.nearest_segment(p) else { return self.add_point(p, now) };
+        self.record(now);
+        self.points.insert(after + 1, p);
+        self.selected = Some(after + 1);
+    }
+
+    /// Starts dragging point `i` (one undo step for the whole drag).
+    pub fn begin_drag(&mut self, i: usize, now: f64) {
+        if i < self.points.len() {
+            self.record(now);
+            self.selected = Some(i);
+        }
+    }
+
+    /// Moves point `i` during a drag.
+    pub fn drag_to(&mut self, i: usize, p: Vec2, now: f64) {
+        if let Some(q) = self.points.get_mut(i) {
+            *q = p;
+            self.dirty_since = Some(now);
+        }
+    }
+
+    /// Deletes point `i`.
+    pub fn delete_point(&mut self, i: usize, now: f64) {
+        if i < self.points.len() {
+            self.record(now);
+            self.points.remove(i);
+            self.selected = None;
+        }
+    }
+
+    /// Undoes the last edit.
+    pub fn undo(&mut self, now: f64) -> bool {
+        let Some(previous) = self.undo.pop() else { return false };
+        self.redo.push(std::mem::replace(&mut self.points, previous));
+        self.selected = None;
+        self.dirty_since = Some(now);
+        true
+    }
+
+    /// Redoes the last undone edit.
+    pub fn redo(&mut self, now: f64) -> bool {
+        let Some(next) = self.redo.pop() else { return false };
+        self.undo.push(std::mem::replace(&mut self.points, next));
+        self.dirty_since = Some(now);
+        true
+    }
+
+    /// The point within `radius_m` of `p`, nearest first.
+    pub fn pick_point(&self, p: Vec2, radius_m: f32) -> Option<usize> {
+        self.points
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (i, q.distance(p)))
+            .filter(|&(_, d)| d <= radius_m)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// The segment (index of its first point) nearest to `p`.
+    pub fn nearest_segment(&self, p: Vec2) -> Option<usize> {
+        (0..self.points.len().saturating_sub(1))
+            .map(|i| {
+                let (a, b) = (self.points[i], self.points[i + 1]);
+                let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-9)).clamp(0.0, 1.0);
+                (i, p.distance(a + (b - a) * t))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// True when an edit is waiting and the debounce has passed.
+    pub fn refit_due(&self, now: f64) -> bool {
+        self.dirty_since.is_some_and(|t| now - t >= REFIT_DEBOUNCE_S)
+    }
+
+    /// Advances playback by `dt_s` of wall time over a walk of `duration_s`.
+    pub fn advance(&mut self, dt_s: f32, duration_s: f32) {
+        if !self.playing || duration_s <= 0.0 {
+            return;
+        }
+        self.time_s += dt_s * self.playback_speed;
+        if self.time_s > duration_s {
+            if self.looping {
+                self.time_s = self.time_s.rem_euclid(duration_s);
+            } else {
+                self.time_s = duration_s;
+                self.playing = false;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f32, z: f32) -> Vec2 {
+        Vec2::new(x, z)
+    }
+
+    #[test]
+    fn editing_with_undo_and_redo() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(2.0, 0.0)]);
+        s.add_point(v(4.0, 0.0), 1.0);
+        s.insert_point(v(1.0, 0.5), 2.0);
+        assert_eq!(s.points, vec![v(0.0, 0.0), v(1.0, 0.5), v(2.0, 0.0), v(4.0, 0.0)]);
+        s.begin_drag(3, 3.0);
+        s.drag_to(3, v(4.0, 1.0), 3.1);
+        s.drag_to(3, v(4.0, 2.0), 3.2);
+        s.delete_point(0, 4.0);
+        assert_eq!(s.points.len(), 3);
+        assert!(s.undo(5.0));
+        assert!(s.undo(5.0), "the whole drag is one step");
+        assert_eq!(s.points[3], v(4.0, 0.0));
+        assert!(s.redo(6.0));
+        assert_eq!(s.points[3], v(4.0, 2.0));
+        s.add_point(v(9.0, 9.0), 7.0);
+        assert!(!s.redo(7.0), "a new edit clears redo");
+    }
+
+    #[test]
+    fn picking_and_timing() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(3.0, 0.0), v(3.0, 4.0)]);
+        assert_eq!(s.pick_point(v(2.9, 0.1), 0.3), Some(1));
+        assert_eq!(s.pick_point(v(1.5, 0.0), 0.3), None);
+        assert_eq!(s.nearest_segment(v(3.2, 2.0)), Some(1));
+        assert!((s.path().expect("valid").duration_s() - 2.0).abs() < 1e-5);
+        s.timing = Timing::Speed(0.5);
+        assert!((s.path().expect("valid").duration_s() - 14.0).abs() < 1e-4);
+        s.points.truncate(1);
+        assert!(s.path().is_err(), "one point is no path");
+    }
+
+    #[test]
+    fn refits_wait_for_the_debounce_and_playback_loops() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0)]);
+        s.dirty_since = None;
+        s.drag_to(1, v(1.0, 1.0), 10.0);
+        assert!(!s.refit_due(10.1));
+        assert!(s.refit_due(10.2));
+        s.playing = true;
+        s.advance(1.5, 2.0);
+        s.advance(1.0, 2.0);
+        assert!((s.time_s - 0.5).abs() < 1e-5);
+        s.looping = false;
+        s.advance(5.0, 2.0);
+        assert!(!s.playing && s.time_s == 2.0);
+    }
+}
