@@ -90,6 +90,13 @@ impl AppState {
         self.selected = Some(self.points.len() - 1);
     }
 
+    /// Replaces every point (a built-in or loaded path), as one undo step.
+    pub fn replace_points(&mut self, points: Vec<Vec2>, now: f64) {
+        self.record(now);
+        self.points = points;
+        self.selected = None;
+    }
+
     /// Inserts a point into the segment nearest to it.
     pub fn insert_point(&mut self, p: Vec2, now: f64) {
         let Some(after) = self.nearest_segment(p) else { return self.add_point(p, now) };
@@ -211,6 +218,9 @@ mod tests {
         assert_eq!(s.points[3], v(4.0, 2.0));
         s.add_point(v(9.0, 9.0), 7.0);
         assert!(!s.redo(7.0), "a new edit clears redo");
+        s.replace_points(vec![v(0.0, 0.0), v(1.0, 1.0)], 8.0);
+        assert!(s.undo(8.0));
+        assert_eq!(s.points.last(), Some(&v(9.0, 9.0)));
     }
 
     #[test]

@@ -87,6 +87,9 @@ pub struct Viewer {
     first_frame_s: Option<f64>,
     error: Option<String>,
     screenshot_wanted: Option<std::path::PathBuf>,
+    follow: bool,
+    refocus: bool,
+    path_file: String,
 }
 
 fn refit(inputs: &ViewerInputs, state: &AppState) -> Receiver<Result<Fitted, String>> {
@@ -137,6 +140,9 @@ impl Viewer {
             first_frame_s: None,
             error: None,
             screenshot_wanted: None,
+            follow: false,
+            refocus: false,
+            path_file: "out/path.json".into(),
         }
     }
 
@@ -251,14 +257,58 @@ impl Viewer {
             }
             ui.separator();
             ui.label(format!("{} control points", self.state.points.len()));
-            let mut spacing = match self.state.timing {
-                Timing::Spacing(s) => s,
-                Timing::Speed(_) => 1.0,
+            let (mut by_speed, mut value) = match self.state.timing {
+                Timing::Spacing(s) => (false, s),
+                Timing::Speed(v) => (true, v),
             };
-            if ui.add(egui::Slider::new(&mut spacing, 0.3..=3.0).text("s between points")).changed() {
-                self.state.timing = Timing::Spacing(spacing);
+            let mut changed = ui.checkbox(&mut by_speed, "one speed for the whole path").changed();
+            if changed {
+                value = 1.0;
+            }
+            let slider = if by_speed {
+                egui::Slider::new(&mut value, 0.2..=2.5).text("m/s")
+            } else {
+                egui::Slider::new(&mut value, 0.3..=3.0).text("s between points")
+            };
+            changed |= ui.add(slider).changed();
+            if changed {
+                self.state.timing = if by_speed { Timing::Speed(value) } else { Timing::Spacing(value) };
                 self.state.dirty_since = Some(now);
             }
+            ui.horizontal(|ui| {
+                for name in crate::core::path::BUILTIN_NAMES {
+                    if ui.button(name).clicked()
+                        && let Some(path) = crate::core::path::PathFile::builtin(name)
+                    {
+                        self.state.replace_points(path.points().iter().map(|p| p.position).collect(), now);
+                        self.state.timing = Timing::Spacing(1.0);
+                        self.refocus = true;
+                    }
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.add(egui::TextEdit::singleline(&mut self.path_file).desired_width(140.0));
+                if ui.button("load").clicked() {
+                    match crate::core::path::PathFile::load(std::path::Path::new(&self.path_file)) {
+                        Ok(path) => {
+                            self.state.replace_points(path.points().iter().map(|p| p.position).collect(), now);
+                            self.refocus = true;
+                            self.error = None;
+                        }
+                        Err(e) => self.error = Some(e.to_string()),
+                    }
+                }
+                if ui.button("save").clicked() {
+                    let saved = self.state.path().map_err(|e| e.to_string()).and_then(|p| {
+                        crate::core::path::PathFile::save(&p, std::path::Path::new(&self.path_file))
+                            .map_err(|e| e.to_string())
+                    });
+                    match saved {
+                        Ok(()) => self.status = format!("path saved to {}", self.path_file),
+                        Err(e) => self.error = Some(e),
+                    }
+                }
+            });
             ui.horizontal(|ui| {
                 if ui.button("undo").clicked() {
                     self.state.undo(now);
@@ -287,6 +337,7 @@ impl Viewer {
             ui.checkbox(&mut l.footprints, "footprints");
             ui.checkbox(&mut l.path, "path");
             ui.checkbox(&mut l.root_path, "plan root path");
+            ui.checkbox(&mut self.follow, "follow the character");
             ui.separator();
             if let Some(f) = &self.fitted {
                 let (p, w) = (&f.plan_metrics, &f.walk_metrics);
@@ -422,7 +473,7 @@ impl Viewer {
                     self.status = format!("{} steps, {:.1} s walk", f.plan.steps.len(), f.walk.duration_s());
                     self.error = None;
                     self.fitted = Some(f);
-                    if first {
+                    if first || std::mem::take(&mut self.refocus) {
                         self.frame_all();
                     }
                 }
@@ -437,6 +488,16 @@ impl Viewer {
             return;
         }
         self.run_script_step();
+        if self.follow
+            && let Some(f) = &self.fitted
+        {
+            let world = self
+                .inputs
+                .character
+                .world_from_nodes(&f.walk.poses[f.walk.frame_at(self.state.time_s)], f.walk.world_from_model);
+            let hips = world[f.walk.legs[0][0]].w_axis.truncate();
+            self.camera.target = self.camera.target.lerp(Vec3::new(hips.x, 0.9, hips.z), 0.2);
+        }
         if let Some(file) = self.screenshot_wanted.take()
             && let Err(e) = self.screenshot(&file)
         {
