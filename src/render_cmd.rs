@@ -281,6 +281,7 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
     let setup = Instant::now();
     let mut gpu = Headless::new()?;
     let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
+    println!("rendering on {}", gpu.ctx.describe());
     let mut frame_ms = Vec::new();
     let mut render = |t: f32| -> anyhow::Result<Frame> {
         let scene = scene_at(t, camera);
@@ -314,7 +315,6 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
         let mut sorted = frame_ms.clone();
         sorted.sort_by(f64::total_cmp);
         let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
-        println!("GPU: {}", gpu.ctx.describe());
         println!(
             "set-up {setup_ms:.0} ms; {} frames at {width}x{height}: first {:.1} ms, median {median:.1} ms",
             frame_ms.len(),

@@ -48,7 +48,7 @@ fn writes_a_frame_a_sequence_and_a_gif() {
     ]);
     ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("GPU: ") && stdout.contains("median"), "{stdout}");
+    assert!(stdout.contains("rendering on ") && stdout.contains("median"), "{stdout}");
     let frame = image::open(&png).expect("PNG written");
     assert_eq!((frame.width(), frame.height()), (160, 100));
     for k in 0..2 {
