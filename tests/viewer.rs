@@ -31,8 +31,9 @@ fn the_window_opens_draws_takes_input_and_exits() {
     assert!(stderr.contains("first frame after"), "{stderr}");
     let img = image::open(&shot).expect("screenshot written").to_rgb8();
     assert_eq!(img.dimensions(), (1280, 720));
-    // The three points became a path: red control-point dots and blue footprints are in the picture.
+    // The three points became a path: red control-point dots (partly under the plan's blue root line and the
+    // character, so only some of their ~190 pixels show) and blue footprints and root path are in the picture.
     let red = img.pixels().filter(|p| p[0] > 180 && p[1] < 80 && p[2] < 80).count();
     let blue = img.pixels().filter(|p| p[2] > 150 && p[0] < 120 && p[1] < 150).count();
-    assert!(red > 50 && blue > 50, "red {red}, blue {blue}");
+    assert!(red > 15 && blue > 500, "red {red}, blue {blue}");
 }

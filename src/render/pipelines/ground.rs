@@ -1,6 +1,6 @@
 //! The ground plane (`shaders/ground.wgsl`): grid, blob shadows, horizon.
 
-use super::{Targets, opaque_depth, shader, uniform_entry};
+use super::{Targets, pipeline, shader, uniform_entry};
 use crate::core::scene::Scene;
 use crate::render::gpu_data::{GroundUniform, MAX_SHADOWS};
 
@@ -56,31 +56,7 @@ impl GroundPipeline {
             bind_group_layouts: &[Some(t.camera_layout), Some(&group_layout)],
             immediate_size: 0,
         });
-        let pipeline = t.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("ground"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            depth_stencil: opaque_depth(),
-            multisample: wgpu::MultisampleState { count: t.samples, ..Default::default() },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: t.format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = pipeline(t, "ground", &module, &layout, &[], false);
         Self { pipeline, uniform, bind_group, visible: false }
     }
 

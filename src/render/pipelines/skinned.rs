@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use wgpu::util::DeviceExt;
 
-use super::{Targets, opaque_depth, shader, uniform_entry};
+use super::{Targets, pipeline, shader, uniform_entry};
 use crate::core::scene::{MeshData, Scene, TextureData};
 use crate::render::gpu_data::{MaterialUniform, SkinVertex};
 
@@ -124,36 +124,18 @@ impl SkinnedPipeline {
             bind_group_layouts: &[Some(t.camera_layout), Some(&material_layout), Some(&joints_layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("skinned"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<SkinVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &SkinVertex::ATTRIBUTES,
-                })],
-            },
-            // glTF winds front faces counter-clockwise; some rigs mirror, so both sides are drawn.
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            depth_stencil: opaque_depth(),
-            multisample: wgpu::MultisampleState { count: t.samples, ..Default::default() },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: t.format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = pipeline(
+            t,
+            "skinned",
+            &module,
+            &layout,
+            &[Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<SkinVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &SkinVertex::ATTRIBUTES,
+            })],
+            false,
+        );
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("base colour"),
             address_mode_u: wgpu::AddressMode::Repeat,
