@@ -118,9 +118,6 @@ pub struct Retargeter {
     pub toes: [Option<usize>; 2],
     /// Height of each target ankle above the floor in the bind pose, m.
     pub ankle_height_m: [f32; 2],
-    /// Height of the target's lowest foot joint above the floor in the bind pose, m: where a planted source foot's
-    /// lowest joint (the floor the steps are measured from) lands.
-    pub joint_floor_m: f32,
     /// Target leg length (hip to knee to ankle) in the bind pose, m.
     pub target_leg_m: f32,
 }
@@ -265,12 +262,6 @@ impl Retargeter {
         });
         let toes = [Side::Left, Side::Right].map(|side| target_map.get(Role::leg(side)[3]));
         let ankle_height_m = [rest_positions[legs[0][2]].y, rest_positions[legs[1][2]].y];
-        let joint_floor_m = [Side::Left, Side::Right]
-            .iter()
-            .flat_map(|&side| [Role::leg(side)[2], Role::leg(side)[3]])
-            .filter_map(|r| target_map.get(r))
-            .map(|j| rest_positions[j].y)
-            .fold(f32::INFINITY, f32::min);
         Ok(Self {
             follow,
             rest,
@@ -282,7 +273,6 @@ impl Retargeter {
             legs,
             toes,
             ankle_height_m,
-            joint_floor_m,
         })
     }
 
