@@ -4,7 +4,7 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit};
+use footfall::core::fit::{Method, fit, prepare_library};
 use footfall::core::library::{BuildOptions, Library};
 use footfall::core::path::PathFile;
 use footfall::core::retarget::character_map;
@@ -26,11 +26,31 @@ fn bench_greedy(c: &mut Criterion) {
     group.finish();
 }
 
+fn bench_planners(c: &mut Criterion) {
+    let mocap = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap");
+    let (captured, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).unwrap();
+    let mut group = c.benchmark_group("planners");
+    group.sample_size(30);
+    for method in [Method::Beam, Method::Best] {
+        let (library, _) = prepare_library(captured.clone(), method);
+        for name in ["line", "spiral", "long"] {
+            let path = PathFile::builtin(name).unwrap();
+            group.bench_function(
+                format!("{} on {name} ({:.0} s), whole library ({} steps)", method.name(), path.duration_s(), library.steps.len()),
+                |b| b.iter(|| fit(&library, &path, method).unwrap().steps.len()),
+            );
+        }
+    }
+    group.bench_function("mirror the whole library", |b| b.iter(|| captured.with_mirrored().0.steps.len()));
+    group.finish();
+}
+
 fn bench_stitch(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (library, _) = Library::build(&[root.join("assets/mocap")], &BuildOptions::default(), &|_| {}).unwrap();
     let path = PathFile::builtin("long").unwrap();
-    let plan = fit(&library, &path, Method::Greedy).unwrap();
+    let (library, _) = prepare_library(library, Method::Best);
+    let plan = fit(&library, &path, Method::Best).unwrap();
     let character = Character::load(&root.join("assets/characters/CesiumMan.glb")).unwrap();
     let map = character_map(&character, None).unwrap();
     let mut group = c.benchmark_group("stitch");
@@ -44,5 +64,5 @@ fn bench_stitch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_greedy, bench_stitch);
+criterion_group!(benches, bench_greedy, bench_planners, bench_stitch);
 criterion_main!(benches);

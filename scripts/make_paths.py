@@ -47,14 +47,8 @@ def spiral():
     return points
 
 
-def long():
-    # A turtle walk, one control point a second: (seconds, speed m/s, turn deg/s); gentle bends, sharp corners,
-    # an S-bend and speed changes, 60 s in all.
-    program = [
-        (8, 1.0, 0.0), (10, 1.0, 9.0), (5, 1.0, 0.0), (3, 0.8, -30.0), (7, 0.8, 0.0),
-        (6, 1.0, -12.0), (6, 1.0, 12.0), (2, 0.7, 45.0), (6, 1.2, 0.0), (4, 0.9, -20.0), (3, 0.6, 0.0),
-    ]
-    assert sum(p[0] for p in program) == 60
+def turtle(program):
+    """Points one second apart from (seconds, speed m/s, turn deg/s) legs."""
     x, z, heading = 0.0, 0.0, 0.0
     points = [(x, z)]
     for seconds, speed, turn in program:
@@ -68,7 +62,35 @@ def long():
     return points
 
 
+def zigzag():
+    # Sharp turns: 90-degree corners taken within a second, alternately left and right, at 0.9 m/s.
+    program = [(3, 0.9, 0.0), (1, 0.9, 90.0), (3, 0.9, 0.0), (1, 0.9, -90.0), (3, 0.9, 0.0), (1, 0.9, 90.0),
+               (3, 0.9, 0.0), (1, 0.9, -90.0), (3, 0.9, 0.0), (1, 0.9, 60.0), (4, 0.9, 0.0)]
+    assert sum(p[0] for p in program) == 24
+    return turtle(program)
+
+
+def stopgo():
+    # Speed changes: brisk, slow, brisk, very slow and brisk again on a gently bending course.
+    program = [(4, 1.2, 0.0), (4, 0.5, 10.0), (4, 1.3, 0.0), (4, 0.35, -15.0), (4, 1.1, 5.0), (4, 0.6, 0.0)]
+    assert sum(p[0] for p in program) == 24
+    return turtle(program)
+
+
+def long():
+    # A turtle walk, one control point a second: (seconds, speed m/s, turn deg/s); gentle bends, sharp corners,
+    # an S-bend and speed changes, 60 s in all.
+    program = [
+        (8, 1.0, 0.0), (10, 1.0, 9.0), (5, 1.0, 0.0), (3, 0.8, -30.0), (7, 0.8, 0.0),
+        (6, 1.0, -12.0), (6, 1.0, 12.0), (2, 0.7, 45.0), (6, 1.2, 0.0), (4, 0.9, -20.0), (3, 0.6, 0.0),
+    ]
+    assert sum(p[0] for p in program) == 60
+    return turtle(program)
+
+
 OUT.mkdir(parents=True, exist_ok=True)
 write("line", "The report's straight line: 10 s at 1 m/s.", line())
 write("spiral", "The report's slow spiral: 20 s at 0.5 m/s, radius tightening from 2.2 m to 0.8 m.", spiral())
 write("long", "A winding 60 s walk at 0.6-1.2 m/s with gentle bends, two sharp corners and an S-bend.", long())
+write("zigzag", "Sharp turns: 24 s at 0.9 m/s with 90-degree corners taken within a second, left and right.", zigzag())
+write("stopgo", "Speed changes: 24 s alternating 1.1-1.3 m/s and 0.35-0.6 m/s on a gently bending course.", stopgo())

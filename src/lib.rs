@@ -6,6 +6,7 @@
 
 pub mod app;
 pub mod core;
+pub mod evaluation;
 pub mod experiment;
 pub mod plot;
 #[cfg(feature = "render")]

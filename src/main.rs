@@ -12,7 +12,7 @@ use clap::{Args, Parser, Subcommand};
 use footfall::core::Error;
 use footfall::core::contact::ContactParams;
 use footfall::core::feet::FeetOverride;
-use footfall::core::fit::Method;
+use footfall::core::fit::{Method, prepare_library};
 use footfall::core::library::{BuildOptions, Library, collect_bvh_files};
 use footfall::core::path::PathFile;
 use footfall::core::report::ExtractReport;
@@ -67,7 +67,7 @@ enum Command {
         #[arg(long)]
         path: String,
         /// Planner.
-        #[arg(long, default_value = "greedy")]
+        #[arg(long, default_value = "best")]
         method: Method,
         /// Save the plan as JSON.
         #[arg(long)]
@@ -99,7 +99,7 @@ enum Command {
         #[arg(long, default_value = "line")]
         path: String,
         /// Planner.
-        #[arg(long, default_value = "greedy")]
+        #[arg(long, default_value = "best")]
         method: Method,
         /// A rigged glTF/GLB character; default: the bundled CesiumMan.
         #[arg(long)]
@@ -147,6 +147,24 @@ enum Command {
         /// `screenshot FILE`, `quit` (for tests and scripted screenshots).
         #[arg(long)]
         script: Option<String>,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
+    /// Compare the planners: every data set × built-in path × method, planned, stitched and scored, as one table
+    /// with figures of the spiral.
+    Evaluate {
+        /// Folder whose subfolders are the data sets.
+        #[arg(long)]
+        mocap: Option<PathBuf>,
+        /// Where the table (table.md) and figures go.
+        #[arg(long, default_value = "docs/evaluation")]
+        out_dir: PathBuf,
+        /// Planners to compare.
+        #[arg(long, num_args = 1.., default_values = ["greedy", "beam", "best"])]
+        methods: Vec<Method>,
+        /// The character the walks are stitched onto; default: the bundled CesiumMan.
+        #[arg(long)]
+        character: Option<PathBuf>,
         #[command(flatten)]
         read: ReadArgs,
     },
@@ -294,7 +312,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Fit { library, path, method, out, plot, json, read } => {
             let path = PathFile::resolve(&path)?;
-            let library = library_from_inputs(&library, &read)?;
+            let (library, notes) = prepare_library(library_from_inputs(&library, &read)?, method);
+            notes.iter().for_each(|n| eprintln!("note: {n}"));
             let (plan, metrics) = footfall::experiment::fit_and_measure(&library, &path, method)?;
             if let Some(out) = &out {
                 plan.save(out)?;
@@ -359,7 +378,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         #[cfg(feature = "render")]
         Command::View { library, path, character, bone_map, empty, script, read } => {
             let path = PathFile::resolve(&path)?;
-            let library = std::sync::Arc::new(library_from_inputs(&library, &read)?);
+            // Mirrored steps are appended, so the library serves every planner the viewer offers.
+            let (library, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::Best);
+            notes.iter().for_each(|n| eprintln!("note: {n}"));
+            let library = std::sync::Arc::new(library);
             let character = footfall::core::character::Character::load(
                 &character
                     .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/characters/CesiumMan.glb")),
@@ -378,11 +400,27 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             };
             footfall::app::window::run(inputs)?;
         }
-        Command::Experiment { mocap, out_dir, method, read } => {
+        Command::Evaluate { mocap, out_dir, methods, character, read } => {
             let mocap = mocap.unwrap_or_else(default_mocap);
             let libraries = dataset_libraries(&mocap, &read)?;
             let paths: Vec<footfall::core::path::Path> =
                 footfall::core::path::BUILTIN_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
+            let character = footfall::core::character::Character::load(
+                &character.unwrap_or_else(|| default_mocap().join("../characters/CesiumMan.glb")),
+            )?;
+            let map = footfall::core::retarget::character_map(&character, None)?;
+            std::fs::create_dir_all(&out_dir).map_err(|e| Error::write(&out_dir, &e))?;
+            let rows = footfall::evaluation::run(&libraries, &paths, &methods, &character, &map, Some(&out_dir))?;
+            let table = footfall::evaluation::table(&rows);
+            footfall::core::library::write_atomically(&out_dir.join("table.md"), table.as_bytes())?;
+            print!("{table}");
+            println!("{} rows written to {}", rows.len(), out_dir.join("table.md").display());
+        }
+        Command::Experiment { mocap, out_dir, method, read } => {
+            let mocap = mocap.unwrap_or_else(default_mocap);
+            let libraries = dataset_libraries(&mocap, &read)?;
+            let paths: Vec<footfall::core::path::Path> =
+                ["line", "spiral", "long"].iter().filter_map(|n| PathFile::builtin(n)).collect();
             std::fs::create_dir_all(&out_dir).map_err(|e| Error::write(&out_dir, &e))?;
             let rows = footfall::experiment::run(&libraries, &paths, method, Some(&out_dir))?;
             let table = footfall::experiment::table(&rows);

@@ -9,7 +9,7 @@ use footfall::core::Error;
 use footfall::core::camera::OrbitCamera;
 use footfall::core::character::Character;
 use footfall::core::export::{stitch_skeleton, write_bvh, write_glb};
-use footfall::core::fit::{Method, fit};
+use footfall::core::fit::{Method, fit, prepare_library};
 use footfall::core::library::{Library, write_atomically};
 use footfall::core::path::PathFile;
 use footfall::core::retarget::character_map;
@@ -62,7 +62,7 @@ pub struct RenderArgs {
     #[arg(long, default_value = "line")]
     pub path: String,
     /// Planner.
-    #[arg(long, default_value = "greedy")]
+    #[arg(long, default_value = "best")]
     pub method: Method,
     /// A rigged glTF/GLB character; default: the bundled CesiumMan.
     #[arg(long)]
@@ -141,7 +141,8 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
         bail!(Error::input("walk", "nothing to do: give --out WALK.glb, --bvh WALK.bvh, --gif WALK.gif or --json"));
     }
     let path = PathFile::resolve(&args.path)?;
-    let library = library(&args.library)?;
+    let (library, notes) = prepare_library(library(&args.library)?, args.method);
+    notes.iter().for_each(|n| eprintln!("note: {n}"));
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
     let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
     let map = character_map(&character, args.bone_map.as_deref())?;
@@ -248,7 +249,8 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
         bail!(Error::input("--fps", format!("{} is not a positive frame rate", args.fps)));
     }
     let path = PathFile::resolve(&args.path)?;
-    let library = library(&args.library)?;
+    let (library, notes) = prepare_library(library(&args.library)?, args.method);
+    notes.iter().for_each(|n| eprintln!("note: {n}"));
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
     let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
     for w in &character.warnings {

@@ -90,9 +90,10 @@ pub struct Viewer {
     follow: bool,
     refocus: bool,
     path_file: String,
+    method: Method,
 }
 
-fn refit(inputs: &ViewerInputs, state: &AppState) -> Receiver<Result<Fitted, String>> {
+fn refit(inputs: &ViewerInputs, state: &AppState, method: Method) -> Receiver<Result<Fitted, String>> {
     let (tx, rx) = channel();
     let (library, character, map) = (inputs.library.clone(), inputs.character.clone(), inputs.map.clone());
     let path = state.path();
@@ -100,7 +101,7 @@ fn refit(inputs: &ViewerInputs, state: &AppState) -> Receiver<Result<Fitted, Str
         let result = (|| -> Result<Fitted, String> {
             let path = path.map_err(|e| e.to_string())?;
             let started = Instant::now();
-            let plan = fit(&library, &path, Method::Greedy).map_err(|e| e.to_string())?;
+            let plan = fit(&library, &path, method).map_err(|e| e.to_string())?;
             let mut plan_metrics = measure(&plan, &path, started.elapsed().as_secs_f64() * 1e3);
             plan_metrics.warnings = lag_warnings(&plan, &path, &library);
             let walk =
@@ -143,6 +144,7 @@ impl Viewer {
             follow: false,
             refocus: false,
             path_file: "out/path.json".into(),
+            method: Method::default(),
         }
     }
 
@@ -310,6 +312,15 @@ impl Viewer {
                 }
             });
             ui.horizontal(|ui| {
+                ui.label("planner");
+                for m in Method::ALL {
+                    if ui.selectable_label(self.method == m, m.name()).clicked() && self.method != m {
+                        self.method = m;
+                        self.state.dirty_since = Some(now);
+                    }
+                }
+            });
+            ui.horizontal(|ui| {
                 if ui.button("undo").clicked() {
                     self.state.undo(now);
                 }
@@ -461,7 +472,7 @@ impl Viewer {
         self.last_frame = Instant::now();
         if self.state.refit_due(now) && self.pending.is_none() {
             self.state.dirty_since = None;
-            self.pending = Some(refit(&self.inputs, &self.state));
+            self.pending = Some(refit(&self.inputs, &self.state, self.method));
         }
         if let Some(rx) = &self.pending
             && let Ok(result) = rx.try_recv()

@@ -16,7 +16,7 @@ use super::units::Units;
 /// First bytes of a saved library.
 pub const MAGIC: &[u8; 8] = b"FOOTFALL";
 /// Version of the saved layout; bumped whenever [`Library`] changes shape.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// File extension for saved libraries.
 pub const EXTENSION: &str = "fflib";
 

@@ -13,6 +13,7 @@ pub mod ground;
 pub mod kinematics;
 pub mod library;
 pub mod metrics;
+pub mod mirror;
 pub mod path;
 pub mod plan;
 pub mod report;

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Error;
 use super::feet::Side;
+use super::fit::Adaptation;
 use super::ground::{GroundFrame, wrap_angle};
 use super::library::{Library, write_atomically};
 
@@ -61,6 +62,9 @@ pub struct PlannedStep {
     pub landing: WorldFootprint,
     /// What it cost when chosen.
     pub cost: CostTerms,
+    /// How the captured step was changed (identity for the report's greedy fit).
+    #[serde(default)]
+    pub adapt: Adaptation,
     /// Pelvis on the ground, per frame, world `(x, z)`, m.
     pub root: Vec<Vec2>,
     /// Body heading per frame, world yaw, rad.
@@ -70,9 +74,22 @@ pub struct PlannedStep {
 impl PlannedStep {
     /// Places library step `index` in the world by `world_from_step`, starting at `start_s`.
     pub fn place(library: &Library, index: usize, world_from_step: GroundFrame, start_s: f32, cost: CostTerms) -> Self {
+        Self::place_adapted(library, index, world_from_step, start_s, cost, Adaptation::default())
+    }
+
+    /// Places library step `index`, changed by `adapt`, in the world by `world_from_step`, starting at `start_s`.
+    pub fn place_adapted(
+        library: &Library,
+        index: usize,
+        world_from_step: GroundFrame,
+        start_s: f32,
+        cost: CostTerms,
+        adapt: Adaptation,
+    ) -> Self {
         let step = &library.steps[index];
-        let dt = step.frame_time_s;
+        let dt = step.frame_time_s * adapt.time_scale;
         let touchdown_s = start_s + (step.touchdown_frame - step.first_frame) as f32 * dt;
+        let weight = |k: usize| Adaptation::weight(step, k as f32);
         let support = WorldFootprint {
             side: step.support(),
             position: world_from_step.origin,
@@ -81,8 +98,8 @@ impl PlannedStep {
         };
         let landing = WorldFootprint {
             side: step.swing,
-            position: world_from_step.to_parent(step.swing_end.position),
-            yaw: wrap_angle(world_from_step.yaw + step.swing_end.yaw),
+            position: world_from_step.to_parent(adapt.ground(step.swing_end.position, 1.0)),
+            yaw: wrap_angle(world_from_step.yaw + step.swing_end.yaw + adapt.bend_rad),
             time_s: touchdown_s,
         };
         Self {
@@ -97,8 +114,14 @@ impl PlannedStep {
             support,
             landing,
             cost,
-            root: step.root.iter().map(|&p| world_from_step.to_parent(p)).collect(),
-            root_heading: step.root_heading.iter().map(|&h| wrap_angle(h + world_from_step.yaw)).collect(),
+            adapt,
+            root: step.root.iter().enumerate().map(|(k, &p)| world_from_step.to_parent(adapt.ground(p, weight(k)))).collect(),
+            root_heading: step
+                .root_heading
+                .iter()
+                .enumerate()
+                .map(|(k, &h)| wrap_angle(h + world_from_step.yaw + adapt.at(weight(k)).1))
+                .collect(),
         }
     }
 

@@ -157,6 +157,7 @@ mod tests {
             support: print(Side::other(swing), 0.5 * k as f32, 0.5 * k as f32),
             landing: print(swing, 0.5 * (k + 1) as f32, 0.5 * k as f32 + 0.4),
             cost: CostTerms::default(),
+            adapt: Default::default(),
             root: vec![Vec2::new(0.5 * k as f32, 0.0); 5],
             root_heading: vec![0.0; 5],
         };

@@ -77,6 +77,8 @@ pub struct Step {
     /// Local translations of the source's translating joints (roots first, in this step's frame), per frame:
     /// `frame * translating + i`, joints as listed in [`super::take::Take::translating_joints`].
     pub pose_translations: Vec<Vec3>,
+    /// True for a left-right mirror image of a captured step (see [`super::mirror`]).
+    pub mirrored: bool,
 }
 
 impl Step {
@@ -237,6 +239,7 @@ fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
         root_heading: Vec::with_capacity(end - first),
         pose_rotations: Vec::with_capacity((end - first) * joints),
         pose_translations: Vec::with_capacity((end - first) * take.translating_joints.len()),
+        mirrored: false,
     };
     for f in first..end {
         let pelvis = take.poses.position(f, take.feet.pelvis);

@@ -17,6 +17,7 @@ use super::Error;
 use super::character::{Character, Transform};
 use super::contact::{ContactParams, Span, foot_contacts};
 use super::feet::Side;
+use super::fit::Adaptation;
 use super::kinematics::pose_frame;
 use super::library::Library;
 use super::plan::Plan;
@@ -135,7 +136,7 @@ pub fn stitch(
         world_from_model = retargeter.world_from_model;
         // Resample the step at this time.
         let n = step.frame_count();
-        let f = ((t - planned.start_s) / step.frame_time_s).clamp(0.0, (n - 1) as f32);
+        let f = ((t - planned.start_s) / planned.frame_time_s).clamp(0.0, (n - 1) as f32);
         let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n - 1));
         let u = f - f0 as f32;
         let joints = source.skeleton.joint_count();
@@ -150,7 +151,9 @@ pub fn stitch(
         scratch_pos.resize(joints, Vec3::ZERO);
         scratch_rot.resize(joints, Quat::IDENTITY);
         pose_frame(&source.skeleton, &translations, &rotations, &mut scratch_pos, &mut scratch_rot);
-        let world_pos: Vec<Vec3> = scratch_pos.iter().map(|p| planned.world_from_step.to_parent_3d(*p)).collect();
+        let w = Adaptation::weight(step, f);
+        let world_pos: Vec<Vec3> =
+            scratch_pos.iter().map(|p| planned.world_from_step.to_parent_3d(planned.adapt.point(*p, w))).collect();
         // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
         let scale = retargeter.target_leg_m / leg_length(&world_pos, &source_maps[&step.source]).max(1e-3);
         // Root translation scaled by the legs' ratio about the planted (support) ankle: the hips keep the source's

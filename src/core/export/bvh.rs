@@ -7,6 +7,7 @@ use std::path::Path;
 use glam::{EulerRot, Quat, Vec3};
 
 use crate::core::Error;
+use crate::core::fit::Adaptation;
 use crate::core::ground::yaw_rotation;
 use crate::core::library::{Library, write_atomically};
 use crate::core::plan::Plan;
@@ -64,10 +65,12 @@ pub fn stitch_skeleton(library: &Library, plan: &Plan, fps: f32, blend_s: f32) -
         let planned = &plan.steps[step_index];
         let step = step_of(step_index)?;
         let n = step.frame_count();
-        let f = ((t - planned.start_s) / step.frame_time_s).clamp(0.0, (n - 1) as f32);
+        let f = ((t - planned.start_s) / planned.frame_time_s).clamp(0.0, (n - 1) as f32);
         let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n - 1));
         let u = f - f0 as f32;
-        let turn = yaw_rotation(planned.world_from_step.yaw);
+        // A rigid skeleton cannot stretch its stride: the adaptation moves and turns the root, the limbs follow.
+        let w = Adaptation::weight(step, f);
+        let turn = yaw_rotation(planned.world_from_step.yaw + planned.adapt.at(w).1);
         let rot: Vec<Quat> = (0..joints)
             .map(|j| {
                 let r = step.pose_rotations[f0 * joints + j].slerp(step.pose_rotations[f1 * joints + j], u);
@@ -80,7 +83,11 @@ pub fn stitch_skeleton(library: &Library, plan: &Plan, fps: f32, blend_s: f32) -
             .enumerate()
             .map(|(i, &j)| {
                 let p = step.pose_translations[f0 * tj + i].lerp(step.pose_translations[f1 * tj + i], u);
-                if source.skeleton.parents[j].is_none() { planned.world_from_step.to_parent_3d(p) } else { p }
+                if source.skeleton.parents[j].is_none() {
+                    planned.world_from_step.to_parent_3d(planned.adapt.point(p, w))
+                } else {
+                    p
+                }
             })
             .collect();
         rotations.push(rot);

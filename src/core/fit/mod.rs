@@ -1,7 +1,15 @@
 //! Planners: choose library steps that walk a path. Every planner returns a [`Plan`] scored by the shared metrics.
 
+mod adapt;
+mod beam;
+mod cost;
+mod features;
 mod greedy;
 
+pub use adapt::{AdaptLimits, Adaptation};
+pub use beam::{BeamFit, BeamOptions};
+pub use cost::CostWeights;
+pub use features::StepFeatures;
 pub use greedy::{GreedyFit, place_first_step};
 
 use super::feet::Side;
@@ -37,17 +45,45 @@ pub enum FitError {
 pub enum Method {
     /// The report's greedy fit, one step at a time.
     Greedy,
+    /// Beam search with the richer cost, steps used as captured.
+    Beam,
+    /// The default: beam search over the library and its mirror image, with adapted steps.
+    Best,
 }
 
 impl Method {
     /// Every method, in the order they are reported.
-    pub const ALL: [Method; 1] = [Method::Greedy];
+    pub const ALL: [Method; 3] = [Method::Greedy, Method::Beam, Method::Best];
 
     /// Its name on the command line and in reports.
     pub fn name(self) -> &'static str {
         match self {
             Method::Greedy => "greedy",
+            Method::Beam => "beam",
+            Method::Best => "best",
         }
+    }
+
+    /// True if it plans with mirrored steps too (see [`prepare_library`]).
+    pub fn mirrors(self) -> bool {
+        self == Method::Best
+    }
+}
+
+impl Default for Method {
+    /// The best planner.
+    fn default() -> Self {
+        Method::Best
+    }
+}
+
+/// The library `method` plans from: `library` itself, or with its mirrored steps appended for methods that use them
+/// (captured steps keep their indices, so plans of every method index it alike). Stitch with the same library.
+pub fn prepare_library(library: Library, method: Method) -> (Library, Vec<String>) {
+    if method.mirrors() && !library.steps.iter().any(|s| s.mirrored) {
+        library.with_mirrored()
+    } else {
+        (library, Vec::new())
     }
 }
 
@@ -79,5 +115,7 @@ pub fn fit(library: &Library, path: &Path, method: Method) -> Result<Plan, FitEr
     check_library(library)?;
     Ok(match method {
         Method::Greedy => GreedyFit::new(library).fit(path),
+        Method::Beam => BeamFit::new(library, BeamOptions::unadapted()).fit(path, method.name()),
+        Method::Best => BeamFit::new(library, BeamOptions::default()).fit(path, method.name()),
     })
 }

@@ -22,7 +22,7 @@ pub fn json_problem(e: &serde_json::Error) -> String {
 }
 
 /// Names accepted by [`PathFile::builtin`].
-pub const BUILTIN_NAMES: [&str; 3] = ["line", "spiral", "long"];
+pub const BUILTIN_NAMES: [&str; 5] = ["line", "spiral", "long", "zigzag", "stopgo"];
 
 /// A control point as written in a file.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -113,6 +113,8 @@ impl PathFile {
             "line" => include_str!("../../../assets/paths/line.json"),
             "spiral" => include_str!("../../../assets/paths/spiral.json"),
             "long" => include_str!("../../../assets/paths/long.json"),
+            "zigzag" => include_str!("../../../assets/paths/zigzag.json"),
+            "stopgo" => include_str!("../../../assets/paths/stopgo.json"),
             _ => return None,
         };
         let origin = FsPath::new("assets/paths").join(format!("{name}.json"));

@@ -1,0 +1,73 @@
+//! Mirrored steps on every bundled skeleton: the reflection of the captured pose, with the sides swapped.
+
+use std::path::PathBuf;
+
+use footfall::core::feet::Side;
+use footfall::core::library::{BuildOptions, Library};
+use footfall::core::mirror::{SkeletonMirror, mirror_step};
+use footfall::core::retarget::{BoneMap, Joints, Role};
+use glam::{Vec2, Vec3};
+
+fn library(dataset: &str) -> Library {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);
+    Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("bundled data loads").0
+}
+
+#[test]
+fn every_bundled_skeleton_mirrors_joint_for_joint() {
+    for dataset in ["cmu-07", "cmu-131", "bandai"] {
+        let lib = library(dataset);
+        let (with, notes) = lib.with_mirrored();
+        assert!(notes.is_empty(), "{dataset}: {notes:?}");
+        assert_eq!(with.steps.len(), 2 * lib.steps.len());
+        assert_eq!(with.count(Side::Left), lib.steps.len(), "{dataset}: mirroring swaps the swing sides");
+        let source = &lib.sources[0];
+        let mirror = SkeletonMirror::of(source).expect("mirrorable");
+        let step = lib.steps_of(0).next().expect("a step");
+        let m = mirror_step(step, source, &mirror);
+        assert_eq!(m.swing, step.swing.other());
+        assert!(m.mirrored);
+        let tj = &source.translating_joints;
+        let skeleton = &source.skeleton;
+        let map = BoneMap::find(&Joints { names: &skeleton.names, parents: &skeleton.parents });
+        let body: Vec<usize> = Role::ALL.iter().filter_map(|&r| map.get(r)).collect();
+        assert!(body.len() >= 15, "{dataset}: {} roles mapped", body.len());
+        let mut worst = 0.0f32;
+        for f in [0, step.frame_count() / 2, step.frame_count() - 1] {
+            let original = step.joint_positions(&source.skeleton, tj, f);
+            let mirrored = m.joint_positions(&source.skeleton, tj, f);
+            for &j in &body {
+                let (p, q) = (mirrored[j], original[mirror.partner[j]]);
+                let d = p.distance(Vec3::new(q.x, q.y, -q.z));
+                worst = worst.max(d);
+            }
+        }
+        // Captured skeletons are symmetric to within their calibration: a few millimetres per bone, summed down a
+        // limb (the cmu-131 rig's arms differ most, by 3 cm at the wrists). A wrong axis or a missed partner puts joints tens of centimetres off. (Face bones of the iClone rig
+        // hang off rotated local frames and are not mirrored exactly; no role uses them.)
+        assert!(worst < 0.04, "{dataset}: mirrored joints {worst} m from the reflected partners");
+        // The ground data agrees with the pose: the mirrored root is the reflected root.
+        let r = step.root[3];
+        assert!((m.root[3] - Vec2::new(r.x, -r.y)).length() < 1e-6);
+        assert!((m.swing_end.yaw + step.swing_end.yaw).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn mirroring_twice_gives_the_step_back() {
+    let lib = library("cmu-07");
+    let source = &lib.sources[0];
+    let mirror = SkeletonMirror::of(source).expect("mirrorable");
+    let step = &lib.steps[0];
+    let back = mirror_step(&mirror_step(step, source, &mirror), source, &mirror);
+    assert_eq!(back.swing, step.swing);
+    assert!(!back.mirrored);
+    for (a, b) in back.pose_rotations.iter().zip(&step.pose_rotations) {
+        assert!(a.dot(*b).abs() > 1.0 - 1e-5, "{a} vs {b}");
+    }
+    for (a, b) in back.pose_translations.iter().zip(&step.pose_translations) {
+        assert!(a.distance(*b) < 1e-5);
+    }
+}
+
+
