@@ -36,7 +36,12 @@ fn bench_planners(c: &mut Criterion) {
         for name in ["line", "spiral", "long"] {
             let path = PathFile::builtin(name).unwrap();
             group.bench_function(
-                format!("{} on {name} ({:.0} s), whole library ({} steps)", method.name(), path.duration_s(), library.steps.len()),
+                format!(
+                    "{} on {name} ({:.0} s), whole library ({} steps)",
+                    method.name(),
+                    path.duration_s(),
+                    library.steps.len()
+                ),
                 |b| b.iter(|| fit(&library, &path, method).unwrap().steps.len()),
             );
         }

@@ -69,5 +69,3 @@ fn mirroring_twice_gives_the_step_back() {
         assert!(a.distance(*b) < 1e-5);
     }
 }
-
-

@@ -36,12 +36,17 @@ pub struct AppState {
     pub layers: Layers,
     /// When the path last changed without a refit since (app clock, s).
     pub dirty_since: Option<f64>,
+    /// When the first edit not yet refitted was made (a drag's start), s.
+    pub dirty_first: Option<f64>,
     undo: Vec<Vec<Vec2>>,
     redo: Vec<Vec<Vec2>>,
 }
 
 /// Time after the last edit before a refit starts, s: a drag refits when the hand pauses, not on every pixel.
 pub const REFIT_DEBOUNCE_S: f64 = 0.15;
+/// While a drag goes on, a refit starts this long after the first unrefitted edit, s, so the walk follows the hand
+/// live (the window starts one only when the previous one is done, so they never pile up).
+pub const LIVE_REFIT_S: f64 = 0.25;
 
 impl AppState {
     /// A state with `points`, one second apart.
@@ -56,6 +61,7 @@ impl AppState {
             looping: true,
             layers: Layers::default(),
             dirty_since: Some(0.0),
+            dirty_first: Some(0.0),
             undo: Vec::new(),
             redo: Vec::new(),
         }
@@ -80,7 +86,7 @@ impl AppState {
     fn record(&mut self, now: f64) {
         self.undo.push(self.points.clone());
         self.redo.clear();
-        self.dirty_since = Some(now);
+        self.mark_dirty(now);
     }
 
     /// Adds a point at the end.
@@ -117,7 +123,7 @@ impl AppState {
     pub fn drag_to(&mut self, i: usize, p: Vec2, now: f64) {
         if let Some(q) = self.points.get_mut(i) {
             *q = p;
-            self.dirty_since = Some(now);
+            self.mark_dirty(now);
         }
     }
 
@@ -135,7 +141,7 @@ impl AppState {
         let Some(previous) = self.undo.pop() else { return false };
         self.redo.push(std::mem::replace(&mut self.points, previous));
         self.selected = None;
-        self.dirty_since = Some(now);
+        self.mark_dirty(now);
         true
     }
 
@@ -143,7 +149,7 @@ impl AppState {
     pub fn redo(&mut self, now: f64) -> bool {
         let Some(next) = self.redo.pop() else { return false };
         self.undo.push(std::mem::replace(&mut self.points, next));
-        self.dirty_since = Some(now);
+        self.mark_dirty(now);
         true
     }
 
@@ -170,9 +176,22 @@ impl AppState {
             .map(|(i, _)| i)
     }
 
-    /// True when an edit is waiting and the debounce has passed.
+    /// Records an edit at `now`.
+    pub fn mark_dirty(&mut self, now: f64) {
+        self.dirty_since = Some(now);
+        self.dirty_first.get_or_insert(now);
+    }
+
+    /// True when an edit is waiting and either the debounce has passed or a drag has gone on for a live refit.
     pub fn refit_due(&self, now: f64) -> bool {
         self.dirty_since.is_some_and(|t| now - t >= REFIT_DEBOUNCE_S)
+            || self.dirty_first.is_some_and(|t| now - t >= LIVE_REFIT_S)
+    }
+
+    /// Marks the waiting edits as being refitted.
+    pub fn start_refit(&mut self) {
+        self.dirty_since = None;
+        self.dirty_first = None;
     }
 
     /// Advances playback by `dt_s` of wall time over a walk of `duration_s`.
@@ -239,10 +258,16 @@ mod tests {
     #[test]
     fn refits_wait_for_the_debounce_and_playback_loops() {
         let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0)]);
-        s.dirty_since = None;
+        s.start_refit();
         s.drag_to(1, v(1.0, 1.0), 10.0);
         assert!(!s.refit_due(10.1));
         assert!(s.refit_due(10.2));
+        // A drag that never pauses still refits, live, a quarter second after it started.
+        s.start_refit();
+        for k in 0..8 {
+            s.drag_to(1, v(1.0, 1.0 + k as f32 * 0.01), 20.0 + k as f64 * 0.05);
+            assert_eq!(s.refit_due(20.0 + k as f64 * 0.05), k >= 5, "at edit {k}");
+        }
         s.playing = true;
         s.advance(1.5, 2.0);
         s.advance(1.0, 2.0);

@@ -275,7 +275,7 @@ impl Viewer {
             changed |= ui.add(slider).changed();
             if changed {
                 self.state.timing = if by_speed { Timing::Speed(value) } else { Timing::Spacing(value) };
-                self.state.dirty_since = Some(now);
+                self.state.mark_dirty(now);
             }
             ui.horizontal(|ui| {
                 for name in crate::core::path::BUILTIN_NAMES {
@@ -316,7 +316,7 @@ impl Viewer {
                 for m in Method::ALL {
                     if ui.selectable_label(self.method == m, m.name()).clicked() && self.method != m {
                         self.method = m;
-                        self.state.dirty_since = Some(now);
+                        self.state.mark_dirty(now);
                     }
                 }
             });
@@ -471,7 +471,7 @@ impl Viewer {
         let dt = self.last_frame.elapsed().as_secs_f32().min(0.1);
         self.last_frame = Instant::now();
         if self.state.refit_due(now) && self.pending.is_none() {
-            self.state.dirty_since = None;
+            self.state.start_refit();
             self.pending = Some(refit(&self.inputs, &self.state, self.method));
         }
         if let Some(rx) = &self.pending

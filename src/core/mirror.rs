@@ -193,9 +193,7 @@ impl Library {
             .sources
             .iter()
             .map(|s| {
-                SkeletonMirror::of(s)
-                    .map_err(|e| notes.push(format!("{}: not mirrored: {e}", s.path.display())))
-                    .ok()
+                SkeletonMirror::of(s).map_err(|e| notes.push(format!("{}: not mirrored: {e}", s.path.display()))).ok()
             })
             .collect();
         for step in self.steps.iter().filter(|s| !s.mirrored) {

@@ -115,7 +115,12 @@ impl PlannedStep {
             landing,
             cost,
             adapt,
-            root: step.root.iter().enumerate().map(|(k, &p)| world_from_step.to_parent(adapt.ground(p, weight(k)))).collect(),
+            root: step
+                .root
+                .iter()
+                .enumerate()
+                .map(|(k, &p)| world_from_step.to_parent(adapt.ground(p, weight(k))))
+                .collect(),
             root_heading: step
                 .root_heading
                 .iter()

@@ -209,7 +209,8 @@ impl<'a> BeamFit<'a> {
             swing: step.swing,
             support: p.frame.origin,
             root_end: last,
-            velocity_end: rotate(rotate(f.velocity_end, p.adapt.bend_rad) * p.adapt.stride_scale, p.frame.yaw) / p.adapt.time_scale,
+            velocity_end: rotate(rotate(f.velocity_end, p.adapt.bend_rad) * p.adapt.stride_scale, p.frame.yaw)
+                / p.adapt.time_scale,
             total: parent.map_or(0.0, |(_, n)| n.total) + total,
         }
     }

@@ -45,7 +45,8 @@ impl StepFeatures {
     pub fn of(step: &Step) -> Self {
         let n = step.root.len();
         let dt = step.frame_time_s.max(1e-4);
-        let (first, last) = (step.root.first().copied().unwrap_or_default(), step.root.last().copied().unwrap_or_default());
+        let (first, last) =
+            (step.root.first().copied().unwrap_or_default(), step.root.last().copied().unwrap_or_default());
         let velocity = |a: usize, b: usize| (step.root[b] - step.root[a]) / ((b - a).max(1) as f32 * dt);
         let (velocity_start, velocity_end) =
             if n >= 2 { (velocity(0, 1.min(n - 1)), velocity(n - 2, n - 1)) } else { (Vec2::ZERO, Vec2::ZERO) };
