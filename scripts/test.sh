@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: the whole crate (GPU tests on Mesa lavapipe, software Vulkan), then the motion core alone without
-# the `render` feature. Installs the system packages the GPU tests need first, where they are missing.
+# Runs every test: formatting and clippy (warnings are errors), the whole crate (GPU tests on Mesa lavapipe, software
+# Vulkan), then the motion core alone without the `render` feature. Installs the system packages the GPU tests need first, where they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -43,6 +43,13 @@ export FOOTFALL_PYTHON="$PWD/target/py/bin/python"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}"
+
+# Formatting and lints first: they fail in seconds where the tests take minutes.
+if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 2>&1; then
+  rustup component add rustfmt clippy
+fi
+cargo fmt --check
+cargo clippy --all-targets -- -D warnings
 
 cargo test --all-targets
 cargo test --no-default-features --lib --tests
