@@ -32,6 +32,15 @@ pub fn fit_and_measure(
     path: &Path,
     method: Method,
 ) -> Result<(crate::core::plan::Plan, PlanMetrics), Error> {
+    let expected_s = crate::core::fit::estimated_runtime_s(library, path, method);
+    if expected_s > 1.0 {
+        eprintln!(
+            "note: planning {:.0} s of path with {} steps ({}) takes about {expected_s:.0} s",
+            path.duration_s(),
+            library.steps.len(),
+            method.name()
+        );
+    }
     let start = Instant::now();
     let plan = fit(library, path, method)?;
     let runtime_ms = start.elapsed().as_secs_f64() * 1e3;

@@ -251,8 +251,13 @@ impl<'a> Lexer<'a> {
             if tok.eq_ignore_ascii_case(label) {
                 continue;
             }
-            if is_last && tok.len() > label.len() && tok[..label.len()].eq_ignore_ascii_case(label) {
-                glued = Some((&tok[label.len()..], line));
+            // `get`, not slicing: the label's length may fall inside a multi-byte character (found by fuzzing).
+            if is_last
+                && tok.len() > label.len()
+                && let (Some(head), Some(rest)) = (tok.get(..label.len()), tok.get(label.len()..))
+                && head.eq_ignore_ascii_case(label)
+            {
+                glued = Some((rest, line));
                 continue;
             }
             return Err(BvhError::new(path, line, BvhErrorKind::Expected { what, found: tok.into() }));

@@ -167,8 +167,10 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
             // The support foot landed at held.start and lifts at held.end; the step spans the middles of the
             // double supports around the swing, capped where the support foot stands long.
             let first = (held.start + liftoff).div_ceil(2).max(liftoff.saturating_sub(cap)).max(segment.start);
+            // A step ends once its swing foot is down, even where detection lifts the support foot a few frames
+            // before that.
             let end = if held.end < segment.end {
-                (touchdown + held.end).div_ceil(2).min(touchdown + cap)
+                (touchdown + held.end).div_ceil(2).min(touchdown + cap).max(touchdown)
             } else if touchdown + cap <= segment.end {
                 touchdown + cap
             } else {
@@ -178,13 +180,15 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
             candidates.push(Candidate { swing, first, touchdown, end, held, before, after });
         }
     }
-    // A foot that taps twice while the other stays down gives two same-side steps whose stance margins overlap:
-    // split them between the first one's touchdown and the second one's lift-off.
+    // Steps whose stance margins overlap (a foot that taps twice while the other stays down, or a short double
+    // support) are split between the first one's touchdown and the second one's lift-off.
     candidates.sort_by_key(|c| c.first);
     let mut kept: Vec<Candidate> = Vec::with_capacity(candidates.len());
     for mut c in candidates {
         if let Some(prev) = kept.last_mut().filter(|p| c.first < p.end) {
-            let boundary = (prev.touchdown + c.before.end).div_ceil(2);
+            // Never before the first one's touchdown: where contact detection leaves both feet up for a few frames,
+            // the second step starts just after its lift-off instead.
+            let boundary = (prev.touchdown + c.before.end).div_ceil(2).max(prev.touchdown);
             if boundary <= prev.first || boundary >= c.end {
                 out.no_support += 1;
                 continue;

@@ -38,6 +38,22 @@ impl Character {
             let hint = if missing.is_empty() { String::new() } else { format!(" (missing: {})", missing.join(", ")) };
             fail(path, format!("cannot read glTF: {e}{hint}"))
         })?;
+        Self::from_document(path, doc, &buffers, &images)
+    }
+
+    /// Loads a self-contained character (a GLB, or glTF with embedded data) from bytes; `path` labels errors.
+    pub fn from_slice(bytes: &[u8], path: &Path) -> Result<Self, CharacterError> {
+        let (doc, buffers, images) =
+            gltf::import_slice(bytes).map_err(|e| fail(path, format!("cannot read glTF: {e}")))?;
+        Self::from_document(path, doc, &buffers, &images)
+    }
+
+    fn from_document(
+        path: &Path,
+        doc: gltf::Document,
+        buffers: &[gltf::buffer::Data],
+        images: &[gltf::image::Data],
+    ) -> Result<Self, CharacterError> {
         let mut warnings = Vec::new();
         let skin = doc.skins().next().ok_or_else(|| {
             fail(path, "has no skin: footfall needs a rigged character (a skinned mesh with JOINTS_0 and WEIGHTS_0)")

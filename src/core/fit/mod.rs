@@ -98,6 +98,16 @@ impl std::str::FromStr for Method {
     }
 }
 
+/// Roughly how long `method` takes to plan `path` with `library` on one core, s: linear in steps × path seconds,
+/// from the release benchmarks (the whole mirrored library of 590 steps on the 60 s path: 34 ms for `best`).
+pub fn estimated_runtime_s(library: &Library, path: &Path, method: Method) -> f64 {
+    let per_step_second = match method {
+        Method::Greedy => 2.5e-7,
+        Method::Beam | Method::Best => 1.0e-6,
+    };
+    library.steps.len() as f64 * f64::from(path.duration_s()) * per_step_second
+}
+
 /// Checks that `library` can be planned with: steps on both sides.
 pub fn check_library(library: &Library) -> Result<(), FitError> {
     let left = library.count(Side::Left);

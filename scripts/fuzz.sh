@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Runs each fuzz target (fuzz/fuzz_targets/) for SECONDS (default 300) with libFuzzer, seeded from the bundled
+# assets and the malformed corpora; crashes land in fuzz/artifacts/TARGET/. Needs a nightly toolchain and cargo-fuzz
+# (`cargo install cargo-fuzz`). Usage: scripts/fuzz.sh [SECONDS] [TARGET...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-300}"
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(bvh gltf path_json library)
+corpus=target/fuzz-corpus
+mkdir -p "$corpus"/{bvh,gltf,path_json,library}
+# Seeds: libFuzzer keeps the first -max_len bytes of each, so a capture seeds its hierarchy and first frames.
+cp tests/bvh_bad/*.bvh "$corpus/bvh/"
+for d in assets/mocap/*/; do
+  first=$(ls "$d"*.bvh | head -1)
+  head -c 65536 "$first" > "$corpus/bvh/$(basename "$d").bvh"
+done
+cp assets/characters/CesiumMan.glb "$corpus/gltf/"
+cp tests/gltf_bad/* "$corpus/gltf/" 2>/dev/null || true
+cp assets/paths/*.json "$corpus/path_json/"
+cp tests/paths_bad/* "$corpus/path_json/" 2>/dev/null || true
+if [ ! -f "$corpus/library/bandai-one.fflib" ]; then
+  cargo run --release --quiet -- extract assets/mocap/bandai/dataset-2_walk-turn-right_normal_001.bvh \
+    --out "$corpus/library/bandai-one.fflib" >/dev/null
+fi
+declare -A max_len=([bvh]=65536 [gltf]=700000 [path_json]=8192 [library]=262144)
+for t in "${targets[@]}"; do
+  echo "== $t for ${seconds}s"
+  (cd fuzz && cargo +nightly fuzz run "$t" "../$corpus/$t" -- -max_total_time="$seconds" -max_len="${max_len[$t]}" \
+    -print_final_stats=1 2>&1 | tail -20) || echo "== $t: stopped on a finding, see fuzz/artifacts/$t/"
+done
