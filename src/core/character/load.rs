@@ -121,14 +121,14 @@ impl Character {
                 format!("skin has {} joints but {} inverse bind matrices", joints.len(), inverse_bind.len()),
             ));
         }
-        let meshes = load_meshes(path, &doc, &buffers, &images, skin.index(), joints.len(), &mut warnings)?;
+        let meshes = load_meshes(path, &doc, buffers, images, skin.index(), joints.len(), &mut warnings)?;
         if meshes.is_empty() {
             return Err(fail(path, "no mesh uses its skin with JOINTS_0 and WEIGHTS_0; expected a skinned mesh"));
         }
         let animations: Vec<Animation> = doc
             .animations()
             .enumerate()
-            .map(|(k, a)| load_animation(&a, k, &buffers, &new_index, &mut warnings))
+            .map(|(k, a)| load_animation(&a, k, buffers, &new_index, &mut warnings))
             .collect();
         let animations = merge_split_animations(animations);
         Ok(Self { path: path.into(), nodes, joints, inverse_bind, meshes, animations, warnings, gltf_order: order })
