@@ -26,12 +26,8 @@ pub struct Row {
     pub figure: Option<PathBuf>,
 }
 
-/// Fits `library` to `path` with `method`, timing the planner, with lag warnings filled in.
-pub fn fit_and_measure(
-    library: &Library,
-    path: &Path,
-    method: Method,
-) -> Result<(crate::core::plan::Plan, PlanMetrics), Error> {
+/// Says on stderr, before planning, when planning will take more than a second.
+pub fn warn_if_slow(library: &Library, path: &Path, method: Method) {
     let expected_s = crate::core::fit::estimated_runtime_s(library, path, method);
     if expected_s > 1.0 {
         eprintln!(
@@ -41,6 +37,15 @@ pub fn fit_and_measure(
             method.name()
         );
     }
+}
+
+/// Fits `library` to `path` with `method`, timing the planner, with lag warnings filled in.
+pub fn fit_and_measure(
+    library: &Library,
+    path: &Path,
+    method: Method,
+) -> Result<(crate::core::plan::Plan, PlanMetrics), Error> {
+    warn_if_slow(library, path, method);
     let start = Instant::now();
     let plan = fit(library, path, method)?;
     let runtime_ms = start.elapsed().as_secs_f64() * 1e3;

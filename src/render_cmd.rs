@@ -143,6 +143,7 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
     let path = PathFile::resolve(&args.path)?;
     let (library, notes) = prepare_library(library(&args.library)?, args.method);
     notes.iter().for_each(|n| eprintln!("note: {n}"));
+    footfall::experiment::warn_if_slow(&library, &path, args.method);
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
     let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
     let map = character_map(&character, args.bone_map.as_deref())?;
@@ -251,6 +252,7 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
     let path = PathFile::resolve(&args.path)?;
     let (library, notes) = prepare_library(library(&args.library)?, args.method);
     notes.iter().for_each(|n| eprintln!("note: {n}"));
+    footfall::experiment::warn_if_slow(&library, &path, args.method);
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
     let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
     for w in &character.warnings {
