@@ -91,6 +91,10 @@ pub struct Viewer {
     refocus: bool,
     path_file: String,
     method: Method,
+    /// Footprint under the cursor, or the last one clicked (an index into `Plan::footprints`).
+    hovered: Option<usize>,
+    /// Time and place of the last click on a footprint, for double clicks.
+    last_click: Option<(f64, Vec2)>,
 }
 
 fn refit(inputs: &ViewerInputs, state: &AppState, method: Method) -> Receiver<Result<Fitted, String>> {
@@ -145,6 +149,8 @@ impl Viewer {
             refocus: false,
             path_file: "out/path.json".into(),
             method: Method::default(),
+            hovered: None,
+            last_click: None,
         }
     }
 
@@ -352,7 +358,7 @@ impl Viewer {
             ui.separator();
             if let Some(f) = &self.fitted {
                 let (p, w) = (&f.plan_metrics, &f.walk_metrics);
-                ui.label(format!("greedy: {} steps, planned in {:.1} ms", p.steps, p.runtime_ms));
+                ui.label(format!("{}: {} steps, planned in {:.1} ms", p.method, p.steps, p.runtime_ms));
                 ui.label(format!("path error {:.2} m mean, {:.2} m max", p.mean_path_error_m, p.max_path_error_m));
                 ui.label(format!(
                     "heading error {:.0}°, reached {:.0}%",
@@ -364,10 +370,80 @@ impl Viewer {
                     ui.colored_label(egui::Color32::from_rgb(190, 110, 20), warning);
                 }
             }
-            if ui.button("screenshot (out/view.png)").clicked() {
-                self.screenshot_wanted = Some("out/view.png".into());
+            if let (Some(f), Some(k)) = (&self.fitted, self.hovered) {
+                ui.separator();
+                for line in AppState::footprint_info(&f.plan, k) {
+                    ui.label(line);
+                }
+                ui.label("double-click a footprint to orbit around it");
             }
+            ui.separator();
+            ui.horizontal(|ui| {
+                if ui.button("screenshot (out/view.png)").clicked() {
+                    self.screenshot_wanted = Some("out/view.png".into());
+                }
+            });
+            ui.horizontal(|ui| {
+                if ui.button("export GLB (out/walk.glb)").clicked() {
+                    self.export(false);
+                }
+                if ui.button("BVH (out/walk.bvh)").clicked() {
+                    self.export(true);
+                }
+            });
+            egui::CollapsingHeader::new("bone map").show(ui, |ui| {
+                let nodes = &self.inputs.character.nodes;
+                for role in crate::core::retarget::Role::ALL {
+                    match self.inputs.map.get(role).and_then(|j| nodes.get(j)) {
+                        Some(node) => ui.label(format!("{role:?}: {}", node.name)),
+                        None => ui.colored_label(egui::Color32::from_rgb(190, 110, 20), format!("{role:?}: unmapped")),
+                    };
+                }
+            });
         });
+    }
+
+    /// Writes the current walk as GLB on the character, or as BVH on the captures' skeleton, under `out/`.
+    fn export(&mut self, bvh: bool) {
+        let Some(f) = &self.fitted else {
+            self.error = Some("nothing to export yet: draw a path first".into());
+            return;
+        };
+        let result = if bvh {
+            let file = std::path::Path::new("out/walk.bvh");
+            crate::core::export::stitch_skeleton(&self.inputs.library, &f.plan, 60.0, 0.25)
+                .and_then(|w| crate::core::export::write_bvh(&w, file))
+                .map(|()| file)
+        } else {
+            let file = std::path::Path::new("out/walk.glb");
+            crate::core::export::write_glb(&self.inputs.character, &f.walk, file).map(|()| file)
+        };
+        match result {
+            Ok(file) => {
+                self.status = format!("walk written to {}", file.display());
+                self.error = None;
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// A click on a footprint shows its step; a second one within 0.4 s orbits the camera around it.
+    fn click_footprint(&mut self, k: usize, now: f64) {
+        let Some(print) = self.fitted.as_ref().and_then(|f| f.plan.footprints().get(k).copied()) else { return };
+        let double = self.last_click.is_some_and(|(t, at)| now - t < 0.4 && at.distance(self.cursor) < 8.0);
+        self.hovered = Some(k);
+        if double {
+            self.camera.target = Vec3::new(print.position.x, 0.0, print.position.y);
+            self.follow = false;
+            self.last_click = None;
+        } else {
+            self.last_click = Some((now, self.cursor));
+        }
+    }
+
+    fn footprint_at(&self, cursor: Vec2) -> Option<usize> {
+        let (f, g) = (self.fitted.as_ref()?, self.ground_at(cursor)?);
+        AppState::pick_footprint(&f.plan, g, 0.12)
     }
 
     fn handle_mouse(&mut self, event: &WindowEvent) {
@@ -377,6 +453,9 @@ impl Viewer {
                 let p = Vec2::new(position.x as f32, position.y as f32);
                 let delta = p - self.cursor;
                 self.cursor = p;
+                if let Some(k) = self.footprint_at(p) {
+                    self.hovered = Some(k);
+                }
                 if let Some(i) = self.dragging_point {
                     if let Some(g) = self.ground_at(p) {
                         self.state.drag_to(i, g, now);
@@ -420,7 +499,14 @@ impl Viewer {
                     && !self.drag_moved
                     && let Some(g) = ground
                 {
-                    if self.ctrl { self.state.insert_point(g, now) } else { self.state.add_point(g, now) }
+                    // A click on a footprint is about that step; anywhere else on the ground it adds a point.
+                    if let Some(k) = self.footprint_at(self.cursor) {
+                        self.click_footprint(k, now);
+                    } else if self.ctrl {
+                        self.state.insert_point(g, now)
+                    } else {
+                        self.state.add_point(g, now)
+                    }
                 }
             }
             WindowEvent::MouseWheel { delta, .. } => {
