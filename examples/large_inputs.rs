@@ -1,5 +1,5 @@
-//! Large and odd inputs, measured: a BVH of about 200 MB built from a bundled capture, a 10-minute path, and a
-//! library of 10 000 steps (the bundled steps, mirrored and repeated). Prints time and peak memory of each.
+//! Large and odd inputs, measured: a BVH of about 200 MB built from a bundled capture, 2 000 files in one library,
+//! a 10-minute path, and a library of 10 000 steps (the bundled steps, mirrored and repeated). Prints time and peak memory of each.
 //!
 //! `cargo run --release --example large_inputs [-- MEGABYTES]`
 
@@ -65,6 +65,25 @@ fn main() -> anyhow::Result<()> {
         drop(bvh);
         std::fs::remove_file(&file)?;
     }
+
+    // Thousands of files in one build: one Bandai take copied 2 000 times.
+    let many = dir.path().join("many");
+    std::fs::create_dir_all(&many)?;
+    let take = root.join("assets/mocap/bandai/dataset-2_walk-turn-right_normal_001.bvh");
+    for k in 0..2000 {
+        std::fs::copy(&take, many.join(format!("take-{k:04}.bvh")))?;
+    }
+    let started = Instant::now();
+    let (lib, _) = Library::build(&[many.clone()], &BuildOptions::default(), &|_| {})?;
+    println!(
+        "library of 2000 files ({:.0} MiB): {} steps in {:.2} s; peak memory {:.0} MiB",
+        2000.0 * std::fs::metadata(&take)?.len() as f64 / (1 << 20) as f64,
+        lib.steps.len(),
+        started.elapsed().as_secs_f64(),
+        peak_mib()
+    );
+    drop(lib);
+    std::fs::remove_dir_all(&many)?;
 
     let (captured, _) = Library::build(&[root.join("assets/mocap")], &BuildOptions::default(), &|_| {})?;
     let (mirrored, _) = captured.with_mirrored();

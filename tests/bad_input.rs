@@ -121,3 +121,24 @@ fn a_failed_save_leaves_no_file_behind() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(std::fs::read(&existing).unwrap(), b"keep me");
 }
+
+#[test]
+fn streamed_and_whole_file_reads_agree_on_every_file() {
+    // `Bvh::from_path` streams the frames; `parse_bytes` parses the text at once. Same clip, or the same error.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(root.join("tests/bvh_bad"))
+        .expect("corpus")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "bvh"))
+        .collect();
+    files.push(root.join("assets/mocap/cmu-131/131_01.bvh"));
+    files.push(root.join("assets/mocap/bandai/dataset-2_walk-turn-right_normal_001.bvh"));
+    assert!(files.len() > 20);
+    for file in files {
+        let bytes = std::fs::read(&file).expect("readable");
+        let whole = footfall::core::bvh::Bvh::parse_bytes(&bytes, &file);
+        let streamed = footfall::core::bvh::Bvh::from_path(&file);
+        assert_eq!(streamed, whole, "{}", file.display());
+    }
+}

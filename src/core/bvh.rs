@@ -90,14 +90,56 @@ impl Bvh {
         &self.values[frame * self.channel_count..(frame + 1) * self.channel_count]
     }
 
-    /// Reads and parses a file.
+    /// Reads and parses a file, streaming its frames: the header (up to the line with `Frame Time:`) is read whole,
+    /// then each frame line is parsed into the numbers as it is read, so memory is the numbers (4 bytes each) plus
+    /// one line, not the file's text. A header that does not end where expected is parsed from the whole file, which
+    /// gives the same result or error as [`Self::parse_bytes`].
     pub fn from_path(path: &Path) -> Result<Self, BvhError> {
-        let bytes = std::fs::read(path).map_err(|e| BvhError {
-            path: path.to_path_buf(),
-            line: 0,
-            kind: BvhErrorKind::Io(e.to_string()),
-        })?;
-        Self::parse_bytes(&bytes, path)
+        use std::io::BufRead;
+        let io =
+            |e: std::io::Error| BvhError { path: path.to_path_buf(), line: 0, kind: BvhErrorKind::Io(e.to_string()) };
+        let size = std::fs::metadata(path).map_err(io)?.len() as usize;
+        let mut reader = std::io::BufReader::with_capacity(1 << 16, std::fs::File::open(path).map_err(io)?);
+        let (mut header, mut line) = (Vec::new(), Vec::new());
+        let mut motion = false;
+        let mut header_lines = 0;
+        loop {
+            line.clear();
+            if reader.read_until(b'\n', &mut line).map_err(io)? == 0 {
+                // No frame time line: the whole file is the header; parse it as such for the right error.
+                return Self::parse_bytes(&header, path);
+            }
+            header.extend_from_slice(&line);
+            header_lines += 1;
+            let upper = line.to_ascii_uppercase();
+            motion |= upper.windows(6).any(|w| w == b"MOTION");
+            if motion && upper.windows(5).any(|w| w == b"TIME:") {
+                break;
+            }
+        }
+        let whole = |mut header: Vec<u8>, mut reader: std::io::BufReader<std::fs::File>| {
+            reader.read_to_end(&mut header).map_err(io)?;
+            Self::parse_bytes(&header, path)
+        };
+        use std::io::Read;
+        let Ok(text) = std::str::from_utf8(&header) else { return whole(header, reader) };
+        let Ok(head) = parse_header(text, path) else { return whole(header, reader) };
+        if !head.rest_is_blank {
+            return whole(header, reader);
+        }
+        let mut frames = FrameReader::new(head.channel_count, head.frames, head.frames_line, head.time_line, size);
+        let mut number = header_lines;
+        loop {
+            line.clear();
+            if reader.read_until(b'\n', &mut line).map_err(io)? == 0 {
+                break;
+            }
+            number += 1;
+            let text = std::str::from_utf8(&line).map_err(|_| BvhError::new(path, number, BvhErrorKind::NotUtf8))?;
+            frames.line(text, number, path)?;
+        }
+        let values = frames.finish(path)?;
+        Ok(Self { joints: head.joints, frame_time_s: head.frame_time_s, channel_count: head.channel_count, values })
     }
 
     /// Parses file contents; `path` only labels errors.
@@ -114,38 +156,75 @@ impl Bvh {
 
     /// Parses file text; `path` only labels errors.
     pub fn parse_str(text: &str, path: &Path) -> Result<Self, BvhError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lexer = Lexer::new(text);
-        let err = |line: usize, kind: BvhErrorKind| BvhError::new(path, line, kind);
-
-        match lexer.next() {
-            Some((tok, _)) if tok.eq_ignore_ascii_case("HIERARCHY") => {}
-            Some((tok, line)) => {
-                return Err(err(line, BvhErrorKind::Expected { what: "HIERARCHY", found: tok.into() }));
-            }
-            None => return Err(err(1, BvhErrorKind::Empty)),
+        let head = parse_header(text, path)?;
+        let mut lexer = head.lexer;
+        let rest = lexer.rest_of_line();
+        if !rest.is_empty() {
+            return Err(BvhError::new(
+                path,
+                lexer.last_line(),
+                BvhErrorKind::Expected { what: "end of line after Frame Time", found: rest.into() },
+            ));
         }
-
-        let joints = parse_hierarchy(&mut lexer, path)?;
-        let channel_count = joints.iter().map(|j| j.channels.len()).sum();
-
-        let (frames, frames_line) = lexer.expect_labelled_number(path, &["Frames:"], "Frames: <count>")?;
-        if !(frames.is_finite() && frames.fract() == 0.0 && frames >= 0.0) {
-            return Err(err(frames_line, BvhErrorKind::BadFrameCount(frames.to_string())));
+        lexer.next_line();
+        let remaining = lexer.text.len() - lexer.pos;
+        let mut frames = FrameReader::new(head.channel_count, head.frames, head.frames_line, head.time_line, remaining);
+        while let Some((line_text, line)) = lexer.next_line() {
+            frames.line(line_text, line, path)?;
         }
-        if frames == 0.0 {
-            return Err(err(frames_line, BvhErrorKind::NoFrames));
-        }
-        let frames = frames as usize;
-        let (frame_time_s, time_line) =
-            lexer.expect_labelled_number(path, &["Frame", "Time:"], "Frame Time: <seconds>")?;
-        if !(frame_time_s.is_finite() && frame_time_s > 0.0) {
-            return Err(err(time_line, BvhErrorKind::BadFrameTime(frame_time_s.to_string())));
-        }
-
-        let values = parse_motion(&mut lexer, path, channel_count, frames, frames_line)?;
-        Ok(Self { joints, frame_time_s, channel_count, values })
+        let values = frames.finish(path)?;
+        Ok(Self { joints: head.joints, frame_time_s: head.frame_time_s, channel_count: head.channel_count, values })
     }
+}
+
+/// What comes before the frames.
+struct Header<'a> {
+    joints: Vec<BvhJoint>,
+    channel_count: usize,
+    frames: usize,
+    frames_line: usize,
+    frame_time_s: f64,
+    /// Line of the frame time, where a file without frames ends.
+    time_line: usize,
+    /// True if nothing but whitespace follows the frame time.
+    rest_is_blank: bool,
+    /// Positioned just after the frame time.
+    lexer: Lexer<'a>,
+}
+
+/// Parses the hierarchy, `Frames:` and `Frame Time:`.
+fn parse_header<'a>(text: &'a str, path: &Path) -> Result<Header<'a>, BvhError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lexer = Lexer::new(text);
+    let err = |line: usize, kind: BvhErrorKind| BvhError::new(path, line, kind);
+
+    match lexer.next() {
+        Some((tok, _)) if tok.eq_ignore_ascii_case("HIERARCHY") => {}
+        Some((tok, line)) => {
+            return Err(err(line, BvhErrorKind::Expected { what: "HIERARCHY", found: tok.into() }));
+        }
+        None => return Err(err(1, BvhErrorKind::Empty)),
+    }
+
+    let joints = parse_hierarchy(&mut lexer, path)?;
+    let channel_count = joints.iter().map(|j| j.channels.len()).sum();
+
+    let (frames, frames_line) = lexer.expect_labelled_number(path, &["Frames:"], "Frames: <count>")?;
+    if !(frames.is_finite() && frames.fract() == 0.0 && frames >= 0.0) {
+        return Err(err(frames_line, BvhErrorKind::BadFrameCount(frames.to_string())));
+    }
+    if frames == 0.0 {
+        return Err(err(frames_line, BvhErrorKind::NoFrames));
+    }
+    let frames = frames as usize;
+    let (frame_time_s, time_line) = lexer.expect_labelled_number(path, &["Frame", "Time:"], "Frame Time: <seconds>")?;
+    if !(frame_time_s.is_finite() && frame_time_s > 0.0) {
+        return Err(err(time_line, BvhErrorKind::BadFrameTime(frame_time_s.to_string())));
+    }
+
+    let time_line = lexer.last_line();
+    let rest_is_blank = text[lexer.pos..].trim().is_empty();
+    Ok(Header { joints, channel_count, frames, frames_line, frame_time_s, time_line, rest_is_blank, lexer })
 }
 
 /// Walks `text` token by token, counting lines, without allocating.
@@ -414,63 +493,61 @@ fn parse_hierarchy(lexer: &mut Lexer<'_>, path: &Path) -> Result<Vec<BvhJoint>, 
     }
 }
 
-fn parse_motion(
-    lexer: &mut Lexer<'_>,
-    path: &Path,
+/// Frame lines into numbers, one line at a time, checking each against the header.
+struct FrameReader {
+    values: Vec<f32>,
     channel_count: usize,
     frames: usize,
     frames_line: usize,
-) -> Result<Vec<f32>, BvhError> {
-    // The rest of the "Frame Time:" line must be empty.
-    let rest = lexer.rest_of_line();
-    if !rest.is_empty() {
-        return Err(BvhError::new(
-            path,
-            lexer.last_line(),
-            BvhErrorKind::Expected { what: "end of line after Frame Time", found: rest.into() },
-        ));
+    seen: usize,
+    /// Line of the last non-empty line, where "file ends too early" points.
+    last_content_line: usize,
+}
+
+impl FrameReader {
+    /// `remaining` is the bytes left after the header: a header can announce any count, so no more is reserved
+    /// than that text could hold.
+    fn new(channel_count: usize, frames: usize, frames_line: usize, time_line: usize, remaining: usize) -> Self {
+        let values = Vec::with_capacity(frames.saturating_mul(channel_count).min(remaining / 2 + 1));
+        Self { values, channel_count, frames, frames_line, seen: 0, last_content_line: time_line }
     }
-    lexer.next_line();
-    // A header can announce any count; reserve no more than the remaining text could hold.
-    let remaining = lexer.text.len() - lexer.pos;
-    let mut values = Vec::with_capacity(frames.saturating_mul(channel_count).min(remaining / 2 + 1));
-    let mut seen = 0usize;
-    while let Some((line_text, line)) = lexer.next_line() {
-        let line_text = line_text.trim();
-        if line_text.is_empty() {
-            continue;
+
+    fn line(&mut self, text: &str, line: usize, path: &Path) -> Result<(), BvhError> {
+        let text = text.trim();
+        if text.is_empty() {
+            return Ok(());
         }
-        lexer.last_content_line = line;
-        if seen == frames {
-            return Err(BvhError::new(path, line, BvhErrorKind::ExtraFrames { announced: frames, frames_line }));
+        self.last_content_line = line;
+        if self.seen == self.frames {
+            let kind = BvhErrorKind::ExtraFrames { announced: self.frames, frames_line: self.frames_line };
+            return Err(BvhError::new(path, line, kind));
         }
-        let before = values.len();
-        for tok in line_text.split_ascii_whitespace() {
+        let before = self.values.len();
+        for tok in text.split_ascii_whitespace() {
             let v = match tok.parse::<f32>() {
                 Ok(v) if v.is_finite() => v,
                 Ok(_) => return Err(BvhError::new(path, line, BvhErrorKind::NotFinite(tok.into()))),
                 Err(_) => return Err(BvhError::new(path, line, BvhErrorKind::NotANumber(tok.into()))),
             };
-            values.push(v);
+            self.values.push(v);
         }
-        let found = values.len() - before;
-        if found != channel_count {
-            return Err(BvhError::new(
-                path,
-                line,
-                BvhErrorKind::FrameWidth { frame: seen, found, expected: channel_count },
-            ));
+        let found = self.values.len() - before;
+        if found != self.channel_count {
+            let kind = BvhErrorKind::FrameWidth { frame: self.seen, found, expected: self.channel_count };
+            return Err(BvhError::new(path, line, kind));
         }
-        seen += 1;
+        self.seen += 1;
+        Ok(())
     }
-    if seen < frames {
-        return Err(BvhError::new(
-            path,
-            lexer.last_line(),
-            BvhErrorKind::MissingFrames { found: seen, announced: frames, frames_line },
-        ));
+
+    fn finish(self, path: &Path) -> Result<Vec<f32>, BvhError> {
+        if self.seen < self.frames {
+            let kind =
+                BvhErrorKind::MissingFrames { found: self.seen, announced: self.frames, frames_line: self.frames_line };
+            return Err(BvhError::new(path, self.last_content_line, kind));
+        }
+        Ok(self.values)
     }
-    Ok(values)
 }
 
 /// A BVH file could not be read; names the file and line.

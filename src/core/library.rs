@@ -221,6 +221,20 @@ impl Library {
 
     /// Checks cross-references so a damaged file cannot cause out-of-range indexing later.
     fn validate(&self, path: &Path) -> Result<(), Error> {
+        for (i, source) in self.sources.iter().enumerate() {
+            let k = &source.skeleton;
+            let n = k.names.len();
+            let feet = &source.feet;
+            let joints_ok = k.parents.len() == n
+                && k.rest_translations.len() == n
+                && k.end_sites.len() == n
+                && k.parents.iter().enumerate().all(|(j, p)| p.is_none_or(|p| p < j))
+                && feet.pelvis < n
+                && feet.feet.iter().all(|f| f.ankle < n && f.hip < n && f.toe.is_none_or(|t| t < n));
+            if !joints_ok {
+                return Err(Error::input(path, format!("source {i} has an inconsistent skeleton")));
+            }
+        }
         for (i, s) in self.steps.iter().enumerate() {
             let Some(source) = self.sources.get(s.source) else {
                 return Err(Error::input(
@@ -230,7 +244,11 @@ impl Library {
             };
             let n = s.end_frame.saturating_sub(s.first_frame);
             let joints = source.skeleton.joint_count();
+            // Found by fuzzing: a touchdown outside the step underflowed the landing time.
             if n == 0
+                || s.touchdown_frame <= s.first_frame
+                || s.touchdown_frame > s.end_frame
+                || !(s.frame_time_s.is_finite() && s.frame_time_s > 0.0)
                 || s.root.len() != n
                 || s.root_height_m.len() != n
                 || s.root_heading.len() != n

@@ -88,7 +88,7 @@ impl PlannedStep {
     ) -> Self {
         let step = &library.steps[index];
         let dt = step.frame_time_s * adapt.time_scale;
-        let touchdown_s = start_s + (step.touchdown_frame - step.first_frame) as f32 * dt;
+        let touchdown_s = start_s + step.touchdown_frame.saturating_sub(step.first_frame) as f32 * dt;
         let weight = |k: usize| Adaptation::weight(step, k as f32);
         let support = WorldFootprint {
             side: step.support(),

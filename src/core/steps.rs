@@ -89,7 +89,7 @@ impl Step {
 
     /// Number of frames.
     pub fn frame_count(&self) -> usize {
-        self.end_frame - self.first_frame
+        self.end_frame.saturating_sub(self.first_frame)
     }
 
     /// Duration, s.

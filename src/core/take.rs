@@ -74,8 +74,14 @@ pub struct Take {
 impl Take {
     /// Reads a file.
     pub fn load(path: &Path, options: &LoadOptions) -> Result<Self, Error> {
-        let bytes = std::fs::read(path).map_err(|e| Error::read(path, &e))?;
-        Self::from_bytes(&bytes, path, options)
+        // Streamed: memory for the frames' numbers, not the file's text.
+        let bvh = Bvh::from_path(path).map_err(|e| match e.kind {
+            crate::core::bvh::BvhErrorKind::Io(message) => {
+                Error::Io { path: path.into(), message: format!("cannot read: {message}"), is_input: true }
+            }
+            _ => e.into(),
+        })?;
+        Self::from_bvh(&bvh, path, options)
     }
 
     /// Reads file contents; `path` labels errors and the result.

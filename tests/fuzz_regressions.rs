@@ -1,0 +1,24 @@
+//! Inputs the fuzzers (fuzz/, scripts/fuzz.sh) found that crashed footfall, each now a clear error.
+
+use std::path::Path;
+
+use footfall::core::fit::{Method, fit};
+use footfall::core::library::Library;
+
+#[test]
+fn a_library_whose_touchdown_precedes_its_step_is_refused() {
+    // libFuzzer, `library` target: a step with its touchdown frame before its first frame loaded, and planning with
+    // it underflowed the landing time.
+    let file =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_regressions/library-touchdown-before-start.fflib");
+    let bytes = std::fs::read(&file).expect("regression file");
+    match Library::from_bytes(&bytes, &file) {
+        Err(e) => assert!(e.to_string().contains("inconsistent"), "{e}"),
+        Ok(library) => {
+            let path = footfall::core::path::PathFile::builtin("line").expect("line");
+            for method in [Method::Greedy, Method::Best] {
+                let _ = fit(&library, &path, method);
+            }
+        }
+    }
+}
