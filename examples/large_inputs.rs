@@ -74,7 +74,7 @@ fn main() -> anyhow::Result<()> {
         std::fs::copy(&take, many.join(format!("take-{k:04}.bvh")))?;
     }
     let started = Instant::now();
-    let (lib, _) = Library::build(&[many.clone()], &BuildOptions::default(), &|_| {})?;
+    let (lib, _) = Library::build(std::slice::from_ref(&many), &BuildOptions::default(), &|_| {})?;
     println!(
         "library of 2000 files ({:.0} MiB): {} steps in {:.2} s; peak memory {:.0} MiB",
         2000.0 * std::fs::metadata(&take)?.len() as f64 / (1 << 20) as f64,

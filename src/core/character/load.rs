@@ -30,10 +30,21 @@ fn rgba8(image: &gltf::image::Data) -> Option<TextureData> {
     (rgba8.len() == n * 4).then_some(TextureData { width: image.width, height: image.height, rgba8 })
 }
 
+/// Runs the gltf crate's import, turning a panic inside it into an error: fuzzing found malformed files on which
+/// its validation indexes out of bounds (gltf-json 1.4.1, mesh.rs). The panic message is kept off stderr so the
+/// user sees one line.
+fn without_panics<T>(path: &Path, import: impl FnOnce() -> T + std::panic::UnwindSafe) -> Result<T, CharacterError> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(import);
+    std::panic::set_hook(hook);
+    result.map_err(|_| fail(path, "is malformed (the glTF reader gave up on it); expected a valid glTF 2.0 file"))
+}
+
 impl Character {
     /// Loads a rigged character: its first skin, every primitive skinned by it, materials and animations.
     pub fn load(path: &Path) -> Result<Self, CharacterError> {
-        let (doc, buffers, images) = gltf::import(path).map_err(|e| {
+        let (doc, buffers, images) = without_panics(path, || gltf::import(path))?.map_err(|e| {
             let missing = missing_files(path);
             let hint = if missing.is_empty() { String::new() } else { format!(" (missing: {})", missing.join(", ")) };
             fail(path, format!("cannot read glTF: {e}{hint}"))
@@ -43,8 +54,8 @@ impl Character {
 
     /// Loads a self-contained character (a GLB, or glTF with embedded data) from bytes; `path` labels errors.
     pub fn from_slice(bytes: &[u8], path: &Path) -> Result<Self, CharacterError> {
-        let (doc, buffers, images) =
-            gltf::import_slice(bytes).map_err(|e| fail(path, format!("cannot read glTF: {e}")))?;
+        let (doc, buffers, images) = without_panics(path, || gltf::import_slice(bytes))?
+            .map_err(|e| fail(path, format!("cannot read glTF: {e}")))?;
         Self::from_document(path, doc, &buffers, &images)
     }
 

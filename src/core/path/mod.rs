@@ -18,6 +18,11 @@ use serde::{Deserialize, Serialize};
 
 use spline::{Segment, hermite, monotone_slopes};
 
+/// Farthest a control point may be from the origin, m: a day's walk, and far inside f32's exact range.
+pub const MAX_REACH_M: f32 = 100_000.0;
+/// Longest a path may last, s: planners tabulate it at 240 Hz (3 hours is 2.6 M samples, 41 MB).
+pub const MAX_DURATION_S: f32 = 3.0 * 3600.0;
+
 /// Samples per segment in the arc-length table; chord error at 64 is far below a millimetre for walking paths.
 const ARC_SAMPLES: usize = 64;
 
@@ -73,6 +78,23 @@ pub enum PathError {
         /// The previous point's time.
         previous_s: f32,
     },
+    /// A point too far away or a time too large for a walk (found by fuzzing: huge values overflowed the arc length).
+    #[error(
+        "control point {index} at ({x}, {z}) and {time_s} s is out of range: a walking path stays within {} km of \
+         the origin and {} hours from the start",
+        MAX_REACH_M / 1000.0,
+        MAX_DURATION_S / 3600.0
+    )]
+    OutOfRange {
+        /// Index of the point.
+        index: usize,
+        /// Its x.
+        x: f32,
+        /// Its z.
+        z: f32,
+        /// Its time.
+        time_s: f32,
+    },
     /// Two consecutive points at the same place.
     #[error(
         "control points {} and {index} are both at ({x}, {z}); consecutive points must differ (to walk slower, \
@@ -113,6 +135,9 @@ impl Path {
             let (x, z, time_s) = (p.position.x, p.position.y, p.time_s);
             if !(x.is_finite() && z.is_finite() && time_s.is_finite()) {
                 return Err(PathError::NotFinite { index, x, z, time_s });
+            }
+            if x.abs() > MAX_REACH_M || z.abs() > MAX_REACH_M || (time_s - points[0].time_s).abs() > MAX_DURATION_S {
+                return Err(PathError::OutOfRange { index, x, z, time_s });
             }
             if index > 0 {
                 let previous = points[index - 1];
