@@ -5,12 +5,12 @@
 use std::path::{Path as FsPath, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::core::character::{Character, Node, Transform};
+use footfall::core::character::Character;
 use footfall::core::fit::{Method, fit, prepare_library};
 use footfall::core::library::{BuildOptions, Library};
 use footfall::core::path::{ControlPoint, Path};
 use footfall::core::retarget::{BoneMap, Joints, Retargeter, Role};
-use glam::{Mat4, Vec2};
+use glam::Vec2;
 use proptest::prelude::*;
 
 /// Bandai and subject 131 with their mirror images: two skeletons, walks, turns, starts and stops.
@@ -82,23 +82,7 @@ proptest! {
         let step = &lib.steps[step % lib.steps.len()];
         let source = &lib.sources[step.source];
         let skeleton = &source.skeleton;
-        let nodes: Vec<Node> = (0..skeleton.joint_count())
-            .map(|j| Node {
-                name: skeleton.names[j].clone(),
-                parent: skeleton.parents[j],
-                rest: Transform { translation: skeleton.rest_translations[j], ..Transform::IDENTITY },
-            })
-            .collect();
-        let character = Character {
-            path: PathBuf::from("skeleton"),
-            nodes,
-            joints: (0..skeleton.joint_count()).collect(),
-            inverse_bind: vec![Mat4::IDENTITY; skeleton.joint_count()],
-            meshes: Vec::new(),
-            animations: Vec::new(),
-            warnings: Vec::new(),
-            gltf_order: (0..skeleton.joint_count()).collect(),
-        };
+        let character = Character::from_skeleton(skeleton, "skeleton");
         let map = BoneMap::find(&Joints { names: &skeleton.names, parents: &skeleton.parents });
         let retargeter = Retargeter::new(skeleton, &map, &character, &map, 0.0).expect("retargets");
         let frame = ((step.frame_count() - 1) as f32 * phase) as usize;

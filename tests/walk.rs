@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::core::character::{Character, Node, Transform};
+use footfall::core::character::Character;
 use footfall::core::export::write_glb;
 use footfall::core::fit::{Method, fit};
 use footfall::core::library::{BuildOptions, Library};
@@ -45,23 +45,7 @@ fn a_skeleton_retargeted_onto_itself_keeps_its_joints_within_a_millimetre() {
     let lib = library();
     let source = lib.sources.iter().position(|s| s.dataset == "cmu-131").expect("cmu-131");
     let skeleton = &lib.sources[source].skeleton;
-    let nodes: Vec<Node> = (0..skeleton.joint_count())
-        .map(|j| Node {
-            name: skeleton.names[j].clone(),
-            parent: skeleton.parents[j],
-            rest: Transform { translation: skeleton.rest_translations[j], ..Transform::IDENTITY },
-        })
-        .collect();
-    let character = Character {
-        path: PathBuf::from("cmu-131 skeleton"),
-        nodes,
-        joints: (0..skeleton.joint_count()).collect(),
-        inverse_bind: vec![Mat4::IDENTITY; skeleton.joint_count()],
-        meshes: Vec::new(),
-        animations: Vec::new(),
-        warnings: Vec::new(),
-        gltf_order: (0..skeleton.joint_count()).collect(),
-    };
+    let character = Character::from_skeleton(skeleton, "skeleton");
     let map = BoneMap::find(&Joints { names: &skeleton.names, parents: &skeleton.parents });
     let retargeter = Retargeter::new(skeleton, &map, &character, &map, 0.0).expect("retargets");
     let mut worst = 0.0f32;

@@ -76,6 +76,31 @@ pub struct Character {
 }
 
 impl Character {
+    /// A capture's skeleton as a character with no mesh: same names and bone lengths, its zero pose as the bind
+    /// pose. Retargeting a capture onto it must give the capture back (the identity test of retargeting).
+    pub fn from_skeleton(skeleton: &super::skeleton::Skeleton, label: &str) -> Self {
+        let n = skeleton.joint_count();
+        let nodes = (0..n)
+            .map(|j| Node {
+                name: skeleton.names[j].clone(),
+                parent: skeleton.parents[j],
+                rest: Transform { translation: skeleton.rest_translations[j], ..Transform::IDENTITY },
+            })
+            .collect();
+        Self {
+            path: PathBuf::from(label),
+            nodes,
+            joints: (0..n).collect(),
+            inverse_bind: vec![Mat4::IDENTITY; n],
+            meshes: Vec::new(),
+            animations: Vec::new(),
+            warnings: Vec::new(),
+            gltf_order: (0..n).collect(),
+        }
+    }
+}
+
+impl Character {
     /// Every node at its rest transform.
     pub fn rest_pose(&self) -> Vec<Transform> {
         self.nodes.iter().map(|n| n.rest).collect()
