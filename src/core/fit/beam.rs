@@ -139,7 +139,10 @@ impl<'a> BeamFit<'a> {
         let target = path.position(end_s);
         let local = rotate(target - seam.origin, -seam.yaw);
         let max_pivot = o.max_pivot_rad;
-        let (stride, pivot, bend) = if f.root_end_m > 0.05 {
+        let (stride, pivot, bend) = if seam.previous.is_none() {
+            // The first step has no footprint to stand on: it stays where the report puts it, only its time warped.
+            (1.0, 0.0, 0.0)
+        } else if f.root_end_m > 0.05 {
             // The support foot pivots so the step travels the way the path does, and the bend puts its end on the
             // path. Turning by the bend alone is unstable: the bend turns the landing foot too, the next step
             // inherits that yaw and must bend back further, and the feet zigzag; the pivot resets the yaw each step.
@@ -243,9 +246,7 @@ impl<'a> BeamFit<'a> {
             0..self.library.steps.len(),
             |i| {
                 let frame = place_first_step(&self.library.steps[i], &table, t0);
-                let placed = self.place(i, Seam { origin: frame.origin, yaw: frame.yaw, previous: None }, t0, &table);
-                // The first step has no footprint to stand on: keep it where the report puts it.
-                Placed { frame, adapt: Adaptation { stride_scale: 1.0, bend_rad: 0.0, ..placed.adapt }, ..placed }
+                self.place(i, Seam { origin: frame.origin, yaw: frame.yaw, previous: None }, t0, &table)
             },
             None,
             t0,

@@ -26,9 +26,7 @@ pub struct StepFeatures {
     pub velocity_start: Vec2,
     /// See `velocity_start`.
     pub velocity_end: Vec2,
-    /// Body heading at the start and end, rad.
-    pub heading_start: f32,
-    /// See `heading_start`.
+    /// Body heading at the end, rad.
     pub heading_end: f32,
     /// Captured duration, s.
     pub duration_s: f32,
@@ -65,7 +63,6 @@ impl StepFeatures {
             travel_yaw: yaw_of(last - first),
             velocity_start,
             velocity_end,
-            heading_start: step.root_heading.first().copied().unwrap_or(0.0),
             heading_end: step.root_heading.last().copied().unwrap_or(0.0),
             duration_s,
             last_root_s: n.saturating_sub(1) as f32 * dt,
