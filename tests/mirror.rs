@@ -15,7 +15,11 @@ fn library(dataset: &str) -> Library {
 
 #[test]
 fn every_bundled_skeleton_mirrors_joint_for_joint() {
-    for dataset in ["cmu-07", "cmu-131", "bandai"] {
+    // Captured skeletons are symmetric to within their calibration; measured worst mapped joint: cmu-07 1.7 mm,
+    // Bandai 0.005 mm, cmu-131 30 mm (its arms differ, most at the wrists). A wrong axis or a missed partner puts
+    // joints tens of centimetres off. Only mapped joints are checked: the iClone rig's face bones hang off rotated
+    // local frames whose twist the rest offsets leave free, and no role uses them.
+    for (dataset, tolerance_m) in [("cmu-07", 0.005), ("cmu-131", 0.04), ("bandai", 0.001)] {
         let lib = library(dataset);
         let (with, notes) = lib.with_mirrored();
         assert!(notes.is_empty(), "{dataset}: {notes:?}");
@@ -42,10 +46,7 @@ fn every_bundled_skeleton_mirrors_joint_for_joint() {
                 worst = worst.max(d);
             }
         }
-        // Captured skeletons are symmetric to within their calibration: a few millimetres per bone, summed down a
-        // limb (the cmu-131 rig's arms differ most, by 3 cm at the wrists). A wrong axis or a missed partner puts joints tens of centimetres off. (Face bones of the iClone rig
-        // hang off rotated local frames and are not mirrored exactly; no role uses them.)
-        assert!(worst < 0.04, "{dataset}: mirrored joints {worst} m from the reflected partners");
+        assert!(worst < tolerance_m, "{dataset}: mirrored joints {worst} m from the reflected partners");
         // The ground data agrees with the pose: the mirrored root is the reflected root.
         let r = step.root[3];
         assert!((m.root[3] - Vec2::new(r.x, -r.y)).length() < 1e-6);

@@ -138,7 +138,8 @@ pub fn side_of_name(name: &str) -> Option<Side> {
     name_words(name).iter().find_map(|w| side_of_word(w))
 }
 
-fn side_of_word(word: &str) -> Option<Side> {
+/// The side a single name word stands for (`l`, `left`, `lft`; `r`, `right`, `rgt`).
+pub(crate) fn side_of_word(word: &str) -> Option<Side> {
     match word {
         "l" | "left" | "lft" => Some(Side::Left),
         "r" | "right" | "rgt" => Some(Side::Right),

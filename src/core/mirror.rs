@@ -12,7 +12,7 @@
 
 use glam::{Mat3, Quat, Vec2, Vec3};
 
-use super::feet::{Side, name_words};
+use super::feet::{Side, name_words, side_of_word};
 use super::library::{Library, Source};
 use super::steps::{Footprint, Step};
 
@@ -41,13 +41,9 @@ fn sided_key(name: &str) -> (Option<Side>, Vec<String>) {
     let mut side = None;
     let words = name_words(name)
         .into_iter()
-        .map(|w| match w.as_str() {
-            "l" | "left" | "lft" if side.is_none() => {
-                side = Some(Side::Left);
-                "*".to_string()
-            }
-            "r" | "right" | "rgt" if side.is_none() => {
-                side = Some(Side::Right);
+        .map(|w| match side_of_word(&w) {
+            Some(s) if side.is_none() => {
+                side = Some(s);
                 "*".to_string()
             }
             _ => w,
