@@ -143,8 +143,9 @@ enum Command {
         /// Start with no control points (click on the ground to add them).
         #[arg(long)]
         empty: bool,
-        /// Actions run one per frame, `;`-separated: `add X,Z`, `play`, `time T`, `frame`, `wait N`,
-        /// `screenshot FILE`, `quit` (for tests and scripted screenshots).
+        /// Actions run one per frame, `;`-separated: `add X,Z`, `play`, `pause`, `time T`, `frame`,
+        /// `wait N`, `hover FOOTPRINT`, `numbers`, `only SECTION` (open one panel section), `screenshot FILE`,
+        /// `quit` (for tests and scripted screenshots).
         #[arg(long)]
         script: Option<String>,
         #[command(flatten)]
@@ -379,23 +380,28 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::View { library, path, character, bone_map, empty, script, read } => {
             let path = PathFile::resolve(&path)?;
             // Mirrored steps are appended, so the library serves every planner the viewer offers.
-            let (library, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::Best);
+            let (built, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::Best);
             notes.iter().for_each(|n| eprintln!("note: {n}"));
-            let library = std::sync::Arc::new(library);
-            let character = footfall::core::character::Character::load(
-                &character
-                    .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/characters/CesiumMan.glb")),
-            )
-            .map_err(Error::from)?;
-            let map = footfall::core::retarget::character_map(&character, bone_map.as_deref())?;
+            let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+            let setup =
+                footfall::app::sources::LibrarySetup::discover(&assets.join("mocap"), &library, read.build_options());
+            let character_file = character.unwrap_or_else(|| assets.join("characters/CesiumMan.glb"));
+            let loaded = footfall::core::character::Character::load(&character_file).map_err(Error::from)?;
+            let map = footfall::core::retarget::character_map(&loaded, bone_map.as_deref())?;
             let script: Vec<String> =
                 script.unwrap_or_default().split(';').map(|c| c.trim().to_string()).filter(|c| !c.is_empty()).collect();
-            let points = if empty { Vec::new() } else { path.points().iter().map(|p| p.position).collect() };
-            let inputs = footfall::app::window::ViewerInputs {
-                library,
-                character: std::sync::Arc::new(character),
+            let shown = if empty { &[][..] } else { path.points() };
+            let points = shown.iter().map(|p| p.position).collect();
+            let times_s = shown.iter().map(|p| p.time_s - path.start_s()).collect();
+            let inputs = footfall::app::viewer::ViewerInputs {
+                library: std::sync::Arc::new(built),
+                setup,
+                character: std::sync::Arc::new(loaded),
+                character_file,
                 map,
+                bundled_characters: footfall::app::sources::bundled_characters(&assets.join("characters")),
                 points,
+                times_s,
                 script,
             };
             footfall::app::window::run(inputs)?;

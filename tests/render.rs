@@ -1,6 +1,6 @@
 //! The real renderer, headless on lavapipe (or any adapter), against committed golden images.
 //!
-//! Goldens live in `tests/snapshots/` (at most 320×180). A mismatch writes `NAME.new.png` and `NAME.diff.png` beside
+//! Goldens live in `tests/snapshots/` (scenes at most 320×180, the viewer's full interface 640×360). A mismatch writes `NAME.new.png` and `NAME.diff.png` beside
 //! the golden and prints their paths; after looking at the new image, `UPDATE_SNAPSHOTS=1 cargo test --test render`
 //! makes it the golden. With no GPU adapter these tests fail with the packages to install; only an explicit
 //! `FOOTFALL_SKIP_GPU_TESTS=1` skips them, and says so.
@@ -111,7 +111,8 @@ const MAX_P995_DELTA_E: f32 = 10.0;
 
 /// Compares with `tests/snapshots/NAME.png` by the perceptual limits above.
 fn assert_snapshot(name: &str, frame: &Frame) {
-    assert!(frame.width <= 320 && frame.height <= 180, "{name}: snapshots are at most 320x180");
+    // Scenes are at most 320×180; the full interface needs 640×360 for its text to be more than a blur.
+    assert!(frame.width <= 640 && frame.height <= 360, "{name}: snapshots are at most 640x360");
     let dir = root().join("tests/snapshots");
     let golden = dir.join(format!("{name}.png"));
     if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
@@ -335,4 +336,42 @@ fn the_comparison_catches_a_missing_footprint_but_not_a_rerender() {
     assert!(sorted[(sorted.len() as f32 * 0.995) as usize] > MAX_P995_DELTA_E, "one footprint fewer must fail");
     let again = render(&overlay_scene(), 256, 160);
     assert!(delta_e(&full.rgba8, &again.rgba8, w, h).iter().all(|&d| d < 1e-3));
+}
+
+#[test]
+fn the_viewers_full_interface_over_the_scene() {
+    use footfall::app::shot::UiShooter;
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    if skipped() {
+        return;
+    }
+    let line = PathFile::builtin("line").expect("line");
+    let points = line.points().iter().map(|p| p.position).collect();
+    let inputs = ViewerInputs::bundled(&root().join("assets"), &["bandai"], points).expect("bundled inputs");
+    let mut viewer = Viewer::new(inputs);
+    viewer.size_px = Vec2::new(640.0, 360.0);
+    assert!(viewer.settle(120.0), "the first refit finishes");
+    let steps = viewer.fitted.as_ref().map(|f| f.plan.steps.len()).expect("fitted");
+    // The planning time is the one figure that changes from run to run.
+    if let Some(f) = &mut viewer.fitted {
+        f.plan_metrics.runtime_ms = 10.0;
+    }
+    viewer.state.time_s = 2.0;
+    viewer.hovered = Some(3);
+    viewer.step_numbers = true;
+    let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
+    let mut shooter = UiShooter::new(&gpu.ctx);
+    let frame = shooter.render(&mut gpu, &mut viewer, 640, 360).expect("renders");
+    drop(gpu);
+    save(&frame, Path::new("/tmp/ui.png"));
+    // The panel is light grey with dark text (about 4 600 pixels); the scene beside it has the blue root path.
+    let at = |x: usize, y: usize| &frame.rgba8[(y * 640 + x) * 4..(y * 640 + x) * 4 + 3];
+    let dark_in_panel =
+        (0..360).flat_map(|y| (0..260).map(move |x| (x, y))).filter(|&(x, y)| at(x, y)[0] < 150).count();
+    let blue_in_scene = (0..360)
+        .flat_map(|y| (280..640).map(move |x| (x, y)))
+        .filter(|&(x, y)| at(x, y)[2] > 150 && at(x, y)[0] < 120)
+        .count();
+    assert!(dark_in_panel > 2000 && blue_in_scene > 300, "text {dark_in_panel}, blue {blue_in_scene}, {steps} steps");
+    assert_snapshot("viewer_interface", &frame);
 }

@@ -36,4 +36,69 @@ fn the_window_opens_draws_takes_input_and_exits() {
     let red = img.pixels().filter(|p| p[0] > 180 && p[1] < 80 && p[2] < 80).count();
     let blue = img.pixels().filter(|p| p[2] > 150 && p[0] < 120 && p[1] < 150).count();
     assert!(red > 15 && blue > 500, "red {red}, blue {blue}");
+    // The screenshot has the interface too: the light panel fills most of the left 260 columns.
+    let panel =
+        (0..720).flat_map(|y| (0..260).map(move |x| (x, y))).filter(|&(x, y)| img.get_pixel(x, y)[0] > 235).count();
+    assert!(panel > 260 * 720 / 2, "panel pixels {panel}");
+}
+
+/// The bundled Bandai walks and CesiumMan on the built-in line, settled (first refit done).
+fn settled_viewer() -> footfall::app::viewer::Viewer {
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    let line = footfall::core::path::PathFile::builtin("line").expect("line");
+    let points = line.points().iter().map(|p| p.position).collect();
+    let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let mut viewer = Viewer::new(ViewerInputs::bundled(&assets, &["bandai"], points).expect("inputs"));
+    assert!(viewer.settle(120.0), "first refit");
+    viewer
+}
+
+#[test]
+fn the_library_panel_re_extracts_and_bad_sources_leave_the_session_as_it_was() {
+    let mut viewer = settled_viewer();
+    let before = viewer.library.steps.len();
+    let plan_before = viewer.fitted.as_ref().map(|f| f.plan.steps.clone()).expect("fitted");
+    // A stricter contact threshold finds fewer planted feet, so fewer steps; the walk is replanned on them.
+    viewer.setup.options.load.contact.speed_threshold_mps = 0.15;
+    viewer.library_changed();
+    assert!(viewer.settle(120.0));
+    let after = viewer.library.steps.len();
+    assert!(after < before && after > 0, "{before} -> {after} steps");
+    assert!(viewer.library_summary.contains("mirrored"), "{}", viewer.library_summary);
+    let plan_after = viewer.fitted.as_ref().map(|f| f.plan.steps.clone()).expect("refitted");
+    assert_ne!(plan_before, plan_after, "the walk was replanned on the new library");
+    // No data set ticked: an error, and the library and walk stay.
+    viewer.setup.datasets.iter_mut().for_each(|d| d.2 = false);
+    viewer.library_changed();
+    assert!(viewer.settle(120.0));
+    assert_eq!(viewer.library.steps.len(), after);
+    assert!(viewer.error.as_deref().is_some_and(|e| e.starts_with("library unchanged")), "{:?}", viewer.error);
+    // A malformed capture: the rebuild fails naming the file, and the library stays.
+    let bad = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/bad_channel_count.bvh");
+    viewer.setup.datasets[0].2 = true;
+    viewer.add_capture(bad);
+    assert!(viewer.settle(120.0));
+    assert_eq!(viewer.library.steps.len(), after);
+    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("bad_channel_count.bvh")), "{:?}", viewer.error);
+    viewer.add_capture("no/such/folder".into());
+    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error);
+}
+
+#[test]
+fn the_character_can_be_switched_and_a_broken_one_is_refused() {
+    let mut viewer = settled_viewer();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let broken = dir.join("tests/gltf_bad/no_skin.gltf");
+    assert!(broken.exists(), "{}", broken.display());
+    viewer.choose_character(broken);
+    assert!(viewer.settle(60.0));
+    assert!(viewer.error.as_deref().is_some_and(|e| e.starts_with("character unchanged")), "{:?}", viewer.error);
+    assert!(viewer.character_file.ends_with("CesiumMan.glb"));
+    let figure = dir.join("assets/characters/RiggedFigure/RiggedFigure.gltf");
+    viewer.choose_character(figure.clone());
+    assert!(viewer.settle(60.0));
+    assert_eq!(viewer.character_file, figure);
+    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    let walk = &viewer.fitted.as_ref().expect("refitted").walk;
+    assert_eq!(walk.poses[0].len(), viewer.character.nodes.len(), "the walk was stitched onto the new rig");
 }

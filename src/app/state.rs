@@ -15,7 +15,27 @@ pub enum Timing {
     Spacing(f32),
     /// One speed for the whole path, m/s: times follow the distance between points.
     Speed(f32),
+    /// Each point's own time after the one before it ([`AppState::gaps_s`]).
+    PerPoint,
 }
+
+/// What one undo step restores.
+#[derive(Clone, Debug, PartialEq)]
+struct Snapshot {
+    points: Vec<Vec2>,
+    gaps_s: Vec<f32>,
+    timing: Timing,
+}
+
+/// Edits that repeat every frame while a value is dragged; a run of the same one within a second is one undo step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum EditKey {
+    Timing,
+    Gap(usize),
+}
+
+/// The shortest time between two control points, s.
+pub const MIN_GAP_S: f32 = 0.05;
 
 /// Everything the viewer edits and shows, apart from GPU and computed results.
 #[derive(Clone, Debug)]
@@ -24,6 +44,9 @@ pub struct AppState {
     pub points: Vec<Vec2>,
     /// Their timing.
     pub timing: Timing,
+    /// Time from the point before to each point, s (the first is 0), used by [`Timing::PerPoint`] and kept in step
+    /// with every edit so switching to it keeps the walk's timing.
+    pub gaps_s: Vec<f32>,
     /// Index of the selected point.
     pub selected: Option<usize>,
     /// Playback time, s.
@@ -40,8 +63,9 @@ pub struct AppState {
     pub dirty_since: Option<f64>,
     /// When the first edit not yet refitted was made (a drag's start), s.
     pub dirty_first: Option<f64>,
-    undo: Vec<Vec<Vec2>>,
-    redo: Vec<Vec<Vec2>>,
+    undo: Vec<Snapshot>,
+    redo: Vec<Snapshot>,
+    last_key: Option<(EditKey, f64)>,
 }
 
 /// Time after the last edit before a refit starts, s: a drag refits when the hand pauses, not on every pixel.
@@ -53,9 +77,11 @@ pub const LIVE_REFIT_S: f64 = 0.25;
 impl AppState {
     /// A state with `points`, one second apart.
     pub fn new(points: Vec<Vec2>) -> Self {
+        let gaps_s = (0..points.len()).map(|i| if i == 0 { 0.0 } else { 1.0 }).collect();
         Self {
             points,
             timing: Timing::Spacing(1.0),
+            gaps_s,
             selected: None,
             time_s: 0.0,
             playing: false,
@@ -66,49 +92,145 @@ impl AppState {
             dirty_first: Some(0.0),
             undo: Vec::new(),
             redo: Vec::new(),
+            last_key: None,
         }
+    }
+
+    /// A state with `points` at `times_s` (from a path file), with no undo history.
+    pub fn timed(points: Vec<Vec2>, times_s: &[f32]) -> Self {
+        let mut state = Self::new(Vec::new());
+        state.replace_path(points, times_s, 0.0);
+        state.undo.clear();
+        state
+    }
+
+    /// Time from point `i - 1` to point `i` under the current timing, s (0 for the first point).
+    pub fn gap_s(&self, i: usize) -> f32 {
+        if i == 0 || i >= self.points.len() {
+            return 0.0;
+        }
+        let gap = match self.timing {
+            Timing::Spacing(s) => s,
+            Timing::Speed(v) => self.points[i].distance(self.points[i - 1]) / v.max(MIN_GAP_S),
+            Timing::PerPoint => self.gaps_s.get(i).copied().unwrap_or(1.0),
+        };
+        gap.max(MIN_GAP_S)
+    }
+
+    /// Every point's time, s, the first at 0.
+    pub fn times_s(&self) -> Vec<f32> {
+        let mut t = 0.0;
+        (0..self.points.len())
+            .map(|i| {
+                t += self.gap_s(i);
+                t
+            })
+            .collect()
     }
 
     /// The path the points make, or why they make none.
     pub fn path(&self) -> Result<Path, PathError> {
-        let mut t = 0.0;
-        let mut points = Vec::with_capacity(self.points.len());
-        for (i, &p) in self.points.iter().enumerate() {
-            if i > 0 {
-                t += match self.timing {
-                    Timing::Spacing(s) => s.max(0.05),
-                    Timing::Speed(v) => p.distance(self.points[i - 1]) / v.max(0.05),
-                };
-            }
-            points.push(ControlPoint { position: p, time_s: t });
-        }
-        Path::new("drawn", points)
+        let points = self.points.iter().zip(self.times_s()).map(|(&p, t)| ControlPoint { position: p, time_s: t });
+        Path::new("drawn", points.collect())
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot { points: self.points.clone(), gaps_s: self.gaps_s.clone(), timing: self.timing }
+    }
+
+    fn restore(&mut self, s: Snapshot) -> Snapshot {
+        let current = self.snapshot();
+        (self.points, self.gaps_s, self.timing) = (s.points, s.gaps_s, s.timing);
+        current
     }
 
     fn record(&mut self, now: f64) {
-        self.undo.push(self.points.clone());
+        self.undo.push(self.snapshot());
         self.redo.clear();
+        self.last_key = None;
         self.mark_dirty(now);
     }
 
-    /// Adds a point at the end.
+    /// Records an edit that a dragged value repeats every frame: one undo step per run of the same edit.
+    fn record_coalesced(&mut self, key: EditKey, now: f64) {
+        let same = self.last_key.is_some_and(|(k, t)| k == key && now - t < 1.0);
+        if !same {
+            self.record(now);
+        }
+        self.last_key = Some((key, now));
+        self.mark_dirty(now);
+    }
+
+    /// Sets how points are timed (one undo step per run of changes); switching to per-point times keeps the
+    /// current ones.
+    pub fn set_timing(&mut self, timing: Timing, now: f64) {
+        if timing == self.timing {
+            return;
+        }
+        self.record_coalesced(EditKey::Timing, now);
+        if timing == Timing::PerPoint {
+            self.gaps_s = (0..self.points.len()).map(|i| self.gap_s(i)).collect();
+            if let Some(first) = self.gaps_s.first_mut() {
+                *first = 0.0;
+            }
+        }
+        self.timing = timing;
+    }
+
+    /// Sets the time from point `i - 1` to point `i`, s, switching to per-point timing.
+    pub fn set_gap(&mut self, i: usize, gap_s: f32, now: f64) {
+        if i == 0 || i >= self.points.len() || !gap_s.is_finite() {
+            return;
+        }
+        self.record_coalesced(EditKey::Gap(i), now);
+        if self.timing != Timing::PerPoint {
+            self.gaps_s = (0..self.points.len()).map(|k| self.gap_s(k)).collect();
+            self.timing = Timing::PerPoint;
+        }
+        self.gaps_s.resize(self.points.len(), 1.0);
+        self.gaps_s[i] = gap_s.max(MIN_GAP_S);
+    }
+
+    /// Adds a point at the end; under per-point timing it is as far in time from the last point as that one is from
+    /// the one before.
     pub fn add_point(&mut self, p: Vec2, now: f64) {
         self.record(now);
+        let n = self.points.len();
+        let gap = match (n, self.timing) {
+            (0, _) => 0.0,
+            (_, Timing::Spacing(s)) => s,
+            (1, _) => 1.0,
+            _ => self.gaps_s.get(n - 1).copied().unwrap_or(1.0),
+        };
         self.points.push(p);
+        self.gaps_s.resize(self.points.len() - 1, 1.0);
+        self.gaps_s.push(gap);
         self.selected = Some(self.points.len() - 1);
     }
 
-    /// Replaces every point (a built-in or loaded path), as one undo step.
-    pub fn replace_points(&mut self, points: Vec<Vec2>, now: f64) {
+    /// Replaces every point (a built-in or loaded path) with its times, as one undo step: equal gaps become
+    /// [`Timing::Spacing`], others [`Timing::PerPoint`].
+    pub fn replace_path(&mut self, points: Vec<Vec2>, times_s: &[f32], now: f64) {
         self.record(now);
+        self.gaps_s = (0..points.len())
+            .map(|i| if i == 0 { 0.0 } else { times_s.get(i).zip(times_s.get(i - 1)).map_or(1.0, |(b, a)| b - a) })
+            .collect();
+        let first = self.gaps_s.get(1).copied().unwrap_or(1.0);
+        let uniform = self.gaps_s.iter().skip(1).all(|g| (g - first).abs() < 1e-4);
+        self.timing = if uniform { Timing::Spacing(first) } else { Timing::PerPoint };
         self.points = points;
         self.selected = None;
     }
 
-    /// Inserts a point into the segment nearest to it.
+    /// Inserts a point into the segment nearest to it; the segment's time is split evenly, so later points keep
+    /// their times.
     pub fn insert_point(&mut self, p: Vec2, now: f64) {
         let Some(after) = self.nearest_segment(p) else { return self.add_point(p, now) };
         self.record(now);
+        self.gaps_s.resize(self.points.len(), 1.0);
+        let half = self.gaps_s[after + 1] / 2.0;
+        self.gaps_s[after + 1] = half;
+        self.gaps_s.insert(after + 1, half);
         self.points.insert(after + 1, p);
         self.selected = Some(after + 1);
     }
@@ -133,6 +255,12 @@ impl AppState {
     pub fn delete_point(&mut self, i: usize, now: f64) {
         if i < self.points.len() {
             self.record(now);
+            self.gaps_s.resize(self.points.len(), 1.0);
+            // The next point takes over the removed one's gap, so every later point keeps its time.
+            let removed = self.gaps_s.remove(i);
+            if let Some(next) = self.gaps_s.get_mut(i) {
+                *next = if i == 0 { 0.0 } else { *next + removed };
+            }
             self.points.remove(i);
             self.selected = None;
         }
@@ -141,7 +269,9 @@ impl AppState {
     /// Undoes the last edit.
     pub fn undo(&mut self, now: f64) -> bool {
         let Some(previous) = self.undo.pop() else { return false };
-        self.redo.push(std::mem::replace(&mut self.points, previous));
+        let current = self.restore(previous);
+        self.redo.push(current);
+        self.last_key = None;
         self.selected = None;
         self.mark_dirty(now);
         true
@@ -150,7 +280,9 @@ impl AppState {
     /// Redoes the last undone edit.
     pub fn redo(&mut self, now: f64) -> bool {
         let Some(next) = self.redo.pop() else { return false };
-        self.undo.push(std::mem::replace(&mut self.points, next));
+        let current = self.restore(next);
+        self.undo.push(current);
+        self.last_key = None;
         self.mark_dirty(now);
         true
     }
@@ -275,7 +407,7 @@ mod tests {
         assert_eq!(s.points[3], v(4.0, 2.0));
         s.add_point(v(9.0, 9.0), 7.0);
         assert!(!s.redo(7.0), "a new edit clears redo");
-        s.replace_points(vec![v(0.0, 0.0), v(1.0, 1.0)], 8.0);
+        s.replace_path(vec![v(0.0, 0.0), v(1.0, 1.0)], &[0.0, 1.0], 8.0);
         assert!(s.undo(8.0));
         assert_eq!(s.points.last(), Some(&v(9.0, 9.0)));
     }
@@ -291,6 +423,40 @@ mod tests {
         assert!((s.path().expect("valid").duration_s() - 14.0).abs() < 1e-4);
         s.points.truncate(1);
         assert!(s.path().is_err(), "one point is no path");
+    }
+
+    #[test]
+    fn per_point_times_survive_edits_and_undo() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0), v(3.0, 0.0)]);
+        s.set_gap(2, 2.5, 1.0);
+        s.set_gap(2, 3.0, 1.1);
+        assert_eq!(s.timing, Timing::PerPoint);
+        assert_eq!(s.times_s(), vec![0.0, 1.0, 4.0, 5.0]);
+        // Inserting splits a segment's time; deleting hands a point's gap to the next: later points keep their times.
+        s.insert_point(v(1.5, 0.2), 2.0);
+        assert_eq!(s.times_s(), vec![0.0, 1.0, 2.5, 4.0, 5.0]);
+        s.delete_point(1, 3.0);
+        assert_eq!(s.times_s(), vec![0.0, 2.5, 4.0, 5.0]);
+        s.delete_point(0, 4.0);
+        assert_eq!(s.times_s(), vec![0.0, 1.5, 2.5]);
+        assert!((s.path().expect("valid").duration_s() - 2.5).abs() < 1e-5);
+        // Two deletions, the insertion, then the two gap changes as one undo step: back to even spacing.
+        for _ in 0..4 {
+            assert!(s.undo(5.0));
+        }
+        assert_eq!(s.times_s(), vec![0.0, 1.0, 2.0, 3.0]);
+        assert_eq!(s.timing, Timing::Spacing(1.0));
+        assert!(!s.undo(5.0));
+        // Switching modes keeps the current times; loading uneven times picks per-point timing.
+        s.set_timing(Timing::Speed(0.5), 6.0);
+        s.set_timing(Timing::PerPoint, 8.0);
+        assert_eq!(s.times_s(), vec![0.0, 2.0, 4.0, 6.0]);
+        s.replace_path(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)], &[0.0, 0.5, 2.0], 9.0);
+        assert_eq!((s.timing, s.times_s()), (Timing::PerPoint, vec![0.0, 0.5, 2.0]));
+        s.add_point(v(3.0, 0.0), 10.0);
+        assert_eq!(s.times_s()[3], 3.5, "a new point repeats the last gap");
+        s.set_gap(1, -4.0, 11.0);
+        assert_eq!(s.gap_s(1), MIN_GAP_S, "gaps stay positive");
     }
 
     #[test]

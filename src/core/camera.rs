@@ -29,11 +29,21 @@ pub struct OrbitCamera {
     pub distance_m: f32,
     /// Vertical field of view, rad.
     pub fov_y: f32,
+    /// Sideways lens shift in normalised device coordinates (0: the target at the centre); a viewer with a side
+    /// panel shifts the picture into the space beside it without the parallax a sideways camera move would add.
+    pub shift_ndc_x: f32,
 }
 
 impl Default for OrbitCamera {
     fn default() -> Self {
-        Self { target: Vec3::new(0.0, 0.9, 0.0), yaw: -0.9, pitch: 0.6, distance_m: 6.0, fov_y: 40f32.to_radians() }
+        Self {
+            target: Vec3::new(0.0, 0.9, 0.0),
+            yaw: -0.9,
+            pitch: 0.6,
+            distance_m: 6.0,
+            fov_y: 40f32.to_radians(),
+            shift_ndc_x: 0.0,
+        }
     }
 }
 
@@ -95,7 +105,8 @@ impl OrbitCamera {
     /// Projection matrix for a viewport of `aspect` width over height.
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
         let (near, far) = self.depth_range_m();
-        glam::camera::rh::proj::directx::perspective(self.fov_y, aspect.max(1e-3), near, far)
+        let projection = glam::camera::rh::proj::directx::perspective(self.fov_y, aspect.max(1e-3), near, far);
+        Mat4::from_translation(Vec3::new(self.shift_ndc_x, 0.0, 0.0)) * projection
     }
 
     /// Clip space from world space.
@@ -117,15 +128,30 @@ impl OrbitCamera {
                 clip.w > 0.0 && clip.z >= 0.0 && (clip.x / clip.w).abs() <= 0.92 && (clip.y / clip.w).abs() <= 0.92
             })
         };
-        // Fitting is monotone in distance for points around the target, so bisect on a log scale.
-        let (mut near, mut far) = (MIN_DISTANCE_M.ln(), MAX_DISTANCE_M.ln());
-        for _ in 0..40 {
-            let mid = 0.5 * (near + far);
-            let trial = OrbitCamera { distance_m: mid.exp(), ..*self };
-            if fits(&trial) { far = mid } else { near = mid }
+        // Fitting is monotone in distance for points around the target, so bisect on a log scale. Perspective makes
+        // the near side of the bounds look bigger, so the picture is then re-centred on what is seen and refitted.
+        for _ in 0..3 {
+            let (mut near, mut far) = (MIN_DISTANCE_M.ln(), MAX_DISTANCE_M.ln());
+            for _ in 0..40 {
+                let mid = 0.5 * (near + far);
+                let trial = OrbitCamera { distance_m: mid.exp(), ..*self };
+                if fits(&trial) { far = mid } else { near = mid }
+            }
+            self.distance_m = far.exp();
+            self.clamp();
+            let m = self.clip_from_world(aspect);
+            let ndc: Vec<Vec2> = finite.iter().map(|p| m.project_point3(*p).truncate()).collect();
+            let (lo, hi) = ndc.iter().fold((Vec2::MAX, Vec2::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            let centre = 0.5 * (lo + hi) - Vec2::new(self.shift_ndc_x, 0.0);
+            if centre.length() < 0.01 {
+                break;
+            }
+            let half_height_m = self.distance_m * (0.5 * self.fov_y).tan();
+            let forward = (self.target - self.eye()).normalize_or(Vec3::NEG_Z);
+            let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+            let up = right.cross(forward);
+            self.target += (right * centre.x * aspect + up * centre.y) * half_height_m;
         }
-        self.distance_m = far.exp();
-        self.clamp();
     }
 
     /// The ray from the eye through a point of the viewport given in normalised device coordinates (x, y in −1..1,
@@ -205,15 +231,31 @@ mod tests {
     }
 
     #[test]
+    fn a_lens_shift_moves_the_picture_and_picking_follows_it() {
+        let mut c = OrbitCamera::new(Vec3::ZERO, -0.8, 0.6, 5.0);
+        let p = Vec3::new(1.0, 0.0, 0.5);
+        let before = project(&c, p, 1.5);
+        c.shift_ndc_x = 0.3;
+        let after = project(&c, p, 1.5);
+        assert!((after.x - before.x - 0.3).abs() < 1e-5 && (after.y - before.y).abs() < 1e-5);
+        let picked = c.ground_point(after.truncate(), 1.5).expect("on the ground");
+        assert!(picked.distance(Vec2::new(p.x, p.z)) < 1e-3, "{picked}");
+    }
+
+    #[test]
     fn frame_all_keeps_every_point_on_screen() {
         let mut c = OrbitCamera::new(Vec3::ZERO, -0.8, 0.6, 1.0);
         let points = [Vec3::new(-10.0, 0.0, 3.0), Vec3::new(25.0, 0.0, -8.0), Vec3::new(5.0, 1.8, 0.0)];
         for aspect in [0.5, 1.0, 16.0 / 9.0] {
             c.frame_all(&points, aspect);
+            let (mut lo, mut hi) = (Vec2::MAX, Vec2::MIN);
             for p in points {
                 let ndc = project(&c, p, aspect);
                 assert!(ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0 && (0.0..1.0).contains(&ndc.z), "{p} at {ndc}");
+                (lo, hi) = (lo.min(ndc.truncate()), hi.max(ndc.truncate()));
             }
+            // Centred on what is seen, not on the bounds in the world (perspective makes those lopsided).
+            assert!((0.5 * (lo + hi)).length() < 0.03, "centre {}", 0.5 * (lo + hi));
         }
     }
 

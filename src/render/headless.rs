@@ -65,6 +65,18 @@ pub fn render_offscreen(
     width: u32,
     height: u32,
 ) -> Result<(Frame, FrameTimings), RenderError> {
+    render_offscreen_with(ctx, renderer, scene, width, height, |_| {})
+}
+
+/// As [`render_offscreen`], with `overlay` drawing over the scene (the viewer's interface) before the read-back.
+pub fn render_offscreen_with(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    overlay: impl FnOnce(&wgpu::TextureView),
+) -> Result<(Frame, FrameTimings), RenderError> {
     let mut last = FrameTimings::default();
     {
         let max = ctx.device.limits().max_texture_dimension_2d;
@@ -85,6 +97,7 @@ pub fn render_offscreen(
         let view = texture.create_view(&Default::default());
         let start = std::time::Instant::now();
         renderer.render_frame(&view, (width, height), scene);
+        overlay(&view);
         device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
         let rendered = std::time::Instant::now();
         last.render_ms = (rendered - start).as_secs_f64() * 1e3;

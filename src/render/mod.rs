@@ -7,5 +7,5 @@ pub mod pipelines;
 pub mod renderer;
 
 pub use context::{GpuContext, LAVAPIPE_INSTALL, RenderError};
-pub use headless::{Frame, FrameTimings, HEADLESS_FORMAT, Headless, render_offscreen};
+pub use headless::{Frame, FrameTimings, HEADLESS_FORMAT, Headless, render_offscreen, render_offscreen_with};
 pub use renderer::Renderer;

@@ -1,0 +1,78 @@
+//! Work the viewer hands to a worker thread (planning, re-extraction, loading a character, a file dialog), so a
+//! frame is never held up by it.
+
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
+
+/// One piece of work running on its own thread.
+pub struct Job<T> {
+    rx: Receiver<T>,
+}
+
+/// What polling a job found.
+pub enum Poll<T> {
+    /// Still running.
+    Running,
+    /// Finished with this.
+    Done(T),
+    /// The thread ended without an answer (it panicked).
+    Lost,
+}
+
+impl<T: Send + 'static> Job<T> {
+    /// Runs `work` on a new thread.
+    pub fn spawn(work: impl FnOnce() -> T + Send + 'static) -> Self {
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            // The viewer may have moved on and dropped the receiver; then the answer is not wanted.
+            let _ = tx.send(work());
+        });
+        Self { rx }
+    }
+
+    /// Takes the answer if it is there.
+    pub fn poll(&self) -> Poll<T> {
+        match self.rx.try_recv() {
+            Ok(v) => Poll::Done(v),
+            Err(TryRecvError::Empty) => Poll::Running,
+            Err(TryRecvError::Disconnected) => Poll::Lost,
+        }
+    }
+}
+
+/// Polls the job in `slot`, emptying it when it has ended: `Some(Ok)` with its answer, `Some(Err)` when it was lost.
+pub fn take_done<T: Send + 'static>(slot: &mut Option<Job<T>>) -> Option<Result<T, String>> {
+    let result = match slot.as_ref()?.poll() {
+        Poll::Running => return None,
+        Poll::Done(v) => Ok(v),
+        Poll::Lost => Err("a worker thread stopped without an answer (a bug: please report it)".to_string()),
+    };
+    *slot = None;
+    Some(result)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_job_answers_once_and_a_panicking_one_is_reported() {
+        let mut slot = Some(Job::spawn(|| 6 * 7));
+        let answer = loop {
+            if let Some(a) = take_done(&mut slot) {
+                break a;
+            }
+            std::thread::yield_now();
+        };
+        assert_eq!(answer, Ok(42));
+        assert!(slot.is_none() && take_done(&mut slot).is_none());
+        #[allow(clippy::unnecessary_literal_unwrap)]
+        let mut lost: Option<Job<i32>> = Some(Job::spawn(|| None::<i32>.expect("this job panics on purpose")));
+        let answer = loop {
+            if let Some(a) = take_done(&mut lost) {
+                break a;
+            }
+            std::thread::yield_now();
+        };
+        assert!(answer.is_err());
+    }
+}

@@ -1,0 +1,391 @@
+//! The viewer's egui interface: the side panel (path, library, character, fit, playback, output) and the labels
+//! drawn over the scene. Both the window and the headless full-UI frame run it.
+
+use egui::{Color32, Pos2, Stroke};
+use glam::Vec3;
+
+use super::sources::short_name;
+use super::state::{AppState, Timing};
+use super::viewer::Viewer;
+use crate::core::feet::Side;
+use crate::core::fit::Method;
+use crate::core::library::Library;
+
+/// Width of the side panel, px.
+pub const PANEL_WIDTH_PX: f32 = 270.0;
+const WARN: Color32 = Color32::from_rgb(190, 110, 20);
+const ERROR: Color32 = Color32::from_rgb(200, 40, 40);
+
+/// Sets up a context the viewer draws with: the light theme, which sits well beside the light ground.
+pub fn setup(ctx: &egui::Context) {
+    ctx.set_theme(egui::Theme::Light);
+}
+
+impl Viewer {
+    /// Lays out the whole interface for one frame.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ppp = ui.ctx().pixels_per_point();
+        let panel = egui::Panel::left("controls").exact_size(PANEL_WIDTH_PX).resizable(false).show(ui, |ui| {
+            ui.heading("footfall");
+            if self.state.points.len() < 2 {
+                ui.label("click on the ground to add control points (two at least)");
+            } else {
+                ui.label(&self.status);
+            }
+            if let Some(e) = &self.error {
+                ui.colored_label(ERROR, e);
+            }
+            let only = self.only_section.take();
+            let section = |name: &str, open: bool| {
+                let header = egui::CollapsingHeader::new(name.to_string()).default_open(open);
+                match &only {
+                    Some(o) => header.open(Some(o == name)),
+                    None => header,
+                }
+            };
+            egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+                section("path", true).show(ui, |ui| self.path_ui(ui));
+                section("fit", true).show(ui, |ui| self.fit_ui(ui));
+                section("playback and layers", true).show(ui, |ui| self.playback_ui(ui));
+                section("library", true).show(ui, |ui| self.library_ui(ui));
+                section("character", false).show(ui, |ui| self.character_ui(ui));
+                section("output", false).show(ui, |ui| self.output_ui(ui));
+            });
+        });
+        self.panel_px = panel.response.rect.width() * ppp;
+        self.scene_labels(ui);
+    }
+
+    fn path_ui(&mut self, ui: &mut egui::Ui) {
+        let now = self.now();
+        let s = &mut self.state;
+        ui.label(format!("{} control points, {:.1} s", s.points.len(), s.times_s().last().copied().unwrap_or(0.0)));
+        let mode = match s.timing {
+            Timing::Spacing(_) => 0,
+            Timing::Speed(_) => 1,
+            Timing::PerPoint => 2,
+        };
+        let mut chosen = mode;
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut chosen, 0, "spacing");
+            ui.selectable_value(&mut chosen, 1, "speed");
+            ui.selectable_value(&mut chosen, 2, "per point");
+        });
+        if chosen != mode {
+            let timing = match chosen {
+                0 => Timing::Spacing(1.0),
+                1 => Timing::Speed(1.2),
+                _ => Timing::PerPoint,
+            };
+            s.set_timing(timing, now);
+        }
+        match s.timing {
+            Timing::Spacing(mut v) => {
+                if ui.add(egui::Slider::new(&mut v, 0.3..=3.0).text("s apart")).changed() {
+                    s.set_timing(Timing::Spacing(v), now);
+                }
+            }
+            Timing::Speed(mut v) => {
+                if ui.add(egui::Slider::new(&mut v, 0.2..=2.5).text("m/s")).changed() {
+                    s.set_timing(Timing::Speed(v), now);
+                }
+            }
+            Timing::PerPoint => match s.selected.filter(|&i| i > 0 && i < s.points.len()) {
+                Some(i) => {
+                    let mut gap = s.gap_s(i);
+                    let t = s.times_s()[i];
+                    ui.horizontal(|ui| {
+                        ui.label(format!("point {i} at {t:.2} s, after"));
+                        if ui.add(egui::DragValue::new(&mut gap).range(0.05..=10.0).speed(0.02).suffix(" s")).changed()
+                        {
+                            s.set_gap(i, gap, now);
+                        }
+                    });
+                }
+                None => {
+                    ui.label("select a point (not the first) to set its time");
+                }
+            },
+        }
+        ui.horizontal_wrapped(|ui| {
+            for name in crate::core::path::BUILTIN_NAMES {
+                if ui.button(name).clicked()
+                    && let Some(path) = crate::core::path::PathFile::builtin(name)
+                {
+                    self.replace_path(&path, now);
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.path_file).desired_width(100.0));
+            if ui.button("load").clicked() {
+                self.load_path_file();
+            }
+            if ui.button("save").clicked() {
+                self.save_path_file();
+            }
+            if ui.button("…").on_hover_text("choose a path file").clicked() {
+                self.open_dialog("path");
+            }
+        });
+        ui.horizontal(|ui| {
+            if ui.button("undo").clicked() {
+                self.state.undo(now);
+            }
+            if ui.button("redo").clicked() {
+                self.state.redo(now);
+            }
+            if ui.button("frame all").clicked() {
+                self.frame_all();
+            }
+        });
+    }
+
+    fn fit_ui(&mut self, ui: &mut egui::Ui) {
+        let now = self.now();
+        ui.horizontal(|ui| {
+            ui.label("planner");
+            for m in Method::ALL {
+                if ui.selectable_label(self.method == m, m.name()).clicked() && self.method != m {
+                    self.method = m;
+                    self.state.mark_dirty(now);
+                }
+            }
+            if self.refitting() {
+                ui.spinner();
+            }
+        });
+        let Some(f) = &self.fitted else { return };
+        let (p, w) = (&f.plan_metrics, &f.walk_metrics);
+        ui.label(format!("{}: {} steps, planned in {:.1} ms", p.method, p.steps, p.runtime_ms));
+        ui.label(format!("path error {:.2} m mean, {:.2} m max", p.mean_path_error_m, p.max_path_error_m));
+        ui.label(format!("heading error {:.0}°, reached {:.0}%", p.mean_heading_error_deg, 100.0 * p.reached_fraction));
+        ui.label(format!("foot skate {:.2} mm/frame", w.foot_skate_mm_per_frame));
+        for warning in &p.warnings {
+            ui.colored_label(WARN, warning);
+        }
+        if let Some(k) = self.hovered {
+            ui.separator();
+            for line in AppState::footprint_info(&f.plan, k) {
+                ui.label(line);
+            }
+            ui.weak("double-click a footprint to orbit around it");
+        }
+    }
+
+    fn playback_ui(&mut self, ui: &mut egui::Ui) {
+        let duration = self.duration_s();
+        let s = &mut self.state;
+        ui.horizontal(|ui| {
+            if ui.button(if s.playing { "pause" } else { "play" }).clicked() {
+                s.playing = !s.playing;
+            }
+            if ui.button("<").on_hover_text("one frame back (←)").clicked() {
+                s.time_s = (s.time_s - 1.0 / 60.0).max(0.0);
+            }
+            if ui.button(">").on_hover_text("one frame on (→)").clicked() {
+                s.time_s += 1.0 / 60.0;
+            }
+            ui.checkbox(&mut s.looping, "loop");
+        });
+        ui.add(egui::Slider::new(&mut s.time_s, 0.0..=duration.max(0.01)).fixed_decimals(2).text("time (s)"));
+        ui.add(egui::Slider::new(&mut s.playback_speed, 0.1..=3.0).text("speed"));
+        let l = &mut s.layers;
+        egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
+            ui.checkbox(&mut l.mesh, "character");
+            ui.checkbox(&mut l.skeleton, "skeleton");
+            ui.end_row();
+            ui.checkbox(&mut l.footprints, "footprints");
+            ui.checkbox(&mut l.path, "path");
+            ui.end_row();
+            ui.checkbox(&mut l.root_path, "root path");
+            ui.checkbox(&mut self.step_numbers, "step numbers");
+            ui.end_row();
+        });
+        ui.checkbox(&mut self.follow, "follow the character");
+    }
+
+    fn library_ui(&mut self, ui: &mut egui::Ui) {
+        let mut changed = false;
+        ui.horizontal_wrapped(|ui| {
+            for (name, _, on) in &mut self.setup.datasets {
+                changed |= ui.checkbox(on, name.as_str()).changed();
+            }
+        });
+        let mut remove = None;
+        for (i, extra) in self.setup.extra.iter().enumerate() {
+            ui.horizontal(|ui| {
+                if ui.small_button("✕").on_hover_text("remove").clicked() {
+                    remove = Some(i);
+                }
+                ui.label(extra.display().to_string());
+            });
+        }
+        if let Some(i) = remove {
+            self.setup.extra.remove(i);
+            changed = true;
+        }
+        if let Some(saved) = &self.setup.saved {
+            ui.weak(format!("saved library {} (used while no captures are ticked)", short_name(saved)));
+        }
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.bvh_field).hint_text("BVH file or folder").desired_width(64.0));
+            if ui.button("add").clicked() && !self.bvh_field.trim().is_empty() {
+                let path = std::path::PathBuf::from(self.bvh_field.trim());
+                self.add_capture(path);
+            }
+            if ui.button("files…").clicked() {
+                self.open_dialog("bvh");
+            }
+            if ui.button("folder…").clicked() {
+                self.open_dialog("folder");
+            }
+        });
+        let o = &mut self.setup.options;
+        let c = &mut o.load.contact;
+        let mut slider =
+            |ui: &mut egui::Ui, value: &mut f32, range: std::ops::RangeInclusive<f32>, text: &str, tip: &str| {
+                changed |= ui.add(egui::Slider::new(value, range).text(text)).on_hover_text(tip).changed();
+            };
+        slider(
+            ui,
+            &mut c.speed_threshold_mps,
+            0.05..=1.5,
+            "contact m/s",
+            "a foot slower than this may be on the ground",
+        );
+        slider(ui, &mut c.speed_window_s, 0.0..=0.4, "average s", "foot speed is averaged over this window");
+        slider(ui, &mut c.merge_gap_s, 0.0..=0.4, "merge s", "fast blips shorter than this between contacts are noise");
+        slider(ui, &mut c.height_tolerance_m, 0.01..=0.3, "height m", "a slow foot higher than this is not down");
+        let st = &mut o.steps;
+        slider(ui, &mut st.max_double_support_s, 0.05..=1.0, "stance s", "most time kept with both feet down");
+        if ui.button("default parameters").clicked() {
+            *o = crate::core::library::BuildOptions { skip_bad: o.skip_bad, ..Default::default() };
+            changed = true;
+        }
+        if changed {
+            self.library_changed();
+        }
+        ui.horizontal(|ui| {
+            ui.label(&self.library_summary);
+            if self.rebuilding() || self.rebuild_since.is_some() {
+                ui.spinner();
+            }
+        });
+        steps_plot(ui, &self.library);
+    }
+
+    fn character_ui(&mut self, ui: &mut egui::Ui) {
+        let current = self.character_file.clone();
+        let mut pick = None;
+        egui::ComboBox::from_id_salt("character").selected_text(short_name(&current)).show_ui(ui, |ui| {
+            for file in &self.bundled_characters {
+                if ui.selectable_label(*file == current, short_name(file)).clicked() && *file != current {
+                    pick = Some(file.clone());
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.add(
+                egui::TextEdit::singleline(&mut self.character_field)
+                    .hint_text("glTF or GLB file")
+                    .desired_width(120.0),
+            );
+            if ui.button("open").clicked() && !self.character_field.trim().is_empty() {
+                pick = Some(std::path::PathBuf::from(self.character_field.trim()));
+            }
+            if ui.button("…").on_hover_text("choose a glTF file").clicked() {
+                self.open_dialog("character");
+            }
+        });
+        if let Some(file) = pick {
+            self.choose_character(file);
+        }
+        let nodes = &self.character.nodes;
+        let unmapped = crate::core::retarget::Role::ALL.iter().filter(|r| self.map.get(**r).is_none()).count();
+        egui::CollapsingHeader::new(format!("bone map ({unmapped} unmapped)")).show(ui, |ui| {
+            for role in crate::core::retarget::Role::ALL {
+                match self.map.get(role).and_then(|j| nodes.get(j)) {
+                    Some(node) => ui.label(format!("{role:?}: {}", node.name)),
+                    None => ui.colored_label(WARN, format!("{role:?}: unmapped")),
+                };
+            }
+        });
+    }
+
+    fn output_ui(&mut self, ui: &mut egui::Ui) {
+        if ui.button("screenshot (out/view.png)").clicked() {
+            self.screenshot_wanted = Some("out/view.png".into());
+        }
+        ui.horizontal(|ui| {
+            if ui.button("export GLB (out/walk.glb)").clicked() {
+                self.export(false);
+            }
+            if ui.button("BVH").on_hover_text("out/walk.bvh on the captures' skeleton").clicked() {
+                self.export(true);
+            }
+        });
+    }
+
+    /// Step numbers beside the footprints, over the scene.
+    fn scene_labels(&self, ui: &egui::Ui) {
+        let Some(f) = self.fitted.as_ref().filter(|_| self.step_numbers && self.state.layers.footprints) else {
+            return;
+        };
+        let painter = ui.ctx().layer_painter(egui::LayerId::background());
+        for (k, print) in f.plan.footprints().iter().enumerate() {
+            let Some(at) = self.screen_of(Vec3::new(print.position.x, 0.0, print.position.y)) else { continue };
+            if at.x < self.panel_px {
+                continue;
+            }
+            painter.text(
+                Pos2::new(at.x + 6.0, at.y - 6.0),
+                egui::Align2::LEFT_BOTTOM,
+                k.to_string(),
+                egui::FontId::proportional(12.0),
+                Color32::from_rgb(30, 30, 40),
+            );
+        }
+    }
+}
+
+/// The library's captured steps drawn in their support foot's frame (foot at the origin, facing right): root paths
+/// as lines, landings as dots, left blue and right orange.
+fn steps_plot(ui: &mut egui::Ui, library: &Library) {
+    let captured: Vec<_> = library.steps.iter().filter(|s| !s.mirrored).collect();
+    let width = ui.available_width().min(PANEL_WIDTH_PX - 20.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 110.0), egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 2.0, Color32::from_gray(245));
+    let mut lo = glam::Vec2::splat(-0.2);
+    let mut hi = glam::Vec2::splat(0.2);
+    for s in &captured {
+        for p in s.root.iter().chain([&s.swing_end.position, &s.swing_start.position]) {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+    }
+    let scale = ((rect.width() - 12.0) / (hi.x - lo.x)).min((rect.height() - 12.0) / (hi.y - lo.y));
+    let centre = (lo + hi) / 2.0;
+    // Ground z points to the walker's right when facing +X, so it is drawn downwards.
+    let to_screen = |p: glam::Vec2| rect.center() + egui::vec2((p.x - centre.x) * scale, (p.y - centre.y) * scale);
+    let color = |side: Side, alpha: u8| match side {
+        Side::Left => Color32::from_rgba_unmultiplied(40, 90, 200, alpha),
+        Side::Right => Color32::from_rgba_unmultiplied(220, 120, 30, alpha),
+    };
+    for s in &captured {
+        let line: Vec<Pos2> = s.root.iter().step_by(2).map(|&p| to_screen(p)).collect();
+        painter.add(egui::Shape::line(line, Stroke::new(1.0, Color32::from_rgba_unmultiplied(60, 60, 60, 40))));
+    }
+    for s in &captured {
+        painter.circle_filled(to_screen(s.swing_end.position), 2.0, color(s.swing, 200));
+    }
+    painter.circle_filled(to_screen(glam::Vec2::ZERO), 3.5, Color32::BLACK);
+    painter.text(
+        rect.left_top() + egui::vec2(4.0, 2.0),
+        egui::Align2::LEFT_TOP,
+        format!("{} steps: support foot (black), landings, roots", captured.len()),
+        egui::FontId::proportional(10.0),
+        Color32::from_gray(80),
+    );
+}

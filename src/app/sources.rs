@@ -1,0 +1,174 @@
+//! Where the viewer's step library and character come from, and how they are rebuilt when the user changes them:
+//! plain data and functions, run on worker threads by the viewer and tested without a window.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::core::character::Character;
+use crate::core::fit::{Method, prepare_library};
+use crate::core::library::{BuildOptions, Library, collect_bvh_files};
+use crate::core::retarget::{BoneMap, character_map};
+
+/// The captures a library is built from and how steps are cut from them.
+#[derive(Clone, Debug)]
+pub struct LibrarySetup {
+    /// Bundled data sets (subfolders of the mocap folder): name, folder, chosen.
+    pub datasets: Vec<(String, PathBuf, bool)>,
+    /// Other BVH files or folders the user opened.
+    pub extra: Vec<PathBuf>,
+    /// A saved library the session started from, used while nothing else is chosen.
+    pub saved: Option<PathBuf>,
+    /// Contact detection, cleaning and step cutting.
+    pub options: BuildOptions,
+}
+
+/// A library ready to plan with (mirrored steps appended), and what it holds.
+pub struct BuiltLibrary {
+    /// The steps.
+    pub library: Arc<Library>,
+    /// One line on what it holds.
+    pub summary: String,
+    /// Files skipped or other notes.
+    pub notes: Vec<String>,
+}
+
+impl LibrarySetup {
+    /// The data sets under `mocap_root` (each subfolder with BVH files in it), the ones in `chosen` ticked; a chosen
+    /// path that is not one of them is kept as an extra source.
+    pub fn discover(mocap_root: &Path, chosen: &[PathBuf], options: BuildOptions) -> Self {
+        let mut folders: Vec<PathBuf> = std::fs::read_dir(mocap_root)
+            .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_dir()).collect())
+            .unwrap_or_default();
+        folders.sort();
+        folders.retain(|f| collect_bvh_files(std::slice::from_ref(f)).is_ok_and(|v| !v.is_empty()));
+        let same = |a: &Path, b: &Path| {
+            a == b || a.canonicalize().ok().zip(b.canonicalize().ok()).is_some_and(|(x, y)| x == y)
+        };
+        let whole_root = chosen.is_empty() || chosen.iter().any(|c| same(c, mocap_root));
+        let datasets = folders
+            .into_iter()
+            .map(|f| {
+                let on = whole_root || chosen.iter().any(|c| same(c, &f));
+                (f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), f, on)
+            })
+            .collect::<Vec<_>>();
+        let saved = match chosen {
+            [one] if Library::is_library_file(one) => Some(one.clone()),
+            _ => None,
+        };
+        let extra = chosen
+            .iter()
+            .filter(|c| saved.as_ref() != Some(*c) && !same(c, mocap_root) && !datasets.iter().any(|d| same(c, &d.1)))
+            .cloned()
+            .collect();
+        let mut setup = Self { datasets, extra, saved, options };
+        if setup.saved.is_some() {
+            setup.datasets.iter_mut().for_each(|d| d.2 = false);
+        }
+        setup
+    }
+
+    /// The BVH files and folders chosen now.
+    pub fn chosen(&self) -> Vec<PathBuf> {
+        self.datasets.iter().filter(|d| d.2).map(|d| d.1.clone()).chain(self.extra.iter().cloned()).collect()
+    }
+
+    /// Builds the library (the saved one when no captures are chosen), with its mirror image for the planners.
+    pub fn build(&self) -> Result<BuiltLibrary, String> {
+        let chosen = self.chosen();
+        let (library, mut notes) = match (&self.saved, chosen.is_empty()) {
+            (Some(saved), true) => (Library::load(saved).map_err(|e| e.to_string())?, Vec::new()),
+            (None, true) => return Err("no captures chosen: tick a data set or open BVH files".into()),
+            _ => Library::build(&chosen, &self.options, &|_| {}).map_err(|e| e.to_string())?,
+        };
+        if library.steps.is_empty() {
+            return Err(format!(
+                "no steps found in {} file(s) with these settings: try a higher contact speed",
+                library.sources.len()
+            ));
+        }
+        let captured = library.steps.len();
+        let files = library.sources.len();
+        let (library, more) = prepare_library(library, Method::Best);
+        notes.extend(more);
+        let mirrored = library.steps.len() - captured;
+        let summary = format!("{captured} steps from {files} file(s), {mirrored} mirrored");
+        Ok(BuiltLibrary { library: Arc::new(library), summary, notes })
+    }
+}
+
+/// A loaded character with its bone map.
+pub struct LoadedCharacter {
+    /// The rig.
+    pub character: Arc<Character>,
+    /// Its bone map.
+    pub map: BoneMap,
+}
+
+/// Loads a glTF/GLB character and maps its bones (a map shipped beside it is used).
+pub fn load_character(file: &Path) -> Result<LoadedCharacter, String> {
+    let character = Character::load(file).map_err(|e| e.to_string())?;
+    let map = character_map(&character, None).map_err(|e| e.to_string())?;
+    Ok(LoadedCharacter { character: Arc::new(character), map })
+}
+
+/// The bundled characters: `.glb` and `.gltf` files in `root` and its subfolders, sorted.
+pub fn bundled_characters(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        for p in entries.filter_map(|e| e.ok().map(|e| e.path())) {
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf")) {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The name shown for a file: its stem.
+pub fn short_name(file: &Path) -> String {
+    file.file_stem().map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assets() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
+    }
+
+    #[test]
+    fn data_sets_are_found_and_rebuilt_with_new_parameters() {
+        let root = assets().join("mocap");
+        let setup = LibrarySetup::discover(&root, &[root.join("bandai")], BuildOptions::default());
+        let names: Vec<&str> = setup.datasets.iter().map(|d| d.0.as_str()).collect();
+        assert_eq!(names, ["bandai", "cmu-03", "cmu-07", "cmu-131"]);
+        assert_eq!(setup.datasets.iter().filter(|d| d.2).count(), 1, "only the chosen set is ticked");
+        assert!(setup.extra.is_empty());
+        let built = setup.build().expect("builds");
+        let steps = built.library.steps.iter().filter(|s| !s.mirrored).count();
+        assert!(built.summary.starts_with(&format!("{steps} steps from 24 file(s)")), "{}", built.summary);
+        // A contact threshold no planted foot is under finds no steps: a clear error, not an empty library.
+        let mut strict = setup.clone();
+        strict.options.load.contact.speed_threshold_mps = 0.0;
+        assert!(strict.build().err().is_some_and(|e| e.contains("no steps")));
+        let mut none = setup;
+        none.datasets.iter_mut().for_each(|d| d.2 = false);
+        assert!(none.build().is_err(), "nothing chosen");
+    }
+
+    #[test]
+    fn bundled_characters_load_and_a_bad_one_is_an_error() {
+        let found = bundled_characters(&assets().join("characters"));
+        let names: Vec<String> = found.iter().map(|p| short_name(p)).collect();
+        assert_eq!(names, ["CesiumMan", "RiggedFigure", "RiggedSimple"]);
+        assert!(load_character(&found[1]).is_ok());
+        assert!(load_character(&assets().join("mocap/README.iclone-upstream.md")).is_err());
+    }
+}

@@ -1,0 +1,584 @@
+//! The viewer without its window: what it shows, the work it runs in the background and the scripted actions.
+//! The window (`window.rs`) feeds it input and draws it; the headless path (`shot.rs`) draws it the same way.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use glam::{Vec2, Vec3};
+
+use super::jobs::{Job, take_done};
+use super::sources::{BuiltLibrary, LibrarySetup, LoadedCharacter, load_character};
+use super::state::AppState;
+use crate::core::camera::OrbitCamera;
+use crate::core::character::Character;
+use crate::core::fit::{Method, fit};
+use crate::core::library::Library;
+use crate::core::metrics::{PlanMetrics, lag_warnings, measure};
+use crate::core::path::Path;
+use crate::core::plan::Plan;
+use crate::core::retarget::BoneMap;
+use crate::core::scene::{Dot, Scene, srgb};
+use crate::core::scene_build::{Moment, PosedCharacter, build_scene};
+use crate::core::stitch::{StitchOptions, Walk, stitch};
+use crate::core::walk_metrics::{WalkMetrics, measure_walk};
+
+/// What the viewer starts with.
+pub struct ViewerInputs {
+    /// The step library, ready to plan with (mirrored steps appended).
+    pub library: Arc<Library>,
+    /// Where it came from, for the library panel's re-extraction.
+    pub setup: LibrarySetup,
+    /// The character.
+    pub character: Arc<Character>,
+    /// The file it was loaded from.
+    pub character_file: PathBuf,
+    /// Its bone map.
+    pub map: BoneMap,
+    /// The bundled characters offered in the panel.
+    pub bundled_characters: Vec<PathBuf>,
+    /// Initial control points.
+    pub points: Vec<Vec2>,
+    /// Their times, s (one second apart where empty).
+    pub times_s: Vec<f32>,
+    /// Scripted actions, one per frame once background work is done (for tests and screenshots).
+    pub script: Vec<String>,
+}
+
+impl ViewerInputs {
+    /// The bundled data sets named in `datasets` (subfolders of `assets/mocap`) and CesiumMan, over `points` one
+    /// second apart: the viewer as tests and scripted pictures start it.
+    pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, String> {
+        let mocap = assets.join("mocap");
+        let chosen: Vec<PathBuf> = datasets.iter().map(|d| mocap.join(d)).collect();
+        let setup = LibrarySetup::discover(&mocap, &chosen, Default::default());
+        let built = setup.build()?;
+        let character_file = assets.join("characters/CesiumMan.glb");
+        let loaded = load_character(&character_file)?;
+        Ok(Self {
+            library: built.library,
+            setup,
+            character: loaded.character,
+            character_file,
+            map: loaded.map,
+            bundled_characters: super::sources::bundled_characters(&assets.join("characters")),
+            points,
+            times_s: Vec::new(),
+            script: Vec::new(),
+        })
+    }
+}
+
+/// A finished refit.
+pub struct Fitted {
+    /// The plan.
+    pub plan: Plan,
+    /// Its stitched walk on the character.
+    pub walk: Walk,
+    /// How well it follows the path.
+    pub plan_metrics: PlanMetrics,
+    /// How clean the walk is.
+    pub walk_metrics: WalkMetrics,
+    /// The path it was planned on.
+    pub path: Path,
+}
+
+/// What a scripted action asks of the window.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ScriptAction {
+    /// Write a screenshot to this file.
+    Screenshot(PathBuf),
+    /// Close the window.
+    Quit,
+}
+
+/// Time after the last change of an extraction parameter before the library is rebuilt, s.
+pub const REBUILD_DEBOUNCE_S: f64 = 0.3;
+
+/// The viewer's state, background work and results; everything but the window and the GPU.
+pub struct Viewer {
+    /// The library planned with.
+    pub library: Arc<Library>,
+    /// Where it comes from; edited by the library panel.
+    pub setup: LibrarySetup,
+    /// What the library holds, in one line.
+    pub library_summary: String,
+    /// The character.
+    pub character: Arc<Character>,
+    /// Its file.
+    pub character_file: PathBuf,
+    /// Its bone map.
+    pub map: BoneMap,
+    /// Bundled characters offered.
+    pub bundled_characters: Vec<PathBuf>,
+    /// Path editing, playback and layers.
+    pub state: AppState,
+    /// The camera.
+    pub camera: OrbitCamera,
+    /// Viewport size, px.
+    pub size_px: Vec2,
+    /// Width of the side panel over the scene's left edge, px (framing keeps things beside it).
+    pub panel_px: f32,
+    /// The last refit's result.
+    pub fitted: Option<Fitted>,
+    /// The last thing done, for the status line.
+    pub status: String,
+    /// The last error, shown in red until the next success.
+    pub error: Option<String>,
+    /// The planner.
+    pub method: Method,
+    /// Follow the character with the camera.
+    pub follow: bool,
+    /// Write numbers beside the footprints.
+    pub step_numbers: bool,
+    /// Frame everything when the next refit lands.
+    pub refocus: bool,
+    /// Footprint under the cursor, or the last one clicked (an index into `Plan::footprints`).
+    pub hovered: Option<usize>,
+    /// The path file field.
+    pub path_file: String,
+    /// The BVH file-or-folder field of the library panel.
+    pub bvh_field: String,
+    /// The glTF field of the character panel.
+    pub character_field: String,
+    /// Open only this panel section on the next frame (a scripted `only NAME`), for pictures of one section.
+    pub only_section: Option<String>,
+    /// A screenshot the panel asked for.
+    pub screenshot_wanted: Option<PathBuf>,
+    /// When an extraction parameter last changed without a rebuild since (app clock, s).
+    pub rebuild_since: Option<f64>,
+    script: Vec<String>,
+    clock: Instant,
+    refit_job: Option<Job<Result<Fitted, String>>>,
+    rebuild_job: Option<Job<Result<BuiltLibrary, String>>>,
+    character_job: Option<Job<Result<(PathBuf, LoadedCharacter), String>>>,
+    dialog_job: Option<Job<Dialog>>,
+    last_click: Option<(f64, Vec2)>,
+}
+
+/// What a file dialog was opened for, and what was chosen.
+pub enum Dialog {
+    /// BVH files or a folder for the library.
+    Captures(Vec<PathBuf>),
+    /// A glTF character.
+    Character(Option<PathBuf>),
+    /// A path JSON file to load.
+    PathFile(Option<PathBuf>),
+}
+
+fn refit(
+    library: Arc<Library>,
+    character: Arc<Character>,
+    map: BoneMap,
+    state: &AppState,
+    method: Method,
+) -> Job<Result<Fitted, String>> {
+    let path = state.path();
+    Job::spawn(move || {
+        let path = path.map_err(|e| e.to_string())?;
+        let started = Instant::now();
+        let plan = fit(&library, &path, method).map_err(|e| e.to_string())?;
+        let mut plan_metrics = measure(&plan, &path, started.elapsed().as_secs_f64() * 1e3);
+        plan_metrics.warnings = lag_warnings(&plan, &path, &library);
+        let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).map_err(|e| e.to_string())?;
+        let walk_metrics = measure_walk(&walk, &character, &path);
+        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path })
+    })
+}
+
+impl Viewer {
+    /// A viewer over `inputs`; the first refit starts with the first [`Viewer::update`].
+    pub fn new(inputs: ViewerInputs) -> Self {
+        let captured = inputs.library.steps.iter().filter(|s| !s.mirrored).count();
+        let summary = format!(
+            "{captured} steps from {} file(s), {} mirrored",
+            inputs.library.sources.len(),
+            inputs.library.steps.len() - captured
+        );
+        Self {
+            library: inputs.library,
+            setup: inputs.setup,
+            library_summary: summary,
+            character: inputs.character,
+            character_file: inputs.character_file,
+            map: inputs.map,
+            bundled_characters: inputs.bundled_characters,
+            state: if inputs.times_s.len() == inputs.points.len() {
+                AppState::timed(inputs.points, &inputs.times_s)
+            } else {
+                AppState::new(inputs.points)
+            },
+            camera: OrbitCamera::default(),
+            size_px: Vec2::new(1280.0, 720.0),
+            panel_px: super::panel::PANEL_WIDTH_PX,
+            fitted: None,
+            status: "fitting…".into(),
+            error: None,
+            method: Method::default(),
+            follow: false,
+            step_numbers: false,
+            refocus: false,
+            hovered: None,
+            path_file: "out/path.json".into(),
+            bvh_field: String::new(),
+            character_field: String::new(),
+            only_section: None,
+            screenshot_wanted: None,
+            rebuild_since: None,
+            script: inputs.script,
+            clock: Instant::now(),
+            refit_job: None,
+            rebuild_job: None,
+            character_job: None,
+            dialog_job: None,
+            last_click: None,
+        }
+    }
+
+    /// Seconds since the viewer started.
+    pub fn now(&self) -> f64 {
+        self.clock.elapsed().as_secs_f64()
+    }
+
+    /// True while any background work runs or is due.
+    pub fn busy(&self) -> bool {
+        self.refit_job.is_some()
+            || self.rebuild_job.is_some()
+            || self.character_job.is_some()
+            || self.state.dirty_since.is_some()
+            || self.rebuild_since.is_some()
+    }
+
+    /// True while a refit runs.
+    pub fn refitting(&self) -> bool {
+        self.refit_job.is_some()
+    }
+
+    /// True while the library is being rebuilt.
+    pub fn rebuilding(&self) -> bool {
+        self.rebuild_job.is_some()
+    }
+
+    /// Records that an extraction parameter or the choice of captures changed.
+    pub fn library_changed(&mut self) {
+        self.rebuild_since = Some(self.now());
+    }
+
+    /// Starts work that is due and takes in finished work; then advances playback by `dt_s`.
+    pub fn update(&mut self, dt_s: f32) {
+        let now = self.now();
+        if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && self.rebuild_job.is_none() {
+            self.rebuild_since = None;
+            let setup = self.setup.clone();
+            self.status = "extracting steps…".into();
+            self.rebuild_job = Some(Job::spawn(move || setup.build()));
+        }
+        if let Some(done) = take_done(&mut self.rebuild_job) {
+            match done.and_then(|r| r) {
+                Ok(built) => {
+                    self.library = built.library;
+                    self.library_summary = built.summary;
+                    self.error = built.notes.first().cloned();
+                    self.state.mark_dirty(now);
+                }
+                Err(e) => self.error = Some(format!("library unchanged: {e}")),
+            }
+        }
+        if let Some(done) = take_done(&mut self.character_job) {
+            match done.and_then(|r| r) {
+                Ok((file, loaded)) => {
+                    self.character = loaded.character;
+                    self.map = loaded.map;
+                    self.status = format!("character {}", file.display());
+                    self.character_file = file;
+                    self.error = None;
+                    self.state.mark_dirty(now);
+                }
+                Err(e) => self.error = Some(format!("character unchanged: {e}")),
+            }
+        }
+        if let Some(Ok(dialog)) = take_done(&mut self.dialog_job) {
+            self.dialog_chosen(dialog);
+        }
+        // A rebuild in flight would make this refit stale at once, so it waits for the new library.
+        if self.state.refit_due(now) && self.state.points.len() < 2 {
+            // Nothing to plan yet: the panel says to add points; an error would only repeat it.
+            self.state.start_refit();
+            self.fitted = None;
+        }
+        if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
+            self.state.start_refit();
+            let (library, character, map) = (self.library.clone(), self.character.clone(), self.map.clone());
+            self.refit_job = Some(refit(library, character, map, &self.state, self.method));
+        }
+        if let Some(done) = take_done(&mut self.refit_job) {
+            match done.and_then(|r| r) {
+                Ok(f) => {
+                    let first = self.fitted.is_none();
+                    self.status = format!("{} steps, {:.1} s walk", f.plan.steps.len(), f.walk.duration_s());
+                    self.error = None;
+                    self.hovered = self.hovered.filter(|&k| k <= f.plan.steps.len());
+                    self.fitted = Some(f);
+                    if first || std::mem::take(&mut self.refocus) {
+                        self.frame_all();
+                    }
+                }
+                Err(e) => self.error = Some(e),
+            }
+        }
+        let duration = self.duration_s();
+        self.state.advance(dt_s, duration);
+        self.state.time_s = self.state.time_s.clamp(0.0, duration.max(0.0));
+        if self.follow
+            && let Some(f) = &self.fitted
+        {
+            let world = self
+                .character
+                .world_from_nodes(&f.walk.poses[f.walk.frame_at(self.state.time_s)], f.walk.world_from_model);
+            if let Some(hips) = f.walk.legs[0].first().and_then(|&j| world.get(j)) {
+                let hips = hips.w_axis.truncate();
+                self.camera.target = self.camera.target.lerp(Vec3::new(hips.x, 0.9, hips.z), 0.2);
+            }
+        }
+    }
+
+    /// Blocks until no background work is running or due (headless frames and tests), at most `timeout_s`.
+    pub fn settle(&mut self, timeout_s: f64) -> bool {
+        let until = self.now() + timeout_s;
+        while self.busy() {
+            if self.now() > until {
+                return false;
+            }
+            self.update(0.0);
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        true
+    }
+
+    /// The walk's length, s (0 before the first refit).
+    pub fn duration_s(&self) -> f32 {
+        self.fitted.as_ref().map_or(0.0, |f| f.walk.duration_s())
+    }
+
+    /// Loads another character in the background; the current one stays until it is ready.
+    pub fn choose_character(&mut self, file: PathBuf) {
+        self.status = format!("loading {}…", file.display());
+        self.character_job = Some(Job::spawn(move || load_character(&file).map(|c| (file, c))));
+    }
+
+    /// Opens a native file dialog on a worker thread (where the desktop offers none, the fields still work).
+    pub fn open_dialog(&mut self, what: &'static str) {
+        if self.dialog_job.is_some() {
+            return;
+        }
+        self.status = "waiting for the file dialog… (if none opens, type the path in the field)".into();
+        self.dialog_job = Some(Job::spawn(move || match what {
+            "bvh" => Dialog::Captures(
+                rfd::FileDialog::new().add_filter("BVH", &["bvh", "BVH"]).pick_files().unwrap_or_default(),
+            ),
+            "folder" => Dialog::Captures(rfd::FileDialog::new().pick_folder().into_iter().collect()),
+            "character" => Dialog::Character(rfd::FileDialog::new().add_filter("glTF", &["glb", "gltf"]).pick_file()),
+            _ => Dialog::PathFile(rfd::FileDialog::new().add_filter("path JSON", &["json"]).pick_file()),
+        }));
+    }
+
+    fn dialog_chosen(&mut self, dialog: Dialog) {
+        match dialog {
+            Dialog::Captures(files) if !files.is_empty() => {
+                for f in files {
+                    self.add_capture(f);
+                }
+            }
+            Dialog::Character(Some(file)) => self.choose_character(file),
+            Dialog::PathFile(Some(file)) => {
+                self.path_file = file.display().to_string();
+                self.load_path_file();
+            }
+            _ => self.status = "no file chosen".into(),
+        }
+    }
+
+    /// Adds a BVH file or folder to the library's sources and rebuilds.
+    pub fn add_capture(&mut self, path: PathBuf) {
+        if !path.exists() {
+            self.error = Some(format!("{}: no such file or folder", path.display()));
+            return;
+        }
+        if !self.setup.extra.contains(&path) {
+            self.setup.extra.push(path);
+        }
+        self.library_changed();
+    }
+
+    /// Loads the path file named in the field.
+    pub fn load_path_file(&mut self) {
+        let now = self.now();
+        match crate::core::path::PathFile::load(std::path::Path::new(&self.path_file)) {
+            Ok(path) => self.replace_path(&path, now),
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Saves the drawn path to the file named in the field.
+    pub fn save_path_file(&mut self) {
+        let saved = self.state.path().map_err(|e| e.to_string()).and_then(|p| {
+            crate::core::path::PathFile::save(&p, std::path::Path::new(&self.path_file)).map_err(|e| e.to_string())
+        });
+        match saved {
+            Ok(()) => self.status = format!("path saved to {}", self.path_file),
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Replaces the drawn path with `path`, keeping its times.
+    pub fn replace_path(&mut self, path: &Path, now: f64) {
+        let points = path.points();
+        let start = path.start_s();
+        let times: Vec<f32> = points.iter().map(|p| p.time_s - start).collect();
+        self.state.replace_path(points.iter().map(|p| p.position).collect(), &times, now);
+        self.refocus = true;
+        self.error = None;
+    }
+
+    /// Points the camera at everything drawn.
+    pub fn frame_all(&mut self) {
+        let mut points: Vec<Vec3> = self.state.points.iter().map(|p| Vec3::new(p.x, 0.0, p.y)).collect();
+        if let Some(f) = &self.fitted {
+            points.extend(f.plan.footprints().iter().map(|p| Vec3::new(p.position.x, 0.0, p.position.y)));
+        }
+        points.push(Vec3::new(0.0, 1.6, 0.0) + points.first().copied().unwrap_or(Vec3::ZERO));
+        // Frame into the part of the window beside the panel: fit the narrower view, then shift the lens over.
+        let free = (self.size_px.x - self.panel_px).max(self.size_px.x * 0.3);
+        self.camera.shift_ndc_x = 0.0;
+        self.camera.frame_all(&points, free / self.size_px.y.max(1.0));
+        self.fit_lens();
+    }
+
+    /// Keeps the picture's centre in the middle of the space beside the panel (after a resize, say).
+    pub fn fit_lens(&mut self) {
+        let free = (self.size_px.x - self.panel_px).max(self.size_px.x * 0.3);
+        self.camera.shift_ndc_x = (self.size_px.x - free) / self.size_px.x.max(1.0);
+    }
+
+    /// Where a cursor position (px) meets the ground.
+    pub fn ground_at(&self, cursor: Vec2) -> Option<Vec2> {
+        let size = self.size_px.max(Vec2::ONE);
+        let ndc = Vec2::new(cursor.x / size.x * 2.0 - 1.0, 1.0 - cursor.y / size.y * 2.0);
+        self.camera.ground_point(ndc, size.x / size.y)
+    }
+
+    /// Where a world point lands on screen, px, if in front of the camera.
+    pub fn screen_of(&self, p: Vec3) -> Option<Vec2> {
+        let size = self.size_px.max(Vec2::ONE);
+        let clip = self.camera.clip_from_world(size.x / size.y) * p.extend(1.0);
+        (clip.w > 1e-4).then(|| {
+            let ndc = clip.truncate() / clip.w;
+            Vec2::new((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y)
+        })
+    }
+
+    /// The footprint under a cursor position, px.
+    pub fn footprint_at(&self, cursor: Vec2) -> Option<usize> {
+        let (f, g) = (self.fitted.as_ref()?, self.ground_at(cursor)?);
+        AppState::pick_footprint(&f.plan, g, 0.12)
+    }
+
+    /// A click on footprint `k` at `cursor` shows its step; a second one within 0.4 s orbits the camera around it.
+    pub fn click_footprint(&mut self, k: usize, cursor: Vec2) {
+        let now = self.now();
+        let Some(print) = self.fitted.as_ref().and_then(|f| f.plan.footprints().get(k).copied()) else { return };
+        let double = self.last_click.is_some_and(|(t, at)| now - t < 0.4 && at.distance(cursor) < 8.0);
+        self.hovered = Some(k);
+        if double {
+            self.camera.target = Vec3::new(print.position.x, 0.0, print.position.y);
+            self.follow = false;
+            self.last_click = None;
+        } else {
+            self.last_click = Some((now, cursor));
+        }
+    }
+
+    /// Writes the current walk as GLB on the character, or as BVH on the captures' skeleton, under `out/`.
+    pub fn export(&mut self, bvh: bool) {
+        let Some(f) = &self.fitted else {
+            self.error = Some("nothing to export yet: draw a path first".into());
+            return;
+        };
+        let result = if bvh {
+            let file = std::path::Path::new("out/walk.bvh");
+            crate::core::export::stitch_skeleton(&self.library, &f.plan, 60.0, 0.25)
+                .and_then(|w| crate::core::export::write_bvh(&w, file))
+                .map(|()| file)
+        } else {
+            let file = std::path::Path::new("out/walk.glb");
+            crate::core::export::write_glb(&self.character, &f.walk, file).map(|()| file)
+        };
+        match result {
+            Ok(file) => {
+                self.status = format!("walk written to {}", file.display());
+                self.error = None;
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// The scene at the current time.
+    pub fn scene(&self) -> Scene {
+        let Some(f) = &self.fitted else {
+            let mut scene = Scene { camera: self.camera, ..Default::default() };
+            scene.dots.extend(self.state.points.iter().map(|p| Dot {
+                position: Vec3::new(p.x, 0.0, p.y),
+                color: srgb(220, 30, 30, 1.0),
+                diameter_px: 9.0,
+            }));
+            return scene;
+        };
+        let pose = f.walk.poses[f.walk.frame_at(self.state.time_s)].clone();
+        let posed = PosedCharacter { character: &self.character, pose, world_from_model: f.walk.world_from_model };
+        let moment =
+            Moment { path: Some(&f.path), plan: Some(&f.plan), character: Some(posed), time_s: self.state.time_s };
+        let mut scene = build_scene(&moment, &self.state.layers, self.camera);
+        if let Some(i) = self.state.selected.and_then(|i| self.state.points.get(i)) {
+            scene.dots.push(Dot {
+                position: Vec3::new(i.x, 0.0, i.y),
+                color: srgb(255, 200, 40, 1.0),
+                diameter_px: 14.0,
+            });
+        }
+        scene
+    }
+
+    /// Runs the next scripted action once background work is done; what only the window can do is returned.
+    pub fn script_step(&mut self) -> Option<ScriptAction> {
+        if self.script.is_empty() || self.busy() {
+            return None;
+        }
+        let command = self.script.remove(0);
+        let now = self.now();
+        let words: Vec<&str> = command.split_whitespace().collect();
+        match words.as_slice() {
+            ["add", xz] => {
+                if let Some((x, z)) = xz.split_once(',').and_then(|(x, z)| Some((x.parse().ok()?, z.parse().ok()?))) {
+                    self.state.add_point(Vec2::new(x, z), now);
+                }
+            }
+            ["play"] => self.state.playing = true,
+            ["pause"] => self.state.playing = false,
+            ["frame"] => self.frame_all(),
+            ["time", t] => self.state.time_s = t.parse().unwrap_or(0.0),
+            ["hover", k] => self.hovered = k.parse().ok(),
+            ["numbers"] => self.step_numbers = true,
+            ["only", name @ ..] => self.only_section = Some(name.join(" ")),
+            ["wait", n] => {
+                let n: usize = n.parse().unwrap_or(0);
+                for _ in 1..n {
+                    self.script.insert(0, "noop".into());
+                }
+            }
+            ["screenshot", file] => return Some(ScriptAction::Screenshot(PathBuf::from(file))),
+            ["quit"] => return Some(ScriptAction::Quit),
+            _ => {}
+        }
+        None
+    }
+}
