@@ -13,6 +13,15 @@ use crate::core::library::Library;
 
 /// Width of the side panel, px.
 pub const PANEL_WIDTH_PX: f32 = 270.0;
+const HELP: &[&str] = &[
+    "left click on the ground: add a point (ctrl: insert)",
+    "drag a point: move it; right click or Delete: remove",
+    "left drag: orbit; right/middle or shift+left: pan",
+    "wheel: zoom to the cursor; F: frame all",
+    "Space: play/pause; ← →: one frame",
+    "ctrl+Z / ctrl+Y: undo / redo",
+    "click a footprint: its step; double click: orbit it",
+];
 const WARN: Color32 = Color32::from_rgb(190, 110, 20);
 const ERROR: Color32 = Color32::from_rgb(200, 40, 40);
 
@@ -50,6 +59,11 @@ impl Viewer {
                 section("library", true).show(ui, |ui| self.library_ui(ui));
                 section("character", false).show(ui, |ui| self.character_ui(ui));
                 section("output", false).show(ui, |ui| self.output_ui(ui));
+                section("mouse and keys", false).show(ui, |ui| {
+                    for line in HELP {
+                        ui.label(*line);
+                    }
+                });
             });
         });
         self.panel_px = panel.response.rect.width() * ppp;

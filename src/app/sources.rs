@@ -30,6 +30,8 @@ pub struct BuiltLibrary {
     pub summary: String,
     /// Files skipped or other notes.
     pub notes: Vec<String>,
+    /// Time the build took, ms.
+    pub build_ms: f64,
 }
 
 impl LibrarySetup {
@@ -75,6 +77,7 @@ impl LibrarySetup {
 
     /// Builds the library (the saved one when no captures are chosen), with its mirror image for the planners.
     pub fn build(&self) -> Result<BuiltLibrary, String> {
+        let started = std::time::Instant::now();
         let chosen = self.chosen();
         let (library, mut notes) = match (&self.saved, chosen.is_empty()) {
             (Some(saved), true) => (Library::load(saved).map_err(|e| e.to_string())?, Vec::new()),
@@ -93,7 +96,8 @@ impl LibrarySetup {
         notes.extend(more);
         let mirrored = library.steps.len() - captured;
         let summary = format!("{captured} steps from {files} file(s), {mirrored} mirrored");
-        Ok(BuiltLibrary { library: Arc::new(library), summary, notes })
+        let build_ms = started.elapsed().as_secs_f64() * 1e3;
+        Ok(BuiltLibrary { library: Arc::new(library), summary, notes, build_ms })
     }
 }
 

@@ -249,6 +249,15 @@ impl Viewer {
             || self.rebuild_since.is_some()
     }
 
+    /// True while the picture changes by itself: playing, following, background work, a script or a file dialog.
+    pub fn needs_frames(&self) -> bool {
+        (self.state.playing && self.fitted.is_some())
+            || self.follow
+            || self.busy()
+            || !self.script.is_empty()
+            || self.dialog_job.is_some()
+    }
+
     /// True while a refit runs.
     pub fn refitting(&self) -> bool {
         self.refit_job.is_some()
@@ -277,7 +286,7 @@ impl Viewer {
             match done.and_then(|r| r) {
                 Ok(built) => {
                     self.library = built.library;
-                    self.library_summary = built.summary;
+                    self.library_summary = format!("{}, built in {:.0} ms", built.summary, built.build_ms);
                     self.error = built.notes.first().cloned();
                     self.state.mark_dirty(now);
                 }

@@ -18,6 +18,7 @@ use winit::window::{Window, WindowId};
 use super::ui_paint::{UiFrame, UiPainter};
 use super::viewer::{ScriptAction, Viewer, ViewerInputs};
 use crate::core::Error;
+use crate::render::renderer::MSAA_SAMPLES;
 use crate::render::{GpuContext, HEADLESS_FORMAT, Renderer, render_offscreen_with};
 
 struct Gpu {
@@ -271,12 +272,17 @@ impl WindowApp {
         let now = self.viewer.now();
         if self.first_frame_s.is_none() {
             self.first_frame_s = Some(now);
-            eprintln!("first frame after {:.0} ms on {}", now * 1e3, gpu.ctx.describe());
+            let samples = gpu.renderer.samples();
+            eprintln!("first frame after {:.0} ms on {}, {samples}× MSAA", now * 1e3, gpu.ctx.describe());
         }
         if self.frames.is_multiple_of(300) {
             eprintln!("{} frames, {:.1} fps overall", self.frames, self.frames as f64 / now.max(1e-3));
         }
-        gpu.window.request_redraw();
+        // Frames only while something moves: idle, the viewer waits for input and leaves the CPU to the planner.
+        let repaint = output.viewport_output.get(&egui::ViewportId::ROOT).is_some_and(|v| v.repaint_delay.is_zero());
+        if repaint || self.viewer.needs_frames() {
+            gpu.window.request_redraw();
+        }
     }
 }
 
@@ -326,7 +332,10 @@ impl ApplicationHandler for WindowApp {
         config.format = format;
         config.present_mode = wgpu::PresentMode::AutoVsync;
         surface.configure(&ctx.device, &config);
-        let renderer = Renderer::new(&ctx, format);
+        // A CPU rasteriser pays for every sample: the window trades 4× MSAA for about 1.6× the frame rate there
+        // (FOOTFALL_MSAA=4 brings it back). Screenshots and headless frames keep 4×.
+        let preferred = if ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu { 1 } else { MSAA_SAMPLES };
+        let renderer = Renderer::with_samples(&ctx, format, preferred);
         let egui_state = egui_winit::State::new(
             self.egui.clone(),
             egui::ViewportId::ROOT,
@@ -363,12 +372,29 @@ impl ApplicationHandler for WindowApp {
                 self.shift = m.state().shift_key();
                 self.ctrl = m.state().control_key();
             }
-            WindowEvent::RedrawRequested => self.redraw(event_loop),
+            WindowEvent::RedrawRequested => {
+                self.redraw(event_loop);
+                return;
+            }
             WindowEvent::KeyboardInput { event, .. } if !consumed => {
                 self.handle_key(&event.logical_key, event.state == ElementState::Pressed)
             }
             _ if !consumed => self.handle_mouse(&event),
             _ => {}
+        }
+        // Any input may change what is shown.
+        if let Some(gpu) = &self.gpu {
+            gpu.window.request_redraw();
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        // Idle (nothing playing, planned or scripted), the viewer sleeps until the next input event.
+        event_loop.set_control_flow(winit::event_loop::ControlFlow::Wait);
+        if let Some(gpu) = &self.gpu
+            && self.viewer.needs_frames()
+        {
+            gpu.window.request_redraw();
         }
     }
 }

@@ -41,12 +41,17 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// Pipelines drawing into textures of `format` (an sRGB format gives correct colour).
+    /// Pipelines drawing into textures of `format` (an sRGB format gives correct colour), with 4× MSAA.
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Self {
+        Self::with_samples(ctx, format, MSAA_SAMPLES)
+    }
+
+    /// As [`Renderer::new`] with `preferred` samples per pixel (more than 1 means [`MSAA_SAMPLES`]); the
+    /// environment variable `FOOTFALL_MSAA` overrides it (software rasterizers pay for every sample).
+    pub fn with_samples(ctx: &GpuContext, format: wgpu::TextureFormat, preferred: u32) -> Self {
         let device = ctx.device.clone();
         let queue = ctx.queue.clone();
-        // FOOTFALL_MSAA=1 turns multisampling off (software rasterizers pay for every sample).
-        let wanted = std::env::var("FOOTFALL_MSAA").ok().and_then(|v| v.parse::<u32>().ok()).unwrap_or(MSAA_SAMPLES);
+        let wanted = std::env::var("FOOTFALL_MSAA").ok().and_then(|v| v.parse::<u32>().ok()).unwrap_or(preferred);
         let samples = if wanted > 1
             && ctx.adapter.get_texture_format_features(format).flags.sample_count_supported(MSAA_SAMPLES)
             && ctx.adapter.get_texture_format_features(DEPTH_FORMAT).flags.sample_count_supported(MSAA_SAMPLES)
