@@ -286,6 +286,9 @@ impl Viewer {
                 ui.spinner();
             }
         });
+        for note in &self.library_notes {
+            ui.colored_label(WARN, note);
+        }
         steps_plot(ui, &self.library);
     }
 

@@ -103,6 +103,8 @@ pub struct Viewer {
     pub setup: LibrarySetup,
     /// What the library holds, in one line.
     pub library_summary: String,
+    /// Warnings from the last library build (files skipped, skeletons not mirrored).
+    pub library_notes: Vec<String>,
     /// The character.
     pub character: Arc<Character>,
     /// Its file.
@@ -199,6 +201,7 @@ impl Viewer {
             library: inputs.library,
             setup: inputs.setup,
             library_summary: summary,
+            library_notes: Vec::new(),
             character: inputs.character,
             character_file: inputs.character_file,
             map: inputs.map,
@@ -287,7 +290,8 @@ impl Viewer {
                 Ok(built) => {
                     self.library = built.library;
                     self.library_summary = format!("{}, built in {:.0} ms", built.summary, built.build_ms);
-                    self.error = built.notes.first().cloned();
+                    self.library_notes = built.notes;
+                    self.error = None;
                     self.state.mark_dirty(now);
                 }
                 Err(e) => self.error = Some(format!("library unchanged: {e}")),
@@ -306,8 +310,10 @@ impl Viewer {
                 Err(e) => self.error = Some(format!("character unchanged: {e}")),
             }
         }
-        if let Some(Ok(dialog)) = take_done(&mut self.dialog_job) {
-            self.dialog_chosen(dialog);
+        match take_done(&mut self.dialog_job) {
+            Some(Ok(dialog)) => self.dialog_chosen(dialog),
+            Some(Err(e)) => self.error = Some(format!("the file dialog failed: {e}; type the path in the field")),
+            None => {}
         }
         // A rebuild in flight would make this refit stale at once, so it waits for the new library.
         if self.state.refit_due(now) && self.state.points.len() < 2 {
