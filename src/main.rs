@@ -13,7 +13,7 @@ use footfall::core::Error;
 use footfall::core::contact::ContactParams;
 use footfall::core::feet::FeetOverride;
 use footfall::core::fit::{Method, prepare_library};
-use footfall::core::library::{BuildOptions, Library, collect_bvh_files};
+use footfall::core::library::{BuildOptions, Library, list_datasets};
 use footfall::core::path::PathFile;
 use footfall::core::report::ExtractReport;
 use footfall::core::take::LoadOptions;
@@ -271,18 +271,8 @@ fn library_from_inputs(inputs: &[PathBuf], read: &ReadArgs) -> Result<Library, E
 
 /// The data sets under `mocap`: each subfolder holding BVH files, by name, plus everything together as "all".
 fn dataset_libraries(mocap: &Path, read: &ReadArgs) -> Result<Vec<(String, Library)>, Error> {
-    let mut folders: Vec<PathBuf> = std::fs::read_dir(mocap)
-        .map_err(|e| Error::read(mocap, &e))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .collect();
-    folders.sort();
     let mut out = Vec::new();
-    for folder in folders {
-        if collect_bvh_files(std::slice::from_ref(&folder))?.is_empty() {
-            continue;
-        }
-        let name = folder.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    for (name, folder) in list_datasets(mocap)? {
         out.push((name, build_library(&[folder], read)?.0));
     }
     out.push(("all".to_string(), build_library(&[mocap.to_path_buf()], read)?.0));

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::core::character::Character;
 use crate::core::fit::{Method, prepare_library};
-use crate::core::library::{BuildOptions, Library, collect_bvh_files};
+use crate::core::library::{BuildOptions, Library, list_datasets};
 use crate::core::retarget::{BoneMap, character_map};
 
 /// The captures a library is built from and how steps are cut from them.
@@ -38,20 +38,16 @@ impl LibrarySetup {
     /// The data sets under `mocap_root` (each subfolder with BVH files in it), the ones in `chosen` ticked; a chosen
     /// path that is not one of them is kept as an extra source.
     pub fn discover(mocap_root: &Path, chosen: &[PathBuf], options: BuildOptions) -> Self {
-        let mut folders: Vec<PathBuf> = std::fs::read_dir(mocap_root)
-            .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_dir()).collect())
-            .unwrap_or_default();
-        folders.sort();
-        folders.retain(|f| collect_bvh_files(std::slice::from_ref(f)).is_ok_and(|v| !v.is_empty()));
+        let folders = list_datasets(mocap_root).unwrap_or_default();
         let same = |a: &Path, b: &Path| {
             a == b || a.canonicalize().ok().zip(b.canonicalize().ok()).is_some_and(|(x, y)| x == y)
         };
         let whole_root = chosen.is_empty() || chosen.iter().any(|c| same(c, mocap_root));
         let datasets = folders
             .into_iter()
-            .map(|f| {
+            .map(|(name, f)| {
                 let on = whole_root || chosen.iter().any(|c| same(c, &f));
-                (f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(), f, on)
+                (name, f, on)
             })
             .collect::<Vec<_>>();
         let saved = match chosen {

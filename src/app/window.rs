@@ -57,7 +57,6 @@ struct WindowApp {
     press_at: Vec2,
     frames: u64,
     first_frame_s: Option<f64>,
-    quit: bool,
 }
 
 impl WindowApp {
@@ -78,7 +77,6 @@ impl WindowApp {
             press_at: Vec2::ZERO,
             frames: 0,
             first_frame_s: None,
-            quit: false,
         }
     }
 
@@ -209,7 +207,7 @@ impl WindowApp {
         self.last_frame = Instant::now();
         self.viewer.update(dt);
         let action = self.viewer.script_step();
-        if action == Some(ScriptAction::Quit) || self.quit {
+        if action == Some(ScriptAction::Quit) {
             event_loop.exit();
             return;
         }

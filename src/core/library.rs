@@ -71,6 +71,24 @@ pub struct BuildOptions {
     pub skip_bad: bool,
 }
 
+/// The data sets under `root`: each subfolder holding BVH files, as (name, folder), sorted by name.
+pub fn list_datasets(root: &Path) -> Result<Vec<(String, PathBuf)>, Error> {
+    let mut folders: Vec<PathBuf> = std::fs::read_dir(root)
+        .map_err(|e| Error::read(root, &e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    folders.sort();
+    let mut out = Vec::new();
+    for folder in folders {
+        if !collect_bvh_files(std::slice::from_ref(&folder))?.is_empty() {
+            let name = folder.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            out.push((name, folder));
+        }
+    }
+    Ok(out)
+}
+
 /// Lists the `.bvh` files under each path (files as given, folders searched recursively), sorted per folder.
 pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut out = Vec::new();
