@@ -101,4 +101,12 @@ fn the_character_can_be_switched_and_a_broken_one_is_refused() {
     assert!(viewer.error.is_none(), "{:?}", viewer.error);
     let walk = &viewer.fitted.as_ref().expect("refitted").walk;
     assert_eq!(walk.poses[0].len(), viewer.character.nodes.len(), "the walk was stitched onto the new rig");
+    // RiggedSimple loads but has no legs to map: the trial stitch fails, and RiggedFigure and its walk stay.
+    viewer.choose_character(dir.join("assets/characters/RiggedSimple/RiggedSimple.gltf"));
+    assert!(viewer.settle(60.0));
+    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("no legs found")), "{:?}", viewer.error);
+    assert_eq!(viewer.character_file, figure);
+    let f = viewer.fitted.as_ref().expect("the old walk stays");
+    assert!(std::sync::Arc::ptr_eq(&f.character, &viewer.character));
+    assert_eq!(f.walk.poses[0].len(), viewer.character.nodes.len());
 }

@@ -81,6 +81,8 @@ pub struct Fitted {
     pub walk_metrics: WalkMetrics,
     /// The path it was planned on.
     pub path: Path,
+    /// The character it was stitched onto (the walk's poses are this rig's).
+    pub character: Arc<Character>,
 }
 
 /// What a scripted action asks of the window.
@@ -154,6 +156,10 @@ pub struct Viewer {
     refit_job: Option<Job<Result<Fitted, String>>>,
     rebuild_job: Option<Job<Result<BuiltLibrary, String>>>,
     character_job: Option<Job<Result<(PathBuf, LoadedCharacter), String>>>,
+    /// A loaded character on trial: it becomes the character once a walk is stitched onto it.
+    trial_character: Option<(PathBuf, LoadedCharacter)>,
+    /// The refit in flight is the trial character's.
+    refit_is_trial: bool,
     dialog_job: Option<Job<Dialog>>,
     last_click: Option<(f64, Vec2)>,
 }
@@ -184,7 +190,7 @@ fn refit(
         plan_metrics.warnings = lag_warnings(&plan, &path, &library);
         let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).map_err(|e| e.to_string())?;
         let walk_metrics = measure_walk(&walk, &character, &path);
-        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path })
+        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character })
     })
 }
 
@@ -233,6 +239,8 @@ impl Viewer {
             refit_job: None,
             rebuild_job: None,
             character_job: None,
+            trial_character: None,
+            refit_is_trial: false,
             dialog_job: None,
             last_click: None,
         }
@@ -300,12 +308,13 @@ impl Viewer {
         if let Some(done) = take_done(&mut self.character_job) {
             match done.and_then(|r| r) {
                 Ok((file, loaded)) => {
-                    self.character = loaded.character;
-                    self.map = loaded.map;
-                    self.status = format!("character {}", file.display());
-                    self.character_file = file;
-                    self.error = None;
-                    self.state.mark_dirty(now);
+                    // Only a walk stitched onto it proves a rig usable (its legs must map), so it is tried first.
+                    if self.state.points.len() < 2 {
+                        self.adopt_character(file, loaded);
+                    } else {
+                        self.trial_character = Some((file, loaded));
+                        self.state.mark_dirty(now);
+                    }
                 }
                 Err(e) => self.error = Some(format!("character unchanged: {e}")),
             }
@@ -323,12 +332,19 @@ impl Viewer {
         }
         if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
             self.state.start_refit();
-            let (library, character, map) = (self.library.clone(), self.character.clone(), self.map.clone());
-            self.refit_job = Some(refit(library, character, map, &self.state, self.method));
+            let (character, map) = match &self.trial_character {
+                Some((_, c)) => (c.character.clone(), c.map.clone()),
+                None => (self.character.clone(), self.map.clone()),
+            };
+            self.refit_is_trial = self.trial_character.is_some();
+            self.refit_job = Some(refit(self.library.clone(), character, map, &self.state, self.method));
         }
         if let Some(done) = take_done(&mut self.refit_job) {
             match done.and_then(|r| r) {
                 Ok(f) => {
+                    if let Some((file, loaded)) = self.trial_character.take_if(|_| self.refit_is_trial) {
+                        self.adopt_character(file, loaded);
+                    }
                     let first = self.fitted.is_none();
                     self.status = format!("{} steps, {:.1} s walk", f.plan.steps.len(), f.walk.duration_s());
                     self.error = None;
@@ -337,6 +353,10 @@ impl Viewer {
                     if first || std::mem::take(&mut self.refocus) {
                         self.frame_all();
                     }
+                }
+                Err(e) if self.refit_is_trial => {
+                    self.trial_character = None;
+                    self.error = Some(format!("character unchanged: {e}"));
                 }
                 Err(e) => self.error = Some(e),
             }
@@ -347,7 +367,7 @@ impl Viewer {
         if self.follow
             && let Some(f) = &self.fitted
         {
-            let world = self
+            let world = f
                 .character
                 .world_from_nodes(&f.walk.poses[f.walk.frame_at(self.state.time_s)], f.walk.world_from_model);
             if let Some(hips) = f.walk.legs[0].first().and_then(|&j| world.get(j)) {
@@ -375,7 +395,15 @@ impl Viewer {
         self.fitted.as_ref().map_or(0.0, |f| f.walk.duration_s())
     }
 
-    /// Loads another character in the background; the current one stays until it is ready.
+    fn adopt_character(&mut self, file: PathBuf, loaded: LoadedCharacter) {
+        self.character = loaded.character;
+        self.map = loaded.map;
+        self.status = format!("character {}", file.display());
+        self.character_file = file;
+        self.error = None;
+    }
+
+    /// Loads another character in the background; the current one stays until a walk is stitched onto the new one.
     pub fn choose_character(&mut self, file: PathBuf) {
         self.status = format!("loading {}…", file.display());
         self.character_job = Some(Job::spawn(move || load_character(&file).map(|c| (file, c))));
@@ -526,7 +554,7 @@ impl Viewer {
                 .map(|()| file)
         } else {
             let file = std::path::Path::new("out/walk.glb");
-            crate::core::export::write_glb(&self.character, &f.walk, file).map(|()| file)
+            crate::core::export::write_glb(&f.character, &f.walk, file).map(|()| file)
         };
         match result {
             Ok(file) => {
@@ -549,7 +577,7 @@ impl Viewer {
             return scene;
         };
         let pose = f.walk.poses[f.walk.frame_at(self.state.time_s)].clone();
-        let posed = PosedCharacter { character: &self.character, pose, world_from_model: f.walk.world_from_model };
+        let posed = PosedCharacter { character: &f.character, pose, world_from_model: f.walk.world_from_model };
         let moment =
             Moment { path: Some(&f.path), plan: Some(&f.plan), character: Some(posed), time_s: self.state.time_s };
         let mut scene = build_scene(&moment, &self.state.layers, self.camera);
