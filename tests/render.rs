@@ -110,9 +110,14 @@ const MAX_MEAN_DELTA_E: f32 = 1.0;
 const MAX_P995_DELTA_E: f32 = 10.0;
 
 /// Compares with `tests/snapshots/NAME.png` by the perceptual limits above.
+/// Scenes are at most 320×180.
 fn assert_snapshot(name: &str, frame: &Frame) {
-    // Scenes are at most 320×180; the full interface needs 640×360 for its text to be more than a blur.
-    assert!(frame.width <= 640 && frame.height <= 360, "{name}: snapshots are at most 640x360");
+    assert_snapshot_within(name, frame, (320, 180));
+}
+
+/// Compares `frame` with its golden; `max` bounds its size (the full interface needs 640×360 for readable text).
+fn assert_snapshot_within(name: &str, frame: &Frame, max: (u32, u32)) {
+    assert!(frame.width <= max.0 && frame.height <= max.1, "{name}: snapshots are at most {}x{}", max.0, max.1);
     let dir = root().join("tests/snapshots");
     let golden = dir.join(format!("{name}.png"));
     if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
@@ -373,5 +378,5 @@ fn the_viewers_full_interface_over_the_scene() {
         .filter(|&(x, y)| at(x, y)[2] > 150 && at(x, y)[0] < 120)
         .count();
     assert!(dark_in_panel > 2000 && blue_in_scene > 300, "text {dark_in_panel}, blue {blue_in_scene}, {steps} steps");
-    assert_snapshot("viewer_interface", &frame);
+    assert_snapshot_within("viewer_interface", &frame, (640, 360));
 }

@@ -65,8 +65,7 @@ mod tests {
         };
         assert_eq!(answer, Ok(42));
         assert!(slot.is_none() && take_done(&mut slot).is_none());
-        #[allow(clippy::unnecessary_literal_unwrap)]
-        let mut lost: Option<Job<i32>> = Some(Job::spawn(|| None::<i32>.expect("this job panics on purpose")));
+        let mut lost: Option<Job<i32>> = Some(Job::spawn(|| panic!("this job panics on purpose")));
         let answer = loop {
             if let Some(a) = take_done(&mut lost) {
                 break a;

@@ -86,15 +86,19 @@ impl LibrarySetup {
                 library.sources.len()
             ));
         }
-        let captured = library.steps.len();
-        let files = library.sources.len();
         let (library, more) = prepare_library(library, Method::Best);
         notes.extend(more);
-        let mirrored = library.steps.len() - captured;
-        let summary = format!("{captured} steps from {files} file(s), {mirrored} mirrored");
+        let summary = summary(&library);
         let build_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(BuiltLibrary { library: Arc::new(library), summary, notes, build_ms })
     }
+}
+
+/// What a library holds, in one line: captured steps, files, mirrored steps.
+pub fn summary(library: &Library) -> String {
+    let captured = library.steps.iter().filter(|s| !s.mirrored).count();
+    let mirrored = library.steps.len() - captured;
+    format!("{captured} steps from {} file(s), {mirrored} mirrored", library.sources.len())
 }
 
 /// A loaded character with its bone map.

@@ -197,12 +197,7 @@ fn refit(
 impl Viewer {
     /// A viewer over `inputs`; the first refit starts with the first [`Viewer::update`].
     pub fn new(inputs: ViewerInputs) -> Self {
-        let captured = inputs.library.steps.iter().filter(|s| !s.mirrored).count();
-        let summary = format!(
-            "{captured} steps from {} file(s), {} mirrored",
-            inputs.library.sources.len(),
-            inputs.library.steps.len() - captured
-        );
+        let summary = super::sources::summary(&inputs.library);
         Self {
             library: inputs.library,
             setup: inputs.setup,
