@@ -11,8 +11,10 @@ use crate::core::feet::Side;
 use crate::core::fit::Method;
 use crate::core::library::Library;
 
-/// Width of the side panel, px.
+/// Width of the side panel when the viewer opens, px (points, before HiDPI scaling).
 pub const PANEL_WIDTH_PX: f32 = 270.0;
+/// How narrow and how wide the side panel may be dragged, points.
+const PANEL_RANGE_PX: std::ops::RangeInclusive<f32> = 220.0..=560.0;
 const HELP: &[&str] = &[
     "left click on the ground: add a point (ctrl: insert)",
     "drag a point: move it; right click or Delete: remove",
@@ -21,6 +23,7 @@ const HELP: &[&str] = &[
     "Space: play/pause; ← →: one frame",
     "ctrl+Z / ctrl+Y: undo / redo",
     "click a footprint: its step; double click: orbit it",
+    "drag this panel's right edge: widen it",
 ];
 const WARN: Color32 = Color32::from_rgb(190, 110, 20);
 const ERROR: Color32 = Color32::from_rgb(200, 40, 40);
@@ -34,39 +37,48 @@ impl Viewer {
     /// Lays out the whole interface for one frame.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ppp = ui.ctx().pixels_per_point();
-        let panel = egui::Panel::left("controls").exact_size(PANEL_WIDTH_PX).resizable(false).show(ui, |ui| {
-            ui.heading("footfall");
-            if self.state.points.len() < 2 {
-                ui.label("click on the ground to add control points (two at least)");
-            } else {
-                ui.label(&self.status);
-            }
-            if let Some(e) = &self.error {
-                ui.colored_label(ERROR, e);
-            }
-            let only = self.only_section.take();
-            let section = |name: &str, open: bool| {
-                let header = egui::CollapsingHeader::new(name.to_string()).default_open(open);
-                match &only {
-                    Some(o) => header.open(Some(o == name)),
-                    None => header,
+        let panel = egui::Panel::left("controls")
+            .default_size(PANEL_WIDTH_PX)
+            .size_range(PANEL_RANGE_PX)
+            .resizable(true)
+            .show(ui, |ui| {
+                ui.heading("footfall");
+                if self.state.points.len() < 2 {
+                    ui.label("click on the ground to add control points (two at least)");
+                } else {
+                    ui.label(&self.status);
                 }
-            };
-            egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
-                section("path", true).show(ui, |ui| self.path_ui(ui));
-                section("fit", true).show(ui, |ui| self.fit_ui(ui));
-                section("playback and layers", true).show(ui, |ui| self.playback_ui(ui));
-                section("library", true).show(ui, |ui| self.library_ui(ui));
-                section("character", false).show(ui, |ui| self.character_ui(ui));
-                section("output", false).show(ui, |ui| self.output_ui(ui));
-                section("mouse and keys", false).show(ui, |ui| {
-                    for line in HELP {
-                        ui.label(*line);
+                if let Some(e) = &self.error {
+                    ui.colored_label(ERROR, e);
+                }
+                let only = self.only_section.take();
+                let section = |name: &str, open: bool| {
+                    let header = egui::CollapsingHeader::new(name.to_string()).default_open(open);
+                    match &only {
+                        Some(o) => header.open(Some(o == name)),
+                        None => header,
                     }
+                };
+                egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+                    section("path", true).show(ui, |ui| self.path_ui(ui));
+                    section("fit", true).show(ui, |ui| self.fit_ui(ui));
+                    section("playback and layers", true).show(ui, |ui| self.playback_ui(ui));
+                    section("library", true).show(ui, |ui| self.library_ui(ui));
+                    section("character", false).show(ui, |ui| self.character_ui(ui));
+                    section("output", false).show(ui, |ui| self.output_ui(ui));
+                    section("mouse and keys", false).show(ui, |ui| {
+                        for line in HELP {
+                            ui.label(*line);
+                        }
+                    });
                 });
             });
-        });
-        self.panel_px = panel.response.rect.width() * ppp;
+        let panel_px = panel.response.rect.width() * ppp;
+        if (panel_px - self.panel_px).abs() > 0.5 {
+            // A dragged panel edge moves the free space; keep the picture centred in it.
+            self.panel_px = panel_px;
+            self.fit_lens();
+        }
         self.scene_labels(ui);
     }
 
@@ -370,7 +382,7 @@ impl Viewer {
 /// as lines, landings as dots, left blue and right orange.
 fn steps_plot(ui: &mut egui::Ui, library: &Library) {
     let captured: Vec<_> = library.steps.iter().filter(|s| !s.mirrored).collect();
-    let width = ui.available_width().min(PANEL_WIDTH_PX - 20.0);
+    let width = ui.available_width();
     let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 110.0), egui::Sense::hover());
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 2.0, Color32::from_gray(245));

@@ -43,6 +43,19 @@ impl Drop for Gpu {
 }
 
 /// The viewer in a window: the [`Viewer`], the GPU and the pointer's state.
+/// How far past the panel's edge a press still grabs the edge, points (egui's side resize grab radius is 5).
+const PANEL_GRAB_PT: f32 = 6.0;
+
+/// The slot in [`WindowApp::buttons`] of a mouse button the scene uses.
+fn button_index(button: MouseButton) -> Option<usize> {
+    match button {
+        MouseButton::Left => Some(0),
+        MouseButton::Right => Some(1),
+        MouseButton::Middle => Some(2),
+        _ => None,
+    }
+}
+
 struct WindowApp {
     viewer: Viewer,
     egui: egui::Context,
@@ -120,12 +133,7 @@ impl WindowApp {
                 }
             }
             WindowEvent::MouseInput { state, button, .. } => {
-                let index = match button {
-                    MouseButton::Left => 0,
-                    MouseButton::Right => 1,
-                    MouseButton::Middle => 2,
-                    _ => return,
-                };
+                let Some(index) = button_index(*button) else { return };
                 let pressed = *state == ElementState::Pressed;
                 self.buttons[index] = pressed;
                 let ground = self.viewer.ground_at(self.cursor);
@@ -376,6 +384,18 @@ impl ApplicationHandler for WindowApp {
             }
             WindowEvent::KeyboardInput { event, .. } if !consumed => {
                 self.handle_key(&event.logical_key, event.state == ElementState::Pressed)
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                let pressed = *state == ElementState::Pressed;
+                // The panel's resize handle reaches a few pixels past its edge, where egui does not claim the
+                // press: a press there belongs to the panel, or the scene would orbit while the edge is dragged.
+                let grab_px = PANEL_GRAB_PT * gpu.window.scale_factor() as f32;
+                let in_scene = !consumed && self.cursor.x > self.viewer.panel_px + grab_px;
+                // A release always ends what its press started in the scene, wherever egui thinks it is.
+                let held = button_index(*button).is_some_and(|i| self.buttons[i]);
+                if (pressed && in_scene) || (!pressed && held) {
+                    self.handle_mouse(&event);
+                }
             }
             _ if !consumed => self.handle_mouse(&event),
             _ => {}
