@@ -368,6 +368,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         #[cfg(feature = "render")]
         Command::View { library, path, character, bone_map, empty, script, read } => {
+            // Read first: a typo in the script is an error before any loading or a window.
+            let script = footfall::app::script::parse(script.as_deref().unwrap_or_default())?;
             let path = PathFile::resolve(&path)?;
             // Mirrored steps are appended, so the library serves every planner the viewer offers.
             let (built, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::Best);
@@ -378,8 +380,6 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let character_file = character.unwrap_or_else(|| assets.join("characters/CesiumMan.glb"));
             let loaded = footfall::core::character::Character::load(&character_file).map_err(Error::from)?;
             let map = footfall::core::retarget::character_map(&loaded, bone_map.as_deref())?;
-            let script: Vec<String> =
-                script.unwrap_or_default().split(';').map(|c| c.trim().to_string()).filter(|c| !c.is_empty()).collect();
             let shown = if empty { &[][..] } else { path.points() };
             let points = shown.iter().map(|p| p.position).collect();
             let times_s = shown.iter().map(|p| p.time_s - path.start_s()).collect();

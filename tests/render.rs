@@ -354,7 +354,7 @@ fn the_viewers_full_interface_over_the_scene() {
     let points = line.points().iter().map(|p| p.position).collect();
     let inputs = ViewerInputs::bundled(&root().join("assets"), &["bandai"], points).expect("bundled inputs");
     let mut viewer = Viewer::new(inputs);
-    viewer.size_px = Vec2::new(640.0, 360.0);
+    viewer.set_viewport(Vec2::new(640.0, 360.0));
     assert!(viewer.settle(120.0), "the first refit finishes");
     let steps = viewer.fitted.as_ref().map(|f| f.plan.steps.len()).expect("fitted");
     // The planning time is the one figure that changes from run to run.
@@ -368,7 +368,6 @@ fn the_viewers_full_interface_over_the_scene() {
     let mut shooter = UiShooter::new(&gpu.ctx);
     let frame = shooter.render(&mut gpu, &mut viewer, 640, 360).expect("renders");
     drop(gpu);
-    save(&frame, Path::new("/tmp/ui.png"));
     // The panel is light grey with dark text (about 4 600 pixels); the scene beside it has the blue root path.
     let at = |x: usize, y: usize| &frame.rgba8[(y * 640 + x) * 4..(y * 640 + x) * 4 + 3];
     let dark_in_panel =

@@ -115,7 +115,7 @@ fn the_character_can_be_switched_and_a_broken_one_is_refused() {
 fn dragging_the_panel_edge_widens_it_and_keeps_the_picture_beside_it() {
     let mut viewer = settled_viewer();
     let egui = egui::Context::default();
-    viewer.size_px = glam::Vec2::new(1280.0, 720.0);
+    viewer.set_viewport(glam::Vec2::new(1280.0, 720.0));
     let frame = |viewer: &mut footfall::app::viewer::Viewer, events: Vec<egui::Event>| {
         let input = egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
@@ -127,7 +127,7 @@ fn dragging_the_panel_edge_widens_it_and_keeps_the_picture_beside_it() {
     };
     frame(&mut viewer, vec![]);
     frame(&mut viewer, vec![]);
-    let (edge, shift) = (viewer.panel_px, viewer.camera.shift_ndc_x);
+    let (edge, shift) = (viewer.panel_px(), viewer.camera.shift_ndc_x);
     assert!((edge - footfall::app::panel::PANEL_WIDTH_PX).abs() < 16.0, "opens at its default width: {edge}");
     let button = |x: f32, pressed: bool| egui::Event::PointerButton {
         pos: egui::pos2(x, 360.0),
@@ -140,17 +140,32 @@ fn dragging_the_panel_edge_widens_it_and_keeps_the_picture_beside_it() {
     frame(&mut viewer, vec![egui::Event::PointerMoved(egui::pos2(edge + 200.0, 360.0))]);
     frame(&mut viewer, vec![button(edge + 200.0, false)]);
     frame(&mut viewer, vec![]);
-    assert!(viewer.panel_px > edge + 150.0, "dragged from {edge} to {}", viewer.panel_px);
+    assert!(viewer.panel_px() > edge + 150.0, "dragged from {edge} to {}", viewer.panel_px());
     // The lens follows: the picture's centre is now in the middle of the narrower free space.
-    let expected = viewer.panel_px / 1280.0;
+    let expected = viewer.panel_px() / 1280.0;
     assert!((viewer.camera.shift_ndc_x - expected).abs() < 1e-3, "shift {} for {expected}", viewer.camera.shift_ndc_x);
     assert!(viewer.camera.shift_ndc_x > shift + 0.1, "shift {shift} → {}", viewer.camera.shift_ndc_x);
     // Never past its widest.
-    let wide = viewer.panel_px;
+    let wide = viewer.panel_px();
     frame(&mut viewer, vec![egui::Event::PointerMoved(egui::pos2(wide, 360.0))]);
     frame(&mut viewer, vec![button(wide, true)]);
     frame(&mut viewer, vec![egui::Event::PointerMoved(egui::pos2(1200.0, 360.0))]);
     frame(&mut viewer, vec![button(1200.0, false)]);
     frame(&mut viewer, vec![]);
-    assert!(viewer.panel_px <= 561.0, "at most 560: {}", viewer.panel_px);
+    assert!(viewer.panel_px() <= 561.0, "at most 560: {}", viewer.panel_px());
+}
+
+#[test]
+fn a_script_typo_is_an_error_before_any_window() {
+    // No display is needed: the script is read before the library, the character or a window.
+    let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["view", "--script", "add 0,0; wait 5; paly; quit"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("--script action 3 `paly`: expected one of add X,Z"), "{stderr}");
 }

@@ -4,6 +4,7 @@
 pub mod jobs;
 #[cfg(feature = "render")]
 pub mod panel;
+pub mod script;
 #[cfg(feature = "render")]
 pub mod shot;
 pub mod sources;

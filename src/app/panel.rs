@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use super::sources::short_name;
 use super::state::{AppState, Timing};
-use super::viewer::Viewer;
+use super::viewer::{DialogKind, Viewer};
 use crate::core::feet::Side;
 use crate::core::fit::Method;
 use crate::core::library::Library;
@@ -73,12 +73,7 @@ impl Viewer {
                     });
                 });
             });
-        let panel_px = panel.response.rect.width() * ppp;
-        if (panel_px - self.panel_px).abs() > 0.5 {
-            // A dragged panel edge moves the free space; keep the picture centred in it.
-            self.panel_px = panel_px;
-            self.fit_lens();
-        }
+        self.set_panel_px(panel.response.rect.width() * ppp);
         self.scene_labels(ui);
     }
 
@@ -151,7 +146,7 @@ impl Viewer {
                 self.save_path_file();
             }
             if ui.button("…").on_hover_text("choose a path file").clicked() {
-                self.open_dialog("path");
+                self.open_dialog(DialogKind::PathFile);
             }
         });
         ui.horizontal(|ui| {
@@ -261,10 +256,10 @@ impl Viewer {
                 self.add_capture(path);
             }
             if ui.button("files…").clicked() {
-                self.open_dialog("bvh");
+                self.open_dialog(DialogKind::Captures);
             }
             if ui.button("folder…").clicked() {
-                self.open_dialog("folder");
+                self.open_dialog(DialogKind::CaptureFolder);
             }
         });
         let o = &mut self.setup.options;
@@ -324,7 +319,7 @@ impl Viewer {
                 pick = Some(std::path::PathBuf::from(self.character_field.trim()));
             }
             if ui.button("…").on_hover_text("choose a glTF file").clicked() {
-                self.open_dialog("character");
+                self.open_dialog(DialogKind::Character);
             }
         });
         if let Some(file) = pick {

@@ -28,8 +28,7 @@ impl UiShooter {
         width: u32,
         height: u32,
     ) -> Result<Frame, RenderError> {
-        viewer.size_px = glam::Vec2::new(width as f32, height as f32);
-        viewer.fit_lens();
+        viewer.set_viewport(glam::Vec2::new(width as f32, height as f32));
         let input = || egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width as f32, height as f32))),
             time: Some(0.0),

@@ -1,6 +1,7 @@
 //! The viewer without its window: what it shows, the work it runs in the background and the scripted actions.
 //! The window (`window.rs`) feeds it input and draws it; the headless path (`shot.rs`) draws it the same way.
 
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -8,6 +9,7 @@ use std::time::Instant;
 use glam::{Vec2, Vec3};
 
 use super::jobs::{Job, take_done};
+use super::script::ScriptCommand;
 use super::sources::{BuiltLibrary, LibrarySetup, LoadedCharacter, load_character};
 use super::state::AppState;
 use crate::core::camera::OrbitCamera;
@@ -42,7 +44,7 @@ pub struct ViewerInputs {
     /// Their times, s (one second apart where empty).
     pub times_s: Vec<f32>,
     /// Scripted actions, one per frame once background work is done (for tests and screenshots).
-    pub script: Vec<String>,
+    pub script: Vec<ScriptCommand>,
 }
 
 impl ViewerInputs {
@@ -119,10 +121,10 @@ pub struct Viewer {
     pub state: AppState,
     /// The camera.
     pub camera: OrbitCamera,
-    /// Viewport size, px.
-    pub size_px: Vec2,
-    /// Width of the side panel over the scene's left edge, px (framing keeps things beside it).
-    pub panel_px: f32,
+    /// Viewport size, px ([`Viewer::set_viewport`] changes it).
+    pub(super) size_px: Vec2,
+    /// Width of the side panel over the scene's left edge, px (framing keeps things beside it); the panel sets it.
+    pub(super) panel_px: f32,
     /// The last refit's result.
     pub fitted: Option<Fitted>,
     /// The last thing done, for the status line.
@@ -151,7 +153,9 @@ pub struct Viewer {
     pub screenshot_wanted: Option<PathBuf>,
     /// When an extraction parameter last changed without a rebuild since (app clock, s).
     pub rebuild_since: Option<f64>,
-    script: Vec<String>,
+    script: VecDeque<ScriptCommand>,
+    /// Frames a scripted `wait` still holds the script for.
+    script_wait: usize,
     clock: Instant,
     refit_job: Option<Job<Result<Fitted, String>>>,
     rebuild_job: Option<Job<Result<BuiltLibrary, String>>>,
@@ -162,6 +166,19 @@ pub struct Viewer {
     refit_is_trial: bool,
     dialog_job: Option<Job<Dialog>>,
     last_click: Option<(f64, Vec2)>,
+}
+
+/// What a file dialog is opened for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DialogKind {
+    /// BVH files for the library.
+    Captures,
+    /// A folder of BVH files for the library.
+    CaptureFolder,
+    /// A glTF character.
+    Character,
+    /// A path JSON file to load.
+    PathFile,
 }
 
 /// What a file dialog was opened for, and what was chosen.
@@ -198,7 +215,7 @@ impl Viewer {
     /// A viewer over `inputs`; the first refit starts with the first [`Viewer::update`].
     pub fn new(inputs: ViewerInputs) -> Self {
         let summary = super::sources::summary(&inputs.library);
-        Self {
+        let mut viewer = Self {
             library: inputs.library,
             setup: inputs.setup,
             library_summary: summary,
@@ -229,7 +246,8 @@ impl Viewer {
             only_section: None,
             screenshot_wanted: None,
             rebuild_since: None,
-            script: inputs.script,
+            script: inputs.script.into(),
+            script_wait: 0,
             clock: Instant::now(),
             refit_job: None,
             rebuild_job: None,
@@ -238,7 +256,9 @@ impl Viewer {
             refit_is_trial: false,
             dialog_job: None,
             last_click: None,
-        }
+        };
+        viewer.fit_lens();
+        viewer
     }
 
     /// Seconds since the viewer started.
@@ -261,6 +281,7 @@ impl Viewer {
             || self.follow
             || self.busy()
             || !self.script.is_empty()
+            || self.script_wait > 0
             || self.dialog_job.is_some()
     }
 
@@ -319,12 +340,12 @@ impl Viewer {
             Some(Err(e)) => self.error = Some(format!("the file dialog failed: {e}; type the path in the field")),
             None => {}
         }
-        // A rebuild in flight would make this refit stale at once, so it waits for the new library.
         if self.state.refit_due(now) && self.state.points.len() < 2 {
             // Nothing to plan yet: the panel says to add points; an error would only repeat it.
             self.state.start_refit();
             self.fitted = None;
         }
+        // A rebuild in flight would make this refit stale at once, so it waits for the new library.
         if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
             self.state.start_refit();
             let (character, map) = match &self.trial_character {
@@ -405,18 +426,22 @@ impl Viewer {
     }
 
     /// Opens a native file dialog on a worker thread (where the desktop offers none, the fields still work).
-    pub fn open_dialog(&mut self, what: &'static str) {
+    pub fn open_dialog(&mut self, what: DialogKind) {
         if self.dialog_job.is_some() {
             return;
         }
         self.status = "waiting for the file dialog… (if none opens, type the path in the field)".into();
         self.dialog_job = Some(Job::spawn(move || match what {
-            "bvh" => Dialog::Captures(
+            DialogKind::Captures => Dialog::Captures(
                 rfd::FileDialog::new().add_filter("BVH", &["bvh", "BVH"]).pick_files().unwrap_or_default(),
             ),
-            "folder" => Dialog::Captures(rfd::FileDialog::new().pick_folder().into_iter().collect()),
-            "character" => Dialog::Character(rfd::FileDialog::new().add_filter("glTF", &["glb", "gltf"]).pick_file()),
-            _ => Dialog::PathFile(rfd::FileDialog::new().add_filter("path JSON", &["json"]).pick_file()),
+            DialogKind::CaptureFolder => Dialog::Captures(rfd::FileDialog::new().pick_folder().into_iter().collect()),
+            DialogKind::Character => {
+                Dialog::Character(rfd::FileDialog::new().add_filter("glTF", &["glb", "gltf"]).pick_file())
+            }
+            DialogKind::PathFile => {
+                Dialog::PathFile(rfd::FileDialog::new().add_filter("path JSON", &["json"]).pick_file())
+            }
         }));
     }
 
@@ -486,16 +511,45 @@ impl Viewer {
         }
         points.push(Vec3::new(0.0, 1.6, 0.0) + points.first().copied().unwrap_or(Vec3::ZERO));
         // Frame into the part of the window beside the panel: fit the narrower view, then shift the lens over.
-        let free = (self.size_px.x - self.panel_px).max(self.size_px.x * 0.3);
         self.camera.shift_ndc_x = 0.0;
-        self.camera.frame_all(&points, free / self.size_px.y.max(1.0));
+        self.camera.frame_all(&points, self.free_px() / self.size_px.y.max(1.0));
         self.fit_lens();
     }
 
-    /// Keeps the picture's centre in the middle of the space beside the panel (after a resize, say).
-    pub fn fit_lens(&mut self) {
-        let free = (self.size_px.x - self.panel_px).max(self.size_px.x * 0.3);
-        self.camera.shift_ndc_x = (self.size_px.x - free) / self.size_px.x.max(1.0);
+    /// Viewport size, px.
+    pub fn size_px(&self) -> Vec2 {
+        self.size_px
+    }
+
+    /// Width of the side panel as last laid out, px.
+    pub fn panel_px(&self) -> f32 {
+        self.panel_px
+    }
+
+    /// Sets the viewport size, px, keeping the picture beside the panel.
+    pub fn set_viewport(&mut self, size_px: Vec2) {
+        if size_px != self.size_px {
+            self.size_px = size_px;
+            self.fit_lens();
+        }
+    }
+
+    /// Takes the panel's laid-out width, px: a dragged edge moves the free space, and the picture stays centred in it.
+    pub(super) fn set_panel_px(&mut self, panel_px: f32) {
+        if (panel_px - self.panel_px).abs() > 0.5 {
+            self.panel_px = panel_px;
+            self.fit_lens();
+        }
+    }
+
+    /// Width of the scene beside the panel, px (never under 30 % of the window, however wide the panel).
+    fn free_px(&self) -> f32 {
+        (self.size_px.x - self.panel_px).max(self.size_px.x * 0.3)
+    }
+
+    /// Keeps the picture's centre in the middle of the space beside the panel.
+    fn fit_lens(&mut self) {
+        self.camera.shift_ndc_x = (self.size_px.x - self.free_px()) / self.size_px.x.max(1.0);
     }
 
     /// Where a cursor position (px) meets the ground.
@@ -588,34 +642,27 @@ impl Viewer {
 
     /// Runs the next scripted action once background work is done; what only the window can do is returned.
     pub fn script_step(&mut self) -> Option<ScriptAction> {
-        if self.script.is_empty() || self.busy() {
+        if self.busy() {
             return None;
         }
-        let command = self.script.remove(0);
+        if self.script_wait > 0 {
+            self.script_wait -= 1;
+            return None;
+        }
         let now = self.now();
-        let words: Vec<&str> = command.split_whitespace().collect();
-        match words.as_slice() {
-            ["add", xz] => {
-                if let Some((x, z)) = xz.split_once(',').and_then(|(x, z)| Some((x.parse().ok()?, z.parse().ok()?))) {
-                    self.state.add_point(Vec2::new(x, z), now);
-                }
-            }
-            ["play"] => self.state.playing = true,
-            ["pause"] => self.state.playing = false,
-            ["frame"] => self.frame_all(),
-            ["time", t] => self.state.time_s = t.parse().unwrap_or(0.0),
-            ["hover", k] => self.hovered = k.parse().ok(),
-            ["numbers"] => self.step_numbers = true,
-            ["only", name @ ..] => self.only_section = Some(name.join(" ")),
-            ["wait", n] => {
-                let n: usize = n.parse().unwrap_or(0);
-                for _ in 1..n {
-                    self.script.insert(0, "noop".into());
-                }
-            }
-            ["screenshot", file] => return Some(ScriptAction::Screenshot(PathBuf::from(file))),
-            ["quit"] => return Some(ScriptAction::Quit),
-            _ => {}
+        match self.script.pop_front()? {
+            ScriptCommand::Add(p) => self.state.add_point(p, now),
+            ScriptCommand::Play => self.state.playing = true,
+            ScriptCommand::Pause => self.state.playing = false,
+            ScriptCommand::Frame => self.frame_all(),
+            ScriptCommand::Time(t) => self.state.time_s = t,
+            ScriptCommand::Hover(k) => self.hovered = Some(k),
+            ScriptCommand::Numbers => self.step_numbers = true,
+            ScriptCommand::Only(name) => self.only_section = Some(name),
+            // This frame is the first of the wait.
+            ScriptCommand::Wait(n) => self.script_wait = n.saturating_sub(1),
+            ScriptCommand::Screenshot(file) => return Some(ScriptAction::Screenshot(file)),
+            ScriptCommand::Quit => return Some(ScriptAction::Quit),
         }
         None
     }

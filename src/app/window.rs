@@ -128,7 +128,7 @@ impl WindowApp {
                     self.viewer.camera.orbit(-delta.x * 0.008, delta.y * 0.008);
                     self.drag_moved |= (p - self.press_at).length() > 3.0;
                 } else if self.buttons[1] || self.buttons[2] || (self.buttons[0] && self.shift) {
-                    self.viewer.camera.pan(delta, self.viewer.size_px.y);
+                    self.viewer.camera.pan(delta, self.viewer.size_px().y);
                     self.drag_moved = true;
                 }
             }
@@ -221,8 +221,7 @@ impl WindowApp {
         }
         let scene = self.viewer.scene();
         let Some(gpu) = &mut self.gpu else { return };
-        self.viewer.size_px = Vec2::new(gpu.config.width as f32, gpu.config.height as f32);
-        self.viewer.fit_lens();
+        self.viewer.set_viewport(Vec2::new(gpu.config.width as f32, gpu.config.height as f32));
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             _ => {
@@ -390,7 +389,7 @@ impl ApplicationHandler for WindowApp {
                 // The panel's resize handle reaches a few pixels past its edge, where egui does not claim the
                 // press: a press there belongs to the panel, or the scene would orbit while the edge is dragged.
                 let grab_px = PANEL_GRAB_PT * gpu.window.scale_factor() as f32;
-                let in_scene = !consumed && self.cursor.x > self.viewer.panel_px + grab_px;
+                let in_scene = !consumed && self.cursor.x > self.viewer.panel_px() + grab_px;
                 // A release always ends what its press started in the scene, wherever egui thinks it is.
                 let held = button_index(*button).is_some_and(|i| self.buttons[i]);
                 if (pressed && in_scene) || (!pressed && held) {
