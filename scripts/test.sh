@@ -32,10 +32,10 @@ if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
 fi
 export FOOTFALL_GLTF_VALIDATOR="$PWD/target/gltf-validator"
 
-# An independent BVH parser (PyPI bvhio) reads the exported BVH in tests/walk.rs.
-if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio" >/dev/null 2>&1; then
+# Independent readers: PyPI bvhio reads the exported BVH (tests/walk.rs), pygltflib the GLB (tests/roundtrip_glb.rs).
+if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio, pygltflib" >/dev/null 2>&1; then
   python3 -m venv target/py
-  target/py/bin/pip install --quiet --disable-pip-version-check bvhio
+  target/py/bin/pip install --quiet --disable-pip-version-check bvhio pygltflib
 fi
 export FOOTFALL_PYTHON="$PWD/target/py/bin/python"
 

@@ -13,7 +13,7 @@ use footfall::core::Error;
 use footfall::core::contact::ContactParams;
 use footfall::core::feet::FeetOverride;
 use footfall::core::fit::{Method, prepare_library};
-use footfall::core::library::{BuildOptions, Library, list_datasets};
+use footfall::core::library::{BuildOptions, Library};
 use footfall::core::path::PathFile;
 use footfall::core::report::ExtractReport;
 use footfall::core::take::LoadOptions;
@@ -28,6 +28,10 @@ use footfall::core::units::{Units, UpAxis};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Folder holding the bundled captures (mocap/) and characters (characters/CesiumMan.glb); default:
+    /// $FOOTFALL_ASSETS, else ./assets, else the copies built into footfall.
+    #[arg(long, global = true, value_name = "DIR")]
+    assets: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -89,39 +93,11 @@ enum Command {
         #[command(flatten)]
         read: ReadArgs,
     },
-    /// Stitch the plan onto a glTF character, measure it, and export it (GLB) or draw it (GIF).
+    /// Stitch the plan onto a glTF character, measure it, and export it (GLB, BVH) or draw it (GIF).
     #[cfg(feature = "render")]
     Walk {
-        /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
-        #[arg(long, num_args = 1..)]
-        library: Vec<PathBuf>,
-        /// A built-in path (line, spiral, long) or a path JSON file.
-        #[arg(long, default_value = "line")]
-        path: String,
-        /// Planner.
-        #[arg(long, default_value = "best")]
-        method: Method,
-        /// A rigged glTF/GLB character; default: the bundled CesiumMan.
-        #[arg(long)]
-        character: Option<PathBuf>,
-        /// A JSON bone map for the character (default: `<character>.bonemap.json` beside it, else found by name).
-        #[arg(long)]
-        bone_map: Option<PathBuf>,
-        /// Write the walk as a GLB: the character with one animation.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Draw the whole walk as an animated GIF.
-        #[arg(long)]
-        gif: Option<PathBuf>,
-        /// Write the walk as BVH on the captures' own skeleton (the library must hold one skeleton).
-        #[arg(long)]
-        bvh: Option<PathBuf>,
-        /// Stitch without foot locking.
-        #[arg(long)]
-        no_lock: bool,
-        /// Print the metrics as JSON.
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        args: render_cmd::WalkArgs,
         #[command(flatten)]
         read: ReadArgs,
     },
@@ -166,6 +142,42 @@ enum Command {
         /// The character the walks are stitched onto; default: the bundled CesiumMan.
         #[arg(long)]
         character: Option<PathBuf>,
+        #[command(flatten)]
+        read: ReadArgs,
+    },
+    /// Leave-one-out resynthesis: each capture's own pelvis track planned with the rest of the library, stitched
+    /// and compared with the capture (root, footprints, heading, motion quality), as tables and figures.
+    Resynth {
+        /// Folder of the captures (every BVH file under it, recursively).
+        #[arg(long)]
+        mocap: Option<PathBuf>,
+        /// Where the tables (resynth.md) and figures go.
+        #[arg(long, default_value = "docs/evaluation")]
+        out_dir: PathBuf,
+        /// Planner.
+        #[arg(long, default_value = "best")]
+        method: Method,
+        /// Control points on the capture's pelvis track: every so many seconds, or `footfalls`.
+        #[arg(long, default_value = "0.5")]
+        control: footfall::resynth::ControlSpacing,
+        /// The character the walks are stitched onto; default: the bundled CesiumMan.
+        #[arg(long)]
+        character: Option<PathBuf>,
+        /// Walk each capture only from its first step to its last, without the standing start and end.
+        #[arg(long)]
+        trim_to_steps: bool,
+        /// Average the pelvis track over this many seconds before placing control points (0: as captured).
+        #[arg(long, default_value_t = 0.0)]
+        smooth_s: f32,
+        /// Scale the best planner's adaptation limits and pivot by this (1: as elsewhere; 0: steps as captured).
+        #[arg(long, default_value_t = 1.0)]
+        adapt_scale: f32,
+        /// Also draw these captures (file stems, e.g. 007_05) into resynth-STEM.png.
+        #[arg(long, num_args = 1..)]
+        plot: Vec<String>,
+        /// Print `{"overall", "datasets", "captures"}` as JSON instead of the tables.
+        #[arg(long)]
+        json: bool,
         #[command(flatten)]
         read: ReadArgs,
     },
@@ -235,15 +247,15 @@ impl ReadArgs {
     }
 }
 
-fn default_mocap() -> PathBuf {
-    let here = PathBuf::from("assets/mocap");
-    if here.is_dir() { here } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap") }
+/// The bundled data sets' folder: --assets, FOOTFALL_ASSETS, ./assets, else the captures built into the binary.
+fn default_mocap() -> Result<PathBuf, Error> {
+    footfall::assets::current().mocap()
 }
 
 /// Builds a library with a progress bar on a terminal.
 fn build_library(paths: &[PathBuf], read: &ReadArgs) -> Result<(Library, Vec<String>), Error> {
-    let paths = if paths.is_empty() { vec![default_mocap()] } else { paths.to_vec() };
-    let files = footfall::core::library::collect_bvh_files(&paths)?;
+    let paths = if paths.is_empty() { vec![default_mocap()?] } else { paths.to_vec() };
+    let files = footfall::assets::collect_bvh_files(&paths)?;
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(files.len() as u64)
     } else {
@@ -253,7 +265,7 @@ fn build_library(paths: &[PathBuf], read: &ReadArgs) -> Result<(Library, Vec<Str
         indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let result = Library::build(&files, &read.build_options(), &|p: &Path| {
+    let result = footfall::assets::build_library(&files, &read.build_options(), &|p: &Path| {
         bar.set_message(p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default());
         bar.inc(1);
     });
@@ -272,7 +284,7 @@ fn library_from_inputs(inputs: &[PathBuf], read: &ReadArgs) -> Result<Library, E
 /// The data sets under `mocap`: each subfolder holding BVH files, by name, plus everything together as "all".
 fn dataset_libraries(mocap: &Path, read: &ReadArgs) -> Result<Vec<(String, Library)>, Error> {
     let mut out = Vec::new();
-    for (name, folder) in list_datasets(mocap)? {
+    for (name, folder) in footfall::assets::list_datasets(mocap)? {
         out.push((name, build_library(&[folder], read)?.0));
     }
     out.push(("all".to_string(), build_library(&[mocap.to_path_buf()], read)?.0));
@@ -280,6 +292,7 @@ fn dataset_libraries(mocap: &Path, read: &ReadArgs) -> Result<Vec<(String, Libra
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
+    footfall::assets::configure(cli.assets.as_deref())?;
     match cli.command {
         Command::Extract { paths, out, json, read } => {
             let (library, skipped) = build_library(&paths, &read)?;
@@ -361,11 +374,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         #[cfg(feature = "render")]
         Command::Render { args, read } => render_cmd::run(args, |inputs| library_from_inputs(inputs, &read))?,
         #[cfg(feature = "render")]
-        Command::Walk { library, path, method, character, bone_map, out, gif, bvh, no_lock, json, read } => {
-            let args =
-                render_cmd::WalkArgs { library, path, method, character, bone_map, out, gif, bvh, no_lock, json };
-            render_cmd::walk(args, |inputs| library_from_inputs(inputs, &read))?
-        }
+        Command::Walk { args, read } => render_cmd::walk(args, |inputs| library_from_inputs(inputs, &read))?,
         #[cfg(feature = "render")]
         Command::View { library, path, character, bone_map, empty, script, read } => {
             // Read first: a typo in the script is an error before any loading or a window.
@@ -374,11 +383,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             // Mirrored steps are appended, so the library serves every planner the viewer offers.
             let (built, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::Best);
             notes.iter().for_each(|n| eprintln!("note: {n}"));
-            let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
-            let setup =
-                footfall::app::sources::LibrarySetup::discover(&assets.join("mocap"), &library, read.build_options());
-            let character_file = character.unwrap_or_else(|| assets.join("characters/CesiumMan.glb"));
-            let loaded = footfall::core::character::Character::load(&character_file).map_err(Error::from)?;
+            let assets = footfall::assets::current();
+            // The data-set panel lists the bundled sets even when --library names others; none where there are none.
+            let mocap = if library.is_empty() { assets.mocap()? } else { assets.mocap().unwrap_or_default() };
+            let setup = footfall::app::sources::LibrarySetup::discover(&mocap, &library, read.build_options());
+            let character_file = match character {
+                Some(file) => file,
+                None => assets.character()?,
+            };
+            let loaded = footfall::assets::load_character(&character_file).map_err(Error::from)?;
             let map = footfall::core::retarget::character_map(&loaded, bone_map.as_deref())?;
             let shown = if empty { &[][..] } else { path.points() };
             let points = shown.iter().map(|p| p.position).collect();
@@ -389,7 +402,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 character: std::sync::Arc::new(loaded),
                 character_file,
                 map,
-                bundled_characters: footfall::app::sources::bundled_characters(&assets.join("characters")),
+                bundled_characters: footfall::app::sources::bundled_characters(&assets.characters()),
                 points,
                 times_s,
                 script,
@@ -397,13 +410,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             footfall::app::window::run(inputs)?;
         }
         Command::Evaluate { mocap, out_dir, methods, character, read } => {
-            let mocap = mocap.unwrap_or_else(default_mocap);
+            let mocap = match mocap {
+                Some(m) => m,
+                None => default_mocap()?,
+            };
             let libraries = dataset_libraries(&mocap, &read)?;
             let paths: Vec<footfall::core::path::Path> =
                 footfall::core::path::BUILTIN_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
-            let character = footfall::core::character::Character::load(
-                &character.unwrap_or_else(|| default_mocap().join("../characters/CesiumMan.glb")),
-            )?;
+            let character = match character {
+                Some(file) => file,
+                None => footfall::assets::current().character()?,
+            };
+            let character = footfall::assets::load_character(&character)?;
             let map = footfall::core::retarget::character_map(&character, None)?;
             std::fs::create_dir_all(&out_dir).map_err(|e| Error::write(&out_dir, &e))?;
             let rows = footfall::evaluation::run(&libraries, &paths, &methods, &character, &map, Some(&out_dir))?;
@@ -412,8 +430,39 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             print!("{table}");
             println!("{} rows written to {}", rows.len(), out_dir.join("table.md").display());
         }
+        Command::Resynth {
+            mocap,
+            out_dir,
+            method,
+            control,
+            character,
+            trim_to_steps,
+            smooth_s,
+            adapt_scale,
+            plot,
+            json,
+            read,
+        } => {
+            let mocap = match mocap {
+                Some(m) => m,
+                None => default_mocap()?,
+            };
+            let options = footfall::resynth::ResynthOptions {
+                method,
+                spacing: control,
+                load: read.build_options().load,
+                trim_to_steps,
+                smooth_s,
+                beam: (adapt_scale != 1.0).then(|| footfall::resynth::scaled_limits(adapt_scale)),
+                ..Default::default()
+            };
+            run_resynth(&mocap, &out_dir, options, character, &plot, json, &read)?;
+        }
         Command::Experiment { mocap, out_dir, method, read } => {
-            let mocap = mocap.unwrap_or_else(default_mocap);
+            let mocap = match mocap {
+                Some(m) => m,
+                None => default_mocap()?,
+            };
             let libraries = dataset_libraries(&mocap, &read)?;
             let paths: Vec<footfall::core::path::Path> =
                 ["line", "spiral", "long"].iter().filter_map(|n| PathFile::builtin(n)).collect();
@@ -424,6 +473,93 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             print!("{table}");
             println!("table and {} figures written to {}", rows.len(), out_dir.display());
         }
+    }
+    Ok(())
+}
+
+/// `footfall resynth`: every capture under `mocap` resynthesized leave-one-out; tables and figures into `out_dir`.
+fn run_resynth(
+    mocap: &Path,
+    out_dir: &Path,
+    options: footfall::resynth::ResynthOptions,
+    character: Option<PathBuf>,
+    extra_plots: &[String],
+    json: bool,
+    read: &ReadArgs,
+) -> anyhow::Result<()> {
+    use footfall::resynth;
+    let started = std::time::Instant::now();
+    let (library, _) = build_library(&[mocap.to_path_buf()], read)?;
+    let character = match character {
+        Some(file) => file,
+        None => footfall::assets::current().character()?,
+    };
+    let character = footfall::assets::load_character(&character)?;
+    let map = footfall::core::retarget::character_map(&character, None)?;
+    let results = resynth::run(&library, None, &options, &character, &map)?;
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::write(out_dir, &e))?;
+    let stem = |r: &resynth::CaptureResult| r.file.file_stem().map(|s| s.to_string_lossy().into_owned());
+    let mut cases: Vec<(String, usize)> = Vec::new();
+    if let Some((median, worst)) = resynth::figure_cases(&results) {
+        cases.extend([("median".to_string(), median), ("worst".to_string(), worst)]);
+    }
+    for name in extra_plots {
+        let i = results
+            .iter()
+            .position(|r| stem(r).as_deref() == Some(name.as_str()))
+            .ok_or_else(|| Error::input(mocap, format!("no capture named '{name}' to plot; expected a file stem")))?;
+        cases.push((name.clone(), i));
+    }
+    let mut figures = Vec::new();
+    {
+        for (label, i) in cases {
+            let r = &results[i];
+            let file = out_dir.join(format!("resynth-{label}.png"));
+            let prefix = if label == "median" || label == "worst" { format!("{label}: ") } else { String::new() };
+            let caption = format!(
+                "{prefix}{}/{}, root error mean {:.3} m, max {:.3} m, steps planned {} / captured {}",
+                r.dataset,
+                r.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+                r.scores.root_mean_error_m,
+                r.scores.root_max_error_m,
+                r.planned_steps,
+                r.captured_steps
+            );
+            resynth::plot_case(r, &caption, &file)?;
+            let what = if label == "median" || label == "worst" {
+                format!("The {label} capture by root mean error")
+            } else {
+                label.clone()
+            };
+            figures.push((what, file));
+        }
+    }
+    let settings = format!(
+        "{} captures, method `{}`, control points {}{}{}{}, stitched onto {}; {:.1} s in all.",
+        results.len(),
+        options.method.name(),
+        options.spacing.describe(),
+        if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
+        if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
+        if options.beam.is_some() { ", adaptation limits scaled" } else { "" },
+        character.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        started.elapsed().as_secs_f64()
+    );
+    let links: Vec<(String, String)> = figures
+        .iter()
+        .map(|(label, f)| (label.clone(), f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()))
+        .collect();
+    let text = resynth::document(&results, &settings, &links);
+    let doc = out_dir.join("resynth.md");
+    footfall::core::library::write_atomically(&doc, text.as_bytes())?;
+    let note = format!("{settings}\nwritten to {}\n", doc.display());
+    if json {
+        let (datasets, overall) = resynth::summarise(&results);
+        let value = serde_json::json!({"overall": overall, "datasets": datasets, "captures": results});
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        eprint!("{note}");
+    } else {
+        print!("{}\n{note}", resynth::table(&results).0);
     }
     Ok(())
 }

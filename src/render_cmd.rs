@@ -6,16 +6,19 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 use footfall::core::Error;
-use footfall::core::camera::OrbitCamera;
-use footfall::core::character::Character;
-use footfall::core::export::{stitch_skeleton, write_bvh, write_glb};
+use footfall::core::camera::{FollowTrack, OrbitCamera};
+use footfall::core::character::{Character, Transform};
+use footfall::core::export::{
+    BvhUnits, bvh_on_most_used_skeleton, skeleton_walk, standing_take, stitch_onto_skeleton, write_bvh, write_glb,
+};
 use footfall::core::fit::{Method, fit, prepare_library};
 use footfall::core::library::{Library, write_atomically};
 use footfall::core::path::PathFile;
-use footfall::core::retarget::character_map;
+use footfall::core::retarget::{Role, character_map};
 use footfall::core::scene::Scene;
 use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene};
-use footfall::core::stitch::{StitchOptions, stitch};
+use footfall::core::stitch::{StitchOptions, node_track, stitch};
+use footfall::core::take::{LoadOptions, Take};
 use footfall::core::walk_metrics::measure_walk;
 use footfall::render::{Frame, Headless};
 
@@ -76,7 +79,8 @@ pub struct RenderArgs {
     /// Camera as YAW_DEG,PITCH_DEG,DISTANCE_M around the scene's centre; default: everything framed.
     #[arg(long)]
     pub camera: Option<CameraArg>,
-    /// Centre the camera on the character instead of the whole walk.
+    /// Centre the camera on the character instead of the whole walk; in a sequence or GIF it follows the character
+    /// (its hips' ground track, smoothed over about a second, so the gait does not shake it).
     #[arg(long)]
     pub follow: bool,
     /// A JSON bone map for the character (`{"names": {"left_foot": "..."}, "indices": {"hips": 0}}`).
@@ -112,41 +116,78 @@ pub struct RenderArgs {
 }
 
 /// Options of `footfall walk`.
+#[derive(Args)]
 pub struct WalkArgs {
-    /// Library inputs.
+    /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+    #[arg(long, num_args = 1..)]
     pub library: Vec<PathBuf>,
-    /// Path name or file.
+    /// A built-in path (line, spiral, long) or a path JSON file.
+    #[arg(long, default_value = "line")]
     pub path: String,
     /// Planner.
+    #[arg(long, default_value = "best")]
     pub method: Method,
-    /// Character file.
+    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+    #[arg(long)]
     pub character: Option<PathBuf>,
-    /// Bone map override.
+    /// A JSON bone map for the character (default: `<character>.bonemap.json` beside it, else found by name).
+    #[arg(long)]
     pub bone_map: Option<PathBuf>,
-    /// GLB output.
+    /// Write the walk as a GLB: the character with one animation.
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// GIF output.
+    /// Draw the whole walk as an animated GIF.
+    #[arg(long)]
     pub gif: Option<PathBuf>,
-    /// BVH output on the source skeleton.
+    /// Write the walk as BVH, retargeted onto one skeleton (see --bvh-skeleton).
+    #[arg(long)]
     pub bvh: Option<PathBuf>,
-    /// No foot locking.
+    /// The skeleton the BVH is written on: a BVH file's skeleton, or `character` for the character's own
+    /// joints; default: the skeleton of the data set that gave the plan most of its steps.
+    #[arg(long, value_name = "FILE.bvh|character")]
+    pub bvh_skeleton: Option<PathBuf>,
+    /// Length unit of the written BVH (many tools assume cm).
+    #[arg(long, default_value = "m", value_name = "m|cm")]
+    pub bvh_units: BvhUnits,
+    /// Stitch without foot locking.
+    #[arg(long)]
     pub no_lock: bool,
-    /// JSON metrics.
+    /// Print the metrics as JSON.
+    #[arg(long)]
     pub json: bool,
+    /// Print the bone map used (role → joint, and the roles left unmapped); alone, only that.
+    #[arg(long)]
+    pub print_bone_map: bool,
 }
 
 /// Runs `footfall walk`.
 pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, Error>) -> anyhow::Result<()> {
-    if args.out.is_none() && args.gif.is_none() && args.bvh.is_none() && !args.json {
-        bail!(Error::input("walk", "nothing to do: give --out WALK.glb, --bvh WALK.bvh, --gif WALK.gif or --json"));
+    if args.out.is_none() && args.gif.is_none() && args.bvh.is_none() && !args.json && !args.print_bone_map {
+        bail!(Error::input(
+            "walk",
+            "nothing to do: give --out WALK.glb, --bvh WALK.bvh, --gif WALK.gif, --json or --print-bone-map"
+        ));
     }
     let path = PathFile::resolve(&args.path)?;
     let (library, notes) = prepare_library(library(&args.library)?, args.method);
     notes.iter().for_each(|n| eprintln!("note: {n}"));
     footfall::experiment::warn_if_slow(&library, &path, args.method);
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
-    let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
+    let character = load_character(args.character.as_deref())?;
     let map = character_map(&character, args.bone_map.as_deref())?;
+    if args.print_bone_map {
+        let labels: Vec<String> = (0..character.nodes.len()).map(|i| character.node_label(i)).collect();
+        let text = format!("bone map of {}:\n{}", character.path.display(), map.describe(&labels));
+        // Beside --json the map goes to stderr, so stdout stays one JSON document.
+        if args.json {
+            eprint!("{text}")
+        } else {
+            print!("{text}")
+        }
+        if args.out.is_none() && args.gif.is_none() && args.bvh.is_none() && !args.json {
+            return Ok(());
+        }
+    }
     let started = Instant::now();
     let walk =
         stitch(&library, &plan, &character, &map, &StitchOptions { lock_feet: !args.no_lock, ..Default::default() })?;
@@ -156,7 +197,17 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
         write_glb(&character, &walk, out)?;
     }
     if let Some(bvh) = &args.bvh {
-        write_bvh(&stitch_skeleton(&library, &plan, walk.fps, StitchOptions::default().blend_s)?, bvh)?;
+        let options = StitchOptions { lock_feet: !args.no_lock, ..Default::default() };
+        let on_skeleton = match args.bvh_skeleton.as_deref() {
+            Some(p) if p == Path::new("character") => skeleton_walk(&character, &walk, None),
+            Some(file) => {
+                let take = Take::load(file, &LoadOptions::default())?;
+                let target = standing_take(&take);
+                stitch_onto_skeleton(&library, &plan, &target, Some(&take.clip.skeleton.end_sites), &options)?.0
+            }
+            None => bvh_on_most_used_skeleton(&library, &plan, &options)?.0,
+        };
+        write_bvh(&on_skeleton, args.bvh_units, bvh)?;
     }
     if let Some(gif) = &args.gif {
         let render = RenderArgs {
@@ -193,12 +244,15 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
             metrics.duration_s,
             walk.fps
         );
+        // A score that could not be measured is NaN in the metrics; it is said so, never shown as a number.
+        let shown =
+            |v: f32, digits: usize| if v.is_nan() { "not measured".to_string() } else { format!("{v:.digits$}") };
         println!(
-            "  foot skate {:.2} mm/frame (height-weighted sliding {:.2}), largest seam jump {:.2}x the median frame \
+            "  foot skate {} mm/frame (height-weighted sliding {}), largest seam jump {}x the median frame \
              motion, path error {:.3} m, feet below floor {:.1} mm",
-            metrics.foot_skate_mm_per_frame,
-            metrics.foot_slide_mm_per_frame,
-            metrics.max_seam_jump_ratio,
+            shown(metrics.foot_skate_mm_per_frame, 2),
+            shown(metrics.foot_slide_mm_per_frame, 2),
+            shown(metrics.max_seam_jump_ratio, 2),
             metrics.mean_path_error_m,
             metrics.feet_below_floor_mm
         );
@@ -212,9 +266,35 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
     Ok(())
 }
 
-fn default_character() -> PathBuf {
-    let here = PathBuf::from("assets/characters/CesiumMan.glb");
-    if here.exists() { here } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/characters/CesiumMan.glb") }
+/// The character asked for, else the default one (--assets, FOOTFALL_ASSETS, ./assets, else built into the binary).
+fn load_character(chosen: Option<&Path>) -> Result<Character, Error> {
+    let file = match chosen {
+        Some(file) => file.to_path_buf(),
+        None => footfall::assets::current().character()?,
+    };
+    Ok(footfall::assets::load_character(&file)?)
+}
+
+/// What --follow frames: the character's skin in `pose`, its vertices skinned on the CPU (its joints alone would
+/// leave the head out: CesiumMan's top joint is 0.4 m below the top of its head), else its joints; drawn or not.
+fn character_points(character: &Character, pose: &[Transform], world_from_model: glam::Mat4) -> Vec<glam::Vec3> {
+    let mut points = Vec::new();
+    for m in character.instances(pose, world_from_model) {
+        for ((p, joints), weights) in m.mesh.positions.iter().zip(&m.mesh.joints).zip(&m.mesh.weights) {
+            let rest = glam::Vec3::from(*p);
+            let skinned: glam::Vec3 = joints
+                .iter()
+                .zip(weights)
+                .filter_map(|(&j, &w)| m.joint_matrices.get(j as usize).map(|matrix| matrix.transform_point3(rest) * w))
+                .sum();
+            points.push(skinned);
+        }
+    }
+    if points.is_empty() {
+        let world = character.world_from_nodes(pose, world_from_model);
+        points = character.joints.iter().map(|&j| world[j].w_axis.truncate()).collect();
+    }
+    points
 }
 
 fn write_frame(frame: &Frame, file: &Path) -> Result<(), Error> {
@@ -254,7 +334,7 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
     notes.iter().for_each(|n| eprintln!("note: {n}"));
     footfall::experiment::warn_if_slow(&library, &path, args.method);
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
-    let character = Character::load(&args.character.clone().unwrap_or_else(default_character)).map_err(Error::from)?;
+    let character = load_character(args.character.as_deref())?;
     for w in &character.warnings {
         eprintln!("warning: {}: {w}", character.path.display());
     }
@@ -270,25 +350,34 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
         let moment = Moment { path: Some(&path), plan: Some(&plan), character: Some(posed), time_s: t };
         build_scene(&moment, &layers, camera)
     };
-    // One camera for every frame, framed on the walk at --time.
+    // Framed on the walk (or with --follow, the character) at --time.
     let mut camera = OrbitCamera::default();
     let first = scene_at(args.time, camera);
     if args.follow {
-        let joints: Vec<glam::Vec3> = first.meshes.iter().flat_map(|m| m.joint_positions.iter().copied()).collect();
-        camera.frame_all(&joints, aspect);
+        camera.frame_all(
+            &character_points(&character, &walk.poses[walk.frame_at(args.time)], walk.world_from_model),
+            aspect,
+        );
     } else {
         camera.frame_all(&first.points(), aspect);
     }
     if let Some(CameraArg(yaw, pitch, dist)) = args.camera {
         camera = OrbitCamera::new(camera.target, yaw.to_radians(), pitch.to_radians(), dist);
     }
+    // --follow over a sequence or GIF: the camera rides a smoothed ground track of the hips, so the character stays
+    // framed while the gait's sway and bob do not shake the picture.
+    let follow = match (args.follow, map.get(Role::Hips)) {
+        (true, Some(hips)) => Some(FollowTrack::new(&node_track(&walk, &character, hips), walk.fps, walk.start_s)),
+        _ => None,
+    };
+    let camera_at = |t: f32| follow.as_ref().map_or(camera, |f| f.carry(&camera, args.time, t));
     let setup = Instant::now();
     let mut gpu = Headless::new()?;
     let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
     println!("rendering on {}", gpu.ctx.describe());
     let mut frame_ms = Vec::new();
     let mut render = |t: f32| -> anyhow::Result<Frame> {
-        let scene = scene_at(t, camera);
+        let scene = scene_at(t, camera_at(t));
         let start = Instant::now();
         let frame = gpu.render(&scene, width, height)?;
         frame_ms.push(start.elapsed().as_secs_f64() * 1e3);

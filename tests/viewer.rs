@@ -169,3 +169,231 @@ fn a_script_typo_is_an_error_before_any_window() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("--script action 3 `paly`: expected one of add X,Z"), "{stderr}");
 }
+
+fn manifest() -> &'static std::path::Path {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn dropped_files_open_with_the_loaders_of_their_fields() {
+    let mut viewer = settled_viewer();
+    let dir = tempfile::tempdir().expect("temp dir");
+    // A user's folder of captures (not a bundled one): its steps join the library.
+    let captures = dir.path().join("my captures");
+    std::fs::create_dir(&captures).expect("folder");
+    for entry in std::fs::read_dir(manifest().join("assets/mocap/cmu-07")).expect("cmu-07") {
+        let file = entry.expect("entry").path();
+        if file.extension().is_some_and(|e| e == "bvh") {
+            std::fs::copy(&file, captures.join(file.file_name().expect("name"))).expect("copy");
+        }
+    }
+    let before = viewer.library.steps.len();
+    viewer.drop_file(captures.clone());
+    assert!(viewer.settle(120.0));
+    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    assert!(viewer.library.steps.len() > before, "{before} -> {} steps", viewer.library.steps.len());
+    assert_eq!(viewer.setup.extra, [captures]);
+    // A bundled data set's folder ticks its box instead of adding its files twice.
+    let cmu03 = manifest().join("assets/mocap/cmu-03");
+    viewer.drop_file(cmu03.clone());
+    assert!(viewer.settle(120.0));
+    assert!(viewer.setup.datasets.iter().any(|d| d.1 == cmu03 && d.2), "cmu-03 ticked");
+    assert_eq!(viewer.setup.extra.len(), 1);
+    // A GLB character (the extension's case does not matter): tried, then switched to.
+    let rig = dir.path().join("my rig.GLB");
+    std::fs::copy(manifest().join("assets/characters/CesiumMan.glb"), &rig).expect("copy");
+    viewer.drop_file(manifest().join("assets/characters/RiggedFigure/RiggedFigure.gltf"));
+    assert!(viewer.settle(60.0));
+    assert!(viewer.character_file.ends_with("RiggedFigure.gltf"), "{}", viewer.character_file.display());
+    viewer.drop_file(rig.clone());
+    assert!(viewer.settle(60.0));
+    assert_eq!(viewer.character_file, rig);
+    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    // A path JSON: the path replaces the drawn one and is walked.
+    let zigzag = footfall::core::path::PathFile::builtin("zigzag").expect("zigzag");
+    let file = dir.path().join("zigzag.json");
+    footfall::core::path::PathFile::save(&zigzag, &file).expect("saved");
+    viewer.drop_file(file.clone());
+    assert!(viewer.settle(120.0));
+    let points: Vec<glam::Vec2> = zigzag.points().iter().map(|p| p.position).collect();
+    assert_eq!(viewer.state.points, points);
+    assert_eq!(viewer.path_file, file.display().to_string());
+    assert!(viewer.fitted.as_ref().is_some_and(|f| f.path.points().len() == points.len()));
+    // Anything else says what the viewer opens, naming the file; a broken file of a known kind names its problem.
+    viewer.drop_file(manifest().join("Cargo.toml"));
+    let e = viewer.error.clone().unwrap_or_default();
+    assert!(e.contains("Cargo.toml") && e.contains("drop BVH files or folders"), "{e}");
+    let broken = dir.path().join("broken.json");
+    std::fs::write(&broken, "{ not json").expect("write");
+    viewer.drop_file(broken);
+    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("broken.json")), "{:?}", viewer.error);
+    assert_eq!(viewer.state.points, points, "the path stays");
+    viewer.drop_file(dir.path().join("gone.bvh"));
+    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error);
+}
+
+#[test]
+fn saves_never_replace_a_file_the_user_did_not_choose() {
+    use footfall::app::viewer::{Dialog, SaveKind};
+    let mut viewer = settled_viewer();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let glb = dir.path().join("walk.glb");
+    viewer.save_fields[1] = glb.display().to_string();
+    viewer.save(SaveKind::Glb);
+    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    let bytes = std::fs::read(&glb).expect("written");
+    assert_eq!(&bytes[..4], b"glTF");
+    assert!(viewer.status.contains("walk.glb"), "{}", viewer.status);
+    // Written by this session: saved again without asking.
+    std::fs::write(&glb, "older").expect("write");
+    viewer.save(SaveKind::Glb);
+    assert_ne!(std::fs::read(&glb).expect("read"), b"older");
+    // Somebody else's file: the first press only asks, the second replaces it.
+    let theirs = dir.path().join("theirs.bvh");
+    std::fs::write(&theirs, "keep me").expect("write");
+    viewer.save_fields[2] = theirs.display().to_string();
+    viewer.save(SaveKind::Bvh);
+    assert_eq!(std::fs::read(&theirs).expect("read"), b"keep me");
+    assert_eq!(viewer.overwrite_asked, Some((SaveKind::Bvh, theirs.clone())));
+    viewer.save(SaveKind::Bvh);
+    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    assert!(std::fs::read_to_string(&theirs).expect("read").starts_with("HIERARCHY"));
+    assert!(viewer.overwrite_asked.is_none());
+    // A file chosen in a save dialog (which asks before replacing) is written at once.
+    let chosen = dir.path().join("chosen.glb");
+    std::fs::write(&chosen, "old").expect("write");
+    viewer.dialog_chosen(Dialog::Save(SaveKind::Glb, Some(chosen.clone())));
+    assert_eq!(&std::fs::read(&chosen).expect("read")[..4], b"glTF");
+    assert_eq!(viewer.save_fields[1], chosen.display().to_string());
+    // A name typed in the dialog without an extension gets one; a file of that name was not the one confirmed.
+    let bare = dir.path().join("bare");
+    std::fs::write(dir.path().join("bare.glb"), "old").expect("write");
+    viewer.dialog_chosen(Dialog::Save(SaveKind::Glb, Some(bare)));
+    assert_eq!(std::fs::read(dir.path().join("bare.glb")).expect("read"), b"old");
+    assert!(viewer.overwrite_asked.is_some());
+    // The screenshot goes to the window, which draws it at the end of the frame; no dialog answer, no file.
+    viewer.save_fields[0] = dir.path().join("view.png").display().to_string();
+    viewer.save(SaveKind::Screenshot);
+    assert_eq!(viewer.screenshot_wanted, Some(dir.path().join("view.png")));
+    viewer.dialog_chosen(Dialog::Save(SaveKind::Screenshot, None));
+    assert!(viewer.status.starts_with("no file chosen"), "{}", viewer.status);
+}
+
+#[test]
+fn the_first_walk_in_an_empty_scene_is_framed_once() {
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    let inputs = ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], vec![]).expect("inputs");
+    let mut viewer = Viewer::new(inputs);
+    viewer.set_viewport(glam::Vec2::new(1280.0, 720.0));
+    assert!(viewer.settle(60.0));
+    // Looking around before drawing does not count as a view to keep.
+    viewer.camera.orbit(0.3, 0.1);
+    viewer.camera.zoom(0.5);
+    let before = viewer.camera;
+    for p in [glam::Vec2::ZERO, glam::Vec2::new(1.5, 0.3), glam::Vec2::new(4.0, 2.8)] {
+        viewer.update(0.0);
+        let now = viewer.now();
+        viewer.state.add_point(p, now);
+    }
+    assert!(viewer.settle(120.0));
+    let f = viewer.fitted.as_ref().expect("walked");
+    assert_ne!(viewer.camera, before, "framed");
+    // Every footprint in the picture beside the panel.
+    let prints: Vec<glam::Vec3> =
+        f.plan.footprints().iter().map(|p| glam::Vec3::new(p.position.x, 0.0, p.position.y)).collect();
+    for p in &prints {
+        let at = viewer.screen_of(*p).expect("in front");
+        assert!(at.x > viewer.panel_px() && at.x < 1280.0 && at.y > 0.0 && at.y < 720.0, "{p} at {at}");
+    }
+    // As `F` frames it (the same centre and view direction), but no closer than the view the window opened with.
+    let framed = viewer.camera;
+    viewer.frame_all();
+    assert!((framed.target - viewer.camera.target).length() < 1e-4, "{} vs {}", framed.target, viewer.camera.target);
+    assert_eq!((framed.yaw, framed.pitch), (viewer.camera.yaw, viewer.camera.pitch));
+    let opened = footfall::core::camera::OrbitCamera::default().distance_m;
+    assert!(framed.distance_m >= viewer.camera.distance_m && framed.distance_m >= opened, "{}", framed.distance_m);
+    viewer.camera = framed;
+    // Once: later walks, even after the path went down to one point and back, keep the camera the user set.
+    viewer.camera.orbit(-0.5, 0.2);
+    let moved = viewer.camera;
+    let now = viewer.now();
+    viewer.state.add_point(glam::Vec2::new(5.0, 5.0), now);
+    assert!(viewer.settle(120.0));
+    for _ in 0..3 {
+        let now = viewer.now();
+        viewer.state.delete_point(0, now);
+    }
+    assert!(viewer.settle(60.0));
+    let now = viewer.now();
+    viewer.state.add_point(glam::Vec2::new(-2.0, 0.0), now);
+    assert!(viewer.settle(120.0));
+    assert!(viewer.fitted.is_some());
+    assert_eq!(viewer.camera, moved);
+}
+
+#[test]
+fn a_camera_moved_before_the_first_walk_lands_is_left_alone() {
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    let inputs = ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], vec![]).expect("inputs");
+    let mut viewer = Viewer::new(inputs);
+    assert!(viewer.settle(60.0));
+    for p in [glam::Vec2::ZERO, glam::Vec2::new(2.0, 0.0)] {
+        viewer.update(0.0);
+        let now = viewer.now();
+        viewer.state.add_point(p, now);
+    }
+    // The user zooms out while the first refit is still to come.
+    viewer.update(0.0);
+    viewer.camera.zoom(2.0);
+    let moved = viewer.camera;
+    assert!(viewer.settle(120.0));
+    assert!(viewer.fitted.is_some());
+    assert_eq!(viewer.camera, moved);
+}
+
+#[test]
+fn a_character_dropped_onto_the_window_walks_the_first_path_framed() {
+    if std::env::var_os("FOOTFALL_SKIP_GPU_TESTS").is_some_and(|v| v == "1") {
+        eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: viewer test skipped on request");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let shot = dir.path().join("view.png");
+    // `drop` takes the path a dropped file event carries, through the same call as the window's event.
+    let script = format!(
+        "drop assets/characters/RiggedFigure/RiggedFigure.gltf; add 0,0; add 1.5,0.3; drop Cargo.toml; wait 5; \
+         screenshot {}; quit",
+        shot.to_str().expect("utf-8 temp path")
+    );
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_footfall"))
+        .args(["view", "--empty", "--library", "assets/mocap/bandai", "--script", &script])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("WGPU_BACKEND", "vulkan")
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let img = image::open(&shot).expect("screenshot written").to_rgb8();
+    // Framed beside the panel: the footprints' and root path's blue is all in the scene, none under the panel.
+    let blue = |x: u32, y: u32| {
+        let p = img.get_pixel(x, y);
+        p[2] > 150 && p[0] < 120 && p[1] < 150
+    };
+    // The panel's selected buttons are blue too, so only the scene beside it is counted.
+    let pixels: Vec<(u32, u32)> =
+        (0..720).flat_map(|y| (280..1280).map(move |x| (x, y))).filter(|&(x, y)| blue(x, y)).collect();
+    let in_scene = pixels.len();
+    assert!(in_scene > 150, "blue in the scene {in_scene}");
+    // Centred in the space beside the panel (about x 780, y 360), not left where the camera opened.
+    let (cx, cy) = pixels.iter().fold((0.0, 0.0), |(x, y), p| (x + p.0 as f64, y + p.1 as f64));
+    let (cx, cy) = (cx / in_scene as f64, cy / in_scene as f64);
+    assert!((cx - 780.0).abs() < 150.0 && (cy - 360.0).abs() < 150.0, "blue centred at {cx:.0}, {cy:.0}");
+    // The dropped Cargo.toml's message is in red at the top of the panel.
+    let red = (40..100).flat_map(|y| (0..270).map(move |x| (x, y))).filter(|&(x, y)| {
+        let p = img.get_pixel(x, y);
+        p[0] > 150 && p[1] < 90 && p[2] < 90
+    });
+    assert!(red.count() > 100, "the error for the dropped Cargo.toml");
+}

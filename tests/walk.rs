@@ -176,18 +176,19 @@ fn skeleton_fk(walk: &footfall::core::export::SkeletonWalk, frame: usize) -> Vec
 }
 
 #[test]
-fn exported_bvh_reads_back_in_footfall_and_in_bvhio() {
-    use footfall::core::export::{stitch_skeleton, write_bvh};
+fn exported_bvh_reads_back_in_footfall() {
+    // bvhio's reading of every data set's export is tests/roundtrip_bvh.rs; this is footfall's own reader.
+    use footfall::core::export::{BvhUnits, bvh_on_most_used_skeleton, write_bvh};
     let mocap = root().join("assets/mocap/cmu-131");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("builds");
     let path = PathFile::builtin("spiral").expect("spiral");
     let plan = fit(&library, &path, Method::Greedy).expect("plan");
-    let walk = stitch_skeleton(&library, &plan, 60.0, 0.25).expect("one skeleton");
+    let (walk, _) = bvh_on_most_used_skeleton(&library, &plan, &StitchOptions::default()).expect("one skeleton");
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("walk.bvh");
-    write_bvh(&walk, &file).expect("writes");
+    write_bvh(&walk, BvhUnits::Cm, &file).expect("writes");
     let options =
-        footfall::core::take::LoadOptions { units: Some(footfall::core::units::Units::M), ..Default::default() };
+        footfall::core::take::LoadOptions { units: Some(footfall::core::units::Units::Cm), ..Default::default() };
     let take = footfall::core::take::Take::load(&file, &options).expect("footfall reads it");
     assert_eq!(take.clip.frame_count(), walk.rotations.len());
     let ankle = walk.skeleton.find("LeftAnkle").expect("LeftAnkle");
@@ -196,24 +197,31 @@ fn exported_bvh_reads_back_in_footfall_and_in_bvhio() {
         let got = take.poses.position(frame, ankle);
         assert!(got.distance(expected[ankle]) < 1e-3, "frame {frame}: {got} vs {}", expected[ankle]);
     }
-    if std::env::var_os("FOOTFALL_SKIP_PYTHON_TESTS").is_some_and(|v| v == "1") {
-        eprintln!("FOOTFALL_SKIP_PYTHON_TESTS=1: bvhio check skipped on request");
-        return;
-    }
-    let python =
-        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
-    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with bvhio)", python.display());
-    let script = "import bvhio, sys\nc = bvhio.readAsBvh(sys.argv[1])\nroot = bvhio.readAsHierarchy(sys.argv[1])\n\
-                  root.loadPose(100)\nj = [x[0] for x in root.layout() if x[0].Name == 'LeftAnkle'][0]\n\
-                  p = j.PositionWorld\nprint(c.FrameCount, len(root.layout()), p.x, p.y, p.z)";
-    let out = std::process::Command::new(&python).arg("-c").arg(script).arg(&file).output().expect("python runs");
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
-    let v: Vec<f64> = text.split_whitespace().filter_map(|x| x.parse().ok()).collect();
-    assert_eq!(v.len(), 5, "{text}");
-    assert_eq!(v[0] as usize, walk.rotations.len());
-    assert_eq!(v[1] as usize, walk.skeleton.joint_count());
-    let expected = skeleton_fk(&walk, 100)[ankle];
-    let got = Vec3::new(v[2] as f32, v[3] as f32, v[4] as f32);
-    assert!(got.distance(expected) < 1e-3, "bvhio: {got} vs {expected}");
+}
+
+#[test]
+fn the_hips_turn_with_a_cmu_walk() {
+    // CMU's LHipJoint and RHipJoint sit exactly on the pelvis (zero offsets), so an across axis taken from them is
+    // no direction at all: the character's hips kept one orientation for the whole walk while the path turned.
+    let (library, _) =
+        Library::build(&[root().join("assets/mocap/cmu-131")], &BuildOptions::default(), &|_| {}).expect("builds");
+    let path = PathFile::builtin("spiral").expect("spiral");
+    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let c = cesium_man();
+    let map = character_map(&c, None).expect("map");
+    let walk = stitch(&library, &plan, &c, &map, &StitchOptions::default()).expect("stitches");
+    let hips = map.get(Role::Hips).expect("hips");
+    let yaw: Vec<f32> = walk
+        .poses
+        .iter()
+        .map(|p| {
+            let x = c.world_from_nodes(p, walk.world_from_model)[hips].transform_vector3(Vec3::X);
+            x.z.atan2(x.x)
+        })
+        .collect();
+    let turned: f32 = yaw
+        .windows(2)
+        .map(|w| (w[1] - w[0] + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI)
+        .sum();
+    assert!(turned.abs().to_degrees() > 270.0, "the hips turned {:.0}° over the spiral", turned.to_degrees());
 }

@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use super::sources::short_name;
 use super::state::{AppState, Timing};
-use super::viewer::{DialogKind, Viewer};
+use super::viewer::{DialogKind, SaveKind, Viewer};
 use crate::core::feet::Side;
 use crate::core::fit::Method;
 use crate::core::library::Library;
@@ -24,6 +24,7 @@ const HELP: &[&str] = &[
     "ctrl+Z / ctrl+Y: undo / redo",
     "click a footprint: its step; double click: orbit it",
     "drag this panel's right edge: widen it",
+    "drop BVH files or folders, a glTF/GLB character or a path JSON onto the window to open them",
 ];
 const WARN: Color32 = Color32::from_rgb(190, 110, 20);
 const ERROR: Color32 = Color32::from_rgb(200, 40, 40);
@@ -50,6 +51,17 @@ impl Viewer {
                 }
                 if let Some(e) = &self.error {
                     ui.colored_label(ERROR, e);
+                }
+                let hovering: Vec<String> = ui.ctx().input(|i| {
+                    i.raw
+                        .hovered_files
+                        .iter()
+                        .filter_map(|f| f.path.as_deref())
+                        .map(|p| p.display().to_string())
+                        .collect()
+                });
+                if !hovering.is_empty() {
+                    ui.colored_label(WARN, format!("drop to open {}", hovering.join(", ")));
                 }
                 let only = self.only_section.take();
                 let section = |name: &str, open: bool| {
@@ -338,17 +350,35 @@ impl Viewer {
     }
 
     fn output_ui(&mut self, ui: &mut egui::Ui) {
-        if ui.button("screenshot (out/view.png)").clicked() {
-            self.screenshot_wanted = Some("out/view.png".into());
+        let mut pressed = None;
+        for kind in SaveKind::ALL {
+            let tip = match kind {
+                SaveKind::Screenshot => "the view with this panel, as PNG",
+                SaveKind::Glb => "the walk on the character, as GLB",
+                SaveKind::Bvh => "the walk on the skeleton of the data set most of its steps come from, as BVH",
+            };
+            let action = save_button(kind);
+            ui.horizontal(|ui| {
+                ui.add(egui::TextEdit::singleline(&mut self.save_fields[kind.index()]).desired_width(100.0));
+                if ui.button(action).on_hover_text(format!("{tip}, to the file in the field")).clicked() {
+                    pressed = Some((kind, false));
+                }
+                if ui.button("…").on_hover_text(format!("{tip}, to a file chosen in a save dialog")).clicked() {
+                    pressed = Some((kind, true));
+                }
+            });
         }
-        ui.horizontal(|ui| {
-            if ui.button("export GLB (out/walk.glb)").clicked() {
-                self.export(false);
-            }
-            if ui.button("BVH").on_hover_text("out/walk.bvh on the captures' skeleton").clicked() {
-                self.export(true);
-            }
-        });
+        match pressed {
+            Some((kind, true)) => self.open_dialog(DialogKind::Save(kind)),
+            Some((kind, false)) => self.save(kind),
+            None => {}
+        }
+        if let Some((kind, file)) = &self.overwrite_asked
+            && std::path::Path::new(self.save_fields[kind.index()].trim()) == file
+        {
+            let again = save_button(*kind);
+            ui.colored_label(WARN, format!("{} exists: press {again} again to replace it", file.display()));
+        }
     }
 
     /// Step numbers beside the footprints, over the scene.
@@ -370,6 +400,15 @@ impl Viewer {
                 Color32::from_rgb(30, 30, 40),
             );
         }
+    }
+}
+
+/// The output section's button that writes `kind` to the file in its field.
+fn save_button(kind: SaveKind) -> &'static str {
+    match kind {
+        SaveKind::Screenshot => "screenshot",
+        SaveKind::Glb => "export GLB",
+        SaveKind::Bvh => "export BVH",
     }
 }
 

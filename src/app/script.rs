@@ -26,6 +26,8 @@ pub enum ScriptCommand {
     Only(String),
     /// Let this many frames pass.
     Wait(usize),
+    /// Open a file as if it were dropped onto the window.
+    Drop(PathBuf),
     /// Write a screenshot (interface included) to this file.
     Screenshot(PathBuf),
     /// Close the window.
@@ -45,7 +47,7 @@ pub struct ScriptError {
 }
 
 const ACTIONS: &str = "one of add X,Z | play | pause | frame | time SECONDS | hover FOOTPRINT | numbers | only SECTION | wait FRAMES | \
-     screenshot FILE | quit";
+     drop FILE | screenshot FILE | quit";
 
 /// Reads a whole script; empty actions (`;;`, a trailing `;`) are skipped.
 pub fn parse(text: &str) -> Result<Vec<ScriptCommand>, ScriptError> {
@@ -74,6 +76,8 @@ fn parse_one(index: usize, text: &str) -> Result<ScriptCommand, ScriptError> {
         ["numbers"] => ScriptCommand::Numbers,
         ["only", name @ ..] if !name.is_empty() => ScriptCommand::Only(name.join(" ")),
         ["wait", n] => ScriptCommand::Wait(n.parse().map_err(|_| fail("wait FRAMES, a whole number"))?),
+        // A dropped file's name may have spaces in it; it is the rest of the action.
+        ["drop", file @ ..] if !file.is_empty() => ScriptCommand::Drop(PathBuf::from(file.join(" "))),
         ["screenshot", file] => ScriptCommand::Screenshot(PathBuf::from(file)),
         ["quit"] => ScriptCommand::Quit,
         _ => return Err(fail(ACTIONS)),
@@ -86,7 +90,7 @@ mod tests {
 
     #[test]
     fn a_script_reads_into_its_actions() {
-        let script = parse("add 0,0; add 1.5,-0.3;; frame; play; wait 20; time 2.5; hover 3; numbers; only mouse and keys; screenshot out/a.png; quit;")
+        let script = parse("add 0,0; add 1.5,-0.3;; frame; play; wait 20; time 2.5; hover 3; numbers; only mouse and keys; drop my captures/a.bvh; screenshot out/a.png; quit;")
             .expect("reads");
         assert_eq!(
             script,
@@ -100,6 +104,7 @@ mod tests {
                 ScriptCommand::Hover(3),
                 ScriptCommand::Numbers,
                 ScriptCommand::Only("mouse and keys".into()),
+                ScriptCommand::Drop(PathBuf::from("my captures/a.bvh")),
                 ScriptCommand::Screenshot(PathBuf::from("out/a.png")),
                 ScriptCommand::Quit,
             ]
@@ -112,7 +117,8 @@ mod tests {
         let e = parse("add 0,0; paly; quit").expect_err("typo");
         assert_eq!((e.index, e.text.as_str()), (2, "paly"));
         assert!(e.to_string().contains("expected one of add X,Z"), "{e}");
-        for bad in ["add 1", "add a,b", "add 1,NaN", "time -1", "time soon", "hover x", "wait 1.5", "only", "play now"]
+        for bad in
+            ["add 1", "add a,b", "add 1,NaN", "time -1", "time soon", "hover x", "wait 1.5", "only", "drop", "play now"]
         {
             let e = parse(bad).expect_err(bad);
             assert_eq!((e.index, e.text.as_str()), (1, bad), "{e}");

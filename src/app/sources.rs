@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::core::character::Character;
 use crate::core::fit::{Method, prepare_library};
-use crate::core::library::{BuildOptions, Library, list_datasets};
+use crate::core::library::{BuildOptions, Library};
 use crate::core::retarget::{BoneMap, character_map};
 
 /// The captures a library is built from and how steps are cut from them.
@@ -38,7 +38,7 @@ impl LibrarySetup {
     /// The data sets under `mocap_root` (each subfolder with BVH files in it), the ones in `chosen` ticked; a chosen
     /// path that is not one of them is kept as an extra source.
     pub fn discover(mocap_root: &Path, chosen: &[PathBuf], options: BuildOptions) -> Self {
-        let folders = list_datasets(mocap_root).unwrap_or_default();
+        let folders = crate::assets::list_datasets(mocap_root).unwrap_or_default();
         let same = |a: &Path, b: &Path| {
             a == b || a.canonicalize().ok().zip(b.canonicalize().ok()).is_some_and(|(x, y)| x == y)
         };
@@ -78,7 +78,7 @@ impl LibrarySetup {
         let (library, mut notes) = match (&self.saved, chosen.is_empty()) {
             (Some(saved), true) => (Library::load(saved).map_err(|e| e.to_string())?, Vec::new()),
             (None, true) => return Err("no captures chosen: tick a data set or open BVH files".into()),
-            _ => Library::build(&chosen, &self.options, &|_| {}).map_err(|e| e.to_string())?,
+            _ => crate::assets::build_library(&chosen, &self.options, &|_| {}).map_err(|e| e.to_string())?,
         };
         if library.steps.is_empty() {
             return Err(format!(
@@ -111,13 +111,16 @@ pub struct LoadedCharacter {
 
 /// Loads a glTF/GLB character and maps its bones (a map shipped beside it is used).
 pub fn load_character(file: &Path) -> Result<LoadedCharacter, String> {
-    let character = Character::load(file).map_err(|e| e.to_string())?;
+    let character = crate::assets::load_character(file).map_err(|e| e.to_string())?;
     let map = character_map(&character, None).map_err(|e| e.to_string())?;
     Ok(LoadedCharacter { character: Arc::new(character), map })
 }
 
 /// The bundled characters: `.glb` and `.gltf` files in `root` and its subfolders, sorted.
 pub fn bundled_characters(root: &Path) -> Vec<PathBuf> {
+    if crate::assets::is_built_in(root) {
+        return crate::assets::built_in_characters();
+    }
     let mut out = Vec::new();
     let mut stack = vec![root.to_path_buf()];
     while let Some(dir) = stack.pop() {

@@ -151,6 +151,16 @@ pub struct Viewer {
     pub only_section: Option<String>,
     /// A screenshot the panel asked for.
     pub screenshot_wanted: Option<PathBuf>,
+    /// The output section's file fields: the screenshot, the GLB and the BVH export (the save dialogs' fallback).
+    pub save_fields: [String; 3],
+    /// An existing file a save would replace, waiting for a second press that confirms it.
+    pub overwrite_asked: Option<(SaveKind, PathBuf)>,
+    /// Files the user chose in a save dialog (which asks before replacing) or that this session wrote: saving to
+    /// them again replaces them without asking.
+    may_overwrite: Vec<PathBuf>,
+    /// The camera as it was when the path last had fewer than two points, while the first walk is still to be
+    /// framed: it is framed only if the camera is still so, so a view the user has since set up is kept.
+    frame_first: Option<OrbitCamera>,
     /// When an extraction parameter last changed without a rebuild since (app clock, s).
     pub rebuild_since: Option<f64>,
     script: VecDeque<ScriptCommand>,
@@ -168,6 +178,53 @@ pub struct Viewer {
     last_click: Option<(f64, Vec2)>,
 }
 
+/// What the output section writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SaveKind {
+    /// The view, interface included, as PNG.
+    Screenshot,
+    /// The walk on the character, as GLB.
+    Glb,
+    /// The walk on the captures' skeleton, as BVH.
+    Bvh,
+}
+
+impl SaveKind {
+    /// All of them, in the order of [`Viewer::save_fields`].
+    pub const ALL: [SaveKind; 3] = [SaveKind::Screenshot, SaveKind::Glb, SaveKind::Bvh];
+
+    /// What it is, for the panel.
+    pub fn label(self) -> &'static str {
+        match self {
+            SaveKind::Screenshot => "screenshot",
+            SaveKind::Glb => "walk GLB",
+            SaveKind::Bvh => "walk BVH",
+        }
+    }
+
+    /// Where it is written until the user chooses another file.
+    pub fn default_file(self) -> &'static str {
+        match self {
+            SaveKind::Screenshot => "out/view.png",
+            SaveKind::Glb => "out/walk.glb",
+            SaveKind::Bvh => "out/walk.bvh",
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            SaveKind::Screenshot => "png",
+            SaveKind::Glb => "glb",
+            SaveKind::Bvh => "bvh",
+        }
+    }
+
+    /// Its place in [`Viewer::save_fields`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// What a file dialog is opened for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DialogKind {
@@ -179,6 +236,8 @@ pub enum DialogKind {
     Character,
     /// A path JSON file to load.
     PathFile,
+    /// A file to save to.
+    Save(SaveKind),
 }
 
 /// What a file dialog was opened for, and what was chosen.
@@ -189,6 +248,13 @@ pub enum Dialog {
     Character(Option<PathBuf>),
     /// A path JSON file to load.
     PathFile(Option<PathBuf>),
+    /// A file to save to.
+    Save(SaveKind, Option<PathBuf>),
+}
+
+/// The same viewpoint: the lens shift follows the panel's width, so it does not count as a move.
+fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
+    a.target == b.target && a.yaw == b.yaw && a.pitch == b.pitch && a.distance_m == b.distance_m
 }
 
 fn refit(
@@ -245,6 +311,10 @@ impl Viewer {
             character_field: String::new(),
             only_section: None,
             screenshot_wanted: None,
+            save_fields: SaveKind::ALL.map(|k| k.default_file().to_string()),
+            overwrite_asked: None,
+            may_overwrite: Vec::new(),
+            frame_first: Some(OrbitCamera::default()),
             rebuild_since: None,
             script: inputs.script.into(),
             script_wait: 0,
@@ -258,6 +328,7 @@ impl Viewer {
             last_click: None,
         };
         viewer.fit_lens();
+        viewer.frame_first = Some(viewer.camera);
         viewer
     }
 
@@ -303,6 +374,12 @@ impl Viewer {
     /// Starts work that is due and takes in finished work; then advances playback by `dt_s`.
     pub fn update(&mut self, dt_s: f32) {
         let now = self.now();
+        if self.state.points.len() < 2
+            && let Some(before) = &mut self.frame_first
+        {
+            // Looking around an empty scene before drawing is not a view to keep: the first walk is still framed.
+            *before = self.camera;
+        }
         if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && self.rebuild_job.is_none() {
             self.rebuild_since = None;
             let setup = self.setup.clone();
@@ -361,13 +438,22 @@ impl Viewer {
                     if let Some((file, loaded)) = self.trial_character.take_if(|_| self.refit_is_trial) {
                         self.adopt_character(file, loaded);
                     }
-                    let first = self.fitted.is_none();
+                    // The first walk is framed once, as `F` would, unless the user has moved the camera since the path
+                    // got its second point; later walks keep the camera where the user put it.
+                    let first = self.frame_first.take().is_some_and(|c| same_view(&c, &self.camera));
+                    let refocus = std::mem::take(&mut self.refocus);
                     self.status = format!("{} steps, {:.1} s walk", f.plan.steps.len(), f.walk.duration_s());
                     self.error = None;
                     self.hovered = self.hovered.filter(|&k| k <= f.plan.steps.len());
                     self.fitted = Some(f);
-                    if first || std::mem::take(&mut self.refocus) {
+                    if first || refocus {
                         self.frame_all();
+                    }
+                    if first && !refocus {
+                        // A first walk is often a metre or two, which `F` fills the picture with, the character in
+                        // the foreground: it is centred, but the camera comes no closer than the view opened at.
+                        let opened = OrbitCamera::default().distance_m;
+                        self.camera.distance_m = self.camera.distance_m.max(opened);
                     }
                 }
                 Err(e) if self.refit_is_trial => {
@@ -431,6 +517,10 @@ impl Viewer {
             return;
         }
         self.status = "waiting for the file dialog… (if none opens, type the path in the field)".into();
+        let save_start = match what {
+            DialogKind::Save(kind) => Some(save_dialog_start(&self.save_fields[kind.index()], kind)),
+            _ => None,
+        };
         self.dialog_job = Some(Job::spawn(move || match what {
             DialogKind::Captures => Dialog::Captures(
                 rfd::FileDialog::new().add_filter("BVH", &["bvh", "BVH"]).pick_files().unwrap_or_default(),
@@ -442,10 +532,21 @@ impl Viewer {
             DialogKind::PathFile => {
                 Dialog::PathFile(rfd::FileDialog::new().add_filter("path JSON", &["json"]).pick_file())
             }
+            DialogKind::Save(kind) => {
+                let mut dialog = rfd::FileDialog::new()
+                    .set_title(format!("save the {}", kind.label()))
+                    .add_filter(kind.label(), &[kind.extension()])
+                    .set_can_create_directories(true);
+                if let Some((dir, name)) = save_start {
+                    dialog = dialog.set_directory(dir).set_file_name(name);
+                }
+                Dialog::Save(kind, dialog.save_file())
+            }
         }));
     }
 
-    fn dialog_chosen(&mut self, dialog: Dialog) {
+    /// Acts on what a file dialog returned (the worker thread's answer; tests pass one in).
+    pub fn dialog_chosen(&mut self, dialog: Dialog) {
         match dialog {
             Dialog::Captures(files) if !files.is_empty() => {
                 for f in files {
@@ -457,7 +558,50 @@ impl Viewer {
                 self.path_file = file.display().to_string();
                 self.load_path_file();
             }
-            _ => self.status = "no file chosen".into(),
+            Dialog::Save(kind, Some(mut file)) => {
+                // The dialog asked before replacing the file it returned, so that one may be written over.
+                if file.extension().is_none() {
+                    file.set_extension(kind.extension());
+                } else {
+                    self.may_overwrite.push(file.clone());
+                }
+                self.save_fields[kind.index()] = file.display().to_string();
+                self.save(kind);
+            }
+            _ => self.status = "no file chosen (where no dialog opens, type the file in the field)".into(),
+        }
+    }
+
+    /// Opens a file dropped onto the window with the loader its field uses: a folder or `.bvh` file joins the
+    /// library, a `.glb`/`.gltf` file becomes the character (on trial, as when picked), a `.json` file is loaded as
+    /// the path. Anything else is refused with a message saying what can be dropped.
+    pub fn drop_file(&mut self, file: PathBuf) {
+        let extension = file.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match extension.as_deref() {
+            _ if file.is_dir() => {
+                self.bvh_field = file.display().to_string();
+                self.add_capture(file);
+            }
+            Some("bvh") => {
+                self.bvh_field = file.display().to_string();
+                self.add_capture(file);
+            }
+            Some("glb" | "gltf") => {
+                self.character_field = file.display().to_string();
+                self.choose_character(file);
+            }
+            Some("json") => {
+                self.path_file = file.display().to_string();
+                self.load_path_file();
+            }
+            _ if !file.exists() => self.error = Some(format!("{}: no such file or folder", file.display())),
+            _ => {
+                self.error = Some(format!(
+                    "{}: not a file the viewer opens; drop BVH files or folders of them (library), a glTF/GLB \
+                     character or a path JSON file",
+                    file.display()
+                ))
+            }
         }
     }
 
@@ -467,7 +611,11 @@ impl Viewer {
             self.error = Some(format!("{}: no such file or folder", path.display()));
             return;
         }
-        if !self.setup.extra.contains(&path) {
+        let same = |a: &std::path::Path| a == path || a.canonicalize().ok() == path.canonicalize().ok();
+        // A bundled data set's folder ticks its box rather than adding its steps a second time.
+        if let Some(bundled) = self.setup.datasets.iter_mut().find(|d| same(&d.1)) {
+            bundled.2 = true;
+        } else if !self.setup.extra.iter().any(|e| same(e)) {
             self.setup.extra.push(path);
         }
         self.library_changed();
@@ -590,28 +738,59 @@ impl Viewer {
         }
     }
 
-    /// Writes the current walk as GLB on the character, or as BVH on the captures' skeleton, under `out/`.
-    pub fn export(&mut self, bvh: bool) {
-        let Some(f) = &self.fitted else {
+    /// Saves what `kind` names to the file in its field. An existing file this session did not write and the user
+    /// did not choose in a save dialog is replaced only on a second press, so nothing is overwritten unasked.
+    pub fn save(&mut self, kind: SaveKind) {
+        if kind != SaveKind::Screenshot && self.fitted.is_none() {
             self.error = Some("nothing to export yet: draw a path first".into());
             return;
-        };
-        let result = if bvh {
-            let file = std::path::Path::new("out/walk.bvh");
-            crate::core::export::stitch_skeleton(&self.library, &f.plan, 60.0, 0.25)
-                .and_then(|w| crate::core::export::write_bvh(&w, file))
-                .map(|()| file)
-        } else {
-            let file = std::path::Path::new("out/walk.glb");
-            crate::core::export::write_glb(&f.character, &f.walk, file).map(|()| file)
-        };
-        match result {
-            Ok(file) => {
-                self.status = format!("walk written to {}", file.display());
-                self.error = None;
-            }
-            Err(e) => self.error = Some(e.to_string()),
         }
+        let field = self.save_fields[kind.index()].trim();
+        if field.is_empty() {
+            self.error = Some(format!("no file for the {}: type one in its field or press …", kind.label()));
+            return;
+        }
+        let file = PathBuf::from(field);
+        let asked = self.overwrite_asked.take();
+        if file.exists() && !self.may_overwrite.contains(&file) && asked.as_ref() != Some(&(kind, file.clone())) {
+            self.overwrite_asked = Some((kind, file));
+            return;
+        }
+        match kind {
+            // The window draws and writes it at the end of the frame, then reports through `saved`.
+            SaveKind::Screenshot => self.screenshot_wanted = Some(file),
+            SaveKind::Glb | SaveKind::Bvh => {
+                let written = self.export_to(kind == SaveKind::Bvh, &file);
+                self.saved(kind, &file, written);
+            }
+        }
+    }
+
+    /// Reports a save: the status says where it went, and the file may be written over again without asking.
+    pub fn saved(&mut self, kind: SaveKind, file: &std::path::Path, result: Result<(), String>) {
+        match result {
+            Ok(()) => {
+                self.status = format!("{} written to {}", kind.label(), file.display());
+                self.error = None;
+                if !self.may_overwrite.iter().any(|f| f == file) {
+                    self.may_overwrite.push(file.to_path_buf());
+                }
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Writes the current walk as GLB on the character, or as BVH on the skeleton of the data set that gave most of
+    /// its steps, to `file` (atomically).
+    fn export_to(&self, bvh: bool, file: &std::path::Path) -> Result<(), String> {
+        let Some(f) = &self.fitted else { return Err("nothing to export yet: draw a path first".into()) };
+        let written = if bvh {
+            crate::core::export::bvh_on_most_used_skeleton(&self.library, &f.plan, &Default::default())
+                .and_then(|(w, _)| crate::core::export::write_bvh(&w, crate::core::export::BvhUnits::M, file))
+        } else {
+            crate::core::export::write_glb(&f.character, &f.walk, file)
+        };
+        written.map_err(|e| e.to_string())
     }
 
     /// The scene at the current time.
@@ -661,9 +840,21 @@ impl Viewer {
             ScriptCommand::Only(name) => self.only_section = Some(name),
             // This frame is the first of the wait.
             ScriptCommand::Wait(n) => self.script_wait = n.saturating_sub(1),
+            ScriptCommand::Drop(file) => self.drop_file(file),
             ScriptCommand::Screenshot(file) => return Some(ScriptAction::Screenshot(file)),
             ScriptCommand::Quit => return Some(ScriptAction::Quit),
         }
         None
     }
+}
+
+/// Where a save dialog opens: the field's folder (or the working folder, while that does not exist yet; portals want
+/// an absolute one) and its file name, or the kind's default name.
+fn save_dialog_start(field: &str, kind: SaveKind) -> (PathBuf, String) {
+    let field = std::path::Path::new(field.trim());
+    let default = std::path::Path::new(kind.default_file());
+    let name = field.file_name().or(default.file_name()).map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let folder = field.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let dir = folder.canonicalize().or_else(|_| std::env::current_dir()).unwrap_or_else(|_| folder.to_path_buf());
+    (dir, name)
 }

@@ -3,7 +3,8 @@
 //! Left drag orbits, right or middle drag (or shift + left) pans, the wheel zooms; a left click on the ground adds
 //! a control point (ctrl inserts it into the nearest segment), dragging a point moves it, a right click or `Delete`
 //! removes it; `Space` plays, the arrows step frames, `F` frames everything, ctrl+Z / ctrl+Y undo and redo. Every
-//! edit refits on a worker thread after a short debounce, so a frame is never held up by planning.
+//! edit refits on a worker thread after a short debounce, so a frame is never held up by planning. Files dropped
+//! onto the window open as the panel's fields open them ([`Viewer::drop_file`]); the fields have the clipboard.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -16,7 +17,7 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use super::ui_paint::{UiFrame, UiPainter};
-use super::viewer::{ScriptAction, Viewer, ViewerInputs};
+use super::viewer::{SaveKind, ScriptAction, Viewer, ViewerInputs};
 use crate::core::Error;
 use crate::render::renderer::MSAA_SAMPLES;
 use crate::render::{GpuContext, HEADLESS_FORMAT, Renderer, render_offscreen_with};
@@ -253,7 +254,7 @@ impl WindowApp {
         // A scripted screenshot leaves the status line alone, so the picture shows what the user would see.
         if let Some((file, from_panel)) = shot {
             match self.screenshot(&file, &ui) {
-                Ok(()) if from_panel => self.viewer.status = format!("screenshot written to {}", file.display()),
+                written if from_panel => self.viewer.saved(SaveKind::Screenshot, &file, written),
                 Ok(()) => {}
                 Err(e) => self.viewer.error = Some(e),
             }
@@ -381,6 +382,8 @@ impl ApplicationHandler for WindowApp {
                 self.redraw(event_loop);
                 return;
             }
+            // One event per file when several are dropped at once; BVH files among them make one rebuild.
+            WindowEvent::DroppedFile(file) => self.viewer.drop_file(file.clone()),
             WindowEvent::KeyboardInput { event, .. } if !consumed => {
                 self.handle_key(&event.logical_key, event.state == ElementState::Pressed)
             }

@@ -304,16 +304,16 @@ impl<'a> Lexer<'a> {
         self.next().ok_or_else(|| BvhError::new(path, self.last_line(), BvhErrorKind::Truncated { expected: what }))
     }
 
-    fn expect_number(&mut self, path: &Path, what: &'static str) -> Result<f64, BvhError> {
-        let (tok, line) = self.expect_token(path, what)?;
-        parse_number(tok).map_err(|kind| BvhError::new(path, line, kind))
-    }
-
     fn expect_vec3(&mut self, path: &Path) -> Result<Vec3, BvhError> {
-        let x = self.expect_number(path, "three OFFSET numbers")?;
-        let y = self.expect_number(path, "three OFFSET numbers")?;
-        let z = self.expect_number(path, "three OFFSET numbers")?;
-        Ok(Vec3::new(x as f32, y as f32, z as f32))
+        let mut v = [0.0f32; 3];
+        for c in &mut v {
+            let (tok, line) = self.expect_token(path, "three OFFSET numbers")?;
+            // Offsets are kept as f32: a number past its range (1e308) would become infinite, not an offset.
+            *c = parse_number(tok)
+                .and_then(|x| Some(x as f32).filter(|x| x.is_finite()).ok_or(BvhErrorKind::OutOfRange(tok.into())))
+                .map_err(|kind| BvhError::new(path, line, kind))?;
+        }
+        Ok(Vec3::from(v))
     }
 
     /// Reads `label...` then a number; also accepts a label glued to its number (`Frames:102`).
@@ -526,6 +526,9 @@ impl FrameReader {
         for tok in text.split_ascii_whitespace() {
             let v = match tok.parse::<f32>() {
                 Ok(v) if v.is_finite() => v,
+                Ok(_) if tok.parse::<f64>().is_ok_and(f64::is_finite) => {
+                    return Err(BvhError::new(path, line, BvhErrorKind::OutOfRange(tok.into())));
+                }
                 Ok(_) => return Err(BvhError::new(path, line, BvhErrorKind::NotFinite(tok.into()))),
                 Err(_) => return Err(BvhError::new(path, line, BvhErrorKind::NotANumber(tok.into()))),
             };
@@ -606,6 +609,8 @@ pub enum BvhErrorKind {
     NotANumber(String),
     /// `nan` or `inf`.
     NotFinite(String),
+    /// A number too large for the 32-bit floats motion is kept in.
+    OutOfRange(String),
     /// `Frames:` is not a whole number.
     BadFrameCount(String),
     /// `Frames: 0`.
@@ -660,6 +665,7 @@ impl fmt::Display for BvhErrorKind {
             Self::DuplicateChannels(j) => write!(f, "joint '{j}' has a second CHANNELS line"),
             Self::NotANumber(t) => write!(f, "expected a number, found '{t}'"),
             Self::NotFinite(t) => write!(f, "expected a finite number, found '{t}'"),
+            Self::OutOfRange(t) => write!(f, "expected a number within ±3.4e38 (a 32-bit float), found '{t}'"),
             Self::BadFrameCount(t) => write!(f, "expected a whole number of frames, found '{t}'"),
             Self::NoFrames => write!(f, "no frames: Frames: is 0, expected at least one frame"),
             Self::BadFrameTime(t) => write!(f, "expected a positive Frame Time in seconds, found '{t}'"),

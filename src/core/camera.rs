@@ -175,6 +175,77 @@ impl OrbitCamera {
     }
 }
 
+/// Standard deviation of the Gaussian a follow camera smooths its subject's ground track with, s. The gait's longest
+/// period is a stride (two steps, about 1.1 s), whose sideways sway of about 3 cm this leaves at 7%; the filter is
+/// centred, so it does not lag on a steady walk, and it cuts a 2 m-radius turn at walking pace by under 5 cm.
+pub const FOLLOW_SMOOTHING_S: f32 = 0.4;
+
+/// A subject's ground track, low-pass filtered so that a camera following it neither sways nor bobs with the gait.
+#[derive(Clone, Debug)]
+pub struct FollowTrack {
+    start_s: f32,
+    fps: f32,
+    raw: Vec<Vec2>,
+    smooth: Vec<Vec2>,
+    /// Samples of `smooth` before the first of `raw`.
+    lead_in: usize,
+}
+
+impl FollowTrack {
+    /// `positions` sampled at `fps` from time `start_s`: their ground (x, z) smoothed by a centred Gaussian of
+    /// [`FOLLOW_SMOOTHING_S`]. Before the first sample and after the last the subject is taken to stand still, as a
+    /// render shows it there, so the camera eases in and out of a walk that starts or stops at speed (leading or
+    /// trailing it by up to 0.16 s of travel at those ends) instead of stopping dead.
+    pub fn new(positions: &[Vec3], fps: f32, start_s: f32) -> Self {
+        let raw: Vec<Vec2> = positions.iter().map(|p| Vec2::new(p.x, p.z)).collect();
+        let fps = if fps.is_finite() && fps > 0.0 { fps } else { 1.0 };
+        let sigma = (FOLLOW_SMOOTHING_S * fps).max(1e-3);
+        let radius = (3.0 * sigma).ceil() as isize;
+        let weights: Vec<f32> = (-radius..=radius).map(|j| (-0.5 * (j as f32 / sigma).powi(2)).exp()).collect();
+        let total: f32 = weights.iter().sum();
+        // The smoothed track runs a kernel radius past each end of the samples, where it settles on the still subject.
+        let last = raw.len() as isize - 1;
+        let smooth = if raw.is_empty() {
+            Vec::new()
+        } else {
+            (-radius..=last + radius)
+                .map(|i| {
+                    let sum: Vec2 =
+                        (-radius..=radius).zip(&weights).map(|(j, w)| raw[(i + j).clamp(0, last) as usize] * *w).sum();
+                    sum / total
+                })
+                .collect()
+        };
+        let lead_in = radius as usize;
+        Self { start_s, fps, raw, smooth, lead_in }
+    }
+
+    /// Samples `track`, whose sample `first` is at `start_s`, at time `t_s`: linearly between samples, held past the
+    /// ends; None when it is empty.
+    fn sample(&self, track: &[Vec2], first: usize, t_s: f32) -> Option<Vec2> {
+        let last = track.len().checked_sub(1)?;
+        let x = ((t_s - self.start_s) * self.fps + first as f32).clamp(0.0, last as f32);
+        let x = if x.is_finite() { x } else { 0.0 };
+        let i = (x.floor() as usize).min(last);
+        Some(track[i].lerp(track[(i + 1).min(last)], x - i as f32))
+    }
+
+    /// The smoothed ground position at time `t_s`; None for an empty track.
+    pub fn at(&self, t_s: f32) -> Option<Vec2> {
+        self.sample(&self.smooth, self.lead_in, t_s)
+    }
+
+    /// `camera`, framed on the subject as it was at time `from_s`, carried along to time `t_s`: the same view, its
+    /// target moved on the ground to keep its offset from the smoothed track (its height kept, so the gait's bob does
+    /// not move it). The offset is taken from where the subject itself was when framed, so the smoothing's small
+    /// lead at a walk's start is not carried through the whole walk.
+    pub fn carry(&self, camera: &OrbitCamera, from_s: f32, t_s: f32) -> OrbitCamera {
+        let (Some(framed), Some(to)) = (self.sample(&self.raw, 0, from_s), self.at(t_s)) else { return *camera };
+        let d = to - framed;
+        OrbitCamera { target: camera.target + Vec3::new(d.x, 0.0, d.y), ..*camera }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -266,5 +337,50 @@ mod tests {
         assert!((hit - Vec2::new(1.0, 2.0)).length() < 1e-3, "{hit}");
         let level = OrbitCamera::new(Vec3::new(0.0, 1.0, 0.0), 0.0, MIN_PITCH, 8.0);
         assert!(level.ground_point(Vec2::new(0.0, 0.9), 1.0).is_none(), "above the horizon");
+    }
+
+    #[test]
+    fn a_follow_track_keeps_the_walk_and_drops_the_sway() {
+        // 1 m/s along +x with a 3 cm sideways sway over a 1.1 s stride and a 4 cm bob over a step, at 60 fps, for
+        // 10 s from t = 2 s; seen from 1 s before it starts to 1 s after it ends, at 15 fps.
+        let fps = 60.0;
+        let walk: Vec<Vec3> = (0..=600)
+            .map(|k| {
+                let t = k as f32 / fps;
+                let phase = std::f32::consts::TAU * t / 1.1;
+                Vec3::new(t, 0.9 + 0.04 * (2.0 * phase).sin(), 0.03 * phase.sin())
+            })
+            .collect();
+        let track = FollowTrack::new(&walk, fps, 2.0);
+        let base = OrbitCamera::new(Vec3::new(0.0, 0.8, 0.0), -0.9, 0.3, 3.0);
+        let mut targets = Vec::new();
+        for k in 0..=180 {
+            let t = 1.0 + k as f32 / 15.0;
+            let c = track.carry(&base, 2.0, t);
+            assert!((c.target.y - 0.8).abs() < 1e-6, "the bob does not move the camera");
+            let walked = (t - 2.0).clamp(0.0, 10.0);
+            let offset = c.target - Vec3::new(walked, 0.8, 0.0);
+            if (1.2..8.8).contains(&walked) {
+                // Centred: no lag behind the walker, and the sway is gone.
+                assert!(offset.x.abs() < 2e-3 && offset.z.abs() < 3e-3, "at {t}: {offset}");
+            } else {
+                assert!(offset.length() < 0.17, "at {t}: {offset}");
+            }
+            targets.push(c.target);
+        }
+        // Smooth: the target's acceleration (second difference / dt^2) is at most the easing in and out at the ends
+        // (about 1 m/s^2 at most), never the gait's.
+        let dt = 1.0 / 15.0;
+        let accel: Vec<f32> = targets.windows(3).map(|w| (w[0] - 2.0 * w[1] + w[2]).length() / (dt * dt)).collect();
+        let worst = accel.iter().copied().fold(0.0, f32::max);
+        assert!(worst < 1.1, "acceleration {worst} m/s^2");
+        // Mid-walk what is left of the sway, against its 1 m/s^2 in the subject's own track.
+        let steady = accel[40..130].iter().copied().fold(0.0, f32::max);
+        assert!(steady < 0.1, "acceleration mid-walk {steady} m/s^2");
+        // Framed mid-walk, the first frame is as framed to within the sway at that moment.
+        assert!(track.carry(&base, 7.0, 7.0).target.distance(base.target) < 0.033);
+        let empty = FollowTrack::new(&[], fps, 0.0);
+        assert!(empty.at(1.0).is_none());
+        assert_eq!(empty.carry(&base, 0.0, 1.0), base);
     }
 }

@@ -147,8 +147,10 @@ pub(crate) fn side_of_word(word: &str) -> Option<Side> {
     }
 }
 
-/// If `name` is `side` + one of `parts` (in any of the usual spellings), the index of the part matched.
-fn match_part(name: &str, side: Side, parts: &[&str]) -> Option<usize> {
+/// If `name` is `side` + one of `parts` (in any of the usual spellings), the index of the part matched and the
+/// number of words in front of them (`ik_foot_l`: 1, `foot_l`: 0), so a helper that adds a word to a foot's name
+/// (Unreal's IK bones) loses to the foot itself.
+fn match_part_words(name: &str, side: Side, parts: &[&str]) -> Option<(usize, usize)> {
     let words = name_words(name);
     for (i, w) in words.iter().enumerate() {
         if side_of_word(w) != Some(side) {
@@ -156,11 +158,15 @@ fn match_part(name: &str, side: Side, parts: &[&str]) -> Option<usize> {
         }
         // Side first (LeftFoot, CC_Base_L_Foot, l_foot): the part is everything after the side word.
         let after: String = words[i + 1..].concat();
-        // Side last (Foot_L, foot.L): the part is some trailing run of words before it.
-        let befores: Vec<String> = (0..i).map(|j| words[j..i].concat()).collect();
         for (k, part) in parts.iter().enumerate() {
-            if after == *part || (i + 1 == words.len() && befores.iter().any(|b| b == part)) {
-                return Some(k);
+            if after == *part {
+                return Some((k, i));
+            }
+            // Side last (Foot_L, foot.L): the part is some trailing run of words before it.
+            if i + 1 == words.len()
+                && let Some(j) = (0..i).find(|&j| words[j..i].concat() == *part)
+            {
+                return Some((k, j));
             }
         }
     }
@@ -173,9 +179,9 @@ const TOE_PARTS: &[&str] = &["toebase", "toe", "toes", "ball", "toe0"];
 fn best_match(skeleton: &Skeleton, side: Side, parts: &[&str], below: Option<usize>) -> Option<usize> {
     (0..skeleton.joint_count())
         .filter(|&j| below.is_none_or(|b| j != b && skeleton.is_ancestor(b, j)))
-        .filter_map(|j| match_part(&skeleton.names[j], side, parts).map(|k| (k, j)))
+        .filter_map(|j| match_part_words(&skeleton.names[j], side, parts).map(|(k, extra)| (k, extra, j)))
         .min()
-        .map(|(_, j)| j)
+        .map(|(_, _, j)| j)
 }
 
 fn candidates(skeleton: &Skeleton) -> String {
@@ -266,6 +272,10 @@ mod tests {
     use super::*;
     use glam::Vec3;
 
+    fn match_part(name: &str, side: Side, parts: &[&str]) -> Option<usize> {
+        match_part_words(name, side, parts).map(|(k, _)| k)
+    }
+
     #[test]
     fn splits_names() {
         assert_eq!(name_words("CC_Base_L_ToeBase"), ["cc", "base", "l", "toe", "base"]);
@@ -297,6 +307,25 @@ mod tests {
         assert_eq!(match_part("CC_Base_L_BigToe1", Side::Left, TOE_PARTS), None);
         assert_eq!(match_part("Toes_R", Side::Right, TOE_PARTS), Some(2));
         assert_eq!(match_part("LeftToe", Side::Left, TOE_PARTS), Some(1));
+        for (name, side) in [
+            ("J_Bip_L_Foot", Side::Left),
+            ("DEF-foot.R", Side::Right),
+            ("mixamorig:LeftFoot", Side::Left),
+            ("FootL", Side::Left),
+        ] {
+            assert_eq!(match_part(name, side, FOOT_PARTS), Some(0), "{name}");
+        }
+    }
+
+    #[test]
+    fn a_helper_named_after_the_foot_loses_to_the_foot() {
+        // Unreal: ik_foot_l hangs from the root, before foot_l in the file.
+        let s = rig(
+            &["root", "ik_foot_l", "pelvis", "thigh_l", "calf_l", "foot_l", "thigh_r", "calf_r", "foot_r"],
+            &[None, Some(0), Some(0), Some(2), Some(3), Some(4), Some(2), Some(6), Some(7)],
+        );
+        let feet = find_feet(&s, &FeetOverride::default()).unwrap();
+        assert_eq!((feet.foot(Side::Left).ankle, feet.pelvis), (5, 2));
     }
 
     fn rig(names: &[&str], parents: &[Option<usize>]) -> Skeleton {

@@ -7,7 +7,10 @@
 //! `blend_s` with a smoothstep, so nothing jumps while the new step's own motion plays from its first frame. Then
 //! the feet are locked: wherever a foot is planted (contact spans found on the blended motion, the same rule as for
 //! the captures) it is held at its mean planted position by two-bone leg IK, the knee kept in its plane and the foot
-//! keeping its orientation, with the lock faded in and out over `release_s` at touchdown and lift-off.
+//! keeping its orientation, with the lock faded in and out over `release_s` at touchdown and lift-off. No ankle goes
+//! below its bind-pose height, and a toe that would (a foot longer or an ankle lower than the capture's, pitched down
+//! at toe-off) turns the foot about the ankle instead. A walk whose feet are never planted is refused: its metrics
+//! would read 0 for a rig that is not being driven.
 
 use std::collections::HashMap;
 
@@ -102,6 +105,8 @@ pub fn stitch(
     let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
         return Err(Error::input("plan", "the plan has no steps to stitch"));
     };
+    // The character's own faults are named on its file, before any capture is read.
+    super::retarget::check_target(character, target_map).map_err(|e| Error::input(&character.path, e.problem))?;
     let floor = character.rest_floor_m();
     let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
     let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
@@ -127,8 +132,9 @@ pub fn stitch(
         let source = &library.sources[step.source];
         if let std::collections::hash_map::Entry::Vacant(slot) = retargeters.entry(step.source) {
             let map = source_map(library, step.source);
-            let r = Retargeter::new(&source.skeleton, &map, character, target_map, floor)
+            let mut r = Retargeter::new(&source.skeleton, &map, character, target_map, floor)
                 .map_err(|e| Error::input(&source.path, e.to_string()))?;
+            r.match_foot_pitch(flat_foot_pitch(library, step.source, &map));
             slot.insert(r);
             source_maps.insert(step.source, map);
         }
@@ -182,10 +188,49 @@ pub fn stitch(
         start_s: first.start_s,
     };
     walk.planted = find_planted(&walk, character);
+    // A foot never planted in a walk of several steps is not following the captures (its leg is not the one the
+    // mesh hangs from, or it moves in other units); measuring it would report 0 skate for a broken walk.
+    if plan.steps.len() > 1
+        && let Some(side) = [Side::Left, Side::Right].into_iter().find(|s| walk.planted[s.index()].is_empty())
+    {
+        let ankle = &character.nodes[walk.legs[side.index()][2]].name;
+        return Err(Error::input(
+            &character.path,
+            format!(
+                "cannot be driven: its {} foot ('{ankle}') is never planted in the {} steps stitched onto it; \
+                 check which joints drive it with walk --print-bone-map, or give a bone map with --bone-map",
+                side.name(),
+                plan.steps.len()
+            ),
+        ));
+    }
     if options.lock_feet {
         lock_feet(&mut walk, character, (options.release_s * fps).round() as usize);
     }
     Ok(walk)
+}
+
+/// Per side, the pitch of a source's foot→toe bone while that foot carries the body (the middle frame of each step
+/// it supports, median over the source's steps), rad below the horizontal; `None` without toes or steps.
+fn flat_foot_pitch(library: &Library, source: usize, map: &BoneMap) -> [Option<f32>; 2] {
+    let src = &library.sources[source];
+    [Side::Left, Side::Right].map(|side| {
+        let [_, _, foot, toe] = Role::leg(side).map(|r| map.get(r));
+        let (foot, toe) = (foot?, toe?);
+        let mut pitches: Vec<f32> = library
+            .steps
+            .iter()
+            .filter(|s| s.source == source && s.support() == side && !s.mirrored && s.frame_count() > 0)
+            .take(15)
+            .map(|s| {
+                let p = s.joint_positions(&src.skeleton, &src.translating_joints, s.frame_count() / 2);
+                super::retarget::pitch_of(p[toe] - p[foot])
+            })
+            .filter(|p| p.is_finite())
+            .collect();
+        pitches.sort_by(f32::total_cmp);
+        pitches.get(pitches.len() / 2).copied()
+    })
 }
 
 /// Adds, at each seam, the decaying difference between the previous pose and the new step's first pose.
@@ -236,8 +281,15 @@ pub fn two_bone_ik(upper: Mat4, lower: Mat4, foot: Mat4, target: Vec3) -> (Mat4,
     let d = to_target.length().clamp((l1 - l2).abs() + 1e-4, l1 + l2 - 1e-4);
     let dir = to_target.normalize_or(a - h);
     let cos_hip = ((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d)).clamp(-1.0, 1.0);
-    // The bend direction: the knee's offset from the hip-ankle line, kept on the same side.
-    let bend = (k - h) - dir * (k - h).dot(dir);
+    // The bend direction: the leg's plane turned onto the new hip-target line (the knee keeps its hinge axis).
+    // Projecting the old knee onto the new line instead flips the knee to the other side whenever the target
+    // swings past it (a lock holding the foot back at lift-off), a jump of a shin's length in one frame.
+    let hinge = (a - h).cross(k - h);
+    let bend = if hinge.length() > 1e-3 * l1 * (l1 + l2) {
+        hinge.normalize().cross(dir)
+    } else {
+        (k - h) - dir * (k - h).dot(dir)
+    };
     let bend = bend.normalize_or((k - h).cross(Vec3::Y).cross(dir).normalize_or(Vec3::Z));
     let knee = h + l1 * (cos_hip * dir + (1.0 - cos_hip * cos_hip).max(0.0).sqrt() * bend);
     let about =
@@ -254,6 +306,20 @@ pub fn two_bone_ik(upper: Mat4, lower: Mat4, foot: Mat4, target: Vec3) -> (Mat4,
     let (scale, rotation, _) = foot.to_scale_rotation_translation();
     let foot2 = Mat4::from_scale_rotation_translation(scale, rotation, (r2 * foot1).w_axis.truncate());
     (upper2, lower2, foot2)
+}
+
+/// World matrix of `node`'s parent when `top` (an ancestor of `node`) is at `top_world` and the joints between keep
+/// their local transforms in `pose`.
+fn segment_world(character: &Character, pose: &[Transform], top: usize, top_world: Mat4, node: usize) -> Mat4 {
+    let mut chain = Vec::new();
+    let mut j = character.nodes[node].parent;
+    while let Some(p) = j
+        && p != top
+    {
+        chain.push(p);
+        j = character.nodes[p].parent;
+    }
+    chain.iter().rev().fold(top_world, |world, &p| world * pose[p].matrix())
 }
 
 fn to_transform(m: Mat4) -> Transform {
@@ -295,8 +361,37 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
             let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
             let pose = &mut walk.poses[k];
             pose[u] = to_transform(parent.inverse() * nu);
-            pose[l] = to_transform(nu.inverse() * nl);
-            pose[f] = to_transform(nl.inverse() * nf);
+            // Twist or deform segments between thigh, shin and foot (Rigify's DEF-thigh.L.001) keep their local
+            // transforms and carry the bone below them.
+            let above_lower = segment_world(character, pose, u, nu, l);
+            pose[l] = to_transform(above_lower.inverse() * nl);
+            let above_foot = segment_world(character, pose, l, nl, f);
+            pose[f] = to_transform(above_foot.inverse() * nf);
         }
+        if let Some(toe) = walk.toes[s] {
+            keep_toe_up(walk, character, f, toe);
+        }
+    }
+}
+
+/// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
+/// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.
+fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
+    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+    let floor = rest[toe].w_axis.y;
+    for k in 0..walk.poses.len() {
+        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
+        if tip.y >= floor - 1e-5 {
+            continue;
+        }
+        let v = tip - ankle;
+        let r = v.length();
+        let h = (floor - ankle.y).clamp(-r, r);
+        let ahead = Vec3::new(v.x, 0.0, v.z).normalize_or(Vec3::Z) * (r * r - h * h).max(0.0).sqrt();
+        let turn = Quat::from_rotation_arc(v.normalize_or(Vec3::Y), (ahead + Vec3::Y * h).normalize_or(Vec3::Y));
+        let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
+        let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
+        walk.poses[k][foot] = to_transform(parent.inverse() * about * world[foot]);
     }
 }

@@ -11,18 +11,22 @@ use super::stitch::{Walk, node_track};
 const SLIDE_HEIGHT_M: f32 = 0.025;
 
 /// A stitched walk's scores.
+///
+/// A score that cannot be measured on a walk is NaN (`null` in JSON, "not measured" in reports), never 0: skating
+/// with no planted frame, a seam ratio with no seam. [`crate::core::stitch::stitch`] refuses a walk whose feet are
+/// never planted, so a skate of 0 always means feet held still.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct WalkMetrics {
     /// Output frames.
     pub frames: usize,
     /// Duration, s.
     pub duration_s: f32,
-    /// Mean horizontal ankle motion while planted, mm per output frame.
+    /// Mean horizontal ankle motion while planted, mm per output frame; NaN where no foot is ever planted.
     pub foot_skate_mm_per_frame: f32,
     /// Height-weighted sliding: horizontal foot speed weighted by `2 - 2^(h/H)` for heights `h` under `H` = 2.5 cm
     /// above rest, averaged over frames and both feet, mm per frame (the measure of the motion-synthesis literature).
     pub foot_slide_mm_per_frame: f32,
-    /// Largest joint jump at a seam over the median per-frame motion of the busiest joint.
+    /// Largest joint jump at a seam over the median per-frame motion of the busiest joint; NaN for a walk of one step.
     pub max_seam_jump_ratio: f32,
     /// Mean ground distance of the hips to the path at the same time, m.
     pub mean_path_error_m: f32,
@@ -87,9 +91,9 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
     WalkMetrics {
         frames,
         duration_s: walk.duration_s(),
-        foot_skate_mm_per_frame: if skate_n > 0 { (1e3 * skate / skate_n as f64) as f32 } else { 0.0 },
-        foot_slide_mm_per_frame: if slide_n > 0 { (1e3 * slide / slide_n as f64) as f32 } else { 0.0 },
-        max_seam_jump_ratio: seam_max / median,
+        foot_skate_mm_per_frame: if skate_n > 0 { (1e3 * skate / skate_n as f64) as f32 } else { f32::NAN },
+        foot_slide_mm_per_frame: if slide_n > 0 { (1e3 * slide / slide_n as f64) as f32 } else { f32::NAN },
+        max_seam_jump_ratio: if walk.seams.is_empty() { f32::NAN } else { seam_max / median },
         mean_path_error_m: path_error,
         feet_below_floor_mm: 1e3 * below.max(0.0),
     }

@@ -4,10 +4,8 @@ use std::path::Path as FsPath;
 
 use plotters::prelude::*;
 
-use super::{ensure_font, equal_aspect, plot_error, write_png};
+use super::{draw_footprints, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
 use crate::core::Error;
-use crate::core::feet::Side;
-use crate::core::ground::dir_of;
 use crate::core::path::Path;
 use crate::core::plan::Plan;
 
@@ -39,21 +37,7 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
     {
         let area = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
         area.fill(&WHITE).map_err(|e| plot_error(file, e))?;
-        let mut chart = ChartBuilder::on(&area)
-            .caption(caption, ("sans-serif", 18))
-            .margin(16)
-            .x_label_area_size(44)
-            .y_label_area_size(56)
-            .build_cartesian_2d(bounds.0..bounds.1, bounds.2..bounds.3)
-            .map_err(|e| plot_error(file, e))?;
-        chart
-            .configure_mesh()
-            .x_desc("x (m)")
-            .y_desc("−z (m)")
-            .label_style(("sans-serif", 14))
-            .light_line_style(RGBColor(238, 238, 238))
-            .draw()
-            .map_err(|e| plot_error(file, e))?;
+        let mut chart = ground_chart(&area, &caption, 18, bounds, ("x (m)", "−z (m)"), file)?;
         chart
             .draw_series(LineSeries::new(curve, BLACK.stroke_width(2)))
             .map_err(|e| plot_error(file, e))?
@@ -71,27 +55,7 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
             .map_err(|e| plot_error(file, e))?
             .label("fitted root path")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PLAN_BLUE.stroke_width(2)));
-        // The toe tick is 12 cm long, at the plot's scale.
-        let tick_m = 0.12;
-        chart
-            .draw_series(footprints.iter().map(|f| {
-                let tip = f.position + dir_of(f.yaw) * tick_m;
-                PathElement::new(vec![(f.position.x, -f.position.y), (tip.x, -tip.y)], PLAN_BLUE.stroke_width(2))
-            }))
-            .map_err(|e| plot_error(file, e))?;
-        for side in [Side::Left, Side::Right] {
-            let style = if side == Side::Left { PLAN_BLUE.filled() } else { PLAN_BLUE.stroke_width(2) };
-            chart
-                .draw_series(
-                    footprints
-                        .iter()
-                        .filter(|f| f.side == side)
-                        .map(move |f| Circle::new((f.position.x, -f.position.y), 5, style)),
-                )
-                .map_err(|e| plot_error(file, e))?
-                .label(format!("{} footprints", side.name()))
-                .legend(move |(x, y)| Circle::new((x + 9, y), 5, style));
-        }
+        draw_footprints(&mut chart, &footprints, PLAN_BLUE, 5, "", file)?;
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{ensure_font, equal_aspect, plot_error, stance_colour, write_png};
+use super::{ensure_font, equal_aspect, ground_chart, plot_error, stance_colour, write_png};
 use crate::core::Error;
 use crate::core::feet::Side;
 use crate::core::library::Library;
@@ -40,21 +40,14 @@ pub fn plot_steps(library: &Library, title: Option<&str>, path: &Path) -> Result
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(caption, ("sans-serif", 20))
-            .margin(16)
-            .x_label_area_size(44)
-            .y_label_area_size(56)
-            .build_cartesian_2d(bounds.0..bounds.1, bounds.2..bounds.3)
-            .map_err(|e| plot_error(path, e))?;
-        chart
-            .configure_mesh()
-            .x_desc("forward x (m), support foot at 0 facing +x")
-            .y_desc("left −z (m)")
-            .label_style(("sans-serif", 14))
-            .light_line_style(RGBColor(238, 238, 238))
-            .draw()
-            .map_err(|e| plot_error(path, e))?;
+        let mut chart = ground_chart(
+            &root,
+            &caption,
+            20,
+            bounds,
+            ("forward x (m), support foot at 0 facing +x", "left −z (m)"),
+            path,
+        )?;
         for s in &library.steps {
             let colour = stance_colour(s.support());
             chart

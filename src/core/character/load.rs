@@ -32,31 +32,208 @@ fn rgba8(image: &gltf::image::Data) -> Option<TextureData> {
 
 /// Runs the gltf crate's import, turning a panic inside it into an error: fuzzing found malformed files on which
 /// its validation indexes out of bounds (gltf-json 1.4.1, mesh.rs). The panic message is kept off stderr so the
-/// user sees one line.
+/// user sees one line. The hook is installed once and silenced per thread: swapping the process-wide hook around
+/// each import raced between threads loading at once, and could leave every later panic silent.
 fn without_panics<T>(path: &Path, import: impl FnOnce() -> T + std::panic::UnwindSafe) -> Result<T, CharacterError> {
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    thread_local! {
+        static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+    static INSTALL: std::sync::Once = std::sync::Once::new();
+    INSTALL.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
     let result = std::panic::catch_unwind(import);
-    std::panic::set_hook(hook);
+    QUIET.with(|q| q.set(false));
     result.map_err(|_| fail(path, "is malformed (the glTF reader gave up on it); expected a valid glTF 2.0 file"))
 }
 
+/// Extensions whose compressed data footfall cannot decode; `gltf-transform` decodes them (every one of its
+/// commands drops both compressions on reading, `copy` changes nothing else).
+const COMPRESSED: [&str; 3] = ["KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"];
+
+/// What the glTF reader gives: the document, its buffers and its decoded images.
+pub(crate) type Import = (gltf::Document, Vec<gltf::buffer::Data>, Vec<gltf::image::Data>);
+
+/// Reads a glTF or GLB (`bytes`, else the file at `path`) with its buffers and, when `with_images`, its images.
+///
+/// gltf 1.4 has no feature for `KHR_mesh_quantization` and refuses any file that requires it, so the name is taken
+/// off `extensionsRequired` before validation: the integer attributes it allows are decoded by [`read_floats`].
+/// Compressed meshes are refused with the command that decompresses them.
+pub(crate) fn read_gltf(path: &Path, bytes: Option<&[u8]>, with_images: bool) -> Result<Import, CharacterError> {
+    match bytes {
+        Some(b) => import_bytes(path, b, None, with_images),
+        None => {
+            let owned = std::fs::read(path).map_err(|e| fail(path, format!("cannot read glTF: {e}")))?;
+            import_bytes(path, &owned, Some(path.parent().unwrap_or(Path::new("."))), with_images)
+        }
+    }
+}
+
+/// [`read_gltf`] on bytes; external files are looked for in `base` (none: they are an error).
+fn import_bytes(path: &Path, bytes: &[u8], base: Option<&Path>, with_images: bool) -> Result<Import, CharacterError> {
+    let read_error = |e: &dyn std::fmt::Display| fail(path, format!("cannot read glTF: {e}"));
+    without_panics(path, || {
+        let gltf::Gltf { document, blob } =
+            gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| read_error(&e))?;
+        let mut json = document.into_json();
+        if let Some(ext) = json.extensions_required.iter().find(|e| COMPRESSED.contains(&e.as_str())) {
+            let name = path.file_name().map_or_else(|| "IN.glb".into(), |n| n.to_string_lossy().into_owned());
+            return Err(fail(
+                path,
+                format!(
+                    "its meshes are compressed ({ext} in extensionsRequired), which footfall cannot decode; \
+                     decompress it first with glTF-Transform: npx @gltf-transform/cli copy {name} uncompressed.glb"
+                ),
+            ));
+        }
+        json.extensions_required.retain(|e| e != "KHR_mesh_quantization");
+        let readable = gltf::json::extensions::ENABLED_EXTENSIONS;
+        if let Some(ext) = json.extensions_required.iter().find(|e| !readable.contains(&e.as_str())) {
+            return Err(fail(
+                path,
+                format!(
+                    "requires the glTF extension {ext}, which footfall cannot read; expected none beyond \
+                     KHR_mesh_quantization, {}",
+                    readable.join(", ")
+                ),
+            ));
+        }
+        let document = gltf::Document::from_json(json).map_err(|e| read_error(&e))?;
+        let buffers = gltf::import_buffers(&document, base, blob).map_err(|e| read_error(&e))?;
+        let images = if with_images {
+            gltf::import_images(&document, base, &buffers).map_err(|e| read_error(&e))?
+        } else {
+            Vec::new()
+        };
+        Ok((document, buffers, images))
+    })?
+}
+
 impl Character {
-    /// Loads a rigged character: its first skin, every primitive skinned by it, materials and animations.
+    /// The file this character came from as written, for an export that keeps what footfall does not touch: its
+    /// JSON (the glTF reader's types drop extras and the extensions they do not know) and its buffers.
+    pub(crate) fn source_document(&self) -> Result<(serde_json::Value, Vec<gltf::buffer::Data>), CharacterError> {
+        let path = &self.path;
+        let bytes = match &self.source_bytes {
+            Some(b) => b.to_vec(),
+            None => std::fs::read(path).map_err(|e| fail(path, format!("cannot read glTF: {e}")))?,
+        };
+        let base = path.parent().unwrap_or(Path::new("."));
+        let (_, buffers, _) = import_bytes(path, &bytes, Some(base), false)?;
+        let parsed = if bytes.starts_with(b"glTF") {
+            let glb = gltf::Glb::from_slice(&bytes).map_err(|e| fail(path, format!("cannot read GLB: {e}")))?;
+            serde_json::from_slice(&glb.json)
+        } else {
+            serde_json::from_slice(&bytes)
+        };
+        let json = parsed.map_err(|e| fail(path, format!("cannot read its JSON: {e}")))?;
+        Ok((json, buffers))
+    }
+}
+
+/// One component type of a vertex attribute, as a float: `KHR_mesh_quantization` lets positions, normals and
+/// texture coordinates be (normalized) integers.
+trait Component: gltf::accessor::Item + Copy {
+    fn value(self, normalized: bool) -> f32;
+}
+
+macro_rules! component {
+    ($($t:ty => $max:expr),*) => {$(
+        impl Component for $t {
+            fn value(self, normalized: bool) -> f32 {
+                // The glTF specification's decoding: signed values clamp at -1, so both -128 and -127 give -1.
+                if normalized { (self as f32 / $max).max(-1.0) } else { self as f32 }
+            }
+        }
+    )*};
+}
+component!(i8 => 127.0, u8 => 255.0, i16 => 32767.0, u16 => 65535.0);
+
+impl Component for f32 {
+    fn value(self, _: bool) -> f32 {
+        self
+    }
+}
+
+fn decode<T: Component, const N: usize>(
+    accessor: gltf::Accessor,
+    buffers: &[gltf::buffer::Data],
+) -> Option<Vec<[f32; N]>>
+where
+    [T; N]: gltf::accessor::Item,
+{
+    let normalized = accessor.normalized();
+    let iter = gltf::accessor::Iter::<[T; N]>::new(accessor, |b| buffers.get(b.index()).map(|d| &d.0[..]))?;
+    Some(iter.map(|v| v.map(|c| c.value(normalized))).collect())
+}
+
+/// An attribute's values as floats, whatever its component type; `None` when the accessor's data is not there.
+fn read_floats<const N: usize>(
+    path: &Path,
+    what: &str,
+    accessor: gltf::Accessor,
+    buffers: &[gltf::buffer::Data],
+) -> Result<Option<Vec<[f32; N]>>, CharacterError>
+where
+    [f32; N]: gltf::accessor::Item,
+    [i8; N]: gltf::accessor::Item,
+    [u8; N]: gltf::accessor::Item,
+    [i16; N]: gltf::accessor::Item,
+    [u16; N]: gltf::accessor::Item,
+{
+    use gltf::accessor::DataType;
+    if accessor.dimensions().multiplicity() != N {
+        return Err(fail(path, format!("{what} has {:?} elements; expected {N} components", accessor.dimensions())));
+    }
+    Ok(match accessor.data_type() {
+        DataType::F32 => decode::<f32, N>(accessor, buffers),
+        DataType::I8 => decode::<i8, N>(accessor, buffers),
+        DataType::U8 => decode::<u8, N>(accessor, buffers),
+        DataType::I16 => decode::<i16, N>(accessor, buffers),
+        DataType::U16 => decode::<u16, N>(accessor, buffers),
+        DataType::U32 => {
+            return Err(fail(path, format!("{what} is unsigned int; expected float or 8/16-bit integers")));
+        }
+    })
+}
+
+/// Texture coordinates as the material's base color texture samples them: `KHR_texture_transform` (offset,
+/// rotation, scale; what gltfpack writes to undo its quantization of UVs) applied, in the extension's order.
+fn transform_uvs(uvs: &mut [[f32; 2]], transform: &gltf::texture::TextureTransform) {
+    let ([ox, oy], [sx, sy], r) = (transform.offset(), transform.scale(), transform.rotation());
+    let (sin, cos) = r.sin_cos();
+    for uv in uvs {
+        let (u, v) = (uv[0] * sx, uv[1] * sy);
+        *uv = [cos * u + sin * v + ox, -sin * u + cos * v + oy];
+    }
+}
+
+impl Character {
+    /// Loads a rigged character: its skins, every primitive they skin, materials and animations.
     pub fn load(path: &Path) -> Result<Self, CharacterError> {
-        let (doc, buffers, images) = without_panics(path, || gltf::import(path))?.map_err(|e| {
-            let missing = missing_files(path);
-            let hint = if missing.is_empty() { String::new() } else { format!(" (missing: {})", missing.join(", ")) };
-            fail(path, format!("cannot read glTF: {e}{hint}"))
+        let (doc, buffers, images) = read_gltf(path, None, true).map_err(|mut e| {
+            // Only a read error can be a missing file; a malformed file is not opened again (its reader panics).
+            let missing = if e.message.starts_with("cannot read glTF") { missing_files(path) } else { Vec::new() };
+            if !missing.is_empty() {
+                e.message.push_str(&format!(" (missing: {})", missing.join(", ")));
+            }
+            e
         })?;
         Self::from_document(path, doc, &buffers, &images)
     }
 
     /// Loads a self-contained character (a GLB, or glTF with embedded data) from bytes; `path` labels errors.
     pub fn from_slice(bytes: &[u8], path: &Path) -> Result<Self, CharacterError> {
-        let (doc, buffers, images) = without_panics(path, || gltf::import_slice(bytes))?
-            .map_err(|e| fail(path, format!("cannot read glTF: {e}")))?;
-        Self::from_document(path, doc, &buffers, &images)
+        let (doc, buffers, images) = read_gltf(path, Some(bytes), true)?;
+        let mut character = Self::from_document(path, doc, &buffers, &images)?;
+        character.source_bytes = Some(Arc::from(bytes));
+        Ok(character)
     }
 
     fn from_document(
@@ -66,14 +243,10 @@ impl Character {
         images: &[gltf::image::Data],
     ) -> Result<Self, CharacterError> {
         let mut warnings = Vec::new();
-        let skin = doc.skins().next().ok_or_else(|| {
-            fail(path, "has no skin: footfall needs a rigged character (a skinned mesh with JOINTS_0 and WEIGHTS_0)")
-        })?;
-        if doc.skins().count() > 1 {
-            warnings.push(format!(
-                "{} skins; only the first ('{}') is used",
-                doc.skins().count(),
-                skin.name().unwrap_or("")
+        if doc.skins().next().is_none() {
+            return Err(fail(
+                path,
+                "has no skin: footfall needs a rigged character (a skinned mesh with JOINTS_0 and WEIGHTS_0)",
             ));
         }
         // Parents, then a parents-first order (glTF lists nodes in any order).
@@ -120,19 +293,33 @@ impl Character {
                 }
             })
             .collect();
-        let joints: Vec<usize> = skin.joints().map(|j| new_index[j.index()]).collect();
-        let reader = skin.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-        let inverse_bind: Vec<Mat4> = match reader.read_inverse_bind_matrices() {
-            Some(m) => m.map(|c| Mat4::from_cols_array_2d(&c)).collect(),
-            None => vec![Mat4::IDENTITY; joints.len()],
-        };
-        if inverse_bind.len() != joints.len() {
-            return Err(fail(
-                path,
-                format!("skin has {} joints but {} inverse bind matrices", joints.len(), inverse_bind.len()),
-            ));
+        // Every skin's meshes are drawn: a character exported in parts (body, head, clothes) has one skin per part,
+        // and the first may be the smallest. Their joint lists are concatenated (a joint in two skins appears twice,
+        // with each skin's inverse bind), each mesh's joint indices shifted to its skin's place in the list.
+        let (mut joints, mut inverse_bind, mut meshes) = (Vec::new(), Vec::new(), Vec::new());
+        for skin in doc.skins() {
+            let these: Vec<usize> = skin.joints().map(|j| new_index[j.index()]).collect();
+            let reader = skin.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+            let binds: Vec<Mat4> = match reader.read_inverse_bind_matrices() {
+                Some(m) => m.map(|c| Mat4::from_cols_array_2d(&c)).collect(),
+                None => vec![Mat4::IDENTITY; these.len()],
+            };
+            if binds.len() != these.len() {
+                return Err(fail(
+                    path,
+                    format!(
+                        "skin {} has {} joints but {} inverse bind matrices",
+                        skin.index(),
+                        these.len(),
+                        binds.len()
+                    ),
+                ));
+            }
+            let offset = joints.len() as u32;
+            meshes.extend(load_meshes(path, &doc, buffers, images, &skin, offset, &mut warnings)?);
+            joints.extend(these);
+            inverse_bind.extend(binds);
         }
-        let meshes = load_meshes(path, &doc, buffers, images, skin.index(), joints.len(), &mut warnings)?;
         if meshes.is_empty() {
             return Err(fail(path, "no mesh uses its skin with JOINTS_0 and WEIGHTS_0; expected a skinned mesh"));
         }
@@ -142,7 +329,17 @@ impl Character {
             .map(|(k, a)| load_animation(&a, k, buffers, &new_index, &mut warnings))
             .collect();
         let animations = merge_split_animations(animations);
-        Ok(Self { path: path.into(), nodes, joints, inverse_bind, meshes, animations, warnings, gltf_order: order })
+        Ok(Self {
+            path: path.into(),
+            nodes,
+            joints,
+            inverse_bind,
+            meshes,
+            animations,
+            warnings,
+            gltf_order: order,
+            source_bytes: None,
+        })
     }
 }
 
@@ -166,10 +363,12 @@ fn load_meshes(
     doc: &gltf::Document,
     buffers: &[gltf::buffer::Data],
     images: &[gltf::image::Data],
-    skin: usize,
-    joint_count: usize,
+    skin: &gltf::Skin,
+    joint_offset: u32,
     warnings: &mut Vec<String>,
 ) -> Result<Vec<Arc<MeshData>>, CharacterError> {
+    let joint_count = skin.joints().count();
+    let skin = skin.index();
     let mut textures: Vec<Option<Arc<TextureData>>> = vec![None; images.len()];
     let mut out = Vec::new();
     for node in doc.nodes().filter(|n| n.skin().is_some_and(|s| s.index() == skin)) {
@@ -184,8 +383,12 @@ fn load_meshes(
                 warnings.push(format!("{what}: morph targets are ignored"));
             }
             let r = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-            let positions: Vec<[f32; 3]> =
-                r.read_positions().ok_or_else(|| fail(path, format!("{what} has no POSITION")))?.collect();
+            let attribute = |semantic: gltf::Semantic| prim.get(&semantic);
+            let positions: Vec<[f32; 3]> = attribute(gltf::Semantic::Positions)
+                .map(|a| read_floats(path, &format!("{what} POSITION"), a, buffers))
+                .transpose()?
+                .flatten()
+                .ok_or_else(|| fail(path, format!("{what} has no POSITION")))?;
             let n = positions.len();
             let (Some(joints), Some(weights)) = (r.read_joints(0), r.read_weights(0)) else {
                 return Err(fail(path, format!("{what} has no JOINTS_0/WEIGHTS_0; expected skinning attributes")));
@@ -194,6 +397,7 @@ fn load_meshes(
             if let Some(bad) = joints.iter().flatten().find(|&&j| j as usize >= joint_count) {
                 return Err(fail(path, format!("{what} refers to joint {bad}, but the skin has {joint_count}")));
             }
+            let joints: Vec<[u32; 4]> = joints.into_iter().map(|j| j.map(|i| i + joint_offset)).collect();
             let weights: Vec<[f32; 4]> = weights
                 .into_f32()
                 .map(|w| {
@@ -201,15 +405,32 @@ fn load_meshes(
                     if sum > 1e-6 { w.map(|x| x / sum) } else { [1.0, 0.0, 0.0, 0.0] }
                 })
                 .collect();
-            let normals: Vec<[f32; 3]> = match r.read_normals() {
-                Some(v) => v.collect(),
+            let normals = attribute(gltf::Semantic::Normals)
+                .map(|a| read_floats::<3>(path, &format!("{what} NORMAL"), a, buffers))
+                .transpose()?
+                .flatten();
+            let normals: Vec<[f32; 3]> = match normals {
+                // Quantized normals are unit length only to within their precision.
+                Some(v) => v.into_iter().map(|v| Vec3::from(v).normalize_or(Vec3::Y).to_array()).collect(),
                 None => {
                     warnings.push(format!("{what}: no normals; lit as flat"));
                     vec![[0.0, 1.0, 0.0]; n]
                 }
             };
-            let uvs: Vec<[f32; 2]> =
-                r.read_tex_coords(0).map_or_else(|| vec![[0.0, 0.0]; n], |t| t.into_f32().collect());
+            let pbr = prim.material().pbr_metallic_roughness();
+            let gloss = prim.material().pbr_specular_glossiness();
+            // A specular-glossiness material's diffuse is its base color.
+            let base_texture = pbr.base_color_texture().or_else(|| gloss.as_ref().and_then(|g| g.diffuse_texture()));
+            let transform = base_texture.as_ref().and_then(|info| info.texture_transform());
+            let set = transform.as_ref().and_then(|t| t.tex_coord()).or(base_texture.as_ref().map(|i| i.tex_coord()));
+            let mut uvs: Vec<[f32; 2]> = attribute(gltf::Semantic::TexCoords(set.unwrap_or(0)))
+                .map(|a| read_floats(path, &format!("{what} TEXCOORD"), a, buffers))
+                .transpose()?
+                .flatten()
+                .unwrap_or_else(|| vec![[0.0, 0.0]; n]);
+            if let Some(t) = &transform {
+                transform_uvs(&mut uvs, t);
+            }
             let indices: Vec<u32> =
                 r.read_indices().map_or_else(|| (0..n as u32).collect(), |i| i.into_u32().collect());
             if [normals.len(), uvs.len(), joints.len(), weights.len()].iter().any(|&l| l != n)
@@ -217,8 +438,7 @@ fn load_meshes(
             {
                 return Err(fail(path, format!("{what}: attribute counts or indices do not match its {n} vertices")));
             }
-            let pbr = prim.material().pbr_metallic_roughness();
-            let texture = pbr.base_color_texture().and_then(|info| {
+            let texture = base_texture.and_then(|info| {
                 let image = info.texture().source().index();
                 if textures.get(image).is_some_and(|t| t.is_none()) {
                     textures[image] = images.get(image).and_then(rgba8).map(Arc::new);
@@ -233,7 +453,10 @@ fn load_meshes(
                 joints,
                 weights,
                 indices,
-                base_color: pbr.base_color_factor(),
+                base_color: match (&gloss, pbr.base_color_texture()) {
+                    (Some(g), None) if pbr.base_color_factor() == [1.0; 4] => g.diffuse_factor(),
+                    _ => pbr.base_color_factor(),
+                },
                 texture,
             }));
         }

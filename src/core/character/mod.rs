@@ -73,6 +73,9 @@ pub struct Character {
     pub warnings: Vec<String>,
     /// Per node here, its index in the glTF file (nodes here are reordered parents first).
     pub gltf_order: Vec<usize>,
+    /// The file's bytes where it was read from memory (a character built into the binary), so an export that
+    /// rewrites the source document needs no file on disk.
+    pub source_bytes: Option<Arc<[u8]>>,
 }
 
 impl Character {
@@ -96,11 +99,28 @@ impl Character {
             animations: Vec::new(),
             warnings: Vec::new(),
             gltf_order: (0..n).collect(),
+            source_bytes: None,
         }
     }
 }
 
 impl Character {
+    /// How a user finds node `i` in their file: its name, else its glTF node index and skin joint index (footfall
+    /// keeps nodes parents first, so its own indices are not the file's).
+    pub fn node_label(&self, i: usize) -> String {
+        match self.nodes.get(i) {
+            Some(n) if !n.name.is_empty() => n.name.clone(),
+            Some(_) => {
+                let file = self.gltf_order.get(i).copied().unwrap_or(i);
+                match self.joints.iter().position(|&j| j == i) {
+                    Some(k) => format!("unnamed glTF node {file} (skin joint {k})"),
+                    None => format!("unnamed glTF node {file}"),
+                }
+            }
+            None => format!("node {i}"),
+        }
+    }
+
     /// Every node at its rest transform.
     pub fn rest_pose(&self) -> Vec<Transform> {
         self.nodes.iter().map(|n| n.rest).collect()
@@ -146,8 +166,11 @@ impl Character {
     pub fn bones(&self, pose: &[Transform], world_from_model: Mat4) -> Vec<(Vec3, Vec3)> {
         let world = self.world_from_nodes(pose, world_from_model);
         let is_joint: Vec<bool> = (0..self.nodes.len()).map(|i| self.joints.contains(&i)).collect();
+        // A joint shared by several skins is listed once per skin; its bone is drawn once.
+        let mut drawn = vec![false; self.nodes.len()];
         self.joints
             .iter()
+            .filter(|&&j| !std::mem::replace(&mut drawn[j], true))
             .filter_map(|&j| {
                 let p = self.nodes[j].parent.filter(|&p| is_joint[p])?;
                 Some((world[p].w_axis.truncate(), world[j].w_axis.truncate()))

@@ -97,6 +97,16 @@ impl Role {
         }
     }
 
+    /// The side of a limb role; `None` for the trunk.
+    pub fn side(self) -> Option<Side> {
+        [Side::Left, Side::Right].into_iter().find(|&s| Role::leg(s).contains(&self) || Role::arm(s).contains(&self))
+    }
+
+    /// The role's name as bone map files and `--print-bone-map` spell it (`left_foot`).
+    pub fn name(self) -> String {
+        serde_json::to_value(self).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+    }
+
     /// The role a bone points at from this one, for finding its direction.
     pub fn child(self) -> Option<Role> {
         use Role::*;
@@ -133,8 +143,24 @@ const SIDED: [(&[&str], usize); 8] = [
     (&["forearm", "lowerarm", "elbow", "loarm"], 6),
     (&["hand", "wrist"], 7),
 ];
-/// Words that name the rig, not the bone.
-const NOISE: &[&str] = &["cc", "base", "skeleton", "joint", "mixamorig", "bip01", "bip", "def", "bone", "jnt"];
+/// Words that name the rig, not the bone: prefixes of CC, Mixamo (`mixamorig`, `mixamorig1` when the namespace
+/// separator is lost), 3ds Max Biped, Rigify (`DEF-`) and VRM (`J_Bip_C_`, `J_Bip_L_`: `j` and the centre mark `c`).
+const NOISE: &[&str] = &[
+    "cc",
+    "base",
+    "skeleton",
+    "joint",
+    "mixamorig",
+    "mixamorig1",
+    "mixamorig2",
+    "bip01",
+    "bip",
+    "def",
+    "bone",
+    "jnt",
+    "j",
+    "c",
+];
 
 /// A skeleton's joints by role.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -243,14 +269,26 @@ impl BoneMap {
     /// Names disagree on the joint above a knee or an elbow (CMU's `LeftHip` under `LHipJoint`, its `LeftShoulder`
     /// being the upper arm under `LeftCollar`): the parent of the knee is the upper leg and the parent of the elbow
     /// the upper arm, whatever they are called.
+    /// An upper limb named as such two or three joints above the knee or elbow keeps its role: the joints between
+    /// are twist or deform segments (Rigify's `DEF-thigh.L.001`, `upperarm_twist`), not the thigh.
     fn fix_by_structure(&mut self, joints: &Joints) {
+        let segmented = |map: &Self, upper: Role, lower: usize| {
+            map.get(upper)
+                .filter(|&u| joints.ancestors(lower).iter().position(|&a| a == u).is_some_and(|k| (2..=3).contains(&k)))
+        };
         for side in [Side::Left, Side::Right] {
             let [upper_leg, lower_leg, _, _] = Role::leg(side);
-            if let Some(parent) = self.get(lower_leg).and_then(|j| joints.parents[j]) {
-                self.joints.insert(upper_leg, parent);
+            if let Some(lower) = self.get(lower_leg)
+                && let Some(parent) = joints.parents[lower]
+            {
+                let upper = segmented(self, upper_leg, lower).unwrap_or(parent);
+                self.joints.insert(upper_leg, upper);
             }
             let [shoulder, upper_arm, lower_arm, _] = Role::arm(side);
-            if let Some(parent) = self.get(lower_arm).and_then(|j| joints.parents[j]) {
+            if let Some(lower) = self.get(lower_arm)
+                && let Some(found) = joints.parents[lower]
+            {
+                let parent = segmented(self, upper_arm, lower).unwrap_or(found);
                 self.joints.insert(upper_arm, parent);
                 // A clavicle is a sided joint above the upper arm; a trunk joint there means there is none.
                 match joints.parents[parent] {
@@ -290,8 +328,28 @@ impl BoneMap {
                 }
             }
         }
-        let neck = named(&["neck"]);
-        let head = named(&["head"]);
+        let mut neck = named(&["neck"]);
+        let mut head = named(&["head"]);
+        if neck.is_none()
+            && head.is_none()
+            && let Some(chest) = self.get(Role::Chest)
+        {
+            // Nothing named neck or head (Rigify's DEF-spine.004 … .006): the chest's branch that leads to no arm
+            // and holds the most joints is the neck, and its chain down to the first fork or end is the head.
+            let limbs: Vec<usize> =
+                Role::ALL.iter().filter(|r| r.side().is_some()).filter_map(|r| self.get(*r)).collect();
+            let children = |j: usize| (0..joints.parents.len()).filter(move |&c| joints.parents[c] == Some(j));
+            let size = |j: usize| (0..joints.parents.len()).filter(|&d| joints.ancestors(d).contains(&j)).count();
+            neck = children(chest)
+                .filter(|&c| !limbs.iter().any(|&l| joints.ancestors(l).contains(&c)))
+                .max_by_key(|&c| size(c));
+            if let Some(mut h) = neck {
+                while let [only] = children(h).collect::<Vec<_>>()[..] {
+                    h = only;
+                }
+                head = Some(h).filter(|&h| Some(h) != neck);
+            }
+        }
         if let Some(n) = neck {
             self.joints.insert(Role::Neck, n);
         }
@@ -332,6 +390,23 @@ impl BoneMap {
         Ok(self)
     }
 
+    /// The map as text, one role a line (`left_foot      → mixamorig:LeftFoot`), then the roles left unmapped;
+    /// `names` are the skeleton's joint names (a joint without one is shown by index).
+    pub fn describe(&self, names: &[String]) -> String {
+        let mut out = String::new();
+        for (role, &j) in &self.joints {
+            let name = names.get(j).filter(|n| !n.is_empty()).map_or_else(|| format!("#{j} (unnamed)"), |n| n.clone());
+            out.push_str(&format!("  {:<16} → {name}\n", role.name()));
+        }
+        let missing: Vec<String> = self.missing().iter().map(|r| r.name()).collect();
+        if missing.is_empty() {
+            out.push_str("  every role mapped\n");
+        } else {
+            out.push_str(&format!("  unmapped (keep their bind pose): {}\n", missing.join(", ")));
+        }
+        out
+    }
+
     /// Roles not found, for reports.
     pub fn missing(&self) -> Vec<Role> {
         Role::ALL.iter().copied().filter(|r| !self.joints.contains_key(r)).collect()
@@ -361,6 +436,103 @@ mod tests {
             assert_eq!(m.get(Role::RightUpperLeg), Some(4));
             assert_eq!(m.get(Role::Hips), Some(0));
         }
+    }
+
+    #[test]
+    fn vrm_unreal_rigify_and_suffix_names_map_the_legs() {
+        for names in [
+            [
+                "J_Bip_C_Hips",
+                "J_Bip_L_UpperLeg",
+                "J_Bip_L_LowerLeg",
+                "J_Bip_L_Foot",
+                "J_Bip_L_ToeBase",
+                "J_Bip_R_UpperLeg",
+            ],
+            ["pelvis", "thigh_l", "calf_l", "foot_l", "ball_l", "thigh_r"],
+            ["DEF-spine", "DEF-thigh.L", "DEF-shin.L", "DEF-foot.L", "DEF-toe.L", "DEF-thigh.R"],
+            ["Hips", "UpperLegL", "LowerLegL", "FootL", "ToeL", "UpperLegR"],
+            [
+                "mixamorig1:Hips",
+                "mixamorig1:LeftUpLeg",
+                "mixamorig1:LeftLeg",
+                "mixamorig1:LeftFoot",
+                "mixamorig1:LeftToeBase",
+                "mixamorig1:RightUpLeg",
+            ],
+            [
+                "mixamorig_Hips",
+                "mixamorig_LeftUpLeg",
+                "mixamorig_LeftLeg",
+                "mixamorig_LeftFoot",
+                "mixamorig_LeftToeBase",
+                "mixamorig_RightUpLeg",
+            ],
+        ] {
+            let m = map(&names, &[None, Some(0), Some(1), Some(2), Some(3), Some(0)]);
+            let got = [
+                Role::Hips,
+                Role::LeftUpperLeg,
+                Role::LeftLowerLeg,
+                Role::LeftFoot,
+                Role::LeftToe,
+                Role::RightUpperLeg,
+            ]
+            .map(|r| m.get(r));
+            assert_eq!(got, [Some(0), Some(1), Some(2), Some(3), Some(4), Some(5)], "{names:?}");
+        }
+    }
+
+    #[test]
+    fn twist_segments_do_not_take_the_thigh_and_an_unnamed_neck_is_found() {
+        // Rigify: DEF-thigh.L → DEF-thigh.L.001 → DEF-shin.L; the neck and head are DEF-spine.004 … .006.
+        let names = [
+            "DEF-spine",
+            "DEF-thigh.L",
+            "DEF-thigh.L.001",
+            "DEF-shin.L",
+            "DEF-foot.L",
+            "DEF-thigh.R",
+            "DEF-shin.R",
+            "DEF-foot.R",
+            "DEF-spine.003",
+            "DEF-upper_arm.L",
+            "DEF-forearm.L",
+            "DEF-upper_arm.R",
+            "DEF-forearm.R",
+            "DEF-spine.004",
+            "DEF-spine.005",
+            "DEF-spine.006",
+            "DEF-breast.L",
+        ];
+        let parents = [
+            None,
+            Some(0),
+            Some(1),
+            Some(2),
+            Some(3),
+            Some(0),
+            Some(5),
+            Some(6),
+            Some(0),
+            Some(8),
+            Some(9),
+            Some(8),
+            Some(11),
+            Some(8),
+            Some(13),
+            Some(14),
+            Some(8),
+        ];
+        let m = map(&names, &parents);
+        assert_eq!(m.get(Role::LeftUpperLeg), Some(1));
+        assert_eq!(m.get(Role::LeftLowerLeg), Some(3));
+        assert_eq!(m.get(Role::RightUpperLeg), Some(5));
+        assert_eq!(m.get(Role::Chest), Some(8));
+        assert_eq!((m.get(Role::Neck), m.get(Role::Head)), (Some(13), Some(15)));
+        let text = m.describe(&names.map(String::from));
+        assert!(text.contains("left_upper_leg") && text.contains("DEF-thigh.L\n"), "{text}");
+        assert!(text.contains("unmapped") && text.contains("left_toe"), "{text}");
     }
 
     #[test]

@@ -6,7 +6,12 @@
 //! and a second axis: the knee's hinge for legs, the body's left for the trunk and feet, the chest's forward for arms)
 //! lands on the same frame built from the source's animated joint positions. Rest-pose differences (T-pose against
 //! A-pose, other bone axes, another facing) never enter. Unmapped joints, hands and toes keep their bind pose
-//! relative to their parent.
+//! relative to their parent. One rest difference does matter: how steeply the foot→toe bone points down when the
+//! foot is flat depends on ankle height and foot length, so a foot's pitch is mapped from the source's flat pitch to
+//! the target's bind pitch ([`Retargeter::match_foot_pitch`]) rather than copied.
+//!
+//! Roles are looked for among the skins' joints only (a mesh node named FootL is a shoe, not a foot), and a
+//! character whose required roles move none of its mesh is refused with the joints named.
 
 mod bonemap;
 
@@ -56,6 +61,46 @@ pub fn require_legs(map: &BoneMap, what: &str, names: &[String]) -> Result<(), R
     })
 }
 
+/// Checks that a character can be driven through `map`: every required role mapped, each moving some of its mesh.
+pub fn check_target(target: &Character, map: &BoneMap) -> Result<(), RetargetError> {
+    let names: Vec<String> = target.nodes.iter().map(|n| n.name.clone()).collect();
+    require_legs(map, &target.path.display().to_string(), &names)?;
+    drives_mesh(target, map)
+}
+
+/// Checks that every required role of a character moves some of its mesh: a node that is no skin's joint and has
+/// none below it (an IK target, a helper, a mesh node with a limb's name) could be turned while the figure stands.
+fn drives_mesh(target: &Character, map: &BoneMap) -> Result<(), RetargetError> {
+    if target.meshes.is_empty() {
+        return Ok(());
+    }
+    let mut moves = vec![false; target.nodes.len()];
+    for &j in &target.joints {
+        let mut at = Some(j);
+        while let Some(n) = at.filter(|&n| !moves[n]) {
+            moves[n] = true;
+            at = target.nodes[n].parent;
+        }
+    }
+    let idle: Vec<String> = REQUIRED
+        .iter()
+        .filter_map(|&r| {
+            map.get(r).filter(|&j| !moves[j]).map(|j| format!("{} → '{}'", r.name(), target.nodes[j].name))
+        })
+        .collect();
+    if idle.is_empty() {
+        return Ok(());
+    }
+    Err(RetargetError {
+        what: target.path.display().to_string(),
+        problem: format!(
+            "cannot be driven: {} moves no part of its mesh (no skin's joint, none below it); give a bone map with \
+             --bone-map",
+            idle.join(", ")
+        ),
+    })
+}
+
 /// A rotation taking the frame (`a_up`, `a_across`) onto (`b_up`, `b_across`).
 fn frame_alignment(a_up: Vec3, a_across: Vec3, b_up: Vec3, b_across: Vec3) -> Quat {
     let basis = |up: Vec3, across: Vec3| {
@@ -98,6 +143,10 @@ struct Follow {
     source: (usize, usize, Second),
     /// The same in target node indices (for the bind pose).
     target: (usize, usize, Second),
+    /// Turn of the source direction about its second axis, rad: a foot's pitch at rest differs between skeletons
+    /// (an ankle high above a short foot points its foot→toe bone steeply down), so the source foot's flat pitch is
+    /// mapped to the target's flat pitch, not copied; elsewhere 0.
+    pitch: f32,
 }
 
 /// Precomputed matching of one source skeleton onto one character.
@@ -134,6 +183,11 @@ pub fn leg_length(p: &[Vec3], map: &BoneMap) -> f32 {
     0.5 * (one(Side::Left) + one(Side::Right))
 }
 
+/// How far `v` points below the horizontal, rad.
+pub fn pitch_of(v: Vec3) -> f32 {
+    (-v.y / v.length().max(1e-9)).clamp(-1.0, 1.0).asin()
+}
+
 /// The child of `ancestor` on the way down to `joint` (`joint` itself if it is a direct child).
 fn child_toward(parents: &[Option<usize>], ancestor: usize, mut joint: usize) -> usize {
     while let Some(p) = parents[joint] {
@@ -146,7 +200,7 @@ fn child_toward(parents: &[Option<usize>], ancestor: usize, mut joint: usize) ->
 }
 
 /// The bones to follow and their axes, for a skeleton mapped by `m`; `None` for roles it cannot place.
-fn plan_bones(m: &BoneMap, parents: &[Option<usize>]) -> Vec<(Role, usize, usize, Second)> {
+fn plan_bones(m: &BoneMap, parents: &[Option<usize>], at_parent: &[bool]) -> Vec<(Role, usize, usize, Second)> {
     use Role::*;
     let g = |r: Role| m.get(r);
     let mut out = Vec::new();
@@ -158,9 +212,17 @@ fn plan_bones(m: &BoneMap, parents: &[Option<usize>]) -> Vec<(Role, usize, usize
         _ => across_legs,
     };
     // The hips' and chest's own across axes come from their direct children towards the limbs, which move with
-    // them alone (a CMU pelvis has LHipJoint between it and the thigh, and that joint moves too).
+    // them alone (a CMU pelvis has LHipJoint between it and the thigh, and that joint moves too); a child sitting
+    // exactly at its parent (CMU's LHipJoint has a zero offset) gives no direction, so the next joint down does.
+    let apart = |from: usize, toward: usize| {
+        let mut c = child_toward(parents, from, toward);
+        while at_parent[c] && c != toward {
+            c = child_toward(parents, c, toward);
+        }
+        c
+    };
     let own_across = |root: Option<usize>, l: usize, r: usize| match root {
-        Some(h) => Second::Across(child_toward(parents, h, l), child_toward(parents, h, r)),
+        Some(h) => Second::Across(apart(h, l), apart(h, r)),
         None => Second::Across(l, r),
     };
     let hips_across = own_across(g(Hips), lu, ru);
@@ -204,34 +266,48 @@ impl Retargeter {
         floor_m: f32,
     ) -> Result<Self, RetargetError> {
         require_legs(source_map, "source skeleton", &source.names)?;
-        let target_names: Vec<String> = target.nodes.iter().map(|n| n.name.clone()).collect();
-        require_legs(target_map, &target.path.display().to_string(), &target_names)?;
+        check_target(target, target_map)?;
         let rest = target.rest_pose();
         let world_from_model = Mat4::from_translation(Vec3::new(0.0, -floor_m, 0.0));
         let world_rest = target.world_from_nodes(&rest, world_from_model);
         let rest_positions: Vec<Vec3> = world_rest.iter().map(|m| m.w_axis.truncate()).collect();
         let rest_world_rotation: Vec<Quat> = world_rest.iter().map(|m| m.to_scale_rotation_translation().1).collect();
         let target_parents: Vec<Option<usize>> = target.nodes.iter().map(|n| n.parent).collect();
-        let source_bones = plan_bones(source_map, &source.parents);
-        let target_bones = plan_bones(target_map, &target_parents);
+        // Offsets that are exactly zero in any unit (a joint placed on its parent).
+        let source_at_parent: Vec<bool> = source.rest_translations.iter().map(|t| t.length() < 1e-6).collect();
+        let target_at_parent: Vec<bool> = target.nodes.iter().map(|n| n.rest.translation.length() < 1e-6).collect();
+        let source_bones = plan_bones(source_map, &source.parents, &source_at_parent);
+        let target_bones = plan_bones(target_map, &target_parents, &target_at_parent);
         let mut follow = vec![None; target.nodes.len()];
         for &(role, tf, tt, ts) in &target_bones {
             if let Some(&(_, sf, st, ss)) = source_bones.iter().find(|b| b.0 == role) {
-                follow[tf] = Some(Follow { source: (sf, st, ss), target: (tf, tt, ts) });
+                follow[tf] = Some(Follow { source: (sf, st, ss), target: (tf, tt, ts), pitch: 0.0 });
             }
         }
         // Joints between mapped ones that both skeletons name alike (CMU's LHipJoint, LeftCollar, lowerneck) follow
         // their one child, so a chain bends where its source bends.
         if let (Some(&(_, _, _, ss)), Some(&(_, _, _, ts))) = (source_bones.first(), target_bones.first()) {
+            // Only below the hips: a joint above them (Bandai's `joint_Root`, a reference joint at the capture
+            // origin) would turn to aim at the hips, and the hips would swing on that lever at every seam blend.
+            let target_hips = target_map.get(Role::Hips);
+            let below_hips = |mut j: usize| {
+                while let Some(p) = target_parents[j] {
+                    if Some(p) == target_hips {
+                        return true;
+                    }
+                    j = p;
+                }
+                false
+            };
             for (i, slot) in follow.iter_mut().enumerate() {
-                if slot.is_some() || target.nodes[i].name.is_empty() {
+                if slot.is_some() || target.nodes[i].name.is_empty() || !below_hips(i) {
                     continue;
                 }
                 let children: Vec<usize> = (0..target.nodes.len()).filter(|&c| target_parents[c] == Some(i)).collect();
                 let (Some(sj), [child]) = (source.find(&target.nodes[i].name), children.as_slice()) else { continue };
                 let Some(sc) = source.find(&target.nodes[*child].name) else { continue };
                 if source.parents[sc] == Some(sj) {
-                    *slot = Some(Follow { source: (sj, sc, ss), target: (i, *child, ts) });
+                    *slot = Some(Follow { source: (sj, sc, ss), target: (i, *child, ts), pitch: 0.0 });
                 }
             }
             // A role bone aimed past such a joint aims at it instead, so the joint lands where its source is.
@@ -291,12 +367,12 @@ impl Retargeter {
             };
             let (sf, st, ss) = f.source;
             let (tf, tt, ts) = f.target;
-            let align = frame_alignment(
-                tp[tt] - tp[tf],
-                ts.vector(tp),
-                source_positions[st] - source_positions[sf],
-                ss.vector(source_positions),
-            );
+            let across = ss.vector(source_positions);
+            let mut direction = source_positions[st] - source_positions[sf];
+            if f.pitch != 0.0 {
+                direction = Quat::from_axis_angle(across.normalize_or(Vec3::X), f.pitch) * direction;
+            }
+            let align = frame_alignment(tp[tt] - tp[tf], ts.vector(tp), direction, across);
             let rotation = (align * self.rest_world_rotation[i]).normalize();
             let (scale, _, rest_pos) = rest_world.to_scale_rotation_translation();
             let position = if i == self.hips.0 { hips_world } else { rest_pos };
@@ -306,6 +382,19 @@ impl Retargeter {
             world.push(desired);
         }
         local
+    }
+
+    /// Maps the source's flat-foot pitch (foot→toe below the horizontal, rad, per side, as the source stands on it)
+    /// onto the target's bind-pose pitch, so a planted source foot gives a target foot flat as in its bind pose.
+    pub fn match_foot_pitch(&mut self, source_flat: [Option<f32>; 2]) {
+        for (s, flat) in source_flat.into_iter().enumerate() {
+            let (Some(flat), Some(toe)) = (flat, self.toes[s]) else { continue };
+            let foot = self.legs[s][2];
+            let bind = pitch_of(self.rest_positions[toe] - self.rest_positions[foot]);
+            if let Some(f) = self.follow[foot].as_mut().filter(|f| f.target.1 == toe) {
+                f.pitch = bind - flat;
+            }
+        }
     }
 
     /// The source joint whose position drives the target's hips.
@@ -320,7 +409,16 @@ pub fn character_map(character: &Character, override_file: Option<&std::path::Pa
     let names: Vec<String> = character.nodes.iter().map(|n| n.name.clone()).collect();
     let parents: Vec<Option<usize>> = character.nodes.iter().map(|n| n.parent).collect();
     let joints = Joints { names: &names, parents: &parents };
-    let found = BoneMap::find(&joints);
+    // Roles are found among the skins' joints only: a mesh node called FootL (a shoe), an IK target or a helper
+    // shares a limb's name but moves nothing, and sits higher in the tree than the real joint, so it would win.
+    // Structure still runs through every node (an armature above the hips).
+    let is_joint: Vec<bool> = (0..names.len()).map(|i| character.joints.contains(&i)).collect();
+    let joint_names: Vec<String> = names
+        .iter()
+        .zip(&is_joint)
+        .map(|(n, &j)| if j || character.joints.is_empty() { n.clone() } else { String::new() })
+        .collect();
+    let found = BoneMap::find(&Joints { names: &joint_names, parents: &parents });
     // A map shipped beside the character (`X.bonemap.json` next to `X.gltf`) is used unless another is given.
     let beside = character.path.with_extension("bonemap.json");
     let Some(file) = override_file.or(beside.exists().then_some(beside.as_path())) else { return Ok(found) };

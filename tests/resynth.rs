@@ -1,0 +1,173 @@
+//! Regression guard for leave-one-out resynthesis: three bundled captures (a Bandai walk, a Bandai turn and a CMU
+//! subject 07 walk), each planned with the rest of the library and compared with itself. The bounds come from
+//! docs/evaluation/resynth.md (`footfall resynth`, method best, control points every 0.5 s, CesiumMan): each is the
+//! capture's measured figure there with a margin, noted beside it, so a change that makes real walks worse fails
+//! here even where the built-in paths do not notice.
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use footfall::core::character::Character;
+use footfall::core::library::{BuildOptions, Library};
+use footfall::core::retarget::character_map;
+use footfall::resynth::{CaptureResult, ResynthOptions, run, summarise};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Upper bounds on one capture's scores.
+struct Bounds {
+    name: &'static str,
+    root_mean_m: f32,
+    root_max_m: f32,
+    footprint_m: f32,
+    footprint_yaw_deg: f32,
+    heading_deg: f32,
+    slide_ratio: f32,
+    accel_ratio: f32,
+    max_step_difference: f32,
+}
+
+const GUARDED: [Bounds; 3] = [
+    // Measured: root 0.031 / 0.300 m, footprints 0.053 m / 5.6°, heading 5.1°, slide 1.04, accel 0.95, Δ steps 0.
+    Bounds {
+        name: "dataset-2_walk_normal_002.bvh",
+        root_mean_m: 0.04,
+        root_max_m: 0.36,
+        footprint_m: 0.10,
+        footprint_yaw_deg: 8.0,
+        heading_deg: 7.0,
+        slide_ratio: 1.25,
+        accel_ratio: 1.15,
+        max_step_difference: 1.0,
+    },
+    // Measured: root 0.052 / 0.123 m, footprints 0.354 m / 9.6°, heading 8.4°, slide 1.07, accel 0.97, Δ steps 0.
+    Bounds {
+        name: "dataset-2_walk-turn-left_normal_010.bvh",
+        root_mean_m: 0.065,
+        root_max_m: 0.16,
+        footprint_m: 0.45,
+        footprint_yaw_deg: 13.0,
+        heading_deg: 10.5,
+        slide_ratio: 1.3,
+        accel_ratio: 1.15,
+        max_step_difference: 1.0,
+    },
+    // Measured: root 0.048 / 0.146 m, footprints 0.363 m / 3.2°, heading 8.7°, slide 0.98, accel 0.97, Δ steps +1.
+    Bounds {
+        name: "007_06.bvh",
+        root_mean_m: 0.06,
+        root_max_m: 0.19,
+        footprint_m: 0.50,
+        footprint_yaw_deg: 6.0,
+        heading_deg: 11.0,
+        slide_ratio: 1.25,
+        accel_ratio: 1.15,
+        max_step_difference: 2.0,
+    },
+];
+
+/// Computed once for both tests.
+fn results() -> &'static [CaptureResult] {
+    static RESULTS: OnceLock<Vec<CaptureResult>> = OnceLock::new();
+    RESULTS.get_or_init(compute)
+}
+
+fn compute() -> Vec<CaptureResult> {
+    let library = Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {})
+        .expect("bundled data builds")
+        .0;
+    let named = |name: &str| library.sources.iter().position(|s| s.path.file_name().is_some_and(|n| n == name));
+    // The guarded captures first, in order, then the rest of Bandai for the data set's means.
+    let mut only: Vec<usize> =
+        GUARDED.iter().map(|b| named(b.name).unwrap_or_else(|| panic!("{} is bundled", b.name))).collect();
+    let rest: Vec<usize> =
+        (0..library.sources.len()).filter(|&i| library.sources[i].dataset == "bandai" && !only.contains(&i)).collect();
+    only.extend(rest);
+    let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
+    let map = character_map(&character, None).expect("map");
+    run(&library, Some(&only), &ResynthOptions::default(), &character, &map).expect("resynthesizes")
+}
+
+/// Bandai's row of the table: all 24 of its walks and turns, each left out in turn.
+#[test]
+fn bandai_as_a_whole_stays_within_its_measured_row() {
+    let bandai: Vec<CaptureResult> = results().iter().filter(|r| r.dataset == "bandai").cloned().collect();
+    assert_eq!(bandai.len(), 24);
+    let (groups, _) = summarise(&bandai);
+    let s = &groups[0].scores;
+    // Measured: root 0.046 m, footprints 0.347 m / 13.4°, heading 10.0° (stride 5.5°), Δ steps 0.8, slide 1.03,
+    // accel 0.96.
+    let checks = [
+        ("root mean (m)", s.root_mean_error_m, 0.055),
+        ("footprint (m)", s.footprint_error_m, 0.42),
+        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 16.0),
+        ("heading (deg)", s.heading_error_deg, 11.5),
+        ("stride heading (deg)", s.stride_heading_error_deg, 6.5),
+        ("|steps Δ|", s.step_count_difference, 1.2),
+        ("foot slide ratio", s.foot_slide_ratio, 1.15),
+        ("accel p99 ratio", s.accel_p99_ratio, 1.1),
+    ];
+    let failures: Vec<String> = checks
+        .iter()
+        .filter(|(_, value, bound)| value.is_nan() || value > bound)
+        .map(|(what, value, bound)| format!("bandai: {what} {value:.3} above {bound}"))
+        .collect();
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn real_walks_left_out_of_the_library_are_resynthesized_within_the_measured_bounds() {
+    let results = results();
+    let mut failures = Vec::new();
+    for (r, b) in results.iter().zip(&GUARDED) {
+        let s = &r.scores;
+        let checks = [
+            ("root mean (m)", s.root_mean_error_m, b.root_mean_m),
+            ("root max (m)", s.root_max_error_m, b.root_max_m),
+            ("footprint (m)", s.footprint_error_m, b.footprint_m),
+            ("footprint yaw (deg)", s.footprint_yaw_error_deg, b.footprint_yaw_deg),
+            ("heading (deg)", s.heading_error_deg, b.heading_deg),
+            ("foot slide ratio", s.foot_slide_ratio, b.slide_ratio),
+            ("accel p99 ratio", s.accel_p99_ratio, b.accel_ratio),
+            ("|steps Δ|", s.step_count_difference.abs(), b.max_step_difference),
+        ];
+        for (what, value, bound) in checks {
+            // NaN fails too: every guarded score must be measured.
+            if value.is_nan() || value > bound {
+                failures.push(format!("{}: {what} {value:.3} above {bound}", b.name));
+            }
+        }
+        assert!(r.notes.is_empty(), "{}: {:?}", b.name, r.notes);
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn the_json_has_the_documented_fields_and_the_left_out_capture_is_not_planned_from() {
+    let results = results();
+    let (datasets, overall) = summarise(results);
+    let value = serde_json::json!({"overall": overall, "datasets": datasets, "captures": results});
+    for key in [
+        "root_mean_error_m",
+        "root_max_error_m",
+        "footprint_error_m",
+        "footprint_yaw_error_deg",
+        "step_count_difference",
+        "heading_error_deg",
+        "foot_slide_ratio",
+        "accel_p99_ratio",
+    ] {
+        assert!(value["overall"][key].is_number(), "overall {key}: {}", value["overall"]);
+        assert!(value["datasets"][0][key].is_number(), "datasets {key}");
+        assert!(value["captures"][0][key].is_number(), "captures {key}");
+    }
+    for r in results {
+        assert!(
+            r.detail.plan.steps.iter().all(|s| s.source_file != r.file),
+            "{} planned from itself",
+            r.file.display()
+        );
+    }
+}

@@ -1,0 +1,688 @@
+//! A corpus of rig conventions, made from the bundled CesiumMan and RiggedFigure in code (see `rig_corpus`): each
+//! variant walks the built-in `spiral` and is checked against what the test knows by construction (which joint is
+//! the ankle, where the sole is at rest), not against footfall's own bookkeeping:
+//!
+//! - the bone map picks the joints the variant named for the legs and hips;
+//! - no ankle goes more than 10 mm below its rest height above the floor, on any frame;
+//! - a planted ankle moves at most 1 mm per frame;
+//! - the hips follow the path as well as CesiumMan's do (within 5 cm of its mean error).
+//!
+//! `FOOTFALL_RIG_TABLE=1` prints the table of every variant. A few variants are drawn headless against goldens in
+//! `tests/snapshots/rig_*.png` (`UPDATE_SNAPSHOTS=1` rewrites them: look at them first).
+
+mod rig_corpus;
+
+use std::collections::HashMap;
+use std::f32::consts::{FRAC_PI_2, PI};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use footfall::core::character::Character;
+use footfall::core::fit::{Method, fit, prepare_library};
+use footfall::core::library::{BuildOptions, Library};
+use footfall::core::path::PathFile;
+use footfall::core::plan::Plan;
+use footfall::core::retarget::{Role, character_map};
+use footfall::core::stitch::{StitchOptions, Walk, stitch};
+use footfall::core::walk_metrics::{WalkMetrics, measure_walk};
+use glam::{Mat4, Quat, Vec3};
+use rig_corpus::{Glb, ROLES, names, role};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Bandai's steps (the bulk of the bundled library) planned on `spiral` with the default planner.
+fn planned() -> &'static (Library, Plan) {
+    static PLAN: OnceLock<(Library, Plan)> = OnceLock::new();
+    PLAN.get_or_init(|| {
+        let lib = Library::build(&[root().join("assets/mocap/bandai")], &BuildOptions::default(), &|_| {})
+            .expect("library")
+            .0;
+        let (lib, _) = prepare_library(lib, Method::Best);
+        let path = PathFile::builtin("spiral").expect("spiral");
+        let plan = fit(&lib, &path, Method::Best).expect("plan");
+        (lib, plan)
+    })
+}
+
+/// A base rig and its role nodes (glTF indices, in [`ROLES`] order).
+fn cesium() -> (Glb, [usize; 19]) {
+    let g = Glb::read_glb(&std::fs::read(root().join("assets/characters/CesiumMan.glb")).expect("CesiumMan"));
+    let n = [
+        "Skeleton_torso_joint_1",
+        "Skeleton_torso_joint_2",
+        "torso_joint_3",
+        "Skeleton_neck_joint_1",
+        "Skeleton_neck_joint_2",
+        "leg_joint_L_1",
+        "leg_joint_L_2",
+        "leg_joint_L_3",
+        "leg_joint_L_5",
+        "leg_joint_R_1",
+        "leg_joint_R_2",
+        "leg_joint_R_3",
+        "leg_joint_R_5",
+        "Skeleton_arm_joint_L__4_",
+        "Skeleton_arm_joint_L__3_",
+        "Skeleton_arm_joint_L__2_",
+        "Skeleton_arm_joint_R",
+        "Skeleton_arm_joint_R__2_",
+        "Skeleton_arm_joint_R__3_",
+    ]
+    .map(|name| g.node(name));
+    (g, n)
+}
+
+/// RiggedFigure: no names; its shipped bone map gives each role as a skin joint index.
+fn figure() -> (Glb, [usize; 19]) {
+    let g = Glb::read_gltf(&root().join("assets/characters/RiggedFigure/RiggedFigure.gltf"));
+    let map: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(root().join("assets/characters/RiggedFigure/RiggedFigure.bonemap.json")).expect("map"),
+    )
+    .expect("map JSON");
+    let joints = g.skin_joints(0);
+    let by_role = |r: &str| joints[map["indices"][r].as_u64().expect("role") as usize];
+    let n = [
+        "hips",
+        "spine",
+        "chest",
+        "neck",
+        "head",
+        "left_upper_leg",
+        "left_lower_leg",
+        "left_foot",
+        "left_toe",
+        "right_upper_leg",
+        "right_lower_leg",
+        "right_foot",
+        "right_toe",
+        "left_upper_arm",
+        "left_lower_arm",
+        "left_hand",
+        "right_upper_arm",
+        "right_lower_arm",
+        "right_hand",
+    ]
+    .map(by_role);
+    (g, n)
+}
+
+fn rename(g: &mut Glb, nodes: &[usize; 19], convention: &str) {
+    for (node, name) in nodes.iter().zip(names(convention)) {
+        g.rename(*node, &name);
+    }
+}
+
+fn armature(g: &Glb, nodes: &[usize; 19]) -> usize {
+    g.parents()[nodes[role("hips")]].expect("the hips have a parent")
+}
+
+/// The body's left at rest (world), from the thighs.
+fn left(g: &Glb, nodes: &[usize; 19]) -> Vec3 {
+    let w = g.world();
+    let d = w[nodes[role("l_up")]].w_axis - w[nodes[role("r_up")]].w_axis;
+    Vec3::new(d.x, 0.0, d.z).normalize()
+}
+
+/// Arms out at `below` radians under the horizontal (0: T-pose), baked as the rest.
+fn arms_out(g: &mut Glb, nodes: &[usize; 19], below: f32) {
+    let l = left(g, nodes);
+    g.bake_pose(|g| {
+        for (side, sign) in [("l", 1.0), ("r", -1.0)] {
+            let dir = l * sign * below.cos() - Vec3::Y * below.sin();
+            let [ua, fa, hand] = ["uarm", "farm", "hand"].map(|p| nodes[role(&format!("{side}_{p}"))]);
+            g.aim(ua, fa, dir);
+            g.aim(fa, hand, dir);
+        }
+    });
+}
+
+/// One variant: a name and how it is made.
+struct Variant {
+    name: &'static str,
+    make: fn() -> (Glb, [usize; 19]),
+}
+
+fn variants() -> Vec<Variant> {
+    let v = |name, make| Variant { name, make };
+    vec![
+        v("cesium-man", cesium),
+        v("mixamo", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo");
+            // Mixamo's end bones.
+            for (at, name, dy) in [
+                ("l_toe", "mixamorig:LeftToe_End", 0.0),
+                ("r_toe", "mixamorig:RightToe_End", 0.0),
+                ("head", "mixamorig:HeadTop_End", 0.15),
+            ] {
+                let node = n[role(at)];
+                g.add_node(name, Some(node), Mat4::from_translation(Vec3::new(0.0, dy, 0.05)));
+            }
+            (g, n)
+        }),
+        v("mixamo-no-prefix", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo-bare");
+            (g, n)
+        }),
+        v("mixamo-cm-armature", || {
+            // What Blender writes for a Mixamo FBX: the armature ×0.01 and turned, joints in centimetres.
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo");
+            let a = armature(&g, &n);
+            g.scale_armature(a, 0.01, Quat::from_rotation_x(-FRAC_PI_2));
+            (g, n)
+        }),
+        v("unreal", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "unreal");
+            let a = armature(&g, &n);
+            g.rename(a, "root");
+            // Unreal's IK helpers and twist bones, which must not be taken for the feet or thighs.
+            let w = g.world();
+            for side in ["l", "r"] {
+                let foot = n[role(&format!("{side}_foot"))];
+                let at = w[a].inverse() * w[foot];
+                g.add_node(&format!("ik_foot_{side}"), Some(a), at);
+                g.add_node(&format!("thigh_twist_01_{side}"), Some(n[role(&format!("{side}_up"))]), Mat4::IDENTITY);
+            }
+            (g, n)
+        }),
+        v("rigify", || {
+            // Rigify's deform chain has a second segment in each thigh and shin (DEF-thigh.L.001, DEF-shin.L.001).
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "rigify");
+            for (side, suffix) in [("l", "L"), ("r", "R")] {
+                for (from, to, name) in [("up", "low", "thigh"), ("low", "foot", "shin")] {
+                    let (a, b) = (n[role(&format!("{side}_{from}"))], n[role(&format!("{side}_{to}"))]);
+                    let half = g.local(b).w_axis.truncate() * 0.5;
+                    let mid =
+                        g.insert_parent(b, &format!("DEF-{name}.{suffix}.001"), Mat4::from_translation(half), true);
+                    assert_eq!(g.parents()[mid], Some(a));
+                }
+            }
+            (g, n)
+        }),
+        v("vrm", || {
+            let (mut g, n) = figure();
+            rename(&mut g, &n, "vrm");
+            (g, n)
+        }),
+        v("unreal-figure", || {
+            let (mut g, n) = figure();
+            rename(&mut g, &n, "unreal");
+            (g, n)
+        }),
+        v("armature-x100-turned", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo-bare");
+            let a = armature(&g, &n);
+            g.scale_armature(a, 100.0, Quat::from_rotation_x(-FRAC_PI_2));
+            (g, n)
+        }),
+        v("four-skins-footl-x100", || {
+            // The issue's rig: armature ×100 and turned −90° about X, four skins, FootL/FootR names.
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "footl");
+            let a = armature(&g, &n);
+            g.scale_armature(a, 100.0, Quat::from_rotation_x(-FRAC_PI_2));
+            g.split_skins(&["Body", "Head", "Hands", "Shoes"]);
+            (g, n)
+        }),
+        v("shoe-meshes-named-footl", || {
+            // Four skinned parts whose mesh nodes are called FootL and FootR (shoes), beside joints named
+            // LeftFoot: a node that is no joint must never be taken for one.
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo-bare");
+            let a = armature(&g, &n);
+            g.scale_armature(a, 100.0, Quat::from_rotation_x(-FRAC_PI_2));
+            g.split_skins(&["Body", "Hair", "FootL", "FootR"]);
+            (g, n)
+        }),
+        v("facing-minus-z", || {
+            let (mut g, n) = cesium();
+            let top = g.json["scenes"][0]["nodes"][0].as_u64().expect("root") as usize;
+            g.insert_parent(top, "turn", Mat4::from_rotation_y(PI), false);
+            (g, n)
+        }),
+        v("facing-plus-x", || {
+            let (mut g, n) = figure();
+            rename(&mut g, &n, "mixamo");
+            let top = g.json["scenes"][0]["nodes"][0].as_u64().expect("root") as usize;
+            g.insert_parent(top, "turn", Mat4::from_rotation_y(FRAC_PI_2), false);
+            (g, n)
+        }),
+        v("t-pose", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo");
+            arms_out(&mut g, &n, 0.0);
+            (g, n)
+        }),
+        v("a-pose", || {
+            let (mut g, n) = figure();
+            rename(&mut g, &n, "unreal");
+            arms_out(&mut g, &n, 0.25 * PI);
+            (g, n)
+        }),
+        v("extra-rotated-parent", || {
+            // A parent turned a quarter about X whose child turns back (as Z-up exports stack them), and a root
+            // node offset and yawed.
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "rigify");
+            let a = armature(&g, &n);
+            g.insert_parent(a, "Correction", Mat4::from_rotation_x(FRAC_PI_2), true);
+            let top = g.json["scenes"][0]["nodes"][0].as_u64().expect("root") as usize;
+            g.insert_parent(
+                top,
+                "Scene",
+                Mat4::from_rotation_translation(Quat::from_rotation_y(0.6), Vec3::new(2.0, 0.0, -1.0)),
+                false,
+            );
+            (g, n)
+        }),
+        v("ankles-high", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "mixamo");
+            g.keep_mesh(|g| ["l_foot", "r_foot"].iter().for_each(|f| g.raise(n[role(f)], 0.05)));
+            (g, n)
+        }),
+        v("ankles-low", || {
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "unreal");
+            g.keep_mesh(|g| ["l_foot", "r_foot"].iter().for_each(|f| g.raise(n[role(f)], -0.04)));
+            (g, n)
+        }),
+        v("ankles-uneven", || {
+            let (mut g, n) = figure();
+            rename(&mut g, &n, "mixamo");
+            g.keep_mesh(|g| {
+                g.raise(n[role("l_foot")], 0.03);
+                g.raise(n[role("r_foot")], -0.02);
+            });
+            (g, n)
+        }),
+    ]
+}
+
+/// What the test measures on a variant's walk.
+#[derive(Clone, Debug)]
+struct Measured {
+    name: &'static str,
+    /// Lowest ankle height minus its rest height above the sole, over frames and both sides, mm.
+    lowest_ankle_mm: f32,
+    /// Same for the toes, mm.
+    lowest_toe_mm: f32,
+    /// Largest and mean ankle motion from one planted frame to the next, mm.
+    planted_max_mm: f32,
+    planted_mean_mm: f32,
+    /// Fraction of frames each foot is planted.
+    planted_fraction: [f32; 2],
+    /// Mean ground distance of the hips to the path at the same time, m.
+    path_error_m: f32,
+    metrics: WalkMetrics,
+    /// Role problems: a leg role the map gave to another joint than the variant's.
+    wrong_roles: Vec<String>,
+}
+
+/// A variant written to a temporary GLB and loaded as a user's file would be.
+fn load(name: &str, g: &Glb) -> (tempfile::TempDir, Character) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join(format!("{name}.glb"));
+    g.write(&file);
+    // One load at a time: the loader swaps the process's panic hook while the glTF reader runs, and two loads
+    // interleaving can leave the silent one installed, hiding this test's own failure messages.
+    static ONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let guard = ONE.lock().unwrap_or_else(|p| p.into_inner());
+    let c = Character::load(&file).unwrap_or_else(|e| panic!("{name}: {e}"));
+    drop(guard);
+    (dir, c)
+}
+
+fn walk_variant(v: &Variant) -> Walked {
+    let (g, nodes) = (v.make)();
+    let (dir, c) = load(v.name, &g);
+    let (lib, plan) = planned();
+    let map = character_map(&c, None).unwrap_or_else(|e| panic!("{}: {e}", v.name));
+    // Every skinned part is loaded, however many skins carry them.
+    let parts = (0..g.node_count()).filter(|&i| g.json["nodes"][i].get("skin").is_some()).count();
+    assert_eq!(c.meshes.len(), parts, "{}: meshes loaded", v.name);
+    let walk = stitch(lib, plan, &c, &map, &StitchOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", v.name));
+    let path = PathFile::builtin("spiral").expect("spiral");
+    let metrics = measure_walk(&walk, &c, &path);
+    // footfall's nodes are reordered parents first; the variant's indices are the file's.
+    let ours = |gltf: usize| c.gltf_order.iter().position(|&i| i == gltf).expect("node kept");
+    let mut wrong_roles = Vec::new();
+    for (r, key) in [
+        (Role::Hips, "hips"),
+        (Role::LeftUpperLeg, "l_up"),
+        (Role::LeftLowerLeg, "l_low"),
+        (Role::LeftFoot, "l_foot"),
+        (Role::RightUpperLeg, "r_up"),
+        (Role::RightLowerLeg, "r_low"),
+        (Role::RightFoot, "r_foot"),
+        (Role::LeftToe, "l_toe"),
+        (Role::RightToe, "r_toe"),
+    ] {
+        let want = ours(nodes[role(key)]);
+        if map.get(r) != Some(want) {
+            wrong_roles.push(format!(
+                "{r:?}: {:?} instead of {}",
+                map.get(r).map(|j| &c.nodes[j].name),
+                c.nodes[want].name
+            ));
+        }
+    }
+    // Rest heights from the variant's own description: joints and skinned mesh by this test's arithmetic.
+    let rest = g.world();
+    let floor = g.rest_floor();
+    let height = |key: &str| rest[nodes[role(key)]].w_axis.y - floor;
+    let track = |key: &str| footfall::core::stitch::node_track(&walk, &c, ours(nodes[role(key)]));
+    let lowest = |keys: [&str; 2]| {
+        keys.iter()
+            .map(|k| {
+                let h = height(k);
+                track(k).iter().map(|p| p.y - h).fold(f32::INFINITY, f32::min)
+            })
+            .fold(f32::INFINITY, f32::min)
+            * 1e3
+    };
+    let (mut most, mut sum, mut n) = (0.0f32, 0.0f32, 0usize);
+    let mut planted_fraction = [0.0; 2];
+    for (s, key) in ["l_foot", "r_foot"].into_iter().enumerate() {
+        let ankle = track(key);
+        for span in &walk.planted[s] {
+            planted_fraction[s] += span.len() as f32 / walk.poses.len() as f32;
+            for k in span.start + 1..span.end {
+                let d = ankle[k].distance(ankle[k - 1]) * 1e3;
+                most = most.max(d);
+                sum += d;
+                n += 1;
+            }
+        }
+    }
+    let hips = track("hips");
+    let path_error_m = hips
+        .iter()
+        .enumerate()
+        .map(|(k, h)| glam::Vec2::new(h.x, h.z).distance(path.at(walk.start_s + k as f32 / walk.fps).position))
+        .sum::<f32>()
+        / hips.len() as f32;
+    let m = Measured {
+        name: v.name,
+        lowest_ankle_mm: lowest(["l_foot", "r_foot"]),
+        lowest_toe_mm: lowest(["l_toe", "r_toe"]),
+        planted_max_mm: most,
+        planted_mean_mm: if n > 0 { sum / n as f32 } else { f32::NAN },
+        planted_fraction,
+        path_error_m,
+        metrics,
+        wrong_roles,
+    };
+    (m, c, walk, dir)
+}
+
+/// A variant's measures, character and walk, and the folder its file stays in (the GLB export reads it again).
+type Walked = (Measured, Character, Walk, tempfile::TempDir);
+
+fn results() -> &'static HashMap<&'static str, Walked> {
+    static RESULTS: OnceLock<HashMap<&'static str, Walked>> = OnceLock::new();
+    RESULTS.get_or_init(|| {
+        let all: Vec<Walked> = std::thread::scope(|s| {
+            let handles: Vec<_> = variants().into_iter().map(|v| s.spawn(move || walk_variant(&v))).collect();
+            handles.into_iter().map(|h| h.join().expect("variant walks")).collect()
+        });
+        if std::env::var_os("FOOTFALL_RIG_TABLE").is_some() {
+            println!(
+                "| variant | lowest ankle vs rest (mm) | lowest toe vs rest (mm) | planted ankle max / mean (mm/frame) \
+                 | planted L / R | path error (m) | feet_below_floor_mm | foot_skate_mm_per_frame |"
+            );
+            println!("|---|---|---|---|---|---|---|---|");
+            // -0.0 prints as 0.0: the sign of a rounding error says nothing.
+            let z = |v: f32| if v.abs() < 0.05 { 0.0 } else { v };
+            for (m, ..) in &all {
+                println!(
+                    "| {} | {:.1} | {:.1} | {:.3} / {:.3} | {:.0}% / {:.0}% | {:.3} | {:.1} | {:.3} |",
+                    m.name,
+                    z(m.lowest_ankle_mm),
+                    z(m.lowest_toe_mm),
+                    m.planted_max_mm,
+                    m.planted_mean_mm,
+                    100.0 * m.planted_fraction[0],
+                    100.0 * m.planted_fraction[1],
+                    m.path_error_m,
+                    z(m.metrics.feet_below_floor_mm),
+                    m.metrics.foot_skate_mm_per_frame
+                );
+            }
+        }
+        all.into_iter().map(|r| (r.0.name, r)).collect()
+    })
+}
+
+#[test]
+fn every_rig_convention_maps_its_legs_and_walks_the_spiral() {
+    let all = results();
+    let cesium = all["cesium-man"].0.path_error_m;
+    let mut failures = Vec::new();
+    for v in variants() {
+        let m = &all[v.name].0;
+        let mut fail = |what: String| failures.push(format!("{}: {what}", m.name));
+        if !m.wrong_roles.is_empty() {
+            fail(format!("bone map: {}", m.wrong_roles.join("; ")));
+        }
+        if m.lowest_ankle_mm < -10.0 {
+            fail(format!("an ankle goes {:.1} mm below its rest height", -m.lowest_ankle_mm));
+        }
+        if m.planted_max_mm.is_nan() || m.planted_max_mm > 1.0 {
+            fail(format!("a planted ankle moves {:.2} mm in a frame", m.planted_max_mm));
+        }
+        if m.planted_fraction.iter().any(|&f| f < 0.2) {
+            fail(format!("feet planted {:?} of the time", m.planted_fraction));
+        }
+        if (m.path_error_m - cesium).abs() > 0.05 {
+            fail(format!("path error {:.3} m against CesiumMan's {cesium:.3} m", m.path_error_m));
+        }
+        if m.metrics.feet_below_floor_mm.is_nan() || m.metrics.feet_below_floor_mm >= 10.0 {
+            fail(format!("feet_below_floor_mm {}", m.metrics.feet_below_floor_mm));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn the_corpus_is_what_it_says() {
+    let make = |name: &str| (variants().into_iter().find(|v| v.name == name).expect("variant").make)();
+    // Rests: arms horizontal for the T-pose, 45° down for the A-pose.
+    for (name, below_deg) in [("t-pose", 0.0f32), ("a-pose", 45.0)] {
+        let (g, n) = make(name);
+        let w = g.world();
+        for side in ["l", "r"] {
+            let d =
+                (w[n[role(&format!("{side}_farm"))]].w_axis - w[n[role(&format!("{side}_uarm"))]].w_axis).truncate();
+            let angle = (-d.y / d.length()).asin().to_degrees();
+            assert!((angle - below_deg).abs() < 3.0, "{name} {side}: upper arm {angle:.1}° below horizontal");
+        }
+    }
+    // Units: the joints below a ×100 armature count in hundredths, the mesh does not.
+    let (g, n) = make("armature-x100-turned");
+    let a = armature(&g, &n);
+    let (scale, _, _) = g.local(a).to_scale_rotation_translation();
+    assert!((scale.x - 100.0).abs() < 1e-3, "{scale}");
+    let (c, base) = (load("x100", &g).1, load("base", &cesium().0).1);
+    assert!((c.rest_floor_m() - base.rest_floor_m()).abs() < 1e-4, "same figure, same floor");
+    // Facing: CesiumMan faces +Z (yaw −90°); turned half round it faces −Z.
+    let c = load("minus-z", &make("facing-minus-z").0).1;
+    let yaw = c.rest_facing_yaw().rem_euclid(2.0 * PI);
+    assert!((yaw - FRAC_PI_2).abs() < 0.1, "{yaw}");
+    // Ankles: raised 5 cm, lowered 4 cm, and 5 cm apart.
+    let ankle = |name: &str, key: &str| {
+        let (g, n) = make(name);
+        g.world()[n[role(key)]].w_axis.y - g.rest_floor()
+    };
+    let base = ankle("cesium-man", "l_foot");
+    assert!((ankle("ankles-high", "l_foot") - base - 0.05).abs() < 1e-3);
+    assert!((ankle("ankles-low", "r_foot") - base + 0.04).abs() < 1e-3);
+    assert!((ankle("ankles-uneven", "l_foot") - ankle("ankles-uneven", "r_foot") - 0.05).abs() < 0.01);
+    // Skins: four, each with its own joint order.
+    let (g, _) = make("four-skins-footl-x100");
+    assert_eq!(g.json["skins"].as_array().map(Vec::len), Some(4));
+    assert_ne!(g.skin_joints(0), g.skin_joints(1));
+}
+
+#[test]
+fn a_rig_that_cannot_be_mapped_is_refused_naming_the_missing_roles() {
+    let (mut g, n) = cesium();
+    // Legs named so nothing says which is which or what they are.
+    for (k, key) in ["l_low", "l_foot", "l_toe", "r_low", "r_foot", "r_toe"].into_iter().enumerate() {
+        g.rename(n[role(key)], &format!("bone{k}"));
+    }
+    let (_dir, c) = load("unmappable", &g);
+    let (lib, plan) = planned();
+    let err = character_map(&c, None)
+        .and_then(|map| stitch(lib, plan, &c, &map, &StitchOptions::default()).map(|_| ()))
+        .expect_err("no legs to drive");
+    let text = err.to_string();
+    for role in ["LeftLowerLeg", "LeftFoot", "RightLowerLeg", "RightFoot"] {
+        assert!(text.contains(role), "{text}");
+    }
+    assert!(text.contains("unmappable.glb") && text.contains("--bone-map"), "{text}");
+    assert!(!text.contains(".bvh"), "the character's fault is named on the character, not a capture: {text}");
+    assert_eq!(ROLES.len(), 19);
+}
+
+#[test]
+fn a_rig_whose_legs_move_no_mesh_is_refused_with_its_reason() {
+    // The shoes' mesh nodes are called FootL and FootR; a bone map that points the feet at them drives nothing.
+    let v = variants().into_iter().find(|v| v.name == "shoe-meshes-named-footl").expect("variant");
+    let (g, _) = (v.make)();
+    let (dir, c) = load("shoes", &g);
+    let map_file = dir.path().join("feet.json");
+    std::fs::write(&map_file, r#"{"names": {"left_foot": "FootL", "right_foot": "FootR"}}"#).expect("write");
+    let map = character_map(&c, Some(&map_file)).expect("the names exist");
+    let (lib, plan) = planned();
+    let err = stitch(lib, plan, &c, &map, &StitchOptions::default()).expect_err("feet that move nothing").to_string();
+    assert!(err.contains("cannot be driven") && err.contains("'FootL'") && err.contains("shoes.glb"), "{err}");
+}
+
+#[test]
+fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader() {
+    // What Blender showed for the ×100 four-skin rig (feet 0.5 m under the floor) is checked on the exported GLB
+    // with pygltflib and the forward kinematics of tests/tools/glb_fk.py, which share no code with footfall.
+    if std::env::var_os("FOOTFALL_SKIP_PYTHON_TESTS").is_some_and(|v| v == "1") {
+        eprintln!("FOOTFALL_SKIP_PYTHON_TESTS=1: pygltflib check skipped on request");
+        return;
+    }
+    let python =
+        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
+    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with pygltflib)", python.display());
+    let dir = tempfile::tempdir().expect("temp dir");
+    let names = ["four-skins-footl-x100", "mixamo-cm-armature", "extra-rotated-parent", "rigify"];
+    let mut requests = Vec::new();
+    let mut expected = Vec::new();
+    for name in names {
+        let (m, c, walk, _) = &results()[name];
+        let file = dir.path().join(format!("{name}.glb"));
+        footfall::core::export::write_glb(c, walk, &file).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let frames: Vec<usize> = (0..walk.poses.len()).step_by(37).collect();
+        let times: Vec<f64> = frames.iter().map(|&k| k as f64 / walk.fps as f64).collect();
+        requests.push(serde_json::json!({"file": file, "times": times}));
+        let ankles = [walk.legs[0][2], walk.legs[1][2]];
+        let positions: Vec<[Vec3; 2]> = frames
+            .iter()
+            .map(|&k| {
+                let world = c.world_from_nodes(&walk.poses[k], walk.world_from_model);
+                ankles.map(|a| world[a].w_axis.truncate())
+            })
+            .collect();
+        expected.push((m.name, ankles.map(|a| c.gltf_order[a]), positions, walk.ankle_height_m));
+    }
+    let request_file = dir.path().join("requests.json");
+    std::fs::write(&request_file, serde_json::to_vec(&requests).expect("json")).expect("write");
+    let out = std::process::Command::new(&python)
+        .arg(root().join("tests/tools/glb_fk.py"))
+        .arg(&request_file)
+        .output()
+        .expect("python runs");
+    assert!(out.status.success(), "glb_fk.py failed: {}", String::from_utf8_lossy(&out.stderr));
+    let answers: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).expect("glb_fk.py prints JSON");
+    for (answer, (name, nodes, positions, rest)) in answers.iter().zip(expected) {
+        let joints: Vec<usize> = serde_json::from_value(answer["joints"].clone()).expect("joints");
+        let theirs: Vec<Vec<[f64; 3]>> = serde_json::from_value(answer["positions"].clone()).expect("positions");
+        for (at_time, ours) in theirs.iter().zip(&positions) {
+            for s in 0..2 {
+                let k = joints.iter().position(|&j| j == nodes[s]).expect("the ankle is a skin joint");
+                let p = Vec3::new(at_time[k][0] as f32, at_time[k][1] as f32, at_time[k][2] as f32);
+                assert!(p.distance(ours[s]) < 1e-3, "{name}: ankle at {p} in pygltflib, {} in footfall", ours[s]);
+                assert!(p.y > rest[s] - 0.01, "{name}: ankle {:.3} m, rest height {:.3} m", p.y, rest[s]);
+            }
+        }
+    }
+}
+
+fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_footfall"))
+}
+
+#[test]
+fn walk_prints_the_bone_map_it_used() {
+    let (mut g, n) = cesium();
+    rename(&mut g, &n, "mixamo");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("mixamo.glb");
+    g.write(&file);
+    let out = std::process::Command::new(bin())
+        .args(["walk", "--library"])
+        .arg(root().join("assets/mocap/bandai"))
+        .args(["--path", "line", "--method", "greedy", "--print-bone-map", "--character"])
+        .arg(&file)
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    for line in ["left_foot", "mixamorig:LeftFoot", "hips", "mixamorig:Hips", "right_toe", "mixamorig:RightToeBase"] {
+        assert!(text.contains(line), "{line} missing from:\n{text}");
+    }
+    assert!(text.contains("unmapped") && text.contains("left_shoulder"), "{text}");
+}
+
+#[cfg(feature = "render")]
+mod snapshots {
+    #[path = "../common/snapshot.rs"]
+    mod snapshot;
+
+    use super::*;
+    use footfall::core::camera::OrbitCamera;
+    use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene};
+    use footfall::render::{GpuContext, Headless};
+    use snapshot::check_snapshot;
+
+    #[test]
+    fn rig_variants_mid_walk_against_goldens() {
+        if std::env::var_os("FOOTFALL_SKIP_GPU_TESTS").is_some_and(|v| v == "1") {
+            eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: GPU snapshot test skipped on request");
+            return;
+        }
+        let ctx = GpuContext::headless_on(Some(wgpu::Backends::VULKAN))
+            .unwrap_or_else(|e| panic!("GPU tests need an adapter: {e}"));
+        let mut gpu = Headless::with_context(ctx);
+        let path = PathFile::builtin("spiral").expect("spiral");
+        let (_, plan) = planned();
+        let mut failures = Vec::new();
+        for name in ["mixamo", "four-skins-footl-x100", "facing-plus-x", "t-pose"] {
+            let (_, c, walk, _) = &results()[name];
+            let t = 6.0;
+            let pose = walk.poses[walk.frame_at(t)].clone();
+            let hips = c.world_from_nodes(&pose, walk.world_from_model)[walk.legs[0][0]].w_axis;
+            let posed = PosedCharacter { character: c, pose, world_from_model: walk.world_from_model };
+            let moment = Moment { path: Some(&path), plan: Some(plan), character: Some(posed), time_s: t };
+            let camera = OrbitCamera::new(Vec3::new(hips.x, 0.7, hips.z), -0.7, 0.3, 3.4);
+            let frame = gpu.render(&build_scene(&moment, &Layers::default(), camera), 320, 180).expect("renders");
+            if let Err(e) = check_snapshot(&format!("rig_{}", name.replace('-', "_")), &frame, (320, 180)) {
+                failures.push(e);
+            }
+        }
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
+    }
+}
