@@ -164,6 +164,22 @@ fn assert_plausible(case: &Case) -> [f32; 3] {
             (case.walk.ankle_height_m[s] - lowest) * 1e3
         );
     }
+    // The feet's other joints stand on the floor too: mapped ones (toe bases) within 1 cm, unmapped ones (CC_Base's
+    // five toe tips beyond its toe base, which the foot carries rigidly) within 3 cm.
+    let floor = case.target.world_from_nodes(&case.target.rest_pose(), case.walk.world_from_model);
+    let mapped: Vec<usize> = Role::ALL.iter().filter_map(|&r| map.get(r)).collect();
+    let mut feet: Vec<usize> = case.walk.legs.iter().map(|l| l[2]).collect();
+    for (j, node) in case.target.nodes.iter().enumerate() {
+        if node.parent.is_some_and(|p| feet.contains(&p)) {
+            feet.push(j);
+        }
+    }
+    let below = truth
+        .iter()
+        .flat_map(|p| feet.iter().map(move |&j| (p[j].y, j)))
+        .filter(|&(y, j)| y < floor[j].w_axis.y.min(0.0) - if mapped.contains(&j) { 0.010 } else { 0.030 })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    assert!(below.is_none(), "{}: {:?} under the floor", case.label, below.map(|(y, j)| (&names[j], y)));
     [lowest_hips, body.0, leg.0]
 }
 

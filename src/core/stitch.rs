@@ -376,15 +376,25 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
 
 /// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
 /// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.
+/// The joints below the toe count too (CC_Base's toe tips hang beyond its toe base, and went 3.5 cm under the floor).
 fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
     let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
-    let floor = rest[toe].w_axis.y;
+    let mut tips = vec![toe];
+    for (j, node) in character.nodes.iter().enumerate() {
+        if node.parent.is_some_and(|p| tips.contains(&p)) {
+            tips.push(j);
+        }
+    }
     for k in 0..walk.poses.len() {
         let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
-        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
-        if tip.y >= floor - 1e-5 {
+        let deepest =
+            tips.iter().map(|&j| (world[j].w_axis.y - rest[j].w_axis.y, j)).min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((dip, toe)) = deepest else { continue };
+        if dip >= -1e-5 {
             continue;
         }
+        let floor = rest[toe].w_axis.y;
+        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
         let v = tip - ankle;
         let r = v.length();
         let h = (floor - ankle.y).clamp(-r, r);

@@ -102,16 +102,26 @@ pub fn standing_source(library: &Library, source: usize) -> Result<Character, Er
         .ok_or_else(|| Error::input("plan", format!("source {source} is past the library's sources")))?;
     let skeleton = &src.skeleton;
     let n = skeleton.joint_count();
-    let ankles = [Side::Left, Side::Right].map(|s| src.feet.foot(s).ankle);
-    // Both feet flat: the frame whose higher ankle is lowest (a step's first frame may have the heel of the foot
-    // about to swing already up, and foot locking would then plant that foot high for the whole walk).
+    let feet: Vec<usize> = [Side::Left, Side::Right]
+        .iter()
+        .flat_map(|&s| {
+            let foot = src.feet.foot(s);
+            [Some(foot.ankle), foot.toe].into_iter().flatten()
+        })
+        .collect();
+    // Both feet flat on the support foot's floor: the frame whose highest ankle or toe is lowest, among frames with
+    // none under that floor (a step's first frame may have the heel of the foot about to swing already up, and foot
+    // locking would then plant that foot high for the whole walk; subject 03 steps down from boxes, so its other foot
+    // may stand on lower ground).
     let standing = library
         .steps_of(source)
         .filter(|s| !s.mirrored)
         .flat_map(|s| (0..s.frame_count()).map(move |f| (s, f)))
-        .map(|(s, f)| {
+        .filter_map(|(s, f)| {
             let p = s.joint_positions(skeleton, &src.translating_joints, f);
-            (s, f, p[ankles[0]].y.max(p[ankles[1]].y))
+            let heights = feet.iter().map(|&j| p[j].y);
+            let lowest = heights.clone().fold(f32::INFINITY, f32::min);
+            (lowest > -0.01).then(|| (s, f, heights.fold(f32::NEG_INFINITY, f32::max)))
         })
         .min_by(|a, b| a.2.total_cmp(&b.2));
     let mut character = Character::from_skeleton(skeleton, &src.path.display().to_string());
