@@ -37,7 +37,7 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
     {
         let area = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
         area.fill(&WHITE).map_err(|e| plot_error(file, e))?;
-        let mut chart = ground_chart(&area, &caption, 18, bounds, ("x (m)", "−z (m)"), file)?;
+        let mut chart = ground_chart(&area, caption, 18, bounds, ("x (m)", "−z (m)"), file)?;
         chart
             .draw_series(LineSeries::new(curve, BLACK.stroke_width(2)))
             .map_err(|e| plot_error(file, e))?

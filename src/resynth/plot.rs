@@ -16,8 +16,6 @@ const CONTROL_RED: RGBColor = RGBColor(220, 30, 30);
 /// Height of the legend's band above the data, px.
 const LEGEND_PX: f32 = 190.0;
 
-/// A toe tick's length, m.
-
 /// Draws `case` into `file` with `caption` on top: the path in black with its control points in red, the capture's
 /// pelvis track and footprints in green, the plan's in blue (left feet filled, right open, a tick towards the toes).
 pub fn plot_case(case: &CaptureResult, caption: &str, file: &FsPath) -> Result<(), Error> {
@@ -45,7 +43,7 @@ pub fn plot_case(case: &CaptureResult, caption: &str, file: &FsPath) -> Result<(
     {
         let area = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
         area.fill(&WHITE).map_err(|e| plot_error(file, e))?;
-        let mut chart = ground_chart(&area, &caption, 15, bounds, ("x (m)", "−z (m)"), file)?;
+        let mut chart = ground_chart(&area, caption, 15, bounds, ("x (m)", "−z (m)"), file)?;
         chart
             .draw_series(LineSeries::new(curve, BLACK.stroke_width(1)))
             .map_err(|e| plot_error(file, e))?
