@@ -621,10 +621,8 @@ fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader(
     }
 }
 
-fn bin() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_footfall"))
-}
-
+// `walk` is built with the renderer (it can draw a GIF).
+#[cfg(feature = "render")]
 #[test]
 fn walk_prints_the_bone_map_it_used() {
     let (mut g, n) = cesium();
@@ -632,7 +630,7 @@ fn walk_prints_the_bone_map_it_used() {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("mixamo.glb");
     g.write(&file);
-    let out = std::process::Command::new(bin())
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(["walk", "--library"])
         .arg(root().join("assets/mocap/bandai"))
         .args(["--path", "line", "--method", "greedy", "--print-bone-map", "--character"])
