@@ -7,7 +7,7 @@
 //! - a planted ankle moves at most 1 mm per frame;
 //! - the hips follow the path as well as CesiumMan's do (within 5 cm of its mean error).
 //!
-//! `FOOTFALL_RIG_TABLE=1` prints the table of every variant. A few variants are drawn headless against goldens in
+//! `FOOTFALL_RIG_TABLE=1` prints the table of every variant. Every variant is drawn headless against a golden in
 //! `tests/snapshots/rig_*.png` (`UPDATE_SNAPSHOTS=1` rewrites them: look at them first).
 
 mod rig_corpus;
@@ -668,7 +668,10 @@ mod snapshots {
         let path = PathFile::builtin("spiral").expect("spiral");
         let (_, plan) = planned();
         let mut failures = Vec::new();
-        for name in ["mixamo", "four-skins-footl-x100", "facing-plus-x", "t-pose"] {
+        // Every variant: each must draw whole and in its place (the ×100 armature drew as a giant block once).
+        let mut names: Vec<&str> = results().keys().copied().collect();
+        names.sort_unstable();
+        for name in names {
             let (_, c, walk, _) = &results()[name];
             let t = 6.0;
             let pose = walk.poses[walk.frame_at(t)].clone();
