@@ -4,20 +4,14 @@
 
 use std::process::Command;
 
-#[test]
-fn the_window_opens_draws_takes_input_and_exits() {
-    if std::env::var_os("FOOTFALL_SKIP_GPU_TESTS").is_some_and(|v| v == "1") {
-        eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: viewer test skipped on request");
-        return;
-    }
+/// Runs `view --empty` on the Bandai library under Xvfb with `script`, then a screenshot and quit; it must exit 0.
+/// Returns its stderr and the screenshot.
+fn view_empty(script: &str) -> (String, image::RgbImage) {
     let xvfb = Command::new("xvfb-run").arg("--help").output();
     assert!(xvfb.is_ok(), "xvfb-run is missing: apt-get install xvfb xauth (./scripts/test.sh does)");
     let dir = tempfile::tempdir().expect("temp dir");
     let shot = dir.path().join("view.png");
-    let script = format!(
-        "add 0,0; add 1.2,0; add 2.4,0.6; frame; play; wait 20; screenshot {}; quit",
-        shot.to_str().expect("utf-8 temp path")
-    );
+    let script = format!("{script}; screenshot {}; quit", shot.to_str().expect("utf-8 temp path"));
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x720x24"])
         .arg(env!("CARGO_BIN_EXE_footfall"))
@@ -26,10 +20,19 @@ fn the_window_opens_draws_takes_input_and_exits() {
         .env("WGPU_BACKEND", "vulkan")
         .output()
         .expect("runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(0), "{stderr}");
+    (stderr, image::open(&shot).expect("screenshot written").to_rgb8())
+}
+
+#[test]
+fn the_window_opens_draws_takes_input_and_exits() {
+    if std::env::var_os("FOOTFALL_SKIP_GPU_TESTS").is_some_and(|v| v == "1") {
+        eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: viewer test skipped on request");
+        return;
+    }
+    let (stderr, img) = view_empty("add 0,0; add 1.2,0; add 2.4,0.6; frame; play; wait 20");
     assert!(stderr.contains("first frame after"), "{stderr}");
-    let img = image::open(&shot).expect("screenshot written").to_rgb8();
     assert_eq!(img.dimensions(), (1280, 720));
     // The three points became a path: red control-point dots (partly under the plan's blue root line and the
     // character, so only some of their ~190 pixels show) and blue footprints and root path are in the picture.
@@ -357,25 +360,10 @@ fn a_character_dropped_onto_the_window_walks_the_first_path_framed() {
         eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: viewer test skipped on request");
         return;
     }
-    let dir = tempfile::tempdir().expect("temp dir");
-    let shot = dir.path().join("view.png");
     // `drop` takes the path a dropped file event carries, through the same call as the window's event.
-    let script = format!(
-        "drop assets/characters/RiggedFigure/RiggedFigure.gltf; add 0,0; add 1.5,0.3; drop Cargo.toml; wait 5; \
-         screenshot {}; quit",
-        shot.to_str().expect("utf-8 temp path")
+    let (_, img) = view_empty(
+        "drop assets/characters/RiggedFigure/RiggedFigure.gltf; add 0,0; add 1.5,0.3; drop Cargo.toml; wait 5",
     );
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24"])
-        .arg(env!("CARGO_BIN_EXE_footfall"))
-        .args(["view", "--empty", "--library", "assets/mocap/bandai", "--script", &script])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("WGPU_BACKEND", "vulkan")
-        .output()
-        .expect("runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
-    let img = image::open(&shot).expect("screenshot written").to_rgb8();
     // Framed beside the panel: the footprints' and root path's blue is all in the scene, none under the panel.
     let blue = |x: u32, y: u32| {
         let p = img.get_pixel(x, y);

@@ -4,7 +4,7 @@ use std::path::Path as FsPath;
 
 use plotters::prelude::*;
 
-use super::{draw_footprints, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
+use super::{draw_footprints, draw_legend, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
 use crate::core::Error;
 use crate::core::path::Path;
 use crate::core::plan::Plan;
@@ -56,14 +56,7 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
             .label("fitted root path")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PLAN_BLUE.stroke_width(2)));
         draw_footprints(&mut chart, &footprints, PLAN_BLUE, 5, "", file)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| plot_error(file, e))?;
+        draw_legend(&mut chart, file)?;
         area.present().map_err(|e| plot_error(file, e))?;
     }
     write_png(file, &rgb, width, height)

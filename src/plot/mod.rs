@@ -110,6 +110,18 @@ pub(crate) fn draw_footprints(
     Ok(())
 }
 
+/// The legend in the upper left, on a light box, in the house style.
+pub(crate) fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, file: &Path) -> Result<(), Error> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(|e| plot_error(file, e))
+}
+
 pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Io { path: path.into(), message: format!("cannot draw the figure: {e}"), is_input: false }
 }

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use super::CaptureResult;
 use crate::core::Error;
-use crate::plot::{draw_footprints, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
+use crate::plot::{draw_footprints, draw_legend, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
 
 const PLAN_BLUE: RGBColor = RGBColor(30, 80, 210);
 const CAPTURE_GREEN: RGBColor = RGBColor(20, 150, 60);
@@ -73,14 +73,7 @@ pub fn plot_case(case: &CaptureResult, caption: &str, file: &FsPath) -> Result<(
         }
         draw_footprints(&mut chart, &captured, CAPTURE_GREEN, 7, "captured", file)?;
         draw_footprints(&mut chart, &planned, PLAN_BLUE, 4, "planned", file)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| plot_error(file, e))?;
+        draw_legend(&mut chart, file)?;
         area.present().map_err(|e| plot_error(file, e))?;
     }
     write_png(file, &rgb, width, height)
