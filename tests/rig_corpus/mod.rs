@@ -232,19 +232,22 @@ impl Glb {
         out
     }
 
-    /// Appends a float accessor (with bounds) and returns its index.
-    pub fn push_floats(&mut self, values: &[f32], kind: &str) -> usize {
-        let width = components(kind);
+    /// Appends `bytes` as a buffer view (4-byte aligned) and returns its index.
+    fn push_view(&mut self, bytes: Vec<u8>) -> usize {
         while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let offset = self.bin.len();
-        for v in values {
-            self.bin.extend_from_slice(&v.to_le_bytes());
-        }
+        self.bin.extend_from_slice(&bytes);
         let views = self.json["bufferViews"].as_array_mut().expect("views");
-        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": values.len() * 4}));
-        let view = views.len() - 1;
+        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len()}));
+        views.len() - 1
+    }
+
+    /// Appends a float accessor (with bounds) and returns its index.
+    pub fn push_floats(&mut self, values: &[f32], kind: &str) -> usize {
+        let width = components(kind);
+        let view = self.push_view(values.iter().flat_map(|v| v.to_le_bytes()).collect());
         let mut min = vec![f32::INFINITY; width];
         let mut max = vec![f32::NEG_INFINITY; width];
         for chunk in values.chunks_exact(width) {
@@ -266,16 +269,7 @@ impl Glb {
 
     /// Appends an unsigned-short accessor and returns its index.
     pub fn push_u16(&mut self, values: &[u16], kind: &str) -> usize {
-        while !self.bin.len().is_multiple_of(4) {
-            self.bin.push(0);
-        }
-        let offset = self.bin.len();
-        for v in values {
-            self.bin.extend_from_slice(&v.to_le_bytes());
-        }
-        let views = self.json["bufferViews"].as_array_mut().expect("views");
-        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": values.len() * 2}));
-        let view = views.len() - 1;
+        let view = self.push_view(values.iter().flat_map(|v| v.to_le_bytes()).collect());
         let count = values.len() / components(kind);
         let accessors = self.json["accessors"].as_array_mut().expect("accessors");
         accessors.push(json!({"bufferView": view, "componentType": 5123, "count": count, "type": kind}));
