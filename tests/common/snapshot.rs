@@ -87,6 +87,11 @@ pub fn check_snapshot(name: &str, frame: &Frame, max: (u32, u32)) -> Result<(), 
     assert!(frame.width <= max.0 && frame.height <= max.1, "{name}: snapshots are at most {}x{}", max.0, max.1);
     let dir = root().join("tests/snapshots");
     let golden = dir.join(format!("{name}.png"));
+    // For refactors: every frame's exact pixels, to compare byte for byte with another build's (scripts/outputs.sh).
+    if let Some(dump) = std::env::var_os("FOOTFALL_FRAME_DUMP") {
+        std::fs::create_dir_all(&dump).expect("creates the dump folder");
+        std::fs::write(Path::new(&dump).join(format!("{name}.rgba")), &frame.rgba8).expect("writes the frame");
+    }
     if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
         save(frame, &golden);
         return Ok(());
