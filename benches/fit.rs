@@ -3,12 +3,12 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::character_map;
-use footfall::core::stitch::{StitchOptions, stitch};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::character::Character;
+use footfall::walk::retarget::character_map;
+use footfall::walk::stitch::{StitchOptions, stitch};
 
 fn bench_greedy(c: &mut Criterion) {
     let mocap = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap");

@@ -5,13 +5,13 @@
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use footfall::core::bvh::Bvh;
-use footfall::core::clip::clip_from_bvh;
-use footfall::core::kinematics::forward_kinematics;
-use footfall::core::library::{BuildOptions, Library, collect_bvh_files};
-use footfall::core::steps::{StepParams, extract_steps};
-use footfall::core::take::{LoadOptions, Take};
-use footfall::core::units::UpAxis;
+use footfall::motion::bvh::Bvh;
+use footfall::motion::clip::clip_from_bvh;
+use footfall::motion::kinematics::forward_kinematics;
+use footfall::motion::library::{BuildOptions, Library, collect_bvh_files};
+use footfall::motion::steps::{StepParams, extract_steps};
+use footfall::motion::take::{LoadOptions, Take};
+use footfall::motion::units::UpAxis;
 
 fn mocap() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap")

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use footfall::core::character::Character;
+use footfall::walk::character::Character;
 
 fn main() -> anyhow::Result<()> {
     let path: PathBuf = std::env::args().nth(1).unwrap_or_else(|| "assets/characters/CesiumMan.glb".into()).into();

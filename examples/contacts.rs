@@ -4,9 +4,9 @@
 
 use std::path::PathBuf;
 
-use footfall::core::contact::speeds;
-use footfall::core::feet::Side;
-use footfall::core::take::{LoadOptions, Take};
+use footfall::motion::contact::speeds;
+use footfall::motion::feet::Side;
+use footfall::motion::take::{LoadOptions, Take};
 
 fn main() -> anyhow::Result<()> {
     let path: PathBuf = std::env::args().nth(1).unwrap_or_else(|| "assets/mocap/cmu-07/007_02.bvh".into()).into();

@@ -7,11 +7,11 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use footfall::core::bvh::Bvh;
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::metrics::measure;
-use footfall::core::path::Path;
+use footfall::motion::bvh::Bvh;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::metrics::measure;
+use footfall::planning::path::Path;
+use footfall::planning::{Method, fit};
 use glam::Vec2;
 
 /// Peak resident memory of this process so far, MiB (Linux's VmHWM).

@@ -6,14 +6,14 @@
 use std::path::Path;
 use std::time::Instant;
 
-use footfall::core::camera::OrbitCamera;
-use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::scene::FootprintMark;
-use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene, place_model};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit};
 use footfall::render::{GpuContext, Headless};
+use footfall::scene::FootprintMark;
+use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene, place_model};
+use footfall::scene::camera::OrbitCamera;
+use footfall::walk::character::Character;
 use glam::Vec2;
 
 fn main() -> anyhow::Result<()> {

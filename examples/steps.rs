@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use footfall::core::steps::{StepParams, extract_steps};
-use footfall::core::take::{LoadOptions, Take};
+use footfall::motion::steps::{StepParams, extract_steps};
+use footfall::motion::take::{LoadOptions, Take};
 
 fn main() -> anyhow::Result<()> {
     let path: PathBuf = std::env::args().nth(1).unwrap_or_else(|| "assets/mocap/cmu-07/007_02.bvh".into()).into();

@@ -6,13 +6,13 @@
 use std::path::Path;
 use std::time::Instant;
 
-use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::{BUILTIN_NAMES, PathFile};
-use footfall::core::retarget::character_map;
-use footfall::core::stitch::{StitchOptions, stitch};
-use footfall::core::walk_metrics::measure_walk;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::{BUILTIN_NAMES, PathFile};
+use footfall::planning::{Method, fit};
+use footfall::walk::character::Character;
+use footfall::walk::metrics::measure_walk;
+use footfall::walk::retarget::character_map;
+use footfall::walk::stitch::{StitchOptions, stitch};
 
 fn main() -> anyhow::Result<()> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -14,11 +14,12 @@ use std::sync::OnceLock;
 
 use rayon::prelude::*;
 
-use crate::core::Error;
-use crate::core::character::{Character, CharacterError};
-use crate::core::library::{self, BuildOptions, FileResult, Library};
-use crate::core::steps::extract_steps;
-use crate::core::take::{LoadOptions, Take};
+use crate::Error;
+use crate::motion::Error as MotionError;
+use crate::motion::library::{self, BuildOptions, FileResult, Library};
+use crate::motion::steps::extract_steps;
+use crate::motion::take::{LoadOptions, Take};
+use crate::walk::character::{Character, CharacterError};
 
 /// The environment variable naming an assets folder, used when `--assets` is not given.
 pub const ENV_VAR: &str = "FOOTFALL_ASSETS";
@@ -192,7 +193,7 @@ fn built_in_bytes(path: &Path) -> Option<&'static [u8]> {
 }
 
 /// Like [`library::collect_bvh_files`], and built-in paths list the built-in captures under them.
-pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, MotionError> {
     let mut out = Vec::new();
     for path in paths {
         match built_in_captures(path) {
@@ -202,7 +203,7 @@ pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
                     .into_iter()
                     .map(|(_, folder)| folder.display().to_string())
                     .collect();
-                return Err(Error::input(
+                return Err(MotionError::input(
                     path,
                     format!("no such built-in capture; the built-in data sets are {}", sets.join(", ")),
                 ));
@@ -215,7 +216,7 @@ pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
 }
 
 /// Like [`Take::load`], and a built-in path reads the built-in capture.
-pub fn load_take(path: &Path, options: &LoadOptions) -> Result<Take, Error> {
+pub fn load_take(path: &Path, options: &LoadOptions) -> Result<Take, MotionError> {
     match built_in_bytes(path) {
         Some(bytes) => Take::from_bytes(bytes, path, options),
         None => Take::load(path, options),
@@ -227,7 +228,7 @@ pub fn build_library(
     paths: &[PathBuf],
     options: &BuildOptions,
     progress: &(dyn Fn(&Path) + Sync),
-) -> Result<(Library, Vec<String>), Error> {
+) -> Result<(Library, Vec<String>), MotionError> {
     if !paths.iter().any(|p| is_built_in(p)) {
         return Library::build(paths, options, progress);
     }
@@ -248,7 +249,7 @@ pub fn build_library(
 }
 
 /// Like [`library::list_datasets`]; `<built-in>/mocap` lists the built-in data sets.
-pub fn list_datasets(root: &Path) -> Result<Vec<(String, PathBuf)>, Error> {
+pub fn list_datasets(root: &Path) -> Result<Vec<(String, PathBuf)>, MotionError> {
     if !is_built_in(root) {
         return library::list_datasets(root);
     }

@@ -9,15 +9,15 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
-use footfall::core::Error;
-use footfall::core::contact::ContactParams;
-use footfall::core::feet::FeetOverride;
-use footfall::core::fit::{Method, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::report::ExtractReport;
-use footfall::core::take::LoadOptions;
-use footfall::core::units::{Units, UpAxis};
+use footfall::Error;
+use footfall::motion::contact::ContactParams;
+use footfall::motion::feet::FeetOverride;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::report::ExtractReport;
+use footfall::motion::take::LoadOptions;
+use footfall::motion::units::{Units, UpAxis};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, prepare_library};
 
 #[derive(Parser)]
 #[command(
@@ -159,7 +159,7 @@ enum Command {
         method: Method,
         /// Control points on the capture's pelvis track: every so many seconds, or `footfalls`.
         #[arg(long, default_value = "0.5")]
-        control: footfall::resynth::ControlSpacing,
+        control: footfall::studies::resynth::ControlSpacing,
         /// The character the walks are stitched onto; default: the bundled CesiumMan.
         #[arg(long)]
         character: Option<PathBuf>,
@@ -270,13 +270,13 @@ fn build_library(paths: &[PathBuf], read: &ReadArgs) -> Result<(Library, Vec<Str
         bar.inc(1);
     });
     bar.finish_and_clear();
-    result
+    Ok(result?)
 }
 
 /// A saved library if `inputs` is one library file, else a library built from the captures.
 fn library_from_inputs(inputs: &[PathBuf], read: &ReadArgs) -> Result<Library, Error> {
     match inputs {
-        [one] if Library::is_library_file(one) => Library::load(one),
+        [one] if Library::is_library_file(one) => Ok(Library::load(one)?),
         _ => Ok(build_library(inputs, read)?.0),
     }
 }
@@ -318,7 +318,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let path = PathFile::resolve(&path)?;
             let (library, notes) = prepare_library(library_from_inputs(&library, &read)?, method);
             notes.iter().for_each(|n| eprintln!("note: {n}"));
-            let (plan, metrics) = footfall::experiment::fit_and_measure(&library, &path, method)?;
+            let (plan, metrics) = footfall::studies::experiment::fit_and_measure(&library, &path, method)?;
             if let Some(out) = &out {
                 plan.save(out)?;
             }
@@ -392,7 +392,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 None => assets.character()?,
             };
             let loaded = footfall::assets::load_character(&character_file).map_err(Error::from)?;
-            let map = footfall::core::retarget::character_map(&loaded, bone_map.as_deref())?;
+            let map = footfall::walk::retarget::character_map(&loaded, bone_map.as_deref())?;
             let shown = if empty { &[][..] } else { path.points() };
             let points = shown.iter().map(|p| p.position).collect();
             let times_s = shown.iter().map(|p| p.time_s - path.start_s()).collect();
@@ -415,18 +415,19 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 None => default_mocap()?,
             };
             let libraries = dataset_libraries(&mocap, &read)?;
-            let paths: Vec<footfall::core::path::Path> =
-                footfall::core::path::BUILTIN_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
+            let paths: Vec<footfall::planning::path::Path> =
+                footfall::planning::path::BUILTIN_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
             let character = match character {
                 Some(file) => file,
                 None => footfall::assets::current().character()?,
             };
             let character = footfall::assets::load_character(&character)?;
-            let map = footfall::core::retarget::character_map(&character, None)?;
+            let map = footfall::walk::retarget::character_map(&character, None)?;
             std::fs::create_dir_all(&out_dir).map_err(|e| Error::write(&out_dir, &e))?;
-            let rows = footfall::evaluation::run(&libraries, &paths, &methods, &character, &map, Some(&out_dir))?;
-            let table = footfall::evaluation::table(&rows);
-            footfall::core::library::write_atomically(&out_dir.join("table.md"), table.as_bytes())?;
+            let rows =
+                footfall::studies::evaluation::run(&libraries, &paths, &methods, &character, &map, Some(&out_dir))?;
+            let table = footfall::studies::evaluation::table(&rows);
+            footfall::files::write_atomically(&out_dir.join("table.md"), table.as_bytes())?;
             print!("{table}");
             println!("{} rows written to {}", rows.len(), out_dir.join("table.md").display());
         }
@@ -447,13 +448,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 Some(m) => m,
                 None => default_mocap()?,
             };
-            let options = footfall::resynth::ResynthOptions {
+            let options = footfall::studies::resynth::ResynthOptions {
                 method,
                 spacing: control,
                 load: read.build_options().load,
                 trim_to_steps,
                 smooth_s,
-                beam: (adapt_scale != 1.0).then(|| footfall::resynth::scaled_limits(adapt_scale)),
+                beam: (adapt_scale != 1.0).then(|| footfall::studies::resynth::scaled_limits(adapt_scale)),
                 ..Default::default()
             };
             run_resynth(&mocap, &out_dir, options, character, &plot, json, &read)?;
@@ -464,12 +465,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 None => default_mocap()?,
             };
             let libraries = dataset_libraries(&mocap, &read)?;
-            let paths: Vec<footfall::core::path::Path> =
+            let paths: Vec<footfall::planning::path::Path> =
                 ["line", "spiral", "long"].iter().filter_map(|n| PathFile::builtin(n)).collect();
             std::fs::create_dir_all(&out_dir).map_err(|e| Error::write(&out_dir, &e))?;
-            let rows = footfall::experiment::run(&libraries, &paths, method, Some(&out_dir))?;
-            let table = footfall::experiment::table(&rows);
-            footfall::core::library::write_atomically(&out_dir.join("table.md"), table.as_bytes())?;
+            let rows = footfall::studies::experiment::run(&libraries, &paths, method, Some(&out_dir))?;
+            let table = footfall::studies::experiment::table(&rows);
+            footfall::files::write_atomically(&out_dir.join("table.md"), table.as_bytes())?;
             print!("{table}");
             println!("table and {} figures written to {}", rows.len(), out_dir.display());
         }
@@ -481,13 +482,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 fn run_resynth(
     mocap: &Path,
     out_dir: &Path,
-    options: footfall::resynth::ResynthOptions,
+    options: footfall::studies::resynth::ResynthOptions,
     character: Option<PathBuf>,
     extra_plots: &[String],
     json: bool,
     read: &ReadArgs,
 ) -> anyhow::Result<()> {
-    use footfall::resynth;
+    use footfall::studies::resynth;
     let started = std::time::Instant::now();
     let (library, _) = build_library(&[mocap.to_path_buf()], read)?;
     let character = match character {
@@ -495,7 +496,7 @@ fn run_resynth(
         None => footfall::assets::current().character()?,
     };
     let character = footfall::assets::load_character(&character)?;
-    let map = footfall::core::retarget::character_map(&character, None)?;
+    let map = footfall::walk::retarget::character_map(&character, None)?;
     let results = resynth::run(&library, None, &options, &character, &map)?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::write(out_dir, &e))?;
     let stem = |r: &resynth::CaptureResult| r.file.file_stem().map(|s| s.to_string_lossy().into_owned());
@@ -551,7 +552,7 @@ fn run_resynth(
         .collect();
     let text = resynth::document(&results, &settings, &links);
     let doc = out_dir.join("resynth.md");
-    footfall::core::library::write_atomically(&doc, text.as_bytes())?;
+    footfall::files::write_atomically(&doc, text.as_bytes())?;
     let note = format!("{settings}\nwritten to {}\n", doc.display());
     if json {
         let (datasets, overall) = resynth::summarise(&results);

@@ -5,22 +5,23 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use footfall::core::Error;
-use footfall::core::camera::{FollowTrack, OrbitCamera};
-use footfall::core::character::{Character, Transform};
-use footfall::core::export::{
+use footfall::Error;
+use footfall::files::write_atomically;
+use footfall::motion::library::Library;
+use footfall::motion::take::{LoadOptions, Take};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::render::{Frame, Headless};
+use footfall::scene::Scene;
+use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
+use footfall::scene::camera::{FollowTrack, OrbitCamera};
+use footfall::walk::character::{Character, Transform};
+use footfall::walk::export::{
     BvhUnits, bvh_on_most_used_skeleton, skeleton_walk, standing_take, stitch_onto_skeleton, write_bvh, write_glb,
 };
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{Library, write_atomically};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::{Role, character_map};
-use footfall::core::scene::Scene;
-use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene};
-use footfall::core::stitch::{StitchOptions, node_track, stitch};
-use footfall::core::take::{LoadOptions, Take};
-use footfall::core::walk_metrics::measure_walk;
-use footfall::render::{Frame, Headless};
+use footfall::walk::metrics::measure_walk;
+use footfall::walk::retarget::{Role, character_map};
+use footfall::walk::stitch::{StitchOptions, node_track, stitch};
 
 /// A frame size, `WxH`.
 #[derive(Clone, Copy, Debug)]
@@ -171,7 +172,7 @@ pub fn walk(args: WalkArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library, 
     let path = PathFile::resolve(&args.path)?;
     let (library, notes) = prepare_library(library(&args.library)?, args.method);
     notes.iter().for_each(|n| eprintln!("note: {n}"));
-    footfall::experiment::warn_if_slow(&library, &path, args.method);
+    footfall::studies::experiment::warn_if_slow(&library, &path, args.method);
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
     let character = load_character(args.character.as_deref())?;
     let map = character_map(&character, args.bone_map.as_deref())?;
@@ -332,7 +333,7 @@ pub fn run(args: RenderArgs, library: impl FnOnce(&[PathBuf]) -> Result<Library,
     let path = PathFile::resolve(&args.path)?;
     let (library, notes) = prepare_library(library(&args.library)?, args.method);
     notes.iter().for_each(|n| eprintln!("note: {n}"));
-    footfall::experiment::warn_if_slow(&library, &path, args.method);
+    footfall::studies::experiment::warn_if_slow(&library, &path, args.method);
     let plan = fit(&library, &path, args.method).map_err(Error::from)?;
     let character = load_character(args.character.as_deref())?;
     for w in &character.warnings {

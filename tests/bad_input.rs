@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use footfall::core::take::{LoadOptions, Take};
+use footfall::motion::take::{LoadOptions, Take};
 
 struct Case {
     path: PathBuf,
@@ -137,8 +137,8 @@ fn streamed_and_whole_file_reads_agree_on_every_file() {
     assert!(files.len() > 20);
     for file in files {
         let bytes = std::fs::read(&file).expect("readable");
-        let whole = footfall::core::bvh::Bvh::parse_bytes(&bytes, &file);
-        let streamed = footfall::core::bvh::Bvh::from_path(&file);
+        let whole = footfall::motion::bvh::Bvh::parse_bytes(&bytes, &file);
+        let streamed = footfall::motion::bvh::Bvh::from_path(&file);
         assert_eq!(streamed, whole, "{}", file.display());
     }
 }

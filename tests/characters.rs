@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use footfall::core::character::Character;
+use footfall::walk::character::Character;
 use glam::{Mat4, Vec3};
 
 fn asset(rel: &str) -> PathBuf {

@@ -83,7 +83,7 @@ fn json_report_has_the_documented_keys_and_outputs_are_written() {
     }
     assert_eq!(v["method"], "best", "the default planner");
     assert!(v["steps"].as_u64().is_some_and(|n| n > 10));
-    let plan = footfall::core::plan::Plan::load(&plan).expect("plan written");
+    let plan = footfall::planning::plan::Plan::load(&plan).expect("plan written");
     assert_eq!(plan.steps.len() as u64, v["steps"].as_u64().unwrap_or(0));
     let png = image::open(&figure).expect("figure written");
     assert_eq!((png.width(), png.height()), (820, 720));

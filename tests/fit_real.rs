@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::metrics::measure;
-use footfall::core::path::PathFile;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::metrics::measure;
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit};
 
 fn library(dataset: &str) -> Library {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);

@@ -8,13 +8,13 @@
 
 use glam::{Quat, Vec2, Vec3};
 
-use footfall::core::feet::Side;
-use footfall::core::fit::{FitError, Method, fit};
-use footfall::core::ground::GroundFrame;
-use footfall::core::library::Library;
-use footfall::core::metrics::measure;
-use footfall::core::path::Path;
-use footfall::core::steps::{Footprint, Step};
+use footfall::motion::feet::Side;
+use footfall::motion::ground::GroundFrame;
+use footfall::motion::library::Library;
+use footfall::motion::steps::{Footprint, Step};
+use footfall::planning::metrics::measure;
+use footfall::planning::path::Path;
+use footfall::planning::{Method, PlanError, fit};
 
 /// A step with the support foot at the origin, moving the root at `speed_mps` and drifting it `veer` m a frame across.
 fn step(swing: Side, speed_mps: f32, veer: f32) -> Step {
@@ -102,11 +102,11 @@ fn a_slower_path_makes_greedy_take_slow_steps() {
 #[test]
 fn libraries_that_cannot_walk_are_refused() {
     let empty = Library::default();
-    assert_eq!(fit(&empty, &line(), Method::Greedy).err(), Some(FitError::EmptyLibrary));
+    assert_eq!(fit(&empty, &line(), Method::Greedy).err(), Some(PlanError::EmptyLibrary));
     let mut one_side = library();
     one_side.steps.retain(|s| s.swing == Side::Right);
     let err = fit(&one_side, &line(), Method::Greedy).expect_err("one side only");
-    assert_eq!(err, FitError::OneSideOnly { have: Side::Right, found: 3 });
+    assert_eq!(err, PlanError::OneSideOnly { have: Side::Right, found: 3 });
     assert!(err.to_string().contains("no left ones"), "{err}");
 }
 
@@ -116,6 +116,6 @@ fn plans_round_trip_through_json() {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("plan.json");
     plan.save(&file).expect("saves");
-    let again = footfall::core::plan::Plan::load(&file).expect("loads");
+    let again = footfall::planning::plan::Plan::load(&file).expect("loads");
     assert_eq!(again, plan);
 }

@@ -5,13 +5,13 @@
 
 use std::path::{Path, PathBuf};
 
-use footfall::core::camera::{FollowTrack, OrbitCamera};
-use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::{Role, character_map};
-use footfall::core::stitch::{StitchOptions, node_track, stitch};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::scene::camera::{FollowTrack, OrbitCamera};
+use footfall::walk::character::Character;
+use footfall::walk::retarget::{Role, character_map};
+use footfall::walk::stitch::{StitchOptions, node_track, stitch};
 use glam::Vec3;
 
 fn repo(rel: &str) -> PathBuf {

@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::Library;
+use footfall::motion::library::Library;
+use footfall::planning::{Method, fit};
 
 #[test]
 fn a_library_whose_touchdown_precedes_its_step_is_refused() {
@@ -15,7 +15,7 @@ fn a_library_whose_touchdown_precedes_its_step_is_refused() {
     match Library::from_bytes(&bytes, &file) {
         Err(e) => assert!(e.to_string().contains("inconsistent"), "{e}"),
         Ok(library) => {
-            let path = footfall::core::path::PathFile::builtin("line").expect("line");
+            let path = footfall::planning::path::PathFile::builtin("line").expect("line");
             for method in [Method::Greedy, Method::Best] {
                 let _ = fit(&library, &path, method);
             }

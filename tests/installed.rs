@@ -7,7 +7,7 @@ use std::process::{Command, Output};
 
 use footfall::app::sources::{LibrarySetup, bundled_characters, load_character};
 use footfall::assets::BUILT_IN;
-use footfall::core::library::BuildOptions;
+use footfall::motion::library::BuildOptions;
 
 fn footfall_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_footfall"))

@@ -2,10 +2,10 @@
 
 use std::path::PathBuf;
 
-use footfall::core::feet::Side;
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::mirror::{SkeletonMirror, mirror_step};
-use footfall::core::retarget::{BoneMap, Joints, Role};
+use footfall::motion::feet::Side;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::mirror::{SkeletonMirror, mirror_step};
+use footfall::walk::retarget::{BoneMap, Joints, Role};
 use glam::{Vec2, Vec3};
 
 fn library(dataset: &str) -> Library {

@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use footfall::core::library::{FileResult, Library};
-use footfall::core::steps::{StepParams, extract_steps};
-use footfall::core::take::{LoadOptions, Take};
+use footfall::motion::library::{FileResult, Library};
+use footfall::motion::steps::{StepParams, extract_steps};
+use footfall::motion::take::{LoadOptions, Take};
 
 /// xorshift64*: deterministic, so a failure reproduces.
 struct Rng(u64);

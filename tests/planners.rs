@@ -4,11 +4,11 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::core::fit::{AdaptLimits, Method, fit, prepare_library};
-use footfall::core::ground::wrap_angle;
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::metrics::measure;
-use footfall::core::path::PathFile;
+use footfall::motion::ground::wrap_angle;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::metrics::measure;
+use footfall::planning::path::PathFile;
+use footfall::planning::{AdaptLimits, Method, fit, prepare_library};
 
 fn library(dataset: &str) -> Library {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);

@@ -5,11 +5,11 @@
 use std::path::{Path as FsPath, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::{ControlPoint, Path};
-use footfall::core::retarget::{BoneMap, Joints, Retargeter, Role};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::{ControlPoint, Path};
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::character::Character;
+use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role};
 use glam::Vec2;
 use proptest::prelude::*;
 

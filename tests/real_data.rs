@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::core::feet::Side;
-use footfall::core::ground::{ground, yaw_of};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::units::Units;
+use footfall::motion::feet::Side;
+use footfall::motion::ground::{ground, yaw_of};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::units::Units;
 
 fn assets() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap")
@@ -17,7 +17,7 @@ fn library() -> &'static Library {
     LIB.get_or_init(|| Library::build(&[assets()], &BuildOptions::default(), &|_| {}).expect("bundled data builds").0)
 }
 
-fn steps_in(dataset: &str) -> Vec<&'static footfall::core::steps::Step> {
+fn steps_in(dataset: &str) -> Vec<&'static footfall::motion::steps::Step> {
     let lib = library();
     lib.steps.iter().filter(|s| lib.sources[s.source].dataset == dataset).collect()
 }

@@ -9,17 +9,17 @@
 use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 
-use footfall::core::camera::OrbitCamera;
-use footfall::core::character::Character;
-use footfall::core::feet::Side;
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::character_map;
-use footfall::core::scene::{Dot, FootprintMark, Polyline, Scene, srgb};
-use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene, place_model};
-use footfall::core::stitch::{StitchOptions, stitch};
+use footfall::motion::feet::Side;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit};
 use footfall::render::{Frame, GpuContext, Headless};
+use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene, place_model};
+use footfall::scene::camera::OrbitCamera;
+use footfall::scene::{Dot, FootprintMark, Polyline, Scene, srgb};
+use footfall::walk::character::Character;
+use footfall::walk::retarget::character_map;
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Vec2, Vec3};
 
 #[path = "common/snapshot.rs"]

@@ -7,10 +7,10 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::core::character::Character;
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::retarget::character_map;
-use footfall::resynth::{CaptureResult, ResynthOptions, run, summarise};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::studies::resynth::{CaptureResult, ResynthOptions, run, summarise};
+use footfall::walk::character::Character;
+use footfall::walk::retarget::character_map;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -17,14 +17,14 @@ use std::f32::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::core::character::Character;
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::plan::Plan;
-use footfall::core::retarget::{Role, character_map};
-use footfall::core::stitch::{StitchOptions, Walk, stitch};
-use footfall::core::walk_metrics::{WalkMetrics, measure_walk};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::plan::Plan;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::character::Character;
+use footfall::walk::metrics::{WalkMetrics, measure_walk};
+use footfall::walk::retarget::{Role, character_map};
+use footfall::walk::stitch::{StitchOptions, Walk, stitch};
 use glam::{Mat4, Quat, Vec3};
 use rig_corpus::{Glb, ROLES, names, role};
 
@@ -378,7 +378,7 @@ fn walk_variant(v: &Variant) -> Walked {
     let rest = g.world();
     let floor = g.rest_floor();
     let height = |key: &str| rest[nodes[role(key)]].w_axis.y - floor;
-    let track = |key: &str| footfall::core::stitch::node_track(&walk, &c, ours(nodes[role(key)]));
+    let track = |key: &str| footfall::walk::stitch::node_track(&walk, &c, ours(nodes[role(key)]));
     let lowest = |keys: [&str; 2]| {
         keys.iter()
             .map(|k| {
@@ -584,7 +584,7 @@ fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader(
     for name in names {
         let (m, c, walk, _) = &results()[name];
         let file = dir.path().join(format!("{name}.glb"));
-        footfall::core::export::write_glb(c, walk, &file).unwrap_or_else(|e| panic!("{name}: {e}"));
+        footfall::walk::export::write_glb(c, walk, &file).unwrap_or_else(|e| panic!("{name}: {e}"));
         let frames: Vec<usize> = (0..walk.poses.len()).step_by(37).collect();
         let times: Vec<f64> = frames.iter().map(|&k| k as f64 / walk.fps as f64).collect();
         requests.push(serde_json::json!({"file": file, "times": times}));
@@ -651,9 +651,9 @@ mod snapshots {
     mod snapshot;
 
     use super::*;
-    use footfall::core::camera::OrbitCamera;
-    use footfall::core::scene_build::{Layers, Moment, PosedCharacter, build_scene};
     use footfall::render::{GpuContext, Headless};
+    use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
+    use footfall::scene::camera::OrbitCamera;
     use snapshot::check_snapshot;
 
     #[test]

@@ -8,17 +8,17 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::core::character::Character;
-use footfall::core::export::{
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::take::{LoadOptions, Take};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::character::Character;
+use footfall::walk::export::{
     BvhUnits, SkeletonWalk, most_used_source, skeleton_walk, standing_source, standing_take, stitch_onto_skeleton,
     write_bvh,
 };
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::{Role, character_map};
-use footfall::core::stitch::{StitchOptions, Walk, stitch};
-use footfall::core::take::{LoadOptions, Take};
+use footfall::walk::retarget::{Role, character_map};
+use footfall::walk::stitch::{StitchOptions, Walk, stitch};
 use glam::Vec3;
 
 fn root() -> &'static Path {

@@ -10,13 +10,13 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use footfall::core::character::Character;
-use footfall::core::export::write_glb;
-use footfall::core::fit::{Method, fit, prepare_library};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::character_map;
-use footfall::core::stitch::{StitchOptions, Walk, stitch};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::character::Character;
+use footfall::walk::export::write_glb;
+use footfall::walk::retarget::character_map;
+use footfall::walk::stitch::{StitchOptions, Walk, stitch};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -262,7 +262,7 @@ fn glb_bytes(json: &Value, bin: &[u8]) -> Vec<u8> {
     }
     let mut json = json.clone();
     json["buffers"] = json!([{"byteLength": bin.len()}]);
-    footfall::core::export::glb_container(serde_json::to_vec(&json).expect("json"), bin)
+    footfall::walk::export::glb_container(serde_json::to_vec(&json).expect("json"), bin)
 }
 
 /// CesiumMan's JSON and binary chunk, with `buffers[0]` its only buffer.

@@ -48,7 +48,7 @@ fn the_window_opens_draws_takes_input_and_exits() {
 /// The bundled Bandai walks and CesiumMan on the built-in line, settled (first refit done).
 fn settled_viewer() -> footfall::app::viewer::Viewer {
     use footfall::app::viewer::{Viewer, ViewerInputs};
-    let line = footfall::core::path::PathFile::builtin("line").expect("line");
+    let line = footfall::planning::path::PathFile::builtin("line").expect("line");
     let points = line.points().iter().map(|p| p.position).collect();
     let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     let mut viewer = Viewer::new(ViewerInputs::bundled(&assets, &["bandai"], points).expect("inputs"));
@@ -213,9 +213,9 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
     assert_eq!(viewer.character_file, rig);
     assert!(viewer.error.is_none(), "{:?}", viewer.error);
     // A path JSON: the path replaces the drawn one and is walked.
-    let zigzag = footfall::core::path::PathFile::builtin("zigzag").expect("zigzag");
+    let zigzag = footfall::planning::path::PathFile::builtin("zigzag").expect("zigzag");
     let file = dir.path().join("zigzag.json");
-    footfall::core::path::PathFile::save(&zigzag, &file).expect("saved");
+    footfall::planning::path::PathFile::save(&zigzag, &file).expect("saved");
     viewer.drop_file(file.clone());
     assert!(viewer.settle(120.0));
     let points: Vec<glam::Vec2> = zigzag.points().iter().map(|p| p.position).collect();
@@ -313,7 +313,7 @@ fn the_first_walk_in_an_empty_scene_is_framed_once() {
     viewer.frame_all();
     assert!((framed.target - viewer.camera.target).length() < 1e-4, "{} vs {}", framed.target, viewer.camera.target);
     assert_eq!((framed.yaw, framed.pitch), (viewer.camera.yaw, viewer.camera.pitch));
-    let opened = footfall::core::camera::OrbitCamera::default().distance_m;
+    let opened = footfall::scene::camera::OrbitCamera::default().distance_m;
     assert!(framed.distance_m >= viewer.camera.distance_m && framed.distance_m >= opened, "{}", framed.distance_m);
     viewer.camera = framed;
     // Once: later walks, even after the path went down to one point and back, keep the camera the user set.

@@ -4,14 +4,14 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::core::character::Character;
-use footfall::core::export::write_glb;
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::{BuildOptions, Library};
-use footfall::core::path::PathFile;
-use footfall::core::retarget::{BoneMap, Joints, Retargeter, Role, character_map};
-use footfall::core::stitch::{StitchOptions, Walk, stitch};
-use footfall::core::walk_metrics::{WalkMetrics, measure_walk};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit};
+use footfall::walk::character::Character;
+use footfall::walk::export::write_glb;
+use footfall::walk::metrics::{WalkMetrics, measure_walk};
+use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role, character_map};
+use footfall::walk::stitch::{StitchOptions, Walk, stitch};
 use glam::{Mat4, Vec3};
 
 fn root() -> &'static Path {
@@ -84,7 +84,7 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
     assert!(locked.feet_below_floor_mm < 10.0, "{locked:?}");
     assert!(locked.mean_path_error_m < 0.1, "{locked:?}");
     // A planted foot's ankle is within 1 mm of where it was planted throughout each contact.
-    let ankle = footfall::core::stitch::node_track(&walk, &c, walk.legs[0][2]);
+    let ankle = footfall::walk::stitch::node_track(&walk, &c, walk.legs[0][2]);
     for span in &walk.planted[0] {
         let first = ankle[span.start];
         for (k, a) in ankle.iter().enumerate().take(span.end).skip(span.start) {
@@ -164,21 +164,21 @@ fn exported_glb_reads_back_and_passes_the_khronos_validator() {
     );
 }
 
-fn skeleton_fk(walk: &footfall::core::export::SkeletonWalk, frame: usize) -> Vec<Vec3> {
+fn skeleton_fk(walk: &footfall::walk::export::SkeletonWalk, frame: usize) -> Vec<Vec3> {
     let s = &walk.skeleton;
     let mut translations = s.rest_translations.clone();
     for (i, &j) in walk.translating.iter().enumerate() {
         translations[j] = walk.translations[frame][i];
     }
     let (mut p, mut r) = (vec![Vec3::ZERO; s.joint_count()], vec![glam::Quat::IDENTITY; s.joint_count()]);
-    footfall::core::kinematics::pose_frame(s, &translations, &walk.rotations[frame], &mut p, &mut r);
+    footfall::motion::kinematics::pose_frame(s, &translations, &walk.rotations[frame], &mut p, &mut r);
     p
 }
 
 #[test]
 fn exported_bvh_reads_back_in_footfall() {
     // bvhio's reading of every data set's export is tests/roundtrip_bvh.rs; this is footfall's own reader.
-    use footfall::core::export::{BvhUnits, bvh_on_most_used_skeleton, write_bvh};
+    use footfall::walk::export::{BvhUnits, bvh_on_most_used_skeleton, write_bvh};
     let mocap = root().join("assets/mocap/cmu-131");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("builds");
     let path = PathFile::builtin("spiral").expect("spiral");
@@ -188,8 +188,8 @@ fn exported_bvh_reads_back_in_footfall() {
     let file = dir.path().join("walk.bvh");
     write_bvh(&walk, BvhUnits::Cm, &file).expect("writes");
     let options =
-        footfall::core::take::LoadOptions { units: Some(footfall::core::units::Units::Cm), ..Default::default() };
-    let take = footfall::core::take::Take::load(&file, &options).expect("footfall reads it");
+        footfall::motion::take::LoadOptions { units: Some(footfall::motion::units::Units::Cm), ..Default::default() };
+    let take = footfall::motion::take::Take::load(&file, &options).expect("footfall reads it");
     assert_eq!(take.clip.frame_count(), walk.rotations.len());
     let ankle = walk.skeleton.find("LeftAnkle").expect("LeftAnkle");
     for frame in [0, 100, 600] {

@@ -7,9 +7,9 @@ use glam::Vec3;
 use super::sources::short_name;
 use super::state::{AppState, Timing};
 use super::viewer::{DialogKind, SaveKind, Viewer};
-use crate::core::feet::Side;
-use crate::core::fit::Method;
-use crate::core::library::Library;
+use crate::motion::feet::Side;
+use crate::motion::library::Library;
+use crate::planning::Method;
 
 /// Width of the side panel when the viewer opens, px (points, before HiDPI scaling).
 pub const PANEL_WIDTH_PX: f32 = 270.0;
@@ -141,9 +141,9 @@ impl Viewer {
             },
         }
         ui.horizontal_wrapped(|ui| {
-            for name in crate::core::path::BUILTIN_NAMES {
+            for name in crate::planning::path::BUILTIN_NAMES {
                 if ui.button(name).clicked()
-                    && let Some(path) = crate::core::path::PathFile::builtin(name)
+                    && let Some(path) = crate::planning::path::PathFile::builtin(name)
                 {
                     self.replace_path(&path, now);
                 }
@@ -293,7 +293,7 @@ impl Viewer {
         let st = &mut o.steps;
         slider(ui, &mut st.max_double_support_s, 0.05..=1.0, "stance s", "most time kept with both feet down");
         if ui.button("default parameters").clicked() {
-            *o = crate::core::library::BuildOptions { skip_bad: o.skip_bad, ..Default::default() };
+            *o = crate::motion::library::BuildOptions { skip_bad: o.skip_bad, ..Default::default() };
             changed = true;
         }
         if changed {
@@ -338,9 +338,9 @@ impl Viewer {
             self.choose_character(file);
         }
         let nodes = &self.character.nodes;
-        let unmapped = crate::core::retarget::Role::ALL.iter().filter(|r| self.map.get(**r).is_none()).count();
+        let unmapped = crate::walk::retarget::Role::ALL.iter().filter(|r| self.map.get(**r).is_none()).count();
         egui::CollapsingHeader::new(format!("bone map ({unmapped} unmapped)")).show(ui, |ui| {
-            for role in crate::core::retarget::Role::ALL {
+            for role in crate::walk::retarget::Role::ALL {
                 match self.map.get(role).and_then(|j| nodes.get(j)) {
                     Some(node) => ui.label(format!("{role:?}: {}", node.name)),
                     None => ui.colored_label(WARN, format!("{role:?}: unmapped")),

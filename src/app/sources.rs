@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::core::character::Character;
-use crate::core::fit::{Method, prepare_library};
-use crate::core::library::{BuildOptions, Library};
-use crate::core::retarget::{BoneMap, character_map};
+use crate::motion::library::{BuildOptions, Library};
+use crate::planning::{Method, prepare_library};
+use crate::walk::character::Character;
+use crate::walk::retarget::{BoneMap, character_map};
 
 /// The captures a library is built from and how steps are cut from them.
 #[derive(Clone, Debug)]

@@ -3,10 +3,10 @@
 
 use glam::Vec2;
 
-use crate::core::plan::Plan;
+use crate::planning::plan::Plan;
 
-use crate::core::path::{ControlPoint, Path, PathError};
-use crate::core::scene_build::Layers;
+use crate::planning::path::{ControlPoint, Path, PathError};
+use crate::scene::build::Layers;
 
 /// How control points are timed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -461,11 +461,11 @@ mod tests {
 
     #[test]
     fn footprints_are_picked_near_the_cursor_and_described() {
-        use crate::core::fit::{Method, fit};
-        use crate::core::library::{BuildOptions, Library};
+        use crate::motion::library::{BuildOptions, Library};
+        use crate::planning::{Method, fit};
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap/bandai");
         let (library, _) = Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("builds");
-        let path = crate::core::path::PathFile::builtin("line").expect("line");
+        let path = crate::planning::path::PathFile::builtin("line").expect("line");
         let plan = fit(&library, &path, Method::Best).expect("fits");
         let prints = plan.footprints();
         let third = prints[3].position;

@@ -12,18 +12,18 @@ use super::jobs::{Job, take_done};
 use super::script::ScriptCommand;
 use super::sources::{BuiltLibrary, LibrarySetup, LoadedCharacter, load_character};
 use super::state::AppState;
-use crate::core::camera::OrbitCamera;
-use crate::core::character::Character;
-use crate::core::fit::{Method, fit};
-use crate::core::library::Library;
-use crate::core::metrics::{PlanMetrics, lag_warnings, measure};
-use crate::core::path::Path;
-use crate::core::plan::Plan;
-use crate::core::retarget::BoneMap;
-use crate::core::scene::{Dot, Scene, srgb};
-use crate::core::scene_build::{Moment, PosedCharacter, build_scene};
-use crate::core::stitch::{StitchOptions, Walk, stitch};
-use crate::core::walk_metrics::{WalkMetrics, measure_walk};
+use crate::motion::library::Library;
+use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
+use crate::planning::path::Path;
+use crate::planning::plan::Plan;
+use crate::planning::{Method, fit};
+use crate::scene::build::{Moment, PosedCharacter, build_scene};
+use crate::scene::camera::OrbitCamera;
+use crate::scene::{Dot, Scene, srgb};
+use crate::walk::character::Character;
+use crate::walk::metrics::{WalkMetrics, measure_walk};
+use crate::walk::retarget::BoneMap;
+use crate::walk::stitch::{StitchOptions, Walk, stitch};
 
 /// What the viewer starts with.
 pub struct ViewerInputs {
@@ -624,7 +624,7 @@ impl Viewer {
     /// Loads the path file named in the field.
     pub fn load_path_file(&mut self) {
         let now = self.now();
-        match crate::core::path::PathFile::load(std::path::Path::new(&self.path_file)) {
+        match crate::planning::path::PathFile::load(std::path::Path::new(&self.path_file)) {
             Ok(path) => self.replace_path(&path, now),
             Err(e) => self.error = Some(e.to_string()),
         }
@@ -633,7 +633,7 @@ impl Viewer {
     /// Saves the drawn path to the file named in the field.
     pub fn save_path_file(&mut self) {
         let saved = self.state.path().map_err(|e| e.to_string()).and_then(|p| {
-            crate::core::path::PathFile::save(&p, std::path::Path::new(&self.path_file)).map_err(|e| e.to_string())
+            crate::planning::path::PathFile::save(&p, std::path::Path::new(&self.path_file)).map_err(|e| e.to_string())
         });
         match saved {
             Ok(()) => self.status = format!("path saved to {}", self.path_file),
@@ -785,10 +785,10 @@ impl Viewer {
     fn export_to(&self, bvh: bool, file: &std::path::Path) -> Result<(), String> {
         let Some(f) = &self.fitted else { return Err("nothing to export yet: draw a path first".into()) };
         let written = if bvh {
-            crate::core::export::bvh_on_most_used_skeleton(&self.library, &f.plan, &Default::default())
-                .and_then(|(w, _)| crate::core::export::write_bvh(&w, crate::core::export::BvhUnits::M, file))
+            crate::walk::export::bvh_on_most_used_skeleton(&self.library, &f.plan, &Default::default())
+                .and_then(|(w, _)| crate::walk::export::write_bvh(&w, crate::walk::export::BvhUnits::M, file))
         } else {
-            crate::core::export::write_glb(&f.character, &f.walk, file)
+            crate::walk::export::write_glb(&f.character, &f.walk, file)
         };
         written.map_err(|e| e.to_string())
     }

@@ -18,7 +18,7 @@ use winit::window::{Window, WindowId};
 
 use super::ui_paint::{UiFrame, UiPainter};
 use super::viewer::{SaveKind, ScriptAction, Viewer, ViewerInputs};
-use crate::core::Error;
+use crate::Error;
 use crate::render::renderer::MSAA_SAMPLES;
 use crate::render::{GpuContext, HEADLESS_FORMAT, Renderer, render_offscreen_with};
 
@@ -421,15 +421,12 @@ impl ApplicationHandler for WindowApp {
 
 /// Opens the window and runs until it is closed (or the script says `quit`).
 pub fn run(inputs: ViewerInputs) -> Result<(), Error> {
-    let event_loop = EventLoop::new().map_err(|e| Error::Io {
-        path: "display".into(),
-        message: format!("cannot open the display: {e} (no X11 or Wayland? try xvfb-run, or `footfall render`)"),
-        is_input: false,
+    let event_loop = EventLoop::new().map_err(|e| {
+        Error::output(
+            "display",
+            format!("cannot open the display: {e} (no X11 or Wayland? try xvfb-run, or `footfall render`)"),
+        )
     })?;
     let mut app = WindowApp::new(inputs);
-    event_loop.run_app(&mut app).map_err(|e| Error::Io {
-        path: "display".into(),
-        message: format!("the window's event loop failed: {e}"),
-        is_input: false,
-    })
+    event_loop.run_app(&mut app).map_err(|e| Error::output("display", format!("the window's event loop failed: {e}")))
 }

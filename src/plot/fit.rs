@@ -5,9 +5,9 @@ use std::path::Path as FsPath;
 use plotters::prelude::*;
 
 use super::{draw_footprints, draw_legend, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
-use crate::core::Error;
-use crate::core::path::Path;
-use crate::core::plan::Plan;
+use crate::Error;
+use crate::planning::path::Path;
+use crate::planning::plan::Plan;
 
 const PLAN_BLUE: RGBColor = RGBColor(30, 80, 210);
 const CONTROL_RED: RGBColor = RGBColor(220, 30, 30);

@@ -11,11 +11,11 @@ use std::path::Path;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
-use crate::core::Error;
-use crate::core::feet::Side;
-use crate::core::ground::dir_of;
-use crate::core::library::write_atomically;
-use crate::core::plan::WorldFootprint;
+use crate::Error;
+use crate::files::write_atomically;
+use crate::motion::feet::Side;
+use crate::motion::ground::dir_of;
+use crate::planning::plan::WorldFootprint;
 
 /// Embedded so figures have text on any machine, without system fonts (DejaVu Sans, see assets/fonts).
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
@@ -123,7 +123,7 @@ pub(crate) fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, file: &Path) ->
 }
 
 pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io { path: path.into(), message: format!("cannot draw the figure: {e}"), is_input: false }
+    Error::output(path, format!("cannot draw the figure: {e}"))
 }
 
 /// Encodes an RGB buffer as PNG and writes it atomically.
@@ -132,7 +132,7 @@ pub fn write_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> Result<(),
     let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
     image::ImageEncoder::write_image(encoder, rgb, width, height, image::ExtendedColorType::Rgb8)
         .map_err(|e| plot_error(path, e))?;
-    write_atomically(path, &bytes)
+    Ok(write_atomically(path, &bytes)?)
 }
 
 /// Plot bounds `(x0, x1, y0, y1)` grown so one metre spans as many pixels on both axes of a `plot_w × plot_h` area.

@@ -5,9 +5,9 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::{ensure_font, equal_aspect, ground_chart, plot_error, stance_colour, write_png};
-use crate::core::Error;
-use crate::core::feet::Side;
-use crate::core::library::Library;
+use crate::Error;
+use crate::motion::feet::Side;
+use crate::motion::library::Library;
 
 /// The report's Figures 1-2: every step's pelvis path seen from above, relative to its support foot (at the origin,
 /// facing +X); one line per step, coloured by support side, with the swing foot's landing as a dot.

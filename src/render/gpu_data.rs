@@ -4,7 +4,7 @@
 use bytemuck::{Pod, Zeroable};
 
 /// Most blob shadows the ground shader takes.
-pub use crate::core::scene::MAX_SHADOWS;
+pub use crate::scene::MAX_SHADOWS;
 
 /// `Camera` in every shader.
 #[repr(C)]

@@ -2,7 +2,7 @@
 
 use super::context::{GpuContext, RenderError};
 use super::renderer::Renderer;
-use crate::core::scene::Scene;
+use crate::scene::Scene;
 
 /// The format headless frames are drawn in (sRGB, so the bytes read back are what a PNG stores).
 pub const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;

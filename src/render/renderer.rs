@@ -10,7 +10,7 @@ use super::pipelines::ground::GroundPipeline;
 use super::pipelines::lines::LinesPipeline;
 use super::pipelines::skinned::SkinnedPipeline;
 use super::pipelines::{DEPTH_FORMAT, Targets, uniform_entry};
-use crate::core::scene::Scene;
+use crate::scene::Scene;
 
 /// Samples per pixel wanted; 1 where the format cannot do 4.
 pub const MSAA_SAMPLES: u32 = 4;

@@ -192,7 +192,7 @@ impl Glb {
             bin.push(0);
         }
         json["buffers"] = json!([{"byteLength": bin.len()}]);
-        footfall::core::export::glb_container(serde_json::to_vec(&json).expect("JSON"), bin)
+        footfall::walk::export::glb_container(serde_json::to_vec(&json).expect("JSON"), bin)
     }
 
     /// Writes the GLB to `path`.

@@ -1,9 +1,9 @@
 //! Footprints (`shaders/footprints.wgsl`): one instanced quad per print, shaped in the fragment shader.
 
 use super::{Overlay, Targets};
-use crate::core::feet::Side;
-use crate::core::scene::{Rgba, Scene, srgb};
+use crate::motion::feet::Side;
 use crate::render::gpu_data::FootprintInstance;
+use crate::scene::{Rgba, Scene, srgb};
 
 /// Colour of a side's prints.
 pub fn footprint_color(side: Side) -> Rgba {

@@ -1,8 +1,8 @@
 //! The ground plane (`shaders/ground.wgsl`): grid, blob shadows, horizon.
 
 use super::{Targets, pipeline, shader, uniform_entry};
-use crate::core::scene::Scene;
 use crate::render::gpu_data::{GroundUniform, MAX_SHADOWS};
+use crate::scene::Scene;
 
 /// The ground pipeline and its uniform.
 pub struct GroundPipeline {

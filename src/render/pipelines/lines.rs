@@ -1,8 +1,8 @@
 //! Lines and dots (`shaders/lines.wgsl`): one instanced quad per segment.
 
 use super::{Overlay, Targets};
-use crate::core::scene::Scene;
 use crate::render::gpu_data::SegmentInstance;
+use crate::scene::Scene;
 
 /// Height added to every line so ones drawn on the ground are not lost in it, m.
 const LIFT_M: f32 = 0.006;

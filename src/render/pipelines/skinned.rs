@@ -5,8 +5,8 @@ use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
 use super::{Targets, pipeline, shader, uniform_entry};
-use crate::core::scene::{MeshData, Scene, TextureData};
 use crate::render::gpu_data::{MaterialUniform, SkinVertex};
+use crate::scene::{MeshData, Scene, TextureData};
 
 struct GpuMesh {
     vertices: wgpu::Buffer,

@@ -1,0 +1,82 @@
+//! What every layer needs from the file system: one error for a file that cannot be read, written or used, writes
+//! that never leave a half-written file, and serde's JSON errors as "line L, column C: problem".
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A file or folder that could not be read or written, or whose content cannot be used; it names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// Input that parsed but cannot be used (no steps, unknown units, a bad library file, …).
+    #[error("{}: {message}", path.display())]
+    Input {
+        /// The file at fault.
+        path: PathBuf,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// A file or folder could not be read or written.
+    #[error("{}: {message}", path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The system's reason.
+        message: String,
+        /// True when the path was the user's input (missing or unreadable), false for an output that failed.
+        is_input: bool,
+    },
+}
+
+impl FileError {
+    /// A bad-input error with a message.
+    pub fn input(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        FileError::Input { path: path.into(), message: message.into() }
+    }
+
+    /// An input that could not be read.
+    pub fn read(path: impl Into<PathBuf>, e: &std::io::Error) -> Self {
+        FileError::Io { path: path.into(), message: format!("cannot read: {e}"), is_input: true }
+    }
+
+    /// An output that could not be written.
+    pub fn write(path: impl Into<PathBuf>, e: &std::io::Error) -> Self {
+        FileError::Io { path: path.into(), message: format!("cannot write: {e}"), is_input: false }
+    }
+
+    /// An output that could not be made, for a reason that is not the system's (`what` says it).
+    pub fn output(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        FileError::Io { path: path.into(), message: message.into(), is_input: false }
+    }
+
+    /// True when the user's input is at fault (CLI exit code 2), false for an output that failed (exit code 1).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            FileError::Io { is_input, .. } => *is_input,
+            FileError::Input { .. } => true,
+        }
+    }
+}
+
+/// Writes `bytes` to a temporary file next to `path` and renames it over `path`, so a failure never leaves a
+/// half-written file.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    // A missing output folder is made, as a user asking for out/x.png expects.
+    let result = std::fs::create_dir_all(dir)
+        .and_then(|_| std::fs::File::create(&tmp))
+        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
+        .and_then(|_| std::fs::rename(&tmp, path));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        FileError::write(path, &e)
+    })
+}
+
+/// "line L, column C: problem", without serde's own trailing position.
+pub fn json_problem(e: &serde_json::Error) -> String {
+    let message = e.to_string();
+    let problem = message.rsplit_once(" at line ").map_or(message.as_str(), |(head, _)| head);
+    format!("line {}, column {}: {problem}", e.line(), e.column())
+}

@@ -1,0 +1,20 @@
+//! Captures → a library of steps: BVH parsing, units and up axes, forward kinematics, feet, contacts, steps
+//! normalised into their support foot's frame, mirroring, and the saved library. Depends on nothing else in the crate
+//! but [`crate::files`].
+
+pub mod bvh;
+pub mod clip;
+pub mod contact;
+mod error;
+pub mod feet;
+pub mod ground;
+pub mod kinematics;
+pub mod library;
+pub mod mirror;
+pub mod report;
+pub mod skeleton;
+pub mod steps;
+pub mod take;
+pub mod units;
+
+pub use error::Error;

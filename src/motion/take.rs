@@ -1,0 +1,217 @@
+//! One capture file, read end to end: parsed, in metres, posed, cleaned, with foot contacts.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::motion::Error;
+use crate::motion::bvh::Bvh;
+use crate::motion::clip::{Clip, clip_from_bvh, file_skeleton};
+use crate::motion::contact::{ContactParams, Span, foot_contacts};
+use crate::motion::feet::{Feet, FeetOverride, Side, find_feet};
+use crate::motion::kinematics::{Poses, forward_kinematics};
+use crate::motion::units::{Units, UpAxis};
+
+/// How to read a capture.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Length unit of the file; inferred from the skeleton when `None`.
+    pub units: Option<Units>,
+    /// Which axis is up in the file.
+    pub up: UpAxis,
+    /// Foot joint names, where the automatic search fails.
+    pub feet: FeetOverride,
+    /// Contact detection.
+    pub contact: ContactParams,
+    /// Frame cleaning.
+    pub cleaning: CleaningParams,
+}
+
+/// Parameters for dropping frames that cannot be real motion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CleaningParams {
+    /// The pelvis moving faster than this between two frames is a jump, not motion, m/s.
+    pub max_root_speed_mps: f32,
+    /// Continuous pieces shorter than this after splitting at jumps are dropped, s.
+    pub min_segment_s: f32,
+}
+
+impl Default for CleaningParams {
+    /// A sprinter's pelvis peaks near 10 m/s; 15 m/s only flags teleports such as the T-pose frames of CMU 07.
+    fn default() -> Self {
+        Self { max_root_speed_mps: 15.0, min_segment_s: 0.5 }
+    }
+}
+
+/// A capture ready for step extraction.
+#[derive(Clone, Debug)]
+pub struct Take {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Local transforms, metres.
+    pub clip: Clip,
+    /// World transforms.
+    pub poses: Poses,
+    /// Feet and pelvis joints.
+    pub feet: Feet,
+    /// Unit the file was read in.
+    pub units: Units,
+    /// True if the unit was inferred rather than given.
+    pub units_inferred: bool,
+    /// Continuous pieces of motion, after dropping jumps.
+    pub segments: Vec<Span>,
+    /// Frames that belong to no segment.
+    pub dropped_frames: Vec<usize>,
+    /// Contact spans per foot (left, right), in file frames, each inside one segment.
+    pub contacts: [Vec<Span>; 2],
+    /// Joints whose local translation is animated: every root, and any joint whose translation changes over the
+    /// file (Bandai's `Hips` carries the travel below a static `joint_Root`). Steps store these per frame.
+    pub translating_joints: Vec<usize>,
+    /// Things the user should know (dropped frames, missing toes).
+    pub warnings: Vec<String>,
+}
+
+impl Take {
+    /// Reads a file.
+    pub fn load(path: &Path, options: &LoadOptions) -> Result<Self, Error> {
+        // Streamed: memory for the frames' numbers, not the file's text.
+        let bvh = Bvh::from_path(path).map_err(|e| match e.kind {
+            crate::motion::bvh::BvhErrorKind::Io(message) => Error::File(crate::files::FileError::Io {
+                path: path.into(),
+                message: format!("cannot read: {message}"),
+                is_input: true,
+            }),
+            _ => e.into(),
+        })?;
+        Self::from_bvh(&bvh, path, options)
+    }
+
+    /// Reads file contents; `path` labels errors and the result.
+    pub fn from_bytes(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<Self, Error> {
+        let bvh = Bvh::parse_bytes(bytes, path)?;
+        Self::from_bvh(&bvh, path, options)
+    }
+
+    /// Builds a take from a parsed BVH.
+    pub fn from_bvh(bvh: &Bvh, path: &Path, options: &LoadOptions) -> Result<Self, Error> {
+        let mut warnings = Vec::new();
+        let raw = file_skeleton(bvh);
+        let feet = find_feet(&raw, &options.feet).map_err(|problem| Error::Feet { path: path.into(), problem })?;
+        let (units, units_inferred) = match options.units {
+            Some(u) => (u, false),
+            None => {
+                let leg = 0.5
+                    * (raw.chain_length(feet.pelvis, feet.foot(Side::Left).ankle)
+                        + raw.chain_length(feet.pelvis, feet.foot(Side::Right).ankle));
+                let u = Units::infer_from_leg(leg).ok_or_else(|| {
+                    Error::input(
+                        path,
+                        format!("cannot infer the length unit: the legs have length {leg}; pass --units"),
+                    )
+                })?;
+                (u, true)
+            }
+        };
+        for side in [Side::Left, Side::Right] {
+            if feet.foot(side).toe.is_none() {
+                warnings.push(format!("no {} toe joint found; contacts use the ankle alone", side.name()));
+            }
+        }
+        let clip = clip_from_bvh(bvh, units.metres(), options.up);
+        let poses = forward_kinematics(&clip);
+        let root = poses.track(feet.pelvis);
+        let (segments, dropped_frames) = continuous_segments(&root, clip.frame_time_s, &options.cleaning);
+        if !dropped_frames.is_empty() {
+            warnings.push(format!(
+                "dropped {} frame(s) where the pelvis jumps (first: frame {})",
+                dropped_frames.len(),
+                dropped_frames[0]
+            ));
+        }
+        let contacts = [Side::Left, Side::Right].map(|side| {
+            let foot = feet.foot(side);
+            let ankle = poses.track(foot.ankle);
+            let toe = foot.toe.map(|t| poses.track(t));
+            segments
+                .iter()
+                .flat_map(|s| {
+                    let toe = toe.as_ref().map(|t| &t[s.start..s.end]);
+                    foot_contacts(&ankle[s.start..s.end], toe, clip.frame_time_s, &options.contact)
+                        .into_iter()
+                        .map(move |c| Span { start: c.start + s.start, end: c.end + s.start })
+                })
+                .collect()
+        });
+        let translating_joints = translating_joints(&clip);
+        Ok(Self {
+            path: path.into(),
+            clip,
+            poses,
+            feet,
+            units,
+            units_inferred,
+            segments,
+            dropped_frames,
+            contacts,
+            translating_joints,
+            warnings,
+        })
+    }
+
+    /// Duration of the whole file, s.
+    pub fn duration_s(&self) -> f32 {
+        self.clip.frame_count() as f32 * self.clip.frame_time_s
+    }
+}
+
+/// Roots, then joints whose local translation moves by more than 0.1 mm from the rest pose in some frame.
+pub fn translating_joints(clip: &Clip) -> Vec<usize> {
+    let skeleton = &clip.skeleton;
+    let roots = (0..skeleton.joint_count()).filter(|&j| skeleton.parents[j].is_none());
+    let moving = (0..skeleton.joint_count()).filter(|&j| {
+        skeleton.parents[j].is_some()
+            && (0..clip.frame_count()).any(|f| clip.translations(f)[j].distance(skeleton.rest_translations[j]) > 1e-4)
+    });
+    roots.chain(moving).collect()
+}
+
+/// Splits a pelvis track where it jumps faster than a body can move; returns the pieces kept and the frames dropped.
+pub fn continuous_segments(root: &[glam::Vec3], dt: f32, params: &CleaningParams) -> (Vec<Span>, Vec<usize>) {
+    let max_step = params.max_root_speed_mps * dt;
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    for i in 1..=root.len() {
+        if i == root.len() || root[i].distance(root[i - 1]) > max_step {
+            pieces.push(Span { start, end: i });
+            start = i;
+        }
+    }
+    let min_len = (params.min_segment_s / dt).ceil() as usize;
+    let (kept, short): (Vec<Span>, Vec<Span>) = pieces.into_iter().partition(|s| s.len() >= min_len.max(1));
+    let dropped = short.iter().flat_map(|s| s.start..s.end).collect();
+    (kept, dropped)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn drops_a_teleported_first_frame() {
+        let mut root: Vec<Vec3> = (0..100).map(|i| Vec3::new(i as f32 * 0.02, 1.0, 0.0)).collect();
+        root[0] = Vec3::new(5.0, 1.0, 3.0);
+        let (segments, dropped) = continuous_segments(&root, 1.0 / 60.0, &CleaningParams::default());
+        assert_eq!(segments, vec![Span { start: 1, end: 100 }]);
+        assert_eq!(dropped, vec![0]);
+    }
+
+    #[test]
+    fn a_jump_in_the_middle_splits() {
+        let root: Vec<Vec3> =
+            (0..200).map(|i| Vec3::new(i as f32 * 0.02 + if i >= 120 { 3.0 } else { 0.0 }, 1.0, 0.0)).collect();
+        let (segments, dropped) = continuous_segments(&root, 1.0 / 60.0, &CleaningParams::default());
+        assert_eq!(segments, vec![Span { start: 0, end: 120 }, Span { start: 120, end: 200 }]);
+        assert!(dropped.is_empty());
+    }
+}

@@ -1,0 +1,101 @@
+//! Adapting a step: small, bounded changes of its duration, stride and turn, applied the same way by the planner,
+//! the plan and the stitching.
+//!
+//! In the step's frame (support foot at the origin facing +X) an adapted frame is the captured one scaled
+//! horizontally by `1 + (stride_scale − 1)·w` and turned by `bend_rad·w` about the support foot, where `w` eases
+//! from 0 at the step's start to 1 at touchdown and stays 1 after. So the step starts exactly as captured (its seam
+//! with the previous step is untouched), the support foot only pivots in place, and once the swing foot is down the
+//! whole body is moved rigidly: the landed foot does not slide. Time is stretched uniformly by `time_scale`.
+
+use glam::{Quat, Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::motion::ground::rotate;
+use crate::motion::steps::Step;
+
+/// The changes made to one step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Adaptation {
+    /// Duration multiplier (> 1 is slower).
+    pub time_scale: f32,
+    /// Stride multiplier about the support foot, reached at touchdown.
+    pub stride_scale: f32,
+    /// Extra turn about the support foot, reached at touchdown, rad.
+    pub bend_rad: f32,
+}
+
+impl Default for Adaptation {
+    /// The step as captured.
+    fn default() -> Self {
+        Self { time_scale: 1.0, stride_scale: 1.0, bend_rad: 0.0 }
+    }
+}
+
+/// How far a planner may adapt a step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptLimits {
+    /// Least and most time scale.
+    pub time_scale: (f32, f32),
+    /// Least and most stride scale.
+    pub stride_scale: (f32, f32),
+    /// Largest bend either way, rad.
+    pub bend_rad: f32,
+}
+
+impl Default for AdaptLimits {
+    /// ±25% in time, ±20% in stride and ±15° of turn per step: gait varies this much within one walker (cadence
+    /// and step length each by about a fifth between slow and brisk walking), so adapted steps still look like the
+    /// captured person, and the IK that holds the feet absorbs the change of leg reach.
+    fn default() -> Self {
+        Self { time_scale: (0.8, 1.25), stride_scale: (0.8, 1.2), bend_rad: 15f32.to_radians() }
+    }
+}
+
+impl AdaptLimits {
+    /// No adaptation at all.
+    pub const NONE: AdaptLimits = AdaptLimits { time_scale: (1.0, 1.0), stride_scale: (1.0, 1.0), bend_rad: 0.0 };
+
+    /// `a` clamped into these limits.
+    pub fn clamp(&self, a: Adaptation) -> Adaptation {
+        Adaptation {
+            time_scale: a.time_scale.clamp(self.time_scale.0, self.time_scale.1),
+            stride_scale: a.stride_scale.clamp(self.stride_scale.0, self.stride_scale.1),
+            bend_rad: a.bend_rad.clamp(-self.bend_rad, self.bend_rad),
+        }
+    }
+}
+
+fn smoothstep(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+impl Adaptation {
+    /// True if it changes nothing.
+    pub fn is_identity(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// How far the change has eased in at (possibly fractional) frame `f` of `step`: 0 at the start, 1 from touchdown.
+    pub fn weight(step: &Step, f: f32) -> f32 {
+        let touchdown = step.touchdown_frame.saturating_sub(step.first_frame).max(1) as f32;
+        smoothstep(f / touchdown)
+    }
+
+    /// Scale and turn at weight `w`.
+    pub fn at(&self, w: f32) -> (f32, f32) {
+        (1.0 + (self.stride_scale - 1.0) * w, self.bend_rad * w)
+    }
+
+    /// A ground point of the step's frame, adapted at weight `w`.
+    pub fn ground(&self, p: Vec2, w: f32) -> Vec2 {
+        let (scale, turn) = self.at(w);
+        rotate(p * scale, turn)
+    }
+
+    /// A 3D point of the step's frame (Y up), adapted at weight `w`: heights are kept.
+    pub fn point(&self, p: Vec3, w: f32) -> Vec3 {
+        let (scale, turn) = self.at(w);
+        Quat::from_rotation_y(turn) * Vec3::new(p.x * scale, p.y, p.z * scale)
+    }
+}

@@ -1,0 +1,22 @@
+//! A path and a step library → a [`plan::Plan`]: the drawn path, the planners that chain steps along it, and the
+//! metrics that score a plan against its path. Depends on [`crate::motion`].
+
+mod adapt;
+mod beam;
+mod cost;
+mod error;
+mod features;
+mod greedy;
+pub mod metrics;
+pub mod path;
+pub mod plan;
+mod planner;
+
+pub use adapt::{AdaptLimits, Adaptation};
+pub use beam::{BeamFit, BeamOptions};
+pub use cost::CostWeights;
+pub use features::StepFeatures;
+pub use greedy::{GreedyFit, place_first_step};
+pub use planner::*;
+
+pub use error::Error;

@@ -1,0 +1,207 @@
+//! A plan: the steps a planner chose, placed in the world, with where each came from and what it cost.
+
+use std::path::{Path as FsPath, PathBuf};
+
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+
+use crate::files::{FileError, write_atomically};
+use crate::motion::feet::Side;
+use crate::motion::ground::{GroundFrame, wrap_angle};
+use crate::motion::library::Library;
+use crate::planning::Adaptation;
+use crate::planning::Error;
+
+/// A foot planted in the world.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorldFootprint {
+    /// Which foot.
+    pub side: Side,
+    /// Ankle on the ground, `(x, z)`, m.
+    pub position: Vec2,
+    /// Heel-to-toe yaw, rad.
+    pub yaw: f32,
+    /// When it is planted, s.
+    pub time_s: f32,
+}
+
+/// The report's error terms for one placed step: `total = path_m + final_m + time_s / 10`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CostTerms {
+    /// E_path: mean ground distance of the step's root to the path at the same times, m.
+    pub path_m: f32,
+    /// E_final: distance of its last root to the path at that time, m.
+    pub final_m: f32,
+    /// E_time: minus its duration, s.
+    pub time_s: f32,
+    /// Everything the planner minimised, including terms beyond the report's.
+    pub total: f32,
+}
+
+/// One library step placed along the path.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlannedStep {
+    /// Index of the step in the library it was planned from.
+    pub library_step: usize,
+    /// The capture it was cut from.
+    pub source_file: PathBuf,
+    /// First frame in that capture.
+    pub first_frame: usize,
+    /// One past its last frame.
+    pub end_frame: usize,
+    /// Foot in the air.
+    pub swing: Side,
+    /// When it starts on the path's clock, s.
+    pub start_s: f32,
+    /// Seconds between its frames.
+    pub frame_time_s: f32,
+    /// Where its support foot stands: maps the step's normalised frame onto the world's ground.
+    pub world_from_step: GroundFrame,
+    /// The support foot.
+    pub support: WorldFootprint,
+    /// Where the swing foot lands.
+    pub landing: WorldFootprint,
+    /// What it cost when chosen.
+    pub cost: CostTerms,
+    /// How the captured step was changed (identity for the report's greedy fit).
+    #[serde(default)]
+    pub adapt: Adaptation,
+    /// Pelvis on the ground, per frame, world `(x, z)`, m.
+    pub root: Vec<Vec2>,
+    /// Body heading per frame, world yaw, rad.
+    pub root_heading: Vec<f32>,
+}
+
+impl PlannedStep {
+    /// Places library step `index` in the world by `world_from_step`, starting at `start_s`.
+    pub fn place(library: &Library, index: usize, world_from_step: GroundFrame, start_s: f32, cost: CostTerms) -> Self {
+        Self::place_adapted(library, index, world_from_step, start_s, cost, Adaptation::default())
+    }
+
+    /// Places library step `index`, changed by `adapt`, in the world by `world_from_step`, starting at `start_s`.
+    pub fn place_adapted(
+        library: &Library,
+        index: usize,
+        world_from_step: GroundFrame,
+        start_s: f32,
+        cost: CostTerms,
+        adapt: Adaptation,
+    ) -> Self {
+        let step = &library.steps[index];
+        let dt = step.frame_time_s * adapt.time_scale;
+        let touchdown_s = start_s + step.touchdown_frame.saturating_sub(step.first_frame) as f32 * dt;
+        let weight = |k: usize| Adaptation::weight(step, k as f32);
+        let support = WorldFootprint {
+            side: step.support(),
+            position: world_from_step.origin,
+            yaw: world_from_step.yaw,
+            time_s: start_s,
+        };
+        let landing = WorldFootprint {
+            side: step.swing,
+            position: world_from_step.to_parent(adapt.ground(step.swing_end.position, 1.0)),
+            yaw: wrap_angle(world_from_step.yaw + step.swing_end.yaw + adapt.bend_rad),
+            time_s: touchdown_s,
+        };
+        Self {
+            library_step: index,
+            source_file: library.sources.get(step.source).map(|s| s.path.clone()).unwrap_or_default(),
+            first_frame: step.first_frame,
+            end_frame: step.end_frame,
+            swing: step.swing,
+            start_s,
+            frame_time_s: dt,
+            world_from_step,
+            support,
+            landing,
+            cost,
+            adapt,
+            root: step
+                .root
+                .iter()
+                .enumerate()
+                .map(|(k, &p)| world_from_step.to_parent(adapt.ground(p, weight(k))))
+                .collect(),
+            root_heading: step
+                .root_heading
+                .iter()
+                .enumerate()
+                .map(|(k, &h)| wrap_angle(h + world_from_step.yaw + adapt.at(weight(k)).1))
+                .collect(),
+        }
+    }
+
+    /// Duration, s.
+    pub fn duration_s(&self) -> f32 {
+        self.root.len() as f32 * self.frame_time_s
+    }
+
+    /// When the next step starts, s.
+    pub fn end_s(&self) -> f32 {
+        self.start_s + self.duration_s()
+    }
+}
+
+/// A planned walk along a path.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// The planner that made it.
+    pub method: String,
+    /// The path's name.
+    pub path: String,
+    /// Steps in time order; each support foot stands where the previous step's swing foot landed.
+    pub steps: Vec<PlannedStep>,
+}
+
+/// One frame of a plan's root.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RootSample {
+    /// Time, s.
+    pub time_s: f32,
+    /// Pelvis on the ground, m.
+    pub position: Vec2,
+    /// Body heading, rad.
+    pub heading: f32,
+}
+
+impl Plan {
+    /// Every footprint in order: the first support foot, then each landing.
+    pub fn footprints(&self) -> Vec<WorldFootprint> {
+        let mut out: Vec<WorldFootprint> = self.steps.first().map(|s| s.support).into_iter().collect();
+        out.extend(self.steps.iter().map(|s| s.landing));
+        out
+    }
+
+    /// The root frame by frame, in time order.
+    pub fn root_track(&self) -> impl Iterator<Item = RootSample> + '_ {
+        self.steps.iter().flat_map(|s| {
+            s.root.iter().zip(&s.root_heading).enumerate().map(move |(k, (&position, &heading))| RootSample {
+                time_s: s.start_s + k as f32 * s.frame_time_s,
+                position,
+                heading,
+            })
+        })
+    }
+
+    /// From the first step's start to the last one's end, s.
+    pub fn duration_s(&self) -> f32 {
+        match (self.steps.first(), self.steps.last()) {
+            (Some(a), Some(b)) => b.end_s() - a.start_s,
+            _ => 0.0,
+        }
+    }
+
+    /// Writes the plan as JSON (atomically).
+    pub fn save(&self, file: &FsPath) -> Result<(), Error> {
+        let text =
+            serde_json::to_string_pretty(self).map_err(|e| FileError::output(file, format!("cannot encode: {e}")))?;
+        Ok(write_atomically(file, text.as_bytes())?)
+    }
+
+    /// Reads a plan written by [`Self::save`].
+    pub fn load(file: &FsPath) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(file).map_err(|e| Error::read(file, &e))?;
+        serde_json::from_str(&text)
+            .map_err(|e| Error::input(file, format!("{}; expected a footfall plan", crate::files::json_problem(&e))))
+    }
+}

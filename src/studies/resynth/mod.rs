@@ -1,0 +1,378 @@
+//! Leave-one-out resynthesis: every capture's own pelvis track, with its timing, is the path; it is planned with the
+//! library minus that capture and its mirror image, stitched, and compared with the person who walked it.
+//!
+//! Real walks are the ground truth the built-in paths cannot be: they start from standing, slow into turns and sway
+//! with every step. Each capture is scored on where the root is at the same time, where and when the feet land,
+//! which way the body faces (from the hips, as in the captures, not the path tangent), and how the stitched motion
+//! moves against the same capture stitched through the same pipeline (its own steps in their own places), so the
+//! motion ratios compare like with like: same character, same retargeting, same seam blending and foot locking.
+
+mod metrics;
+mod plot;
+mod report;
+
+pub use metrics::{
+    Phase, PhaseErrors, SLOW_FRACTION, Scores, TURNING_DEG_PER_S, align_footprints, errors_by_phase, phases,
+};
+pub use plot::plot_case;
+pub use report::{Group, document, figure_cases, summarise, table};
+
+use std::path::PathBuf;
+use std::str::FromStr;
+
+use glam::Vec2;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::Error;
+use crate::motion::kinematics::heading_from_hips;
+use crate::motion::library::Library;
+use crate::motion::take::{LoadOptions, Take};
+use crate::planning::path::{ControlPoint, Path};
+use crate::planning::plan::{CostTerms, Plan, PlannedStep};
+use crate::planning::{BeamFit, BeamOptions, Method, fit, prepare_library};
+use crate::walk::character::Character;
+use crate::walk::retarget::BoneMap;
+use crate::walk::stitch::{StitchOptions, Walk, stitch};
+
+/// Where the path's control points are put on the capture's pelvis track.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControlSpacing {
+    /// One every so many seconds, s.
+    Every(f32),
+    /// One at every footfall of the capture (and at its start and end).
+    Footfalls,
+}
+
+impl Default for ControlSpacing {
+    /// Every 0.5 s: see docs/evaluation/resynth.md for the spacings measured against each other.
+    fn default() -> Self {
+        ControlSpacing::Every(0.5)
+    }
+}
+
+impl FromStr for ControlSpacing {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s == "footfalls" {
+            return Ok(ControlSpacing::Footfalls);
+        }
+        match s.parse::<f32>() {
+            Ok(v) if v.is_finite() && (0.05..=10.0).contains(&v) => Ok(ControlSpacing::Every(v)),
+            _ => Err(format!("'{s}' is not a control spacing; expected seconds between 0.05 and 10, or 'footfalls'")),
+        }
+    }
+}
+
+impl ControlSpacing {
+    /// How it is written in reports.
+    pub fn describe(self) -> String {
+        match self {
+            ControlSpacing::Every(s) => format!("every {s} s"),
+            ControlSpacing::Footfalls => "at every footfall".into(),
+        }
+    }
+}
+
+/// How the resynthesis runs.
+#[derive(Clone, Debug, Default)]
+pub struct ResynthOptions {
+    /// The planner.
+    pub method: Method,
+    /// Where the control points go.
+    pub spacing: ControlSpacing,
+    /// How plans are stitched (both the synthesized walk and the capture's own).
+    pub stitch: StitchOptions,
+    /// How the captures are re-read for their pelvis tracks: the options the library was built with.
+    pub load: LoadOptions,
+    /// Walk only from the capture's first step to the end of its last, leaving out the standing start and end (to
+    /// measure what starting from rest costs).
+    pub trim_to_steps: bool,
+    /// Average the pelvis track over this window before placing control points, s (0: none): a path through the
+    /// walk's low-frequency part, without the sway of every step. Scores still compare with the track as captured.
+    pub smooth_s: f32,
+    /// The beam planner's settings for `best`, where not its defaults (to measure what the adaptation limits cost).
+    pub beam: Option<BeamOptions>,
+}
+
+/// A capture as ground truth: its longest continuous piece, on the clock of the path made from it.
+#[derive(Clone, Debug)]
+pub struct GroundTruth {
+    /// Its index among the library's sources.
+    pub source: usize,
+    /// Seconds between frames.
+    pub frame_time_s: f32,
+    /// Pelvis on the ground per frame, from the piece's first frame (time 0).
+    pub root: Vec<Vec2>,
+    /// Body heading from the hips per frame, rad.
+    pub heading: Vec<f32>,
+    /// Its own steps placed where and when they were captured.
+    pub plan: Plan,
+}
+
+impl GroundTruth {
+    /// Duration of the piece, s (first to last frame).
+    pub fn duration_s(&self) -> f32 {
+        self.root.len().saturating_sub(1) as f32 * self.frame_time_s
+    }
+}
+
+/// One capture resynthesized and scored.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaptureResult {
+    /// The capture file.
+    pub file: PathBuf,
+    /// Its data set.
+    pub dataset: String,
+    /// Length of the piece walked, s.
+    pub duration_s: f32,
+    /// Steps cut from it.
+    pub captured_steps: usize,
+    /// Steps the planner took.
+    pub planned_steps: usize,
+    /// Steps the planner chose from (the library without this capture, mirrored where the method mirrors).
+    pub library_steps: usize,
+    /// The scores.
+    #[serde(flatten)]
+    pub scores: Scores,
+    /// The root and heading errors split by what the capture was doing (in [`Phase::ALL`] order).
+    #[serde(skip)]
+    pub by_phase: [PhaseErrors; 4],
+    /// Why a score could not be measured.
+    pub notes: Vec<String>,
+    /// What the figures need.
+    #[serde(skip)]
+    pub detail: Detail,
+}
+
+/// The path, the plan and the truth, for figures.
+#[derive(Clone, Debug)]
+pub struct Detail {
+    /// The path made from the capture.
+    pub path: Path,
+    /// The synthesized plan.
+    pub plan: Plan,
+    /// The capture's pelvis track per frame and its own steps.
+    pub truth: GroundTruth,
+}
+
+/// Re-reads `library`'s source `source` and takes its longest continuous piece as ground truth (with `trim`, only
+/// from its first step's start to its last step's end).
+pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: bool) -> Result<GroundTruth, Error> {
+    let src = library.sources.get(source).ok_or_else(|| Error::input("library", format!("no source {source}")))?;
+    let take = Take::load(&src.path, load)?;
+    let piece = take
+        .segments
+        .iter()
+        .copied()
+        .max_by_key(|s| s.len())
+        .ok_or_else(|| Error::input(&src.path, "no continuous motion left after dropping jumps"))?;
+    let dt = take.clip.frame_time_s;
+    let own = || library.steps.iter().filter(|s| s.source == source && !s.mirrored && piece.contains(s.first_frame));
+    let piece = match (own().map(|s| s.first_frame).min(), own().map(|s| s.end_frame).max()) {
+        (Some(first), Some(end)) if trim => crate::motion::contact::Span { start: first, end: end.min(piece.end) },
+        _ => piece,
+    };
+    let (l, r) =
+        (take.feet.foot(crate::motion::feet::Side::Left).hip, take.feet.foot(crate::motion::feet::Side::Right).hip);
+    let root =
+        (piece.start..piece.end).map(|f| crate::motion::ground::ground(take.poses.position(f, take.feet.pelvis)));
+    let heading =
+        (piece.start..piece.end).map(|f| heading_from_hips(take.poses.position(f, l), take.poses.position(f, r)));
+    let steps = library
+        .steps
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.source == source && !s.mirrored && piece.contains(s.first_frame))
+        .map(|(i, s)| {
+            let start_s = (s.first_frame - piece.start) as f32 * dt;
+            PlannedStep::place(library, i, s.capture_from_step, start_s, CostTerms::default())
+        })
+        .collect();
+    Ok(GroundTruth {
+        source,
+        frame_time_s: dt,
+        root: root.collect(),
+        heading: heading.collect(),
+        plan: Plan { method: "capture".into(), path: file_stem(&src.path), steps },
+    })
+}
+
+fn file_stem(path: &std::path::Path) -> String {
+    path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// Closer than this to the previous control point, a point is left out: a path may not repeat a point, and a
+/// standing pelvis moves by less.
+const MIN_POINT_GAP_M: f32 = 0.005;
+
+/// The path a user would draw for this capture: its pelvis track at the control times, with those times.
+pub fn capture_path(truth: &GroundTruth, spacing: ControlSpacing, smooth_s: f32, name: &str) -> Result<Path, Error> {
+    let end_s = truth.duration_s();
+    let mut times: Vec<f32> = match spacing {
+        ControlSpacing::Every(every_s) => {
+            let n = (end_s / every_s).floor() as usize;
+            // The end gets its own point; a regular one within half a spacing of it would only add a kink.
+            (0..=n).map(|i| i as f32 * every_s).filter(|&t| t < end_s - 0.5 * every_s).collect()
+        }
+        ControlSpacing::Footfalls => {
+            let mut t: Vec<f32> =
+                truth.plan.footprints().iter().map(|f| f.time_s).filter(|&t| t > 0.0 && t < end_s).collect();
+            t.insert(0, 0.0);
+            t
+        }
+    };
+    times.sort_by(f32::total_cmp);
+    times.dedup_by(|a, b| (*a - *b).abs() < 1e-3);
+    times.push(end_s);
+    let track = smoothed(&truth.root, (smooth_s / truth.frame_time_s).round() as usize / 2);
+    let at = |t: f32| track[((t / truth.frame_time_s).round() as usize).min(track.len() - 1)];
+    let mut points: Vec<ControlPoint> = Vec::with_capacity(times.len());
+    for &t in &times {
+        let position = at(t);
+        // A pelvis standing still gives no new point: the walker arrives when the capture did and the plan stands
+        // there after.
+        if points.last().is_none_or(|last| last.position.distance(position) >= MIN_POINT_GAP_M) {
+            points.push(ControlPoint { position, time_s: t });
+        }
+    }
+    Path::new(name, points).map_err(|e| Error::input(name, format!("its pelvis track is not a path: {e}")))
+}
+
+/// The default beam settings with every adaptation limit and the pivot scaled by `k` about no change (0: steps as
+/// captured, 2: twice as far).
+pub fn scaled_limits(k: f32) -> BeamOptions {
+    let d = BeamOptions::default();
+    let l = d.limits;
+    let scale = |(lo, hi): (f32, f32)| ((1.0 - k * (1.0 - lo)).max(0.1), 1.0 + k * (hi - 1.0));
+    BeamOptions {
+        limits: crate::planning::AdaptLimits {
+            time_scale: scale(l.time_scale),
+            stride_scale: scale(l.stride_scale),
+            bend_rad: k * l.bend_rad,
+        },
+        max_pivot_rad: k * d.max_pivot_rad,
+        ..d
+    }
+}
+
+/// `track` averaged over `2 * half + 1` frames, the window shrunk at the ends so the first and last points stay put.
+fn smoothed(track: &[Vec2], half: usize) -> Vec<Vec2> {
+    (0..track.len())
+        .map(|i| {
+            let h = half.min(i).min(track.len() - 1 - i);
+            track[i - h..=i + h].iter().copied().sum::<Vec2>() / (2 * h + 1) as f32
+        })
+        .collect()
+}
+
+/// The library without `source`'s steps and their mirror images; sources keep their indices.
+pub fn leave_out(library: &Library, source: usize) -> Library {
+    Library {
+        sources: library.sources.clone(),
+        steps: library.steps.iter().filter(|s| s.source != source).cloned().collect(),
+    }
+}
+
+/// Resynthesizes every source of `library` (captured steps only; mirrored ones are made here where the method uses
+/// them), or only those `only` names, and scores each against its capture.
+pub fn run(
+    library: &Library,
+    only: Option<&[usize]>,
+    options: &ResynthOptions,
+    character: &Character,
+    map: &BoneMap,
+) -> Result<Vec<CaptureResult>, Error> {
+    let captured = Library {
+        sources: library.sources.clone(),
+        steps: library.steps.iter().filter(|s| !s.mirrored).cloned().collect(),
+    };
+    let (planning, _) = prepare_library(captured.clone(), options.method);
+    let sources: Vec<usize> = match only {
+        Some(list) => list.to_vec(),
+        None => (0..library.sources.len()).collect(),
+    };
+    sources.par_iter().map(|&s| resynth_one(&captured, &planning, s, options, character, map)).collect()
+}
+
+/// One capture: truth, path, plan, walks, scores.
+fn resynth_one(
+    captured: &Library,
+    planning: &Library,
+    source: usize,
+    options: &ResynthOptions,
+    character: &Character,
+    map: &BoneMap,
+) -> Result<CaptureResult, Error> {
+    let src = &captured.sources[source];
+    let truth = ground_truth(captured, source, &options.load, options.trim_to_steps)?;
+    let path = capture_path(&truth, options.spacing, options.smooth_s, &file_stem(&src.path))?;
+    let library = leave_out(planning, source);
+    let plan = match options.beam {
+        Some(beam) if options.method == Method::Best => {
+            crate::planning::check_library(&library)?;
+            BeamFit::new(&library, beam).fit(&path, options.method.name())
+        }
+        _ => fit(&library, &path, options.method)?,
+    };
+    let mut notes = Vec::new();
+    let mut walk_of = |lib: &Library, plan: &Plan, what: &str| -> Option<Walk> {
+        match stitch(lib, plan, character, map, &options.stitch) {
+            Ok(w) => Some(w),
+            Err(e) => {
+                notes.push(format!("{what} not stitched: {e}"));
+                None
+            }
+        }
+    };
+    let synth = walk_of(&library, &plan, "synthesized walk");
+    let own = if truth.plan.steps.is_empty() {
+        notes.push("no steps cut from the capture: its own motion level is not measured".into());
+        None
+    } else {
+        walk_of(captured, &truth.plan, "capture's own walk")
+    };
+    let scores = metrics::score(&truth, &plan, synth.as_ref().zip(own.as_ref()), character, &path);
+    Ok(CaptureResult {
+        file: src.path.clone(),
+        dataset: src.dataset.clone(),
+        duration_s: truth.duration_s(),
+        captured_steps: truth.plan.steps.len(),
+        planned_steps: plan.steps.len(),
+        library_steps: library.steps.len(),
+        scores,
+        by_phase: metrics::errors_by_phase(&truth, &plan),
+        notes,
+        detail: Detail { path, plan, truth },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smoothing_keeps_the_ends_and_removes_a_sway() {
+        let track: Vec<Vec2> =
+            (0..61).map(|i| Vec2::new(i as f32 * 0.02, if i % 2 == 0 { 0.05 } else { -0.05 })).collect();
+        let s = smoothed(&track, 10);
+        assert_eq!((s[0], s[60]), (track[0], track[60]));
+        assert!(s[30].y.abs() < 0.01, "{}", s[30].y);
+        assert!((s[30].x - track[30].x).abs() < 1e-5);
+    }
+
+    #[test]
+    fn control_spacings_parse_and_say_what_is_wrong() {
+        assert_eq!("0.5".parse(), Ok(ControlSpacing::Every(0.5)));
+        assert_eq!("footfalls".parse(), Ok(ControlSpacing::Footfalls));
+        let e = "0".parse::<ControlSpacing>().expect_err("too small");
+        assert!(e.contains("footfalls"), "{e}");
+    }
+
+    #[test]
+    fn limits_scaled_by_one_are_the_planner_s_own() {
+        assert_eq!(scaled_limits(1.0), BeamOptions::default());
+        assert_eq!(scaled_limits(0.0).limits, crate::planning::AdaptLimits::NONE);
+    }
+}

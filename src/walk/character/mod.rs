@@ -1,0 +1,218 @@
+//! Rigged glTF characters: meshes, materials, skin, node hierarchy and their own animations, on the CPU.
+
+mod animation;
+mod load;
+
+pub use animation::{Animation, Channel, Interpolation, Property};
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::{Mat4, Quat, Vec3};
+
+use crate::scene::{MeshData, SkinnedInstance};
+
+/// Why a glTF file cannot be used as a character.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct CharacterError {
+    /// The file.
+    pub path: PathBuf,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+/// A node's local transform.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    /// Translation, m.
+    pub translation: Vec3,
+    /// Rotation.
+    pub rotation: Quat,
+    /// Scale.
+    pub scale: Vec3,
+}
+
+impl Transform {
+    /// No change.
+    pub const IDENTITY: Self = Self { translation: Vec3::ZERO, rotation: Quat::IDENTITY, scale: Vec3::ONE };
+
+    /// As a matrix: `parent_from_node`.
+    pub fn matrix(&self) -> Mat4 {
+        Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
+    }
+}
+
+/// One node of the character's hierarchy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// Its name ("" when the file gives none).
+    pub name: String,
+    /// Its parent, if any.
+    pub parent: Option<usize>,
+    /// Its rest (file) transform relative to the parent.
+    pub rest: Transform,
+}
+
+/// A rigged character.
+#[derive(Clone, Debug)]
+pub struct Character {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Every node, parents before children.
+    pub nodes: Vec<Node>,
+    /// Nodes that are the skin's joints, in the order the mesh's joint indices use.
+    pub joints: Vec<usize>,
+    /// Per joint, `joint_from_bind`: from the bind-pose mesh space into the joint's space.
+    pub inverse_bind: Vec<Mat4>,
+    /// The skinned meshes (one per primitive).
+    pub meshes: Vec<Arc<MeshData>>,
+    /// Its own animations.
+    pub animations: Vec<Animation>,
+    /// Things loaded but not supported, reported once.
+    pub warnings: Vec<String>,
+    /// Per node here, its index in the glTF file (nodes here are reordered parents first).
+    pub gltf_order: Vec<usize>,
+    /// The file's bytes where it was read from memory (a character built into the binary), so an export that
+    /// rewrites the source document needs no file on disk.
+    pub source_bytes: Option<Arc<[u8]>>,
+}
+
+impl Character {
+    /// A capture's skeleton as a character with no mesh: same names and bone lengths, its zero pose as the bind
+    /// pose. Retargeting a capture onto it must give the capture back (the identity test of retargeting).
+    pub fn from_skeleton(skeleton: &crate::motion::skeleton::Skeleton, label: &str) -> Self {
+        let n = skeleton.joint_count();
+        let nodes = (0..n)
+            .map(|j| Node {
+                name: skeleton.names[j].clone(),
+                parent: skeleton.parents[j],
+                rest: Transform { translation: skeleton.rest_translations[j], ..Transform::IDENTITY },
+            })
+            .collect();
+        Self {
+            path: PathBuf::from(label),
+            nodes,
+            joints: (0..n).collect(),
+            inverse_bind: vec![Mat4::IDENTITY; n],
+            meshes: Vec::new(),
+            animations: Vec::new(),
+            warnings: Vec::new(),
+            gltf_order: (0..n).collect(),
+            source_bytes: None,
+        }
+    }
+}
+
+impl Character {
+    /// How a user finds node `i` in their file: its name, else its glTF node index and skin joint index (footfall
+    /// keeps nodes parents first, so its own indices are not the file's).
+    pub fn node_label(&self, i: usize) -> String {
+        match self.nodes.get(i) {
+            Some(n) if !n.name.is_empty() => n.name.clone(),
+            Some(_) => {
+                let file = self.gltf_order.get(i).copied().unwrap_or(i);
+                match self.joints.iter().position(|&j| j == i) {
+                    Some(k) => format!("unnamed glTF node {file} (skin joint {k})"),
+                    None => format!("unnamed glTF node {file}"),
+                }
+            }
+            None => format!("node {i}"),
+        }
+    }
+
+    /// Every node at its rest transform.
+    pub fn rest_pose(&self) -> Vec<Transform> {
+        self.nodes.iter().map(|n| n.rest).collect()
+    }
+
+    /// The pose of animation `index` at `time_s` (looping over its duration), from the rest pose.
+    pub fn animated_pose(&self, index: usize, time_s: f32) -> Vec<Transform> {
+        let mut pose = self.rest_pose();
+        if let Some(a) = self.animations.get(index) {
+            let t = if a.duration_s > 0.0 { time_s.rem_euclid(a.duration_s) } else { 0.0 };
+            a.apply(t, &mut pose);
+        }
+        pose
+    }
+
+    /// `world_from_node` for every node of `pose`, placed in the world by `world_from_model`.
+    pub fn world_from_nodes(&self, pose: &[Transform], world_from_model: Mat4) -> Vec<Mat4> {
+        let mut out: Vec<Mat4> = Vec::with_capacity(self.nodes.len());
+        for (i, node) in self.nodes.iter().enumerate() {
+            let parent = node.parent.map_or(world_from_model, |p| out[p]);
+            out.push(parent * pose[i].matrix());
+        }
+        out
+    }
+
+    /// The meshes drawn in `pose`, placed by `world_from_model`.
+    pub fn instances(&self, pose: &[Transform], world_from_model: Mat4) -> Vec<SkinnedInstance> {
+        let world = self.world_from_nodes(pose, world_from_model);
+        let joint_matrices: Vec<Mat4> =
+            self.joints.iter().zip(&self.inverse_bind).map(|(&j, inverse)| world[j] * *inverse).collect();
+        let joint_positions: Vec<Vec3> = self.joints.iter().map(|&j| world[j].w_axis.truncate()).collect();
+        self.meshes
+            .iter()
+            .map(|m| SkinnedInstance {
+                mesh: m.clone(),
+                joint_matrices: joint_matrices.clone(),
+                joint_positions: joint_positions.clone(),
+            })
+            .collect()
+    }
+
+    /// Bones as `(parent joint position, joint position)` segments in `pose`, for drawing the skeleton.
+    pub fn bones(&self, pose: &[Transform], world_from_model: Mat4) -> Vec<(Vec3, Vec3)> {
+        let world = self.world_from_nodes(pose, world_from_model);
+        let is_joint: Vec<bool> = (0..self.nodes.len()).map(|i| self.joints.contains(&i)).collect();
+        // A joint shared by several skins is listed once per skin; its bone is drawn once.
+        let mut drawn = vec![false; self.nodes.len()];
+        self.joints
+            .iter()
+            .filter(|&&j| !std::mem::replace(&mut drawn[j], true))
+            .filter_map(|&j| {
+                let p = self.nodes[j].parent.filter(|&p| is_joint[p])?;
+                Some((world[p].w_axis.truncate(), world[j].w_axis.truncate()))
+            })
+            .collect()
+    }
+
+    /// Which way the rest pose faces, as ground yaw in model space: from its left- and right-named joints when it
+    /// has them (forward is the left-to-right axis turned a quarter), else glTF's +Z.
+    pub fn rest_facing_yaw(&self) -> f32 {
+        let world = self.world_from_nodes(&self.rest_pose(), Mat4::IDENTITY);
+        let mut sums = [(Vec3::ZERO, 0usize); 2];
+        for &j in &self.joints {
+            if let Some(side) = crate::motion::feet::side_of_name(&self.nodes[j].name) {
+                sums[side.index()].0 += world[j].w_axis.truncate();
+                sums[side.index()].1 += 1;
+            }
+        }
+        match sums {
+            [(l, nl), (r, nr)] if nl > 0 && nr > 0 => {
+                crate::motion::kinematics::heading_from_hips(l / nl as f32, r / nr as f32)
+            }
+            _ => crate::motion::ground::yaw_of(glam::Vec2::new(0.0, 1.0)),
+        }
+    }
+
+    /// Lowest point of the meshes in the rest pose, m: how far to lift the model so its feet touch the ground.
+    pub fn rest_floor_m(&self) -> f32 {
+        let instances = self.instances(&self.rest_pose(), Mat4::IDENTITY);
+        let mut lowest = f32::INFINITY;
+        for inst in &instances {
+            for (v, (j, w)) in inst.mesh.positions.iter().zip(inst.mesh.joints.iter().zip(&inst.mesh.weights)) {
+                let p = Vec3::from(*v);
+                let mut skinned = Vec3::ZERO;
+                for k in 0..4 {
+                    if let Some(m) = inst.joint_matrices.get(j[k] as usize) {
+                        skinned += m.transform_point3(p) * w[k];
+                    }
+                }
+                lowest = lowest.min(skinned.y);
+            }
+        }
+        if lowest.is_finite() { lowest } else { 0.0 }
+    }
+}

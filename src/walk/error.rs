@@ -1,0 +1,57 @@
+//! Why a walk cannot be made or exported: a character that cannot be used, a bone map that does not fit it, or the
+//! plan and captures behind the walk.
+
+use std::path::PathBuf;
+
+use crate::files::FileError;
+use crate::walk::character::CharacterError;
+
+/// Anything that can go wrong loading a character, stitching a walk onto it or exporting it.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A glTF file that cannot be used as a character.
+    #[error(transparent)]
+    Character(#[from] CharacterError),
+    /// The plan behind the walk.
+    #[error(transparent)]
+    Planning(#[from] crate::planning::Error),
+    /// The captures behind the walk.
+    #[error(transparent)]
+    Motion(#[from] crate::motion::Error),
+    /// A bone map or export file that cannot be read, written or used.
+    #[error(transparent)]
+    File(#[from] FileError),
+}
+
+impl From<crate::planning::PlanError> for Error {
+    fn from(e: crate::planning::PlanError) -> Self {
+        Error::Planning(e.into())
+    }
+}
+
+impl Error {
+    /// True when the user's input is at fault (CLI exit code 2), false for an output that failed (exit code 1).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Error::Character(_) => true,
+            Error::Planning(e) => e.is_bad_input(),
+            Error::Motion(e) => e.is_bad_input(),
+            Error::File(e) => e.is_bad_input(),
+        }
+    }
+
+    /// A bad-input error with a message.
+    pub fn input(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        FileError::input(path, message).into()
+    }
+
+    /// An input that could not be read.
+    pub fn read(path: impl Into<PathBuf>, e: &std::io::Error) -> Self {
+        FileError::read(path, e).into()
+    }
+
+    /// An output that could not be written.
+    pub fn write(path: impl Into<PathBuf>, e: &std::io::Error) -> Self {
+        FileError::write(path, e).into()
+    }
+}

@@ -1,0 +1,414 @@
+//! BVH export of a stitched walk. The walk is stitched and retargeted onto one skeleton (the one the user chose, by
+//! default the source skeleton of the data set that gave the plan most of its steps) exactly as onto a glTF
+//! character, so the BVH shows what the character does: the same plan sampling, seam blending, stride adaptation and
+//! foot locking, whatever mix of skeletons the plan's steps came from. The skeleton's world transforms are then
+//! written back as local channels.
+//!
+//! Why not write the source channels directly: captures whose root is not the hips (Bandai's `joint_Root`, a
+//! reference joint at the capture origin with 6-channel joints below it) put the hips metres away from the root, so
+//! blending the root's rotation at a seam swung the hips through the floor.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::str::FromStr;
+
+use glam::{EulerRot, Mat4, Quat, Vec3};
+
+use crate::files::write_atomically;
+use crate::motion::feet::Side;
+use crate::motion::library::Library;
+use crate::motion::skeleton::Skeleton;
+use crate::motion::take::Take;
+use crate::planning::plan::Plan;
+use crate::walk::Error;
+use crate::walk::character::{Character, Transform};
+use crate::walk::retarget::{BoneMap, Joints};
+use crate::walk::stitch::{StitchOptions, Walk, stitch};
+
+/// A walk on a BVH skeleton: per frame every joint's local rotation and the translating joints' local translations.
+#[derive(Clone, Debug)]
+pub struct SkeletonWalk {
+    /// The skeleton, metres; its rest translations are the written OFFSETs.
+    pub skeleton: Skeleton,
+    /// Joints with position channels (roots first).
+    pub translating: Vec<usize>,
+    /// Frames per second.
+    pub fps: f32,
+    /// Per frame, local rotations (`joints` each).
+    pub rotations: Vec<Vec<Quat>>,
+    /// Per frame, translations of the translating joints.
+    pub translations: Vec<Vec<Vec3>>,
+}
+
+/// Length unit of a written BVH file. Many tools (Blender's importer among them, by default) assume centimetres.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BvhUnits {
+    /// Metres.
+    #[default]
+    M,
+    /// Centimetres.
+    Cm,
+}
+
+impl BvhUnits {
+    fn per_metre(self) -> f32 {
+        match self {
+            BvhUnits::M => 1.0,
+            BvhUnits::Cm => 100.0,
+        }
+    }
+}
+
+impl FromStr for BvhUnits {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "m" => Ok(BvhUnits::M),
+            "cm" => Ok(BvhUnits::Cm),
+            _ => Err(format!("unknown BVH unit `{s}`: expected m or cm")),
+        }
+    }
+}
+
+/// The library source whose skeleton a BVH export uses by default: from the data set that gave the plan most of its
+/// steps, its source with most steps in the plan.
+pub fn most_used_source(library: &Library, plan: &Plan) -> Result<usize, Error> {
+    let mut per_source = vec![0usize; library.sources.len()];
+    for planned in &plan.steps {
+        let step = library
+            .steps
+            .get(planned.library_step)
+            .ok_or_else(|| Error::input("plan", "a step of the plan is not in the library"))?;
+        per_source[step.source] += 1;
+    }
+    let per_dataset = |d: &str| {
+        library.sources.iter().zip(&per_source).filter(|(s, _)| s.dataset == d).map(|(_, n)| *n).sum::<usize>()
+    };
+    // Ties go to the first source in library order, so the choice does not depend on hashing.
+    let best = (0..library.sources.len())
+        .filter(|&i| per_source[i] > 0)
+        .max_by_key(|&i| (per_dataset(&library.sources[i].dataset), per_source[i], std::cmp::Reverse(i)))
+        .ok_or_else(|| Error::input("plan", "the plan has no steps to export"))?;
+    Ok(best)
+}
+
+/// A library source's skeleton as a character standing on the floor: its bind pose is the captured frame of its
+/// steps with both feet lowest (the support foot's floor at height 0). A capture's zero pose would not do:
+/// CC_Base's has the legs pointing up, and Bandai's offsets are overwritten by its channels, so the ankle heights
+/// that foot locking plants the feet at would be wrong.
+pub fn standing_source(library: &Library, source: usize) -> Result<Character, Error> {
+    let src = library
+        .sources
+        .get(source)
+        .ok_or_else(|| Error::input("plan", format!("source {source} is past the library's sources")))?;
+    let skeleton = &src.skeleton;
+    let n = skeleton.joint_count();
+    let feet: Vec<usize> = [Side::Left, Side::Right]
+        .iter()
+        .flat_map(|&s| {
+            let foot = src.feet.foot(s);
+            [Some(foot.ankle), foot.toe].into_iter().flatten()
+        })
+        .collect();
+    // Both feet flat on the support foot's floor: the frame whose highest ankle or toe is lowest, among frames with
+    // none under that floor (a step's first frame may have the heel of the foot about to swing already up, and foot
+    // locking would then plant that foot high for the whole walk; subject 03 steps down from boxes, so its other foot
+    // may stand on lower ground).
+    let standing = library
+        .steps_of(source)
+        .filter(|s| !s.mirrored)
+        .flat_map(|s| (0..s.frame_count()).map(move |f| (s, f)))
+        .filter_map(|(s, f)| {
+            let p = s.joint_positions(skeleton, &src.translating_joints, f);
+            let heights = feet.iter().map(|&j| p[j].y);
+            let lowest = heights.clone().fold(f32::INFINITY, f32::min);
+            (lowest > -0.01).then(|| (s, f, heights.fold(f32::NEG_INFINITY, f32::max)))
+        })
+        .min_by(|a, b| a.2.total_cmp(&b.2));
+    let mut character = Character::from_skeleton(skeleton, &src.path.display().to_string());
+    if let Some((step, f, _)) = standing {
+        let mut translations = skeleton.rest_translations.clone();
+        let tj = src.translating_joints.len();
+        for (i, &j) in src.translating_joints.iter().enumerate() {
+            translations[j] = step.pose_translations[f * tj + i];
+        }
+        set_rest(&mut character, &translations, &step.pose_rotations[f * n..(f + 1) * n]);
+    }
+    Ok(character)
+}
+
+/// A BVH file's skeleton as a character standing on the floor: its bind pose is the first frame with both feet
+/// planted (the first frame where contact detection finds none), lowered so the lowest foot joint touches the floor.
+pub fn standing_take(take: &Take) -> Character {
+    let planted = |side: Side, f: usize| take.contacts[side.index()].iter().any(|c| c.start <= f && f < c.end);
+    let frame = (0..take.clip.frame_count()).find(|&f| planted(Side::Left, f) && planted(Side::Right, f)).unwrap_or(0);
+    let skeleton = &take.clip.skeleton;
+    let mut character = Character::from_skeleton(skeleton, &take.path.display().to_string());
+    if take.clip.frame_count() == 0 {
+        return character;
+    }
+    let floor = [Side::Left, Side::Right]
+        .iter()
+        .flat_map(|&s| {
+            let foot = take.feet.foot(s);
+            [Some(foot.ankle), foot.toe].into_iter().flatten()
+        })
+        .map(|j| take.poses.position(frame, j).y)
+        .fold(f32::INFINITY, f32::min);
+    let mut translations = take.clip.translations(frame).to_vec();
+    for (j, t) in translations.iter_mut().enumerate() {
+        if skeleton.parents[j].is_none() {
+            t.y -= floor;
+        }
+    }
+    set_rest(&mut character, &translations, take.clip.rotations(frame));
+    character
+}
+
+fn set_rest(character: &mut Character, translations: &[Vec3], rotations: &[Quat]) {
+    for ((node, t), r) in character.nodes.iter_mut().zip(translations).zip(rotations) {
+        node.rest = Transform { translation: *t, rotation: *r, scale: Vec3::ONE };
+    }
+}
+
+/// Stitches `plan` onto `target` (a skeleton as a character, from [`standing_source`] or [`standing_take`]) and
+/// returns it as a BVH walk on that skeleton, with the walk itself; `end_sites` are the skeleton's own (`None`: zero offsets).
+pub fn stitch_onto_skeleton(
+    library: &Library,
+    plan: &Plan,
+    target: &Character,
+    end_sites: Option<&[Option<Vec3>]>,
+    options: &StitchOptions,
+) -> Result<(SkeletonWalk, Walk), Error> {
+    let names: Vec<String> = target.nodes.iter().map(|n| n.name.clone()).collect();
+    let parents: Vec<Option<usize>> = target.nodes.iter().map(|n| n.parent).collect();
+    let map = BoneMap::find(&Joints { names: &names, parents: &parents });
+    let walk = stitch(library, plan, target, &map, options)?;
+    Ok((skeleton_walk(target, &walk, end_sites), walk))
+}
+
+/// The walk of `plan` as BVH on the skeleton of the data set that gave it most of its steps.
+pub fn bvh_on_most_used_skeleton(
+    library: &Library,
+    plan: &Plan,
+    options: &StitchOptions,
+) -> Result<(SkeletonWalk, Walk), Error> {
+    let source = most_used_source(library, plan)?;
+    let target = standing_source(library, source)?;
+    stitch_onto_skeleton(library, plan, &target, Some(&library.sources[source].skeleton.end_sites), options)
+}
+
+/// A character's walk as a BVH walk on its joints (the skin's joints and every node above them, or every node of a
+/// skeleton-as-character). Written from world transforms with scale taken out, so an armature scaled ×100 or a
+/// parent node turned −90° still gives joint positions in metres; a joint gets position channels where its local
+/// offset changes over the walk by more than 0.01 mm.
+pub fn skeleton_walk(character: &Character, walk: &Walk, end_sites: Option<&[Option<Vec3>]>) -> SkeletonWalk {
+    let count = character.nodes.len();
+    let mut keep = vec![character.joints.is_empty(); count];
+    for &j in &character.joints {
+        let mut node = Some(j);
+        while let Some(i) = node {
+            keep[i] = true;
+            node = character.nodes[i].parent;
+        }
+    }
+    let kept: Vec<usize> = (0..count).filter(|&i| keep[i]).collect();
+    let index_of = |node: usize| kept.iter().position(|&k| k == node);
+    let parents: Vec<Option<usize>> = kept
+        .iter()
+        .map(|&i| {
+            let mut p = character.nodes[i].parent;
+            while let Some(q) = p {
+                if keep[q] {
+                    return index_of(q);
+                }
+                p = character.nodes[q].parent;
+            }
+            None
+        })
+        .collect();
+    let local_of = |world: &[Mat4]| -> Vec<(Quat, Vec3)> {
+        let rigid: Vec<(Quat, Vec3)> = kept
+            .iter()
+            .map(|&i| {
+                let (_, r, t) = world[i].to_scale_rotation_translation();
+                (r.normalize(), t)
+            })
+            .collect();
+        rigid
+            .iter()
+            .zip(&parents)
+            .map(|(&(r, t), p)| match p {
+                Some(p) => {
+                    let (pr, pt) = rigid[*p];
+                    ((pr.inverse() * r).normalize(), pr.inverse() * (t - pt))
+                }
+                None => (r, t),
+            })
+            .collect()
+    };
+    let rest = local_of(&character.world_from_nodes(&character.rest_pose(), walk.world_from_model));
+    let frames: Vec<Vec<(Quat, Vec3)>> =
+        walk.poses.iter().map(|pose| local_of(&character.world_from_nodes(pose, walk.world_from_model))).collect();
+    let translating: Vec<usize> = (0..kept.len())
+        .filter(|&j| parents[j].is_none() || frames.iter().any(|f| f[j].1.distance(rest[j].1) > 1e-5))
+        .collect();
+    let mut used = std::collections::HashSet::new();
+    let names: Vec<String> = kept
+        .iter()
+        .map(|&i| {
+            let base = bvh_name(&character.nodes[i].name, i);
+            let mut name = base.clone();
+            let mut k = 1;
+            while !used.insert(name.clone()) {
+                k += 1;
+                name = format!("{base}_{k}");
+            }
+            name
+        })
+        .collect();
+    let skeleton = Skeleton {
+        names,
+        parents,
+        rest_translations: rest.iter().map(|r| r.1).collect(),
+        end_sites: match end_sites {
+            Some(e) if e.len() == kept.len() => e.to_vec(),
+            _ => vec![None; kept.len()],
+        },
+    };
+    SkeletonWalk {
+        skeleton,
+        fps: walk.fps,
+        rotations: frames.iter().map(|f| f.iter().map(|x| x.0).collect()).collect(),
+        translations: frames.iter().map(|f| translating.iter().map(|&j| f[j].1).collect()).collect(),
+        translating,
+    }
+}
+
+/// A joint name BVH readers accept: one word (glTF names may hold spaces or be empty).
+fn bvh_name(name: &str, node: usize) -> String {
+    let word: String = name.chars().map(|c| if c.is_whitespace() || c == '{' || c == '}' { '_' } else { c }).collect();
+    if word.is_empty() { format!("node{node}") } else { word }
+}
+
+/// Euler angles of `q` as BVH's `Zrotation Xrotation Yrotation` (R = Rz Rx Ry), radians, chosen of the two
+/// equivalent triples and their 2π shifts as the one nearest `previous`, so a track never jumps by 360° (or flips
+/// to the other solution) between frames. In f64: near X = ±90° (rigs with a bone turned a quarter about X, like
+/// CC_Base's facial bones) an f32 decomposition is off by a few milliradians.
+pub fn zxy_near(q: Quat, previous: Option<[f64; 3]>) -> [f64; 3] {
+    use std::f64::consts::{PI, TAU};
+    let (z, x, y) = q.as_dquat().normalize().to_euler(EulerRot::ZXY);
+    let Some(prev) = previous else { return [z, x, y] };
+    let near = |a: f64, p: f64| a + ((p - a) / TAU).round() * TAU;
+    [[z, x, y], [z + PI, PI - x, y + PI]]
+        .into_iter()
+        .map(|c| [near(c[0], prev[0]), near(c[1], prev[1]), near(c[2], prev[2])])
+        .min_by(|a, b| {
+            let d = |c: &[f64; 3]| (0..3).map(|i| (c[i] - prev[i]).abs()).sum::<f64>();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap_or([z, x, y])
+}
+
+/// The BVH text of a walk: hierarchy with the skeleton's offsets and end sites, `Zrotation Xrotation Yrotation` on
+/// every joint, positions on the translating ones, lengths in `units`.
+pub fn bvh_text(walk: &SkeletonWalk, units: BvhUnits) -> String {
+    let s = &walk.skeleton;
+    let k = units.per_metre();
+    let kids: Vec<Vec<usize>> =
+        (0..s.joint_count()).map(|j| (0..s.joint_count()).filter(|&c| s.parents[c] == Some(j)).collect()).collect();
+    let mut out = String::from("HIERARCHY\n");
+    // Channel values follow the hierarchy's depth-first order, as written.
+    let mut order = Vec::new();
+    fn write_joint(out: &mut String, walk: &SkeletonWalk, kids: &[Vec<usize>], j: usize, depth: usize, k: f32) {
+        let s = &walk.skeleton;
+        let pad = "  ".repeat(depth);
+        let kind = if s.parents[j].is_none() { "ROOT" } else { "JOINT" };
+        // A root's position channels add to its OFFSET when read, so the root's whole translation goes in them.
+        let o = if s.parents[j].is_none() { Vec3::ZERO } else { s.rest_translations[j] * k };
+        let _ = writeln!(out, "{pad}{kind} {}\n{pad}{{\n{pad}  OFFSET {:.6} {:.6} {:.6}", s.names[j], o.x, o.y, o.z);
+        let channels = if walk.translating.contains(&j) {
+            "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+        } else {
+            "3 Zrotation Xrotation Yrotation"
+        };
+        let _ = writeln!(out, "{pad}  CHANNELS {channels}");
+        for &c in &kids[j] {
+            write_joint(out, walk, kids, c, depth + 1, k);
+        }
+        if kids[j].is_empty() {
+            let e = s.end_sites[j].unwrap_or(Vec3::ZERO) * k;
+            let _ = writeln!(
+                out,
+                "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET {:.6} {:.6} {:.6}\n{pad}  }}",
+                e.x, e.y, e.z
+            );
+        }
+        let _ = writeln!(out, "{pad}}}");
+    }
+    fn visit(j: usize, kids: &[Vec<usize>], order: &mut Vec<usize>) {
+        order.push(j);
+        for &c in &kids[j] {
+            visit(c, kids, order);
+        }
+    }
+    for root in (0..s.joint_count()).filter(|&j| s.parents[j].is_none()) {
+        write_joint(&mut out, walk, &kids, root, 0, k);
+        visit(root, &kids, &mut order);
+    }
+    let _ = writeln!(out, "MOTION\nFrames: {}\nFrame Time: {:.8}", walk.rotations.len(), 1.0 / walk.fps);
+    let slot: Vec<Option<usize>> =
+        (0..s.joint_count()).map(|j| walk.translating.iter().position(|&t| t == j)).collect();
+    let mut previous: Vec<Option<[f64; 3]>> = vec![None; s.joint_count()];
+    for (rot, tr) in walk.rotations.iter().zip(&walk.translations) {
+        let mut line = String::new();
+        for &j in &order {
+            if let Some(i) = slot[j] {
+                let p = tr[i] * k;
+                let _ = write!(line, "{:.6} {:.6} {:.6} ", p.x, p.y, p.z);
+            }
+            let e = zxy_near(rot[j], previous[j]);
+            previous[j] = Some(e);
+            let _ = write!(line, "{:.5} {:.5} {:.5} ", e[0].to_degrees(), e[1].to_degrees(), e[2].to_degrees());
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes the walk as BVH (atomically).
+pub fn write_bvh(walk: &SkeletonWalk, units: BvhUnits, file: &Path) -> Result<(), Error> {
+    Ok(write_atomically(file, bvh_text(walk, units).as_bytes())?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn euler_triples_are_the_rotation_and_stay_near_the_previous_frame() {
+        let mut previous = None;
+        let mut last = [0.0f64; 3];
+        // A full turn and a half about a tilted axis: the raw decomposition wraps and flips along the way.
+        for i in 0..=540 {
+            let q = Quat::from_axis_angle(Vec3::new(0.3, 1.0, 0.2).normalize(), (i as f32).to_radians());
+            let e = zxy_near(q, previous);
+            let back = Quat::from_euler(EulerRot::ZXY, e[0] as f32, e[1] as f32, e[2] as f32);
+            assert!(back.dot(q).abs() > 1.0 - 1e-5, "frame {i}: {e:?} is not the rotation");
+            if previous.is_some() {
+                let jump = (0..3).map(|k| (e[k] - last[k]).abs()).fold(0.0, f64::max);
+                assert!(jump < 5f64.to_radians(), "frame {i}: jump of {:.1}°", jump.to_degrees());
+            }
+            previous = Some(e);
+            last = e;
+        }
+        assert!(last[1].abs() > 3.0 || last[0].abs() > 3.0 || last[2].abs() > 3.0, "unwrapped past ±180°");
+    }
+
+    #[test]
+    fn units_parse() {
+        assert_eq!("cm".parse::<BvhUnits>(), Ok(BvhUnits::Cm));
+        assert!("inch".parse::<BvhUnits>().unwrap_err().contains("expected m or cm"));
+    }
+}

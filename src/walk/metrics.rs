@@ -1,0 +1,107 @@
+//! How good a stitched walk is: foot skating, seam smoothness, path following and floor penetration.
+
+use glam::Vec3;
+use serde::Serialize;
+
+use crate::planning::path::Path;
+use crate::walk::character::Character;
+use crate::walk::stitch::{Walk, node_track};
+
+/// Height above its rest height under which a foot counts as touching, for the height-weighted sliding measure, m.
+const SLIDE_HEIGHT_M: f32 = 0.025;
+
+/// A stitched walk's scores.
+///
+/// A score that cannot be measured on a walk is NaN (`null` in JSON, "not measured" in reports), never 0: skating
+/// with no planted frame, a seam ratio with no seam. [`crate::walk::stitch::stitch`] refuses a walk whose feet are
+/// never planted, so a skate of 0 always means feet held still.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WalkMetrics {
+    /// Output frames.
+    pub frames: usize,
+    /// Duration, s.
+    pub duration_s: f32,
+    /// Mean horizontal ankle motion while planted, mm per output frame; NaN where no foot is ever planted.
+    pub foot_skate_mm_per_frame: f32,
+    /// Height-weighted sliding: horizontal foot speed weighted by `2 - 2^(h/H)` for heights `h` under `H` = 2.5 cm
+    /// above rest, averaged over frames and both feet, mm per frame (the measure of the motion-synthesis literature).
+    pub foot_slide_mm_per_frame: f32,
+    /// Largest joint jump at a seam over the median per-frame motion of the busiest joint; NaN for a walk of one step.
+    pub max_seam_jump_ratio: f32,
+    /// Mean ground distance of the hips to the path at the same time, m.
+    pub mean_path_error_m: f32,
+    /// Deepest an ankle or toe goes below its rest height above the floor, mm.
+    pub feet_below_floor_mm: f32,
+}
+
+/// Scores `walk` on `character` against `path`.
+pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetrics {
+    let frames = walk.poses.len();
+    let worlds: Vec<Vec<glam::Mat4>> =
+        walk.poses.iter().map(|p| character.world_from_nodes(p, walk.world_from_model)).collect();
+    let pos = |k: usize, node: usize| worlds[k][node].w_axis.truncate();
+    let flat = |v: Vec3| Vec3::new(v.x, 0.0, v.z);
+    // Skating inside planted spans.
+    let (mut skate, mut skate_n) = (0.0f64, 0usize);
+    let (mut slide, mut slide_n) = (0.0f64, 0usize);
+    let mut below = 0.0f32;
+    for s in 0..2 {
+        let ankle = walk.legs[s][2];
+        for span in &walk.planted[s] {
+            for k in span.start + 1..span.end {
+                skate += flat(pos(k, ankle) - pos(k - 1, ankle)).length() as f64;
+                skate_n += 1;
+            }
+        }
+        let rest_ankle = walk.ankle_height_m[s];
+        let toe_rest = walk.toes[s].map(|t| {
+            let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+            rest[t].w_axis.y
+        });
+        for k in 1..frames {
+            let a = pos(k, ankle);
+            let h = a.y - rest_ankle;
+            let weight = (2.0 - 2f32.powf(h.max(0.0) / SLIDE_HEIGHT_M)).clamp(0.0, 1.0);
+            slide += (flat(a - pos(k - 1, ankle)).length() * weight) as f64;
+            slide_n += 1;
+            below = below.max(rest_ankle - a.y);
+            if let (Some(t), Some(tr)) = (walk.toes[s], toe_rest) {
+                below = below.max(tr - pos(k, t).y);
+            }
+        }
+    }
+    // Seams: the biggest joint move at a seam frame against the median of each frame's biggest move.
+    let moves: Vec<f32> = (1..frames)
+        .map(|k| character.joints.iter().map(|&j| pos(k, j).distance(pos(k - 1, j))).fold(0.0, f32::max))
+        .collect();
+    let mut sorted = moves.clone();
+    sorted.sort_by(f32::total_cmp);
+    let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0).max(1e-6);
+    let seam_max = walk.seams.iter().filter_map(|&k| moves.get(k.wrapping_sub(1))).copied().fold(0.0, f32::max);
+    let hips = hips_track(walk, character);
+    let path_error = hips
+        .iter()
+        .enumerate()
+        .map(|(k, h)| {
+            let p = path.at(walk.start_s + k as f32 / walk.fps).position;
+            glam::Vec2::new(h.x, h.z).distance(p)
+        })
+        .sum::<f32>()
+        / frames.max(1) as f32;
+    WalkMetrics {
+        frames,
+        duration_s: walk.duration_s(),
+        foot_skate_mm_per_frame: if skate_n > 0 { (1e3 * skate / skate_n as f64) as f32 } else { f32::NAN },
+        foot_slide_mm_per_frame: if slide_n > 0 { (1e3 * slide / slide_n as f64) as f32 } else { f32::NAN },
+        max_seam_jump_ratio: if walk.seams.is_empty() { f32::NAN } else { seam_max / median },
+        mean_path_error_m: path_error,
+        feet_below_floor_mm: 1e3 * below.max(0.0),
+    }
+}
+
+/// The hips (the legs' common parent) per frame.
+fn hips_track(walk: &Walk, character: &Character) -> Vec<Vec3> {
+    let l = walk.legs[0][0];
+    let hips = character.nodes[l].parent.unwrap_or(l);
+    node_track(walk, character, hips)
+}

@@ -1,0 +1,12 @@
+//! A plan and a character → a [`stitch::Walk`]: the glTF character, retargeting the captured joints onto its bones,
+//! stitching the plan's steps into one continuous motion with foot locks and leg IK, the walk's metrics, and its
+//! exports (GLB, BVH). Depends on [`crate::motion`] and [`crate::planning`].
+
+pub mod character;
+mod error;
+pub mod export;
+pub mod metrics;
+pub mod retarget;
+pub mod stitch;
+
+pub use error::Error;

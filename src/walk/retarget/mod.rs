@@ -1,0 +1,447 @@
+//! Retargeting: a source skeleton's pose (any bundled BVH) onto a glTF character, by humanoid roles.
+//!
+//! The BVH files' zero poses are not usable rest poses (CC_Base's has the legs pointing up, Bandai's offsets are
+//! overwritten by its channels), so bones are matched by what they do, not by their rest rotations: each mapped
+//! target bone is turned so that a frame built from two of its world vectors in the bind pose (the bone's direction,
+//! and a second axis: the knee's hinge for legs, the body's left for the trunk and feet, the chest's forward for arms)
+//! lands on the same frame built from the source's animated joint positions. Rest-pose differences (T-pose against
+//! A-pose, other bone axes, another facing) never enter. Unmapped joints, hands and toes keep their bind pose
+//! relative to their parent. One rest difference does matter: how steeply the foot→toe bone points down when the
+//! foot is flat depends on ankle height and foot length, so a foot's pitch is mapped from the source's flat pitch to
+//! the target's bind pitch ([`Retargeter::match_foot_pitch`]) rather than copied.
+//!
+//! Roles are looked for among the skins' joints only (a mesh node named FootL is a shoe, not a foot), and a
+//! character whose required roles move none of its mesh is refused with the joints named.
+
+mod bonemap;
+
+pub use bonemap::{BoneMap, BoneMapFile, Joints, Role};
+
+use glam::{Mat3, Mat4, Quat, Vec3};
+
+use crate::motion::feet::Side;
+use crate::motion::skeleton::Skeleton;
+use crate::walk::character::{Character, Transform};
+
+/// Why two skeletons cannot be retargeted.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{what}: {problem}")]
+pub struct RetargetError {
+    /// Which skeleton or file.
+    pub what: String,
+    /// What is missing.
+    pub problem: String,
+}
+
+/// Roles both skeletons must have: the legs and the hips.
+pub const REQUIRED: [Role; 7] = [
+    Role::Hips,
+    Role::LeftUpperLeg,
+    Role::LeftLowerLeg,
+    Role::LeftFoot,
+    Role::RightUpperLeg,
+    Role::RightLowerLeg,
+    Role::RightFoot,
+];
+
+/// Checks that `map` has every required role.
+pub fn require_legs(map: &BoneMap, what: &str, names: &[String]) -> Result<(), RetargetError> {
+    let missing: Vec<String> = REQUIRED.iter().filter(|r| map.get(**r).is_none()).map(|r| format!("{r:?}")).collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let shown: Vec<&str> = names.iter().take(30).map(String::as_str).collect();
+    Err(RetargetError {
+        what: what.into(),
+        problem: format!(
+            "no legs found: missing {} (joints: {}); give a bone map with --bone-map",
+            missing.join(", "),
+            if shown.iter().all(|s| s.is_empty()) { "unnamed".to_string() } else { shown.join(", ") }
+        ),
+    })
+}
+
+/// Checks that a character can be driven through `map`: every required role mapped, each moving some of its mesh.
+pub fn check_target(target: &Character, map: &BoneMap) -> Result<(), RetargetError> {
+    let names: Vec<String> = target.nodes.iter().map(|n| n.name.clone()).collect();
+    require_legs(map, &target.path.display().to_string(), &names)?;
+    drives_mesh(target, map)
+}
+
+/// Checks that every required role of a character moves some of its mesh: a node that is no skin's joint and has
+/// none below it (an IK target, a helper, a mesh node with a limb's name) could be turned while the figure stands.
+fn drives_mesh(target: &Character, map: &BoneMap) -> Result<(), RetargetError> {
+    if target.meshes.is_empty() {
+        return Ok(());
+    }
+    let mut moves = vec![false; target.nodes.len()];
+    for &j in &target.joints {
+        let mut at = Some(j);
+        while let Some(n) = at.filter(|&n| !moves[n]) {
+            moves[n] = true;
+            at = target.nodes[n].parent;
+        }
+    }
+    let idle: Vec<String> = REQUIRED
+        .iter()
+        .filter_map(|&r| {
+            map.get(r).filter(|&j| !moves[j]).map(|j| format!("{} → '{}'", r.name(), target.nodes[j].name))
+        })
+        .collect();
+    if idle.is_empty() {
+        return Ok(());
+    }
+    Err(RetargetError {
+        what: target.path.display().to_string(),
+        problem: format!(
+            "cannot be driven: {} moves no part of its mesh (no skin's joint, none below it); give a bone map with \
+             --bone-map",
+            idle.join(", ")
+        ),
+    })
+}
+
+/// A rotation taking the frame (`a_up`, `a_across`) onto (`b_up`, `b_across`).
+fn frame_alignment(a_up: Vec3, a_across: Vec3, b_up: Vec3, b_across: Vec3) -> Quat {
+    let basis = |up: Vec3, across: Vec3| {
+        let u = up.normalize_or(Vec3::Y);
+        let f = across.cross(u).normalize_or(u.any_orthonormal_vector());
+        let a = u.cross(f);
+        Mat3::from_cols(a, u, f)
+    };
+    Quat::from_mat3(&(basis(b_up, b_across) * basis(a_up, a_across).transpose())).normalize()
+}
+
+/// A second axis for a bone's frame.
+#[derive(Clone, Copy, Debug)]
+enum Second {
+    /// The body's left: left minus right joint.
+    Across(usize, usize),
+    /// A hinge: the normal of (a→b, b→c), leaning on the body's left where the limb is straight.
+    Hinge(usize, usize, usize, usize, usize),
+    /// The chest's forward: across × up.
+    Forward(usize, usize, usize, usize),
+}
+
+impl Second {
+    fn vector(self, p: &[Vec3]) -> Vec3 {
+        match self {
+            Second::Across(l, r) => p[l] - p[r],
+            Second::Hinge(a, b, c, l, r) => {
+                let n = (p[b] - p[a]).normalize_or_zero().cross((p[c] - p[b]).normalize_or_zero());
+                n + 0.15 * (p[l] - p[r]).normalize_or_zero()
+            }
+            Second::Forward(l, r, lo, hi) => (p[l] - p[r]).cross(p[hi] - p[lo]),
+        }
+    }
+}
+
+/// How one target bone follows the source.
+#[derive(Clone, Copy, Debug)]
+struct Follow {
+    /// Source joints the bone runs between, and its second axis, in source indices.
+    source: (usize, usize, Second),
+    /// The same in target node indices (for the bind pose).
+    target: (usize, usize, Second),
+    /// Turn of the source direction about its second axis, rad: a foot's pitch at rest differs between skeletons
+    /// (an ankle high above a short foot points its foot→toe bone steeply down), so the source foot's flat pitch is
+    /// mapped to the target's flat pitch, not copied; elsewhere 0.
+    pitch: f32,
+}
+
+/// Precomputed matching of one source skeleton onto one character.
+pub struct Retargeter {
+    /// Per target node, how it follows the source (None: keeps its bind pose under its parent).
+    follow: Vec<Option<Follow>>,
+    /// Target bind pose (local) and world rotations under `world_from_model`.
+    rest: Vec<Transform>,
+    rest_world_rotation: Vec<Quat>,
+    rest_positions: Vec<Vec3>,
+    /// Where the character's model space sits: lifted so its bind pose stands on the floor.
+    pub world_from_model: Mat4,
+    /// Target hips node and source hips joint.
+    hips: (usize, usize),
+    /// Target legs' nodes: upper, lower, foot per side.
+    pub legs: [[usize; 3]; 2],
+    /// Target toes per side, where mapped.
+    pub toes: [Option<usize>; 2],
+    /// Height of each target ankle above the floor in the bind pose, m.
+    pub ankle_height_m: [f32; 2],
+    /// Target leg length (hip to knee to ankle) in the bind pose, m.
+    pub target_leg_m: f32,
+}
+
+/// Hip-knee-ankle length of both legs averaged, from positions `p`.
+pub fn leg_length(p: &[Vec3], map: &BoneMap) -> f32 {
+    let one = |side| {
+        let [u, l, f, _] = Role::leg(side).map(|r| map.get(r));
+        match (u, l, f) {
+            (Some(u), Some(l), Some(f)) => p[u].distance(p[l]) + p[l].distance(p[f]),
+            _ => 0.0,
+        }
+    };
+    0.5 * (one(Side::Left) + one(Side::Right))
+}
+
+/// How far `v` points below the horizontal, rad.
+pub fn pitch_of(v: Vec3) -> f32 {
+    (-v.y / v.length().max(1e-9)).clamp(-1.0, 1.0).asin()
+}
+
+/// The child of `ancestor` on the way down to `joint` (`joint` itself if it is a direct child).
+fn child_toward(parents: &[Option<usize>], ancestor: usize, mut joint: usize) -> usize {
+    while let Some(p) = parents[joint] {
+        if p == ancestor {
+            return joint;
+        }
+        joint = p;
+    }
+    joint
+}
+
+/// The bones to follow and their axes, for a skeleton mapped by `m`; `None` for roles it cannot place.
+fn plan_bones(m: &BoneMap, parents: &[Option<usize>], at_parent: &[bool]) -> Vec<(Role, usize, usize, Second)> {
+    use Role::*;
+    let g = |r: Role| m.get(r);
+    let mut out = Vec::new();
+    let (Some(lu), Some(ru)) = (g(LeftUpperLeg), g(RightUpperLeg)) else { return out };
+    let across_legs = Second::Across(lu, ru);
+    let arms = (g(LeftUpperArm), g(RightUpperArm));
+    let across_arms = match arms {
+        (Some(l), Some(r)) => Second::Across(l, r),
+        _ => across_legs,
+    };
+    // The hips' and chest's own across axes come from their direct children towards the limbs, which move with
+    // them alone (a CMU pelvis has LHipJoint between it and the thigh, and that joint moves too); a child sitting
+    // exactly at its parent (CMU's LHipJoint has a zero offset) gives no direction, so the next joint down does.
+    let apart = |from: usize, toward: usize| {
+        let mut c = child_toward(parents, from, toward);
+        while at_parent[c] && c != toward {
+            c = child_toward(parents, c, toward);
+        }
+        c
+    };
+    let own_across = |root: Option<usize>, l: usize, r: usize| match root {
+        Some(h) => Second::Across(apart(h, l), apart(h, r)),
+        None => Second::Across(l, r),
+    };
+    let hips_across = own_across(g(Hips), lu, ru);
+    let chest_across = match arms {
+        (Some(l), Some(r)) => own_across(g(Chest), g(LeftShoulder).unwrap_or(l), g(RightShoulder).unwrap_or(r)),
+        _ => across_arms,
+    };
+    let mut push = |role: Role, to: Option<usize>, second: Second| {
+        if let (Some(from), Some(to)) = (g(role), to) {
+            out.push((role, from, to, second));
+        }
+    };
+    push(Hips, g(Spine).or(g(Chest)).or(g(Neck)), hips_across);
+    push(Spine, g(Chest).or(g(Neck)), across_legs);
+    push(Chest, g(Neck).or(g(Head)), chest_across);
+    push(Neck, g(Head), across_arms);
+    for side in [Side::Left, Side::Right] {
+        let [u, l, f, t] = Role::leg(side);
+        if let (Some(uj), Some(lj), Some(fj)) = (g(u), g(l), g(f)) {
+            push(u, Some(lj), Second::Hinge(uj, lj, fj, lu, ru));
+            push(l, Some(fj), Second::Hinge(uj, lj, fj, lu, ru));
+        }
+        push(f, g(t), across_legs);
+        let [_, ua, la, hand] = Role::arm(side);
+        if let (Some(chest), Some(neck), (Some(al), Some(ar))) = (g(Chest), g(Neck).or(g(Head)), arms) {
+            let forward = Second::Forward(al, ar, chest, neck);
+            push(ua, g(la), forward);
+            push(la, g(hand), forward);
+        }
+    }
+    out
+}
+
+impl Retargeter {
+    /// Matches `source` (mapped by `source_map`) with `target` (mapped by `target_map`, roles indexing nodes).
+    pub fn new(
+        source: &Skeleton,
+        source_map: &BoneMap,
+        target: &Character,
+        target_map: &BoneMap,
+        floor_m: f32,
+    ) -> Result<Self, RetargetError> {
+        require_legs(source_map, "source skeleton", &source.names)?;
+        check_target(target, target_map)?;
+        let rest = target.rest_pose();
+        let world_from_model = Mat4::from_translation(Vec3::new(0.0, -floor_m, 0.0));
+        let world_rest = target.world_from_nodes(&rest, world_from_model);
+        let rest_positions: Vec<Vec3> = world_rest.iter().map(|m| m.w_axis.truncate()).collect();
+        let rest_world_rotation: Vec<Quat> = world_rest.iter().map(|m| m.to_scale_rotation_translation().1).collect();
+        let target_parents: Vec<Option<usize>> = target.nodes.iter().map(|n| n.parent).collect();
+        // Offsets that are exactly zero in any unit (a joint placed on its parent).
+        let source_at_parent: Vec<bool> = source.rest_translations.iter().map(|t| t.length() < 1e-6).collect();
+        let target_at_parent: Vec<bool> = target.nodes.iter().map(|n| n.rest.translation.length() < 1e-6).collect();
+        let source_bones = plan_bones(source_map, &source.parents, &source_at_parent);
+        let target_bones = plan_bones(target_map, &target_parents, &target_at_parent);
+        let mut follow = vec![None; target.nodes.len()];
+        for &(role, tf, tt, ts) in &target_bones {
+            if let Some(&(_, sf, st, ss)) = source_bones.iter().find(|b| b.0 == role) {
+                follow[tf] = Some(Follow { source: (sf, st, ss), target: (tf, tt, ts), pitch: 0.0 });
+            }
+        }
+        // Joints between mapped ones that both skeletons name alike (CMU's LHipJoint, LeftCollar, lowerneck) follow
+        // their one child, so a chain bends where its source bends.
+        if let (Some(&(_, _, _, ss)), Some(&(_, _, _, ts))) = (source_bones.first(), target_bones.first()) {
+            // Only below the hips: a joint above them (Bandai's `joint_Root`, a reference joint at the capture
+            // origin) would turn to aim at the hips, and the hips would swing on that lever at every seam blend.
+            let target_hips = target_map.get(Role::Hips);
+            let below_hips = |mut j: usize| {
+                while let Some(p) = target_parents[j] {
+                    if Some(p) == target_hips {
+                        return true;
+                    }
+                    j = p;
+                }
+                false
+            };
+            for (i, slot) in follow.iter_mut().enumerate() {
+                if slot.is_some() || target.nodes[i].name.is_empty() || !below_hips(i) {
+                    continue;
+                }
+                let children: Vec<usize> = (0..target.nodes.len()).filter(|&c| target_parents[c] == Some(i)).collect();
+                let (Some(sj), [child]) = (source.find(&target.nodes[i].name), children.as_slice()) else { continue };
+                let Some(sc) = source.find(&target.nodes[*child].name) else { continue };
+                if source.parents[sc] == Some(sj) {
+                    *slot = Some(Follow { source: (sj, sc, ss), target: (i, *child, ts), pitch: 0.0 });
+                }
+            }
+            // A role bone aimed past such a joint aims at it instead, so the joint lands where its source is.
+            let retargeted: Vec<(usize, Follow)> = follow
+                .iter()
+                .enumerate()
+                .filter_map(|(i, f)| {
+                    let mut f = (*f)?;
+                    let direct = child_toward(&target_parents, f.target.0, f.target.1);
+                    if direct == f.target.1 || follow[direct].is_none() {
+                        return None;
+                    }
+                    let sd =
+                        source.find(&target.nodes[direct].name).filter(|&d| source.parents[d] == Some(f.source.0))?;
+                    f.target.1 = direct;
+                    f.source.1 = sd;
+                    Some((i, f))
+                })
+                .collect();
+            for (i, f) in retargeted {
+                follow[i] = Some(f);
+            }
+        }
+        let g = |m: &BoneMap, r: Role| m.get(r).unwrap_or(0);
+        let legs = [Side::Left, Side::Right].map(|side| {
+            let [u, l, f, _] = Role::leg(side);
+            [g(target_map, u), g(target_map, l), g(target_map, f)]
+        });
+        let toes = [Side::Left, Side::Right].map(|side| target_map.get(Role::leg(side)[3]));
+        let ankle_height_m = [rest_positions[legs[0][2]].y, rest_positions[legs[1][2]].y];
+        Ok(Self {
+            follow,
+            rest,
+            rest_world_rotation,
+            target_leg_m: leg_length(&rest_positions, target_map),
+            rest_positions,
+            world_from_model,
+            hips: (g(target_map, Role::Hips), g(source_map, Role::Hips)),
+            legs,
+            toes,
+            ankle_height_m,
+        })
+    }
+
+    /// The target's local pose for a source pose given as world joint positions; the target's hips go to
+    /// `hips_world`.
+    pub fn pose(&self, target: &Character, source_positions: &[Vec3], hips_world: Vec3) -> Vec<Transform> {
+        let mut local = self.rest.clone();
+        let mut world: Vec<Mat4> = Vec::with_capacity(target.nodes.len());
+        let tp = &self.rest_positions;
+        for (i, node) in target.nodes.iter().enumerate() {
+            let parent = node.parent.map_or(self.world_from_model, |p| world[p]);
+            let rest_world = parent * self.rest[i].matrix();
+            let Some(f) = self.follow[i] else {
+                world.push(rest_world);
+                continue;
+            };
+            let (sf, st, ss) = f.source;
+            let (tf, tt, ts) = f.target;
+            let across = ss.vector(source_positions);
+            let mut direction = source_positions[st] - source_positions[sf];
+            if f.pitch != 0.0 {
+                direction = Quat::from_axis_angle(across.normalize_or(Vec3::X), f.pitch) * direction;
+            }
+            let align = frame_alignment(tp[tt] - tp[tf], ts.vector(tp), direction, across);
+            let rotation = (align * self.rest_world_rotation[i]).normalize();
+            let (scale, _, rest_pos) = rest_world.to_scale_rotation_translation();
+            let position = if i == self.hips.0 { hips_world } else { rest_pos };
+            let desired = Mat4::from_scale_rotation_translation(scale, rotation, position);
+            let (ls, lr, lt) = (parent.inverse() * desired).to_scale_rotation_translation();
+            local[i] = Transform { translation: lt, rotation: lr.normalize(), scale: ls };
+            world.push(desired);
+        }
+        local
+    }
+
+    /// Maps the source's flat-foot pitch (foot→toe below the horizontal, rad, per side, as the source stands on it)
+    /// onto the target's bind-pose pitch, so a planted source foot gives a target foot flat as in its bind pose.
+    pub fn match_foot_pitch(&mut self, source_flat: [Option<f32>; 2]) {
+        for (s, flat) in source_flat.into_iter().enumerate() {
+            let (Some(flat), Some(toe)) = (flat, self.toes[s]) else { continue };
+            let foot = self.legs[s][2];
+            let bind = pitch_of(self.rest_positions[toe] - self.rest_positions[foot]);
+            if let Some(f) = self.follow[foot].as_mut().filter(|f| f.target.1 == toe) {
+                f.pitch = bind - flat;
+            }
+        }
+    }
+
+    /// The source joint whose position drives the target's hips.
+    pub fn source_hips(&self) -> usize {
+        self.hips.1
+    }
+}
+
+/// The bone map of a character's nodes: found by name and structure, then `override_file` applied (its `indices`
+/// count the skin's joints, as a file of names cannot for a rig without names).
+pub fn character_map(
+    character: &Character,
+    override_file: Option<&std::path::Path>,
+) -> Result<BoneMap, crate::walk::Error> {
+    let names: Vec<String> = character.nodes.iter().map(|n| n.name.clone()).collect();
+    let parents: Vec<Option<usize>> = character.nodes.iter().map(|n| n.parent).collect();
+    let joints = Joints { names: &names, parents: &parents };
+    // Roles are found among the skins' joints only: a mesh node called FootL (a shoe), an IK target or a helper
+    // shares a limb's name but moves nothing, and sits higher in the tree than the real joint, so it would win.
+    // Structure still runs through every node (an armature above the hips).
+    let is_joint: Vec<bool> = (0..names.len()).map(|i| character.joints.contains(&i)).collect();
+    let joint_names: Vec<String> = names
+        .iter()
+        .zip(&is_joint)
+        .map(|(n, &j)| if j || character.joints.is_empty() { n.clone() } else { String::new() })
+        .collect();
+    let found = BoneMap::find(&Joints { names: &joint_names, parents: &parents });
+    // A map shipped beside the character (`X.bonemap.json` next to `X.gltf`) is used unless another is given.
+    let beside = character.path.with_extension("bonemap.json");
+    let Some(file) = override_file.or(beside.exists().then_some(beside.as_path())) else { return Ok(found) };
+    let text = std::fs::read_to_string(file).map_err(|e| crate::walk::Error::read(file, &e))?;
+    let mut parsed: BoneMapFile = serde_json::from_str(&text).map_err(|e| {
+        crate::walk::Error::input(
+            file,
+            format!(
+                "{}; expected a bone map {{\"names\": {{role: joint}}, \"indices\": {{role: skin joint index}}}}",
+                crate::files::json_problem(&e)
+            ),
+        )
+    })?;
+    for (role, index) in parsed.indices.iter_mut() {
+        *index = *character.joints.get(*index).ok_or_else(|| {
+            crate::walk::Error::input(
+                file,
+                format!("{role:?}: skin joint {index} is past the skin's {} joints", character.joints.len()),
+            )
+        })?;
+    }
+    found.with_overrides(&parsed, &joints, file).map_err(|m| crate::walk::Error::input(file, m))
+}

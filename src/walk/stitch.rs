@@ -1,0 +1,407 @@
+//! Stitching: a plan of steps becomes one continuous motion of a glTF character at a fixed rate.
+//!
+//! Each output frame samples its step's source frames (resampled: rotations slerped, translations lerped), places
+//! them in the world by the step's footprint transform, and retargets them onto the character. Seams are hidden by
+//! offset blending (a light inertialization): at a seam the difference between the last pose and the new step's
+//! first pose, per joint rotation and for the hips, is added to the new step and decays to nothing over
+//! `blend_s` with a smoothstep, so nothing jumps while the new step's own motion plays from its first frame. Then
+//! the feet are locked: wherever a foot is planted (contact spans found on the blended motion, the same rule as for
+//! the captures) it is held at its mean planted position by two-bone leg IK, the knee kept in its plane and the foot
+//! keeping its orientation, with the lock faded in and out over `release_s` at touchdown and lift-off. No ankle goes
+//! below its bind-pose height, and a toe that would (a foot longer or an ankle lower than the capture's, pitched down
+//! at toe-off) turns the foot about the ankle instead. A walk whose feet are never planted is refused: its metrics
+//! would read 0 for a rig that is not being driven.
+
+use std::collections::HashMap;
+
+use glam::{Mat4, Quat, Vec3};
+
+use crate::motion::contact::{ContactParams, Span, foot_contacts};
+use crate::motion::feet::Side;
+use crate::motion::kinematics::pose_frame;
+use crate::motion::library::Library;
+use crate::planning::Adaptation;
+use crate::planning::plan::Plan;
+use crate::walk::Error;
+use crate::walk::character::{Character, Transform};
+use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
+
+/// How a plan is stitched.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StitchOptions {
+    /// Output frames per second.
+    pub fps: f32,
+    /// Seam blend length, s.
+    pub blend_s: f32,
+    /// Hold planted feet with IK.
+    pub lock_feet: bool,
+    /// Lock fade-in and fade-out at touchdown and lift-off, s.
+    pub release_s: f32,
+}
+
+impl Default for StitchOptions {
+    /// 60 fps; 0.25 s blends (about half a step: long enough to hide a 0.3 m root jump at walking speed, short enough
+    /// not to smear the next step); 0.1 s lock fades.
+    fn default() -> Self {
+        Self { fps: 60.0, blend_s: 0.25, lock_feet: true, release_s: 0.1 }
+    }
+}
+
+/// A stitched walk on a character.
+#[derive(Clone, Debug)]
+pub struct Walk {
+    /// Frames per second.
+    pub fps: f32,
+    /// Local transform of every character node, per frame.
+    pub poses: Vec<Vec<Transform>>,
+    /// Where the character's model space sits in the world.
+    pub world_from_model: Mat4,
+    /// First frame of each step after the first.
+    pub seams: Vec<usize>,
+    /// Per side, the frames its foot is planted (found before locking).
+    pub planted: [Vec<Span>; 2],
+    /// Target leg nodes per side (upper, lower, foot) and toes.
+    pub legs: [[usize; 3]; 2],
+    /// Toe nodes per side.
+    pub toes: [Option<usize>; 2],
+    /// Rest height of each ankle above the floor, m.
+    pub ankle_height_m: [f32; 2],
+    /// Plan time of frame 0, s.
+    pub start_s: f32,
+}
+
+impl Walk {
+    /// Duration, s.
+    pub fn duration_s(&self) -> f32 {
+        self.poses.len() as f32 / self.fps
+    }
+
+    /// The frame shown at plan time `t_s`.
+    pub fn frame_at(&self, t_s: f32) -> usize {
+        (((t_s - self.start_s) * self.fps).round().max(0.0) as usize).min(self.poses.len().saturating_sub(1))
+    }
+}
+
+fn smoothstep(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// The bone map of a source skeleton in the library.
+fn source_map(library: &Library, source: usize) -> BoneMap {
+    let s = &library.sources[source].skeleton;
+    BoneMap::find(&Joints { names: &s.names, parents: &s.parents })
+}
+
+/// Stitches `plan` (made from `library`) onto `character`, whose roles are `target_map` (node indices).
+pub fn stitch(
+    library: &Library,
+    plan: &Plan,
+    character: &Character,
+    target_map: &BoneMap,
+    options: &StitchOptions,
+) -> Result<Walk, Error> {
+    let fps = options.fps.max(1.0);
+    let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
+        return Err(Error::input("plan", "the plan has no steps to stitch"));
+    };
+    // The character's own faults are named on its file, before any capture is read.
+    crate::walk::retarget::check_target(character, target_map).map_err(|e| Error::input(&character.path, e.problem))?;
+    let floor = character.rest_floor_m();
+    let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
+    let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
+    let frames = ((last.end_s() - first.start_s) * fps).round().max(1.0) as usize;
+    let mut raw: Vec<Vec<Transform>> = Vec::with_capacity(frames);
+    let mut step_of_frame = Vec::with_capacity(frames);
+    let mut world_from_model = Mat4::IDENTITY;
+    let mut scratch_pos = Vec::new();
+    let mut scratch_rot = Vec::new();
+    let mut step_index = 0;
+    for k in 0..frames {
+        let t = first.start_s + k as f32 / fps;
+        while step_index + 1 < plan.steps.len() && t >= plan.steps[step_index].end_s() {
+            step_index += 1;
+        }
+        let planned = &plan.steps[step_index];
+        let step = library.steps.get(planned.library_step).ok_or_else(|| {
+            Error::input(
+                "plan",
+                format!("step {} refers to library step {}, past the library", step_index, planned.library_step),
+            )
+        })?;
+        let source = &library.sources[step.source];
+        if let std::collections::hash_map::Entry::Vacant(slot) = retargeters.entry(step.source) {
+            let map = source_map(library, step.source);
+            let mut r = Retargeter::new(&source.skeleton, &map, character, target_map, floor)
+                .map_err(|e| Error::input(&source.path, e.to_string()))?;
+            r.match_foot_pitch(flat_foot_pitch(library, step.source, &map));
+            slot.insert(r);
+            source_maps.insert(step.source, map);
+        }
+        let retargeter = &retargeters[&step.source];
+        world_from_model = retargeter.world_from_model;
+        // Resample the step at this time.
+        let n = step.frame_count();
+        let f = ((t - planned.start_s) / planned.frame_time_s).clamp(0.0, (n - 1) as f32);
+        let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n - 1));
+        let u = f - f0 as f32;
+        let joints = source.skeleton.joint_count();
+        let rotations: Vec<Quat> = (0..joints)
+            .map(|j| step.pose_rotations[f0 * joints + j].slerp(step.pose_rotations[f1 * joints + j], u))
+            .collect();
+        let mut translations = source.skeleton.rest_translations.clone();
+        let tj = source.translating_joints.len();
+        for (i, &j) in source.translating_joints.iter().enumerate() {
+            translations[j] = step.pose_translations[f0 * tj + i].lerp(step.pose_translations[f1 * tj + i], u);
+        }
+        scratch_pos.resize(joints, Vec3::ZERO);
+        scratch_rot.resize(joints, Quat::IDENTITY);
+        pose_frame(&source.skeleton, &translations, &rotations, &mut scratch_pos, &mut scratch_rot);
+        let w = Adaptation::weight(step, f);
+        let world_pos: Vec<Vec3> =
+            scratch_pos.iter().map(|p| planned.world_from_step.to_parent_3d(planned.adapt.point(*p, w))).collect();
+        // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
+        let scale = retargeter.target_leg_m / leg_length(&world_pos, &source_maps[&step.source]).max(1e-3);
+        // Root translation scaled by the legs' ratio about the planted (support) ankle: the hips keep the source's
+        // place relative to that foot in proportion to the character, so the planted foot stays on its footprint
+        // whatever the proportions, and the ankle sits at the character's own ankle height.
+        let support_ankle = world_pos[source_maps[&step.source].get(Role::leg(step.support())[2]).unwrap_or(0)];
+        let offset = (world_pos[retargeter.source_hips()] - support_ankle) * scale;
+        let ankle_rest = retargeter.ankle_height_m[step.support().index()];
+        let hips = Vec3::new(support_ankle.x + offset.x, ankle_rest + offset.y, support_ankle.z + offset.z);
+        raw.push(retargeter.pose(character, &world_pos, hips));
+        step_of_frame.push(step_index);
+    }
+    let seams: Vec<usize> = (1..frames).filter(|&k| step_of_frame[k] != step_of_frame[k - 1]).collect();
+    let poses = blend_seams(raw, &seams, (options.blend_s * fps).round() as usize);
+    let any = retargeters.values().next().ok_or_else(|| Error::input("plan", "no steps"))?;
+    let (legs, toes, ankle_height_m) = (any.legs, any.toes, any.ankle_height_m);
+    let mut walk = Walk {
+        fps,
+        poses,
+        world_from_model,
+        seams,
+        planted: [Vec::new(), Vec::new()],
+        legs,
+        toes,
+        ankle_height_m,
+        start_s: first.start_s,
+    };
+    walk.planted = find_planted(&walk, character);
+    // A foot never planted in a walk of several steps is not following the captures (its leg is not the one the
+    // mesh hangs from, or it moves in other units); measuring it would report 0 skate for a broken walk.
+    if plan.steps.len() > 1
+        && let Some(side) = [Side::Left, Side::Right].into_iter().find(|s| walk.planted[s.index()].is_empty())
+    {
+        let ankle = &character.nodes[walk.legs[side.index()][2]].name;
+        return Err(Error::input(
+            &character.path,
+            format!(
+                "cannot be driven: its {} foot ('{ankle}') is never planted in the {} steps stitched onto it; \
+                 check which joints drive it with walk --print-bone-map, or give a bone map with --bone-map",
+                side.name(),
+                plan.steps.len()
+            ),
+        ));
+    }
+    if options.lock_feet {
+        lock_feet(&mut walk, character, (options.release_s * fps).round() as usize);
+    }
+    Ok(walk)
+}
+
+/// Per side, the pitch of a source's foot→toe bone while that foot carries the body (the middle frame of each step
+/// it supports, median over the source's steps), rad below the horizontal; `None` without toes or steps.
+fn flat_foot_pitch(library: &Library, source: usize, map: &BoneMap) -> [Option<f32>; 2] {
+    let src = &library.sources[source];
+    [Side::Left, Side::Right].map(|side| {
+        let [_, _, foot, toe] = Role::leg(side).map(|r| map.get(r));
+        let (foot, toe) = (foot?, toe?);
+        let mut pitches: Vec<f32> = library
+            .steps
+            .iter()
+            .filter(|s| s.source == source && s.support() == side && !s.mirrored && s.frame_count() > 0)
+            .take(15)
+            .map(|s| {
+                let p = s.joint_positions(&src.skeleton, &src.translating_joints, s.frame_count() / 2);
+                crate::walk::retarget::pitch_of(p[toe] - p[foot])
+            })
+            .filter(|p| p.is_finite())
+            .collect();
+        pitches.sort_by(f32::total_cmp);
+        pitches.get(pitches.len() / 2).copied()
+    })
+}
+
+/// Adds, at each seam, the decaying difference between the previous pose and the new step's first pose.
+fn blend_seams(mut poses: Vec<Vec<Transform>>, seams: &[usize], length: usize) -> Vec<Vec<Transform>> {
+    if length == 0 {
+        return poses;
+    }
+    for &k0 in seams {
+        let (before, after) = poses.split_at_mut(k0);
+        let (Some(prev), Some(next)) = (before.last(), after.first()) else { continue };
+        let offsets: Vec<(Quat, Vec3)> = prev
+            .iter()
+            .zip(next)
+            .map(|(p, n)| ((p.rotation * n.rotation.inverse()).normalize(), p.translation - n.translation))
+            .collect();
+        for (i, pose) in after.iter_mut().take(length).enumerate() {
+            // The first frame already moves on a little, so the seam never holds a frame still.
+            let w = 1.0 - smoothstep((i + 1) as f32 / (length + 1) as f32);
+            for (t, (dr, dt)) in pose.iter_mut().zip(&offsets) {
+                t.rotation = (Quat::IDENTITY.slerp(*dr, w) * t.rotation).normalize();
+                t.translation += *dt * w;
+            }
+        }
+    }
+    poses
+}
+
+/// World positions of `node` in every frame.
+pub fn node_track(walk: &Walk, character: &Character, node: usize) -> Vec<Vec3> {
+    walk.poses.iter().map(|p| character.world_from_nodes(p, walk.world_from_model)[node].w_axis.truncate()).collect()
+}
+
+fn find_planted(walk: &Walk, character: &Character) -> [Vec<Span>; 2] {
+    let dt = 1.0 / walk.fps;
+    [0, 1].map(|s| {
+        let ankle = node_track(walk, character, walk.legs[s][2]);
+        let toe = walk.toes[s].map(|t| node_track(walk, character, t));
+        foot_contacts(&ankle, toe.as_deref(), dt, &ContactParams::default())
+    })
+}
+
+/// Two-bone IK in world space: new matrices for upper leg, lower leg and foot so the ankle reaches `target`, the knee
+/// staying in the plane of hip, knee and ankle and the foot keeping its world orientation.
+pub fn two_bone_ik(upper: Mat4, lower: Mat4, foot: Mat4, target: Vec3) -> (Mat4, Mat4, Mat4) {
+    let (h, k, a) = (upper.w_axis.truncate(), lower.w_axis.truncate(), foot.w_axis.truncate());
+    let (l1, l2) = (h.distance(k), k.distance(a));
+    let to_target = target - h;
+    let d = to_target.length().clamp((l1 - l2).abs() + 1e-4, l1 + l2 - 1e-4);
+    let dir = to_target.normalize_or(a - h);
+    let cos_hip = ((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d)).clamp(-1.0, 1.0);
+    // The bend direction: the leg's plane turned onto the new hip-target line (the knee keeps its hinge axis).
+    // Projecting the old knee onto the new line instead flips the knee to the other side whenever the target
+    // swings past it (a lock holding the foot back at lift-off), a jump of a shin's length in one frame.
+    let hinge = (a - h).cross(k - h);
+    let bend = if hinge.length() > 1e-3 * l1 * (l1 + l2) {
+        hinge.normalize().cross(dir)
+    } else {
+        (k - h) - dir * (k - h).dot(dir)
+    };
+    let bend = bend.normalize_or((k - h).cross(Vec3::Y).cross(dir).normalize_or(Vec3::Z));
+    let knee = h + l1 * (cos_hip * dir + (1.0 - cos_hip * cos_hip).max(0.0).sqrt() * bend);
+    let about =
+        |pivot: Vec3, q: Quat| Mat4::from_translation(pivot) * Mat4::from_quat(q) * Mat4::from_translation(-pivot);
+    let r1 = about(h, Quat::from_rotation_arc((k - h).normalize_or(Vec3::NEG_Y), (knee - h).normalize_or(Vec3::NEG_Y)));
+    let (upper2, lower1, foot1) = (r1 * upper, r1 * lower, r1 * foot);
+    let reach = h + dir * d;
+    let a1 = foot1.w_axis.truncate();
+    let r2 = about(
+        knee,
+        Quat::from_rotation_arc((a1 - knee).normalize_or(Vec3::NEG_Y), (reach - knee).normalize_or(Vec3::NEG_Y)),
+    );
+    let lower2 = r2 * lower1;
+    let (scale, rotation, _) = foot.to_scale_rotation_translation();
+    let foot2 = Mat4::from_scale_rotation_translation(scale, rotation, (r2 * foot1).w_axis.truncate());
+    (upper2, lower2, foot2)
+}
+
+/// World matrix of `node`'s parent when `top` (an ancestor of `node`) is at `top_world` and the joints between keep
+/// their local transforms in `pose`.
+fn segment_world(character: &Character, pose: &[Transform], top: usize, top_world: Mat4, node: usize) -> Mat4 {
+    let mut chain = Vec::new();
+    let mut j = character.nodes[node].parent;
+    while let Some(p) = j
+        && p != top
+    {
+        chain.push(p);
+        j = character.nodes[p].parent;
+    }
+    chain.iter().rev().fold(top_world, |world, &p| world * pose[p].matrix())
+}
+
+fn to_transform(m: Mat4) -> Transform {
+    let (scale, rotation, translation) = m.to_scale_rotation_translation();
+    Transform { translation, rotation: rotation.normalize(), scale }
+}
+
+/// Holds planted feet at their planted place on the floor (ankle at its bind-pose height), fading the hold in and
+/// out over `fade` frames, and lifts any ankle that would go below that height.
+fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
+    for side in [Side::Left, Side::Right] {
+        let s = side.index();
+        let [u, l, f] = walk.legs[s];
+        let ankle = node_track(walk, character, f);
+        let floor = walk.ankle_height_m[s];
+        let mut targets: Vec<Vec3> = ankle.clone();
+        for span in &walk.planted[s] {
+            let mean = (span.start..span.end).map(|k| ankle[k]).sum::<Vec3>() / span.len().max(1) as f32;
+            let lock = Vec3::new(mean.x, floor, mean.z);
+            let (from, to) = (span.start.saturating_sub(fade), (span.end + fade).min(walk.poses.len()));
+            for (k, target) in targets.iter_mut().enumerate().take(to).skip(from) {
+                let w = if k < span.start {
+                    smoothstep(1.0 - (span.start - k) as f32 / (fade as f32 + 1.0))
+                } else if k >= span.end {
+                    smoothstep(1.0 - (k + 1 - span.end) as f32 / (fade as f32 + 1.0))
+                } else {
+                    1.0
+                };
+                *target = ankle[k].lerp(lock, w);
+            }
+        }
+        for (k, target) in targets.iter_mut().enumerate() {
+            target.y = target.y.max(floor);
+            if target.distance(ankle[k]) < 1e-5 {
+                continue;
+            }
+            let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+            let (nu, nl, nf) = two_bone_ik(world[u], world[l], world[f], *target);
+            let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
+            let pose = &mut walk.poses[k];
+            pose[u] = to_transform(parent.inverse() * nu);
+            // Twist or deform segments between thigh, shin and foot (Rigify's DEF-thigh.L.001) keep their local
+            // transforms and carry the bone below them.
+            let above_lower = segment_world(character, pose, u, nu, l);
+            pose[l] = to_transform(above_lower.inverse() * nl);
+            let above_foot = segment_world(character, pose, l, nl, f);
+            pose[f] = to_transform(above_foot.inverse() * nf);
+        }
+        if let Some(toe) = walk.toes[s] {
+            keep_toe_up(walk, character, f, toe);
+        }
+    }
+}
+
+/// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
+/// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.
+/// The joints below the toe count too (CC_Base's toe tips hang beyond its toe base, and went 3.5 cm under the floor).
+fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
+    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+    let mut tips = vec![toe];
+    for (j, node) in character.nodes.iter().enumerate() {
+        if node.parent.is_some_and(|p| tips.contains(&p)) {
+            tips.push(j);
+        }
+    }
+    for k in 0..walk.poses.len() {
+        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let deepest =
+            tips.iter().map(|&j| (world[j].w_axis.y - rest[j].w_axis.y, j)).min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((dip, toe)) = deepest else { continue };
+        if dip >= -1e-5 {
+            continue;
+        }
+        let floor = rest[toe].w_axis.y;
+        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
+        let v = tip - ankle;
+        let r = v.length();
+        let h = (floor - ankle.y).clamp(-r, r);
+        let ahead = Vec3::new(v.x, 0.0, v.z).normalize_or(Vec3::Z) * (r * r - h * h).max(0.0).sqrt();
+        let turn = Quat::from_rotation_arc(v.normalize_or(Vec3::Y), (ahead + Vec3::Y * h).normalize_or(Vec3::Y));
+        let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
+        let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
+        walk.poses[k][foot] = to_transform(parent.inverse() * about * world[foot]);
+    }
+}
