@@ -3,7 +3,7 @@
 # one folder, with wall-clock timings taken out, so two builds can be compared byte for byte after a refactor:
 #   scripts/outputs.sh target/release/footfall /tmp/before
 #   scripts/outputs.sh target/release/footfall /tmp/after && diff -r /tmp/before /tmp/after
-# Golden frames are compared the same way: FOOTFALL_FRAME_DUMP=DIR cargo test --test it render rigs writes each
+# Golden frames are compared the same way: FOOTFALL_FRAME_DUMP=DIR cargo test --test it -- render:: rigs:: writes each
 # snapshot's exact pixels.
 set -euo pipefail
 bin=$(realpath "$1")
@@ -27,8 +27,7 @@ done
 "$bin" experiment --out-dir "$out/experiment" >/dev/null
 "$bin" evaluate --out-dir "$out/evaluation" >/dev/null
 "$bin" resynth --json --out-dir "$out/resynth" | untimed >"$out/resynth.json" 2>/dev/null
-# Tables carry runtime columns and a total time; blank those.
-for f in "$out"/experiment/table.md "$out"/evaluation/table.md "$out"/resynth/resynth.md; do
-  [ -f "$f" ] && sed -i -E 's/[0-9]+\.[0-9]+ s in all/T s in all/' "$f"
-done
+# The tables' last column is the planner's runtime, and resynthesis prints its total time; blank those.
+sed -i -E 's/\| [0-9.]+ \|$/| T |/' "$out"/experiment/table.md "$out"/evaluation/table.md
+sed -i -E 's/[0-9]+\.[0-9]+ s in all/T s in all/' "$out"/resynth/resynth.md
 echo "outputs in $out"

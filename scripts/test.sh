@@ -18,7 +18,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# Khronos' glTF-Validator (npm) checks the exported walk in tests/walk.rs.
+# Khronos' glTF-Validator (npm) checks the exported walk in tests/it/walk.rs.
 if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
   if ! command -v npm >/dev/null 2>&1; then
     echo "installing nodejs and npm (for Khronos' glTF-Validator)"
@@ -32,7 +32,7 @@ if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
 fi
 export FOOTFALL_GLTF_VALIDATOR="$PWD/target/gltf-validator"
 
-# Independent readers: PyPI bvhio reads the exported BVH (tests/walk.rs), pygltflib the GLB (tests/roundtrip_glb.rs).
+# Independent readers: PyPI bvhio reads the exported BVH (tests/it/walk.rs), pygltflib the GLB (tests/it/roundtrip_glb.rs).
 if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio, pygltflib" >/dev/null 2>&1; then
   python3 -m venv target/py
   target/py/bin/pip install --quiet --disable-pip-version-check bvhio pygltflib

@@ -1,5 +1,5 @@
 //! `#[repr(C)]` plain-data mirrors of the WGSL structs and vertex layouts; sizes are checked against naga's layout of
-//! the shaders in `tests/shaders.rs`.
+//! the shaders in `tests/it/shaders.rs`.
 
 use bytemuck::{Pod, Zeroable};
 

@@ -1,6 +1,6 @@
 """World positions of a glTF/GLB's skin joints (every skin's) at given times of its first animation, read with pygltflib.
 
-Ground truth for footfall's GLB export (tests/roundtrip_glb.rs): nothing here shares code with footfall. The
+Ground truth for footfall's GLB export (tests/it/roundtrip_glb.rs): nothing here shares code with footfall. The
 animation's channels are sampled (STEP, LINEAR with slerp for rotations, CUBICSPLINE) and node TRS (or matrices)
 are composed from the scene roots down.
 

@@ -177,7 +177,7 @@ fn skeleton_fk(walk: &footfall::walk::export::SkeletonWalk, frame: usize) -> Vec
 
 #[test]
 fn exported_bvh_reads_back_in_footfall() {
-    // bvhio's reading of every data set's export is tests/roundtrip_bvh.rs; this is footfall's own reader.
+    // bvhio's reading of every data set's export is tests/it/roundtrip_bvh.rs; this is footfall's own reader.
     use footfall::walk::export::{BvhUnits, bvh_on_most_used_skeleton, write_bvh};
     let mocap = root().join("assets/mocap/cmu-131");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("builds");

@@ -1,7 +1,7 @@
 //! The real renderer, headless on lavapipe (or any adapter), against committed golden images.
 //!
 //! Goldens live in `tests/snapshots/` (scenes at most 320×180, the viewer's full interface 640×360). A mismatch writes `NAME.new.png` and `NAME.diff.png` beside
-//! the golden and prints their paths; after looking at the new image, `UPDATE_SNAPSHOTS=1 cargo test --test render`
+//! the golden and prints their paths; after looking at the new image, `UPDATE_SNAPSHOTS=1 cargo test --test it render::`
 //! makes it the golden. With no GPU adapter these tests fail with the packages to install; only an explicit
 //! `FOOTFALL_SKIP_GPU_TESTS=1` skips them, and says so.
 #![cfg(feature = "render")]
@@ -22,8 +22,7 @@ use footfall::walk::retarget::character_map;
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Vec2, Vec3};
 
-#[path = "common/snapshot.rs"]
-mod snapshot;
+use crate::common::snapshot;
 use snapshot::{MAX_P995_DELTA_E, assert_snapshot, assert_snapshot_within, delta_e};
 
 fn root() -> &'static Path {

@@ -10,7 +10,7 @@
 //! `FOOTFALL_RIG_TABLE=1` prints the table of every variant. Every variant is drawn headless against a golden in
 //! `tests/snapshots/rig_*.png` (`UPDATE_SNAPSHOTS=1` rewrites them: look at them first).
 
-mod rig_corpus;
+use crate::rig_corpus;
 
 use std::collections::HashMap;
 use std::f32::consts::{FRAC_PI_2, PI};
@@ -647,8 +647,7 @@ fn walk_prints_the_bone_map_it_used() {
 
 #[cfg(feature = "render")]
 mod snapshots {
-    #[path = "../common/snapshot.rs"]
-    mod snapshot;
+    use crate::common::snapshot;
 
     use super::*;
     use footfall::render::{GpuContext, Headless};

@@ -87,7 +87,7 @@ fn walking_steps_are_human_sized() {
 #[test]
 fn every_step_lands_its_swing_foot_within_itself() {
     // Subject 131's 131_01 lifts the support foot 7 frames before the swing foot lands (contact detection trims
-    // both): the step still ends at touchdown, and the next one starts there (found by tests/properties.rs).
+    // both): the step still ends at touchdown, and the next one starts there (found by tests/it/properties.rs).
     for s in &library().steps {
         assert!(
             s.first_frame < s.touchdown_frame && s.touchdown_frame <= s.end_frame,

@@ -1,0 +1,4 @@
+//! Helpers shared by the test modules.
+
+#[cfg(feature = "render")]
+pub mod snapshot;
