@@ -18,7 +18,7 @@ fn bench_greedy(c: &mut Criterion) {
         let path = PathFile::builtin(name).unwrap();
         group.bench_function(
             format!("{name} ({:.0} s), whole library ({} steps)", path.duration_s(), library.steps.len()),
-            |b| b.iter(|| fit(&library, &path, Method::Greedy).unwrap().steps.len()),
+            |b| b.iter(|| fit(&library, &path, Method::GREEDY).unwrap().steps.len()),
         );
     }
     let long = PathFile::builtin("long").unwrap();
@@ -31,7 +31,7 @@ fn bench_planners(c: &mut Criterion) {
     let (captured, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).unwrap();
     let mut group = c.benchmark_group("planners");
     group.sample_size(30);
-    for method in [Method::Beam, Method::Best] {
+    for method in [Method::BEAM, Method::BEST] {
         let (library, _) = prepare_library(captured.clone(), method);
         for name in ["line", "spiral", "long"] {
             let path = PathFile::builtin(name).unwrap();
@@ -54,8 +54,8 @@ fn bench_stitch(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (library, _) = Library::build(&[root.join("assets/mocap")], &BuildOptions::default(), &|_| {}).unwrap();
     let path = PathFile::builtin("long").unwrap();
-    let (library, _) = prepare_library(library, Method::Best);
-    let plan = fit(&library, &path, Method::Best).unwrap();
+    let (library, _) = prepare_library(library, Method::BEST);
+    let plan = fit(&library, &path, Method::BEST).unwrap();
     let character = Character::load(&root.join("assets/characters/CesiumMan.glb")).unwrap();
     let map = character_map(&character, None).unwrap();
     let mut group = c.benchmark_group("stitch");

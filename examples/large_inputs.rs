@@ -102,7 +102,7 @@ fn main() -> anyhow::Result<()> {
     }
     let path = Path::one_second_apart("ten minutes", &points)?;
     for (name, library) in [("whole library, mirrored", &mirrored), ("10 000 steps", &big)] {
-        for method in [Method::Greedy, Method::Best] {
+        for method in [Method::GREEDY, Method::BEST] {
             let started = Instant::now();
             let plan = fit(library, &path, method)?;
             let ms = started.elapsed().as_secs_f64() * 1e3;

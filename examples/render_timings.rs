@@ -20,7 +20,7 @@ fn main() -> anyhow::Result<()> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (library, _) = Library::build(&[root.join("assets/mocap")], &BuildOptions::default(), &|_| {})?;
     let path = PathFile::builtin("long").expect("built-in");
-    let plan = fit(&library, &path, Method::Greedy)?;
+    let plan = fit(&library, &path, Method::GREEDY)?;
     let character = Character::load(&root.join("assets/characters/CesiumMan.glb"))?;
     let start = path.at(10.0);
     let world_from_model = place_model(start.position, start.tangent, character.rest_facing_yaw(), 0.0);

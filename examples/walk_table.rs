@@ -27,7 +27,7 @@ fn main() -> anyhow::Result<()> {
             Library::build(&[root.join("assets/mocap").join(dataset)], &BuildOptions::default(), &|_| {})?;
         for name in BUILTIN_NAMES {
             let path = PathFile::builtin(name).expect("built-in");
-            let plan = fit(&library, &path, Method::Greedy)?;
+            let plan = fit(&library, &path, Method::GREEDY)?;
             for lock in [true, false] {
                 let started = Instant::now();
                 let walk = stitch(

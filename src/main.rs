@@ -381,7 +381,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let script = footfall::app::script::parse(script.as_deref().unwrap_or_default())?;
             let path = PathFile::resolve(&path)?;
             // Mirrored steps are appended, so the library serves every planner the viewer offers.
-            let (built, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::Best);
+            let (built, notes) = prepare_library(library_from_inputs(&library, &read)?, Method::BEST);
             notes.iter().for_each(|n| eprintln!("note: {n}"));
             let assets = footfall::assets::current();
             // The data-set panel lists the bundled sets even when --library names others; none where there are none.

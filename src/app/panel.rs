@@ -178,7 +178,7 @@ impl Viewer {
         let now = self.now();
         ui.horizontal(|ui| {
             ui.label("planner");
-            for m in Method::ALL {
+            for &m in Method::all() {
                 if ui.selectable_label(self.method == m, m.name()).clicked() && self.method != m {
                     self.method = m;
                     self.state.mark_dirty(now);

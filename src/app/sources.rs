@@ -86,7 +86,7 @@ impl LibrarySetup {
                 library.sources.len()
             ));
         }
-        let (library, more) = prepare_library(library, Method::Best);
+        let (library, more) = prepare_library(library, Method::BEST);
         notes.extend(more);
         let summary = summary(&library);
         let build_ms = started.elapsed().as_secs_f64() * 1e3;

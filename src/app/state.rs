@@ -466,7 +466,7 @@ mod tests {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap/bandai");
         let (library, _) = Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("builds");
         let path = crate::planning::path::PathFile::builtin("line").expect("line");
-        let plan = fit(&library, &path, Method::Best).expect("fits");
+        let plan = fit(&library, &path, Method::BEST).expect("fits");
         let prints = plan.footprints();
         let third = prints[3].position;
         assert_eq!(AppState::pick_footprint(&plan, third + Vec2::new(0.03, 0.0), 0.1), Some(3));

@@ -19,11 +19,11 @@
 use glam::Vec2;
 use rayon::prelude::*;
 
-use super::PATH_TABLE_HZ;
 use super::adapt::{AdaptLimits, Adaptation};
 use super::cost::CostWeights;
 use super::features::StepFeatures;
 use super::greedy::place_first_step;
+use super::{PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, rotate, wrap_angle, yaw_of};
 use crate::motion::library::Library;
@@ -100,10 +100,29 @@ struct Placed {
     estimate: f32,
 }
 
+/// Beam search with the richer cost, steps used as captured.
+pub const BEAM: PlannerSpec = PlannerSpec {
+    name: "beam",
+    about: "beam search with the richer cost, steps used as captured",
+    mirrors: false,
+    cost_per_step_second_s: 1.0e-6,
+    build: |library| Box::new(BeamFit::new(library, BeamOptions::unadapted()).named(BEAM.name)),
+};
+
+/// The default: the beam search over the library and its mirror image, with adapted steps.
+pub const BEST: PlannerSpec = PlannerSpec {
+    name: "best",
+    about: "the default: beam search over the library and its mirror image, with adapted steps",
+    mirrors: true,
+    cost_per_step_second_s: 1.0e-6,
+    build: |library| Box::new(BeamFit::new(library, BeamOptions::default()).named(BEST.name)),
+};
+
 /// The beam planner over one library.
 pub struct BeamFit<'a> {
     library: &'a Library,
     options: BeamOptions,
+    name: &'static str,
     features: Vec<StepFeatures>,
     by_support: [Vec<usize>; 2],
 }
@@ -124,7 +143,12 @@ impl<'a> BeamFit<'a> {
         for (i, s) in library.steps.iter().enumerate() {
             by_support[s.support().index()].push(i);
         }
-        Self { library, options, features, by_support }
+        Self { library, options, features, by_support, name: BEAM.name }
+    }
+
+    /// The same planner reporting itself as `name` (a preset of the beam search).
+    pub fn named(self, name: &'static str) -> Self {
+        Self { name, ..self }
     }
 
     /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate.
@@ -236,7 +260,7 @@ impl<'a> BeamFit<'a> {
         placed.iter().map(|p| self.score(p, parent, t, path)).collect()
     }
 
-    /// Plans a walk along `path` from its start to its end.
+    /// Plans a walk along `path` from its start to its end, naming `method` in the plan.
     pub fn fit(&self, path: &Path, method: &str) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
         let t0 = path.start_s();
@@ -322,5 +346,15 @@ impl<'a> BeamFit<'a> {
             .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))
             .collect();
         Plan { method: method.into(), path: path.name().into(), steps }
+    }
+}
+
+impl Planner for BeamFit<'_> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn plan(&self, path: &Path) -> Result<Plan, PlanError> {
+        Ok(self.fit(path, self.name))
     }
 }

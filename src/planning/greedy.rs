@@ -11,7 +11,7 @@
 
 use glam::Vec2;
 
-use super::PATH_TABLE_HZ;
+use super::{PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, rotate, yaw_of};
 use crate::motion::library::Library;
@@ -26,6 +26,25 @@ pub struct GreedyFit<'a> {
     root_angle: Vec<f32>,
     /// Step indices by swing side.
     by_swing: [Vec<usize>; 2],
+}
+
+/// The report's greedy fit (section 3.1).
+pub const SPEC: PlannerSpec = PlannerSpec {
+    name: "greedy",
+    about: "the report's greedy fit, one step at a time",
+    mirrors: false,
+    cost_per_step_second_s: 2.5e-7,
+    build: |library| Box::new(GreedyFit::new(library)),
+};
+
+impl Planner for GreedyFit<'_> {
+    fn name(&self) -> &'static str {
+        SPEC.name
+    }
+
+    fn plan(&self, path: &Path) -> Result<Plan, PlanError> {
+        Ok(self.fit(path))
+    }
 }
 
 /// The E terms of `step` placed by `frame` at `start_s`.
@@ -84,7 +103,7 @@ impl<'a> GreedyFit<'a> {
     /// Chains steps along `path` from its start to its end.
     pub fn fit(&self, path: &Path) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
-        let mut plan = Plan { method: "greedy".into(), path: path.name().into(), steps: Vec::new() };
+        let mut plan = Plan { method: SPEC.name.into(), path: path.name().into(), steps: Vec::new() };
         let mut t = path.start_s();
         let first =
             self.best(0..self.library.steps.len(), |i| place_first_step(&self.library.steps[i], &table, t), t, &table);

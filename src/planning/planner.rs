@@ -1,6 +1,5 @@
 //! Planners: choose library steps that walk a path. Every planner returns a [`Plan`] scored by the shared metrics.
 
-use super::{BeamFit, BeamOptions, GreedyFit};
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
 use crate::planning::path::Path;
@@ -29,40 +28,93 @@ pub enum PlanError {
     },
 }
 
-/// Which planner to use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    /// The report's greedy fit, one step at a time.
-    Greedy,
-    /// Beam search with the richer cost, steps used as captured.
-    Beam,
-    /// The default: beam search over the library and its mirror image, with adapted steps.
-    Best,
+/// A way to choose library steps along a path, built over one library by its [`PlannerSpec`].
+pub trait Planner {
+    /// Its name on the command line and in plans and reports.
+    fn name(&self) -> &'static str;
+    /// Plans a walk along `path` from its start to its end.
+    fn plan(&self, path: &Path) -> Result<Plan, PlanError>;
 }
 
+/// One registered planner: what the command line, the viewer and the reports know of it, and how to build it.
+pub struct PlannerSpec {
+    /// Its name on the command line and in reports.
+    pub name: &'static str,
+    /// One line for `--help` and the viewer.
+    pub about: &'static str,
+    /// True if it plans with mirrored steps too (see [`prepare_library`]).
+    pub mirrors: bool,
+    /// Seconds it takes per library step per path second on one core, from the release benchmarks.
+    pub cost_per_step_second_s: f64,
+    /// Builds it over a library that has steps of both sides (see [`check_library`]).
+    pub build: for<'a> fn(&'a Library) -> Box<dyn Planner + 'a>,
+}
+
+/// Every planner, in the order they are reported and offered. A new planner is a file with its [`PlannerSpec`] and
+/// one line here.
+const REGISTRY: &[Method] = &[Method(&super::greedy::SPEC), Method(&super::beam::BEAM), Method(&super::beam::BEST)];
+
+/// Which planner to use: a handle on one entry of the registry.
+#[derive(Clone, Copy)]
+pub struct Method(&'static PlannerSpec);
+
 impl Method {
+    /// The report's greedy fit, one step at a time.
+    pub const GREEDY: Method = Method(&super::greedy::SPEC);
+    /// Beam search with the richer cost, steps used as captured.
+    pub const BEAM: Method = Method(&super::beam::BEAM);
+    /// The default: beam search over the library and its mirror image, with adapted steps.
+    pub const BEST: Method = Method(&super::beam::BEST);
+
     /// Every method, in the order they are reported.
-    pub const ALL: [Method; 3] = [Method::Greedy, Method::Beam, Method::Best];
+    pub fn all() -> &'static [Method] {
+        REGISTRY
+    }
 
     /// Its name on the command line and in reports.
     pub fn name(self) -> &'static str {
-        match self {
-            Method::Greedy => "greedy",
-            Method::Beam => "beam",
-            Method::Best => "best",
-        }
+        self.0.name
+    }
+
+    /// Its registry entry.
+    pub fn spec(self) -> &'static PlannerSpec {
+        self.0
     }
 
     /// True if it plans with mirrored steps too (see [`prepare_library`]).
     pub fn mirrors(self) -> bool {
-        self == Method::Best
+        self.0.mirrors
+    }
+}
+
+impl PartialEq for Method {
+    fn eq(&self, other: &Self) -> bool {
+        self.name() == other.name()
+    }
+}
+
+impl Eq for Method {}
+
+impl std::fmt::Debug for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
 impl Default for Method {
     /// The best planner.
     fn default() -> Self {
-        Method::Best
+        Method::BEST
+    }
+}
+
+impl clap::ValueEnum for Method {
+    fn value_variants<'a>() -> &'a [Self] {
+        REGISTRY
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()).help(self.0.about))
     }
 }
 
@@ -80,21 +132,17 @@ impl std::str::FromStr for Method {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown method '{s}'; expected one of: {}", Self::ALL.map(Method::name).join(", ")))
+        REGISTRY.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = REGISTRY.iter().map(|m| m.name()).collect();
+            format!("unknown method '{s}'; expected one of: {}", names.join(", "))
+        })
     }
 }
 
 /// Roughly how long `method` takes to plan `path` with `library` on one core, s: linear in steps × path seconds,
 /// from the release benchmarks (the whole mirrored library of 590 steps on the 60 s path: 34 ms for `best`).
 pub fn estimated_runtime_s(library: &Library, path: &Path, method: Method) -> f64 {
-    let per_step_second = match method {
-        Method::Greedy => 2.5e-7,
-        Method::Beam | Method::Best => 1.0e-6,
-    };
-    library.steps.len() as f64 * f64::from(path.duration_s()) * per_step_second
+    library.steps.len() as f64 * f64::from(path.duration_s()) * method.0.cost_per_step_second_s
 }
 
 /// Checks that `library` can be planned with: steps on both sides.
@@ -112,9 +160,5 @@ pub fn check_library(library: &Library) -> Result<(), PlanError> {
 /// Plans a walk along `path` with steps from `library`.
 pub fn fit(library: &Library, path: &Path, method: Method) -> Result<Plan, PlanError> {
     check_library(library)?;
-    Ok(match method {
-        Method::Greedy => GreedyFit::new(library).fit(path),
-        Method::Beam => BeamFit::new(library, BeamOptions::unadapted()).fit(path, method.name()),
-        Method::Best => BeamFit::new(library, BeamOptions::default()).fit(path, method.name()),
-    })
+    (method.0.build)(library).plan(path)
 }

@@ -22,7 +22,7 @@ fn all() -> &'static Library {
 fn plans_chain_feet_and_time_on_every_builtin_path() {
     for name in ["line", "spiral", "long"] {
         let path = PathFile::builtin(name).expect("built-in");
-        let plan = fit(all(), &path, Method::Greedy).expect("fits");
+        let plan = fit(all(), &path, Method::GREEDY).expect("fits");
         assert!(!plan.steps.is_empty());
         for pair in plan.steps.windows(2) {
             let (a, b) = (&pair[0], &pair[1]);
@@ -46,13 +46,13 @@ fn fast_walks_follow_the_line_and_short_steps_fall_behind() {
     // The experiment table: 0.046 m for the whole library, 0.044 m for bandai; a fit that loses the line is off
     // by metres, so 0.1 m separates them.
     for (name, lib) in [("all", all().clone()), ("bandai", library("bandai"))] {
-        let m = measure(&fit(&lib, &line, Method::Greedy).expect("fits"), &line, 0.0);
+        let m = measure(&fit(&lib, &line, Method::GREEDY).expect("fits"), &line, 0.0);
         assert!(m.mean_path_error_m < 0.1, "{name}: mean error {} m", m.mean_path_error_m);
         assert!(m.reached_fraction > 0.95, "{name}: reached {}", m.reached_fraction);
         assert!(m.mean_heading_error_deg < 20.0, "{name}: heading error {}", m.mean_heading_error_deg);
     }
     // Subject 131's steps average 0.37 m in 0.57 s (0.65 m/s): on the 1 m/s line it reaches about half way (47%).
-    let m = measure(&fit(&library("cmu-131"), &line, Method::Greedy).expect("fits"), &line, 0.0);
+    let m = measure(&fit(&library("cmu-131"), &line, Method::GREEDY).expect("fits"), &line, 0.0);
     assert!(m.reached_fraction < 0.7, "cmu-131 reached {}", m.reached_fraction);
     assert!(m.final_error_m > 2.0, "cmu-131 final error {}", m.final_error_m);
 }

@@ -63,7 +63,7 @@ fn line() -> Path {
 #[test]
 fn greedy_takes_the_steps_worked_out_by_hand() {
     let library = library();
-    let plan = fit(&library, &line(), Method::Greedy).expect("fits");
+    let plan = fit(&library, &line(), Method::GREEDY).expect("fits");
     let chosen: Vec<usize> = plan.steps.iter().map(|s| s.library_step).collect();
     assert_eq!(chosen, vec![0, 3, 0, 3, 0], "five 0.6 s steps cover the 3 s line");
     for (k, s) in plan.steps.iter().enumerate() {
@@ -91,7 +91,7 @@ fn a_slower_path_makes_greedy_take_slow_steps() {
     let library = library();
     let points: Vec<Vec2> = (0..=3).map(|i| Vec2::new(0.5 * i as f32, 0.0)).collect();
     let path = Path::one_second_apart("slow", &points).expect("valid");
-    let plan = fit(&library, &path, Method::Greedy).expect("fits");
+    let plan = fit(&library, &path, Method::GREEDY).expect("fits");
     assert!(
         plan.steps.iter().all(|s| [1, 2].contains(&s.library_step)),
         "{:?}",
@@ -102,17 +102,17 @@ fn a_slower_path_makes_greedy_take_slow_steps() {
 #[test]
 fn libraries_that_cannot_walk_are_refused() {
     let empty = Library::default();
-    assert_eq!(fit(&empty, &line(), Method::Greedy).err(), Some(PlanError::EmptyLibrary));
+    assert_eq!(fit(&empty, &line(), Method::GREEDY).err(), Some(PlanError::EmptyLibrary));
     let mut one_side = library();
     one_side.steps.retain(|s| s.swing == Side::Right);
-    let err = fit(&one_side, &line(), Method::Greedy).expect_err("one side only");
+    let err = fit(&one_side, &line(), Method::GREEDY).expect_err("one side only");
     assert_eq!(err, PlanError::OneSideOnly { have: Side::Right, found: 3 });
     assert!(err.to_string().contains("no left ones"), "{err}");
 }
 
 #[test]
 fn plans_round_trip_through_json() {
-    let plan = fit(&library(), &line(), Method::Greedy).expect("fits");
+    let plan = fit(&library(), &line(), Method::GREEDY).expect("fits");
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("plan.json");
     plan.save(&file).expect("saves");

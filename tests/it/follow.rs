@@ -29,9 +29,9 @@ struct Followed {
 fn follow_the_spiral(fps: f32, seconds: f32) -> Followed {
     let (library, _) =
         Library::build(&[repo("assets/mocap/bandai")], &BuildOptions::default(), &|_| {}).expect("builds");
-    let (library, _) = prepare_library(library, Method::Best);
+    let (library, _) = prepare_library(library, Method::BEST);
     let path = PathFile::resolve("spiral").expect("built in");
-    let plan = fit(&library, &path, Method::Best).expect("plans");
+    let plan = fit(&library, &path, Method::BEST).expect("plans");
     let character = Character::load(&repo("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("maps");
     let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");

@@ -16,7 +16,7 @@ fn a_library_whose_touchdown_precedes_its_step_is_refused() {
         Err(e) => assert!(e.to_string().contains("inconsistent"), "{e}"),
         Ok(library) => {
             let path = footfall::planning::path::PathFile::builtin("line").expect("line");
-            for method in [Method::Greedy, Method::Best] {
+            for method in [Method::GREEDY, Method::BEST] {
                 let _ = fit(&library, &path, method);
             }
         }

@@ -25,21 +25,21 @@ fn mean_error(dataset: &str, path: &str, method: Method) -> f32 {
 #[test]
 fn best_halves_greedys_error_on_the_spiral_with_bandai_turns() {
     // Measured: greedy 1.730 m, best 0.268 m.
-    let greedy = mean_error("bandai", "spiral", Method::Greedy);
-    let best = mean_error("bandai", "spiral", Method::Best);
+    let greedy = mean_error("bandai", "spiral", Method::GREEDY);
+    let best = mean_error("bandai", "spiral", Method::BEST);
     assert!(best <= 0.5 * greedy, "best {best} m against greedy {greedy} m");
 }
 
 #[test]
 fn best_keeps_subject_07_on_the_line_within_5_cm() {
     // Measured: 0.041 m (greedy drifts off by metres: 6.4 m).
-    let best = mean_error("cmu-07", "line", Method::Best);
+    let best = mean_error("cmu-07", "line", Method::BEST);
     assert!(best <= 0.05, "best {best} m");
 }
 
 fn all() -> &'static Library {
     static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| prepare_library(library(""), Method::Best).0)
+    LIB.get_or_init(|| prepare_library(library(""), Method::BEST).0)
 }
 
 #[test]
@@ -47,7 +47,7 @@ fn adapted_plans_chain_feet_time_and_stay_within_their_limits() {
     let limits = AdaptLimits::default();
     for name in ["spiral", "long", "zigzag", "stopgo"] {
         let path = PathFile::builtin(name).expect("built-in");
-        let plan = fit(all(), &path, Method::Best).expect("fits");
+        let plan = fit(all(), &path, Method::BEST).expect("fits");
         let m = measure(&plan, &path, 0.0);
         assert!(m.mean_path_error_m < 0.1, "{name}: mean error {}", m.mean_path_error_m);
         assert!(m.coverage > 0.95, "{name}: coverage {}", m.coverage);
@@ -70,12 +70,12 @@ fn adapted_plans_chain_feet_time_and_stay_within_their_limits() {
 
 #[test]
 fn every_method_leaves_the_captured_indices_alone() {
-    let (mirrored, _) = prepare_library(library("cmu-07"), Method::Best);
+    let (mirrored, _) = prepare_library(library("cmu-07"), Method::BEST);
     let captured = library("cmu-07");
     assert_eq!(mirrored.steps.len(), 2 * captured.steps.len());
     assert_eq!(&mirrored.steps[..captured.steps.len()], &captured.steps[..], "mirrored steps come after");
     let path = PathFile::builtin("line").expect("built-in");
     // Greedy plans on the prepared library are still valid for stitching: they index captured steps alike.
-    let a = fit(&captured, &path, Method::Greedy).expect("fits");
+    let a = fit(&captured, &path, Method::GREEDY).expect("fits");
     assert!(a.steps.iter().all(|s| s.library_step < captured.steps.len()));
 }

@@ -20,7 +20,7 @@ fn library() -> &'static Library {
         let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap");
         let (lib, _) = Library::build(&[root.join("bandai"), root.join("cmu-131")], &BuildOptions::default(), &|_| {})
             .expect("bundled data builds");
-        prepare_library(lib, Method::Best).0
+        prepare_library(lib, Method::BEST).0
     })
 }
 
@@ -62,7 +62,7 @@ proptest! {
     #[test]
     fn plans_alternate_feet_chain_footprints_and_run_forward(points in drawn_points()) {
         let path = Path::new("drawn", points).expect("valid points");
-        for method in [Method::Greedy, Method::Best] {
+        for method in [Method::GREEDY, Method::BEST] {
             let plan = fit(library(), &path, method).expect("fits");
             prop_assert!(!plan.steps.is_empty());
             prop_assert!((plan.steps[0].start_s - path.start_s()).abs() < 1e-4);

@@ -155,7 +155,7 @@ fn the_walk_scene_from_real_data() {
     let mocap = root().join("assets/mocap");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
     let path = PathFile::builtin("line").expect("line");
-    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
     let start = path.at(0.0);
     let world_from_model = place_model(start.position, start.tangent, c.rest_facing_yaw(), c.rest_floor_m());
@@ -187,7 +187,7 @@ fn cesium_man_walks_the_plan_mid_walk() {
     let mocap = root().join("assets/mocap");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
     let path = PathFile::builtin("spiral").expect("spiral");
-    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
     let map = character_map(&c, None).expect("map");
     let walk = stitch(&library, &plan, &c, &map, &StitchOptions::default()).expect("stitches");

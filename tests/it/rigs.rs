@@ -39,9 +39,9 @@ fn planned() -> &'static (Library, Plan) {
         let lib = Library::build(&[root().join("assets/mocap/bandai")], &BuildOptions::default(), &|_| {})
             .expect("library")
             .0;
-        let (lib, _) = prepare_library(lib, Method::Best);
+        let (lib, _) = prepare_library(lib, Method::BEST);
         let path = PathFile::builtin("spiral").expect("spiral");
-        let plan = fit(&lib, &path, Method::Best).expect("plan");
+        let plan = fit(&lib, &path, Method::BEST).expect("plan");
         (lib, plan)
     })
 }

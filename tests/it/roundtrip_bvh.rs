@@ -36,7 +36,7 @@ fn whole_library() -> &'static Library {
     static LIB: OnceLock<Library> = OnceLock::new();
     LIB.get_or_init(|| {
         let built = Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {}).expect("builds");
-        prepare_library(built.0, Method::Best).0
+        prepare_library(built.0, Method::BEST).0
     })
 }
 
@@ -211,7 +211,7 @@ fn check(cases: Vec<Case>) {
 }
 
 fn on_source_skeleton(library: &Library, label: &str, path: &str, dir: &Path, units: BvhUnits) -> Case {
-    let plan = fit(library, &PathFile::builtin(path).expect("built-in"), Method::Best).expect("plan");
+    let plan = fit(library, &PathFile::builtin(path).expect("built-in"), Method::BEST).expect("plan");
     let source = most_used_source(library, &plan).expect("a source");
     let target = standing_source(library, source).expect("standing");
     let end_sites = library.sources[source].skeleton.end_sites.clone();
@@ -235,7 +235,7 @@ fn every_data_set_on_every_path_reads_back_in_bvhio_within_a_millimetre() {
         let (library, _) =
             Library::build(&[root().join("assets/mocap").join(dataset)], &BuildOptions::default(), &|_| {})
                 .expect("builds");
-        let library = prepare_library(library, Method::Best).0;
+        let library = prepare_library(library, Method::BEST).0;
         for path in ["line", "spiral", "zigzag"] {
             cases.push(on_source_skeleton(&library, dataset, path, dir.path(), BvhUnits::M));
         }
@@ -254,7 +254,7 @@ fn the_whole_librarys_walk_is_written_on_one_skeleton_in_metres_or_centimetres()
         on_source_skeleton(library, "all", "spiral", dir.path(), BvhUnits::M),
         on_source_skeleton(library, "all-cm", "zigzag", dir.path(), BvhUnits::Cm),
     ];
-    let plan = fit(library, &PathFile::builtin("spiral").expect("spiral"), Method::Best).expect("plan");
+    let plan = fit(library, &PathFile::builtin("spiral").expect("spiral"), Method::BEST).expect("plan");
     let sources: std::collections::BTreeSet<&str> =
         plan.steps.iter().map(|p| library.sources[library.steps[p.library_step].source].dataset.as_str()).collect();
     assert!(sources.len() > 1, "the spiral plan should mix data sets, has {sources:?}");

@@ -41,7 +41,7 @@ fn library(dataset: &str) -> &'static Library {
     LIBS[k].get_or_init(|| {
         let dir = root().join("assets/mocap").join(dataset);
         let (lib, _) = Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("builds");
-        prepare_library(lib, Method::Best).0
+        prepare_library(lib, Method::BEST).0
     })
 }
 
@@ -188,7 +188,7 @@ fn exported_glb_gives_the_walks_joints_in_an_independent_reader_and_validates() 
         .par_iter()
         .map(|&(dataset, path)| {
             let walk =
-                walk_on(&character, dataset, path, Method::Best).map_err(|e| format!("{dataset} × {path}: {e}"))?;
+                walk_on(&character, dataset, path, Method::BEST).map_err(|e| format!("{dataset} × {path}: {e}"))?;
             let file = dir.path().join(format!("{dataset}-{path}.glb"));
             write_glb(&character, &walk, &file).expect("writes");
             let n = walk.poses.len();
@@ -496,7 +496,7 @@ fn quantized_and_texture_transformed_files_load_and_decode_like_the_original() {
         assert_eq!(a.indices, b.indices);
     }
     // It walks and exports, and the export still declares the extensions its data needs.
-    let walk = walk_on(&quantized, "cmu-07", "line", Method::Greedy).expect("walks");
+    let walk = walk_on(&quantized, "cmu-07", "line", Method::GREEDY).expect("walks");
     let out = dir.path().join("quantized-walk.glb");
     write_glb(&quantized, &walk, &out).expect("exports");
     let (json, _) = read_glb(&std::fs::read(&out).expect("reads"));
@@ -571,7 +571,7 @@ fn the_export_keeps_the_inputs_extras_and_the_extensions_that_still_apply() {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = write_variant(dir.path(), "extras.glb", &glb_bytes(&json, &bin));
     let character = Character::load(&file).expect("loads");
-    let walk = walk_on(&character, "cmu-07", "line", Method::Greedy).expect("walks");
+    let walk = walk_on(&character, "cmu-07", "line", Method::GREEDY).expect("walks");
     let out = dir.path().join("extras-walk.glb");
     write_glb(&character, &walk, &out).expect("exports");
     let (back, _) = read_glb(&std::fs::read(&out).expect("reads"));

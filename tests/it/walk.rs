@@ -31,7 +31,7 @@ fn cesium_man() -> Character {
 
 fn walk_on(character: &Character, path: &str, lock: bool) -> (Walk, WalkMetrics) {
     let path = PathFile::builtin(path).expect("built-in");
-    let plan = fit(library(), &path, Method::Greedy).expect("plan");
+    let plan = fit(library(), &path, Method::GREEDY).expect("plan");
     let map = character_map(character, None).expect("map");
     let walk = stitch(library(), &plan, character, &map, &StitchOptions { lock_feet: lock, ..Default::default() })
         .expect("stitches");
@@ -106,7 +106,7 @@ fn riggedfigure_walks_with_its_shipped_bone_map() {
 fn rigs_that_cannot_walk_say_why() {
     let simple = Character::load(&root().join("assets/characters/RiggedSimple/RiggedSimple.gltf")).expect("loads");
     let path = PathFile::builtin("line").expect("line");
-    let plan = fit(library(), &path, Method::Greedy).expect("plan");
+    let plan = fit(library(), &path, Method::GREEDY).expect("plan");
     let map = character_map(&simple, None).expect("a map, even if empty");
     let err = stitch(library(), &plan, &simple, &map, &StitchOptions::default()).expect_err("no legs");
     assert!(err.to_string().contains("no legs found"), "{err}");
@@ -182,7 +182,7 @@ fn exported_bvh_reads_back_in_footfall() {
     let mocap = root().join("assets/mocap/cmu-131");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("builds");
     let path = PathFile::builtin("spiral").expect("spiral");
-    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let (walk, _) = bvh_on_most_used_skeleton(&library, &plan, &StitchOptions::default()).expect("one skeleton");
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("walk.bvh");
@@ -206,7 +206,7 @@ fn the_hips_turn_with_a_cmu_walk() {
     let (library, _) =
         Library::build(&[root().join("assets/mocap/cmu-131")], &BuildOptions::default(), &|_| {}).expect("builds");
     let path = PathFile::builtin("spiral").expect("spiral");
-    let plan = fit(&library, &path, Method::Greedy).expect("plan");
+    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
     let map = character_map(&c, None).expect("map");
     let walk = stitch(&library, &plan, &c, &map, &StitchOptions::default()).expect("stitches");

@@ -310,7 +310,7 @@ fn resynth_one(
     let path = capture_path(&truth, options.spacing, options.smooth_s, &file_stem(&src.path))?;
     let library = leave_out(planning, source);
     let plan = match options.beam {
-        Some(beam) if options.method == Method::Best => {
+        Some(beam) if options.method == Method::BEST => {
             crate::planning::check_library(&library)?;
             BeamFit::new(&library, beam).fit(&path, options.method.name())
         }
