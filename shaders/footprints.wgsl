@@ -1,15 +1,6 @@
 // Footprints: foot-shaped marks on the ground from a signed distance field (heel, ball, outer midfoot and toes),
 // oriented by yaw, mirrored for the right foot, anti-aliased, the current step highlighted with a rim.
-
-struct Camera {
-    clip_from_world: mat4x4<f32>,
-    // xyz: eye (m), w: tan(vertical fov / 2)
-    eye: vec4<f32>,
-    viewport: vec4<f32>,
-    light: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> camera: Camera;
+// Loaded after common.wgsl, which declares `camera`.
 
 struct Footprint {
     // x, z: ankle on the ground (m), z: yaw (rad), w: +1 left foot, -1 right foot

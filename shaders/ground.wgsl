@@ -1,13 +1,6 @@
 // Ground: a large plane with a metre grid that fades with distance, soft blob shadows, and a horizon that melts into
 // the sky colour.
-
-struct Camera {
-    clip_from_world: mat4x4<f32>,
-    // xyz: eye (m), w: tan(vertical fov / 2)
-    eye: vec4<f32>,
-    viewport: vec4<f32>,
-    light: vec4<f32>,
-};
+// Loaded after common.wgsl, which declares `camera`.
 
 struct Ground {
     color: vec4<f32>,
@@ -21,7 +14,6 @@ struct Ground {
     shadows: array<vec4<f32>, 16>,
 };
 
-@group(0) @binding(0) var<uniform> camera: Camera;
 @group(1) @binding(0) var<uniform> ground: Ground;
 
 struct VsOut {

@@ -1,15 +1,6 @@
 // Lines and dots of constant screen width, anti-aliased: each segment is a screen-space quad around it, and the
 // fragment's distance to the segment in pixels gives its coverage (round caps; a zero-length segment is a dot).
-
-struct Camera {
-    clip_from_world: mat4x4<f32>,
-    // xyz: eye (m), w: tan(vertical fov / 2)
-    eye: vec4<f32>,
-    viewport: vec4<f32>,
-    light: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> camera: Camera;
+// Loaded after common.wgsl, which declares `camera`.
 
 struct Segment {
     // xyz: start (m), w: width (px)

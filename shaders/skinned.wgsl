@@ -1,14 +1,6 @@
 // Skinned meshes: linear blend skinning in the vertex shader from a storage buffer of joint matrices, base colour
 // factor times texture, one directional light plus ambient.
-
-struct Camera {
-    clip_from_world: mat4x4<f32>,
-    // xyz: eye (m), w: tan(vertical fov / 2)
-    eye: vec4<f32>,
-    viewport: vec4<f32>,
-    // xyz: unit direction towards the light, w: ambient share
-    light: vec4<f32>,
-};
+// Loaded after common.wgsl, which declares `camera`.
 
 struct Material {
     base_color: vec4<f32>,
@@ -16,7 +8,6 @@ struct Material {
     flags: vec4<u32>,
 };
 
-@group(0) @binding(0) var<uniform> camera: Camera;
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var base_texture: texture_2d<f32>;
 @group(1) @binding(2) var base_sampler: sampler;

@@ -6,7 +6,7 @@ use bytemuck::{Pod, Zeroable};
 /// Most blob shadows the ground shader takes.
 pub use crate::scene::MAX_SHADOWS;
 
-/// `Camera` in every shader.
+/// `Camera` in `shaders/common.wgsl`, which every shader starts with.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct CameraUniform {

@@ -5,11 +5,7 @@ use glam::Vec3;
 
 use super::context::GpuContext;
 use super::gpu_data::CameraUniform;
-use super::pipelines::footprints::FootprintsPipeline;
-use super::pipelines::ground::GroundPipeline;
-use super::pipelines::lines::LinesPipeline;
-use super::pipelines::skinned::SkinnedPipeline;
-use super::pipelines::{DEPTH_FORMAT, Targets, uniform_entry};
+use super::pipelines::{DEPTH_FORMAT, PASSES, Pass, Targets, uniform_entry};
 use crate::scene::Scene;
 
 /// Samples per pixel wanted; 1 where the format cannot do 4.
@@ -25,7 +21,7 @@ struct FrameTargets {
     depth: wgpu::TextureView,
 }
 
-/// Pipelines for one colour format, and the frame-sized targets they draw into.
+/// The passes of [`PASSES`] for one colour format, and the frame-sized targets they draw into.
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -33,10 +29,8 @@ pub struct Renderer {
     samples: u32,
     camera: wgpu::Buffer,
     camera_group: wgpu::BindGroup,
-    ground: GroundPipeline,
-    lines: LinesPipeline,
-    footprints: FootprintsPipeline,
-    skinned: SkinnedPipeline,
+    /// Built from [`PASSES`], in its order.
+    passes: Vec<Box<dyn Pass>>,
     targets: Option<FrameTargets>,
 }
 
@@ -75,12 +69,9 @@ impl Renderer {
             layout: &camera_layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() }],
         });
-        let t = Targets { device: &device, format, samples, camera_layout: &camera_layout };
-        let ground = GroundPipeline::new(&t);
-        let lines = LinesPipeline::new(&t);
-        let footprints = FootprintsPipeline::new(&t);
-        let skinned = SkinnedPipeline::new(&t, &queue);
-        Self { device, queue, format, samples, camera, camera_group, ground, lines, footprints, skinned, targets: None }
+        let t = Targets { device: &device, queue: &queue, format, samples, camera_layout: &camera_layout };
+        let passes = PASSES.iter().map(|p| (p.build)(&t)).collect();
+        Self { device, queue, format, samples, camera, camera_group, passes, targets: None }
     }
 
     /// The colour format it draws.
@@ -130,10 +121,9 @@ impl Renderer {
             light: [light.x, light.y, light.z, AMBIENT],
         };
         self.queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&camera));
-        self.ground.prepare(&self.queue, scene);
-        self.lines.prepare(&self.device, &self.queue, scene);
-        self.footprints.prepare(&self.device, &self.queue, scene);
-        self.skinned.prepare(&self.device, &self.queue, scene);
+        for p in &mut self.passes {
+            p.prepare(&self.device, &self.queue, scene);
+        }
         let Some(targets) = &self.targets else { return };
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
@@ -163,11 +153,9 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            // Opaque first (ground, characters), then the marks and lines blended over their depth.
-            self.ground.draw(&mut pass, &self.camera_group);
-            self.skinned.draw(&mut pass, &self.camera_group);
-            self.footprints.draw(&mut pass, &self.camera_group);
-            self.lines.draw(&mut pass, &self.camera_group);
+            for p in &self.passes {
+                p.draw(&mut pass, &self.camera_group);
+            }
         }
         self.queue.submit([encoder.finish()]);
     }

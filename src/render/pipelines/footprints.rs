@@ -1,6 +1,6 @@
 //! Footprints (`shaders/footprints.wgsl`): one instanced quad per print, shaped in the fragment shader.
 
-use super::{Overlay, Targets};
+use super::{Overlay, Pass, Registered, Targets};
 use crate::motion::feet::Side;
 use crate::render::gpu_data::FootprintInstance;
 use crate::scene::{Rgba, Scene, srgb};
@@ -12,6 +12,10 @@ pub fn footprint_color(side: Side) -> Rgba {
         Side::Right => srgb(230, 115, 35, 0.92),
     }
 }
+
+/// The footprints' entry in [`super::PASSES`].
+pub const PASS: Registered =
+    Registered { name: "footprints", wgsl: wgsl!("footprints"), build: |t| Box::new(FootprintsPipeline::new(t)) };
 
 /// The footprints pipeline and its instance buffer.
 pub struct FootprintsPipeline(Overlay);
@@ -32,18 +36,16 @@ pub fn footprint_instances(scene: &Scene) -> Vec<FootprintInstance> {
 impl FootprintsPipeline {
     /// Builds the pipeline.
     pub fn new(t: &Targets) -> Self {
-        let source = include_str!("../../../shaders/footprints.wgsl");
-        let stride = size_of::<FootprintInstance>() as u64;
-        Self(Overlay::new(t, "footprints", source, stride, &FootprintInstance::ATTRIBUTES))
+        Self(Overlay::new(t, &PASS, size_of::<FootprintInstance>() as u64, &FootprintInstance::ATTRIBUTES))
     }
+}
 
-    /// Uploads the scene's footprints.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+impl Pass for FootprintsPipeline {
+    fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         self.0.upload(device, queue, &footprint_instances(scene));
     }
 
-    /// Draws what was prepared.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
         self.0.draw(pass, camera);
     }
 }

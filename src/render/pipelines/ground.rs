@@ -1,8 +1,12 @@
 //! The ground plane (`shaders/ground.wgsl`): grid, blob shadows, horizon.
 
-use super::{Targets, pipeline, shader, uniform_entry};
+use super::{Pass, Registered, Targets, pipeline, shader, uniform_entry};
 use crate::render::gpu_data::{GroundUniform, MAX_SHADOWS};
 use crate::scene::Scene;
+
+/// The ground's entry in [`super::PASSES`].
+pub const PASS: Registered =
+    Registered { name: "ground", wgsl: wgsl!("ground"), build: |t| Box::new(GroundPipeline::new(t)) };
 
 /// The ground pipeline and its uniform.
 pub struct GroundPipeline {
@@ -35,7 +39,7 @@ pub fn ground_uniform(scene: &Scene) -> Option<GroundUniform> {
 impl GroundPipeline {
     /// Builds the pipeline.
     pub fn new(t: &Targets) -> Self {
-        let module = shader(t.device, "ground.wgsl", include_str!("../../../shaders/ground.wgsl"));
+        let module = shader(t.device, PASS.name, PASS.wgsl);
         let group_layout = t.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ground"),
             entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
@@ -56,12 +60,13 @@ impl GroundPipeline {
             bind_group_layouts: &[Some(t.camera_layout), Some(&group_layout)],
             immediate_size: 0,
         });
-        let pipeline = pipeline(t, "ground", &module, &layout, &[], false);
+        let pipeline = pipeline(t, PASS.name, &module, &layout, &[], false);
         Self { pipeline, uniform, bind_group, visible: false }
     }
+}
 
-    /// Uploads the scene's ground.
-    pub fn prepare(&mut self, queue: &wgpu::Queue, scene: &Scene) {
+impl Pass for GroundPipeline {
+    fn prepare(&mut self, _: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         let uniform = ground_uniform(scene);
         self.visible = uniform.is_some();
         if let Some(u) = uniform {
@@ -69,8 +74,7 @@ impl GroundPipeline {
         }
     }
 
-    /// Draws what was prepared.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
         if !self.visible {
             return;
         }

@@ -1,11 +1,15 @@
 //! Lines and dots (`shaders/lines.wgsl`): one instanced quad per segment.
 
-use super::{Overlay, Targets};
+use super::{Overlay, Pass, Registered, Targets};
 use crate::render::gpu_data::SegmentInstance;
 use crate::scene::Scene;
 
 /// Height added to every line so ones drawn on the ground are not lost in it, m.
 const LIFT_M: f32 = 0.006;
+
+/// The lines' entry in [`super::PASSES`].
+pub const PASS: Registered =
+    Registered { name: "lines", wgsl: wgsl!("lines"), build: |t| Box::new(LinesPipeline::new(t)) };
 
 /// The lines pipeline and its instance buffer.
 pub struct LinesPipeline(Overlay);
@@ -36,17 +40,16 @@ pub fn segments(scene: &Scene) -> Vec<SegmentInstance> {
 impl LinesPipeline {
     /// Builds the pipeline.
     pub fn new(t: &Targets) -> Self {
-        let source = include_str!("../../../shaders/lines.wgsl");
-        Self(Overlay::new(t, "lines", source, size_of::<SegmentInstance>() as u64, &SegmentInstance::ATTRIBUTES))
+        Self(Overlay::new(t, &PASS, size_of::<SegmentInstance>() as u64, &SegmentInstance::ATTRIBUTES))
     }
+}
 
-    /// Uploads the scene's segments.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+impl Pass for LinesPipeline {
+    fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         self.0.upload(device, queue, &segments(scene));
     }
 
-    /// Draws what was prepared.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
         self.0.draw(pass, camera);
     }
 }

@@ -1,14 +1,54 @@
-//! One pipeline per WGSL file in `shaders/`.
+//! The render passes, one file here and one WGSL file in `shaders/` each, and [`PASSES`], the list the renderer
+//! draws in order. A new pipeline is a file here implementing [`Pass`], `shaders/<name>.wgsl`, its `mod` line and its
+//! entry in [`PASSES`].
+
+use crate::scene::Scene;
+
+/// `shaders/common.wgsl` followed by `shaders/<name>.wgsl`: the source a pass compiles.
+macro_rules! wgsl {
+    ($name:literal) => {
+        concat!(
+            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/common.wgsl")),
+            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/", $name, ".wgsl"))
+        )
+    };
+}
 
 pub mod footprints;
 pub mod ground;
 pub mod lines;
 pub mod skinned;
 
+/// Every pass, in draw order: opaque first (ground, characters), then the marks and lines blended over their depth.
+pub const PASSES: &[Registered] = &[ground::PASS, skinned::PASS, footprints::PASS, lines::PASS];
+
+/// A pass as the registry knows it: enough to build it and to check its shader without a GPU.
+pub struct Registered {
+    /// Its file stem in `shaders/`, also its label.
+    pub name: &'static str,
+    /// `common.wgsl` followed by its own WGSL.
+    pub wgsl: &'static str,
+    /// Builds its pipeline and buffers.
+    pub build: fn(&Targets) -> Box<dyn Pass>,
+}
+
+/// One pipeline's share of a frame: the renderer calls `prepare` on every pass, then `draw` on every pass inside the
+/// one render pass of the frame. `Send + Sync` keeps the [`Renderer`](super::Renderer) so (tests share one headless
+/// renderer behind a mutex).
+pub trait Pass: Send + Sync {
+    /// Uploads what it draws of `scene`; runs before the frame's render pass begins.
+    fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene);
+
+    /// Records what was prepared, with the frame's camera as group 0.
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup);
+}
+
 /// What every pipeline is built against.
 pub struct Targets<'a> {
     /// The device.
     pub device: &'a wgpu::Device,
+    /// Its queue, for data uploaded once when a pass is built.
+    pub queue: &'a wgpu::Queue,
     /// Colour format of the frame.
     pub format: wgpu::TextureFormat,
     /// MSAA samples.
@@ -20,7 +60,7 @@ pub struct Targets<'a> {
 /// Depth format of every pass.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// Compiles one WGSL file.
+/// Compiles a pass's composed WGSL.
 pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
@@ -109,19 +149,13 @@ pub struct Overlay {
 }
 
 impl Overlay {
-    /// Builds the pipeline from `source` with instances of `stride` bytes laid out as `attributes`.
-    pub fn new(
-        t: &Targets,
-        label: &'static str,
-        source: &str,
-        stride: u64,
-        attributes: &[wgpu::VertexAttribute],
-    ) -> Self {
-        let module = shader(t.device, label, source);
+    /// Builds `pass`'s pipeline with instances of `stride` bytes laid out as `attributes`.
+    pub fn new(t: &Targets, pass: &Registered, stride: u64, attributes: &[wgpu::VertexAttribute]) -> Self {
+        let module = shader(t.device, pass.name, pass.wgsl);
         let layout =
             wgpu::VertexBufferLayout { array_stride: stride, step_mode: wgpu::VertexStepMode::Instance, attributes };
-        let pipeline = instanced_overlay(t, label, &module, layout);
-        Self { pipeline, instances: GrowingBuffer::new(label, wgpu::BufferUsages::VERTEX), count: 0 }
+        let pipeline = instanced_overlay(t, pass.name, &module, layout);
+        Self { pipeline, instances: GrowingBuffer::new(pass.name, wgpu::BufferUsages::VERTEX), count: 0 }
     }
 
     /// Uploads this frame's instances.

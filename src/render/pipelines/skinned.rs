@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use wgpu::util::DeviceExt;
 
-use super::{Targets, pipeline, shader, uniform_entry};
+use super::{Pass, Registered, Targets, pipeline, shader, uniform_entry};
 use crate::render::gpu_data::{MaterialUniform, SkinVertex};
 use crate::scene::{MeshData, Scene, TextureData};
 
@@ -19,6 +19,10 @@ struct JointSlot {
     buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
+
+/// The skinned meshes' entry in [`super::PASSES`].
+pub const PASS: Registered =
+    Registered { name: "skinned", wgsl: wgsl!("skinned"), build: |t| Box::new(SkinnedPipeline::new(t)) };
 
 /// The skinned-mesh pipeline, its mesh cache and per-instance joint buffers.
 pub struct SkinnedPipeline {
@@ -87,9 +91,9 @@ fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, t: &TextureData) -
 
 impl SkinnedPipeline {
     /// Builds the pipeline.
-    pub fn new(t: &Targets, queue: &wgpu::Queue) -> Self {
+    pub fn new(t: &Targets) -> Self {
         let device = t.device;
-        let module = shader(device, "skinned.wgsl", include_str!("../../../shaders/skinned.wgsl"));
+        let module = shader(device, PASS.name, PASS.wgsl);
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("material"),
@@ -126,7 +130,7 @@ impl SkinnedPipeline {
         });
         let pipeline = pipeline(
             t,
-            "skinned",
+            PASS.name,
             &module,
             &layout,
             &[Some(wgpu::VertexBufferLayout {
@@ -146,7 +150,7 @@ impl SkinnedPipeline {
             ..Default::default()
         });
         let white_data = TextureData { width: 1, height: 1, rgba8: vec![255; 4] };
-        let white = upload_texture(device, queue, &white_data);
+        let white = upload_texture(device, t.queue, &white_data);
         Self {
             pipeline,
             material_layout,
@@ -200,9 +204,11 @@ impl SkinnedPipeline {
         });
         GpuMesh { vertices: vertex_buffer, indices: index_buffer, index_count: m.indices.len() as u32, material }
     }
+}
 
+impl Pass for SkinnedPipeline {
     /// Uploads new meshes and this frame's joint matrices.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+    fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         self.draws.clear();
         for (slot, instance) in scene.meshes.iter().enumerate() {
             if instance.mesh.indices.is_empty() || instance.joint_matrices.is_empty() {
@@ -240,8 +246,7 @@ impl SkinnedPipeline {
         self.meshes.retain(|id, _| live.contains(id));
     }
 
-    /// Draws what was prepared.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, camera: &wgpu::BindGroup) {
         if self.draws.is_empty() {
             return;
         }
