@@ -4,6 +4,7 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::mirror::with_mirrored;
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::walk::character::Character;
@@ -46,7 +47,7 @@ fn bench_planners(c: &mut Criterion) {
             );
         }
     }
-    group.bench_function("mirror the whole library", |b| b.iter(|| captured.with_mirrored().0.steps.len()));
+    group.bench_function("mirror the whole library", |b| b.iter(|| with_mirrored(&captured).0.steps.len()));
     group.finish();
 }
 

@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use footfall::motion::bvh::Bvh;
 use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::mirror::with_mirrored;
 use footfall::planning::metrics::measure;
 use footfall::planning::path::Path;
 use footfall::planning::{Method, fit};
@@ -86,7 +87,7 @@ fn main() -> anyhow::Result<()> {
     std::fs::remove_dir_all(&many)?;
 
     let (captured, _) = Library::build(&[root.join("assets/mocap")], &BuildOptions::default(), &|_| {})?;
-    let (mirrored, _) = captured.with_mirrored();
+    let (mirrored, _) = with_mirrored(&captured);
     let mut big = mirrored.clone();
     while big.steps.len() < 10_000 {
         big.steps.extend(mirrored.steps.iter().take(10_000 - big.steps.len()).cloned());

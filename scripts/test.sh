@@ -48,8 +48,14 @@ export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}"
 if ! cargo fmt --version >/dev/null 2>&1 || ! cargo clippy --version >/dev/null 2>&1; then
   rustup component add rustfmt clippy
 fi
-cargo fmt --check
-cargo clippy --all-targets -- -D warnings
+# Each step's wall time, to see where CI spends its minutes.
+step() {
+  local started=$SECONDS
+  "$@"
+  echo "== $* took $((SECONDS - started)) s"
+}
+step cargo fmt --check
+step cargo clippy --all-targets -- -D warnings
 
-cargo test --all-targets
-cargo test --no-default-features --lib --tests
+step cargo test --all-targets
+step cargo test --no-default-features --lib --tests

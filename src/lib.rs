@@ -23,6 +23,7 @@ pub mod plot;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod scene;
+pub mod session;
 pub mod studies;
 pub mod walk;
 

@@ -3,6 +3,34 @@
 
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
+use crate::planning::path::PathError;
+
+/// Why the viewer's background work gave no result; shown in the panel, the library, character and walk kept.
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    /// Reading, planning, stitching or writing failed.
+    #[error(transparent)]
+    Failed(#[from] crate::Error),
+    /// The drawn control points are not a path.
+    #[error(transparent)]
+    Path(#[from] PathError),
+    /// Neither a data set nor other captures are chosen, and no saved library stands in.
+    #[error("no captures chosen: tick a data set or open BVH files")]
+    NoCaptures,
+    /// The captures gave no steps.
+    #[error("no steps found in {files} file(s) with these settings: try a higher contact speed")]
+    NoSteps {
+        /// Captures read.
+        files: usize,
+    },
+    /// Nothing was written yet to export.
+    #[error("nothing to export yet: draw a path first")]
+    NothingToExport,
+    /// The worker thread panicked.
+    #[error("a worker thread stopped without an answer (a bug: please report it)")]
+    Lost,
+}
+
 /// One piece of work running on its own thread.
 pub struct Job<T> {
     rx: Receiver<T>,
@@ -40,11 +68,11 @@ impl<T: Send + 'static> Job<T> {
 }
 
 /// Polls the job in `slot`, emptying it when it has ended: `Some(Ok)` with its answer, `Some(Err)` when it was lost.
-pub fn take_done<T: Send + 'static>(slot: &mut Option<Job<T>>) -> Option<Result<T, String>> {
+pub fn take_done<T: Send + 'static>(slot: &mut Option<Job<T>>) -> Option<Result<T, JobError>> {
     let result = match slot.as_ref()?.poll() {
         Poll::Running => return None,
         Poll::Done(v) => Ok(v),
-        Poll::Lost => Err("a worker thread stopped without an answer (a bug: please report it)".to_string()),
+        Poll::Lost => Err(JobError::Lost),
     };
     *slot = None;
     Some(result)
@@ -63,7 +91,7 @@ mod tests {
             }
             std::thread::yield_now();
         };
-        assert_eq!(answer, Ok(42));
+        assert!(matches!(answer, Ok(42)));
         assert!(slot.is_none() && take_done(&mut slot).is_none());
         let mut lost: Option<Job<i32>> = Some(Job::spawn(|| panic!("this job panics on purpose")));
         let answer = loop {
@@ -72,6 +100,6 @@ mod tests {
             }
             std::thread::yield_now();
         };
-        assert!(answer.is_err());
+        assert!(matches!(answer, Err(JobError::Lost)), "{:?}", answer.err());
     }
 }

@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::jobs::JobError;
 use crate::motion::library::{BuildOptions, Library};
-use crate::planning::{Method, prepare_library};
-use crate::walk::character::Character;
-use crate::walk::retarget::{BoneMap, character_map};
+use crate::planning::Method;
+use crate::session::{LibrarySource, Rig, prepare};
 
 /// The captures a library is built from and how steps are cut from them.
 #[derive(Clone, Debug)]
@@ -72,22 +72,20 @@ impl LibrarySetup {
     }
 
     /// Builds the library (the saved one when no captures are chosen), with its mirror image for the planners.
-    pub fn build(&self) -> Result<BuiltLibrary, String> {
+    pub fn build(&self) -> Result<BuiltLibrary, JobError> {
         let started = std::time::Instant::now();
         let chosen = self.chosen();
-        let (library, mut notes) = match (&self.saved, chosen.is_empty()) {
-            (Some(saved), true) => (Library::load(saved).map_err(|e| e.to_string())?, Vec::new()),
-            (None, true) => return Err("no captures chosen: tick a data set or open BVH files".into()),
-            _ => crate::assets::build_library(&chosen, &self.options, &|_| {}).map_err(|e| e.to_string())?,
+        let source = match (&self.saved, chosen.is_empty()) {
+            (Some(saved), true) => LibrarySource::Saved(saved.clone()),
+            (None, true) => return Err(JobError::NoCaptures),
+            _ => LibrarySource::captures(&chosen)?,
         };
+        let (library, mut notes) = source.load(&self.options, &|_| {})?;
         if library.steps.is_empty() {
-            return Err(format!(
-                "no steps found in {} file(s) with these settings: try a higher contact speed",
-                library.sources.len()
-            ));
+            return Err(JobError::NoSteps { files: library.sources.len() });
         }
-        let (library, more) = prepare_library(library, Method::BEST);
-        notes.extend(more);
+        // Mirrored steps are appended, so the library serves every planner the viewer offers.
+        let library = prepare(library, Method::BEST, &mut |n| notes.push(n.to_string()));
         let summary = summary(&library);
         let build_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(BuiltLibrary { library: Arc::new(library), summary, notes, build_ms })
@@ -101,19 +99,10 @@ pub fn summary(library: &Library) -> String {
     format!("{captured} steps from {} file(s), {mirrored} mirrored", library.sources.len())
 }
 
-/// A loaded character with its bone map.
-pub struct LoadedCharacter {
-    /// The rig.
-    pub character: Arc<Character>,
-    /// Its bone map.
-    pub map: BoneMap,
-}
-
-/// Loads a glTF/GLB character and maps its bones (a map shipped beside it is used).
-pub fn load_character(file: &Path) -> Result<LoadedCharacter, String> {
-    let character = crate::assets::load_character(file).map_err(|e| e.to_string())?;
-    let map = character_map(&character, None).map_err(|e| e.to_string())?;
-    Ok(LoadedCharacter { character: Arc::new(character), map })
+/// Loads a glTF/GLB character and maps its bones (a map shipped beside it is used). Its loader's warnings are
+/// dropped: the viewer has no place for them (the character panel shows the bone map).
+pub fn load_character(file: &Path) -> Result<Rig, crate::Error> {
+    Rig::from_file(file, None, &mut |_| {})
 }
 
 /// The bundled characters: `.glb` and `.gltf` files in `root` and its subfolders, sorted.
@@ -164,10 +153,10 @@ mod tests {
         // A contact threshold no planted foot is under finds no steps: a clear error, not an empty library.
         let mut strict = setup.clone();
         strict.options.load.contact.speed_threshold_mps = 0.0;
-        assert!(strict.build().err().is_some_and(|e| e.contains("no steps")));
+        assert!(matches!(strict.build(), Err(JobError::NoSteps { .. })));
         let mut none = setup;
         none.datasets.iter_mut().for_each(|d| d.2 = false);
-        assert!(none.build().is_err(), "nothing chosen");
+        assert!(matches!(none.build(), Err(JobError::NoCaptures)), "nothing chosen");
     }
 
     #[test]

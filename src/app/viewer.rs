@@ -8,22 +8,24 @@ use std::time::Instant;
 
 use glam::{Vec2, Vec3};
 
-use super::jobs::{Job, take_done};
+use super::jobs::{Job, JobError, take_done};
 use super::script::ScriptCommand;
-use super::sources::{BuiltLibrary, LibrarySetup, LoadedCharacter, load_character};
+use super::sources::{BuiltLibrary, LibrarySetup, load_character};
 use super::state::AppState;
+use crate::Error;
 use crate::motion::library::Library;
-use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
+use crate::planning::Method;
+use crate::planning::metrics::PlanMetrics;
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
-use crate::planning::{Method, fit};
 use crate::scene::build::{Moment, PosedCharacter, build_scene};
 use crate::scene::camera::OrbitCamera;
 use crate::scene::{Dot, Scene, srgb};
+use crate::session::{Planned, Rig, Session, Stitched};
 use crate::walk::character::Character;
-use crate::walk::metrics::{WalkMetrics, measure_walk};
+use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::{StitchOptions, Walk, stitch};
+use crate::walk::stitch::{StitchOptions, Walk};
 
 /// What the viewer starts with.
 pub struct ViewerInputs {
@@ -43,6 +45,8 @@ pub struct ViewerInputs {
     pub points: Vec<Vec2>,
     /// Their times, s (one second apart where empty).
     pub times_s: Vec<f32>,
+    /// The planner it starts with (the panel switches it).
+    pub method: Method,
     /// Scripted actions, one per frame once background work is done (for tests and screenshots).
     pub script: Vec<ScriptCommand>,
 }
@@ -50,22 +54,24 @@ pub struct ViewerInputs {
 impl ViewerInputs {
     /// The bundled data sets named in `datasets` (subfolders of `assets/mocap`) and CesiumMan, over `points` one
     /// second apart: the viewer as tests and scripted pictures start it.
-    pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, String> {
-        let mocap = assets.join("mocap");
+    pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, JobError> {
+        let assets = crate::assets::Assets::locate(Some(assets), None)?;
+        let mocap = assets.mocap()?;
         let chosen: Vec<PathBuf> = datasets.iter().map(|d| mocap.join(d)).collect();
         let setup = LibrarySetup::discover(&mocap, &chosen, Default::default());
         let built = setup.build()?;
-        let character_file = assets.join("characters/CesiumMan.glb");
-        let loaded = load_character(&character_file)?;
+        let character_file = assets.character()?;
+        let rig = load_character(&character_file)?;
         Ok(Self {
             library: built.library,
             setup,
-            character: loaded.character,
+            character: rig.character,
             character_file,
-            map: loaded.map,
-            bundled_characters: super::sources::bundled_characters(&assets.join("characters")),
+            map: rig.map,
+            bundled_characters: super::sources::bundled_characters(&assets.characters()),
             points,
             times_s: Vec::new(),
+            method: Method::default(),
             script: Vec::new(),
         })
     }
@@ -167,11 +173,11 @@ pub struct Viewer {
     /// Frames a scripted `wait` still holds the script for.
     script_wait: usize,
     clock: Instant,
-    refit_job: Option<Job<Result<Fitted, String>>>,
-    rebuild_job: Option<Job<Result<BuiltLibrary, String>>>,
-    character_job: Option<Job<Result<(PathBuf, LoadedCharacter), String>>>,
+    refit_job: Option<Job<Result<Fitted, JobError>>>,
+    rebuild_job: Option<Job<Result<BuiltLibrary, JobError>>>,
+    character_job: Option<Job<Result<(PathBuf, Rig), JobError>>>,
     /// A loaded character on trial: it becomes the character once a walk is stitched onto it.
-    trial_character: Option<(PathBuf, LoadedCharacter)>,
+    trial_character: Option<(PathBuf, Rig)>,
     /// The refit in flight is the trial character's.
     refit_is_trial: bool,
     dialog_job: Option<Job<Dialog>>,
@@ -257,23 +263,16 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
     a.target == b.target && a.yaw == b.yaw && a.pitch == b.pitch && a.distance_m == b.distance_m
 }
 
-fn refit(
-    library: Arc<Library>,
-    character: Arc<Character>,
-    map: BoneMap,
-    state: &AppState,
-    method: Method,
-) -> Job<Result<Fitted, String>> {
+/// Plans and stitches the drawn path on a worker thread. The session's only note here, that planning will be slow,
+/// is not shown: the status line already says `fitting…` until the walk lands.
+fn refit(library: Arc<Library>, rig: Rig, state: &AppState, method: Method) -> Job<Result<Fitted, JobError>> {
     let path = state.path();
     Job::spawn(move || {
-        let path = path.map_err(|e| e.to_string())?;
-        let started = Instant::now();
-        let plan = fit(&library, &path, method).map_err(|e| e.to_string())?;
-        let mut plan_metrics = measure(&plan, &path, started.elapsed().as_secs_f64() * 1e3);
-        plan_metrics.warnings = lag_warnings(&plan, &path, &library);
-        let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).map_err(|e| e.to_string())?;
-        let walk_metrics = measure_walk(&walk, &character, &path);
-        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character })
+        let path = path?;
+        let session = Session::new(&library, &path, method);
+        let (Planned { plan, metrics: plan_metrics }, Stitched { walk, metrics: walk_metrics, .. }) =
+            session.walk(&rig.character, &rig.map, &StitchOptions::default(), &mut |_| {})?;
+        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character })
     })
 }
 
@@ -301,7 +300,7 @@ impl Viewer {
             fitted: None,
             status: "fitting…".into(),
             error: None,
-            method: Method::default(),
+            method: inputs.method,
             follow: false,
             step_numbers: false,
             refocus: false,
@@ -425,12 +424,12 @@ impl Viewer {
         // A rebuild in flight would make this refit stale at once, so it waits for the new library.
         if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
             self.state.start_refit();
-            let (character, map) = match &self.trial_character {
-                Some((_, c)) => (c.character.clone(), c.map.clone()),
-                None => (self.character.clone(), self.map.clone()),
+            let rig = match &self.trial_character {
+                Some((_, rig)) => rig.clone(),
+                None => Rig { character: self.character.clone(), map: self.map.clone() },
             };
             self.refit_is_trial = self.trial_character.is_some();
-            self.refit_job = Some(refit(self.library.clone(), character, map, &self.state, self.method));
+            self.refit_job = Some(refit(self.library.clone(), rig, &self.state, self.method));
         }
         if let Some(done) = take_done(&mut self.refit_job) {
             match done.and_then(|r| r) {
@@ -460,7 +459,7 @@ impl Viewer {
                     self.trial_character = None;
                     self.error = Some(format!("character unchanged: {e}"));
                 }
-                Err(e) => self.error = Some(e),
+                Err(e) => self.error = Some(e.to_string()),
             }
         }
         let duration = self.duration_s();
@@ -497,9 +496,9 @@ impl Viewer {
         self.fitted.as_ref().map_or(0.0, |f| f.walk.duration_s())
     }
 
-    fn adopt_character(&mut self, file: PathBuf, loaded: LoadedCharacter) {
-        self.character = loaded.character;
-        self.map = loaded.map;
+    fn adopt_character(&mut self, file: PathBuf, rig: Rig) {
+        self.character = rig.character;
+        self.map = rig.map;
         self.status = format!("character {}", file.display());
         self.character_file = file;
         self.error = None;
@@ -508,7 +507,8 @@ impl Viewer {
     /// Loads another character in the background; the current one stays until a walk is stitched onto the new one.
     pub fn choose_character(&mut self, file: PathBuf) {
         self.status = format!("loading {}…", file.display());
-        self.character_job = Some(Job::spawn(move || load_character(&file).map(|c| (file, c))));
+        self.character_job =
+            Some(Job::spawn(move || load_character(&file).map(|rig| (file, rig)).map_err(JobError::from)));
     }
 
     /// Opens a native file dialog on a worker thread (where the desktop offers none, the fields still work).
@@ -632,13 +632,16 @@ impl Viewer {
 
     /// Saves the drawn path to the file named in the field.
     pub fn save_path_file(&mut self) {
-        let saved = self.state.path().map_err(|e| e.to_string()).and_then(|p| {
-            crate::planning::path::PathFile::save(&p, std::path::Path::new(&self.path_file)).map_err(|e| e.to_string())
-        });
-        match saved {
+        match self.write_path_file() {
             Ok(()) => self.status = format!("path saved to {}", self.path_file),
-            Err(e) => self.error = Some(e),
+            Err(e) => self.error = Some(e.to_string()),
         }
+    }
+
+    fn write_path_file(&self) -> Result<(), JobError> {
+        let path = self.state.path()?;
+        crate::planning::path::PathFile::save(&path, std::path::Path::new(&self.path_file)).map_err(Error::from)?;
+        Ok(())
     }
 
     /// Replaces the drawn path with `path`, keeping its times.
@@ -742,7 +745,7 @@ impl Viewer {
     /// did not choose in a save dialog is replaced only on a second press, so nothing is overwritten unasked.
     pub fn save(&mut self, kind: SaveKind) {
         if kind != SaveKind::Screenshot && self.fitted.is_none() {
-            self.error = Some("nothing to export yet: draw a path first".into());
+            self.error = Some(JobError::NothingToExport.to_string());
             return;
         }
         let field = self.save_fields[kind.index()].trim();
@@ -767,7 +770,7 @@ impl Viewer {
     }
 
     /// Reports a save: the status says where it went, and the file may be written over again without asking.
-    pub fn saved(&mut self, kind: SaveKind, file: &std::path::Path, result: Result<(), String>) {
+    pub fn saved(&mut self, kind: SaveKind, file: &std::path::Path, result: Result<(), impl std::fmt::Display>) {
         match result {
             Ok(()) => {
                 self.status = format!("{} written to {}", kind.label(), file.display());
@@ -776,21 +779,21 @@ impl Viewer {
                     self.may_overwrite.push(file.to_path_buf());
                 }
             }
-            Err(e) => self.error = Some(e),
+            Err(e) => self.error = Some(e.to_string()),
         }
     }
 
     /// Writes the current walk as GLB on the character, or as BVH on the skeleton of the data set that gave most of
     /// its steps, to `file` (atomically).
-    fn export_to(&self, bvh: bool, file: &std::path::Path) -> Result<(), String> {
-        let Some(f) = &self.fitted else { return Err("nothing to export yet: draw a path first".into()) };
+    fn export_to(&self, bvh: bool, file: &std::path::Path) -> Result<(), JobError> {
+        let Some(f) = &self.fitted else { return Err(JobError::NothingToExport) };
         let written = if bvh {
             crate::walk::export::bvh_on_most_used_skeleton(&self.library, &f.plan, &Default::default())
                 .and_then(|(w, _)| crate::walk::export::write_bvh(&w, crate::walk::export::BvhUnits::M, file))
         } else {
             crate::walk::export::write_glb(&f.character, &f.walk, file)
         };
-        written.map_err(|e| e.to_string())
+        Ok(written.map_err(Error::from)?)
     }
 
     /// The scene at the current time.

@@ -56,10 +56,23 @@ pub struct Feet {
     pub pelvis: usize,
 }
 
+impl Foot {
+    /// The joints that stand on the floor: the ankle, then the toe where there is one.
+    pub fn floor_joints(&self) -> impl Iterator<Item = usize> + use<> {
+        [Some(self.ankle), self.toe].into_iter().flatten()
+    }
+}
+
 impl Feet {
     /// One side's foot.
     pub fn foot(&self, side: Side) -> &Foot {
         &self.feet[side.index()]
+    }
+
+    /// Both feet's [`Foot::floor_joints`], left foot first.
+    pub fn floor_joints(&self) -> impl Iterator<Item = usize> + use<> {
+        let [left, right] = self.feet;
+        left.floor_joints().chain(right.floor_joints())
     }
 }
 
@@ -100,9 +113,28 @@ pub enum FeetError {
         /// Some of the skeleton's joints.
         candidates: String,
     },
-    /// The two feet share no ancestor, or the toe is not below its foot.
-    #[error("{0}")]
-    BadRig(String),
+    /// The toe given is not below its foot.
+    #[error("toe joint '{toe}' is not below foot joint '{foot}'")]
+    ToeNotBelowFoot {
+        /// The toe joint's name.
+        toe: String,
+        /// The foot joint's name.
+        foot: String,
+    },
+    /// Both sides found or named the same joint.
+    #[error("both feet resolve to the same joint '{0}'")]
+    SameFoot(String),
+    /// The two feet share no ancestor.
+    #[error("feet '{left}' and '{right}' are in separate hierarchies")]
+    SeparateHierarchies {
+        /// The left foot joint's name.
+        left: String,
+        /// The right foot joint's name.
+        right: String,
+    },
+    /// One foot hangs below the other, so there is no pelvis between them.
+    #[error("one foot joint is above the other")]
+    FootAboveFoot,
 }
 
 /// Splits a joint name into lower-case words: namespaces dropped, split at `_ . - :` spaces and camel case.
@@ -226,10 +258,7 @@ pub fn find_feet(skeleton: &Skeleton, overrides: &FeetOverride) -> Result<Feet, 
             Some(name) => {
                 let toe = named(skeleton, name, what_toe)?;
                 if !skeleton.is_ancestor(ankle, toe) || toe == ankle {
-                    return Err(FeetError::BadRig(format!(
-                        "toe joint '{name}' is not below foot joint '{}'",
-                        skeleton.names[ankle]
-                    )));
+                    return Err(FeetError::ToeNotBelowFoot { toe: name.clone(), foot: skeleton.names[ankle].clone() });
                 }
                 Some(toe)
             }
@@ -239,16 +268,14 @@ pub fn find_feet(skeleton: &Skeleton, overrides: &FeetOverride) -> Result<Feet, 
     }
     let (left, right) = (found[0].0, found[1].0);
     if left == right {
-        return Err(FeetError::BadRig(format!("both feet resolve to the same joint '{}'", skeleton.names[left])));
+        return Err(FeetError::SameFoot(skeleton.names[left].clone()));
     }
-    let pelvis = skeleton.common_ancestor(left, right).ok_or_else(|| {
-        FeetError::BadRig(format!(
-            "feet '{}' and '{}' are in separate hierarchies",
-            skeleton.names[left], skeleton.names[right]
-        ))
+    let pelvis = skeleton.common_ancestor(left, right).ok_or_else(|| FeetError::SeparateHierarchies {
+        left: skeleton.names[left].clone(),
+        right: skeleton.names[right].clone(),
     })?;
     if pelvis == left || pelvis == right {
-        return Err(FeetError::BadRig("one foot joint is above the other".into()));
+        return Err(FeetError::FootAboveFoot);
     }
     let rest = skeleton.rest_positions();
     let hip = |ankle: usize| {

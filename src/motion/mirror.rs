@@ -179,24 +179,21 @@ pub fn mirror_step(step: &Step, source: &Source, mirror: &SkeletonMirror) -> Ste
     }
 }
 
-impl Library {
-    /// This library with the mirror image of every step of every source that can be mirrored appended after the
-    /// captured ones; the notes say which sources could not be, and why.
-    pub fn with_mirrored(&self) -> (Library, Vec<String>) {
-        let mut out = self.clone();
-        let mut notes = Vec::new();
-        let mirrors: Vec<Option<SkeletonMirror>> = self
-            .sources
-            .iter()
-            .map(|s| {
-                SkeletonMirror::of(s).map_err(|e| notes.push(format!("{}: not mirrored: {e}", s.path.display()))).ok()
-            })
-            .collect();
-        for step in self.steps.iter().filter(|s| !s.mirrored) {
-            if let (Some(Some(mirror)), Some(source)) = (mirrors.get(step.source), self.sources.get(step.source)) {
-                out.steps.push(mirror_step(step, source, mirror));
-            }
+/// `library` with the mirror image of every step of every source that can be mirrored appended after the captured
+/// ones; the notes say which sources could not be, and why. A function of this module rather than a method of
+/// [`Library`], so the library knows nothing of mirroring and the two modules do not import each other.
+pub fn with_mirrored(library: &Library) -> (Library, Vec<String>) {
+    let mut out = library.clone();
+    let mut notes = Vec::new();
+    let mirrors: Vec<Option<SkeletonMirror>> = library
+        .sources
+        .iter()
+        .map(|s| SkeletonMirror::of(s).map_err(|e| notes.push(format!("{}: not mirrored: {e}", s.path.display()))).ok())
+        .collect();
+    for step in library.steps.iter().filter(|s| !s.mirrored) {
+        if let (Some(Some(mirror)), Some(source)) = (mirrors.get(step.source), library.sources.get(step.source)) {
+            out.steps.push(mirror_step(step, source, mirror));
         }
-        (out, notes)
     }
+    (out, notes)
 }

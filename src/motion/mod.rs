@@ -1,10 +1,11 @@
 //! Captures → a library of steps: BVH parsing, units and up axes, forward kinematics, feet, contacts, steps
-//! normalised into their support foot's frame, mirroring, and the saved library. Depends on nothing else in the crate
-//! but [`crate::files`].
+//! normalised into their support foot's frame, mirroring, and the saved library; also the easing curve the layers
+//! above share. Depends on nothing else in the crate but [`crate::files`].
 
 pub mod bvh;
 pub mod clip;
 pub mod contact;
+pub mod ease;
 mod error;
 pub mod feet;
 pub mod ground;

@@ -29,13 +29,7 @@ impl Skeleton {
 
     /// Joints from `joint` up to its root, `joint` first.
     pub fn ancestors(&self, joint: usize) -> Vec<usize> {
-        let mut chain = vec![joint];
-        let mut j = joint;
-        while let Some(p) = self.parents[j] {
-            chain.push(p);
-            j = p;
-        }
-        chain
+        ancestors(&self.parents, joint)
     }
 
     /// True if `ancestor` is `joint` or above it.
@@ -45,8 +39,7 @@ impl Skeleton {
 
     /// The deepest joint above (or equal to) both `a` and `b`.
     pub fn common_ancestor(&self, a: usize, b: usize) -> Option<usize> {
-        let above_b = self.ancestors(b);
-        self.ancestors(a).into_iter().find(|j| above_b.contains(j))
+        common_ancestor(&self.parents, a, b)
     }
 
     /// Sum of rest bone lengths from `ancestor` down to `joint` (0 if `ancestor` is not above it).
@@ -80,4 +73,22 @@ impl Skeleton {
             end_sites: self.end_sites.iter().map(|e| e.map(|e| e * scale)).collect(),
         }
     }
+}
+
+/// In a hierarchy given by each joint's parent, the joints from `joint` up to its root, `joint` first. Free of
+/// [`Skeleton`] so hierarchies that are not captures (a character's nodes, a bone map's joints) walk it the same way.
+pub fn ancestors(parents: &[Option<usize>], joint: usize) -> Vec<usize> {
+    let mut chain = vec![joint];
+    let mut j = joint;
+    while let Some(p) = parents[j] {
+        chain.push(p);
+        j = p;
+    }
+    chain
+}
+
+/// In a hierarchy given by each joint's parent, the deepest joint above (or equal to) both `a` and `b`.
+pub fn common_ancestor(parents: &[Option<usize>], a: usize, b: usize) -> Option<usize> {
+    let above_b = ancestors(parents, b);
+    ancestors(parents, a).into_iter().find(|j| above_b.contains(j))
 }

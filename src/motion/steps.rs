@@ -12,7 +12,8 @@ use serde::{Deserialize, Serialize};
 use crate::motion::contact::Span;
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, dir_of, ground, wrap_angle, yaw_of, yaw_rotation};
-use crate::motion::kinematics::heading_from_hips;
+use crate::motion::kinematics::{heading_from_hips, pose_frame};
+use crate::motion::skeleton::Skeleton;
 use crate::motion::take::Take;
 
 /// A foot on the ground: where and which way it points.
@@ -221,7 +222,7 @@ fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
     let local = |p: Footprint| Footprint { position: frame.to_local(p.position), yaw: wrap_angle(p.yaw - frame.yaw) };
     let foot = take.feet.foot(swing.other());
     let floor_height_m = (held.start..held.end)
-        .flat_map(|f| [Some(foot.ankle), foot.toe].into_iter().flatten().map(move |j| (f, j)))
+        .flat_map(|f| foot.floor_joints().map(move |j| (f, j)))
         .map(|(f, j)| take.poses.position(f, j).y)
         .fold(f32::INFINITY, f32::min);
     let joints = take.clip.skeleton.joint_count();
@@ -267,29 +268,30 @@ fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
 }
 
 impl Step {
-    /// World positions of every joint at `frame` (0-based within the step), in the step's frame: support foot at the
-    /// origin facing +X, its floor at height 0. `skeleton` and `translating` are the source's.
-    pub fn joint_positions(
-        &self,
-        skeleton: &crate::motion::skeleton::Skeleton,
-        translating: &[usize],
-        frame: usize,
-    ) -> Vec<Vec3> {
-        let n = skeleton.joint_count();
+    /// Local translations of every joint at `frame` (0-based within the step): the source's rest offsets, and the
+    /// step's own for its translating joints. `skeleton` and `translating` are the source's.
+    pub fn local_translations(&self, skeleton: &Skeleton, translating: &[usize], frame: usize) -> Vec<Vec3> {
         let mut translations = skeleton.rest_translations.clone();
         let k = translating.len();
         for (i, &j) in translating.iter().enumerate() {
             translations[j] = self.pose_translations[frame * k + i];
         }
+        translations
+    }
+
+    /// Local rotations of every joint at `frame` (0-based within the step); `joints` is the source's joint count.
+    pub fn local_rotations(&self, joints: usize, frame: usize) -> &[Quat] {
+        &self.pose_rotations[frame * joints..(frame + 1) * joints]
+    }
+
+    /// World positions of every joint at `frame` (0-based within the step), in the step's frame: support foot at the
+    /// origin facing +X, its floor at height 0. `skeleton` and `translating` are the source's.
+    pub fn joint_positions(&self, skeleton: &Skeleton, translating: &[usize], frame: usize) -> Vec<Vec3> {
+        let n = skeleton.joint_count();
+        let translations = self.local_translations(skeleton, translating, frame);
         let mut positions = vec![Vec3::ZERO; n];
         let mut rotations = vec![Quat::IDENTITY; n];
-        crate::motion::kinematics::pose_frame(
-            skeleton,
-            &translations,
-            &self.pose_rotations[frame * n..(frame + 1) * n],
-            &mut positions,
-            &mut rotations,
-        );
+        pose_frame(skeleton, &translations, self.local_rotations(n, frame), &mut positions, &mut rotations);
         positions
     }
 }

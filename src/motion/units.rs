@@ -5,8 +5,8 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-/// A length unit a capture may be written in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// A length unit a capture may be written in (`--help` lists them through [`clap::ValueEnum`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum Units {
     /// Metres.
     M,
@@ -78,7 +78,7 @@ impl FromStr for Units {
 }
 
 /// Which axis points up in the file.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum UpAxis {
     /// Y up (BVH's usual convention and footfall's own).
     #[default]
@@ -114,5 +114,21 @@ mod tests {
         assert_eq!(Units::infer_from_leg(0.0), None);
         assert_eq!("CMU".parse::<Units>(), Ok(Units::Cmu));
         assert!("furlong".parse::<Units>().is_err());
+    }
+
+    #[test]
+    fn the_command_line_offers_the_names_parsing_takes() {
+        use clap::ValueEnum;
+        for u in Units::ALL {
+            let offered = u.to_possible_value().map(|v| v.get_name().to_string());
+            assert_eq!(offered.as_deref(), Some(u.name()));
+            assert_eq!(<Units as ValueEnum>::from_str(u.name(), false), Ok(u));
+        }
+        let axes: Vec<String> = UpAxis::value_variants()
+            .iter()
+            .filter_map(|a| a.to_possible_value())
+            .map(|v| v.get_name().into())
+            .collect();
+        assert_eq!(axes, ["y", "z"]);
     }
 }

@@ -10,6 +10,7 @@
 use glam::{Quat, Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
+use crate::motion::ease::smoothstep;
 use crate::motion::ground::rotate;
 use crate::motion::steps::Step;
 
@@ -63,11 +64,6 @@ impl AdaptLimits {
             bend_rad: a.bend_rad.clamp(-self.bend_rad, self.bend_rad),
         }
     }
-}
-
-fn smoothstep(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
 }
 
 impl Adaptation {

@@ -122,7 +122,7 @@ impl clap::ValueEnum for Method {
 /// (captured steps keep their indices, so plans of every method index it alike). Stitch with the same library.
 pub fn prepare_library(library: Library, method: Method) -> (Library, Vec<String>) {
     if method.mirrors() && !library.steps.iter().any(|s| s.mirrored) {
-        library.with_mirrored()
+        crate::motion::mirror::with_mirrored(&library)
     } else {
         (library, Vec::new())
     }

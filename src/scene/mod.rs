@@ -4,12 +4,12 @@
 pub mod build;
 pub mod camera;
 
-use std::sync::Arc;
-
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 
 use crate::motion::feet::Side;
 use crate::scene::camera::OrbitCamera;
+// The skinned meshes a scene carries are the character's own, defined in the walk layer that loads them.
+pub use crate::walk::character::mesh::{MeshData, SkinnedInstance, TextureData};
 
 /// Most blob shadows a scene carries (the ground shader's array size).
 pub const MAX_SHADOWS: usize = 16;
@@ -89,59 +89,6 @@ pub struct Dot {
     pub color: Rgba,
     /// Diameter on screen, px.
     pub diameter_px: f32,
-}
-
-/// An RGBA8 image (sRGB-encoded colour), rows top to bottom.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TextureData {
-    /// Width, px.
-    pub width: u32,
-    /// Height, px.
-    pub height: u32,
-    /// `width * height * 4` bytes.
-    pub rgba8: Vec<u8>,
-}
-
-/// Triangles of a skinned mesh, in its bind pose, with one material.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MeshData {
-    /// Unique for the life of the program, so renderers can cache what they upload.
-    pub id: u64,
-    /// Positions, m.
-    pub positions: Vec<[f32; 3]>,
-    /// Unit normals.
-    pub normals: Vec<[f32; 3]>,
-    /// Texture coordinates.
-    pub uvs: Vec<[f32; 2]>,
-    /// Up to four joint indices per vertex, into the instance's joint matrices.
-    pub joints: Vec<[u32; 4]>,
-    /// Their weights, summing to 1.
-    pub weights: Vec<[f32; 4]>,
-    /// Triangle list.
-    pub indices: Vec<u32>,
-    /// Base colour factor (linear).
-    pub base_color: Rgba,
-    /// Base colour texture, multiplied by the factor.
-    pub texture: Option<Arc<TextureData>>,
-}
-
-impl MeshData {
-    /// A fresh id for a new mesh.
-    pub fn next_id() -> u64 {
-        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
-        NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
-    }
-}
-
-/// A mesh drawn with a pose.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SkinnedInstance {
-    /// The triangles.
-    pub mesh: Arc<MeshData>,
-    /// Per joint, `world_from_joint * joint_from_bind`: maps a bind-pose vertex to the world.
-    pub joint_matrices: Vec<Mat4>,
-    /// World position of each joint, m (for framing and drawing the skeleton).
-    pub joint_positions: Vec<Vec3>,
 }
 
 /// Everything one frame shows.

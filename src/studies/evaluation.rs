@@ -6,14 +6,14 @@ use std::path::Path as FsPath;
 
 use crate::Error;
 use crate::motion::library::Library;
+use crate::planning::Method;
 use crate::planning::metrics::PlanMetrics;
 use crate::planning::path::Path;
-use crate::planning::{Method, prepare_library};
-use crate::studies::experiment::fit_and_measure;
+use crate::session::{Note, Planned, Session, prepare};
 use crate::walk::character::Character;
-use crate::walk::metrics::{WalkMetrics, measure_walk};
+use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::{StitchOptions, stitch};
+use crate::walk::stitch::StitchOptions;
 
 /// One data set, path and method.
 #[derive(Clone, Debug)]
@@ -31,6 +31,7 @@ pub struct EvalRow {
 }
 
 /// Runs every method on every `(name, library)` and path; draws `spiral-{dataset}-{method}.png` into `figures`.
+/// Skeletons that cannot be mirrored are left out of the notes, which would repeat them for every method that mirrors.
 pub fn run(
     libraries: &[(String, Library)],
     paths: &[Path],
@@ -38,15 +39,16 @@ pub fn run(
     character: &Character,
     map: &BoneMap,
     figures: Option<&FsPath>,
+    notes: &mut dyn FnMut(Note),
 ) -> Result<Vec<EvalRow>, Error> {
     let mut rows = Vec::new();
     for (dataset, captured) in libraries {
         for &method in methods {
-            let (library, _) = prepare_library(captured.clone(), method);
+            let library = prepare(captured.clone(), method, &mut |_| {});
             for path in paths {
-                let (plan, metrics) = fit_and_measure(&library, path, method)?;
-                let walk = stitch(&library, &plan, character, map, &StitchOptions::default())?;
-                let walk_metrics = measure_walk(&walk, character, path);
+                let session = Session::new(&library, path, method);
+                let (Planned { plan, metrics }, stitched) =
+                    session.walk(character, map, &StitchOptions::default(), notes)?;
                 if let Some(dir) = figures.filter(|_| path.name() == "spiral") {
                     let caption = format!(
                         "{dataset} on spiral, {}: {} steps, mean error {:.2} m",
@@ -62,7 +64,7 @@ pub fn run(
                     library_steps: library.steps.len(),
                     path: path.name().into(),
                     plan: metrics,
-                    walk: walk_metrics,
+                    walk: stitched.metrics,
                 });
             }
         }

@@ -3,13 +3,13 @@
 
 use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
-use std::time::Instant;
 
 use crate::Error;
 use crate::motion::library::Library;
-use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
+use crate::planning::Method;
+use crate::planning::metrics::PlanMetrics;
 use crate::planning::path::Path;
-use crate::planning::{Method, fit};
+use crate::session::{Note, Planned, Session};
 
 /// One data set fitted to one path.
 #[derive(Clone, Debug)]
@@ -26,45 +26,19 @@ pub struct Row {
     pub figure: Option<PathBuf>,
 }
 
-/// Says on stderr, before planning, when planning will take more than a second.
-pub fn warn_if_slow(library: &Library, path: &Path, method: Method) {
-    let expected_s = crate::planning::estimated_runtime_s(library, path, method);
-    if expected_s > 1.0 {
-        eprintln!(
-            "note: planning {:.0} s of path with {} steps ({}) takes about {expected_s:.0} s",
-            path.duration_s(),
-            library.steps.len(),
-            method.name()
-        );
-    }
-}
-
-/// Fits `library` to `path` with `method`, timing the planner, with lag warnings filled in.
-pub fn fit_and_measure(
-    library: &Library,
-    path: &Path,
-    method: Method,
-) -> Result<(crate::planning::plan::Plan, PlanMetrics), Error> {
-    warn_if_slow(library, path, method);
-    let start = Instant::now();
-    let plan = fit(library, path, method)?;
-    let runtime_ms = start.elapsed().as_secs_f64() * 1e3;
-    let mut metrics = measure(&plan, path, runtime_ms);
-    metrics.warnings = lag_warnings(&plan, path, library);
-    Ok((plan, metrics))
-}
-
-/// Runs every `(name, library)` against every path; draws `{dataset}-{path}.png` into `figures` when given.
+/// Runs every `(name, library)` against every path; draws `{dataset}-{path}.png` into `figures` when given. The
+/// libraries are planned as they are (the report's greedy fit uses no mirror image).
 pub fn run(
     libraries: &[(String, Library)],
     paths: &[Path],
     method: Method,
     figures: Option<&FsPath>,
+    notes: &mut dyn FnMut(Note),
 ) -> Result<Vec<Row>, Error> {
     let mut rows = Vec::new();
     for (dataset, library) in libraries {
         for path in paths {
-            let (plan, metrics) = fit_and_measure(library, path, method)?;
+            let Planned { plan, metrics } = Session::new(library, path, method).plan(notes)?;
             let figure = match figures {
                 Some(dir) => {
                     let file = dir.join(format!("{dataset}-{}.png", path.name()));

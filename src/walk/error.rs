@@ -1,10 +1,11 @@
-//! Why a walk cannot be made or exported: a character that cannot be used, a bone map that does not fit it, or the
-//! plan and captures behind the walk.
+//! Why a walk cannot be made or exported: a character that cannot be used or driven, a bone map that does not fit
+//! it, or the plan and captures behind the walk.
 
 use std::path::PathBuf;
 
 use crate::files::FileError;
 use crate::walk::character::CharacterError;
+use crate::walk::retarget::{BoneMapError, RetargetError};
 
 /// Anything that can go wrong loading a character, stitching a walk onto it or exporting it.
 #[derive(Debug, thiserror::Error)]
@@ -12,6 +13,26 @@ pub enum Error {
     /// A glTF file that cannot be used as a character.
     #[error(transparent)]
     Character(#[from] CharacterError),
+    /// A character that cannot be driven through its bone map (the error names the character).
+    #[error(transparent)]
+    Retarget(#[from] RetargetError),
+    /// A capture in the plan whose skeleton cannot be retargeted.
+    #[error("{}: {source}", path.display())]
+    CaptureRetarget {
+        /// The capture.
+        path: PathBuf,
+        /// Why.
+        source: RetargetError,
+    },
+    /// A bone map file that does not fit its character. The message names the file twice (here and in `source`);
+    /// that is how the message read before the error was typed, and changing it is left to its own change.
+    #[error("{}: {source}", file.display())]
+    BoneMap {
+        /// The bone map file.
+        file: PathBuf,
+        /// Why.
+        source: BoneMapError,
+    },
     /// The plan behind the walk.
     #[error(transparent)]
     Planning(#[from] crate::planning::Error),
@@ -33,7 +54,7 @@ impl Error {
     /// True when the user's input is at fault (CLI exit code 2), false for an output that failed (exit code 1).
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Error::Character(_) => true,
+            Error::Character(_) | Error::Retarget(_) | Error::CaptureRetarget { .. } | Error::BoneMap { .. } => true,
             Error::Planning(e) => e.is_bad_input(),
             Error::Motion(e) => e.is_bad_input(),
             Error::File(e) => e.is_bad_input(),

@@ -1,16 +1,16 @@
 //! Stitching: a plan of steps becomes one continuous motion of a glTF character at a fixed rate.
 //!
-//! Each output frame samples its step's source frames (resampled: rotations slerped, translations lerped), places
-//! them in the world by the step's footprint transform, and retargets them onto the character. Seams are hidden by
-//! offset blending (a light inertialization): at a seam the difference between the last pose and the new step's
-//! first pose, per joint rotation and for the hips, is added to the new step and decays to nothing over
-//! `blend_s` with a smoothstep, so nothing jumps while the new step's own motion plays from its first frame. Then
-//! the feet are locked: wherever a foot is planted (contact spans found on the blended motion, the same rule as for
-//! the captures) it is held at its mean planted position by two-bone leg IK, the knee kept in its plane and the foot
-//! keeping its orientation, with the lock faded in and out over `release_s` at touchdown and lift-off. No ankle goes
-//! below its bind-pose height, and a toe that would (a foot longer or an ankle lower than the capture's, pitched down
-//! at toe-off) turns the foot about the ankle instead. A walk whose feet are never planted is refused: its metrics
-//! would read 0 for a rig that is not being driven.
+//! Each output frame samples its step's source frames ([`crate::walk::sample`]: resampled, rotations slerped and
+//! translations lerped), places them in the world by the step's footprint transform, and retargets them onto the
+//! character. Seams are hidden by offset blending ([`crate::walk::blend`], a light inertialization): at a seam the
+//! difference between the last pose and the new step's first pose, per joint rotation and for the hips, is added to
+//! the new step and decays to nothing over `blend_s` with a smoothstep, so nothing jumps while the new step's own
+//! motion plays from its first frame. Then the feet are locked: wherever a foot is planted (contact spans found on
+//! the blended motion, the same rule as for the captures) it is held at its mean planted position by two-bone leg IK,
+//! the knee kept in its plane and the foot keeping its orientation, with the lock faded in and out over `release_s`
+//! at touchdown and lift-off. No ankle goes below its bind-pose height, and a toe that would (a foot longer or an
+//! ankle lower than the capture's, pitched down at toe-off) turns the foot about the ankle instead. A walk whose feet
+//! are never planted is refused: its metrics would read 0 for a rig that is not being driven.
 
 use std::collections::HashMap;
 
@@ -18,13 +18,13 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::motion::contact::{ContactParams, Span, foot_contacts};
 use crate::motion::feet::Side;
-use crate::motion::kinematics::pose_frame;
 use crate::motion::library::Library;
-use crate::planning::Adaptation;
 use crate::planning::plan::Plan;
 use crate::walk::Error;
+use crate::walk::blend::{blend_seams, fade_weight};
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
+use crate::walk::sample::{PlanSample, PlanSampler};
 
 /// How a plan is stitched.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,11 +82,6 @@ impl Walk {
     }
 }
 
-fn smoothstep(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
-}
-
 /// The bone map of a source skeleton in the library.
 fn source_map(library: &Library, source: usize) -> BoneMap {
     let s = &library.sources[source].skeleton;
@@ -106,7 +101,7 @@ pub fn stitch(
         return Err(Error::input("plan", "the plan has no steps to stitch"));
     };
     // The character's own faults are named on its file, before any capture is read.
-    crate::walk::retarget::check_target(character, target_map).map_err(|e| Error::input(&character.path, e.problem))?;
+    crate::walk::retarget::check_target(character, target_map)?;
     let floor = character.rest_floor_m();
     let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
     let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
@@ -114,52 +109,20 @@ pub fn stitch(
     let mut raw: Vec<Vec<Transform>> = Vec::with_capacity(frames);
     let mut step_of_frame = Vec::with_capacity(frames);
     let mut world_from_model = Mat4::IDENTITY;
-    let mut scratch_pos = Vec::new();
-    let mut scratch_rot = Vec::new();
-    let mut step_index = 0;
+    let mut sampler = PlanSampler::new(library, plan);
     for k in 0..frames {
         let t = first.start_s + k as f32 / fps;
-        while step_index + 1 < plan.steps.len() && t >= plan.steps[step_index].end_s() {
-            step_index += 1;
-        }
-        let planned = &plan.steps[step_index];
-        let step = library.steps.get(planned.library_step).ok_or_else(|| {
-            Error::input(
-                "plan",
-                format!("step {} refers to library step {}, past the library", step_index, planned.library_step),
-            )
-        })?;
-        let source = &library.sources[step.source];
+        let PlanSample { step_index, step, source, world_positions: world_pos } = sampler.at(t)?;
         if let std::collections::hash_map::Entry::Vacant(slot) = retargeters.entry(step.source) {
             let map = source_map(library, step.source);
             let mut r = Retargeter::new(&source.skeleton, &map, character, target_map, floor)
-                .map_err(|e| Error::input(&source.path, e.to_string()))?;
+                .map_err(|e| Error::CaptureRetarget { path: source.path.clone(), source: e })?;
             r.match_foot_pitch(flat_foot_pitch(library, step.source, &map));
             slot.insert(r);
             source_maps.insert(step.source, map);
         }
         let retargeter = &retargeters[&step.source];
         world_from_model = retargeter.world_from_model;
-        // Resample the step at this time.
-        let n = step.frame_count();
-        let f = ((t - planned.start_s) / planned.frame_time_s).clamp(0.0, (n - 1) as f32);
-        let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n - 1));
-        let u = f - f0 as f32;
-        let joints = source.skeleton.joint_count();
-        let rotations: Vec<Quat> = (0..joints)
-            .map(|j| step.pose_rotations[f0 * joints + j].slerp(step.pose_rotations[f1 * joints + j], u))
-            .collect();
-        let mut translations = source.skeleton.rest_translations.clone();
-        let tj = source.translating_joints.len();
-        for (i, &j) in source.translating_joints.iter().enumerate() {
-            translations[j] = step.pose_translations[f0 * tj + i].lerp(step.pose_translations[f1 * tj + i], u);
-        }
-        scratch_pos.resize(joints, Vec3::ZERO);
-        scratch_rot.resize(joints, Quat::IDENTITY);
-        pose_frame(&source.skeleton, &translations, &rotations, &mut scratch_pos, &mut scratch_rot);
-        let w = Adaptation::weight(step, f);
-        let world_pos: Vec<Vec3> =
-            scratch_pos.iter().map(|p| planned.world_from_step.to_parent_3d(planned.adapt.point(*p, w))).collect();
         // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
         let scale = retargeter.target_leg_m / leg_length(&world_pos, &source_maps[&step.source]).max(1e-3);
         // Root translation scaled by the legs' ratio about the planted (support) ankle: the hips keep the source's
@@ -231,31 +194,6 @@ fn flat_foot_pitch(library: &Library, source: usize, map: &BoneMap) -> [Option<f
         pitches.sort_by(f32::total_cmp);
         pitches.get(pitches.len() / 2).copied()
     })
-}
-
-/// Adds, at each seam, the decaying difference between the previous pose and the new step's first pose.
-fn blend_seams(mut poses: Vec<Vec<Transform>>, seams: &[usize], length: usize) -> Vec<Vec<Transform>> {
-    if length == 0 {
-        return poses;
-    }
-    for &k0 in seams {
-        let (before, after) = poses.split_at_mut(k0);
-        let (Some(prev), Some(next)) = (before.last(), after.first()) else { continue };
-        let offsets: Vec<(Quat, Vec3)> = prev
-            .iter()
-            .zip(next)
-            .map(|(p, n)| ((p.rotation * n.rotation.inverse()).normalize(), p.translation - n.translation))
-            .collect();
-        for (i, pose) in after.iter_mut().take(length).enumerate() {
-            // The first frame already moves on a little, so the seam never holds a frame still.
-            let w = 1.0 - smoothstep((i + 1) as f32 / (length + 1) as f32);
-            for (t, (dr, dt)) in pose.iter_mut().zip(&offsets) {
-                t.rotation = (Quat::IDENTITY.slerp(*dr, w) * t.rotation).normalize();
-                t.translation += *dt * w;
-            }
-        }
-    }
-    poses
 }
 
 /// World positions of `node` in every frame.
@@ -342,9 +280,9 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
             let (from, to) = (span.start.saturating_sub(fade), (span.end + fade).min(walk.poses.len()));
             for (k, target) in targets.iter_mut().enumerate().take(to).skip(from) {
                 let w = if k < span.start {
-                    smoothstep(1.0 - (span.start - k) as f32 / (fade as f32 + 1.0))
+                    fade_weight(span.start - k, fade)
                 } else if k >= span.end {
-                    smoothstep(1.0 - (k + 1 - span.end) as f32 / (fade as f32 + 1.0))
+                    fade_weight(k + 1 - span.end, fade)
                 } else {
                     1.0
                 };

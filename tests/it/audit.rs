@@ -34,3 +34,105 @@ fn no_unwrap_or_expect_outside_tests() {
     }
     assert!(found.is_empty(), "unwrap/expect in program code:\n{}", found.join("\n"));
 }
+
+/// The crate's layers in order: a module may use its own layer and those before it, never one after it (see
+/// ARCHITECTURE.md). `error` gathers the errors of motion, planning and walk; `cli` is the binary (main.rs, cli/).
+const LAYERS: [&[&str]; 12] = [
+    &["files"],
+    &["motion"],
+    &["planning"],
+    &["walk"],
+    &["error"],
+    &["scene"],
+    &["render", "plot"],
+    &["assets"],
+    &["session"],
+    &["studies"],
+    &["app"],
+    &["cli"],
+];
+
+/// The layer a source file belongs to: its first folder or file name under src/.
+fn layer_of_file(rel: &Path) -> Option<&'static str> {
+    let first = rel.components().next()?.as_os_str().to_str()?;
+    let name = first.strip_suffix(".rs").unwrap_or(first);
+    let name = if name == "main" { "cli" } else { name };
+    LAYERS.iter().flat_map(|l| l.iter().copied()).find(|l| *l == name)
+}
+
+fn rank(layer: &str) -> Option<usize> {
+    LAYERS.iter().position(|l| l.contains(&layer))
+}
+
+/// Every `crate::X` or `footfall::X` a file's code names (comments left out), with its line.
+fn named_layers(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or_default();
+        for prefix in ["crate::", "footfall::"] {
+            for (at, _) in code.match_indices(prefix) {
+                let before = code[..at].chars().next_back();
+                if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
+                    continue;
+                }
+                let rest = &code[at + prefix.len()..];
+                let ident: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+                if !ident.is_empty() {
+                    out.push((i + 1, ident));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Finds every upward use in the files under `src`: a layer naming one that comes after it.
+fn upward_uses(src: &Path) -> Vec<String> {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    let mut found = Vec::new();
+    for file in &files {
+        let rel = file.strip_prefix(src).expect("under src");
+        let Some(own) = layer_of_file(rel) else { continue };
+        let own_rank = rank(own).expect("a layer");
+        let text = std::fs::read_to_string(file).expect("source is UTF-8");
+        for (line, ident) in named_layers(&text) {
+            if let Some(used) = rank(&ident)
+                && used > own_rank
+            {
+                found.push(format!("{}:{line}: {own} uses {ident}, which comes after it", rel.display()));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn no_layer_uses_a_layer_after_it() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let unplaced: Vec<String> = files
+        .iter()
+        .filter_map(|f| f.strip_prefix(&src).ok())
+        .filter(|rel| *rel != Path::new("lib.rs") && layer_of_file(rel).is_none())
+        .map(|rel| rel.display().to_string())
+        .collect();
+    assert!(unplaced.is_empty(), "source files in no layer (add them to LAYERS): {unplaced:?}");
+    let found = upward_uses(&src);
+    assert!(found.is_empty(), "upward uses between layers:\n{}", found.join("\n"));
+}
+
+#[test]
+fn the_layer_check_sees_an_upward_use() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::create_dir_all(dir.path().join("motion")).expect("folder");
+    std::fs::write(
+        dir.path().join("motion/bvh.rs"),
+        "use crate::files::FileError; // crate::scene in a comment is fine\nuse crate::scene::camera::OrbitCamera;\n",
+    )
+    .expect("write");
+    std::fs::write(dir.path().join("motion/ok.rs"), "fn f() { crate::motion::ground::yaw_of(v); }\n").expect("write");
+    let found = upward_uses(dir.path());
+    assert_eq!(found, ["motion/bvh.rs:2: motion uses scene, which comes after it"]);
+}

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use footfall::motion::feet::Side;
 use footfall::motion::library::{BuildOptions, Library};
-use footfall::motion::mirror::{SkeletonMirror, mirror_step};
+use footfall::motion::mirror::{SkeletonMirror, mirror_step, with_mirrored};
 use footfall::walk::retarget::{BoneMap, Joints, Role};
 use glam::{Vec2, Vec3};
 
@@ -21,7 +21,7 @@ fn every_bundled_skeleton_mirrors_joint_for_joint() {
     // local frames whose twist the rest offsets leave free, and no role uses them.
     for (dataset, tolerance_m) in [("cmu-07", 0.005), ("cmu-131", 0.04), ("bandai", 0.001)] {
         let lib = library(dataset);
-        let (with, notes) = lib.with_mirrored();
+        let (with, notes) = with_mirrored(&lib);
         assert!(notes.is_empty(), "{dataset}: {notes:?}");
         assert_eq!(with.steps.len(), 2 * lib.steps.len());
         assert_eq!(with.count(Side::Left), lib.steps.len(), "{dataset}: mirroring swaps the swing sides");

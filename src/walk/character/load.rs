@@ -6,8 +6,8 @@ use std::sync::Arc;
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::animation::{Animation, Channel, Interpolation, Property};
+use super::mesh::{MeshData, TextureData};
 use super::{Character, CharacterError, Node, Transform};
-use crate::scene::{MeshData, TextureData};
 
 fn fail(path: &Path, message: impl Into<String>) -> CharacterError {
     CharacterError { path: path.into(), message: message.into() }

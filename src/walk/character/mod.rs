@@ -2,6 +2,7 @@
 
 mod animation;
 mod load;
+pub mod mesh;
 
 pub use animation::{Animation, Channel, Interpolation, Property};
 
@@ -10,7 +11,7 @@ use std::sync::Arc;
 
 use glam::{Mat4, Quat, Vec3};
 
-use crate::scene::{MeshData, SkinnedInstance};
+use crate::walk::character::mesh::{MeshData, SkinnedInstance};
 
 /// Why a glTF file cannot be used as a character.
 #[derive(Debug, thiserror::Error)]
@@ -119,6 +120,19 @@ impl Character {
             }
             None => format!("node {i}"),
         }
+    }
+
+    /// Per node, whether it is a skin's joint or above one: the nodes that carry some of the mesh when they turn.
+    pub fn joints_and_above(&self) -> Vec<bool> {
+        let mut marked = vec![false; self.nodes.len()];
+        for &j in &self.joints {
+            let mut at = Some(j);
+            while let Some(n) = at.filter(|&n| !marked[n]) {
+                marked[n] = true;
+                at = self.nodes[n].parent;
+            }
+        }
+        marked
     }
 
     /// Every node at its rest transform.

@@ -102,14 +102,7 @@ pub fn standing_source(library: &Library, source: usize) -> Result<Character, Er
         .get(source)
         .ok_or_else(|| Error::input("plan", format!("source {source} is past the library's sources")))?;
     let skeleton = &src.skeleton;
-    let n = skeleton.joint_count();
-    let feet: Vec<usize> = [Side::Left, Side::Right]
-        .iter()
-        .flat_map(|&s| {
-            let foot = src.feet.foot(s);
-            [Some(foot.ankle), foot.toe].into_iter().flatten()
-        })
-        .collect();
+    let feet: Vec<usize> = src.feet.floor_joints().collect();
     // Both feet flat on the support foot's floor: the frame whose highest ankle or toe is lowest, among frames with
     // none under that floor (a step's first frame may have the heel of the foot about to swing already up, and foot
     // locking would then plant that foot high for the whole walk; subject 03 steps down from boxes, so its other foot
@@ -127,12 +120,8 @@ pub fn standing_source(library: &Library, source: usize) -> Result<Character, Er
         .min_by(|a, b| a.2.total_cmp(&b.2));
     let mut character = Character::from_skeleton(skeleton, &src.path.display().to_string());
     if let Some((step, f, _)) = standing {
-        let mut translations = skeleton.rest_translations.clone();
-        let tj = src.translating_joints.len();
-        for (i, &j) in src.translating_joints.iter().enumerate() {
-            translations[j] = step.pose_translations[f * tj + i];
-        }
-        set_rest(&mut character, &translations, &step.pose_rotations[f * n..(f + 1) * n]);
+        let translations = step.local_translations(skeleton, &src.translating_joints, f);
+        set_rest(&mut character, &translations, step.local_rotations(skeleton.joint_count(), f));
     }
     Ok(character)
 }
@@ -140,21 +129,14 @@ pub fn standing_source(library: &Library, source: usize) -> Result<Character, Er
 /// A BVH file's skeleton as a character standing on the floor: its bind pose is the first frame with both feet
 /// planted (the first frame where contact detection finds none), lowered so the lowest foot joint touches the floor.
 pub fn standing_take(take: &Take) -> Character {
-    let planted = |side: Side, f: usize| take.contacts[side.index()].iter().any(|c| c.start <= f && f < c.end);
+    let planted = |side: Side, f: usize| take.contacts[side.index()].iter().any(|c| c.contains(f));
     let frame = (0..take.clip.frame_count()).find(|&f| planted(Side::Left, f) && planted(Side::Right, f)).unwrap_or(0);
     let skeleton = &take.clip.skeleton;
     let mut character = Character::from_skeleton(skeleton, &take.path.display().to_string());
     if take.clip.frame_count() == 0 {
         return character;
     }
-    let floor = [Side::Left, Side::Right]
-        .iter()
-        .flat_map(|&s| {
-            let foot = take.feet.foot(s);
-            [Some(foot.ankle), foot.toe].into_iter().flatten()
-        })
-        .map(|j| take.poses.position(frame, j).y)
-        .fold(f32::INFINITY, f32::min);
+    let floor = take.feet.floor_joints().map(|j| take.poses.position(frame, j).y).fold(f32::INFINITY, f32::min);
     let mut translations = take.clip.translations(frame).to_vec();
     for (j, t) in translations.iter_mut().enumerate() {
         if skeleton.parents[j].is_none() {
@@ -204,14 +186,7 @@ pub fn bvh_on_most_used_skeleton(
 /// offset changes over the walk by more than 0.01 mm.
 pub fn skeleton_walk(character: &Character, walk: &Walk, end_sites: Option<&[Option<Vec3>]>) -> SkeletonWalk {
     let count = character.nodes.len();
-    let mut keep = vec![character.joints.is_empty(); count];
-    for &j in &character.joints {
-        let mut node = Some(j);
-        while let Some(i) = node {
-            keep[i] = true;
-            node = character.nodes[i].parent;
-        }
-    }
+    let keep = if character.joints.is_empty() { vec![true; count] } else { character.joints_and_above() };
     let kept: Vec<usize> = (0..count).filter(|&i| keep[i]).collect();
     let index_of = |node: usize| kept.iter().position(|&k| k == node);
     let parents: Vec<Option<usize>> = kept

@@ -1,7 +1,7 @@
 //! Humanoid bone maps: which joint of a skeleton plays which role, found from names and structure, or given in JSON.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -181,6 +181,33 @@ pub struct BoneMapFile {
     pub indices: BTreeMap<Role, usize>,
 }
 
+/// Why a bone map file does not fit its skeleton.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum BoneMapError {
+    /// A role is given a joint name the skeleton lacks.
+    #[error("{}: no joint named '{name}' for {role:?}", origin.display())]
+    NoSuchJoint {
+        /// The bone map file.
+        origin: PathBuf,
+        /// The role it was given for.
+        role: Role,
+        /// The name given.
+        name: String,
+    },
+    /// A role is given a joint index past the skeleton's joints.
+    #[error("{}: joint index {index} for {role:?} is past the {joints} joints", origin.display())]
+    PastTheJoints {
+        /// The bone map file.
+        origin: PathBuf,
+        /// The role it was given for.
+        role: Role,
+        /// The index given.
+        index: usize,
+        /// How many joints the skeleton has.
+        joints: usize,
+    },
+}
+
 /// A skeleton as the mapper sees it.
 pub struct Joints<'a> {
     /// Names ("" where none).
@@ -199,18 +226,12 @@ impl Joints<'_> {
         d
     }
 
-    fn ancestors(&self, mut j: usize) -> Vec<usize> {
-        let mut out = vec![j];
-        while let Some(p) = self.parents[j] {
-            out.push(p);
-            j = p;
-        }
-        out
+    fn ancestors(&self, j: usize) -> Vec<usize> {
+        crate::motion::skeleton::ancestors(self.parents, j)
     }
 
     fn common_ancestor(&self, a: usize, b: usize) -> Option<usize> {
-        let above = self.ancestors(b);
-        self.ancestors(a).into_iter().find(|j| above.contains(j))
+        crate::motion::skeleton::common_ancestor(self.parents, a, b)
     }
 }
 
@@ -367,23 +388,25 @@ impl BoneMap {
         }
     }
 
-    /// Applies an override file: `names` resolved against `joints`, `indices` taken as they are.
-    pub fn with_overrides(mut self, file: &BoneMapFile, joints: &Joints, origin: &Path) -> Result<Self, String> {
+    /// Applies an override file: `names` resolved against `joints`, `indices` taken as they are; `origin` (the
+    /// file) labels errors.
+    pub fn with_overrides(mut self, file: &BoneMapFile, joints: &Joints, origin: &Path) -> Result<Self, BoneMapError> {
         for (role, name) in &file.names {
-            let j = joints
-                .names
-                .iter()
-                .position(|n| n == name)
-                .ok_or_else(|| format!("{}: no joint named '{name}' for {role:?}", origin.display()))?;
+            let j = joints.names.iter().position(|n| n == name).ok_or_else(|| BoneMapError::NoSuchJoint {
+                origin: origin.into(),
+                role: *role,
+                name: name.clone(),
+            })?;
             self.joints.insert(*role, j);
         }
         for (role, &j) in &file.indices {
             if j >= joints.names.len() {
-                return Err(format!(
-                    "{}: joint index {j} for {role:?} is past the {} joints",
-                    origin.display(),
-                    joints.names.len()
-                ));
+                return Err(BoneMapError::PastTheJoints {
+                    origin: origin.into(),
+                    role: *role,
+                    index: j,
+                    joints: joints.names.len(),
+                });
             }
             self.joints.insert(*role, j);
         }

@@ -15,7 +15,7 @@
 
 mod bonemap;
 
-pub use bonemap::{BoneMap, BoneMapFile, Joints, Role};
+pub use bonemap::{BoneMap, BoneMapError, BoneMapFile, Joints, Role};
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 
@@ -23,14 +23,50 @@ use crate::motion::feet::Side;
 use crate::motion::skeleton::Skeleton;
 use crate::walk::character::{Character, Transform};
 
-/// Why two skeletons cannot be retargeted.
+/// Why two skeletons cannot be retargeted; each case names the skeleton or file at fault (`what`).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{what}: {problem}")]
-pub struct RetargetError {
-    /// Which skeleton or file.
-    pub what: String,
-    /// What is missing.
-    pub problem: String,
+pub enum RetargetError {
+    /// Some of the [`REQUIRED`] roles have no joint.
+    #[error(
+        "{what}: no legs found: missing {} (joints: {}); give a bone map with --bone-map",
+        role_list(.missing),
+        joint_list(.joints)
+    )]
+    NoLegs {
+        /// Which skeleton or file.
+        what: String,
+        /// The required roles not mapped.
+        missing: Vec<Role>,
+        /// The skeleton's first joint names, to show what it has.
+        joints: Vec<String>,
+    },
+    /// Required roles sit on nodes that move none of the character's mesh.
+    #[error(
+        "{what}: cannot be driven: {} moves no part of its mesh (no skin's joint, none below it); give a bone map \
+         with --bone-map",
+        idle_list(.idle)
+    )]
+    Undriven {
+        /// Which file.
+        what: String,
+        /// Each such role with its node's name.
+        idle: Vec<(Role, String)>,
+    },
+}
+
+/// Joint names shown in [`RetargetError::NoLegs`].
+const SHOWN_JOINTS: usize = 30;
+
+fn role_list(roles: &[Role]) -> String {
+    roles.iter().map(|r| format!("{r:?}")).collect::<Vec<_>>().join(", ")
+}
+
+fn joint_list(names: &[String]) -> String {
+    if names.iter().all(|s| s.is_empty()) { "unnamed".to_string() } else { names.join(", ") }
+}
+
+fn idle_list(idle: &[(Role, String)]) -> String {
+    idle.iter().map(|(r, node)| format!("{} → '{node}'", r.name())).collect::<Vec<_>>().join(", ")
 }
 
 /// Roles both skeletons must have: the legs and the hips.
@@ -46,18 +82,14 @@ pub const REQUIRED: [Role; 7] = [
 
 /// Checks that `map` has every required role.
 pub fn require_legs(map: &BoneMap, what: &str, names: &[String]) -> Result<(), RetargetError> {
-    let missing: Vec<String> = REQUIRED.iter().filter(|r| map.get(**r).is_none()).map(|r| format!("{r:?}")).collect();
+    let missing: Vec<Role> = REQUIRED.iter().copied().filter(|r| map.get(*r).is_none()).collect();
     if missing.is_empty() {
         return Ok(());
     }
-    let shown: Vec<&str> = names.iter().take(30).map(String::as_str).collect();
-    Err(RetargetError {
+    Err(RetargetError::NoLegs {
         what: what.into(),
-        problem: format!(
-            "no legs found: missing {} (joints: {}); give a bone map with --bone-map",
-            missing.join(", "),
-            if shown.iter().all(|s| s.is_empty()) { "unnamed".to_string() } else { shown.join(", ") }
-        ),
+        missing,
+        joints: names.iter().take(SHOWN_JOINTS).cloned().collect(),
     })
 }
 
@@ -74,31 +106,15 @@ fn drives_mesh(target: &Character, map: &BoneMap) -> Result<(), RetargetError> {
     if target.meshes.is_empty() {
         return Ok(());
     }
-    let mut moves = vec![false; target.nodes.len()];
-    for &j in &target.joints {
-        let mut at = Some(j);
-        while let Some(n) = at.filter(|&n| !moves[n]) {
-            moves[n] = true;
-            at = target.nodes[n].parent;
-        }
-    }
-    let idle: Vec<String> = REQUIRED
+    let moves = target.joints_and_above();
+    let idle: Vec<(Role, String)> = REQUIRED
         .iter()
-        .filter_map(|&r| {
-            map.get(r).filter(|&j| !moves[j]).map(|j| format!("{} → '{}'", r.name(), target.nodes[j].name))
-        })
+        .filter_map(|&r| map.get(r).filter(|&j| !moves[j]).map(|j| (r, target.nodes[j].name.clone())))
         .collect();
     if idle.is_empty() {
         return Ok(());
     }
-    Err(RetargetError {
-        what: target.path.display().to_string(),
-        problem: format!(
-            "cannot be driven: {} moves no part of its mesh (no skin's joint, none below it); give a bone map with \
-             --bone-map",
-            idle.join(", ")
-        ),
-    })
+    Err(RetargetError::Undriven { what: target.path.display().to_string(), idle })
 }
 
 /// A rotation taking the frame (`a_up`, `a_across`) onto (`b_up`, `b_across`).
@@ -443,5 +459,7 @@ pub fn character_map(
             )
         })?;
     }
-    found.with_overrides(&parsed, &joints, file).map_err(|m| crate::walk::Error::input(file, m))
+    found
+        .with_overrides(&parsed, &joints, file)
+        .map_err(|e| crate::walk::Error::BoneMap { file: file.into(), source: e })
 }

@@ -1,0 +1,43 @@
+//! `footfall extract`: captures → a library of steps, reported file by file and data set by data set.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use footfall::motion::report::ExtractReport;
+use footfall::session::LibrarySource;
+
+use super::{ReadArgs, load_library};
+
+/// Options of `footfall extract`.
+#[derive(Args)]
+pub struct ExtractArgs {
+    /// BVH files or folders (searched recursively); default: the bundled assets/mocap.
+    pub paths: Vec<PathBuf>,
+    /// Save the library here (binary, versioned; conventionally *.fflib).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the report as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// Runs `footfall extract`.
+pub fn run(args: ExtractArgs) -> anyhow::Result<()> {
+    let (library, skipped) = load_library(&LibrarySource::captures(&args.paths)?, &args.read)?;
+    let report = ExtractReport::new(&library, skipped);
+    if let Some(out) = &args.out {
+        library.save(out)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).context("encoding the report")?);
+    } else {
+        print!("{}", report.to_text());
+        if let Some(out) = &args.out {
+            println!("library saved to {}", out.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,110 @@
+//! `footfall fit`: plan a path with library steps and score the plan.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use footfall::planning::Method;
+use footfall::planning::metrics::PlanMetrics;
+use footfall::planning::path::Path;
+use footfall::session::{Planned, Session, prepare};
+
+use super::{LibraryArgs, ReadArgs, path_help, print_note, resolve_path};
+
+/// Options of `footfall fit`.
+#[derive(Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    pub library: LibraryArgs,
+    #[arg(long, help = path_help())]
+    pub path: String,
+    /// Planner.
+    #[arg(long, default_value = "best")]
+    pub method: Method,
+    /// Save the plan as JSON.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw the plan over the path as PNG (the report's Figures 3-5).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Print the metrics as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// A plan's scores as `fit` prints them: four lines.
+pub struct PlanReport<'a> {
+    /// The scores.
+    pub metrics: &'a PlanMetrics,
+    /// The path planned.
+    pub path: &'a Path,
+    /// Steps the planner chose from.
+    pub library_steps: usize,
+}
+
+impl fmt::Display for PlanReport<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (m, path) = (self.metrics, self.path);
+        writeln!(
+            f,
+            "{} on {} ({:.1} s, {:.1} m) with {} library steps: {} steps",
+            m.method,
+            path.name(),
+            path.duration_s(),
+            path.length_m(),
+            self.library_steps,
+            m.steps
+        )?;
+        writeln!(
+            f,
+            "  path error mean {:.3} m, max {:.3} m; final error {:.3} m; heading error {:.1} deg",
+            m.mean_path_error_m, m.max_path_error_m, m.final_error_m, m.mean_heading_error_deg
+        )?;
+        writeln!(f, "  root jump between steps mean {:.3} m, max {:.3} m", m.mean_seam_jump_m, m.max_seam_jump_m)?;
+        writeln!(
+            f,
+            "  coverage {:.2}, reached {:.0}% of the path; planned in {:.2} ms",
+            m.coverage,
+            100.0 * m.reached_fraction,
+            m.runtime_ms
+        )
+    }
+}
+
+/// Runs `footfall fit`.
+pub fn run(args: FitArgs) -> anyhow::Result<()> {
+    // The path first: a typo in it is reported before any capture is read.
+    let path = resolve_path(&args.path)?;
+    let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
+    let Planned { plan, metrics } = Session::new(&library, &path, args.method).plan(&mut print_note)?;
+    if let Some(out) = &args.out {
+        plan.save(out)?;
+    }
+    if let Some(plot) = &args.plot {
+        let caption = format!(
+            "{} on {}: {} steps, mean error {:.2} m",
+            args.method.name(),
+            path.name(),
+            metrics.steps,
+            metrics.mean_path_error_m
+        );
+        footfall::plot::plot_fit(&path, &plan, &caption, plot)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&metrics).context("encoding the metrics")?);
+    } else {
+        print!("{}", PlanReport { metrics: &metrics, path: &path, library_steps: library.steps.len() });
+        for w in &metrics.warnings {
+            eprintln!("warning: {w}");
+        }
+        for (what, file) in [("plan", &args.out), ("figure", &args.plot)] {
+            if let Some(file) = file {
+                println!("{what} written to {}", file.display());
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,192 @@
+//! The commands, one module each, and what they share: the library, path and capture-reading options, loading a
+//! library with a progress bar, printing the session's notes, and telling bad input (exit code 2) from other
+//! failures (exit code 1).
+
+pub mod evaluate;
+pub mod experiment;
+pub mod extract;
+pub mod fit;
+pub mod plot_steps;
+#[cfg(feature = "render")]
+pub mod render;
+pub mod resynth;
+#[cfg(feature = "render")]
+pub mod view;
+pub mod walk;
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use footfall::Error;
+use footfall::motion::contact::ContactParams;
+use footfall::motion::feet::FeetOverride;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::take::LoadOptions;
+use footfall::motion::units::{Units, UpAxis};
+use footfall::planning::path::{BUILTIN_NAMES, PathFile};
+use footfall::session::{LibrarySource, Note};
+
+/// A request the command line cannot act on, though every argument parsed.
+#[derive(Debug, thiserror::Error)]
+pub enum Usage {
+    /// `walk` with no output asked for.
+    #[error("nothing to do: give {give}")]
+    NothingToDo {
+        /// The options that would give it something to do.
+        give: &'static str,
+    },
+    /// `render` with nowhere to write.
+    #[cfg(feature = "render")]
+    #[error("nothing to write: give --out FRAME.png, --out-dir DIR (with --frames) or --gif FILE")]
+    NothingToWrite,
+}
+
+/// True when the user's input is at fault: a bad file, path or library, or a [`Usage`] error.
+pub fn is_bad_input(e: &anyhow::Error) -> bool {
+    // Each layer's error may arrive on its own (a `?` straight from the planning layer), not wrapped in the crate's.
+    e.is::<Usage>()
+        || e.downcast_ref::<Error>().is_some_and(Error::is_bad_input)
+        || e.downcast_ref::<footfall::motion::Error>().is_some_and(footfall::motion::Error::is_bad_input)
+        || e.downcast_ref::<footfall::planning::Error>().is_some_and(footfall::planning::Error::is_bad_input)
+        || e.downcast_ref::<footfall::walk::Error>().is_some_and(footfall::walk::Error::is_bad_input)
+        || e.downcast_ref::<footfall::files::FileError>().is_some_and(footfall::files::FileError::is_bad_input)
+}
+
+/// Prints a session note on stderr.
+pub fn print_note(note: Note) {
+    eprintln!("{}: {note}", note.level());
+}
+
+/// Where steps come from, for the commands that plan.
+#[derive(Args, Clone)]
+pub struct LibraryArgs {
+    /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+    #[arg(long, num_args = 1..)]
+    pub library: Vec<PathBuf>,
+}
+
+impl LibraryArgs {
+    /// The library the inputs name, captures read as `read` says.
+    pub fn load(&self, read: &ReadArgs) -> Result<Library, Error> {
+        Ok(load_library(&LibrarySource::of(&self.library)?, read)?.0)
+    }
+}
+
+/// `--path`'s help: the built-ins by name.
+pub fn path_help() -> String {
+    format!("A built-in path ({}) or a path JSON file", BUILTIN_NAMES.join(", "))
+}
+
+/// The path to walk, for the commands that start from the line.
+#[derive(Args, Clone)]
+pub struct PathArgs {
+    #[arg(long, default_value = "line", help = path_help())]
+    pub path: String,
+}
+
+impl PathArgs {
+    /// The built-in path by that name, else the path file.
+    pub fn resolve(&self) -> Result<footfall::planning::path::Path, Error> {
+        resolve_path(&self.path)
+    }
+}
+
+/// The built-in path by this name, else the path file.
+pub fn resolve_path(name_or_file: &str) -> Result<footfall::planning::path::Path, Error> {
+    Ok(PathFile::resolve(name_or_file)?)
+}
+
+/// How captures are read.
+#[derive(Args, Clone)]
+pub struct ReadArgs {
+    /// Length unit of the files; inferred from the skeleton by default.
+    #[arg(long, ignore_case = true)]
+    pub units: Option<Units>,
+    /// Up axis of the files.
+    #[arg(long, default_value = "y", ignore_case = true)]
+    pub up: UpAxis,
+    /// Left ankle joint name, where the automatic search fails.
+    #[arg(long)]
+    pub left_foot: Option<String>,
+    /// Left toe joint name.
+    #[arg(long)]
+    pub left_toe: Option<String>,
+    /// Right ankle joint name.
+    #[arg(long)]
+    pub right_foot: Option<String>,
+    /// Right toe joint name.
+    #[arg(long)]
+    pub right_toe: Option<String>,
+    /// A foot slower than this is on the ground, m/s.
+    #[arg(long, default_value_t = ContactParams::default().speed_threshold_mps)]
+    pub contact_speed: f32,
+    /// Skip unreadable files with a warning instead of stopping.
+    #[arg(long)]
+    pub skip_bad: bool,
+}
+
+impl ReadArgs {
+    /// The options steps are cut with.
+    pub fn build_options(&self) -> BuildOptions {
+        BuildOptions {
+            load: LoadOptions {
+                units: self.units,
+                up: self.up,
+                feet: FeetOverride {
+                    left_foot: self.left_foot.clone(),
+                    left_toe: self.left_toe.clone(),
+                    right_foot: self.right_foot.clone(),
+                    right_toe: self.right_toe.clone(),
+                },
+                contact: ContactParams { speed_threshold_mps: self.contact_speed, ..ContactParams::default() },
+                ..LoadOptions::default()
+            },
+            skip_bad: self.skip_bad,
+            ..BuildOptions::default()
+        }
+    }
+}
+
+/// Loads or builds a library, with a progress bar over the captures on a terminal; with the files skipped.
+pub fn load_library(source: &LibrarySource, read: &ReadArgs) -> Result<(Library, Vec<String>), Error> {
+    let bar = match source {
+        LibrarySource::Captures(files) if std::io::stderr().is_terminal() => {
+            indicatif::ProgressBar::new(files.len() as u64)
+        }
+        _ => indicatif::ProgressBar::hidden(),
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let result = source.load(&read.build_options(), &|p: &Path| {
+        bar.set_message(p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default());
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    result
+}
+
+/// `--mocap`, else the bundled data sets' folder.
+pub fn mocap_or_default(mocap: Option<PathBuf>) -> Result<PathBuf, Error> {
+    match mocap {
+        Some(m) => Ok(m),
+        None => footfall::assets::current().mocap(),
+    }
+}
+
+/// The data sets under `mocap`: each subfolder holding BVH files, by name, plus everything together as "all".
+pub fn dataset_libraries(mocap: &Path, read: &ReadArgs) -> Result<Vec<(String, Library)>, Error> {
+    let mut out = Vec::new();
+    for (name, folder) in footfall::assets::list_datasets(mocap)? {
+        out.push((name, load_library(&LibrarySource::captures(&[folder])?, read)?.0));
+    }
+    out.push(("all".to_string(), load_library(&LibrarySource::captures(&[mocap.to_path_buf()])?, read)?.0));
+    Ok(out)
+}
+
+/// A file name for captions and tables: the last component, or nothing.
+pub fn file_name(file: &Path) -> String {
+    file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}

@@ -1,0 +1,333 @@
+//! `footfall render`: headless frames, sequences and GIFs of a walk through the one draw path; `walk --gif` draws
+//! its walk here too.
+
+use std::path::{Path as FsPath, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Args;
+use footfall::files::write_atomically;
+use footfall::planning::Method;
+use footfall::planning::path::Path;
+use footfall::planning::plan::Plan;
+use footfall::render::{Frame, Headless};
+use footfall::scene::Scene;
+use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
+use footfall::scene::camera::{FollowTrack, OrbitCamera};
+use footfall::session::{Rig, Session, prepare};
+use footfall::walk::character::{Character, Transform};
+use footfall::walk::retarget::{BoneMap, Role};
+use footfall::walk::stitch::{StitchOptions, Walk, node_track};
+
+use super::{LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
+
+/// A frame size, `WxH`.
+#[derive(Clone, Copy, Debug)]
+pub struct Size(pub u32, pub u32);
+
+impl std::str::FromStr for Size {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT, e.g. 960x540"))?;
+        let parse = |v: &str| v.trim().parse::<u32>().ok().filter(|&n| (1..=8192).contains(&n));
+        match (parse(w), parse(h)) {
+            (Some(w), Some(h)) => Ok(Size(w, h)),
+            _ => Err(format!("'{s}': width and height must be whole numbers from 1 to 8192")),
+        }
+    }
+}
+
+/// A camera, `YAW,PITCH,DISTANCE` in degrees, degrees and metres.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraArg(pub f32, pub f32, pub f32);
+
+impl std::str::FromStr for CameraArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let v: Vec<f32> = s.split(',').filter_map(|x| x.trim().parse().ok()).filter(|x: &f32| x.is_finite()).collect();
+        match v[..] {
+            [yaw, pitch, dist] if dist > 0.0 => Ok(CameraArg(yaw, pitch, dist)),
+            _ => Err(format!("'{s}' is not YAW_DEG,PITCH_DEG,DISTANCE_M (e.g. -50,25,8)")),
+        }
+    }
+}
+
+/// `--fps`: a positive, finite frame rate.
+fn frame_rate(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(fps) if fps.is_finite() && fps > 0.0 => Ok(fps),
+        _ => Err(format!("{s} is not a positive frame rate")),
+    }
+}
+
+/// Options of `footfall render`.
+#[derive(Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub library: LibraryArgs,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// Planner.
+    #[arg(long, default_value = "best")]
+    pub method: Method,
+    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+    #[arg(long)]
+    pub character: Option<PathBuf>,
+    /// Time shown, s.
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f32,
+    /// Frame size.
+    #[arg(long, default_value = "960x540")]
+    pub size: Size,
+    /// Camera as YAW_DEG,PITCH_DEG,DISTANCE_M around the scene's centre; default: everything framed.
+    #[arg(long)]
+    pub camera: Option<CameraArg>,
+    /// Centre the camera on the character instead of the whole walk; in a sequence or GIF it follows the character
+    /// (its hips' ground track, smoothed over about a second, so the gait does not shake it).
+    #[arg(long)]
+    pub follow: bool,
+    /// A JSON bone map for the character (`{"names": {"left_foot": "..."}, "indices": {"hips": 0}}`).
+    #[arg(long)]
+    pub bone_map: Option<PathBuf>,
+    /// Stitch without foot locking.
+    #[arg(long)]
+    pub no_lock: bool,
+    /// Hide the character's mesh (with --skeleton, shows the bones alone).
+    #[arg(long)]
+    pub no_mesh: bool,
+    /// Draw the skeleton as lines as well.
+    #[arg(long)]
+    pub skeleton: bool,
+    /// Write one frame (at --time) to this PNG.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write this many frames from --time on into --out-dir.
+    #[arg(long)]
+    pub frames: Option<u32>,
+    /// Frames per second of sequences and GIFs.
+    #[arg(long, default_value_t = 15.0, value_parser = frame_rate)]
+    pub fps: f32,
+    /// Folder for a sequence (frame_0000.png, ...).
+    #[arg(long)]
+    pub out_dir: Option<PathBuf>,
+    /// Write the whole walk (or --frames frames) as an animated GIF.
+    #[arg(long)]
+    pub gif: Option<PathBuf>,
+    /// Print GPU set-up and per-frame times.
+    #[arg(long)]
+    pub timings: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// How a walk is drawn and where the pictures go.
+pub struct Drawing {
+    /// Time of the single frame, and of a sequence's or GIF's first, s.
+    pub time_s: f32,
+    /// Frame size.
+    pub size: Size,
+    /// A camera instead of one that frames everything.
+    pub camera: Option<CameraArg>,
+    /// Frame (and over time, follow) the character rather than the whole walk.
+    pub follow: bool,
+    /// What is drawn.
+    pub layers: Layers,
+    /// Frames of a sequence or GIF; default one, and the whole walk for a GIF.
+    pub frames: Option<u32>,
+    /// Frames per second of sequences and GIFs.
+    pub fps: f32,
+    /// One frame as PNG.
+    pub out: Option<PathBuf>,
+    /// A sequence of PNG frames.
+    pub out_dir: Option<PathBuf>,
+    /// An animated GIF.
+    pub gif: Option<PathBuf>,
+    /// Print GPU set-up and per-frame times.
+    pub timings: bool,
+}
+
+impl Drawing {
+    /// `walk --gif`: the whole walk, everything framed, at 480x270 and 15 fps.
+    pub fn gif(file: PathBuf) -> Self {
+        Self {
+            time_s: 0.0,
+            size: Size(480, 270),
+            camera: None,
+            follow: false,
+            layers: Layers::default(),
+            frames: None,
+            fps: 15.0,
+            out: None,
+            out_dir: None,
+            gif: Some(file),
+            timings: false,
+        }
+    }
+}
+
+/// A walk with what it was made from, as drawn.
+pub struct Shot<'a> {
+    /// The path walked.
+    pub path: &'a Path,
+    /// The plan along it.
+    pub plan: &'a Plan,
+    /// The character walking.
+    pub character: &'a Character,
+    /// Its bone map (the hips, which --follow tracks).
+    pub map: &'a BoneMap,
+    /// The stitched walk.
+    pub walk: &'a Walk,
+}
+
+/// Runs `footfall render`.
+pub fn run(args: RenderArgs) -> anyhow::Result<()> {
+    if args.out.is_none() && args.gif.is_none() && args.out_dir.is_none() {
+        bail!(Usage::NothingToWrite);
+    }
+    let path = args.path.resolve()?;
+    let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
+    let session = Session::new(&library, &path, args.method);
+    let planned = session.plan(&mut print_note)?;
+    let rig = Rig::load(args.character.as_deref(), args.bone_map.as_deref(), &mut print_note)?;
+    let options = StitchOptions { lock_feet: !args.no_lock, ..Default::default() };
+    let stitched = session.stitch(&planned.plan, &rig.character, &rig.map, &options)?;
+    let shot =
+        Shot { path: &path, plan: &planned.plan, character: &rig.character, map: &rig.map, walk: &stitched.walk };
+    let drawing = Drawing {
+        time_s: args.time,
+        size: args.size,
+        camera: args.camera,
+        follow: args.follow,
+        layers: Layers { skeleton: args.skeleton, mesh: !args.no_mesh, ..Layers::default() },
+        frames: args.frames,
+        fps: args.fps,
+        out: args.out,
+        out_dir: args.out_dir,
+        gif: args.gif,
+        timings: args.timings,
+    };
+    draw(&shot, &drawing)
+}
+
+/// Draws `shot` on the headless GPU into the files `drawing` names, saying on stdout what was written.
+pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
+    let Shot { path, plan, character, map, walk } = *shot;
+    let Size(width, height) = drawing.size;
+    let aspect = width as f32 / height as f32;
+    let scene_at = |t: f32, camera: OrbitCamera| -> Scene {
+        let pose = walk.poses[walk.frame_at(t)].clone();
+        let posed = PosedCharacter { character, pose, world_from_model: walk.world_from_model };
+        let moment = Moment { path: Some(path), plan: Some(plan), character: Some(posed), time_s: t };
+        build_scene(&moment, &drawing.layers, camera)
+    };
+    // Framed on the walk (or with --follow, the character) at --time.
+    let mut camera = OrbitCamera::default();
+    let first = scene_at(drawing.time_s, camera);
+    if drawing.follow {
+        camera.frame_all(
+            &character_points(character, &walk.poses[walk.frame_at(drawing.time_s)], walk.world_from_model),
+            aspect,
+        );
+    } else {
+        camera.frame_all(&first.points(), aspect);
+    }
+    if let Some(CameraArg(yaw, pitch, dist)) = drawing.camera {
+        camera = OrbitCamera::new(camera.target, yaw.to_radians(), pitch.to_radians(), dist);
+    }
+    // --follow over a sequence or GIF: the camera rides a smoothed ground track of the hips, so the character stays
+    // framed while the gait's sway and bob do not shake the picture.
+    let follow = match (drawing.follow, map.get(Role::Hips)) {
+        (true, Some(hips)) => Some(FollowTrack::new(&node_track(walk, character, hips), walk.fps, walk.start_s)),
+        _ => None,
+    };
+    let camera_at = |t: f32| follow.as_ref().map_or(camera, |f| f.carry(&camera, drawing.time_s, t));
+    let setup = Instant::now();
+    let mut gpu = Headless::new()?;
+    let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
+    println!("rendering on {}", gpu.ctx.describe());
+    let mut frame_ms = Vec::new();
+    let mut render = |t: f32| -> anyhow::Result<Frame> {
+        let scene = scene_at(t, camera_at(t));
+        let start = Instant::now();
+        let frame = gpu.render(&scene, width, height)?;
+        frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        Ok(frame)
+    };
+    let (time_s, fps) = (drawing.time_s, drawing.fps);
+    if let Some(out) = &drawing.out {
+        write_frame(&render(time_s)?, out)?;
+        println!("frame at {time_s:.2} s ({width}x{height}) written to {}", out.display());
+    }
+    if let Some(dir) = &drawing.out_dir {
+        let n = drawing.frames.unwrap_or(1);
+        std::fs::create_dir_all(dir).map_err(|e| footfall::Error::write(dir, &e))?;
+        for k in 0..n {
+            let frame = render(time_s + k as f32 / fps)?;
+            write_frame(&frame, &dir.join(format!("frame_{k:04}.png")))?;
+        }
+        println!("{n} frames at {fps} fps written to {}", dir.display());
+    }
+    if let Some(gif) = &drawing.gif {
+        let duration = plan.duration_s().max(path.duration_s());
+        let n = drawing.frames.unwrap_or((duration * fps).ceil() as u32).max(1);
+        let frames: Vec<Frame> = (0..n).map(|k| render(time_s + k as f32 / fps)).collect::<anyhow::Result<_>>()?;
+        write_gif(&frames, fps, gif)?;
+        println!("{n} frames ({:.1} s at {fps} fps) written to {}", n as f32 / fps, gif.display());
+    }
+    if drawing.timings {
+        let mut sorted = frame_ms.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+        println!(
+            "set-up {setup_ms:.0} ms; {} frames at {width}x{height}: first {:.1} ms, median {median:.1} ms",
+            frame_ms.len(),
+            frame_ms.first().copied().unwrap_or(0.0)
+        );
+    }
+    Ok(())
+}
+
+/// What --follow frames: the character's skin in `pose`, its vertices skinned on the CPU (its joints alone would
+/// leave the head out: CesiumMan's top joint is 0.4 m below the top of its head), else its joints; drawn or not.
+fn character_points(character: &Character, pose: &[Transform], world_from_model: glam::Mat4) -> Vec<glam::Vec3> {
+    let mut points = Vec::new();
+    for m in character.instances(pose, world_from_model) {
+        for ((p, joints), weights) in m.mesh.positions.iter().zip(&m.mesh.joints).zip(&m.mesh.weights) {
+            let rest = glam::Vec3::from(*p);
+            let skinned: glam::Vec3 = joints
+                .iter()
+                .zip(weights)
+                .filter_map(|(&j, &w)| m.joint_matrices.get(j as usize).map(|matrix| matrix.transform_point3(rest) * w))
+                .sum();
+            points.push(skinned);
+        }
+    }
+    if points.is_empty() {
+        let world = character.world_from_nodes(pose, world_from_model);
+        points = character.joints.iter().map(|&j| world[j].w_axis.truncate()).collect();
+    }
+    points
+}
+
+fn write_frame(frame: &Frame, file: &FsPath) -> Result<(), footfall::Error> {
+    let rgb: Vec<u8> = frame.rgba8.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    footfall::plot::write_png(file, &rgb, frame.width, frame.height)
+}
+
+fn write_gif(frames: &[Frame], fps: f32, file: &FsPath) -> anyhow::Result<()> {
+    use image::codecs::gif::{GifEncoder, Repeat};
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = GifEncoder::new_with_speed(&mut bytes, 10);
+        encoder.set_repeat(Repeat::Infinite).context("GIF encoder")?;
+        let delay = image::Delay::from_numer_denom_ms((1000.0 / fps).round() as u32, 1);
+        for f in frames {
+            let img = image::RgbaImage::from_raw(f.width, f.height, f.rgba8.clone()).context("frame buffer size")?;
+            encoder.encode_frame(image::Frame::from_parts(img, 0, 0, delay)).context("encoding a GIF frame")?;
+        }
+    }
+    write_atomically(file, &bytes)?;
+    Ok(())
+}

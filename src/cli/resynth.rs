@@ -1,0 +1,133 @@
+//! `footfall resynth`: leave-one-out resynthesis of every capture, as tables and figures.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use footfall::Error;
+use footfall::planning::Method;
+use footfall::session::{LibrarySource, Rig};
+use footfall::studies::resynth::{self, CaptureResult, ControlSpacing, ResynthOptions};
+
+use super::{ReadArgs, file_name, load_library, mocap_or_default, print_note};
+
+/// Options of `footfall resynth`.
+#[derive(Args)]
+pub struct ResynthArgs {
+    /// Folder of the captures (every BVH file under it, recursively).
+    #[arg(long)]
+    pub mocap: Option<PathBuf>,
+    /// Where the tables (resynth.md) and figures go.
+    #[arg(long, default_value = "docs/evaluation")]
+    pub out_dir: PathBuf,
+    /// Planner.
+    #[arg(long, default_value = "best")]
+    pub method: Method,
+    /// Control points on the capture's pelvis track: every so many seconds, or `footfalls`.
+    #[arg(long, default_value = "0.5")]
+    pub control: ControlSpacing,
+    /// The character the walks are stitched onto; default: the bundled CesiumMan.
+    #[arg(long)]
+    pub character: Option<PathBuf>,
+    /// Walk each capture only from its first step to its last, without the standing start and end.
+    #[arg(long)]
+    pub trim_to_steps: bool,
+    /// Average the pelvis track over this many seconds before placing control points (0: as captured).
+    #[arg(long, default_value_t = 0.0)]
+    pub smooth_s: f32,
+    /// Scale the best planner's adaptation limits and pivot by this (1: as elsewhere; 0: steps as captured).
+    #[arg(long, default_value_t = 1.0)]
+    pub adapt_scale: f32,
+    /// Also draw these captures (file stems, e.g. 007_05) into resynth-STEM.png.
+    #[arg(long, num_args = 1..)]
+    pub plot: Vec<String>,
+    /// Print `{"overall", "datasets", "captures"}` as JSON instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+fn stem(r: &CaptureResult) -> Option<String> {
+    r.file.file_stem().map(|s| s.to_string_lossy().into_owned())
+}
+
+/// Runs `footfall resynth`: every capture under the mocap folder resynthesized leave-one-out.
+pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
+    let mocap = mocap_or_default(args.mocap)?;
+    let options = ResynthOptions {
+        method: args.method,
+        spacing: args.control,
+        load: args.read.build_options().load,
+        trim_to_steps: args.trim_to_steps,
+        smooth_s: args.smooth_s,
+        beam: (args.adapt_scale != 1.0).then(|| resynth::scaled_limits(args.adapt_scale)),
+        ..Default::default()
+    };
+    let out_dir = &args.out_dir;
+    let started = Instant::now();
+    let (library, _) = load_library(&LibrarySource::captures(std::slice::from_ref(&mocap))?, &args.read)?;
+    let rig = Rig::load(args.character.as_deref(), None, &mut print_note)?;
+    let results = resynth::run(&library, None, &options, &rig.character, &rig.map)?;
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::write(out_dir, &e))?;
+    let mut cases: Vec<(String, usize)> = Vec::new();
+    if let Some((median, worst)) = resynth::figure_cases(&results) {
+        cases.extend([("median".to_string(), median), ("worst".to_string(), worst)]);
+    }
+    for name in &args.plot {
+        let i = results
+            .iter()
+            .position(|r| stem(r).as_deref() == Some(name.as_str()))
+            .ok_or_else(|| Error::input(&mocap, format!("no capture named '{name}' to plot; expected a file stem")))?;
+        cases.push((name.clone(), i));
+    }
+    let mut figures = Vec::new();
+    for (label, i) in cases {
+        let r = &results[i];
+        let file = out_dir.join(format!("resynth-{label}.png"));
+        let ranked = label == "median" || label == "worst";
+        let prefix = if ranked { format!("{label}: ") } else { String::new() };
+        let caption = format!(
+            "{prefix}{}/{}, root error mean {:.3} m, max {:.3} m, steps planned {} / captured {}",
+            r.dataset,
+            stem(r).unwrap_or_default(),
+            r.scores.root_mean_error_m,
+            r.scores.root_max_error_m,
+            r.planned_steps,
+            r.captured_steps
+        );
+        resynth::plot_case(r, &caption, &file)?;
+        let what = if ranked { format!("The {label} capture by root mean error") } else { label.clone() };
+        figures.push((what, file));
+    }
+    let settings = format!(
+        "{} captures, method `{}`, control points {}{}{}{}, stitched onto {}; {:.1} s in all.",
+        results.len(),
+        options.method.name(),
+        options.spacing.describe(),
+        if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
+        if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
+        if options.beam.is_some() { ", adaptation limits scaled" } else { "" },
+        file_name(&rig.character.path),
+        started.elapsed().as_secs_f64()
+    );
+    let links: Vec<(String, String)> = figures.iter().map(|(label, f)| (label.clone(), file_name(f))).collect();
+    let text = resynth::document(&results, &settings, &links);
+    let doc = out_dir.join("resynth.md");
+    footfall::files::write_atomically(&doc, text.as_bytes())?;
+    write_summary(&results, &settings, &doc, args.json)
+}
+
+/// The JSON (stdout) and the settings line (stderr), or the table and the settings line, both on stdout.
+fn write_summary(results: &[CaptureResult], settings: &str, doc: &Path, json: bool) -> anyhow::Result<()> {
+    let note = format!("{settings}\nwritten to {}\n", doc.display());
+    if json {
+        let (datasets, overall) = resynth::summarise(results);
+        let value = serde_json::json!({"overall": overall, "datasets": datasets, "captures": results});
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        eprint!("{note}");
+    } else {
+        print!("{}\n{note}", resynth::table(results).0);
+    }
+    Ok(())
+}

@@ -1,0 +1,70 @@
+//! `footfall view`: the interactive viewer, started on a library, a path and a character.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use clap::Args;
+use footfall::app::sources::{LibrarySetup, bundled_characters};
+use footfall::app::viewer::ViewerInputs;
+use footfall::planning::Method;
+use footfall::session::{Rig, prepare};
+
+use super::{LibraryArgs, PathArgs, ReadArgs, print_note};
+
+/// Options of `footfall view`.
+#[derive(Args)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub library: LibraryArgs,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// The planner it starts with (the panel switches between them).
+    #[arg(long, default_value = "best")]
+    pub method: Method,
+    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+    #[arg(long)]
+    pub character: Option<PathBuf>,
+    /// A JSON bone map for the character.
+    #[arg(long)]
+    pub bone_map: Option<PathBuf>,
+    /// Start with no control points (click on the ground to add them).
+    #[arg(long)]
+    pub empty: bool,
+    /// Actions run one per frame, `;`-separated: `add X,Z`, `play`, `pause`, `time T`, `frame`,
+    /// `wait N`, `hover FOOTPRINT`, `numbers`, `only SECTION` (open one panel section), `screenshot FILE`,
+    /// `quit` (for tests and scripted screenshots).
+    #[arg(long)]
+    pub script: Option<String>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// Runs `footfall view` until its window is closed.
+pub fn run(args: ViewArgs) -> anyhow::Result<()> {
+    // Read first: a typo in the script is an error before any loading or a window.
+    let script = footfall::app::script::parse(args.script.as_deref().unwrap_or_default())?;
+    let path = args.path.resolve()?;
+    // Mirrored steps are appended, so the library serves every planner the viewer offers.
+    let library = prepare(args.library.load(&args.read)?, Method::BEST, &mut print_note);
+    let assets = footfall::assets::current();
+    let chosen = &args.library.library;
+    // The data-set panel lists the bundled sets even when --library names others; none where there are none.
+    let mocap = if chosen.is_empty() { assets.mocap()? } else { assets.mocap().unwrap_or_default() };
+    let setup = LibrarySetup::discover(&mocap, chosen, args.read.build_options());
+    let rig = Rig::load(args.character.as_deref(), args.bone_map.as_deref(), &mut print_note)?;
+    let shown = if args.empty { &[][..] } else { path.points() };
+    let inputs = ViewerInputs {
+        library: Arc::new(library),
+        setup,
+        character_file: rig.character.path.clone(),
+        character: rig.character,
+        map: rig.map,
+        bundled_characters: bundled_characters(&assets.characters()),
+        points: shown.iter().map(|p| p.position).collect(),
+        times_s: shown.iter().map(|p| p.time_s - path.start_s()).collect(),
+        method: args.method,
+        script,
+    };
+    footfall::app::window::run(inputs)?;
+    Ok(())
+}

@@ -1,0 +1,86 @@
+//! Sampling a plan at a time: which of its steps plays, and where every joint of that step's source skeleton is in
+//! the world. The step's captured frames are resampled at the fractional frame (rotations slerped, translations
+//! lerped, so 30, 60 and 120 fps captures play alike), posed by the source's kinematics in the step's frame, adapted
+//! as the planner adapted them, and placed in the world by the step's footprint transform. Every export goes through
+//! [`crate::walk::stitch::stitch`], which samples here, so a GLB and a BVH of one plan show the same motion.
+
+use glam::{Quat, Vec3};
+
+use crate::motion::kinematics::pose_frame;
+use crate::motion::library::{Library, Source};
+use crate::motion::steps::Step;
+use crate::planning::Adaptation;
+use crate::planning::plan::{Plan, PlannedStep};
+use crate::walk::Error;
+
+/// What a plan shows at one instant.
+pub struct PlanSample<'a> {
+    /// Index in the plan of the step playing.
+    pub step_index: usize,
+    /// That step in the library.
+    pub step: &'a Step,
+    /// The capture it was cut from.
+    pub source: &'a Source,
+    /// Where every joint of the source's skeleton is in the world, m.
+    pub world_positions: Vec<Vec3>,
+}
+
+/// A plan read forward in time.
+pub struct PlanSampler<'a> {
+    library: &'a Library,
+    plan: &'a Plan,
+    step_index: usize,
+}
+
+impl<'a> PlanSampler<'a> {
+    /// Starts at the plan's first step; `library` is the one the plan was made from.
+    pub fn new(library: &'a Library, plan: &'a Plan) -> Self {
+        Self { library, plan, step_index: 0 }
+    }
+
+    /// The plan at time `t_s`. The step playing is searched for from the last one found, so times must not go back
+    /// from one call to the next. Before the first step it holds that step's first frame, after the last its last.
+    pub fn at(&mut self, t_s: f32) -> Result<PlanSample<'a>, Error> {
+        let steps = &self.plan.steps;
+        while self.step_index + 1 < steps.len() && t_s >= steps[self.step_index].end_s() {
+            self.step_index += 1;
+        }
+        let step_index = self.step_index;
+        let planned = steps.get(step_index).ok_or_else(|| Error::input("plan", "the plan has no steps to stitch"))?;
+        let step = self.library.steps.get(planned.library_step).ok_or_else(|| {
+            Error::input(
+                "plan",
+                format!("step {} refers to library step {}, past the library", step_index, planned.library_step),
+            )
+        })?;
+        let source = self
+            .library
+            .sources
+            .get(step.source)
+            .ok_or_else(|| Error::input("plan", format!("source {} is past the library's sources", step.source)))?;
+        let world_positions = world_positions(source, step, planned, t_s);
+        Ok(PlanSample { step_index, step, source, world_positions })
+    }
+}
+
+/// Where every joint of `source`'s skeleton is in the world at plan time `t_s`, playing `step` as `planned` places it.
+pub fn world_positions(source: &Source, step: &Step, planned: &PlannedStep, t_s: f32) -> Vec<Vec3> {
+    let n = step.frame_count();
+    let f = ((t_s - planned.start_s) / planned.frame_time_s).clamp(0.0, n.saturating_sub(1) as f32);
+    let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n.saturating_sub(1)));
+    let u = f - f0 as f32;
+    let joints = source.skeleton.joint_count();
+    let rotations: Vec<Quat> = (0..joints)
+        .map(|j| step.pose_rotations[f0 * joints + j].slerp(step.pose_rotations[f1 * joints + j], u))
+        .collect();
+    let mut translations = source.skeleton.rest_translations.clone();
+    let tj = source.translating_joints.len();
+    for (i, &j) in source.translating_joints.iter().enumerate() {
+        translations[j] = step.pose_translations[f0 * tj + i].lerp(step.pose_translations[f1 * tj + i], u);
+    }
+    let mut positions = vec![Vec3::ZERO; joints];
+    let mut world_rotations = vec![Quat::IDENTITY; joints];
+    pose_frame(&source.skeleton, &translations, &rotations, &mut positions, &mut world_rotations);
+    let w = Adaptation::weight(step, f);
+    positions.iter().map(|p| planned.world_from_step.to_parent_3d(planned.adapt.point(*p, w))).collect()
+}
