@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use footfall::core::bvh::Bvh;
+use footfall::motion::bvh::Bvh;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use footfall::core::character::Character;
+use footfall::walk::character::Character;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use footfall::core::fit::{Method, fit};
-use footfall::core::library::Library;
-use footfall::core::path::Path as WalkPath;
+use footfall::planning::{Method, fit};
+use footfall::motion::library::Library;
+use footfall::planning::path::Path as WalkPath;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -17,7 +17,7 @@ fuzz_target!(|data: &[u8]| {
     else {
         return;
     };
-    for method in [Method::Greedy, Method::Best] {
+    for method in [Method::GREEDY, Method::BEST] {
         let _ = fit(&library, &path, method);
     }
 });

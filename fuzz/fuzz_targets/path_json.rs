@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use footfall::core::path::PathFile;
+use footfall::planning::path::PathFile;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
