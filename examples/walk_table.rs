@@ -1,4 +1,4 @@
-//! The stitching metrics for every bundled data set on every built-in path, with and without foot locking, as a
+//! The stitching metrics for every bundled data set on every walking path, with and without foot locking, as a
 //! Markdown table (the one in docs/walk.md).
 //!
 //! `cargo run --release --example walk_table`
@@ -7,7 +7,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use footfall::motion::library::{BuildOptions, Library};
-use footfall::planning::path::{BUILTIN_NAMES, PathFile};
+use footfall::planning::path::{PathFile, WALKING_NAMES};
 use footfall::planning::{Method, fit};
 use footfall::walk::character::Character;
 use footfall::walk::metrics::measure_walk;
@@ -25,7 +25,7 @@ fn main() -> anyhow::Result<()> {
     for dataset in ["bandai", "cmu-03", "cmu-07", "cmu-131", ""] {
         let (library, _) =
             Library::build(&[root.join("assets/mocap").join(dataset)], &BuildOptions::default(), &|_| {})?;
-        for name in BUILTIN_NAMES {
+        for name in WALKING_NAMES {
             let path = PathFile::builtin(name).expect("built-in");
             let plan = fit(&library, &path, Method::GREEDY)?;
             for lock in [true, false] {

@@ -4,7 +4,7 @@
 //! built into the binary.
 //!
 //! The built-in copies are the bundled BVH captures themselves and CesiumMan.glb, not a prebuilt step library: steps
-//! are cut from them at run time by the same code as from files on disk (about 30 ms for all 40), so they cannot go
+//! are cut from them at run time by the same code as from files on disk (about 40 ms for all 52), so they cannot go
 //! stale when extraction changes, and the viewer's live re-extraction with new parameters works on them as on a
 //! folder. They are known by paths under [`BUILT_IN`] (`<built-in>/mocap/bandai/...`), which label them in messages
 //! and plan files and which the functions here resolve; nothing is written to disk.
@@ -60,6 +60,18 @@ static CAPTURES: &[(&str, &str, &[u8])] = captures![
     "bandai" / "dataset-2_walk_normal_002.bvh",
     "bandai" / "dataset-2_walk_normal_003.bvh",
     "bandai" / "dataset-2_walk_normal_004.bvh",
+    "bandai-1" / "dataset-1_walk-back_active_001.bvh",
+    "bandai-1" / "dataset-1_walk-back_happy_001.bvh",
+    "bandai-1" / "dataset-1_walk-back_proud_001.bvh",
+    "bandai-1" / "dataset-1_walk-back_tired_001.bvh",
+    "bandai-1" / "dataset-1_walk-left_active_001.bvh",
+    "bandai-1" / "dataset-1_walk-left_happy_001.bvh",
+    "bandai-1" / "dataset-1_walk-left_proud_001.bvh",
+    "bandai-1" / "dataset-1_walk-left_tired_001.bvh",
+    "bandai-1" / "dataset-1_walk-right_active_001.bvh",
+    "bandai-1" / "dataset-1_walk-right_happy_001.bvh",
+    "bandai-1" / "dataset-1_walk-right_proud_001.bvh",
+    "bandai-1" / "dataset-1_walk-right_tired_001.bvh",
     "cmu-03" / "003_01.bvh",
     "cmu-03" / "003_02.bvh",
     "cmu-07" / "007_01.bvh",
@@ -309,7 +321,8 @@ mod tests {
         // Code that goes back to a character's or capture's file finds the built-in ones by their paths.
         assert!(built_in_file(&Path::new(BUILT_IN).join(CHARACTER)) == Some(CESIUM_MAN));
         let capture = Path::new(BUILT_IN).join("mocap/cmu-03/003_02.bvh");
-        assert_eq!(built_in_file(&capture).map(<[u8]>::len), Some(CAPTURES[25].2.len()));
+        let bytes = CAPTURES.iter().find(|(s, f, _)| (*s, *f) == ("cmu-03", "003_02.bvh")).map(|c| c.2.len());
+        assert_eq!(built_in_file(&capture).map(<[u8]>::len), bytes);
         assert!(built_in_file(&Path::new(BUILT_IN).join("mocap/cmu-03")).is_none());
         assert!(built_in_file(&repo_assets().join(CHARACTER)).is_none(), "files on disk are read from disk");
     }
@@ -319,8 +332,8 @@ mod tests {
         let built_in = Path::new(BUILT_IN).join("mocap/cmu-03");
         let sets = list_datasets(&Path::new(BUILT_IN).join("mocap")).expect("lists");
         let names: Vec<&str> = sets.iter().map(|s| s.0.as_str()).collect();
-        assert_eq!(names, ["bandai", "cmu-03", "cmu-07", "cmu-131"]);
-        assert_eq!(sets[1].1, built_in);
+        assert_eq!(names, ["bandai", "bandai-1", "cmu-03", "cmu-07", "cmu-131"]);
+        assert_eq!(sets[2].1, built_in);
         let options = BuildOptions::default();
         let (a, _) = build_library(&[built_in], &options, &|_| {}).expect("built-in builds");
         let (b, _) = build_library(&[repo_assets().join("mocap/cmu-03")], &options, &|_| {}).expect("folder builds");

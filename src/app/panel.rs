@@ -5,7 +5,7 @@ use egui::{Color32, Pos2, Stroke};
 use glam::Vec3;
 
 use super::sources::short_name;
-use super::state::{AppState, Timing};
+use super::state::{AppState, Item, Timing, Tool};
 use super::viewer::{DialogKind, SaveKind, Viewer};
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
@@ -22,6 +22,11 @@ const HELP: &[&str] = &[
     "wheel: zoom to the cursor; F: frame all",
     "Space: play/pause; ← →: one frame",
     "ctrl+Z / ctrl+Y: undo / redo",
+    "drag the arrow at the selected point: the way it faces; right click its tip: along travel again",
+    "keys 1-5: points, stance, circle, rectangle, stone tools; Esc: points",
+    "stance: click to place it, drag to turn it; circle: click the centre, drag the radius",
+    "rectangle: drag corner to corner; stone: click for the next one",
+    "with a tool: drag what it made to move it; right click or Delete: remove it",
     "click a footprint: its step; double click: orbit it",
     "drag this panel's right edge: widen it",
     "drop BVH files or folders, a glTF/GLB character or a path JSON onto the window to open them",
@@ -73,6 +78,7 @@ impl Viewer {
                 };
                 egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
                     section("path", true).show(ui, |ui| self.path_ui(ui));
+                    section("where to step", true).show(ui, |ui| self.constraints_ui(ui));
                     section("fit", true).show(ui, |ui| self.fit_ui(ui));
                     section("playback and layers", true).show(ui, |ui| self.playback_ui(ui));
                     section("library", true).show(ui, |ui| self.library_ui(ui));
@@ -174,6 +180,138 @@ impl Viewer {
         });
     }
 
+    /// The tools that draw what the path asks, a summary of it, and the selected thing's values.
+    fn constraints_ui(&mut self, ui: &mut egui::Ui) {
+        let now = self.now();
+        let plan = self.fitted.as_ref().map(|f| &f.plan);
+        let s = &mut self.state;
+        ui.horizontal_wrapped(|ui| {
+            for (k, tool) in Tool::ALL.into_iter().enumerate() {
+                let tip = format!("{} (key {})", tool.about(), k + 1);
+                if ui.selectable_label(s.tool == tool, tool.name()).on_hover_text(tip).clicked() {
+                    s.set_tool(tool);
+                }
+            }
+        });
+        ui.weak(s.tool.about());
+        let c = &s.constraints;
+        let facings = c.facing_rad.iter().filter(|f| f.is_some()).count();
+        let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+        let mut summary = vec![
+            plural(c.keep_out.len(), "keep-out region", "keep-out regions"),
+            plural(c.stones.len(), "stone", "stones"),
+            plural(facings, "facing", "facings"),
+        ];
+        summary.push(if c.stance.is_some() { "a goal stance".into() } else { "no stance".into() });
+        ui.label(summary.join(", "));
+        if let Some(plan) = plan.filter(|_| !c.stones.is_empty()) {
+            let hit = c.stones.iter().filter(|st| crate::scene::build::stone_hit(Some(plan), st)).count();
+            let text = format!("{hit} of {} stones stepped on (rimmed green)", c.stones.len());
+            if hit == c.stones.len() {
+                ui.label(text)
+            } else {
+                ui.colored_label(WARN, text)
+            };
+        }
+        let item = s.item.or(s.constraints.stance.filter(|_| s.tool == Tool::Stance).map(|_| Item::Stance));
+        match (s.tool, item, s.selected) {
+            (Tool::Points, _, Some(i)) if i < s.points.len() => {
+                ui.horizontal_wrapped(|ui| {
+                    ui.label(format!("point {i} faces"));
+                    match s.constraints.facing_at_point(i) {
+                        Some(yaw) => {
+                            let mut deg = yaw.to_degrees();
+                            let value = egui::DragValue::new(&mut deg).speed(1.0).suffix("°").fixed_decimals(0);
+                            if ui.add(value).on_hover_text("world yaw: 0° faces +X, 90° faces −Z").changed() {
+                                s.set_facing(i, Some(crate::motion::ground::wrap_angle(deg.to_radians())), now);
+                            }
+                            if ui.button("along travel").on_hover_text("clear the facing asked here").clicked() {
+                                s.set_facing(i, None, now);
+                            }
+                        }
+                        None => {
+                            ui.weak("along travel");
+                            if ui.button("set").on_hover_text("ask a facing here (then drag its arrow)").clicked() {
+                                let yaw = s.travel_yaw(i);
+                                s.set_facing(i, Some(yaw), now);
+                            }
+                        }
+                    }
+                });
+            }
+            (_, Some(Item::Stance), _) => {
+                if let Some(stance) = s.constraints.stance {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label("stance: width");
+                        let mut width = s.stance_width_m();
+                        let w = egui::DragValue::new(&mut width)
+                            .range(crate::planning::path::MIN_STANCE_WIDTH_M..=0.8)
+                            .speed(0.005)
+                            .suffix(" m");
+                        if ui.add(w).on_hover_text("between the ankles, centre to centre").changed() {
+                            s.set_stance_width(width, now);
+                        }
+                        ui.label("facing");
+                        let mut deg = stance.facing_rad.to_degrees();
+                        if ui.add(egui::DragValue::new(&mut deg).speed(1.0).suffix("°").fixed_decimals(0)).changed() {
+                            s.set_stance_facing(crate::motion::ground::wrap_angle(deg.to_radians()), now);
+                        }
+                    });
+                    if ui.button("delete stance").clicked() {
+                        s.delete_item(Item::Stance, now);
+                    }
+                }
+            }
+            (_, Some(Item::Region(i)), _) => {
+                if let Some(region) = s.constraints.keep_out.get(i).cloned() {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label(format!("keep-out {i}"));
+                        match region {
+                            crate::planning::path::Region::Circle { mut radius_m, .. } => {
+                                ui.label("radius");
+                                let r = egui::DragValue::new(&mut radius_m)
+                                    .range(super::state::MIN_RADIUS_M..=5.0)
+                                    .speed(0.01)
+                                    .suffix(" m");
+                                if ui.add(r).changed() {
+                                    s.set_radius(i, radius_m, now);
+                                }
+                            }
+                            polygon => {
+                                ui.weak(polygon.describe());
+                            }
+                        }
+                        if ui.button("delete").clicked() {
+                            s.delete_item(Item::Region(i), now);
+                        }
+                    });
+                }
+            }
+            (_, Some(Item::Stone(i)), _) => {
+                if let Some(stone) = s.constraints.stones.get(i).copied() {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label(format!("stone {i} for"));
+                        for (side, name) in [(None, "either"), (Some(Side::Left), "left"), (Some(Side::Right), "right")]
+                        {
+                            if ui.selectable_label(stone.side == side, name).clicked() {
+                                s.set_stone_side(i, side, now);
+                            }
+                        }
+                        if ui.button("delete").clicked() {
+                            s.delete_item(Item::Stone(i), now);
+                        }
+                    });
+                }
+            }
+            (Tool::Points, _, _) => {
+                ui.weak("select a point to set the way it faces");
+            }
+            _ => {
+                ui.weak("click on the ground to add one, or on one to select it");
+            }
+        }
+    }
+
     fn fit_ui(&mut self, ui: &mut egui::Ui) {
         let now = self.now();
         ui.horizontal(|ui| {
@@ -233,6 +371,9 @@ impl Viewer {
             ui.end_row();
             ui.checkbox(&mut l.root_path, "root path");
             ui.checkbox(&mut self.step_numbers, "step numbers");
+            ui.end_row();
+            ui.checkbox(&mut l.constraints, "where to step")
+                .on_hover_text("keep-out ground, stones, the goal stance and facing arrows");
             ui.end_row();
         });
         ui.checkbox(&mut self.follow, "follow the character");

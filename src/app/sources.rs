@@ -144,7 +144,7 @@ mod tests {
         let root = assets().join("mocap");
         let setup = LibrarySetup::discover(&root, &[root.join("bandai")], BuildOptions::default());
         let names: Vec<&str> = setup.datasets.iter().map(|d| d.0.as_str()).collect();
-        assert_eq!(names, ["bandai", "cmu-03", "cmu-07", "cmu-131"]);
+        assert_eq!(names, ["bandai", "bandai-1", "cmu-03", "cmu-07", "cmu-131"]);
         assert_eq!(setup.datasets.iter().filter(|d| d.2).count(), 1, "only the chosen set is ticked");
         assert!(setup.extra.is_empty());
         let built = setup.build().expect("builds");

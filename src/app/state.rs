@@ -1,12 +1,15 @@
-//! The viewer's state and its edits, with no window: path editing with undo, picking, playback and refit
-//! scheduling, all unit tested.
+//! The viewer's state and its edits, with no window: path editing with undo, what the path asks (facings, a goal
+//! stance, keep-out ground, stones) with the tools that draw it, picking, playback and refit scheduling, all unit
+//! tested.
 
 use glam::Vec2;
 
+use crate::motion::feet::Side;
+use crate::motion::ground::{dir_of, rotate, yaw_of};
+use crate::planning::footprint::{FootOutline, signed_distance_to_convex};
+use crate::planning::path::{Constraints, ControlPoint, MIN_STANCE_WIDTH_M, Path, PathError, Region, Stance, Stone};
 use crate::planning::plan::Plan;
-
-use crate::planning::path::{ControlPoint, Path, PathError};
-use crate::scene::build::Layers;
+use crate::scene::build::{FACING_ARROW_M, Layers, STANCE_ARROW_M, STONE_MARK_M};
 
 /// How control points are timed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,12 +22,93 @@ pub enum Timing {
     PerPoint,
 }
 
+/// What a left click on the ground makes, and which things it picks up.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Control points, and the facing handle of the selected one.
+    #[default]
+    Points,
+    /// The goal stance: a click places it (the last control point goes with it), a drag turns it.
+    Stance,
+    /// Keep-out discs: a click places one at its centre, a drag sets its radius.
+    Circle,
+    /// Keep-out rectangles: a drag from one corner to the other, a click a square half a metre wide.
+    Rectangle,
+    /// Stepping stones, in order: a click places the next one.
+    Stone,
+}
+
+impl Tool {
+    /// Every tool, in the panel's order.
+    pub const ALL: [Tool; 5] = [Tool::Points, Tool::Stance, Tool::Circle, Tool::Rectangle, Tool::Stone];
+
+    /// Its name in the panel and in `--script`'s `tool NAME`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Tool::Points => "points",
+            Tool::Stance => "stance",
+            Tool::Circle => "circle",
+            Tool::Rectangle => "rectangle",
+            Tool::Stone => "stone",
+        }
+    }
+
+    /// The tool called `name`.
+    pub fn from_name(name: &str) -> Option<Tool> {
+        Tool::ALL.into_iter().find(|t| t.name() == name)
+    }
+
+    /// What it does, for the panel.
+    pub fn about(self) -> &'static str {
+        match self {
+            Tool::Points => "click: add a control point; drag the arrow at the selected point: the way it faces",
+            Tool::Stance => "click: put the goal stance there (the walk ends in it); drag: turn it",
+            Tool::Circle => "keep-out disc: click its centre, drag its radius",
+            Tool::Rectangle => "keep-out rectangle: drag corner to corner",
+            Tool::Stone => "click: the next stepping stone",
+        }
+    }
+}
+
+/// A thing the path asks that can be selected, dragged and deleted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Item {
+    /// A keep-out region, by index.
+    Region(usize),
+    /// A stone, by index.
+    Stone(usize),
+    /// The goal stance.
+    Stance,
+}
+
+/// What a press picked up, that the pointer now moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Grab {
+    /// A control point.
+    Point(usize),
+    /// The facing handle of a control point.
+    Facing(usize),
+    /// The goal stance, held this far from its centre.
+    Stance(Vec2),
+    /// The goal stance's facing arrow.
+    StanceTurn,
+    /// A region, held at this ground point.
+    Region(usize, Vec2),
+    /// A disc's rim.
+    Radius(usize),
+    /// A rectangle's moving corner, the other staying at this point.
+    Corner(usize, Vec2),
+    /// A stone, held this far from its centre.
+    Stone(usize, Vec2),
+}
+
 /// What one undo step restores.
 #[derive(Clone, Debug, PartialEq)]
 struct Snapshot {
     points: Vec<Vec2>,
     gaps_s: Vec<f32>,
     timing: Timing,
+    constraints: Constraints,
 }
 
 /// Edits that repeat every frame while a value is dragged; a run of the same one within a second is one undo step.
@@ -32,6 +116,54 @@ struct Snapshot {
 enum EditKey {
     Timing,
     Gap(usize),
+    Facing(usize),
+    StanceWidth,
+    StanceFacing,
+    Radius(usize),
+}
+
+/// Radius of a disc a click makes, m.
+pub const DEFAULT_RADIUS_M: f32 = 0.25;
+/// Smallest disc radius a drag makes, m: a drag that ends nearer the centre keeps the radius it had.
+pub const MIN_RADIUS_M: f32 = 0.05;
+/// Side of the square a click with the rectangle tool makes, m.
+pub const DEFAULT_SQUARE_M: f32 = 0.5;
+/// Smallest side a dragged rectangle has, m.
+pub const MIN_SIDE_M: f32 = 0.05;
+/// Width of a stance the stance tool places, centre to centre, m (the door course's).
+pub const DEFAULT_STANCE_WIDTH_M: f32 = 0.2;
+/// The facing handle at the selected point is the tip of its arrow, this far along it, m.
+pub const FACING_HANDLE_M: f32 = FACING_ARROW_M;
+
+/// A stance centred at `centre` facing `yaw_rad`, its feet `width_m` apart.
+pub fn stance_at(centre: Vec2, yaw_rad: f32, width_m: f32) -> Stance {
+    // The left foot is on the body's left: −Z when facing +X.
+    let half = rotate(Vec2::new(0.0, -0.5 * width_m), yaw_rad);
+    Stance { left: centre + half, right: centre - half, facing_rad: yaw_rad }
+}
+
+/// Halfway between a stance's feet.
+pub fn stance_centre(s: &Stance) -> Vec2 {
+    0.5 * (s.left + s.right)
+}
+
+/// The tip of a stance's facing arrow, its turning handle.
+pub fn stance_handle(s: &Stance) -> Vec2 {
+    stance_centre(s) + dir_of(s.facing_rad) * STANCE_ARROW_M
+}
+
+/// An axis-aligned rectangle with opposite corners `a` and `b`, at least [`MIN_SIDE_M`] each way.
+pub fn rectangle(a: Vec2, b: Vec2) -> Region {
+    let side = |d: f32| if d.abs() < MIN_SIDE_M { MIN_SIDE_M.copysign(d) } else { d };
+    let b = a + Vec2::new(side(b.x - a.x), side(b.y - a.y));
+    Region::Polygon(vec![a, Vec2::new(b.x, a.y), b, Vec2::new(a.x, b.y)])
+}
+
+fn translate(region: &mut Region, by: Vec2) {
+    match region {
+        Region::Circle { centre, .. } => *centre += by,
+        Region::Polygon(points) => points.iter_mut().for_each(|p| *p += by),
+    }
 }
 
 /// The shortest time between two control points, s.
@@ -49,6 +181,12 @@ pub struct AppState {
     pub gaps_s: Vec<f32>,
     /// Index of the selected point.
     pub selected: Option<usize>,
+    /// What the path asks besides its points; `facing_rad` has one entry per point, kept in step with every edit.
+    pub constraints: Constraints,
+    /// What a click on the ground makes.
+    pub tool: Tool,
+    /// The selected region, stone or stance (a selected point is [`AppState::selected`]).
+    pub item: Option<Item>,
     /// Playback time, s.
     pub time_s: f32,
     /// Playing.
@@ -78,11 +216,15 @@ impl AppState {
     /// A state with `points`, one second apart.
     pub fn new(points: Vec<Vec2>) -> Self {
         let gaps_s = (0..points.len()).map(|i| if i == 0 { 0.0 } else { 1.0 }).collect();
+        let constraints = Constraints { facing_rad: vec![None; points.len()], ..Constraints::default() };
         Self {
             points,
             timing: Timing::Spacing(1.0),
+            constraints,
             gaps_s,
             selected: None,
+            tool: Tool::Points,
+            item: None,
             time_s: 0.0,
             playing: false,
             playback_speed: 1.0,
@@ -128,20 +270,49 @@ impl AppState {
             .collect()
     }
 
-    /// The path the points make, or why they make none.
+    /// The same state asking `constraints` (from a path file), with no undo step.
+    pub fn with_constraints(mut self, constraints: Constraints) -> Self {
+        self.constraints = constraints;
+        self.constraints.facing_rad.resize(self.points.len(), None);
+        self
+    }
+
+    /// The path the points make with what it asks, or why they make none.
     pub fn path(&self) -> Result<Path, PathError> {
         let points = self.points.iter().zip(self.times_s()).map(|(&p, t)| ControlPoint { position: p, time_s: t });
-        Path::new("drawn", points.collect())
+        let mut constraints = self.constraints.clone();
+        // No facing anywhere is the file's "none asked", so a path drawn without them saves as it always did.
+        if constraints.facing_rad.iter().all(Option::is_none) {
+            constraints.facing_rad.clear();
+        }
+        constraints.facing_rad.truncate(self.points.len());
+        Path::new("drawn", points.collect())?.with_constraints(constraints)
     }
 
     fn snapshot(&self) -> Snapshot {
-        Snapshot { points: self.points.clone(), gaps_s: self.gaps_s.clone(), timing: self.timing }
+        Snapshot {
+            points: self.points.clone(),
+            gaps_s: self.gaps_s.clone(),
+            timing: self.timing,
+            constraints: self.constraints.clone(),
+        }
     }
 
     fn restore(&mut self, s: Snapshot) -> Snapshot {
         let current = self.snapshot();
-        (self.points, self.gaps_s, self.timing) = (s.points, s.gaps_s, s.timing);
+        (self.points, self.gaps_s, self.timing, self.constraints) = (s.points, s.gaps_s, s.timing, s.constraints);
+        self.item = None;
         current
+    }
+
+    /// Moves the stance with the last point when an edit moved that from `before`: the stance is where the walk
+    /// ends, so it stays where it was relative to the end.
+    fn carry_stance(&mut self, before: Option<Vec2>) {
+        if let (Some(before), Some(&after), Some(s)) = (before, self.points.last(), &mut self.constraints.stance) {
+            let by = after - before;
+            s.left += by;
+            s.right += by;
+        }
     }
 
     fn record(&mut self, now: f64) {
@@ -195,6 +366,7 @@ impl AppState {
     /// the one before.
     pub fn add_point(&mut self, p: Vec2, now: f64) {
         self.record(now);
+        let before = self.points.last().copied();
         let n = self.points.len();
         let gap = match (n, self.timing) {
             (0, _) => 0.0,
@@ -205,7 +377,10 @@ impl AppState {
         self.points.push(p);
         self.gaps_s.resize(self.points.len() - 1, 1.0);
         self.gaps_s.push(gap);
+        self.constraints.facing_rad.resize(self.points.len(), None);
         self.selected = Some(self.points.len() - 1);
+        self.item = None;
+        self.carry_stance(before);
     }
 
     /// Replaces every point (a built-in or loaded path) with its times, as one undo step: equal gaps become
@@ -218,8 +393,19 @@ impl AppState {
         let first = self.gaps_s.get(1).copied().unwrap_or(1.0);
         let uniform = self.gaps_s.iter().skip(1).all(|g| (g - first).abs() < 1e-4);
         self.timing = if uniform { Timing::Spacing(first) } else { Timing::PerPoint };
+        self.constraints = Constraints { facing_rad: vec![None; points.len()], ..Constraints::default() };
         self.points = points;
         self.selected = None;
+        self.item = None;
+    }
+
+    /// Replaces the points with `path`'s, its times (from 0) and everything it asks, as one undo step.
+    pub fn load_path(&mut self, path: &Path, now: f64) {
+        let start = path.start_s();
+        let times: Vec<f32> = path.points().iter().map(|p| p.time_s - start).collect();
+        self.replace_path(path.points().iter().map(|p| p.position).collect(), &times, now);
+        self.constraints = path.constraints().clone();
+        self.constraints.facing_rad.resize(self.points.len(), None);
     }
 
     /// Inserts a point into the segment nearest to it; the segment's time is split evenly, so later points keep
@@ -232,7 +418,10 @@ impl AppState {
         self.gaps_s[after + 1] = half;
         self.gaps_s.insert(after + 1, half);
         self.points.insert(after + 1, p);
+        self.constraints.facing_rad.resize(self.points.len() - 1, None);
+        self.constraints.facing_rad.insert(after + 1, None);
         self.selected = Some(after + 1);
+        self.item = None;
     }
 
     /// Starts dragging point `i` (one undo step for the whole drag).
@@ -240,13 +429,16 @@ impl AppState {
         if i < self.points.len() {
             self.record(now);
             self.selected = Some(i);
+            self.item = None;
         }
     }
 
-    /// Moves point `i` during a drag.
+    /// Moves point `i` during a drag (the last one carries the stance with it).
     pub fn drag_to(&mut self, i: usize, p: Vec2, now: f64) {
+        let before = self.points.last().copied();
         if let Some(q) = self.points.get_mut(i) {
             *q = p;
+            self.carry_stance(before);
             self.mark_dirty(now);
         }
     }
@@ -261,9 +453,363 @@ impl AppState {
             if let Some(next) = self.gaps_s.get_mut(i) {
                 *next = if i == 0 { 0.0 } else { *next + removed };
             }
+            let before = self.points.last().copied();
             self.points.remove(i);
+            self.constraints.facing_rad.resize(self.points.len() + 1, None);
+            self.constraints.facing_rad.remove(i);
             self.selected = None;
+            self.carry_stance(before);
         }
+    }
+
+    /// Chooses what a click on the ground makes; the selected region, stone or stance is let go.
+    pub fn set_tool(&mut self, tool: Tool) {
+        if tool != self.tool {
+            self.tool = tool;
+            self.item = None;
+        }
+    }
+
+    /// Selects a region, stone or the stance, with the tool that edits it.
+    pub fn select_item(&mut self, item: Item) {
+        let tool = match item {
+            Item::Region(i) => match self.constraints.keep_out.get(i) {
+                Some(Region::Circle { .. }) => Tool::Circle,
+                Some(Region::Polygon(_)) => Tool::Rectangle,
+                None => return,
+            },
+            Item::Stone(i) if i < self.constraints.stones.len() => Tool::Stone,
+            Item::Stance if self.constraints.stance.is_some() => Tool::Stance,
+            Item::Stone(_) | Item::Stance => return,
+        };
+        self.set_tool(tool);
+        self.item = Some(item);
+        self.selected = None;
+    }
+
+    /// Selects control point `i`, with the points tool (which shows its facing handle).
+    pub fn select_point(&mut self, i: usize) {
+        if i < self.points.len() {
+            self.set_tool(Tool::Points);
+            self.selected = Some(i);
+        }
+    }
+
+    /// The world yaw of travel at point `i`: along the chord through its neighbours.
+    pub fn travel_yaw(&self, i: usize) -> f32 {
+        let n = self.points.len();
+        if n < 2 || i >= n {
+            return 0.0;
+        }
+        yaw_of(self.points[(i + 1).min(n - 1)] - self.points[i.saturating_sub(1)])
+    }
+
+    /// The facing shown at point `i`: the one asked, else along travel.
+    pub fn shown_facing(&self, i: usize) -> f32 {
+        self.constraints.facing_at_point(i).unwrap_or_else(|| self.travel_yaw(i))
+    }
+
+    /// Where the facing handle of point `i` is: the tip of its arrow.
+    pub fn facing_handle(&self, i: usize) -> Option<Vec2> {
+        self.points.get(i).map(|p| *p + dir_of(self.shown_facing(i)) * FACING_HANDLE_M)
+    }
+
+    /// Asks point `i` to face world yaw `yaw_rad` (`None`: along travel); a run of changes is one undo step.
+    pub fn set_facing(&mut self, i: usize, yaw_rad: Option<f32>, now: f64) {
+        if i >= self.points.len() || yaw_rad.is_some_and(|y| !y.is_finite()) {
+            return;
+        }
+        self.record_coalesced(EditKey::Facing(i), now);
+        self.constraints.facing_rad.resize(self.points.len(), None);
+        self.constraints.facing_rad[i] = yaw_rad;
+    }
+
+    /// Puts the goal stance at `centre` facing `yaw_rad`, its feet `width_m` apart (at least
+    /// [`MIN_STANCE_WIDTH_M`]); the last control point moves to its centre, since the walk ends there.
+    pub fn set_stance(&mut self, centre: Vec2, yaw_rad: f32, width_m: f32, now: f64) {
+        if !(centre.is_finite() && yaw_rad.is_finite() && width_m.is_finite()) {
+            return;
+        }
+        self.record(now);
+        self.constraints.stance = Some(stance_at(centre, yaw_rad, width_m.max(MIN_STANCE_WIDTH_M)));
+        if let Some(last) = self.points.last_mut() {
+            *last = centre;
+        }
+        self.item = Some(Item::Stance);
+        self.selected = None;
+    }
+
+    /// The goal stance's width, centre to centre, m.
+    pub fn stance_width_m(&self) -> f32 {
+        self.constraints.stance.map_or(DEFAULT_STANCE_WIDTH_M, |s| s.left.distance(s.right))
+    }
+
+    /// Sets the goal stance's width about its centre, m (at least [`MIN_STANCE_WIDTH_M`]).
+    pub fn set_stance_width(&mut self, width_m: f32, now: f64) {
+        let Some(s) = self.constraints.stance.filter(|_| width_m.is_finite()) else { return };
+        self.record_coalesced(EditKey::StanceWidth, now);
+        self.constraints.stance = Some(stance_at(stance_centre(&s), s.facing_rad, width_m.max(MIN_STANCE_WIDTH_M)));
+    }
+
+    /// Turns the goal stance about its centre to face world yaw `yaw_rad`.
+    pub fn set_stance_facing(&mut self, yaw_rad: f32, now: f64) {
+        let Some(s) = self.constraints.stance.filter(|_| yaw_rad.is_finite()) else { return };
+        self.record_coalesced(EditKey::StanceFacing, now);
+        self.constraints.stance = Some(stance_at(stance_centre(&s), yaw_rad, s.left.distance(s.right)));
+    }
+
+    /// Adds a keep-out region and selects it.
+    pub fn add_region(&mut self, region: Region, now: f64) {
+        self.record(now);
+        self.constraints.keep_out.push(region);
+        self.item = Some(Item::Region(self.constraints.keep_out.len() - 1));
+        self.selected = None;
+    }
+
+    /// Sets disc `i`'s radius, m (at least [`MIN_RADIUS_M`]); a run of changes is one undo step.
+    pub fn set_radius(&mut self, i: usize, radius_m: f32, now: f64) {
+        if !matches!(self.constraints.keep_out.get(i), Some(Region::Circle { .. })) || !radius_m.is_finite() {
+            return;
+        }
+        self.record_coalesced(EditKey::Radius(i), now);
+        if let Some(Region::Circle { radius_m: r, .. }) = self.constraints.keep_out.get_mut(i) {
+            *r = radius_m.max(MIN_RADIUS_M);
+        }
+    }
+
+    /// Adds the next stone and selects it.
+    pub fn add_stone(&mut self, position: Vec2, side: Option<Side>, now: f64) {
+        self.record(now);
+        self.constraints.stones.push(Stone { position, side, facing_rad: None });
+        self.item = Some(Item::Stone(self.constraints.stones.len() - 1));
+        self.selected = None;
+    }
+
+    /// Sets which foot must land on stone `i` (`None`: either).
+    pub fn set_stone_side(&mut self, i: usize, side: Option<Side>, now: f64) {
+        if self.constraints.stones.get(i).is_some_and(|s| s.side != side) {
+            self.record(now);
+            self.constraints.stones[i].side = side;
+        }
+    }
+
+    /// Deletes a region, a stone or the stance.
+    pub fn delete_item(&mut self, item: Item, now: f64) {
+        let c = &self.constraints;
+        let exists = match item {
+            Item::Region(i) => i < c.keep_out.len(),
+            Item::Stone(i) => i < c.stones.len(),
+            Item::Stance => c.stance.is_some(),
+        };
+        if !exists {
+            return;
+        }
+        self.record(now);
+        match item {
+            Item::Region(i) => {
+                self.constraints.keep_out.remove(i);
+            }
+            Item::Stone(i) => {
+                self.constraints.stones.remove(i);
+            }
+            Item::Stance => self.constraints.stance = None,
+        }
+        self.item = None;
+    }
+
+    /// Deletes what is selected: a region, stone or stance, else a control point (`Delete`).
+    pub fn delete_selected(&mut self, now: f64) {
+        match (self.item, self.selected) {
+            (Some(item), _) => self.delete_item(item, now),
+            (None, Some(i)) => self.delete_point(i, now),
+            (None, None) => {}
+        }
+    }
+
+    /// The region at `p`: inside it or within `radius_m` of its edge, the one `p` is deepest in first.
+    pub fn pick_region(&self, p: Vec2, radius_m: f32) -> Option<usize> {
+        self.constraints
+            .keep_out
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (i, r.signed_distance(p)))
+            .filter(|&(_, d)| d <= radius_m)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// The stone at `p` (on its disc, or within `radius_m` of its centre), nearest first.
+    pub fn pick_stone(&self, p: Vec2, radius_m: f32) -> Option<usize> {
+        self.constraints
+            .stones
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (i, s.position.distance(p)))
+            .filter(|&(_, d)| d <= radius_m.max(STONE_MARK_M))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// True when `p` is on the stance's ghost feet or between them.
+    fn on_stance(&self, p: Vec2, radius_m: f32) -> bool {
+        self.constraints.stance.is_some_and(|s| {
+            let on_foot = |ankle| signed_distance_to_convex(&FootOutline::of(ankle, s.facing_rad).corners, p) <= 0.0;
+            on_foot(s.left) || on_foot(s.right) || stance_centre(&s).distance(p) <= radius_m.max(0.15)
+        })
+    }
+
+    /// A left press on the ground at `p` with the current tool: picks up what is within `radius_m` (the tool's
+    /// kind of thing, its handle first) or makes a new one there. `None` where the points tool finds nothing: the
+    /// window then orbits on a drag or adds a point on a click. Each grab is one undo step.
+    pub fn press(&mut self, p: Vec2, radius_m: f32, now: f64) -> Option<Grab> {
+        let near = |q: Option<Vec2>| q.is_some_and(|q| q.distance(p) <= radius_m);
+        match self.tool {
+            Tool::Points => {
+                if let Some(i) = self.selected.filter(|&i| near(self.facing_handle(i))) {
+                    self.record(now);
+                    return Some(Grab::Facing(i));
+                }
+                let i = self.pick_point(p, radius_m)?;
+                self.begin_drag(i, now);
+                Some(Grab::Point(i))
+            }
+            Tool::Stance => {
+                self.selected = None;
+                if near(self.constraints.stance.as_ref().map(stance_handle)) {
+                    self.record(now);
+                    self.item = Some(Item::Stance);
+                    return Some(Grab::StanceTurn);
+                }
+                if let Some(s) = self.constraints.stance.filter(|_| self.on_stance(p, radius_m)) {
+                    self.record(now);
+                    self.item = Some(Item::Stance);
+                    return Some(Grab::Stance(stance_centre(&s) - p));
+                }
+                let yaw = self.constraints.stance.map_or_else(
+                    || self.points.len().checked_sub(1).map_or(0.0, |last| self.travel_yaw(last)),
+                    |s| s.facing_rad,
+                );
+                self.set_stance(p, yaw, self.stance_width_m(), now);
+                Some(Grab::StanceTurn)
+            }
+            Tool::Circle | Tool::Rectangle => {
+                self.selected = None;
+                let rim = |i: usize| match self.constraints.keep_out.get(i) {
+                    Some(Region::Circle { centre, radius_m: r }) => Some(*centre + Vec2::new(*r, 0.0)),
+                    _ => None,
+                };
+                if let Some(Item::Region(i)) = self.item
+                    && near(rim(i))
+                {
+                    self.record(now);
+                    return Some(Grab::Radius(i));
+                }
+                if let Some(i) = self.pick_region(p, 0.5 * radius_m) {
+                    self.record(now);
+                    self.item = Some(Item::Region(i));
+                    return Some(Grab::Region(i, p));
+                }
+                if self.tool == Tool::Circle {
+                    self.add_region(Region::Circle { centre: p, radius_m: DEFAULT_RADIUS_M }, now);
+                    Some(Grab::Radius(self.constraints.keep_out.len() - 1))
+                } else {
+                    let half = Vec2::splat(0.5 * DEFAULT_SQUARE_M);
+                    self.add_region(rectangle(p - half, p + half), now);
+                    Some(Grab::Corner(self.constraints.keep_out.len() - 1, p))
+                }
+            }
+            Tool::Stone => {
+                self.selected = None;
+                if let Some(i) = self.pick_stone(p, radius_m) {
+                    self.record(now);
+                    self.item = Some(Item::Stone(i));
+                    return Some(Grab::Stone(i, self.constraints.stones[i].position - p));
+                }
+                self.add_stone(p, None, now);
+                Some(Grab::Stone(self.constraints.stones.len() - 1, Vec2::ZERO))
+            }
+        }
+    }
+
+    /// Moves what `grab` holds to follow the pointer, now over ground point `p`.
+    pub fn drag(&mut self, grab: &mut Grab, p: Vec2, now: f64) {
+        let c = &mut self.constraints;
+        match grab {
+            Grab::Point(i) => return self.drag_to(*i, p, now),
+            Grab::Facing(i) => {
+                let Some(&at) = self.points.get(*i) else { return };
+                // Too near the point, the direction means nothing: the facing stays as it was.
+                if p.distance(at) > 0.05 {
+                    c.facing_rad.resize(self.points.len(), None);
+                    c.facing_rad[*i] = Some(yaw_of(p - at));
+                }
+            }
+            Grab::Stance(offset) => {
+                let Some(s) = &mut c.stance else { return };
+                let by = p + *offset - stance_centre(s);
+                s.left += by;
+                s.right += by;
+                if let Some(last) = self.points.last_mut() {
+                    *last += by;
+                }
+            }
+            Grab::StanceTurn => {
+                let Some(s) = c.stance else { return };
+                let centre = stance_centre(&s);
+                if p.distance(centre) > 0.1 {
+                    c.stance = Some(stance_at(centre, yaw_of(p - centre), s.left.distance(s.right)));
+                }
+            }
+            Grab::Region(i, held) => {
+                let Some(r) = c.keep_out.get_mut(*i) else { return };
+                translate(r, p - *held);
+                *held = p;
+            }
+            Grab::Radius(i) => {
+                if let Some(Region::Circle { centre, radius_m }) = c.keep_out.get_mut(*i)
+                    && centre.distance(p) >= MIN_RADIUS_M
+                {
+                    *radius_m = centre.distance(p);
+                }
+            }
+            Grab::Corner(i, corner) => {
+                let d = p - *corner;
+                if d.x.abs() >= MIN_SIDE_M
+                    && d.y.abs() >= MIN_SIDE_M
+                    && let Some(r) = c.keep_out.get_mut(*i)
+                {
+                    *r = rectangle(*corner, p);
+                }
+            }
+            Grab::Stone(i, offset) => {
+                let Some(s) = c.stones.get_mut(*i) else { return };
+                s.position = p + *offset;
+            }
+        }
+        self.mark_dirty(now);
+    }
+
+    /// A right click at `p` with the current tool removes what it finds within `radius_m`; with the points tool,
+    /// the selected point's facing handle clears its facing first. True when something went.
+    pub fn remove_at(&mut self, p: Vec2, radius_m: f32, now: f64) -> bool {
+        let found = match self.tool {
+            Tool::Points => {
+                if let Some(i) = self.selected.filter(|&i| {
+                    self.constraints.facing_at_point(i).is_some()
+                        && self.facing_handle(i).is_some_and(|h| h.distance(p) <= radius_m)
+                }) {
+                    self.set_facing(i, None, now);
+                    return true;
+                }
+                let Some(i) = self.pick_point(p, radius_m) else { return false };
+                self.delete_point(i, now);
+                return true;
+            }
+            Tool::Stance => self.on_stance(p, radius_m).then_some(Item::Stance),
+            Tool::Circle | Tool::Rectangle => self.pick_region(p, 0.5 * radius_m).map(Item::Region),
+            Tool::Stone => self.pick_stone(p, radius_m).map(Item::Stone),
+        };
+        found.inspect(|&item| self.delete_item(item, now)).is_some()
     }
 
     /// Undoes the last edit.
@@ -457,6 +1003,213 @@ mod tests {
         assert_eq!(s.times_s()[3], 3.5, "a new point repeats the last gap");
         s.set_gap(1, -4.0, 11.0);
         assert_eq!(s.gap_s(1), MIN_GAP_S, "gaps stay positive");
+    }
+
+    fn close(a: Vec2, b: Vec2) -> bool {
+        a.distance(b) < 1e-4
+    }
+
+    #[test]
+    fn facings_follow_their_points_through_edits_and_undo() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)]);
+        s.select_point(1);
+        // The handle starts along travel; dragging it sets the facing towards the pointer.
+        let handle = s.facing_handle(1).expect("handle");
+        assert!(close(handle, v(1.0 + FACING_HANDLE_M, 0.0)), "{handle}");
+        let mut grab = s.press(handle, 0.1, 1.0).expect("grabs the handle");
+        assert_eq!(grab, Grab::Facing(1));
+        s.drag(&mut grab, v(1.0, -1.0), 1.1);
+        let yaw = s.constraints.facing_at_point(1).expect("asked");
+        assert!((yaw - std::f32::consts::FRAC_PI_2).abs() < 1e-5, "−Z is 90°: {yaw}");
+        // Points inserted before it and deleted keep each facing on its own point.
+        s.insert_point(v(0.5, 0.1), 2.0);
+        assert_eq!(s.constraints.facing_rad.len(), 4);
+        assert_eq!(s.constraints.facing_at_point(2), Some(yaw));
+        s.delete_point(0, 3.0);
+        assert_eq!(s.constraints.facing_at_point(1), Some(yaw));
+        assert_eq!(s.path().expect("valid").constraints().facing_at_point(1), Some(yaw));
+        // A right click on the handle clears it.
+        s.select_point(1);
+        let handle = s.facing_handle(1).expect("handle");
+        assert!(s.remove_at(handle, 0.1, 4.0));
+        assert_eq!(s.constraints.facing_at_point(1), None);
+        assert_eq!(s.points.len(), 3, "the point stays");
+        assert!(s.path().expect("valid").constraints().is_empty(), "no facing left: none asked");
+        // Undo: the clear, the deletion, the insertion, the drag.
+        for _ in 0..3 {
+            assert!(s.undo(5.0));
+        }
+        assert_eq!(s.constraints.facing_rad, vec![None, Some(yaw), None]);
+        assert!(s.undo(5.0));
+        assert_eq!(s.constraints.facing_rad, vec![None, None, None]);
+    }
+
+    #[test]
+    fn the_stance_is_placed_turned_moved_and_ends_the_walk() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)]);
+        s.set_tool(Tool::Stance);
+        let mut grab = s.press(v(3.0, 1.0), 0.1, 1.0).expect("places it");
+        assert_eq!(grab, Grab::StanceTurn);
+        let st = s.constraints.stance.expect("placed");
+        assert!(close(stance_centre(&st), v(3.0, 1.0)) && close(s.points[2], v(3.0, 1.0)), "the walk ends in it");
+        assert!((st.left.distance(st.right) - DEFAULT_STANCE_WIDTH_M).abs() < 1e-5);
+        // Facing +X the left foot is at −Z.
+        assert!(st.facing_rad.abs() < 1e-5 && st.left.y < st.right.y, "{st:?}");
+        // Dragged towards −Z it turns to face there: the left foot goes to −X.
+        s.drag(&mut grab, v(3.0, 0.0), 1.1);
+        let st = s.constraints.stance.expect("placed");
+        assert!((st.facing_rad - std::f32::consts::FRAC_PI_2).abs() < 1e-5 && st.left.x < st.right.x, "{st:?}");
+        // Its body drags it, the last point with it; the width is edited about its centre.
+        let mut grab = s.press(v(3.0, 1.02), 0.1, 2.0).expect("on its feet");
+        assert!(matches!(grab, Grab::Stance(_)));
+        s.drag(&mut grab, v(4.0, 1.02), 2.1);
+        assert!(close(s.points[2], v(4.0, 1.0)));
+        s.set_stance_width(0.3, 3.0);
+        s.set_stance_width(0.05, 3.1);
+        assert!((s.stance_width_m() - MIN_STANCE_WIDTH_M).abs() < 1e-5, "never narrower than two feet");
+        assert!(s.path().is_ok());
+        // Moving the last point carries the stance; adding one past it moves the stance to the new end.
+        s.begin_drag(2, 4.0);
+        s.drag_to(2, v(4.0, 2.0), 4.1);
+        assert!(close(stance_centre(&s.constraints.stance.expect("kept")), v(4.0, 2.0)));
+        s.add_point(v(5.0, 2.0), 5.0);
+        assert!(close(stance_centre(&s.constraints.stance.expect("kept")), v(5.0, 2.0)));
+        // Deleted with Delete once selected; undone back, then every edit undone to no stance at all.
+        s.set_tool(Tool::Stance);
+        s.select_item(Item::Stance);
+        s.delete_selected(6.0);
+        assert!(s.constraints.stance.is_none());
+        assert!(s.undo(7.0));
+        assert!(s.constraints.stance.is_some());
+        while s.undo(8.0) {}
+        assert!(s.constraints.stance.is_none());
+        assert!(close(s.points[2], v(2.0, 0.0)));
+    }
+
+    #[test]
+    fn keep_out_discs_and_rectangles_are_drawn_dragged_and_deleted() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(4.0, 0.0)]);
+        s.set_tool(Tool::Circle);
+        // Press at the centre, drag out the radius.
+        let mut grab = s.press(v(1.0, 1.0), 0.1, 1.0).expect("a new disc");
+        let disc = |s: &AppState, i: usize, centre: Vec2, radius: f32| match s.constraints.keep_out[i] {
+            Region::Circle { centre: c, radius_m } => close(c, centre) && (radius_m - radius).abs() < 1e-5,
+            Region::Polygon(_) => false,
+        };
+        s.drag(&mut grab, v(1.0, 1.01), 1.05);
+        assert!(disc(&s, 0, v(1.0, 1.0), DEFAULT_RADIUS_M), "a twitch keeps the default radius");
+        s.drag(&mut grab, v(1.4, 1.3), 1.1);
+        assert!(disc(&s, 0, v(1.0, 1.0), 0.5));
+        // A click is a disc of the default radius; inside an existing one it picks that one up and moves it.
+        s.press(v(3.0, -1.0), 0.1, 2.0);
+        let mut grab = s.press(v(1.2, 1.0), 0.1, 3.0).expect("the first disc");
+        assert_eq!((grab, s.item), (Grab::Region(0, v(1.2, 1.0)), Some(Item::Region(0))));
+        s.drag(&mut grab, v(1.2, 0.0), 3.1);
+        assert!(disc(&s, 0, v(1.0, 0.0), 0.5));
+        // Its rim handle, once selected, sets the radius.
+        let mut grab = s.press(v(1.5, 0.0), 0.05, 4.0).expect("the rim");
+        assert_eq!(grab, Grab::Radius(0));
+        s.drag(&mut grab, v(1.0, 0.3), 4.1);
+        assert!(disc(&s, 0, v(1.0, 0.0), 0.3));
+        // Rectangles, corner to corner, whichever way the drag goes.
+        s.set_tool(Tool::Rectangle);
+        let mut grab = s.press(v(2.0, 2.0), 0.1, 5.0).expect("a new rectangle");
+        s.drag(&mut grab, v(1.0, 2.5), 5.1);
+        let Region::Polygon(corners) = &s.constraints.keep_out[2] else { panic!("a polygon") };
+        assert_eq!(corners, &vec![v(2.0, 2.0), v(1.0, 2.0), v(1.0, 2.5), v(2.0, 2.5)]);
+        assert!(s.path().is_ok(), "a convex region");
+        // A right click inside one removes it; Delete removes the selected one.
+        assert!(s.remove_at(v(1.5, 2.2), 0.1, 6.0));
+        assert_eq!(s.constraints.keep_out.len(), 2);
+        s.select_item(Item::Region(1));
+        assert_eq!(s.tool, Tool::Circle, "a disc is edited with the circle tool");
+        s.delete_selected(7.0);
+        assert_eq!(s.constraints.keep_out.len(), 1);
+        assert!(s.undo(8.0) && s.undo(8.0));
+        assert_eq!(s.constraints.keep_out.len(), 3);
+        assert!(s.redo(9.0));
+        assert_eq!(s.constraints.keep_out.len(), 2);
+        // The points tool clicks through regions: a press inside one picks nothing up.
+        s.set_tool(Tool::Points);
+        assert_eq!(s.press(v(1.0, 0.0), 0.1, 10.0), None);
+    }
+
+    #[test]
+    fn stones_are_placed_in_order_moved_sided_and_deleted() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(4.0, 0.0)]);
+        s.set_tool(Tool::Stone);
+        for (k, x) in [1.0, 1.7, 2.4].into_iter().enumerate() {
+            let mut grab = s.press(v(x, 0.1), 0.05, k as f64).expect("a stone");
+            s.drag(&mut grab, v(x, 0.1 * (-1.0f32).powi(k as i32)), k as f64 + 0.1);
+        }
+        let at: Vec<Vec2> = s.constraints.stones.iter().map(|st| st.position).collect();
+        assert_eq!(at, vec![v(1.0, 0.1), v(1.7, -0.1), v(2.4, 0.1)]);
+        // Pressed on, a stone moves; it keeps its place in the order.
+        let mut grab = s.press(v(1.75, -0.1), 0.05, 5.0).expect("stone 1");
+        assert_eq!(s.item, Some(Item::Stone(1)));
+        s.drag(&mut grab, v(1.75, -0.2), 5.1);
+        assert!(close(s.constraints.stones[1].position, v(1.7, -0.2)));
+        s.set_stone_side(1, Some(Side::Right), 6.0);
+        assert_eq!(s.constraints.stones[1].side, Some(Side::Right));
+        assert_eq!(s.path().expect("valid").stone_times_s().len(), 3);
+        assert!(s.remove_at(v(1.0, 0.1), 0.05, 7.0));
+        assert_eq!(s.constraints.stones.len(), 2);
+        assert!(s.undo(8.0) && s.undo(8.0));
+        assert_eq!(s.constraints.stones[1].side, None);
+        assert_eq!(s.constraints.stones.len(), 3);
+    }
+
+    #[test]
+    fn what_a_path_asks_round_trips_through_its_json_file() {
+        use crate::planning::path::PathFile;
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.5), v(3.0, 0.5)]);
+        s.set_facing(1, Some(0.3), 1.0);
+        s.set_stance(v(3.2, 0.5), -0.2, 0.25, 2.0);
+        s.add_region(Region::Circle { centre: v(1.5, 0.6), radius_m: 0.2 }, 3.0);
+        s.add_region(rectangle(v(2.0, -1.0), v(2.3, -0.5)), 4.0);
+        s.add_stone(v(1.2, 0.1), Some(Side::Left), 5.0);
+        s.add_stone(v(1.8, 0.3), None, 6.0);
+        let dir = tempfile::tempdir().expect("temp dir");
+        let file = dir.path().join("asks.json");
+        PathFile::save(&s.path().expect("valid"), &file).expect("saved");
+        let text = std::fs::read_to_string(&file).expect("read");
+        assert!(text.contains("facing_deg") && text.contains("keep_out") && text.contains("stance"), "{text}");
+        let loaded = PathFile::load(&file).expect("loads");
+        let mut t = AppState::new(Vec::new());
+        t.load_path(&loaded, 7.0);
+        assert_eq!(t.points, s.points);
+        assert_eq!(t.times_s(), s.times_s());
+        let (a, b) = (&t.constraints, &s.constraints);
+        assert_eq!((a.keep_out.len(), a.stones.len()), (2, 2));
+        assert!(a.facing_rad.iter().zip(&b.facing_rad).all(|(x, y)| match (x, y) {
+            (Some(x), Some(y)) => (x - y).abs() < 1e-5,
+            (x, y) => x == y,
+        }));
+        let (sa, sb) = (a.stance.expect("stance"), b.stance.expect("stance"));
+        assert!(close(sa.left, sb.left) && close(sa.right, sb.right) && (sa.facing_rad - sb.facing_rad).abs() < 1e-5);
+        assert_eq!(a.stones[0].side, Some(Side::Left));
+        assert_eq!(a.keep_out[1], b.keep_out[1]);
+        // Loading is one undo step, back to the empty state.
+        assert!(t.undo(8.0));
+        assert!(t.constraints.is_empty() && t.points.is_empty());
+        // A path with none writes no constraint fields at all, as before they existed.
+        let plain = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0)]).path().expect("valid");
+        PathFile::save(&plain, &file).expect("saved");
+        let text = std::fs::read_to_string(&file).expect("read");
+        assert!(!text.contains("facing") && !text.contains("keep_out") && !text.contains("stones"), "{text}");
+    }
+
+    #[test]
+    fn a_built_in_course_loads_into_the_state_with_what_it_asks() {
+        for name in crate::planning::path::COURSE_NAMES {
+            let path = crate::planning::path::PathFile::builtin(name).expect(name);
+            let mut s = AppState::new(Vec::new());
+            s.load_path(&path, 1.0);
+            assert_eq!(s.constraints.facing_rad.len(), s.points.len(), "{name}");
+            assert!(!s.constraints.is_empty(), "{name} asks something");
+            let again = s.path().expect(name);
+            assert_eq!(again.constraints(), path.constraints(), "{name}");
+        }
     }
 
     #[test]

@@ -9,18 +9,20 @@ use std::time::Instant;
 use glam::{Vec2, Vec3};
 
 use super::jobs::{Job, JobError, take_done};
-use super::script::ScriptCommand;
+use super::script::{Pick, ScriptCommand};
 use super::sources::{BuiltLibrary, LibrarySetup, load_character};
-use super::state::AppState;
+use super::state::{AppState, Item, Tool, stance_centre, stance_handle};
 use crate::Error;
 use crate::motion::library::Library;
 use crate::planning::Method;
 use crate::planning::metrics::PlanMetrics;
-use crate::planning::path::Path;
+use crate::planning::path::{Constraints, Path, PathFile, Region};
 use crate::planning::plan::Plan;
-use crate::scene::build::{Moment, PosedCharacter, build_scene};
+use crate::scene::build::{
+    Layers, Moment, PosedCharacter, arrow, build_scene, draw_constraints, outline, region_shape,
+};
 use crate::scene::camera::OrbitCamera;
-use crate::scene::{Dot, Scene, srgb};
+use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
 use crate::session::{Planned, Rig, Session, Stitched};
 use crate::walk::character::Character;
 use crate::walk::metrics::WalkMetrics;
@@ -45,6 +47,8 @@ pub struct ViewerInputs {
     pub points: Vec<Vec2>,
     /// Their times, s (one second apart where empty).
     pub times_s: Vec<f32>,
+    /// What the path asks besides its points (facings, a goal stance, keep-out ground, stones).
+    pub constraints: Constraints,
     /// The planner it starts with (the panel switches it).
     pub method: Method,
     /// Scripted actions, one per frame once background work is done (for tests and screenshots).
@@ -71,6 +75,7 @@ impl ViewerInputs {
             bundled_characters: super::sources::bundled_characters(&assets.characters()),
             points,
             times_s: Vec::new(),
+            constraints: Constraints::default(),
             method: Method::default(),
             script: Vec::new(),
         })
@@ -293,7 +298,8 @@ impl Viewer {
                 AppState::timed(inputs.points, &inputs.times_s)
             } else {
                 AppState::new(inputs.points)
-            },
+            }
+            .with_constraints(inputs.constraints),
             camera: OrbitCamera::default(),
             size_px: Vec2::new(1280.0, 720.0),
             panel_px: super::panel::PANEL_WIDTH_PX,
@@ -644,12 +650,9 @@ impl Viewer {
         Ok(())
     }
 
-    /// Replaces the drawn path with `path`, keeping its times.
+    /// Replaces the drawn path with `path`, keeping its times and what it asks.
     pub fn replace_path(&mut self, path: &Path, now: f64) {
-        let points = path.points();
-        let start = path.start_s();
-        let times: Vec<f32> = points.iter().map(|p| p.time_s - start).collect();
-        self.state.replace_path(points.iter().map(|p| p.position).collect(), &times, now);
+        self.state.load_path(path, now);
         self.refocus = true;
         self.error = None;
     }
@@ -657,6 +660,9 @@ impl Viewer {
     /// Points the camera at everything drawn.
     pub fn frame_all(&mut self) {
         let mut points: Vec<Vec3> = self.state.points.iter().map(|p| Vec3::new(p.x, 0.0, p.y)).collect();
+        let mut marks = Scene::default();
+        draw_constraints(&mut marks, &self.state.constraints, &[], None);
+        points.extend(marks.points());
         if let Some(f) = &self.fitted {
             points.extend(f.plan.footprints().iter().map(|p| Vec3::new(p.position.x, 0.0, p.position.y)));
         }
@@ -718,6 +724,12 @@ impl Viewer {
             let ndc = clip.truncate() / clip.w;
             Vec2::new((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y)
         })
+    }
+
+    /// How near the pointer a control point or handle is picked up, m: a few pixels' worth at the camera's
+    /// distance.
+    pub fn pick_radius_m(&self) -> f32 {
+        0.03 * self.camera.distance_m
     }
 
     /// The footprint under a cursor position, px.
@@ -796,22 +808,43 @@ impl Viewer {
         Ok(written.map_err(Error::from)?)
     }
 
-    /// The scene at the current time.
+    /// The scene at the current time. What the path asks is drawn from the edited state, not the last refit's
+    /// path, so a stance or region follows the hand while the walk catches up.
     pub fn scene(&self) -> Scene {
-        let Some(f) = &self.fitted else {
-            let mut scene = Scene { camera: self.camera, ..Default::default() };
-            scene.dots.extend(self.state.points.iter().map(|p| Dot {
-                position: Vec3::new(p.x, 0.0, p.y),
-                color: srgb(220, 30, 30, 1.0),
-                diameter_px: 9.0,
-            }));
-            return scene;
+        let mut scene = match &self.fitted {
+            None => {
+                let mut scene = Scene { camera: self.camera, ..Default::default() };
+                scene.dots.extend(self.state.points.iter().map(|p| Dot {
+                    position: Vec3::new(p.x, 0.0, p.y),
+                    color: srgb(220, 30, 30, 1.0),
+                    diameter_px: 9.0,
+                }));
+                scene
+            }
+            Some(f) => {
+                let pose = f.walk.poses[f.walk.frame_at(self.state.time_s)].clone();
+                let posed = PosedCharacter { character: &f.character, pose, world_from_model: f.walk.world_from_model };
+                let moment = Moment {
+                    path: Some(&f.path),
+                    plan: Some(&f.plan),
+                    character: Some(posed),
+                    time_s: self.state.time_s,
+                };
+                let layers = Layers { constraints: false, ..self.state.layers };
+                build_scene(&moment, &layers, self.camera)
+            }
         };
-        let pose = f.walk.poses[f.walk.frame_at(self.state.time_s)].clone();
-        let posed = PosedCharacter { character: &f.character, pose, world_from_model: f.walk.world_from_model };
-        let moment =
-            Moment { path: Some(&f.path), plan: Some(&f.plan), character: Some(posed), time_s: self.state.time_s };
-        let mut scene = build_scene(&moment, &self.state.layers, self.camera);
+        if self.state.layers.constraints {
+            let mut marks = Scene::default();
+            let plan = self.fitted.as_ref().map(|f| &f.plan);
+            draw_constraints(&mut marks, &self.state.constraints, &self.state.points, plan);
+            self.edit_marks(&mut marks);
+            // Under the path and the plan's marks, as `build_scene` draws them.
+            scene.fills = marks.fills;
+            scene.footprints.splice(0..0, marks.footprints);
+            scene.lines.splice(0..0, marks.lines);
+            scene.dots.splice(0..0, marks.dots);
+        }
         if let Some(i) = self.state.selected.and_then(|i| self.state.points.get(i)) {
             scene.dots.push(Dot {
                 position: Vec3::new(i.x, 0.0, i.y),
@@ -819,7 +852,67 @@ impl Viewer {
                 diameter_px: 14.0,
             });
         }
+        if self.state.tool == Tool::Points
+            && let Some(handle) = self.state.selected.and_then(|i| self.state.facing_handle(i))
+        {
+            // The handle to drag: solid where a facing is asked, hollow-looking grey where it follows travel.
+            let asked = self.state.selected.and_then(|i| self.state.constraints.facing_at_point(i)).is_some();
+            let color = if asked { crate::scene::build::facing_color() } else { srgb(120, 125, 130, 1.0) };
+            scene.dots.push(Dot { position: Vec3::new(handle.x, 0.0, handle.y), color, diameter_px: 13.0 });
+            if !asked {
+                scene.dots.push(Dot {
+                    position: Vec3::new(handle.x, 0.0, handle.y),
+                    color: srgb(245, 245, 245, 1.0),
+                    diameter_px: 7.0,
+                });
+            }
+        }
         scene
+    }
+
+    /// What only editing shows: the selected point's facing arrow where it follows travel, the selected region,
+    /// stone or stance outlined in the selection's yellow, and the handles the current tool drags.
+    fn edit_marks(&self, marks: &mut Scene) {
+        let s = &self.state;
+        let yellow = srgb(255, 200, 40, 1.0);
+        let ground = |p: glam::Vec2| Vec3::new(p.x, 0.0, p.y);
+        if s.tool == Tool::Points
+            && let Some(i) = s.selected.filter(|&i| s.constraints.facing_at_point(i).is_none())
+            && let Some(&p) = s.points.get(i)
+        {
+            marks.lines.extend(arrow(p, s.travel_yaw(i), super::state::FACING_HANDLE_M, srgb(120, 125, 130, 0.8), 2.0));
+        }
+        let c = &s.constraints;
+        match s.item {
+            Some(Item::Region(i)) => {
+                if let Some(r) = c.keep_out.get(i) {
+                    marks.lines.insert(0, Polyline { points: outline(&region_shape(r)), color: yellow, width_px: 6.0 });
+                    if let Region::Circle { centre, radius_m } = r {
+                        let rim = *centre + glam::Vec2::new(*radius_m, 0.0);
+                        marks.dots.push(Dot { position: ground(rim), color: yellow, diameter_px: 12.0 });
+                    }
+                }
+            }
+            Some(Item::Stone(i)) => {
+                if let Some(stone) = c.stones.get(i) {
+                    let ring =
+                        FillShape::Disc { centre: stone.position, radius_m: crate::scene::build::STONE_MARK_M + 0.02 };
+                    marks.lines.insert(0, Polyline { points: outline(&ring), color: yellow, width_px: 4.0 });
+                }
+            }
+            Some(Item::Stance) | None => {}
+        }
+        if let Some(stance) = &c.stance
+            && (s.tool == Tool::Stance || s.item == Some(Item::Stance))
+        {
+            let selected = s.item == Some(Item::Stance);
+            if selected {
+                let ring = FillShape::Disc { centre: stance_centre(stance), radius_m: 0.28 };
+                marks.lines.insert(0, Polyline { points: outline(&ring), color: yellow, width_px: 3.0 });
+            }
+            let color = if selected { yellow } else { crate::scene::build::stance_color() };
+            marks.dots.push(Dot { position: ground(stance_handle(stance)), color, diameter_px: 13.0 });
+        }
     }
 
     /// Runs the next scripted action once background work is done; what only the window can do is returned.
@@ -837,6 +930,12 @@ impl Viewer {
             ScriptCommand::Play => self.state.playing = true,
             ScriptCommand::Pause => self.state.playing = false,
             ScriptCommand::Frame => self.frame_all(),
+            ScriptCommand::Camera(yaw, pitch, distance, at) => {
+                let target = at.map_or(self.camera.target, |p| Vec3::new(p.x, 0.0, p.y));
+                let shift = self.camera.shift_ndc_x;
+                self.camera = OrbitCamera::new(target, yaw.to_radians(), pitch.to_radians(), distance);
+                self.camera.shift_ndc_x = shift;
+            }
             ScriptCommand::Time(t) => self.state.time_s = t,
             ScriptCommand::Hover(k) => self.hovered = Some(k),
             ScriptCommand::Numbers => self.step_numbers = true,
@@ -844,6 +943,46 @@ impl Viewer {
             // This frame is the first of the wait.
             ScriptCommand::Wait(n) => self.script_wait = n.saturating_sub(1),
             ScriptCommand::Drop(file) => self.drop_file(file),
+            ScriptCommand::Path(name) => match PathFile::resolve(&name) {
+                Ok(path) => self.replace_path(&path, now),
+                Err(e) => self.error = Some(e.to_string()),
+            },
+            ScriptCommand::Tool(tool) => self.state.set_tool(tool),
+            ScriptCommand::Click(p) => {
+                let radius = self.pick_radius_m();
+                if self.state.press(p, radius, now).is_none() {
+                    self.state.add_point(p, now);
+                }
+            }
+            ScriptCommand::Drag(from, to) => {
+                let radius = self.pick_radius_m();
+                if let Some(mut grab) = self.state.press(from, radius, now) {
+                    self.state.drag(&mut grab, to, now);
+                }
+            }
+            ScriptCommand::KeepOut(centre, radius_m) => self.state.add_region(Region::Circle { centre, radius_m }, now),
+            ScriptCommand::Rect(a, b) => self.state.add_region(super::state::rectangle(a, b), now),
+            ScriptCommand::Stone(p, side) => self.state.add_stone(p, side, now),
+            ScriptCommand::Stance(p, deg, width) => {
+                let width = width.unwrap_or_else(|| self.state.stance_width_m());
+                self.state.set_stance(p, deg.to_radians(), width, now);
+            }
+            ScriptCommand::Facing(i, deg) => self.state.set_facing(i, deg.map(f32::to_radians), now),
+            ScriptCommand::Select(Pick::Point(i)) => self.state.select_point(i),
+            ScriptCommand::Select(Pick::Region(i)) => self.state.select_item(Item::Region(i)),
+            ScriptCommand::Select(Pick::Stone(i)) => self.state.select_item(Item::Stone(i)),
+            ScriptCommand::Select(Pick::Stance) => self.state.select_item(Item::Stance),
+            ScriptCommand::Delete => self.state.delete_selected(now),
+            ScriptCommand::Undo => {
+                self.state.undo(now);
+            }
+            ScriptCommand::Redo => {
+                self.state.redo(now);
+            }
+            ScriptCommand::Save(file) => {
+                self.path_file = file.display().to_string();
+                self.save_path_file();
+            }
             ScriptCommand::Screenshot(file) => return Some(ScriptAction::Screenshot(file)),
             ScriptCommand::Quit => return Some(ScriptAction::Quit),
         }

@@ -2,9 +2,12 @@
 //!
 //! Left drag orbits, right or middle drag (or shift + left) pans, the wheel zooms; a left click on the ground adds
 //! a control point (ctrl inserts it into the nearest segment), dragging a point moves it, a right click or `Delete`
-//! removes it; `Space` plays, the arrows step frames, `F` frames everything, ctrl+Z / ctrl+Y undo and redo. Every
-//! edit refits on a worker thread after a short debounce, so a frame is never held up by planning. Files dropped
-//! onto the window open as the panel's fields open them ([`Viewer::drop_file`]); the fields have the clipboard.
+//! removes it, and dragging the arrow at the selected point sets the way it faces. The other tools (panel, or keys
+//! `1`–`5`; `Esc` goes back to points) place and drag what the path asks instead: the goal stance, keep-out discs
+//! and rectangles, stones ([`AppState::press`](super::state::AppState::press)). `Space` plays, the arrows step
+//! frames, `F` frames everything, ctrl+Z / ctrl+Y undo and redo. Every edit refits on a worker thread after a short
+//! debounce, so a frame is never held up by planning. Files dropped onto the window open as the panel's fields open
+//! them ([`Viewer::drop_file`]); the fields have the clipboard.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -16,6 +19,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
+use super::state::{Grab, Tool};
 use super::ui_paint::{UiFrame, UiPainter};
 use super::viewer::{SaveKind, ScriptAction, Viewer, ViewerInputs};
 use crate::Error;
@@ -66,7 +70,8 @@ struct WindowApp {
     buttons: [bool; 3],
     shift: bool,
     ctrl: bool,
-    dragging_point: Option<usize>,
+    /// What the left button's press picked up.
+    grab: Option<Grab>,
     drag_moved: bool,
     press_at: Vec2,
     frames: u64,
@@ -86,7 +91,7 @@ impl WindowApp {
             buttons: [false; 3],
             shift: false,
             ctrl: false,
-            dragging_point: None,
+            grab: None,
             drag_moved: false,
             press_at: Vec2::ZERO,
             frames: 0,
@@ -120,9 +125,9 @@ impl WindowApp {
                 if let Some(k) = self.viewer.footprint_at(p) {
                     self.viewer.hovered = Some(k);
                 }
-                if let Some(i) = self.dragging_point {
+                if let Some(grab) = &mut self.grab {
                     if let Some(g) = self.viewer.ground_at(p) {
-                        self.viewer.state.drag_to(i, g, now);
+                        self.viewer.state.drag(grab, g, now);
                         self.drag_moved = true;
                     }
                 } else if self.buttons[0] && !self.shift {
@@ -138,24 +143,26 @@ impl WindowApp {
                 let pressed = *state == ElementState::Pressed;
                 self.buttons[index] = pressed;
                 let ground = self.viewer.ground_at(self.cursor);
-                let picked = ground.and_then(|g| self.viewer.state.pick_point(g, 0.03 * self.viewer.camera.distance_m));
+                let radius = self.viewer.pick_radius_m();
                 if pressed {
                     self.press_at = self.cursor;
                     self.drag_moved = false;
+                    // Shift + left pans whatever the tool.
                     if index == 0
-                        && let Some(i) = picked
+                        && !self.shift
+                        && let Some(g) = ground
                     {
-                        self.viewer.state.begin_drag(i, now);
-                        self.dragging_point = Some(i);
+                        self.grab = self.viewer.state.press(g, radius, now);
                     }
                     if index == 1
-                        && let Some(i) = picked
+                        && let Some(g) = ground
                     {
-                        self.viewer.state.delete_point(i, now);
+                        self.viewer.state.remove_at(g, radius, now);
                     }
                 } else if index == 0
-                    && self.dragging_point.take().is_none()
+                    && self.grab.take().is_none()
                     && !self.drag_moved
+                    && self.viewer.state.tool == Tool::Points
                     && let Some(g) = ground
                 {
                     // A click on a footprint is about that step; anywhere else on the ground it adds a point.
@@ -195,10 +202,11 @@ impl WindowApp {
             Key::Named(NamedKey::Space) => self.viewer.state.playing = !self.viewer.state.playing,
             Key::Named(NamedKey::ArrowRight) => self.viewer.state.time_s += step,
             Key::Named(NamedKey::ArrowLeft) => self.viewer.state.time_s = (self.viewer.state.time_s - step).max(0.0),
-            Key::Named(NamedKey::Delete) | Key::Named(NamedKey::Backspace) => {
-                if let Some(i) = self.viewer.state.selected {
-                    self.viewer.state.delete_point(i, now);
-                }
+            Key::Named(NamedKey::Delete) | Key::Named(NamedKey::Backspace) => self.viewer.state.delete_selected(now),
+            Key::Named(NamedKey::Escape) => self.viewer.state.set_tool(Tool::Points),
+            Key::Character(c) if !self.ctrl && matches!(c.as_str(), "1" | "2" | "3" | "4" | "5") => {
+                let k = usize::from(c.as_bytes()[0] - b'1');
+                self.viewer.state.set_tool(Tool::ALL[k]);
             }
             Key::Character(c) if c.eq_ignore_ascii_case("f") => self.viewer.frame_all(),
             Key::Character(c) if self.ctrl && c.eq_ignore_ascii_case("z") => {

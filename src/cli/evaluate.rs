@@ -1,11 +1,11 @@
-//! `footfall evaluate`: the planners compared on every data set and built-in path, planned, stitched and scored.
+//! `footfall evaluate`: the planners compared on every data set and walking path, planned, stitched and scored.
 
 use std::path::PathBuf;
 
 use clap::Args;
 use footfall::Error;
 use footfall::planning::Method;
-use footfall::planning::path::{BUILTIN_NAMES, Path, PathFile};
+use footfall::planning::path::{Path, PathFile, WALKING_NAMES};
 use footfall::session::Rig;
 use footfall::studies::evaluation;
 
@@ -34,7 +34,9 @@ pub struct EvaluateArgs {
 pub fn run(args: EvaluateArgs) -> anyhow::Result<()> {
     let mocap = mocap_or_default(args.mocap)?;
     let libraries = dataset_libraries(&mocap, &args.read)?;
-    let paths: Vec<Path> = BUILTIN_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
+    // The walking paths only: the courses for where the feet go are measured by their own tests, and this keeps
+    // the table comparable with earlier ones.
+    let paths: Vec<Path> = WALKING_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();
     let rig = Rig::load(args.character.as_deref(), None, &mut print_note)?;
     let out_dir = &args.out_dir;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::write(out_dir, &e))?;

@@ -35,7 +35,7 @@ pub struct FitArgs {
     pub read: ReadArgs,
 }
 
-/// A plan's scores as `fit` prints them: four lines.
+/// A plan's scores as `fit` prints them: four lines, and a fifth for a path that asks where the feet go.
 pub struct PlanReport<'a> {
     /// The scores.
     pub metrics: &'a PlanMetrics,
@@ -70,7 +70,24 @@ impl fmt::Display for PlanReport<'_> {
             m.coverage,
             100.0 * m.reached_fraction,
             m.runtime_ms
-        )
+        )?;
+        let mut asked = Vec::new();
+        if let Some(n) = m.keep_out_violations {
+            asked.push(format!("{n} footprints on keep-out ground"));
+        }
+        if let Some(e) = m.max_stone_error_m {
+            asked.push(format!("stones missed by up to {e:.3} m"));
+        }
+        if let Some(e) = m.final_stance_error_m {
+            asked.push(format!("final stance off by {e:.3} m"));
+        }
+        if let Some(e) = m.final_facing_error_deg {
+            asked.push(format!("final facing off by {e:.1} deg"));
+        }
+        if let Some(e) = m.mean_facing_error_deg {
+            asked.push(format!("facing error mean {e:.1} deg"));
+        }
+        if asked.is_empty() { Ok(()) } else { writeln!(f, "  {}", asked.join("; ")) }
     }
 }
 

@@ -30,9 +30,15 @@ pub struct ViewArgs {
     /// Start with no control points (click on the ground to add them).
     #[arg(long)]
     pub empty: bool,
-    /// Actions run one per frame, `;`-separated: `add X,Z`, `play`, `pause`, `time T`, `frame`,
-    /// `wait N`, `hover FOOTPRINT`, `numbers`, `only SECTION` (open one panel section), `screenshot FILE`,
-    /// `quit` (for tests and scripted screenshots).
+    /// Actions run one per frame, `;`-separated (for tests and scripted screenshots): `add X,Z`, `play`,
+    /// `pause`, `time T`, `frame`, `camera YAW,PITCH,DIST[,X,Z]` (degrees and metres, looking at ground point
+    /// X,Z), `wait N`, `hover FOOTPRINT`, `numbers`, `only SECTION` (open one panel section), `drop FILE`,
+    /// `screenshot FILE`, `quit`; and editing what the path asks (metres and degrees, yaw 0 facing +X, 90 facing
+    /// -Z): `path NAME` (a built-in or a JSON file), `tool points|stance|circle|rectangle|stone`, `click X,Z` and
+    /// `drag X,Z X,Z` (as the mouse does with the current tool), `keepout X,Z,RADIUS`, `rect X,Z,X,Z` (two
+    /// corners), `stone X,Z[,left|right]`, `stance X,Z,DEG[,WIDTH]` (the last control point moves to it),
+    /// `facing POINT,DEG` or `facing POINT,none`, `select point I|region I|stone I|stance`, `delete`, `undo`,
+    /// `redo`, `save FILE` (the path JSON).
     #[arg(long)]
     pub script: Option<String>,
     #[command(flatten)]
@@ -62,6 +68,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
         bundled_characters: bundled_characters(&assets.characters()),
         points: shown.iter().map(|p| p.position).collect(),
         times_s: shown.iter().map(|p| p.time_s - path.start_s()).collect(),
+        constraints: if args.empty { Default::default() } else { path.constraints().clone() },
         method: args.method,
         script,
     };

@@ -15,8 +15,9 @@ use crate::motion::units::Units;
 
 /// First bytes of a saved library.
 pub const MAGIC: &[u8; 8] = b"FOOTFALL";
-/// Version of the saved layout; bumped whenever [`Library`] changes shape.
-pub const FORMAT_VERSION: u32 = 2;
+/// Version of the saved layout; bumped whenever [`Library`] changes shape (3: steps say whether they start or end at
+/// rest).
+pub const FORMAT_VERSION: u32 = 3;
 /// File extension for saved libraries.
 pub const EXTENSION: &str = "fflib";
 

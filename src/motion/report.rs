@@ -50,6 +50,10 @@ pub struct DatasetReport {
     pub steps_right: usize,
     /// All steps.
     pub steps: usize,
+    /// Steps off a standstill ([`Step::starts_from_rest`]).
+    pub start_steps: usize,
+    /// Steps into a standstill ([`Step::ends_at_rest`]).
+    pub stop_steps: usize,
     /// Mean step length, m.
     pub mean_step_length_m: f32,
     /// Mean step duration, s.
@@ -69,6 +73,10 @@ pub struct ExtractReport {
     pub steps_right: usize,
     /// All steps.
     pub total_steps: usize,
+    /// Steps off a standstill.
+    pub start_steps: usize,
+    /// Steps into a standstill.
+    pub stop_steps: usize,
     /// Files that were skipped as unreadable, with their errors.
     pub skipped: Vec<String>,
 }
@@ -85,6 +93,10 @@ fn means<'a>(steps: impl Iterator<Item = &'a Step>) -> (f32, f32, usize, usize) 
     }
     let n = (left + right).max(1) as f32;
     (length / n, duration / n, left, right)
+}
+
+fn starts_and_stops<'a>(steps: impl Iterator<Item = &'a Step>) -> (usize, usize) {
+    steps.fold((0, 0), |(a, b), s| (a + usize::from(s.starts_from_rest), b + usize::from(s.ends_at_rest)))
 }
 
 impl ExtractReport {
@@ -125,19 +137,32 @@ impl ExtractReport {
                 let in_set = |step: &&Step| library.sources[step.source].dataset == name;
                 let (mean_step_length_m, mean_step_duration_s, steps_left, steps_right) =
                     means(library.steps.iter().filter(in_set));
+                let (start_steps, stop_steps) = starts_and_stops(library.steps.iter().filter(in_set));
                 DatasetReport {
                     files: library.sources.iter().filter(|s| s.dataset == name).count(),
                     name,
                     steps_left,
                     steps_right,
                     steps: steps_left + steps_right,
+                    start_steps,
+                    stop_steps,
                     mean_step_length_m,
                     mean_step_duration_s,
                 }
             })
             .collect();
         let (steps_left, steps_right) = (library.count(Side::Left), library.count(Side::Right));
-        Self { files, datasets, steps_left, steps_right, total_steps: steps_left + steps_right, skipped }
+        let (start_steps, stop_steps) = starts_and_stops(library.steps.iter());
+        Self {
+            files,
+            datasets,
+            steps_left,
+            steps_right,
+            total_steps: steps_left + steps_right,
+            start_steps,
+            stop_steps,
+            skipped,
+        }
     }
 
     /// A plain-text table.
@@ -173,20 +198,28 @@ impl ExtractReport {
         let _ = writeln!(out);
         let _ = writeln!(
             out,
-            "{:<12} {:>5} {:>6} {:>4} {:>4} {:>7} {:>7}",
-            "dataset", "files", "steps", "L", "R", "len_m", "step_s"
+            "{:<12} {:>5} {:>6} {:>4} {:>4} {:>5} {:>5} {:>7} {:>7}",
+            "dataset", "files", "steps", "L", "R", "start", "stop", "len_m", "step_s"
         );
         for d in &self.datasets {
             let _ = writeln!(
                 out,
-                "{:<12} {:>5} {:>6} {:>4} {:>4} {:>7.3} {:>7.3}",
-                d.name, d.files, d.steps, d.steps_left, d.steps_right, d.mean_step_length_m, d.mean_step_duration_s
+                "{:<12} {:>5} {:>6} {:>4} {:>4} {:>5} {:>5} {:>7.3} {:>7.3}",
+                d.name,
+                d.files,
+                d.steps,
+                d.steps_left,
+                d.steps_right,
+                d.start_steps,
+                d.stop_steps,
+                d.mean_step_length_m,
+                d.mean_step_duration_s
             );
         }
         let _ = writeln!(
             out,
-            "total: {} steps ({} left swing, {} right swing)",
-            self.total_steps, self.steps_left, self.steps_right
+            "total: {} steps ({} left swing, {} right swing; {} from rest, {} to rest)",
+            self.total_steps, self.steps_left, self.steps_right, self.start_steps, self.stop_steps
         );
         for s in &self.skipped {
             let _ = writeln!(out, "skipped: {s}");

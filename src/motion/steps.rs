@@ -5,11 +5,16 @@
 //! steps of a walk tile time exactly and the support foot, at the origin facing +X, is down for the whole step.
 //! Midpoints also absorb the few frames that contact detection trims off each contact, where a strict "support
 //! covers the swing" rule would throw brisk walks away. At a start or a stop the stance margin is capped.
+//!
+//! Steps that leave or come to a standstill are marked ([`Step::starts_from_rest`], [`Step::ends_at_rest`]) from the
+//! pelvis's ground speed, so a planner can begin and end a walk standing. Nothing here assumes the body faces the way
+//! it travels: the frame is the support foot's, so a backward step lands its swing foot at −X and a sideways one
+//! off to the side.
 
 use glam::{Quat, Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::motion::contact::Span;
+use crate::motion::contact::{Span, moving_average, speeds};
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, dir_of, ground, wrap_angle, yaw_of, yaw_rotation};
 use crate::motion::kinematics::{heading_from_hips, pose_frame};
@@ -33,14 +38,23 @@ pub struct StepParams {
     pub max_double_support_s: f32,
     /// Least fraction of the swing during which the support foot must be detected on the ground.
     pub min_support_fraction: f32,
+    /// The pelvis moving slower than this over the ground (after averaging) is at rest, m/s.
+    pub rest_speed_mps: f32,
+    /// Width of the centred moving average of the pelvis's ground speed, s.
+    pub rest_window_s: f32,
 }
 
 impl Default for StepParams {
     /// Double support in walking lasts about 0.1–0.3 s, so 0.3 s on each side keeps slow walks whole and ends a
     /// stop gracefully; contact detection trims a few frames off each contact, so the support foot need only be
     /// seen down for 60% of the swing (a run or a hop has it down for none).
+    ///
+    /// Rest, measured on the bundled captures: a standing pelvis sways at 0.01–0.09 m/s (CMU 131 before, between and
+    /// after its walks; Bandai's walk_normal_001 before it sets off), and the walks of CMU 07 and 03 and both Bandai
+    /// sets, however slow (Bandai's "proud" backward walk, CMU 03 over boxes), never pass a step boundary under
+    /// 0.56 m/s. 0.2 m/s sits well between; 0.1 s of averaging (3 frames at 30 fps) takes out mocap jitter, as for contacts.
     fn default() -> Self {
-        Self { max_double_support_s: 0.3, min_support_fraction: 0.6 }
+        Self { max_double_support_s: 0.3, min_support_fraction: 0.6, rest_speed_mps: 0.2, rest_window_s: 0.1 }
     }
 }
 
@@ -59,6 +73,14 @@ pub struct Step {
     pub end_frame: usize,
     /// Seconds between frames.
     pub frame_time_s: f32,
+    /// True for a step off a standstill: the pelvis is at rest ([`StepParams::rest_speed_mps`]) at the first frame, or
+    /// in the stance just before it that the cut leaves out (up to [`StepParams::max_double_support_s`], with no step
+    /// in between), since a body starting to walk moves its pelvis a few tenths of a second before the foot lifts.
+    pub starts_from_rest: bool,
+    /// True for a step into a standstill: the pelvis is at rest at the last frame, or in the stance just after it
+    /// (as for [`Self::starts_from_rest`]), so the last frame may still be settling (CMU 131_01's last step ends at
+    /// 0.4 m/s, at rest 0.2 s later).
+    pub ends_at_rest: bool,
     /// Where the support foot stood in the capture: maps this step's frame into the capture's ground.
     pub capture_from_step: GroundFrame,
     /// Height of the support foot's lowest joint in the capture, m (subtracted from every height here).
@@ -120,18 +142,40 @@ pub struct Extraction {
     pub no_support: usize,
 }
 
+/// How far above its lowest in a contact a foot's ankle and toe may be for the foot to count as flat, m: a heel or
+/// toe comes off the ground by more within a few frames of starting to lift.
+const FLAT_FOOT_M: f32 = 0.02;
+/// How far a foot with its heel or toe up may point from the flat foot and still count towards the footprint, rad.
+const PITCHED_FOOT_LIMIT_RAD: f32 = std::f32::consts::PI / 6.0;
+
 fn footprint(take: &Take, side: Side, span: Span) -> Footprint {
     let foot = take.feet.foot(side);
-    let mut position = Vec2::ZERO;
-    let mut direction = Vec2::ZERO;
-    for f in span.start..span.end {
-        let ankle = take.poses.position(f, foot.ankle);
-        position += ground(ankle);
-        direction += match foot.toe {
-            Some(t) => (ground(take.poses.position(f, t)) - ground(ankle)).normalize_or_zero(),
-            None => dir_of(heading(take, f)),
-        };
-    }
+    let frames = span.start..span.end;
+    let height = |f: usize, j: usize| take.poses.position(f, j).y;
+    let lowest: Vec<(usize, f32)> =
+        foot.floor_joints().map(|j| (j, frames.clone().map(|f| height(f, j)).fold(f32::INFINITY, f32::min))).collect();
+    // Per frame: the foot's direction on the ground, and whether it is flat.
+    let directions: Vec<(Vec2, bool)> = frames
+        .clone()
+        .map(|f| {
+            let direction = match foot.toe {
+                Some(t) => {
+                    (ground(take.poses.position(f, t)) - ground(take.poses.position(f, foot.ankle))).normalize_or_zero()
+                }
+                None => dir_of(heading(take, f)),
+            };
+            (direction, lowest.iter().all(|&(j, low)| height(f, j) <= low + FLAT_FOOT_M))
+        })
+        .collect();
+    let flat = directions.iter().filter(|d| d.1).map(|d| d.0).sum::<Vec2>().normalize_or_zero();
+    // A foot rolled up onto its toes can point anywhere on the ground (Bandai's "happy" sideways walks swing the
+    // ankle round past the planted toe, which turned their steps' frames 23° off the planted foot), so such frames
+    // count only while they point near the flat foot. Every flat frame counts, so a foot that turns flat on the
+    // ground (CMU 131 turning on the spot) keeps the mean of its turn.
+    let kept =
+        |&(d, is_flat): &(Vec2, bool)| is_flat || flat == Vec2::ZERO || d.dot(flat) >= PITCHED_FOOT_LIMIT_RAD.cos();
+    let direction: Vec2 = directions.iter().filter(|d| kept(d)).map(|d| d.0).sum();
+    let position: Vec2 = frames.map(|f| ground(take.poses.position(f, foot.ankle))).sum();
     Footprint { position: position / span.len() as f32, yaw: yaw_of(direction) }
 }
 
@@ -178,7 +222,7 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
                 out.cut_off += 1;
                 continue;
             };
-            candidates.push(Candidate { swing, first, touchdown, end, held, before, after });
+            candidates.push(Candidate { swing, first, touchdown, end, held, before, after, segment: *segment });
         }
     }
     // Steps whose stance margins overlap (a foot that taps twice while the other stays down, or a short double
@@ -199,7 +243,43 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
         }
         kept.push(c);
     }
-    out.steps = kept.into_iter().map(|c| normalise(take, source, &c)).collect();
+    let speed = root_ground_speed(take, params.rest_window_s);
+    let at_rest = |frames: std::ops::Range<usize>| {
+        speed.get(frames).is_some_and(|v| v.iter().any(|&v| v < params.rest_speed_mps))
+    };
+    let same_segment = |i: usize, c: &Candidate| kept.get(i).filter(|o| o.segment == c.segment);
+    out.steps = kept
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let mut step = normalise(take, source, c);
+            // The stance outside the step where the pelvis may come to rest: as far as the cut would have kept, but
+            // never into a neighbouring step, nor across a dropped jump.
+            let since = i.checked_sub(1).and_then(|p| same_segment(p, c)).map_or(c.segment.start, |p| p.end);
+            let until = same_segment(i + 1, c).map_or(c.segment.end, |n| n.first);
+            step.starts_from_rest = at_rest(since.max(c.first.saturating_sub(cap)).min(c.first)..c.first + 1);
+            step.ends_at_rest = at_rest(c.end - 1..until.min(c.end + cap).max(c.end));
+            step
+        })
+        .collect();
+    out
+}
+
+/// The pelvis's speed over the ground per frame, m/s, averaged over `window_s`, each segment on its own so a dropped
+/// jump does not count as motion; infinite on dropped frames.
+fn root_ground_speed(take: &Take, window_s: f32) -> Vec<f32> {
+    let dt = take.clip.frame_time_s;
+    let width = ((window_s / dt).round() as usize).max(1);
+    let mut out = vec![f32::INFINITY; take.poses.frame_count()];
+    for s in &take.segments {
+        let track: Vec<Vec3> = (s.start..s.end)
+            .map(|f| {
+                let p = take.poses.position(f, take.feet.pelvis);
+                Vec3::new(p.x, 0.0, p.z)
+            })
+            .collect();
+        out[s.start..s.end].copy_from_slice(&moving_average(&speeds(&track, dt), width));
+    }
     out
 }
 
@@ -213,10 +293,12 @@ struct Candidate {
     held: Span,
     before: Span,
     after: Span,
+    /// The piece of motion it lies in.
+    segment: Span,
 }
 
 fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
-    let Candidate { swing, first, touchdown, end, held, before, after } = *c;
+    let Candidate { swing, first, touchdown, end, held, before, after, .. } = *c;
     let support_print = footprint(take, swing.other(), held);
     let frame = GroundFrame { origin: support_print.position, yaw: support_print.yaw };
     let local = |p: Footprint| Footprint { position: frame.to_local(p.position), yaw: wrap_angle(p.yaw - frame.yaw) };
@@ -235,6 +317,8 @@ fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
         touchdown_frame: touchdown,
         end_frame: end,
         frame_time_s: take.clip.frame_time_s,
+        starts_from_rest: false,
+        ends_at_rest: false,
         capture_from_step: frame,
         floor_height_m,
         swing_start: local(footprint(take, swing, before)),
@@ -293,5 +377,173 @@ impl Step {
         let mut rotations = vec![Quat::IDENTITY; n];
         pose_frame(skeleton, &translations, self.local_rotations(n, frame), &mut positions, &mut rotations);
         positions
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::clip::Clip;
+    use crate::motion::contact::{ContactParams, foot_contacts};
+    use crate::motion::feet::{Feet, Foot};
+    use crate::motion::kinematics::Poses;
+    use crate::motion::units::Units;
+
+    const DT: f32 = 1.0 / 30.0;
+    const SWING_S: f32 = 0.4;
+    const STEP_S: f32 = 0.6;
+
+    /// A body facing +X that stands 1 s, swings its feet in turn (left first) onto `landings` (ground points), and
+    /// stands 1 s more. Swings last 0.4 s with 0.2 s of double support between. The pelvis follows the feet's
+    /// midpoint averaged over one step, so it moves steadily while walking and is still while standing. With
+    /// `push_off`, each foot rolls up onto its toes for the 0.2 s before it lifts, its ankle rising and swinging round
+    /// the planted toe to 150° (a bouncy push-off). Every joint is a root, so the poses are the local transforms.
+    fn walk(landings: &[Vec2], push_off: bool) -> Take {
+        let n = ((2.0 + STEP_S * landings.len() as f32) / DT).ceil() as usize;
+        let mut planted = [Vec2::new(0.0, -0.1), Vec2::new(0.0, 0.1)];
+        // Per foot: (lift-off time, from, to).
+        let mut swings: [Vec<(f32, Vec2, Vec2)>; 2] = [Vec::new(), Vec::new()];
+        for (k, &to) in landings.iter().enumerate() {
+            let side = k % 2;
+            swings[side].push((1.0 + STEP_S * k as f32, planted[side], to));
+            planted[side] = to;
+        }
+        let foot_at = |side: usize, t: f32| {
+            let mut at = (if side == 0 { Vec2::new(0.0, -0.1) } else { Vec2::new(0.0, 0.1) }, 0.0);
+            for &(lift, from, to) in &swings[side] {
+                let u = ((t - lift) / SWING_S).clamp(0.0, 1.0);
+                if t >= lift {
+                    let along = u - (u * std::f32::consts::TAU).sin() / std::f32::consts::TAU;
+                    at = (from.lerp(to, along), 0.1 * (u * std::f32::consts::PI).sin());
+                }
+            }
+            at
+        };
+        let rolled = |side: usize, t: f32| {
+            let lift = swings[side].iter().map(|s| s.0).find(|&lift| (lift - 0.2..lift).contains(&t))?;
+            push_off.then_some((t - (lift - 0.2)) / 0.2)
+        };
+        let feet: Vec<[(Vec2, f32); 2]> = (0..n).map(|f| [0, 1].map(|s| foot_at(s, f as f32 * DT))).collect();
+        let mid: Vec<Vec2> = feet.iter().map(|[l, r]| (l.0 + r.0) / 2.0).collect();
+        let width = (STEP_S / DT).round() as usize;
+        let smooth = |axis: fn(Vec2) -> f32| moving_average(&mid.iter().map(|&p| axis(p)).collect::<Vec<_>>(), width);
+        let (px, pz) = (smooth(|p| p.x), smooth(|p| p.y));
+        // Hips, then per side: hip, ankle, toe.
+        let names = ["Hips", "LeftUpLeg", "LeftFoot", "LeftToe", "RightUpLeg", "RightFoot", "RightToe"];
+        let mut positions = Vec::with_capacity(n * names.len());
+        for f in 0..n {
+            let pelvis = Vec3::new(px[f], 0.9, pz[f]);
+            positions.push(pelvis);
+            for (side, across) in [(0, -0.1), (1, 0.1)] {
+                let (at, lift) = feet[f][side];
+                let mut ankle = Vec3::new(at.x, 0.08 + lift, at.y);
+                let toe = ankle + Vec3::new(0.15, -0.06, 0.0);
+                if let Some(u) = rolled(side, f as f32 * DT) {
+                    let (s, c) = (150f32.to_radians() * u).sin_cos();
+                    ankle = toe + Vec3::new(-0.15 * c, 0.06 + 0.07 * u, 0.15 * s);
+                }
+                positions.extend([pelvis + Vec3::new(0.0, 0.0, across), ankle, toe]);
+            }
+        }
+        let j = names.len();
+        let skeleton = Skeleton {
+            names: names.iter().map(|s| s.to_string()).collect(),
+            parents: vec![None; j],
+            rest_translations: positions[..j].to_vec(),
+            end_sites: vec![None; j],
+        };
+        let track = |joint: usize| (0..n).map(|f| positions[f * j + joint]).collect::<Vec<_>>();
+        let contacts = [(2, 3), (5, 6)]
+            .map(|(ankle, toe)| foot_contacts(&track(ankle), Some(&track(toe)), DT, &ContactParams::default()));
+        let rotations = vec![Quat::IDENTITY; n * j];
+        Take {
+            path: "synthetic.bvh".into(),
+            clip: Clip {
+                skeleton,
+                frame_time_s: DT,
+                local_translations: positions.clone(),
+                local_rotations: rotations.clone(),
+            },
+            poses: Poses { joint_count: j, positions, rotations },
+            feet: Feet {
+                feet: [Foot { ankle: 2, toe: Some(3), hip: 1 }, Foot { ankle: 5, toe: Some(6), hip: 4 }],
+                pelvis: 0,
+            },
+            units: Units::M,
+            units_inferred: false,
+            segments: vec![Span { start: 0, end: n }],
+            dropped_frames: Vec::new(),
+            contacts,
+            translating_joints: (0..j).collect(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Checks that every step faces +X (support foot and hips) whichever way it goes, and that only the first step
+    /// starts from rest and only the last ends at rest; returns the steps.
+    fn cut_facing_x(landings: &[Vec2], push_off: bool) -> Vec<Step> {
+        let x = extract_steps(&walk(landings, push_off), 0, &StepParams::default());
+        assert_eq!(x.steps.len(), landings.len(), "one step per swing: {x:?}");
+        for (k, s) in x.steps.iter().enumerate() {
+            assert_eq!(s.swing, if k % 2 == 0 { Side::Left } else { Side::Right });
+            // Within 1.7° (the first frames of a push-off still look flat, and the frame is the support foot's).
+            let yaws = (s.swing_start.yaw, s.swing_end.yaw);
+            assert!(yaws.0.abs() < 0.03 && yaws.1.abs() < 0.03, "step {k}: feet turned {yaws:?} rad");
+            assert!(s.root_heading.iter().all(|h| h.abs() < 0.03), "step {k}: the body faces +X throughout");
+            assert_eq!(
+                (s.starts_from_rest, s.ends_at_rest),
+                (k == 0, k + 1 == landings.len()),
+                "step {k} of {}: frames {}..{}",
+                landings.len(),
+                s.first_frame,
+                s.end_frame
+            );
+        }
+        x.steps
+    }
+
+    #[test]
+    fn a_backward_walk_lands_each_foot_behind_the_other() {
+        let landings: Vec<Vec2> =
+            (1..=6).map(|k| Vec2::new(-0.6 * k as f32, if k % 2 == 1 { -0.1 } else { 0.1 })).collect();
+        for s in cut_facing_x(&landings, false) {
+            let across = if s.swing == Side::Left { -0.2 } else { 0.2 };
+            assert!(s.swing_end.position.distance(Vec2::new(-0.6, across)) < 0.02, "{:?}", s.swing_end);
+            let (first, last) = (s.root[0], s.root[s.root.len() - 1]);
+            assert!(last.x < first.x - 0.1, "the pelvis goes back: {first} → {last}");
+        }
+    }
+
+    #[test]
+    fn a_push_off_over_the_toes_leaves_the_footprints_facing_the_flat_foot() {
+        // Found on Bandai's "happy" sideways walks, whose steps' frames the push-off turned 23° off the planted foot.
+        let landings: Vec<Vec2> =
+            (1..=6).map(|k| Vec2::new(0.6 * k as f32, if k % 2 == 1 { -0.1 } else { 0.1 })).collect();
+        for s in cut_facing_x(&landings, true) {
+            assert!(s.swing_end.position.x > 0.55, "{:?}", s.swing_end);
+        }
+    }
+
+    #[test]
+    fn a_sideways_walk_lands_the_leading_foot_to_the_side() {
+        // Side steps to the left (−Z) facing +X: the left foot steps 0.5 m out, the right closes to 0.2 m from it.
+        let (mut left, mut landings) = (-0.1, Vec::new());
+        for k in 0..6 {
+            if k % 2 == 0 {
+                left -= 0.5;
+                landings.push(Vec2::new(0.0, left));
+            } else {
+                landings.push(Vec2::new(0.0, left + 0.2));
+            }
+        }
+        for s in cut_facing_x(&landings, false) {
+            let across = if s.swing == Side::Left { -0.7 } else { 0.2 };
+            assert!(s.swing_end.position.distance(Vec2::new(0.0, across)) < 0.02, "{:?}", s.swing_end);
+            let (first, last) = (s.root[0], s.root[s.root.len() - 1]);
+            assert!(
+                last.y < first.y - 0.1 && (last.x - first.x).abs() < 0.02,
+                "the pelvis goes left: {first} → {last}"
+            );
+        }
     }
 }

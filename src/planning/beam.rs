@@ -14,20 +14,34 @@
 //! descends from it, so a step is judged by the steps it leaves room for: this is the look-ahead that lets the
 //! planner take a shorter step now to land a turn later.
 //!
+//! What a path asks beyond its curve enters the same search. Heading terms compare the body with the facing the
+//! path asks ([`SampledPath::facing`]; the tangent where it asks none), so a step that walks sideways or backwards
+//! wins where the path asks to be walked that way. Every footprint (the landing, and the support foot as it pivots)
+//! is checked against the keep-out regions by its whole outline ([`FootOutline`]); one that touches costs so much
+//! that it is never taken while another fits, but is never refused, so the beam always returns a best attempt.
+//! Stones, and the goal stance's two feet after them, are targets taken in order: each partial plan carries the
+//! index of its next one; a candidate whose landing comes within [`STONE_REACH_M`] of it is re-adapted in closed
+//! form (stride, bend and pivot, within their limits) to land on it and pays for what is left, and a target the
+//! walk passes ([`STONE_SLACK_S`] after its time) with no foot on it costs a miss and is skipped. Stones are a run
+//! of footprints, like stepping stones across a stream: once a foot is on one, the next footprint must be on the
+//! next (or that one is missed), while any steps may come before the first and after the last. The stance's two
+//! feet are such a run of two. A plan that has stood both stance feet is finished.
+//!
 //! Cost: O(steps × width × (library + candidates × frames per step)); memory O(steps × width).
 
 use glam::Vec2;
 use rayon::prelude::*;
 
 use super::adapt::{AdaptLimits, Adaptation};
-use super::cost::CostWeights;
-use super::features::StepFeatures;
+use super::cost::{CostWeights, KEEP_OUT_CLEARANCE_M};
+use super::features::{REST_SPEED_MPS, StepFeatures};
+use super::footprint::{FOOT_HALF_WIDTH_M, FOOT_HEEL_M, FOOT_TOE_M, FootOutline};
 use super::greedy::place_first_step;
 use super::{PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, rotate, wrap_angle, yaw_of};
 use crate::motion::library::Library;
-use crate::planning::path::{Path, SampledPath};
+use crate::planning::path::{Path, Region, SampledPath};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep};
 
 /// Settings of the beam planner.
@@ -86,6 +100,122 @@ struct Node {
     velocity_end: Vec2,
     /// Sum of step costs so far.
     total: f32,
+    /// Index of the next target (stone or stance foot) to land on.
+    next_target: u16,
+    /// True once both feet of the goal stance stand where it puts them: the walk ends here.
+    stood: bool,
+    /// True if the foot that just landed is on a target: the next one must land on the next target.
+    on_target: bool,
+    /// When a target already missed is paid for, s (infinite: none owed).
+    owed_s: f32,
+}
+
+/// How near a candidate's landing must come to the next target for it to be adapted onto it, m: about what the
+/// stride and bend limits can move a landing (±20% of a 0.7 m step, ±15° of bend and pivot).
+pub const STONE_REACH_M: f32 = 0.3;
+
+/// Farther than this from the foot a step stands on, nothing it lands or turns on can touch a target or a
+/// keep-out region, m: the longest captured step (1.1 m) stretched by 20%, plus a foot's length.
+const TARGET_NEAR_M: f32 = 1.6;
+
+/// How long after its time a target may still be landed on before it counts as missed, s: about two steps, so a
+/// plan a little behind the path's clock still takes it.
+pub const STONE_SLACK_S: f32 = 1.0;
+
+/// How many times more candidates are scored, and partial plans kept, within [`NEAR_TARGET_S`] of the goal stance.
+const NEAR_TARGET_FACTOR: usize = 4;
+
+/// How far ahead of the goal stance the search widens, s: the two or three steps that lead onto it.
+const NEAR_TARGET_S: f32 = 1.5;
+
+/// A place a foot must land: a stone, or one of the goal stance's feet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Target {
+    position: Vec2,
+    side: Option<Side>,
+    facing_rad: Option<f32>,
+    /// When the walk should be there, s.
+    time_s: f32,
+    /// True for a foot of the goal stance.
+    stance: bool,
+}
+
+/// The path's stones in order, then the stance's feet, the one nearer the previous control point first (it is
+/// the one the walk comes to first).
+fn targets(path: &Path) -> Vec<Target> {
+    let c = path.constraints();
+    let mut out: Vec<Target> = c
+        .stones
+        .iter()
+        .zip(path.stone_times_s())
+        .map(|(s, &time_s)| Target {
+            position: s.position,
+            side: s.side,
+            facing_rad: s.facing_rad,
+            time_s,
+            stance: false,
+        })
+        .collect();
+    if let Some(stance) = c.stance {
+        let points = path.points();
+        let before = points[points.len().saturating_sub(2)].position;
+        let mut feet = [Side::Left, Side::Right];
+        if stance.right.distance(before) < stance.left.distance(before) {
+            feet.reverse();
+        }
+        out.extend(feet.iter().map(|&side| Target {
+            position: stance.foot(side),
+            side: Some(side),
+            facing_rad: Some(stance.facing_rad),
+            time_s: path.end_s(),
+            stance: true,
+        }));
+    }
+    out
+}
+
+/// A keep-out region with a disc around it, so the many footprints far from it cost one distance each.
+struct Fence<'p> {
+    region: &'p Region,
+    centre: Vec2,
+    radius_m: f32,
+}
+
+impl<'p> Fence<'p> {
+    fn new(region: &'p Region) -> Self {
+        let (centre, radius_m) = match region {
+            Region::Circle { centre, radius_m } => (*centre, *radius_m),
+            Region::Polygon(points) => {
+                let centre = points.iter().copied().sum::<Vec2>() / points.len().max(1) as f32;
+                (centre, points.iter().map(|p| p.distance(centre)).fold(0.0, f32::max))
+            }
+        };
+        Self { region, centre, radius_m }
+    }
+}
+
+/// What touching the keep-out regions costs a footprint at `ankle` with yaw `yaw_rad`.
+fn keep_out_cost(fences: &[Fence], ankle: Vec2, yaw_rad: f32, w: &CostWeights) -> f32 {
+    // The outline lies within this disc about its middle.
+    let middle = ankle + rotate(Vec2::new(0.5 * (FOOT_TOE_M - FOOT_HEEL_M), 0.0), yaw_rad);
+    let reach = (0.5 * (FOOT_TOE_M + FOOT_HEEL_M)).hypot(FOOT_HALF_WIDTH_M) + KEEP_OUT_CLEARANCE_M;
+    let mut outline = None;
+    fences
+        .iter()
+        .map(|f| {
+            if middle.distance(f.centre) > f.radius_m + reach || f.region.signed_distance(middle) > reach {
+                return 0.0;
+            }
+            let gap = outline.get_or_insert_with(|| FootOutline::of(ankle, yaw_rad)).gap_m(f.region);
+            if gap <= 0.0 {
+                w.keep_out * (1.0 - gap)
+            } else if gap < KEEP_OUT_CLEARANCE_M {
+                w.clearance * (KEEP_OUT_CLEARANCE_M - gap)
+            } else {
+                0.0
+            }
+        })
+        .sum()
 }
 
 /// A candidate placed and adapted, before its frame-by-frame score.
@@ -98,6 +228,14 @@ struct Placed {
     fixed: f32,
     /// `fixed` plus the estimated end error.
     estimate: f32,
+    /// The next target after this step.
+    next_target: u16,
+    /// True if this step lands the goal stance's second foot.
+    stood: bool,
+    /// True if this step lands on a target.
+    on_target: bool,
+    /// When a target already missed is paid for, s (infinite: none owed).
+    owed_s: f32,
 }
 
 /// Beam search with the richer cost, steps used as captured.
@@ -127,12 +265,40 @@ pub struct BeamFit<'a> {
     by_support: [Vec<usize>; 2],
 }
 
+/// A candidate taken onto the targets: its adaptation and pivot (changed where it lands on one), what that costs,
+/// and where it leaves the run of targets.
+struct Aim {
+    adapt: Adaptation,
+    pivot_rad: f32,
+    asked: f32,
+    next_target: usize,
+    /// It lands the goal stance's second foot.
+    stood: bool,
+    /// It lands on a target.
+    hit: bool,
+    owed_s: f32,
+}
+
+/// What one search asks beyond the path: its targets in order and its keep-out regions.
+struct Asks<'p> {
+    targets: Vec<Target>,
+    keep_out: Vec<Fence<'p>>,
+    /// When the path ends, s.
+    end_s: f32,
+}
+
 /// Where a step starts: the footprint it stands on, the previous step's end, and where the trailing foot stood.
 #[derive(Clone, Copy)]
 struct Seam {
     origin: Vec2,
     yaw: f32,
     previous: Option<(Vec2, Vec2, Vec2)>,
+    /// The next target to land on.
+    next_target: usize,
+    /// True if the foot it stands on is on a target.
+    on_target: bool,
+    /// When a target already missed is paid for, s (infinite: none owed).
+    owed_s: f32,
 }
 
 impl<'a> BeamFit<'a> {
@@ -152,9 +318,10 @@ impl<'a> BeamFit<'a> {
     }
 
     /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate.
-    fn place(&self, i: usize, seam: Seam, t: f32, path: &SampledPath) -> Placed {
+    fn place(&self, i: usize, seam: Seam, t: f32, path: &SampledPath, asks: &Asks) -> Placed {
         let (o, w) = (&self.options, &self.options.weights);
         let f = &self.features[i];
+        let step = &self.library.steps[i];
         let d = f.duration_s.max(1e-3);
         let chord = path.position(t + d).distance(path.position(t)) / d;
         let time_scale = if chord > 1e-3 { f.speed_mps / chord } else { o.limits.time_scale.1 };
@@ -177,27 +344,188 @@ impl<'a> BeamFit<'a> {
             (local.length() / f.root_end_m, (onto - bend).clamp(-max_pivot, max_pivot), bend)
         } else {
             // A turn on the spot: only the heading can be matched.
-            (1.0, 0.0, wrap_angle(yaw_of(path.tangent(end_s)) - seam.yaw - f.heading_end))
+            (1.0, 0.0, wrap_angle(path.facing(end_s) - seam.yaw - f.heading_end))
         };
         let adapt = o.limits.clamp(Adaptation { time_scale, stride_scale: stride, bend_rad: bend });
-        let pivot_rad = pivot;
+        let aim = if asks.targets.is_empty() {
+            Aim {
+                adapt,
+                pivot_rad: pivot,
+                asked: 0.0,
+                next_target: seam.next_target,
+                stood: false,
+                hit: false,
+                owed_s: seam.owed_s,
+            }
+        } else {
+            self.aim(i, seam, t, path, asks, adapt, pivot)
+        };
+        let (adapt, pivot_rad, mut asked) = (aim.adapt, aim.pivot_rad, aim.asked);
         let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
+        if asks.keep_out.iter().any(|f| f.centre.distance(seam.origin) < f.radius_m + TARGET_NEAR_M) {
+            let landing = frame.to_parent(adapt.ground(step.swing_end.position, 1.0));
+            let landing_yaw = frame.yaw + step.swing_end.yaw + adapt.bend_rad;
+            asked += keep_out_cost(&asks.keep_out, landing, landing_yaw, w);
+            // The support foot as it turns in place, and the first one, which no earlier step has checked.
+            if pivot_rad != 0.0 || seam.previous.is_none() {
+                asked += keep_out_cost(&asks.keep_out, frame.origin, frame.yaw, w);
+            }
+        }
         let end = frame.to_parent(adapt.ground(f.root_end, 1.0));
         let heading_end = frame.yaw + adapt.bend_rad + f.heading_end;
         let mut fixed = w.time_warp * adapt.time_scale.ln().abs()
             + w.stride * (adapt.stride_scale - 1.0).abs()
             + w.bend * adapt.bend_rad.abs()
             + w.foot_yaw * pivot_rad.abs()
-            - w.duration * d * adapt.time_scale;
+            - w.duration * d * adapt.time_scale
+            + asked;
         if let Some((root, velocity, trailing)) = seam.previous {
-            let step = &self.library.steps[i];
             fixed += w.seam_root_m * frame.to_parent(f.root_start).distance(root)
                 + w.seam_velocity * (rotate(f.velocity_start, frame.yaw) / adapt.time_scale).distance(velocity)
                 + w.seam_foot_m * frame.to_parent(step.swing_start.position).distance(trailing);
         }
-        let heading_error = wrap_angle(heading_end - yaw_of(path.tangent(end_s))).abs();
-        let estimate = fixed + w.final_m * end.distance(target) + w.heading * heading_error * d * time_scale;
-        Placed { step: i, frame, adapt, fixed, estimate }
+        let end_s = t + f.last_root_s * adapt.time_scale;
+        let target = path.position(end_s);
+        let heading_error = wrap_angle(heading_end - path.facing(end_s)).abs();
+        let heading_weight = if path.asks_facing(end_s) { w.facing } else { w.heading };
+        let estimate = fixed + w.final_m * end.distance(target) + heading_weight * heading_error * d * adapt.time_scale;
+        Placed {
+            step: i,
+            frame,
+            adapt,
+            fixed,
+            estimate,
+            next_target: aim.next_target as u16,
+            stood: aim.stood,
+            on_target: aim.hit,
+            owed_s: aim.owed_s,
+        }
+    }
+
+    /// Takes the targets (stones, stance feet) into step `i` placed on `seam` at `t` with `adapt` and `pivot_rad`:
+    /// misses what it passes, re-adapts it onto the next target where it lands within reach, and says what that
+    /// costs.
+    #[allow(clippy::too_many_arguments)]
+    fn aim(
+        &self,
+        i: usize,
+        seam: Seam,
+        t: f32,
+        path: &SampledPath,
+        asks: &Asks,
+        mut adapt: Adaptation,
+        mut pivot_rad: f32,
+    ) -> Aim {
+        let (o, w) = (&self.options, &self.options.weights);
+        let (f, step) = (&self.features[i], &self.library.steps[i]);
+        let max_pivot = o.max_pivot_rad;
+        let mut asked = 0.0;
+        let mut next_target = seam.next_target;
+        let (mut stood, mut hit) = (false, false);
+        let mut owed_s = seam.owed_s;
+        let touchdown_s =
+            t + step.touchdown_frame.saturating_sub(step.first_frame) as f32 * step.frame_time_s * adapt.time_scale;
+        if touchdown_s > owed_s {
+            asked += w.stone_miss;
+            owed_s = f32::INFINITY;
+        }
+        // Targets the walk has gone past with no foot on them.
+        while let Some(tg) = asks.targets.get(next_target)
+            && touchdown_s > tg.time_s + STONE_SLACK_S
+        {
+            asked += w.stone_miss;
+            next_target += 1;
+        }
+        // Targets further than any step's reach from the foot stood on are neither landed on nor passed by
+        // this step: most candidates skip the geometry below.
+        let within = |tg: &Target| tg.position.distance_squared(seam.origin) < TARGET_NEAR_M * TARGET_NEAR_M;
+        if let Some(tg) = asks.targets.get(next_target)
+            && seam.previous.is_some()
+            && tg.side.is_none_or(|s| s == step.swing)
+            && within(tg)
+        {
+            let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
+            let landing = frame.to_parent(adapt.ground(step.swing_end.position, 1.0));
+            if landing.distance(tg.position) < STONE_REACH_M {
+                // Stride and turn that put the landing on the target: the bend first (it keeps the support
+                // foot still), the pivot for what the bend cannot turn.
+                let reach = step.swing_end.position;
+                let wanted = rotate(tg.position - seam.origin, -seam.yaw);
+                let turn = wrap_angle(yaw_of(wanted) - yaw_of(reach));
+                let bend = (turn - pivot_rad).clamp(-o.limits.bend_rad, o.limits.bend_rad);
+                pivot_rad = (turn - bend).clamp(-max_pivot, max_pivot);
+                adapt = o.limits.clamp(Adaptation {
+                    stride_scale: wanted.length() / reach.length().max(1e-3),
+                    bend_rad: bend,
+                    ..adapt
+                });
+                let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
+                let landed = frame.to_parent(adapt.ground(reach, 1.0));
+                asked += w.stone_m * landed.distance(tg.position);
+                if let Some(facing) = tg.facing_rad {
+                    let yaw = frame.yaw + step.swing_end.yaw + adapt.bend_rad;
+                    asked += w.stone_yaw * wrap_angle(yaw - facing).abs();
+                }
+                next_target += 1;
+                hit = true;
+                if next_target == asks.targets.len() && tg.stance {
+                    stood = true;
+                    // The body too ends facing the stance's way.
+                    if let Some(facing) = tg.facing_rad {
+                        let heading_end = frame.yaw + adapt.bend_rad + f.heading_end;
+                        asked += w.stone_yaw * wrap_angle(heading_end - facing).abs();
+                    }
+                    if !f.ends_at_rest {
+                        // The walk ends on this step: best one that comes to rest.
+                        let speed = f.end_speed_mps * adapt.stride_scale / adapt.time_scale;
+                        asked += w.rest * speed.max(REST_SPEED_MPS);
+                    }
+                }
+            }
+        }
+        // A target the landing has left behind along the path is out of reach of every step after it: missed
+        // now, or a step that leaves it behind would look cheaper than one that reaches it until its time ran out.
+        if !hit
+            && let Some(tg) = asks.targets.get(next_target)
+            && touchdown_s > tg.time_s - STONE_SLACK_S
+            && within(tg)
+        {
+            let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
+            let landing = frame.to_parent(adapt.ground(step.swing_end.position, 1.0));
+            if (tg.position - landing).dot(path.tangent(touchdown_s)) < -STONE_REACH_M {
+                asked += w.stone_miss;
+                next_target += 1;
+            }
+        }
+        // Stones are stepped on one after the other, like the stance's two feet: once a foot is on one, the
+        // next footprint must be on the next, or the run is broken and that one is missed.
+        let chained = seam.on_target
+            && !hit
+            && next_target == seam.next_target
+            && next_target > 0
+            && asks.targets.get(next_target).is_some_and(|t| t.stance == asks.targets[next_target - 1].stance);
+        let ends = t + f.duration_s * adapt.time_scale >= asks.end_s - 1e-4;
+        if chained && asks.targets[next_target].stance {
+            // The walk ends in the stance, so everything that does not stand it pays at about this time.
+            asked += w.stone_miss;
+            next_target += 1;
+        } else if chained {
+            // A stone missed now, but paid when the walk passes it, as a plan that never came near the run
+            // pays: charged at once it would make reaching the stone before it look worse than not trying.
+            if owed_s.is_finite() {
+                asked += w.stone_miss;
+            }
+            owed_s = asks.targets[next_target].time_s + STONE_SLACK_S;
+            next_target += 1;
+        }
+        if ends {
+            // The walk ends with this step: what it has not reached it misses.
+            let owed = usize::from(owed_s.is_finite()) + (asks.targets.len() - next_target);
+            asked += w.stone_miss * owed as f32;
+            next_target = asks.targets.len();
+            owed_s = f32::INFINITY;
+        }
+        Aim { adapt, pivot_rad, asked, next_target, stood, hit, owed_s }
     }
 
     /// Scores a placed candidate frame by frame; returns its cost terms and the node it leads to.
@@ -206,7 +534,7 @@ impl<'a> BeamFit<'a> {
         let step = &self.library.steps[p.step];
         let f = &self.features[p.step];
         let dt = step.frame_time_s * p.adapt.time_scale;
-        let (mut path_sum, mut heading_sum) = (0.0, 0.0);
+        let (mut path_sum, mut heading_sum, mut facing_sum) = (0.0, 0.0, 0.0);
         let mut last = Vec2::ZERO;
         for &(k, wk) in &f.samples {
             let (scale, turn) = p.adapt.at(wk);
@@ -214,14 +542,22 @@ impl<'a> BeamFit<'a> {
             let at = t + k as f32 * dt;
             last = root;
             path_sum += root.distance(path.position(at));
-            heading_sum += wrap_angle(p.frame.yaw + turn + step.root_heading[k] - yaw_of(path.tangent(at))).abs();
+            let error = wrap_angle(p.frame.yaw + turn + step.root_heading[k] - path.facing(at)).abs();
+            if path.asks_facing(at) {
+                facing_sum += error;
+            } else {
+                heading_sum += error;
+            }
         }
         let n = f.samples.len().max(1) as f32;
-        let (path_m, heading_rad) = (path_sum / n, heading_sum / n);
+        let (path_m, heading_rad, facing_rad) = (path_sum / n, heading_sum / n, facing_sum / n);
         let duration_s = step.root.len() as f32 * dt;
         let end_s = t + duration_s;
         let final_m = last.distance(path.position(t + (step.root.len().saturating_sub(1)) as f32 * dt));
-        let total = duration_s * (w.path * path_m + w.heading * heading_rad) + w.final_m * final_m + p.fixed;
+        // Where the path asks no facing the facing term is 0 and the sum is exactly the one without it.
+        let total = duration_s * (w.path * path_m + w.heading * heading_rad + w.facing * facing_rad)
+            + w.final_m * final_m
+            + p.fixed;
         let landing = p.frame.to_parent(p.adapt.ground(step.swing_end.position, 1.0));
         Node {
             parent: parent.map(|(i, _)| i),
@@ -239,6 +575,10 @@ impl<'a> BeamFit<'a> {
             velocity_end: rotate(rotate(f.velocity_end, p.adapt.bend_rad) * p.adapt.stride_scale, p.frame.yaw)
                 / p.adapt.time_scale,
             total: parent.map_or(0.0, |(_, n)| n.total) + total,
+            next_target: p.next_target,
+            stood: p.stood,
+            on_target: p.on_target,
+            owed_s: p.owed_s,
         }
     }
 
@@ -250,9 +590,10 @@ impl<'a> BeamFit<'a> {
         parent: Option<(u32, &Node)>,
         t: f32,
         path: &SampledPath,
+        keep: usize,
     ) -> Vec<Node> {
         let mut placed: Vec<Placed> = pool.map(place).collect();
-        let keep = self.options.candidates.max(1).min(placed.len());
+        let keep = keep.max(1).min(placed.len());
         if keep < placed.len() {
             placed.select_nth_unstable_by(keep - 1, |a, b| a.estimate.total_cmp(&b.estimate));
             placed.truncate(keep);
@@ -263,6 +604,11 @@ impl<'a> BeamFit<'a> {
     /// Plans a walk along `path` from its start to its end, naming `method` in the plan.
     pub fn fit(&self, path: &Path, method: &str) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
+        let asks = Asks {
+            targets: targets(path),
+            keep_out: path.constraints().keep_out.iter().map(Fence::new).collect(),
+            end_s: path.end_s(),
+        };
         let t0 = path.start_s();
         let rate = |n: &Node| n.total / (n.end_s - t0).max(1e-3);
         let mut arena: Vec<Node> = Vec::new();
@@ -270,15 +616,28 @@ impl<'a> BeamFit<'a> {
             0..self.library.steps.len(),
             |i| {
                 let frame = place_first_step(&self.library.steps[i], &table, t0);
-                self.place(i, Seam { origin: frame.origin, yaw: frame.yaw, previous: None }, t0, &table)
+                let seam = Seam {
+                    origin: frame.origin,
+                    yaw: frame.yaw,
+                    previous: None,
+                    next_target: 0,
+                    on_target: false,
+                    owed_s: f32::INFINITY,
+                };
+                self.place(i, seam, t0, &table, &asks)
             },
             None,
             t0,
             &table,
+            self.options.candidates,
         );
         let mut beam: Vec<u32> = Vec::new();
         let mut done: Vec<u32> = Vec::new();
-        let finished = |n: &Node| n.end_s >= path.end_s() - 1e-4;
+        // A plan that has stood both feet of the goal stance stops there, whatever the clock says.
+        let finished = |n: &Node| n.end_s >= path.end_s() - 1e-4 || n.stood;
+        let near_target = |n: &Node| {
+            asks.targets.get(n.next_target as usize).is_some_and(|t| t.stance && t.time_s - n.end_s < NEAR_TARGET_S)
+        };
         let push = |arena: &mut Vec<Node>, nodes: Vec<Node>, beam: &mut Vec<u32>| {
             for n in nodes {
                 arena.push(n);
@@ -308,15 +667,24 @@ impl<'a> BeamFit<'a> {
                         origin: node.landing,
                         yaw: node.landing_yaw,
                         previous: Some((node.root_end, node.velocity_end, node.support)),
+                        next_target: node.next_target as usize,
+                        on_target: node.on_target,
+                        owed_s: node.owed_s,
                     };
                     let pool = self.by_support[node.swing.index()].iter().copied();
-                    let place = |c| self.place(c, seam, node.end_s, &table);
-                    self.expand(pool, place, Some((i, &node)), node.end_s, &table)
+                    let place = |c| self.place(c, seam, node.end_s, &table, &asks);
+                    // The last few steps, onto the goal stance, decide how the walk ends: score more of them frame
+                    // by frame (stones need no more: each is one step on from the one before).
+                    let keep = self.options.candidates * if near_target(&node) { NEAR_TARGET_FACTOR } else { 1 };
+                    self.expand(pool, place, Some((i, &node)), node.end_s, &table, keep)
                 })
                 .collect();
             let mut children: Vec<Node> = expanded.into_iter().flatten().collect();
             children.sort_by(|a, b| rate(a).total_cmp(&rate(b)));
-            children.truncate(self.options.width.max(1));
+            // Near the stance keep more partial plans too: how the steps before it are spaced decides whether the
+            // feet can land on it, which the cost per second cannot see until they do.
+            let near = open.iter().any(|&i| near_target(&arena[i as usize]));
+            children.truncate(self.options.width.max(1) * if near { 2 } else { 1 });
             beam.clear();
             push(&mut arena, children, &mut beam);
         }
@@ -328,7 +696,15 @@ impl<'a> BeamFit<'a> {
             .min_by(|&a, &b| {
                 let score = |i: u32| {
                     let n = &arena[i as usize];
-                    rate(n) + self.options.weights.final_m * n.root_end.distance(end) / path.duration_s().max(1.0)
+                    let mut s =
+                        rate(n) + self.options.weights.final_m * n.root_end.distance(end) / path.duration_s().max(1.0);
+                    if !asks.targets.is_empty() {
+                        // Targets the plan ended before reaching are missed too.
+                        let left = asks.targets.len().saturating_sub(n.next_target as usize) as f32
+                            + f32::from(u8::from(n.owed_s.is_finite()));
+                        s += self.options.weights.stone_miss * left / path.duration_s().max(1.0);
+                    }
+                    s
                 };
                 score(a).total_cmp(&score(b))
             })

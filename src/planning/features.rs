@@ -2,12 +2,27 @@
 
 use glam::Vec2;
 
-use crate::motion::ground::yaw_of;
+use crate::motion::ground::{wrap_angle, yaw_of};
 use crate::motion::steps::Step;
 
 /// Rate at which a candidate's frames are compared with the path during search, Hz. The metrics use every frame;
 /// a root moves about 4 cm between these samples, far less than the errors the search tells apart.
 const SEARCH_SAMPLE_HZ: f32 = 30.0;
+
+/// A root still moving slower than this at a step's end counts as resting for the planner's cost, m/s: the motion
+/// layer's own threshold for [`Step::ends_at_rest`] (`StepParams::rest_speed_mps`).
+pub const REST_SPEED_MPS: f32 = 0.2;
+
+/// Mean root ground speed over the step's last 0.1 s (at least one frame), m/s.
+pub fn end_speed_mps(step: &Step) -> f32 {
+    let n = step.root.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let dt = step.frame_time_s.max(1e-4);
+    let frames = ((0.1 / dt).round() as usize).clamp(1, n - 1);
+    step.root[n - 1].distance(step.root[n - 1 - frames]) / (frames as f32 * dt)
+}
 
 /// One step's summary, in its own frame (support foot at the origin facing +X).
 #[derive(Clone, Debug)]
@@ -36,6 +51,13 @@ pub struct StepFeatures {
     pub speed_mps: f32,
     /// Frames compared with the path during search, with their easing weights.
     pub samples: Vec<(usize, f32)>,
+    /// Root ground speed over the last 0.1 s, m/s.
+    pub end_speed_mps: f32,
+    /// True when the step comes to a standstill ([`Step::ends_at_rest`], marked by the motion layer).
+    pub ends_at_rest: bool,
+    /// Direction of travel from the support foot to the landing, against the body's mean heading, rad: 0 walking
+    /// forwards, ±π/2 sideways, π backwards.
+    pub travel_off_heading: f32,
 }
 
 impl StepFeatures {
@@ -68,6 +90,21 @@ impl StepFeatures {
             last_root_s: n.saturating_sub(1) as f32 * dt,
             speed_mps: first.distance(last) / duration_s.max(1e-3),
             samples,
+            end_speed_mps: end_speed_mps(step),
+            ends_at_rest: step.ends_at_rest,
+            travel_off_heading: travel_off_heading(step),
         }
     }
+}
+
+/// Which way `step` travels relative to where the body faces, rad (see [`StepFeatures::travel_off_heading`]).
+pub fn travel_off_heading(step: &Step) -> f32 {
+    let (Some(&a), Some(&b)) = (step.root.first(), step.root.last()) else { return 0.0 };
+    if a.distance(b) < 0.05 {
+        return 0.0;
+    }
+    let n = step.root_heading.len().max(1) as f32;
+    let (s, c) = step.root_heading.iter().fold((0.0, 0.0), |(s, c), h| (s + h.sin(), c + h.cos()));
+    let heading = (s / n).atan2(c / n);
+    wrap_angle(yaw_of(b - a) - heading)
 }

@@ -63,9 +63,10 @@ fn score(step: &Step, frame: GroundFrame, start_s: f32, path: &SampledPath) -> C
     CostTerms { path_m, final_m: last, time_s, total: path_m + last + time_s / 10.0 }
 }
 
-/// Places step `index` for the first step of a walk: first root on the path at `start_s`, body along the tangent.
+/// Places step `index` for the first step of a walk: first root on the path at `start_s`, body facing the way the
+/// path asks there (along the tangent unless it asks otherwise).
 pub fn place_first_step(step: &Step, path: &SampledPath, start_s: f32) -> GroundFrame {
-    let yaw = yaw_of(path.tangent(start_s)) - step.root_heading.first().copied().unwrap_or(0.0);
+    let yaw = path.facing(start_s) - step.root_heading.first().copied().unwrap_or(0.0);
     let root0 = step.root.first().copied().unwrap_or(Vec2::ZERO);
     GroundFrame { origin: path.position(start_s) - rotate(root0, yaw), yaw }
 }

@@ -2,10 +2,15 @@
 
 use serde::Serialize;
 
+use glam::Vec2;
+
+use crate::motion::feet::Side;
 use crate::motion::ground::{wrap_angle, yaw_of};
 use crate::motion::library::Library;
+use crate::planning::AdaptLimits;
+use crate::planning::footprint::FootOutline;
 use crate::planning::path::Path;
-use crate::planning::plan::Plan;
+use crate::planning::plan::{Plan, WorldFootprint};
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
 const HEADING_MIN_SPEED_MPS: f32 = 0.1;
@@ -25,7 +30,8 @@ pub struct PlanMetrics {
     pub max_path_error_m: f32,
     /// Distance of the plan's last root to the path's end, m.
     pub final_error_m: f32,
-    /// Mean absolute angle between body heading and path tangent while the path moves, degrees.
+    /// Mean absolute angle between body heading and the way the path asks it to face (its tangent, where it asks
+    /// no facing) while the path moves, degrees.
     pub mean_heading_error_deg: f32,
     /// Mean distance the root jumps between one step's last frame and the next one's first, m: the stitching has to
     /// hide this (a continuous walk moves about 2 cm a frame).
@@ -36,6 +42,20 @@ pub struct PlanMetrics {
     pub coverage: f32,
     /// How far along the path the plan ends: arc length at its final root's nearest path point over path length.
     pub reached_fraction: f32,
+    /// Footprints whose outline touches a keep-out region; `null` when the path has none.
+    pub keep_out_violations: Option<usize>,
+    /// Largest distance from a stone to the footprint nearest it (of the foot it names, if any), m; `null` without
+    /// stones.
+    pub max_stone_error_m: Option<f32>,
+    /// The worse foot's distance from where the goal stance puts it, at the end of the walk, m; `null` without a
+    /// stance.
+    pub final_stance_error_m: Option<f32>,
+    /// Body heading at the end of the walk against the facing asked there (the stance's, or the last point's),
+    /// degrees; `null` where the path asks none at its end.
+    pub final_facing_error_deg: Option<f32>,
+    /// Mean absolute angle between body heading and the facing the path asks, over the times it asks one,
+    /// degrees; `null` where it asks none.
+    pub mean_facing_error_deg: Option<f32>,
     /// Time the planner took, ms.
     pub runtime_ms: f64,
     /// Where the plan falls behind, and why.
@@ -93,20 +113,29 @@ impl LibraryReach {
 
 /// Scores `plan` against `path`; `runtime_ms` is what the planner took.
 pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
+    let c = path.constraints();
     let (mut sum, mut max, mut count) = (0.0f64, 0.0f32, 0usize);
     let (mut heading_sum, mut heading_count) = (0.0f64, 0usize);
+    let (mut facing_sum, mut facing_count) = (0.0f64, 0usize);
     let mut last = None;
+    let mut last_heading = None;
     for r in plan.root_track() {
         let p = path.at(r.time_s);
         let d = r.position.distance(p.position);
         sum += d as f64;
         max = max.max(d);
         count += 1;
+        let asked = if r.time_s <= path.end_s() { path.requested_facing(r.time_s) } else { None };
         if r.time_s <= path.end_s() && p.speed_mps > HEADING_MIN_SPEED_MPS {
-            heading_sum += wrap_angle(r.heading - yaw_of(p.tangent)).abs() as f64;
+            heading_sum += wrap_angle(r.heading - asked.unwrap_or_else(|| yaw_of(p.tangent))).abs() as f64;
             heading_count += 1;
         }
+        if let Some(facing) = asked {
+            facing_sum += wrap_angle(r.heading - facing).abs() as f64;
+            facing_count += 1;
+        }
         last = Some(r.position);
+        last_heading = Some(r.heading);
     }
     let jumps: Vec<f32> =
         plan.steps.windows(2).filter_map(|w| Some(w[0].root.last()?.distance(*w[1].root.first()?))).collect();
@@ -128,9 +157,98 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
         max_seam_jump_m: jumps.iter().copied().fold(0.0, f32::max),
         coverage: plan.duration_s() / path.duration_s(),
         reached_fraction,
+        keep_out_violations: (!c.keep_out.is_empty()).then(|| keep_out_touches(plan, path).len()),
+        max_stone_error_m: (!c.stones.is_empty()).then(|| stone_errors(plan, path).into_iter().fold(0.0, f32::max)),
+        final_stance_error_m: stance_errors(plan, path).map(|s| s.worst_m()),
+        final_facing_error_deg: path
+            .requested_facing(path.end_s())
+            .map(|f| last_heading.map_or(f32::NAN, |h| wrap_angle(h - f).abs().to_degrees())),
+        mean_facing_error_deg: c
+            .asks_facing()
+            .then(|| if facing_count > 0 { (facing_sum / facing_count as f64).to_degrees() as f32 } else { f32::NAN }),
         runtime_ms,
         warnings: Vec::new(),
     }
+}
+
+/// A footprint touching a keep-out region.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeepOutTouch {
+    /// Index in [`Plan::footprints`].
+    pub footprint: usize,
+    /// Index in the path's `keep_out`.
+    pub region: usize,
+    /// How deep the outline overlaps it, m (0 touching).
+    pub depth_m: f32,
+}
+
+/// Every footprint of `plan` whose outline touches one of `path`'s keep-out regions, once per region it touches.
+pub fn keep_out_touches(plan: &Plan, path: &Path) -> Vec<KeepOutTouch> {
+    let regions = &path.constraints().keep_out;
+    let mut out = Vec::new();
+    for (footprint, f) in plan.footprints().iter().enumerate() {
+        let outline = FootOutline::of(f.position, f.yaw);
+        for (region, r) in regions.iter().enumerate() {
+            let gap = outline.gap_m(r);
+            if gap <= 0.0 {
+                out.push(KeepOutTouch { footprint, region, depth_m: -gap });
+            }
+        }
+    }
+    out
+}
+
+/// The footprint of `plan` nearest `stone` among those of `side` (any, if `None`).
+fn nearest_footprint(prints: &[WorldFootprint], stone: Vec2, side: Option<Side>) -> Option<&WorldFootprint> {
+    prints
+        .iter()
+        .filter(|f| side.is_none_or(|s| s == f.side))
+        .min_by(|a, b| a.position.distance(stone).total_cmp(&b.position.distance(stone)))
+}
+
+/// Per stone of `path`, the distance to the footprint of `plan` nearest it (of the foot it names, if any), m;
+/// infinite where the plan has no such foot at all.
+pub fn stone_errors(plan: &Plan, path: &Path) -> Vec<f32> {
+    let prints = plan.footprints();
+    path.constraints()
+        .stones
+        .iter()
+        .map(|s| {
+            nearest_footprint(&prints, s.position, s.side).map_or(f32::INFINITY, |f| f.position.distance(s.position))
+        })
+        .collect()
+}
+
+/// How far the walk ends from its goal stance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StanceErrors {
+    /// Distance of the left foot's last footprint from the stance's left foot, m.
+    pub left_m: f32,
+    /// The same for the right foot, m.
+    pub right_m: f32,
+    /// Largest angle between a foot's last yaw and the stance's facing, degrees.
+    pub foot_yaw_deg: f32,
+}
+
+impl StanceErrors {
+    /// The worse foot's distance, m.
+    pub fn worst_m(&self) -> f32 {
+        self.left_m.max(self.right_m)
+    }
+}
+
+/// Where the feet end against the goal stance; `None` without a stance, infinite for a foot that never lands.
+pub fn stance_errors(plan: &Plan, path: &Path) -> Option<StanceErrors> {
+    let stance = path.constraints().stance?;
+    let prints = plan.footprints();
+    let last = |side: Side| prints.iter().rev().find(|f| f.side == side);
+    let error = |side: Side| last(side).map_or(f32::INFINITY, |f| f.position.distance(stance.foot(side)));
+    let yaw = |side: Side| last(side).map_or(180.0, |f| wrap_angle(f.yaw - stance.facing_rad).abs().to_degrees());
+    Some(StanceErrors {
+        left_m: error(Side::Left),
+        right_m: error(Side::Right),
+        foot_yaw_deg: yaw(Side::Left).max(yaw(Side::Right)),
+    })
 }
 
 /// Arc length of the path point nearest `p`, m (sampled every 20 ms).
@@ -189,8 +307,16 @@ pub fn lag_stretches(plan: &Plan, path: &Path) -> Vec<LagStretch> {
     out
 }
 
-/// One line per lagging stretch, naming the time span and the likely reason.
+/// Every warning about `plan`: one line per lagging stretch, naming the time span and the likely reason, then one
+/// per constraint of the path it does not meet ([`constraint_warnings`]).
 pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
+    let mut out = stretch_warnings(plan, path, library);
+    out.extend(constraint_warnings(plan, path, library));
+    out
+}
+
+/// One line per lagging stretch, naming the time span and the likely reason.
+fn stretch_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
     let reach = LibraryReach::of(library);
     lag_stretches(plan, path)
         .iter()
@@ -217,4 +343,187 @@ pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> 
             format!("{:.1}-{:.1} s: up to {:.2} m off the path: {reason}", s.from_s, s.to_s, s.worst_m)
         })
         .collect()
+}
+
+/// A stone or stance foot further than this from its footprint is reported, m (the issue's aim).
+pub const STONE_WARNING_M: f32 = 0.05;
+/// A body facing further than this from the one asked, at the end or on average, is reported, degrees.
+pub const FACING_WARNING_DEG: f32 = 10.0;
+/// A step that walks within this of the way a path asks (forwards, sideways, backwards) counts as one the library
+/// has for it, rad.
+const DIRECTION_MATCH_RAD: f32 = 0.35;
+
+/// What a library's steps can reach, for saying why a constraint was not met.
+struct StepSpan {
+    /// Longest captured step (support ankle to landing), m.
+    longest_m: f32,
+    /// Shortest one, m.
+    shortest_m: f32,
+    /// Per step, the way it travels against the body's heading, rad (0 forwards, π backwards).
+    directions: Vec<f32>,
+    /// Of the steps that come to rest, how far each lands from the support foot, m.
+    resting_m: Vec<f32>,
+}
+
+impl StepSpan {
+    fn of(library: &Library) -> Self {
+        let lengths = library.steps.iter().map(|s| s.length_m());
+        let (shortest_m, longest_m) = lengths.fold((f32::INFINITY, 0.0f32), |(a, b), l| (a.min(l), b.max(l)));
+        let directions = library.steps.iter().map(super::features::travel_off_heading).collect();
+        let resting_m = library.steps.iter().filter(|s| s.ends_at_rest).map(|s| s.length_m()).collect();
+        Self { longest_m, shortest_m, directions, resting_m }
+    }
+
+    /// The library's step whose direction is nearest `wanted`, as the angle between them, rad.
+    fn nearest_direction(&self, wanted: f32) -> f32 {
+        self.directions.iter().map(|&d| wrap_angle(d - wanted).abs()).fold(std::f32::consts::PI, f32::min)
+    }
+}
+
+/// One line per constraint `plan` does not meet, naming it and, where it can tell, why: a region the path runs
+/// through with no step fitting beside it, stones further apart than the library's longest step, a stance or a
+/// facing no step walks into.
+pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
+    let c = path.constraints();
+    if c.is_empty() {
+        return Vec::new();
+    }
+    let span = StepSpan::of(library);
+    let stretch = AdaptLimits::default().stride_scale;
+    let mut out = Vec::new();
+    let prints = plan.footprints();
+    let touches = keep_out_touches(plan, path);
+    for (index, region) in c.keep_out.iter().enumerate() {
+        let here: Vec<&KeepOutTouch> = touches.iter().filter(|t| t.region == index).collect();
+        if here.is_empty() {
+            continue;
+        }
+        let times: Vec<String> = here.iter().map(|t| format!("{:.1} s", prints[t.footprint].time_s)).collect();
+        let deepest = here.iter().map(|t| t.depth_m).fold(0.0, f32::max);
+        // Where the path itself runs over the region (or within a foot's length of it).
+        let (mut from, mut to) = (f32::INFINITY, f32::NEG_INFINITY);
+        let n = (path.duration_s() / 0.02).ceil() as usize;
+        for i in 0..=n {
+            let t = path.start_s() + i as f32 * 0.02;
+            if region.signed_distance(path.at(t).position) < 0.0 {
+                from = from.min(t);
+                to = to.max(t);
+            }
+        }
+        let why = if from <= to {
+            let across = path.at(to).arc_length_m - path.at(from).arc_length_m;
+            format!(
+                "it covers the path from {from:.1} s to {to:.1} s ({across:.2} m along it) and no step fitted beside \
+                 or over it (the library's longest step is {:.2} m, {:.2} m stretched by {:.0}%)",
+                span.longest_m,
+                span.longest_m * stretch.1,
+                100.0 * (stretch.1 - 1.0)
+            )
+        } else {
+            "it is off the path, but the steps chosen to follow the path land on it".to_string()
+        };
+        out.push(format!(
+            "keep-out region {index} ({}): {} footprint{} touch it (at {}; up to {:.3} m deep): {why}",
+            region.describe(),
+            here.len(),
+            if here.len() == 1 { "" } else { "s" },
+            times.join(", "),
+            deepest
+        ));
+    }
+    let errors = stone_errors(plan, path);
+    for (index, (stone, &error)) in c.stones.iter().zip(&errors).enumerate() {
+        if error <= STONE_WARNING_M {
+            continue;
+        }
+        let at = format!("stone {index} at ({:.2}, {:.2})", stone.position.x, stone.position.y);
+        let gap = (index > 0).then(|| stone.position.distance(c.stones[index - 1].position));
+        let why = match gap {
+            Some(g) if g > span.longest_m * stretch.1 => format!(
+                "it is {g:.2} m from stone {}: longer than the library's longest step of {:.2} m ({:.2} m stretched \
+                 by {:.0}%)",
+                index - 1,
+                span.longest_m,
+                span.longest_m * stretch.1,
+                100.0 * (stretch.1 - 1.0)
+            ),
+            Some(g) if g < span.shortest_m * stretch.0 => format!(
+                "it is {g:.2} m from stone {}: shorter than the library's shortest step of {:.2} m",
+                index - 1,
+                span.shortest_m
+            ),
+            _ if error.is_infinite() => {
+                format!("the plan has no {} footprint at all", stone.side.map_or("", Side::name))
+            }
+            _ => "the steps that fit the path around it could not be adapted onto it".to_string(),
+        };
+        let miss = if error.is_finite() { format!("{error:.2} m") } else { "infinitely far".to_string() };
+        out.push(format!("{at}: the nearest footprint is {miss} from it: {why}"));
+    }
+    if let (Some(stance), Some(e)) = (c.stance, stance_errors(plan, path)) {
+        for (side, error) in [(Side::Left, e.left_m), (Side::Right, e.right_m)] {
+            if error > STONE_WARNING_M {
+                let goal = stance.foot(side);
+                let why = if plan.duration_s() + 1e-3 < path.duration_s() * 0.9 {
+                    "the plan ends before the path does".to_string()
+                } else {
+                    let width = stance.left.distance(stance.right);
+                    let fit = span.resting_m.iter().filter(|&&l| (l - width).abs() <= 0.2 * width).count();
+                    format!(
+                        "the stance is {width:.2} m wide and {fit} of the library's {} steps that come to rest land \
+                         the foot that far from the other (within 20%); the last steps could not be adapted onto it \
+                         closer",
+                        span.resting_m.len()
+                    )
+                };
+                out.push(format!(
+                    "goal stance: the {} foot ends {error:.2} m from ({:.2}, {:.2}): {why}",
+                    side.name(),
+                    goal.x,
+                    goal.y
+                ));
+            }
+        }
+    }
+    let metrics = measure(plan, path, 0.0);
+    if let Some(f) = metrics.final_facing_error_deg
+        && f > FACING_WARNING_DEG
+    {
+        out.push(format!("the body ends facing {f:.0} deg away from the facing asked at the end of the path"));
+    }
+    if let Some(mean) = metrics.mean_facing_error_deg
+        && mean > FACING_WARNING_DEG
+    {
+        // The way the path asks to walk relative to the body, where it asks most: forwards, sideways, backwards.
+        let (mut worst, mut worst_t) = (0.0f32, path.start_s());
+        let n = (path.duration_s() / 0.05).ceil() as usize;
+        for i in 0..=n {
+            let t = path.start_s() + i as f32 * 0.05;
+            let p = path.at(t);
+            if let Some(f) = path.requested_facing(t)
+                && p.speed_mps > HEADING_MIN_SPEED_MPS
+            {
+                let off = wrap_angle(yaw_of(p.tangent) - f);
+                if off.abs() > worst.abs() {
+                    (worst, worst_t) = (off, t);
+                }
+            }
+        }
+        let nearest = span.nearest_direction(worst);
+        let why = if nearest > DIRECTION_MATCH_RAD {
+            format!(
+                "the path asks to walk {:.0} deg off the body's facing (at {worst_t:.1} s) and the library's nearest \
+                 step walks {:.0} deg from that",
+                worst.to_degrees(),
+                nearest.to_degrees()
+            )
+        } else {
+            format!(
+                "the library has steps that walk {:.0} deg off the body's facing, but the plan did not keep to them",
+                worst.to_degrees()
+            )
+        };
+        out.push(format!("the body faces {mean:.0} deg on average from the facing the path asks: {why}"));
+    }
+    out
 }

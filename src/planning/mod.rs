@@ -6,6 +6,7 @@ mod beam;
 mod cost;
 mod error;
 mod features;
+pub mod footprint;
 mod greedy;
 pub mod metrics;
 pub mod path;
@@ -13,9 +14,9 @@ pub mod plan;
 mod planner;
 
 pub use adapt::{AdaptLimits, Adaptation};
-pub use beam::{BeamFit, BeamOptions};
-pub use cost::CostWeights;
-pub use features::StepFeatures;
+pub use beam::{BeamFit, BeamOptions, STONE_REACH_M, STONE_SLACK_S};
+pub use cost::{CostWeights, KEEP_OUT_CLEARANCE_M};
+pub use features::{REST_SPEED_MPS, StepFeatures, travel_off_heading};
 pub use greedy::{GreedyFit, place_first_step};
 pub use planner::*;
 

@@ -72,6 +72,16 @@ pub struct FootprintInstance {
     pub flags: [f32; 4],
 }
 
+/// One vertex of `VsIn` in `regions.wgsl`: a corner of a ground triangle.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct RegionVertex {
+    /// Position (xyz, m; w unused).
+    pub position: [f32; 4],
+    /// Colour (linear RGBA).
+    pub color: [f32; 4],
+}
+
 /// One vertex of `VsIn` in `skinned.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -100,6 +110,11 @@ impl FootprintInstance {
         wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
 }
 
+impl RegionVertex {
+    /// Vertex attributes, in shader location order.
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4];
+}
+
 impl SkinVertex {
     /// Vertex attributes, in shader location order.
     pub const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
@@ -120,6 +135,7 @@ mod tests {
     fn vertex_structs_match_their_attribute_layouts() {
         assert_eq!(size_of::<SegmentInstance>() as u64, packed_size(&SegmentInstance::ATTRIBUTES));
         assert_eq!(size_of::<FootprintInstance>() as u64, packed_size(&FootprintInstance::ATTRIBUTES));
+        assert_eq!(size_of::<RegionVertex>() as u64, packed_size(&RegionVertex::ATTRIBUTES));
         assert_eq!(size_of::<SkinVertex>() as u64, packed_size(&SkinVertex::ATTRIBUTES));
         assert_eq!(size_of::<SkinVertex>(), 64);
     }

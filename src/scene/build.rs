@@ -1,11 +1,14 @@
-//! Builds the [`Scene`] of one moment of a walk: path, control points, plan, footprints and character.
+//! Builds the [`Scene`] of one moment of a walk: path, control points, what the path asks (keep-out ground, stones,
+//! a goal stance, facings), plan, footprints and character.
 
-use glam::{Mat4, Quat, Vec3};
+use glam::{Mat4, Quat, Vec2, Vec3};
 
-use crate::motion::ground::lift;
-use crate::planning::path::Path;
+use crate::motion::feet::Side;
+use crate::motion::ground::{dir_of, lift};
+use crate::planning::metrics::STONE_WARNING_M;
+use crate::planning::path::{Constraints, Path, Region};
 use crate::planning::plan::Plan;
-use crate::scene::{BlobShadow, Dot, FootprintMark, Polyline, Scene, srgb};
+use crate::scene::{BlobShadow, Dot, FillShape, FootprintMark, GroundFill, Polyline, Rgba, Scene, srgb};
 use crate::walk::character::{Character, Transform};
 
 /// What to show.
@@ -21,11 +24,136 @@ pub struct Layers {
     pub path: bool,
     /// The plan's root path.
     pub root_path: bool,
+    /// What the path asks: keep-out ground, stones, the goal stance and facing arrows.
+    pub constraints: bool,
 }
 
 impl Default for Layers {
     fn default() -> Self {
-        Self { mesh: true, skeleton: false, footprints: true, path: true, root_path: true }
+        Self { mesh: true, skeleton: false, footprints: true, path: true, root_path: true, constraints: true }
+    }
+}
+
+/// Fill of keep-out ground: red, translucent so the grid and any footprint wrongly on it show through.
+pub fn keep_out_fill() -> Rgba {
+    srgb(225, 45, 35, 0.35)
+}
+
+/// Outline of keep-out ground.
+pub fn keep_out_edge() -> Rgba {
+    srgb(185, 25, 20, 0.95)
+}
+
+/// A stepping stone's disc: grey, tinted towards the colour of the foot it asks for (left blue, right orange).
+pub fn stone_fill(side: Option<Side>) -> Rgba {
+    match side {
+        None => srgb(105, 110, 120, 0.45),
+        Some(Side::Left) => srgb(85, 115, 190, 0.45),
+        Some(Side::Right) => srgb(205, 130, 70, 0.45),
+    }
+}
+
+/// A stone's rim while no footprint is on it.
+pub fn stone_edge() -> Rgba {
+    srgb(55, 58, 66, 0.95)
+}
+
+/// A stone's rim once a footprint of the foot it asks for lands on it.
+pub fn stone_hit_edge() -> Rgba {
+    srgb(25, 160, 60, 1.0)
+}
+
+/// The goal stance's ghost feet and facing arrow: violet, a colour no foot of the plan has.
+pub fn stance_color() -> Rgba {
+    srgb(150, 60, 200, 0.5)
+}
+
+/// Arrows of the facings asked at control points.
+pub fn facing_color() -> Rgba {
+    srgb(0, 135, 140, 1.0)
+}
+
+/// Radius of a stone's disc, m: about a foot's half length, so a foot on it covers most of it.
+pub const STONE_MARK_M: f32 = 0.12;
+/// Length of the facing arrow drawn at a control point, m.
+pub const FACING_ARROW_M: f32 = 0.45;
+/// Length of the goal stance's facing arrow, from between its feet, m.
+pub const STANCE_ARROW_M: f32 = 0.55;
+/// Chords a circle is drawn with.
+const CIRCLE_SEGMENTS: usize = 64;
+
+/// A ground point just above the ground, for lines drawn on it.
+fn on_ground(p: Vec2) -> Vec3 {
+    lift(p, 0.0)
+}
+
+/// An arrow on the ground from `from` along world yaw `yaw_rad`, `length_m` long: a shaft and a two-barbed head.
+pub fn arrow(from: Vec2, yaw_rad: f32, length_m: f32, color: Rgba, width_px: f32) -> [Polyline; 2] {
+    let tip = from + dir_of(yaw_rad) * length_m;
+    let head = (0.3 * length_m).min(0.15);
+    let barb = |turn: f32| on_ground(tip - dir_of(yaw_rad + turn) * head);
+    [
+        Polyline { points: vec![on_ground(from), on_ground(tip)], color, width_px },
+        Polyline { points: vec![barb(0.5), on_ground(tip), barb(-0.5)], color, width_px },
+    ]
+}
+
+/// The ground shape of a keep-out region.
+pub fn region_shape(region: &Region) -> FillShape {
+    match region {
+        Region::Circle { centre, radius_m } => FillShape::Disc { centre: *centre, radius_m: *radius_m },
+        Region::Polygon(points) => FillShape::Polygon(points.clone()),
+    }
+}
+
+/// The closed outline of a shape, on the ground.
+pub fn outline(shape: &FillShape) -> Vec<Vec3> {
+    shape.ring(CIRCLE_SEGMENTS).into_iter().map(on_ground).collect()
+}
+
+/// True when a footprint of the foot `stone` asks for (either, if it asks none) lands on it: within
+/// [`STONE_WARNING_M`], the distance under which the plan's metrics count it reached.
+pub fn stone_hit(plan: Option<&Plan>, stone: &crate::planning::path::Stone) -> bool {
+    plan.is_some_and(|p| {
+        p.footprints()
+            .iter()
+            .any(|f| stone.side.is_none_or(|s| s == f.side) && f.position.distance(stone.position) <= STONE_WARNING_M)
+    })
+}
+
+/// Draws what `constraints` ask into `scene`: keep-out regions filled red inside an outline, stones as grey discs
+/// (rimmed green once `plan` lands the asked foot on one), the goal stance as two violet ghost feet with an arrow
+/// the way it faces, and at each of `points` (the control points) that asks a facing, an arrow along it.
+pub fn draw_constraints(scene: &mut Scene, constraints: &Constraints, points: &[Vec2], plan: Option<&Plan>) {
+    for region in &constraints.keep_out {
+        let shape = region_shape(region);
+        scene.lines.push(Polyline { points: outline(&shape), color: keep_out_edge(), width_px: 2.0 });
+        scene.fills.push(GroundFill { shape, color: keep_out_fill() });
+    }
+    for stone in &constraints.stones {
+        let shape = FillShape::Disc { centre: stone.position, radius_m: STONE_MARK_M };
+        let (edge, width_px) = if stone_hit(plan, stone) { (stone_hit_edge(), 3.0) } else { (stone_edge(), 2.0) };
+        scene.lines.push(Polyline { points: outline(&shape), color: edge, width_px });
+        scene.fills.push(GroundFill { shape, color: stone_fill(stone.side) });
+        // A small mark where the ankle should land, small enough to leave a footprint on it in view.
+        scene.dots.push(Dot { position: on_ground(stone.position), color: stone_edge(), diameter_px: 3.5 });
+        if let Some(yaw) = stone.facing_rad {
+            scene.lines.extend(arrow(stone.position, yaw, 0.8 * STONE_MARK_M + 0.1, stone_edge(), 2.0));
+        }
+    }
+    if let Some(stance) = constraints.stance {
+        for (side, position) in [(Side::Left, stance.left), (Side::Right, stance.right)] {
+            let color = Some(stance_color());
+            scene.footprints.push(FootprintMark { position, yaw: stance.facing_rad, side, highlight: false, color });
+        }
+        let centre = 0.5 * (stance.left + stance.right);
+        let solid = [stance_color()[0], stance_color()[1], stance_color()[2], 1.0];
+        scene.lines.extend(arrow(centre, stance.facing_rad, STANCE_ARROW_M, solid, 3.0));
+    }
+    for (i, p) in points.iter().enumerate() {
+        if let Some(yaw) = constraints.facing_at_point(i) {
+            scene.lines.extend(arrow(*p, yaw, FACING_ARROW_M, facing_color(), 2.5));
+        }
     }
 }
 
@@ -68,6 +196,11 @@ pub fn step_at(plan: &Plan, time_s: f32) -> Option<usize> {
 /// Builds the scene; `camera` is left as given in the returned scene.
 pub fn build_scene(moment: &Moment, layers: &Layers, camera: crate::scene::camera::OrbitCamera) -> Scene {
     let mut scene = Scene { camera, ..Scene::default() };
+    // First, so the path, the plan's lines and its footprints are drawn over them.
+    if let (Some(path), true) = (moment.path, layers.constraints) {
+        let points: Vec<Vec2> = path.points().iter().map(|p| p.position).collect();
+        draw_constraints(&mut scene, path.constraints(), &points, moment.plan);
+    }
     if let (Some(path), true) = (moment.path, layers.path) {
         let n = ((path.duration_s() / 0.05).ceil() as usize).max(1);
         let points = (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
@@ -85,18 +218,14 @@ pub fn build_scene(moment: &Moment, layers: &Layers, camera: crate::scene::camer
         }
         if layers.footprints {
             let current = step_at(plan, moment.time_s);
-            scene.footprints = plan
-                .footprints()
-                .iter()
-                .enumerate()
-                .map(|(k, f)| FootprintMark {
-                    position: f.position,
-                    yaw: f.yaw,
-                    side: f.side,
-                    // Footprint k is step k's support and step k-1's landing.
-                    highlight: current.is_some_and(|c| k == c || k == c + 1),
-                })
-                .collect();
+            scene.footprints.extend(plan.footprints().iter().enumerate().map(|(k, f)| FootprintMark {
+                position: f.position,
+                yaw: f.yaw,
+                side: f.side,
+                // Footprint k is step k's support and step k-1's landing.
+                highlight: current.is_some_and(|c| k == c || k == c + 1),
+                color: None,
+            }));
         }
     }
     if let Some(posed) = &moment.character {
@@ -182,6 +311,49 @@ mod tests {
         let layers = Layers { footprints: false, root_path: false, ..Layers::default() };
         let scene = build_scene(&Moment { plan: Some(&plan), ..Moment::default() }, &layers, OrbitCamera::default());
         assert!(scene.footprints.is_empty() && scene.lines.is_empty());
+    }
+
+    #[test]
+    fn what_a_path_asks_is_drawn_and_a_plain_path_draws_as_before() {
+        use crate::planning::path::PathFile;
+        let line = PathFile::builtin("line").expect("line");
+        let plain =
+            build_scene(&Moment { path: Some(&line), ..Moment::default() }, &Layers::default(), Default::default());
+        assert!(plain.fills.is_empty() && plain.footprints.is_empty());
+        assert_eq!((plain.lines.len(), plain.dots.len()), (1, line.points().len()), "the path and its points alone");
+        let door = PathFile::builtin("door").expect("door");
+        let scene =
+            build_scene(&Moment { path: Some(&door), ..Moment::default() }, &Layers::default(), Default::default());
+        assert_eq!(scene.fills.len(), 1, "the door's sweep");
+        let ghosts: Vec<&FootprintMark> = scene.footprints.iter().filter(|f| f.color == Some(stance_color())).collect();
+        assert_eq!(ghosts.len(), 2, "the goal stance's two feet");
+        assert!(ghosts.iter().any(|f| f.side == Side::Left) && ghosts.iter().any(|f| f.side == Side::Right));
+        // The outline and the stance's arrow (shaft, head), then the path line over them.
+        assert_eq!(scene.lines.len(), 1 + 2 + 1);
+        assert_eq!((scene.lines[3].color, scene.lines[3].width_px), (plain.lines[0].color, plain.lines[0].width_px));
+        let hidden = Layers { constraints: false, ..Layers::default() };
+        let scene = build_scene(&Moment { path: Some(&door), ..Moment::default() }, &hidden, Default::default());
+        assert!(scene.fills.is_empty() && scene.footprints.is_empty() && scene.lines.len() == 1);
+        // Side-stepping asks facings: an arrow of two strokes at each point that asks one.
+        let sidestep = PathFile::builtin("sidestep").expect("sidestep");
+        let asked = sidestep.constraints().facing_rad.iter().filter(|f| f.is_some()).count();
+        assert!(asked > 0);
+        let scene =
+            build_scene(&Moment { path: Some(&sidestep), ..Moment::default() }, &Layers::default(), Default::default());
+        assert_eq!(scene.lines.iter().filter(|l| l.color == facing_color()).count(), 2 * asked);
+    }
+
+    #[test]
+    fn a_stone_is_hit_by_a_footprint_of_its_side_on_it() {
+        use crate::planning::path::Stone;
+        let plan = plan();
+        // Footprints: right at x 0, left at 0.5, right at 1.0 (z 0).
+        let stone = |x: f32, side| Stone { position: Vec2::new(x, 0.03), side, facing_rad: None };
+        assert!(stone_hit(Some(&plan), &stone(0.5, Some(Side::Left))));
+        assert!(stone_hit(Some(&plan), &stone(0.5, None)));
+        assert!(!stone_hit(Some(&plan), &stone(0.5, Some(Side::Right))), "the wrong foot");
+        assert!(!stone_hit(Some(&plan), &stone(0.75, None)), "between footprints");
+        assert!(!stone_hit(None, &stone(0.5, None)), "no plan yet");
     }
 
     #[test]

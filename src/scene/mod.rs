@@ -1,5 +1,6 @@
-//! A plain description of one frame to draw: camera, ground, footprints, lines, dots and skinned meshes, in world
-//! space with no GPU types, so the core can build it, tests can inspect it, and any renderer can draw it.
+//! A plain description of one frame to draw: camera, ground, filled ground shapes, footprints, lines, dots and
+//! skinned meshes, in world space with no GPU types, so the core can build it, tests can inspect it, and any
+//! renderer can draw it.
 
 pub mod build;
 pub mod camera;
@@ -67,6 +68,50 @@ pub struct FootprintMark {
     pub side: Side,
     /// Drawn highlighted (the current step during playback).
     pub highlight: bool,
+    /// A colour of its own (a goal stance's ghost feet); `None` is the side's.
+    pub color: Option<Rgba>,
+}
+
+/// The outline of a filled ground shape.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FillShape {
+    /// A convex polygon, corners `(x, z)` in order either way round, m.
+    Polygon(Vec<Vec2>),
+    /// A disc.
+    Disc {
+        /// Centre `(x, z)`, m.
+        centre: Vec2,
+        /// Radius, m.
+        radius_m: f32,
+    },
+}
+
+impl FillShape {
+    /// Its outline as a closed ring of ground points (first repeated last); a disc as `segments` chords.
+    pub fn ring(&self, segments: usize) -> Vec<Vec2> {
+        let mut ring = match self {
+            FillShape::Polygon(points) => points.clone(),
+            FillShape::Disc { centre, radius_m } => (0..segments.max(3))
+                .map(|k| {
+                    let a = k as f32 / segments.max(3) as f32 * std::f32::consts::TAU;
+                    *centre + Vec2::new(a.cos(), a.sin()) * *radius_m
+                })
+                .collect(),
+        };
+        if let Some(&first) = ring.first() {
+            ring.push(first);
+        }
+        ring
+    }
+}
+
+/// A shape filled flat on the ground, under the footprints (keep-out ground, stepping stones).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundFill {
+    /// Its outline.
+    pub shape: FillShape,
+    /// Fill colour; translucent to show the grid and the footprints' shadows through it.
+    pub color: Rgba,
 }
 
 /// A polyline of constant screen width.
@@ -102,6 +147,8 @@ pub struct Scene {
     pub ground: Option<Ground>,
     /// Soft shadows on the ground.
     pub shadows: Vec<BlobShadow>,
+    /// Filled shapes on the ground, drawn under the footprints.
+    pub fills: Vec<GroundFill>,
     /// Footprints.
     pub footprints: Vec<FootprintMark>,
     /// Lines: the path, the plan's root path, skeleton bones.
@@ -119,6 +166,7 @@ impl Default for Scene {
             sky: srgb(236, 240, 245, 1.0),
             ground: Some(Ground::default()),
             shadows: Vec::new(),
+            fills: Vec::new(),
             footprints: Vec::new(),
             lines: Vec::new(),
             dots: Vec::new(),
@@ -133,6 +181,7 @@ impl Scene {
         let mut out: Vec<Vec3> = self.footprints.iter().map(|f| Vec3::new(f.position.x, 0.0, f.position.y)).collect();
         out.extend(self.lines.iter().flat_map(|l| l.points.iter().copied()));
         out.extend(self.dots.iter().map(|d| d.position));
+        out.extend(self.fills.iter().flat_map(|f| f.shape.ring(16)).map(|p| Vec3::new(p.x, 0.0, p.y)));
         for m in &self.meshes {
             // The joints bound a skinned character well enough for framing.
             out.extend(m.joint_positions.iter().copied());

@@ -30,6 +30,8 @@ fn step(swing: Side, speed_mps: f32, veer: f32) -> Step {
         touchdown_frame: 4,
         end_frame: 6,
         frame_time_s: dt,
+        starts_from_rest: false,
+        ends_at_rest: false,
         capture_from_step: GroundFrame { origin: Vec2::ZERO, yaw: 0.0 },
         floor_height_m: 0.0,
         swing_start: Footprint { position: Vec2::new(-0.6, 0.2 * side), yaw: 0.0 },

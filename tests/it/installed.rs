@@ -97,10 +97,10 @@ fn the_viewers_data_sets_and_characters_work_from_the_built_in_copies() {
     let root = Path::new(BUILT_IN).join("mocap");
     let setup = LibrarySetup::discover(&root, &[], BuildOptions::default());
     let names: Vec<&str> = setup.datasets.iter().map(|d| d.0.as_str()).collect();
-    assert_eq!(names, ["bandai", "cmu-03", "cmu-07", "cmu-131"]);
+    assert_eq!(names, ["bandai", "bandai-1", "cmu-03", "cmu-07", "cmu-131"]);
     assert!(setup.datasets.iter().all(|d| d.2), "all ticked by default");
     let built = setup.build().expect("builds");
-    assert!(built.summary.contains("from 40 file(s)"), "{}", built.summary);
+    assert!(built.summary.contains("from 52 file(s)"), "{}", built.summary);
     // Re-extraction with other parameters, one data set: as from a folder.
     let mut one = LibrarySetup::discover(&root, &[root.join("cmu-07")], BuildOptions::default());
     assert_eq!(one.chosen(), [root.join("cmu-07")]);

@@ -27,3 +27,4 @@ mod roundtrip_glb;
 mod shaders;
 mod viewer;
 mod walk;
+mod where_to_step;

@@ -19,7 +19,7 @@ fn every_bundled_skeleton_mirrors_joint_for_joint() {
     // Bandai 0.005 mm, cmu-131 30 mm (its arms differ, most at the wrists). A wrong axis or a missed partner puts
     // joints tens of centimetres off. Only mapped joints are checked: the iClone rig's face bones hang off rotated
     // local frames whose twist the rest offsets leave free, and no role uses them.
-    for (dataset, tolerance_m) in [("cmu-07", 0.005), ("cmu-131", 0.04), ("bandai", 0.001)] {
+    for (dataset, tolerance_m) in [("cmu-07", 0.005), ("cmu-131", 0.04), ("bandai", 0.001), ("bandai-1", 0.001)] {
         let lib = library(dataset);
         let (with, notes) = with_mirrored(&lib);
         assert!(notes.is_empty(), "{dataset}: {notes:?}");

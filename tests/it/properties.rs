@@ -13,13 +13,14 @@ use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role};
 use glam::Vec2;
 use proptest::prelude::*;
 
-/// Bandai and subject 131 with their mirror images: two skeletons, walks, turns, starts and stops.
+/// Bandai (both sets) and subject 131 with their mirror images: two skeletons, walks forwards, backwards and
+/// diagonally, turns, starts and stops.
 fn library() -> &'static Library {
     static LIB: OnceLock<Library> = OnceLock::new();
     LIB.get_or_init(|| {
         let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap");
-        let (lib, _) = Library::build(&[root.join("bandai"), root.join("cmu-131")], &BuildOptions::default(), &|_| {})
-            .expect("bundled data builds");
+        let sets = [root.join("bandai"), root.join("bandai-1"), root.join("cmu-131")];
+        let (lib, _) = Library::build(&sets, &BuildOptions::default(), &|_| {}).expect("bundled data builds");
         prepare_library(lib, Method::BEST).0
     })
 }

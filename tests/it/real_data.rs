@@ -25,10 +25,10 @@ fn steps_in(dataset: &str) -> Vec<&'static footfall::motion::steps::Step> {
 #[test]
 fn every_dataset_parses_and_yields_steps() {
     let lib = library();
-    assert_eq!(lib.sources.len(), 12 + 2 + 2 + 24);
-    // Lower bounds a little under what the figures show (47, 5, 19, 224): losing a few steps to a parameter change
-    // is fine, losing a data set's worth is a bug.
-    for (dataset, min_steps) in [("cmu-07", 40), ("cmu-03", 4), ("cmu-131", 12), ("bandai", 190)] {
+    assert_eq!(lib.sources.len(), 12 + 2 + 2 + 24 + 12);
+    // Lower bounds a little under what the figures show (47, 5, 19, 224, 108): losing a few steps to a parameter
+    // change is fine, losing a data set's worth is a bug.
+    for (dataset, min_steps) in [("cmu-07", 40), ("cmu-03", 4), ("cmu-131", 12), ("bandai", 190), ("bandai-1", 95)] {
         let n = steps_in(dataset).len();
         assert!(n >= min_steps, "{dataset}: {n} steps, expected at least {min_steps}");
         let left = steps_in(dataset).iter().filter(|s| s.swing == Side::Left).count();
@@ -41,7 +41,7 @@ fn units_and_rates_are_found_per_skeleton() {
     for src in &library().sources {
         let (units, fps) = match src.dataset.as_str() {
             "cmu-131" => (Units::Cmu, 120.0),
-            "bandai" => (Units::Cm, 30.0),
+            "bandai" | "bandai-1" => (Units::Cm, 30.0),
             _ => (Units::Cm, 60.0),
         };
         assert_eq!(src.units, units, "{}", src.path.display());
@@ -65,7 +65,7 @@ fn t_pose_frames_of_subject_07_are_dropped() {
 
 #[test]
 fn walking_steps_are_human_sized() {
-    for dataset in ["cmu-07", "bandai", "cmu-03"] {
+    for dataset in ["cmu-07", "bandai", "bandai-1", "cmu-03"] {
         for s in steps_in(dataset) {
             let (len, dur) = (s.length_m(), s.duration_s());
             assert!((0.2..1.2).contains(&len), "{dataset} step {}..{}: length {len} m", s.first_frame, s.end_frame);
@@ -166,6 +166,60 @@ fn normalised_steps_start_on_the_support_foot_facing_x() {
         // The stored root path is the replayed pelvis.
         assert!((ground(first[src.feet.pelvis]) - s.root[0]).length() < 1e-4);
     }
+}
+
+#[test]
+fn backward_and_sideways_walks_give_their_counted_steps_going_their_way() {
+    // SOURCES.md counts 11–15 steps in each backward take and 5–9 in each sideways one. Backward, the swing foot lands
+    // behind the support foot (whose toes face +X in a step) and the pelvis goes back; the "sideways" takes are
+    // diagonal walks (assets/README.md), so their feet land ahead and to the side they head for.
+    let lib = library();
+    for (i, src) in lib.sources.iter().enumerate().filter(|(_, s)| s.dataset == "bandai-1") {
+        let name = src.path.file_name().unwrap().to_string_lossy().into_owned();
+        let steps: Vec<_> = lib.steps_of(i).collect();
+        let backward = name.contains("walk-back");
+        let counted = if backward { 11..=15 } else { 5..=9 };
+        assert!(counted.contains(&steps.len()), "{name}: {} steps", steps.len());
+        for s in steps {
+            let (to, moved) = (s.swing_end.position, s.root[s.root.len() - 1] - s.root[0]);
+            if backward {
+                assert!(to.x < -0.25 && moved.x < -0.2, "{name} step {}: lands at {to}, pelvis {moved}", s.first_frame);
+            } else {
+                assert!(to.x > 0.2 && moved.x > 0.2, "{name} step {}: lands at {to}, pelvis {moved}", s.first_frame);
+            }
+            assert!(s.root_heading.iter().all(|h| h.abs() < 1.2), "{name} step {}: hips turned away", s.first_frame);
+        }
+    }
+}
+
+#[test]
+fn starts_and_stops_are_the_captures_standing_ends() {
+    let lib = library();
+    let marked = |dataset: &str| {
+        let steps = steps_in(dataset);
+        (steps.iter().filter(|s| s.starts_from_rest).count(), steps.iter().filter(|s| s.ends_at_rest).count())
+    };
+    // These walk from the first frame to the last.
+    for dataset in ["cmu-07", "cmu-03", "bandai-1"] {
+        assert_eq!(marked(dataset), (0, 0), "{dataset}");
+    }
+    // Of Bandai's, only walk_normal_001 sets off from standing; its pelvis is already moving (0.27 m/s) at the first
+    // step's first frame, 0.3 s before the foot lifts, and at rest before that.
+    assert_eq!(marked("bandai"), (1, 0));
+    let steps_of = |name: &str| {
+        let i = lib.sources.iter().position(|s| s.path.ends_with(name)).expect("bundled");
+        lib.steps_of(i).collect::<Vec<_>>()
+    };
+    assert!(steps_of("dataset-2_walk_normal_001.bvh")[0].starts_from_rest);
+    // Subject 131 starts, walks and stops (131_01), and shuffles from standing to standing (131_02).
+    let walk = steps_of("131_01.bvh");
+    let flags: Vec<(bool, bool)> = walk.iter().map(|s| (s.starts_from_rest, s.ends_at_rest)).collect();
+    let last = flags.len() - 1;
+    for (k, f) in flags.iter().enumerate() {
+        assert_eq!(*f, (k == 0, k == last), "131_01 step {k} of {}: {flags:?}", flags.len());
+    }
+    let (starts, stops) = marked("cmu-131");
+    assert!((5..=10).contains(&starts) && (5..=10).contains(&stops), "cmu-131: {starts} starts, {stops} stops");
 }
 
 #[test]

@@ -23,10 +23,16 @@ use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Vec2, Vec3};
 
 use crate::common::snapshot;
-use snapshot::{MAX_P995_DELTA_E, assert_snapshot, assert_snapshot_within, delta_e};
+use snapshot::{MAX_P995_DELTA_E, assert_snapshot, assert_snapshot_within, check_snapshot, delta_e};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The bundled data: `FOOTFALL_ASSETS` where it is set (to tell a change of data from a change of drawing), else
+/// the repository's `assets/`.
+fn assets() -> std::path::PathBuf {
+    std::env::var_os("FOOTFALL_ASSETS").map_or_else(|| root().join("assets"), std::path::PathBuf::from)
 }
 
 /// True (with a notice) when the person running the tests asked to skip GPU tests.
@@ -73,6 +79,7 @@ fn overlay_scene() -> Scene {
             yaw: 0.1 * k as f32 - 0.1,
             side,
             highlight: k == 2,
+            color: None,
         });
     }
     scene.lines.push(Polyline {
@@ -124,7 +131,7 @@ fn rendering_is_deterministic_and_empty_scenes_show_ground_and_sky() {
 }
 
 fn cesium_man() -> Character {
-    Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("bundled character")
+    Character::load(&assets().join("characters/CesiumMan.glb")).expect("bundled character")
 }
 
 #[test]
@@ -152,7 +159,7 @@ fn the_walk_scene_from_real_data() {
     if skipped() {
         return;
     }
-    let mocap = root().join("assets/mocap");
+    let mocap = assets().join("mocap");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
     let path = PathFile::builtin("line").expect("line");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
@@ -179,12 +186,66 @@ fn the_walk_scene_from_real_data() {
     assert!(prints > 150, "{prints} footprint pixels seen from above");
 }
 
+/// Pixels of what a path asks, as the scene draws them over the ground: keep-out ground's pink (red blended over
+/// the ground; the control points are a purer red), the stance's violet, the stones' rims (green once stepped on,
+/// else slate) and the facings' teal.
+fn asked_pixels(frame: &Frame) -> [usize; 4] {
+    let near = |c: (u8, u8, u8), d: u8| {
+        move |r: u8, g: u8, b: u8| r.abs_diff(c.0) < d && g.abs_diff(c.1) < d && b.abs_diff(c.2) < d
+    };
+    let (green, slate) = (near((25, 160, 60), 30), near((55, 58, 66), 12));
+    [
+        count(frame, |r, g, b| r > 195 && (130..200).contains(&g) && (120..195).contains(&b) && r > g + 20),
+        count(frame, |r, g, b| r > 110 && b > 150 && g < 120),
+        count(frame, |r, g, b| green(r, g, b) || slate(r, g, b)),
+        count(frame, |r, g, b| r < 60 && g > 100 && b > 100 && g.abs_diff(b) < 40),
+    ]
+}
+
+#[test]
+fn each_course_from_above_with_what_it_asks() {
+    use footfall::planning::path::COURSE_NAMES;
+    if skipped() {
+        return;
+    }
+    let mocap = assets().join("mocap");
+    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = footfall::session::prepare(library, Method::BEST, &mut |_| {});
+    let mut failures = Vec::new();
+    for name in COURSE_NAMES {
+        let path = PathFile::builtin(name).expect(name);
+        let plan = fit(&library, &path, Method::BEST).expect(name);
+        // No step under way: every footprint drawn alike.
+        let moment = Moment { path: Some(&path), plan: Some(&plan), character: None, time_s: -1.0 };
+        // The plan's root path would hide the footprints at this scale.
+        let layers = Layers { root_path: false, ..Layers::default() };
+        // Straight down with +X to the right and −Z up, framed on everything drawn.
+        let mut camera = OrbitCamera::new(Vec3::ZERO, -std::f32::consts::FRAC_PI_2, 1.5, 5.0);
+        camera.frame_all(&build_scene(&moment, &layers, camera).points(), 320.0 / 180.0);
+        // A margin for the marks drawn around those points (a footprint reaches 20 cm past its ankle).
+        camera.zoom(1.15);
+        let frame = render(&build_scene(&moment, &layers, camera), 320, 180);
+        if let Err(e) = check_snapshot(&format!("course_{name}"), &frame, (320, 180)) {
+            failures.push(e);
+        }
+        let seen = asked_pixels(&frame);
+        let c = path.constraints();
+        let facings = c.facing_rad.iter().any(Option::is_some);
+        let asks = [!c.keep_out.is_empty(), c.stance.is_some(), !c.stones.is_empty(), facings];
+        // Anti-aliased edges of other marks pass for a few of these colours; what is drawn gives hundreds.
+        if seen.iter().zip([350, 40, 40, 100]).map(|(n, least)| *n > least).ne(asks) {
+            failures.push(format!("{name}: keep-out, stance, stone, facing pixels {seen:?}, expected {asks:?}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 fn cesium_man_walks_the_plan_mid_walk() {
     if skipped() {
         return;
     }
-    let mocap = root().join("assets/mocap");
+    let mocap = assets().join("mocap");
     let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
     let path = PathFile::builtin("spiral").expect("spiral");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
@@ -252,7 +313,7 @@ fn the_viewers_full_interface_over_the_scene() {
     }
     let line = PathFile::builtin("line").expect("line");
     let points = line.points().iter().map(|p| p.position).collect();
-    let inputs = ViewerInputs::bundled(&root().join("assets"), &["bandai"], points).expect("bundled inputs");
+    let inputs = ViewerInputs::bundled(&assets(), &["bandai"], points).expect("bundled inputs");
     let mut viewer = Viewer::new(inputs);
     viewer.set_viewport(Vec2::new(640.0, 360.0));
     assert!(viewer.settle(120.0), "the first refit finishes");

@@ -7,6 +7,12 @@ use std::process::Command;
 /// Runs `view --empty` on the Bandai library under Xvfb with `script`, then a screenshot and quit; it must exit 0.
 /// Returns its stderr and the screenshot.
 fn view_empty(script: &str) -> (String, image::RgbImage) {
+    view_with(&["--empty"], script)
+}
+
+/// Runs `view ARGS` on the Bandai library under Xvfb with `script`, then a screenshot and quit; it must exit 0.
+/// Returns its stderr and the screenshot.
+fn view_with(args: &[&str], script: &str) -> (String, image::RgbImage) {
     let xvfb = Command::new("xvfb-run").arg("--help").output();
     assert!(xvfb.is_ok(), "xvfb-run is missing: apt-get install xvfb xauth (./scripts/test.sh does)");
     let dir = tempfile::tempdir().expect("temp dir");
@@ -15,7 +21,9 @@ fn view_empty(script: &str) -> (String, image::RgbImage) {
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x720x24"])
         .arg(env!("CARGO_BIN_EXE_footfall"))
-        .args(["view", "--empty", "--library", "assets/mocap/bandai", "--script", &script])
+        .arg("view")
+        .args(args)
+        .args(["--library", "assets/mocap/bandai", "--script", &script])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("WGPU_BACKEND", "vulkan")
         .output()
@@ -384,4 +392,107 @@ fn a_character_dropped_onto_the_window_walks_the_first_path_framed() {
         p[0] > 150 && p[1] < 90 && p[2] < 90
     });
     assert!(red.count() > 100, "the error for the dropped Cargo.toml");
+}
+
+#[test]
+fn the_walk_is_refitted_on_what_the_path_asks_as_it_is_edited() {
+    use footfall::app::state::{Item, Tool};
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    use footfall::planning::path::{PathFile, Region};
+    use glam::Vec2;
+    let door = PathFile::builtin("door").expect("door");
+    let points = door.points().iter().map(|p| p.position).collect();
+    let mut inputs = ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], points).expect("inputs");
+    inputs.times_s = door.points().iter().map(|p| p.time_s).collect();
+    inputs.constraints = door.constraints().clone();
+    let mut viewer = Viewer::new(inputs);
+    assert!(viewer.settle(120.0), "first refit");
+    let asked = |v: &Viewer| v.fitted.as_ref().expect("fitted").path.constraints().clone();
+    assert!(asked(&viewer).stance.is_some() && asked(&viewer).keep_out.len() == 1, "the door's stance and sweep");
+    // Drawn from the edited state: the sweep filled, the stance's two ghost feet among the footprints.
+    let scene = viewer.scene();
+    assert_eq!(scene.fills.len(), 1);
+    let ghost = Some(footfall::scene::build::stance_color());
+    assert_eq!(scene.footprints.iter().filter(|f| f.color == ghost).count(), 2);
+    // A disc drawn with the circle tool is in the next walk's path; undone, it is gone again.
+    let now = viewer.now();
+    viewer.state.set_tool(Tool::Circle);
+    let mut grab = viewer.state.press(Vec2::new(3.0, 0.8), 0.1, now).expect("a new disc");
+    viewer.state.drag(&mut grab, Vec2::new(3.0, 1.1), now);
+    assert_eq!(viewer.scene().fills.len(), 2, "shown at once, before the refit");
+    assert!(viewer.settle(120.0));
+    assert_eq!(asked(&viewer).keep_out[1], Region::Circle { centre: Vec2::new(3.0, 0.8), radius_m: 0.3 });
+    // Turning the stance with its handle refits too, and the walk's last footprints face its new way.
+    viewer.state.set_tool(Tool::Stance);
+    let stance = viewer.state.constraints.stance.expect("stance");
+    let handle = footfall::app::state::stance_handle(&stance);
+    let now = viewer.now();
+    let mut grab = viewer.state.press(handle, 0.1, now).expect("the stance's handle");
+    viewer.state.drag(&mut grab, handle + Vec2::new(-0.55, -0.55), now);
+    assert_eq!(viewer.state.item, Some(Item::Stance));
+    assert!(viewer.settle(120.0));
+    let turned = asked(&viewer).stance.expect("stance").facing_rad;
+    assert!((turned.to_degrees() - 90.0).abs() < 1.0, "faces −Z now: {}°", turned.to_degrees());
+    let now = viewer.now();
+    assert!(viewer.state.undo(now) && viewer.state.undo(now));
+    assert!(viewer.settle(120.0));
+    let back = asked(&viewer);
+    assert_eq!((back.keep_out.len(), back.stance.map(|s| s.facing_rad)), (1, Some(0.0)));
+    // Saved, it comes back with what it asks when the file is dropped onto the window.
+    let now = viewer.now();
+    viewer.state.add_stone(Vec2::new(2.0, 0.15), Some(footfall::motion::feet::Side::Right), now);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("door edited.json");
+    viewer.path_file = file.display().to_string();
+    viewer.save_path_file();
+    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    let edited = viewer.state.constraints.clone();
+    viewer.replace_path(&PathFile::builtin("line").expect("line"), viewer.now());
+    assert!(viewer.state.constraints.is_empty());
+    viewer.drop_file(file);
+    assert_eq!(viewer.state.constraints, edited);
+    // The built-in course buttons load what a course asks, not just its points.
+    viewer.replace_path(&PathFile::builtin("stones").expect("stones"), viewer.now());
+    assert!(viewer.settle(120.0));
+    assert_eq!(asked(&viewer).stones.len(), 6);
+    assert!(asked(&viewer).stance.is_none() && asked(&viewer).keep_out.is_empty());
+}
+
+#[test]
+fn the_door_course_is_edited_in_the_window_and_saved_with_what_it_asks() {
+    if std::env::var_os("FOOTFALL_SKIP_GPU_TESTS").is_some_and(|v| v == "1") {
+        eprintln!("FOOTFALL_SKIP_GPU_TESTS=1: viewer test skipped on request");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let saved = dir.path().join("edited.json");
+    // A disc and a stone added, a facing asked, the file saved, then the stance tool open on the stance.
+    let script = format!(
+        "keepout 3,0.8,0.3; stone 2,0.15,left; facing 2,20; save {}; tool stance; select stance; \
+         only where to step; camera -105,55,5.5,5.2,-0.3; wait 3",
+        saved.display()
+    );
+    let (_, img) = view_with(&["--path", "door"], &script);
+    let file = footfall::planning::path::PathFile::load(&saved).expect("saved and loads");
+    let c = file.constraints();
+    assert_eq!((c.keep_out.len(), c.stones.len()), (2, 1), "the door's sweep, the disc, the stone");
+    assert_eq!(c.stones[0].side, Some(footfall::motion::feet::Side::Left));
+    assert!(c.facing_at_point(2).is_some_and(|f| (f.to_degrees() - 20.0).abs() < 1e-3));
+    let stance = c.stance.expect("the stance");
+    assert!((stance.left.distance(stance.right) - 0.2).abs() < 1e-4 && stance.facing_rad == 0.0);
+    // In the scene beside the panel: the keep-out pink, the stance's violet arrow and the selection's yellow ring.
+    let scene = |test: &dyn Fn(&image::Rgb<u8>) -> bool| {
+        (0..720).flat_map(|y| (300..1280).map(move |x| (x, y))).filter(|&(x, y)| test(img.get_pixel(x, y))).count()
+    };
+    let pink = scene(&|p| p[0] > 195 && (130..200).contains(&p[1]) && (120..195).contains(&p[2]) && p[0] > p[1] + 20);
+    let violet = scene(&|p| p[0] > 110 && p[2] > 150 && p[1] < 120);
+    let yellow = scene(&|p| p[0] > 230 && p[1] > 170 && p[2] < 90);
+    assert!(pink > 5000 && violet > 100 && yellow > 150, "pink {pink}, violet {violet}, yellow {yellow}");
+    // The panel's where-to-step section is open with the stance tool chosen: its button, second in the tool row,
+    // is the selection's light blue.
+    let chosen = (85..140).flat_map(|x| (85..115).map(move |y| (x, y))).filter(|&(x, y)| {
+        let p = img.get_pixel(x, y);
+        p[2] > 240 && p[0] < 170 && p[1] > 190
+    });
+    assert!(chosen.count() > 500, "the stance tool's button");
 }

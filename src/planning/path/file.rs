@@ -4,21 +4,68 @@
 //! {"name": "line", "control_points": [{"x": 0.0, "z": 0.0, "time_s": 0.0}, {"x": 1.0, "z": 0.0}]}
 //! ```
 //! `time_s` may be left out: a point without it comes one second after the previous one (the first at 0 s).
+//! A point may ask the body to face a world yaw (`facing_deg`), the last point may carry the `stance` the walk ends
+//! in, and the path may list `keep_out` regions no foot may touch and `stones` the feet must land on in order.
+//! `docs/path.schema.json` is the format's JSON Schema. Unknown fields are refused, so a misspelt constraint is an
+//! error rather than silently ignored; fields left out are not written back, so a path without constraints writes
+//! exactly as it did before they existed.
 
 use std::path::Path as FsPath;
 
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use super::{ControlPoint, Path};
+use super::{Constraints, ControlPoint, Path, PathError, Region, Stance, Stone};
 use crate::files::{FileError, json_problem, write_atomically};
+use crate::motion::feet::Side;
 use crate::planning::Error;
 
-/// Names accepted by [`PathFile::builtin`].
-pub const BUILTIN_NAMES: [&str; 5] = ["line", "spiral", "long", "zigzag", "stopgo"];
+/// The walking paths: the report's three and the evaluation's two. The studies plan these (their tables stay
+/// comparable as courses are added).
+pub const WALKING_NAMES: [&str; 5] = ["line", "spiral", "long", "zigzag", "stopgo"];
+
+/// The test courses for where the feet go: facing, a goal stance, keep-out ground and stepping stones.
+pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sidestep", "backup"];
+
+/// Names accepted by [`PathFile::builtin`]: the walking paths, then the courses.
+pub const BUILTIN_NAMES: [&str; 11] =
+    ["line", "spiral", "long", "zigzag", "stopgo", "door", "curb", "puddles", "stones", "sidestep", "backup"];
+
+/// A ground point as written in a file, m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileXZ {
+    /// Ground x, m.
+    pub x: f32,
+    /// Ground z, m.
+    pub z: f32,
+}
+
+impl FileXZ {
+    fn of(p: Vec2) -> Self {
+        Self { x: p.x, z: p.y }
+    }
+
+    fn ground(self) -> Vec2 {
+        Vec2::new(self.x, self.z)
+    }
+}
+
+/// Where the feet stand when the walk ends, as written in a file.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileStance {
+    /// Left ankle.
+    pub left: FileXZ,
+    /// Right ankle.
+    pub right: FileXZ,
+    /// World yaw of the body and feet, degrees (0 faces +X, 90 faces −Z).
+    pub facing_deg: f32,
+}
 
 /// A control point as written in a file.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FilePoint {
     /// Ground x, m.
     pub x: f32,
@@ -27,6 +74,78 @@ pub struct FilePoint {
     /// Time, s; one second after the previous point when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_s: Option<f32>,
+    /// World yaw the body should face here, degrees; along the direction of travel when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub facing_deg: Option<f32>,
+    /// Where the feet stand at the end: the last point only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance: Option<FileStance>,
+}
+
+/// A disc of ground, as written in a file.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileCircle {
+    /// Centre x, m.
+    pub x: f32,
+    /// Centre z, m.
+    pub z: f32,
+    /// Radius, m.
+    pub radius_m: f32,
+}
+
+/// A keep-out region as written in a file: `{"circle": {..}}` or `{"polygon": [[x, z], ..]}` (convex).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum FileRegion {
+    /// A disc.
+    Circle(FileCircle),
+    /// A convex polygon's corners `[x, z]` in order, m.
+    Polygon(Vec<[f32; 2]>),
+}
+
+/// Which foot, as written in a file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FileSide {
+    /// The left foot.
+    Left,
+    /// The right foot.
+    Right,
+}
+
+impl From<FileSide> for Side {
+    fn from(s: FileSide) -> Self {
+        match s {
+            FileSide::Left => Side::Left,
+            FileSide::Right => Side::Right,
+        }
+    }
+}
+
+impl From<Side> for FileSide {
+    fn from(s: Side) -> Self {
+        match s {
+            Side::Left => FileSide::Left,
+            Side::Right => FileSide::Right,
+        }
+    }
+}
+
+/// A stepping stone as written in a file.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileStone {
+    /// Ground x of the ankle, m.
+    pub x: f32,
+    /// Ground z of the ankle, m.
+    pub z: f32,
+    /// The foot that must land here; either when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<FileSide>,
+    /// Heel-to-toe world yaw, degrees; any when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub facing_deg: Option<f32>,
 }
 
 /// The JSON form of a path.
@@ -41,6 +160,12 @@ pub struct PathFile {
     pub description: String,
     /// The points, in order.
     pub control_points: Vec<FilePoint>,
+    /// Ground no foot may touch.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub keep_out: Vec<FileRegion>,
+    /// Places the feet must land, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stones: Vec<FileStone>,
 }
 
 impl PathFile {
@@ -71,17 +196,90 @@ impl PathFile {
         } else {
             self.name.clone()
         };
-        Path::new(name, points).map_err(|e| Error::input(origin, e.to_string()))
+        let bad = |e: PathError| Error::input(origin, e.to_string());
+        let constraints = self.constraints().map_err(bad)?;
+        Path::new(name, points).and_then(|p| p.with_constraints(constraints)).map_err(bad)
+    }
+
+    /// The constraints the file asks, in radians; a stance anywhere but the last point is refused.
+    fn constraints(&self) -> Result<Constraints, PathError> {
+        let last = self.control_points.len().saturating_sub(1);
+        if let Some(index) = self.control_points.iter().position(|p| p.stance.is_some())
+            && index != last
+        {
+            return Err(PathError::StanceNotLast { index, last });
+        }
+        let facing_rad: Vec<Option<f32>> = if self.control_points.iter().any(|p| p.facing_deg.is_some()) {
+            self.control_points.iter().map(|p| p.facing_deg.map(f32::to_radians)).collect()
+        } else {
+            Vec::new()
+        };
+        let stance = self.control_points.last().and_then(|p| p.stance).map(|s| Stance {
+            left: s.left.ground(),
+            right: s.right.ground(),
+            facing_rad: s.facing_deg.to_radians(),
+        });
+        let keep_out = self
+            .keep_out
+            .iter()
+            .map(|r| match r {
+                FileRegion::Circle(c) => Region::Circle { centre: Vec2::new(c.x, c.z), radius_m: c.radius_m },
+                FileRegion::Polygon(points) => Region::Polygon(points.iter().map(|&[x, z]| Vec2::new(x, z)).collect()),
+            })
+            .collect();
+        let stones = self
+            .stones
+            .iter()
+            .map(|s| Stone {
+                position: Vec2::new(s.x, s.z),
+                side: s.side.map(Side::from),
+                facing_rad: s.facing_deg.map(f32::to_radians),
+            })
+            .collect();
+        Ok(Constraints { facing_rad, stance, keep_out, stones })
     }
 
     /// The file form of a path, every time written out.
     pub fn from_path(path: &Path) -> Self {
+        let c = path.constraints();
+        let last = path.points().len().saturating_sub(1);
         let control_points = path
             .points()
             .iter()
-            .map(|p| FilePoint { x: p.position.x, z: p.position.y, time_s: Some(p.time_s) })
+            .enumerate()
+            .map(|(i, p)| FilePoint {
+                x: p.position.x,
+                z: p.position.y,
+                time_s: Some(p.time_s),
+                facing_deg: c.facing_at_point(i).map(f32::to_degrees),
+                stance: c.stance.filter(|_| i == last).map(|s| FileStance {
+                    left: FileXZ::of(s.left),
+                    right: FileXZ::of(s.right),
+                    facing_deg: s.facing_rad.to_degrees(),
+                }),
+            })
             .collect();
-        Self { name: path.name().to_string(), description: String::new(), control_points }
+        let keep_out = c
+            .keep_out
+            .iter()
+            .map(|r| match r {
+                Region::Circle { centre, radius_m } => {
+                    FileRegion::Circle(FileCircle { x: centre.x, z: centre.y, radius_m: *radius_m })
+                }
+                Region::Polygon(points) => FileRegion::Polygon(points.iter().map(|p| [p.x, p.y]).collect()),
+            })
+            .collect();
+        let stones = c
+            .stones
+            .iter()
+            .map(|s| FileStone {
+                x: s.position.x,
+                z: s.position.y,
+                side: s.side.map(FileSide::from),
+                facing_deg: s.facing_rad.map(f32::to_degrees),
+            })
+            .collect();
+        Self { name: path.name().to_string(), description: String::new(), control_points, keep_out, stones }
     }
 
     /// Reads and checks a path file.
@@ -105,6 +303,12 @@ impl PathFile {
             "long" => include_str!("../../../assets/paths/long.json"),
             "zigzag" => include_str!("../../../assets/paths/zigzag.json"),
             "stopgo" => include_str!("../../../assets/paths/stopgo.json"),
+            "door" => include_str!("../../../assets/paths/door.json"),
+            "curb" => include_str!("../../../assets/paths/curb.json"),
+            "puddles" => include_str!("../../../assets/paths/puddles.json"),
+            "stones" => include_str!("../../../assets/paths/stones.json"),
+            "sidestep" => include_str!("../../../assets/paths/sidestep.json"),
+            "backup" => include_str!("../../../assets/paths/backup.json"),
             _ => return None,
         };
         let origin = FsPath::new("assets/paths").join(format!("{name}.json"));
@@ -155,6 +359,75 @@ mod tests {
         assert_eq!(path.name(), "t");
         let again = PathFile::from_path(&path).to_path(FsPath::new("t.json")).expect("valid");
         assert_eq!(again.points(), path.points());
+    }
+
+    #[test]
+    fn every_builtin_loads() {
+        for name in BUILTIN_NAMES {
+            let path = PathFile::builtin(name).unwrap_or_else(|| panic!("{name} does not load"));
+            assert_eq!(path.name(), name);
+        }
+        assert_eq!(BUILTIN_NAMES.len(), WALKING_NAMES.len() + COURSE_NAMES.len());
+        assert!(WALKING_NAMES.iter().chain(&COURSE_NAMES).all(|n| BUILTIN_NAMES.contains(n)));
+        for name in WALKING_NAMES {
+            assert!(PathFile::builtin(name).expect("loads").constraints().is_empty(), "{name} asks nothing");
+        }
+    }
+
+    fn parse(text: &str) -> Result<Path, String> {
+        let origin = FsPath::new("c.json");
+        PathFile::parse(text, origin).and_then(|f| f.to_path(origin)).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn constraints_read_in_degrees_and_write_back_the_same() {
+        let text = r#"{"name": "c", "control_points": [
+            {"x": 0, "z": 0, "facing_deg": 90},
+            {"x": 1, "z": 0, "facing_deg": 180},
+            {"x": 2, "z": 0, "stance": {"left": {"x": 2, "z": -0.1}, "right": {"x": 2, "z": 0.1}, "facing_deg": 0}}],
+            "keep_out": [{"circle": {"x": 1, "z": 1, "radius_m": 0.2}}, {"polygon": [[0, 2], [1, 2], [1, 3]]}],
+            "stones": [{"x": 0.5, "z": 0.1, "side": "right", "facing_deg": 45}, {"x": 1.2, "z": -0.1}]}"#;
+        let path = parse(text).expect("valid");
+        let c = path.constraints();
+        assert!((c.facing_at_point(0).expect("asked") - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
+        assert_eq!(c.facing_at_point(2), None);
+        assert_eq!(c.stance.expect("stance").left, Vec2::new(2.0, -0.1));
+        assert_eq!(c.keep_out.len(), 2);
+        assert_eq!(c.stones[0].side, Some(Side::Right));
+        assert_eq!(c.stones[1].side, None);
+        assert_eq!(path.stone_times_s().len(), 2);
+        let again = PathFile::from_path(&path).to_path(FsPath::new("c.json")).expect("valid");
+        assert_eq!(again.constraints(), path.constraints());
+        // A path without constraints writes no constraint keys at all.
+        let plain =
+            serde_json::to_string(&PathFile::from_path(&PathFile::builtin("line").expect("line"))).expect("json");
+        for key in ["facing_deg", "stance", "keep_out", "stones"] {
+            assert!(!plain.contains(key), "{plain}");
+        }
+    }
+
+    #[test]
+    fn bad_constraints_name_what_and_where() {
+        let point = |extra: &str| format!(r#"{{"control_points": [{{"x": 0, "z": 0{extra}}}, {{"x": 1, "z": 0}}]}}"#);
+        let e = parse(&point(r#", "facing": 90"#)).expect_err("unknown field");
+        assert!(e.contains("unknown field `facing`") && e.contains("facing_deg"), "{e}");
+        let stance = r#", "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0}"#;
+        let e = parse(&point(stance)).expect_err("stance on the first point");
+        assert!(e.contains("control point 0 has a stance, but only the last control point (1) may"), "{e}");
+        let region = |r: &str| {
+            format!(
+                r#"{{"control_points": [{{"x": 0, "z": 0}}, {{"x": 1, "z": 0}}], "keep_out": [{{"circle": {{"x": 0, "z": 1, "radius_m": 1}}}}, {r}]}}"#
+            )
+        };
+        let e = parse(&region(r#"{"polygon": [[0, 0], [2, 0], [1, 0.2], [1, 2]]}"#)).expect_err("dart");
+        assert!(e.contains("keep_out region 1") && e.contains("not convex") && e.contains("point 2"), "{e}");
+        let e = parse(&region(r#"{"polygon": [[0, 0], [1, 1], [2, 2]]}"#)).expect_err("flat");
+        assert!(e.contains("keep_out region 1") && e.contains("no area"), "{e}");
+        let e = parse(&region(r#"{"square": [[0, 0]]}"#)).expect_err("unknown kind");
+        assert!(e.contains("unknown variant `square`"), "{e}");
+        let e = parse(r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}], "stones": [{"x": 1, "z": 0, "side": "middle"}]}"#)
+            .expect_err("side");
+        assert!(e.contains("unknown variant `middle`, expected `left` or `right`"), "{e}");
     }
 
     #[test]

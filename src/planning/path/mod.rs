@@ -6,16 +6,22 @@
 //! control points, so the walker is exactly at each point at its time, moves at the speed its spacing sets, never
 //! backs up, and has continuous velocity (unit tangent and speed are both continuous).
 
+mod constraints;
 mod file;
 mod sampled;
 pub mod spline;
 
-pub use file::{BUILTIN_NAMES, PathFile};
+pub use constraints::{Constraints, MIN_STANCE_WIDTH_M, Region, Stance, Stone};
+pub use file::{
+    BUILTIN_NAMES, COURSE_NAMES, FileCircle, FilePoint, FileRegion, FileSide, FileStance, FileStone, FileXZ, PathFile,
+    WALKING_NAMES,
+};
 pub use sampled::SampledPath;
 
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
+use crate::motion::ground::{wrap_angle, yaw_of};
 use spline::{Segment, hermite, monotone_slopes};
 
 /// Farthest a control point may be from the origin, m: a day's walk, and far inside f32's exact range.
@@ -109,6 +115,50 @@ pub enum PathError {
         /// Its z.
         z: f32,
     },
+    /// A facing that is NaN or infinite.
+    #[error("control point {index} has a non-finite facing; expected degrees as a finite number")]
+    FacingNotFinite {
+        /// Index of the point.
+        index: usize,
+    },
+    /// More facings than control points (only possible from code, not from a file).
+    #[error("{facings} facings given for {points} control points; expected at most one per point")]
+    TooManyFacings {
+        /// Facings given.
+        facings: usize,
+        /// Control points.
+        points: usize,
+    },
+    /// A stance on a point other than the last.
+    #[error(
+        "control point {index} has a stance, but only the last control point ({last}) may: a stance is where the \
+         walk ends"
+    )]
+    StanceNotLast {
+        /// Index of the point.
+        index: usize,
+        /// Index of the last point.
+        last: usize,
+    },
+    /// A stance that cannot be stood in.
+    #[error("the stance on the last control point is not one a person can stand in: {0}")]
+    BadStance(String),
+    /// A keep-out region that is not a region.
+    #[error("keep_out region {index} is not a usable region: {reason}")]
+    BadRegion {
+        /// Index in `keep_out`.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A stone that cannot be stepped on.
+    #[error("stone {index} is not a usable stone: {reason}")]
+    BadStone {
+        /// Index in `stones`.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 /// A timed path on the ground.
@@ -123,7 +173,14 @@ pub struct Path {
     arc_at_point: Vec<f32>,
     /// Slopes of distance against time at each control point (m/s).
     speed_at_point: Vec<f32>,
+    /// What it asks beyond the curve.
+    constraints: Constraints,
+    /// When the walk should reach each stone: the time of the path point nearest it, s.
+    stone_times_s: Vec<f32>,
 }
+
+/// Rate at which the path is searched for the point nearest a stone, Hz (1-2 cm apart at walking speeds).
+const STONE_SEARCH_HZ: f32 = 100.0;
 
 impl Path {
     /// A path through `points`, checked: at least two, finite, times increasing, no point repeated.
@@ -180,7 +237,89 @@ impl Path {
         }
         let times: Vec<f32> = points.iter().map(|p| p.time_s).collect();
         let speed_at_point = monotone_slopes(&times, &arc_at_point);
-        Ok(Self { name: name.into(), points, segments, arc_tables, arc_at_point, speed_at_point })
+        Ok(Self {
+            name: name.into(),
+            points,
+            segments,
+            arc_tables,
+            arc_at_point,
+            speed_at_point,
+            constraints: Constraints::default(),
+            stone_times_s: Vec::new(),
+        })
+    }
+
+    /// The same path asking `constraints` of the walk, checked: finite numbers, convex regions, a stance that can
+    /// be stood in.
+    pub fn with_constraints(mut self, constraints: Constraints) -> Result<Self, PathError> {
+        constraints.check(self.points.len())?;
+        // Stones are reached in order, so each is looked for only after the one before: a path that passes the
+        // same place twice puts a later stone on the later pass.
+        let mut from_s = self.start_s();
+        let mut stone_times_s = Vec::with_capacity(constraints.stones.len());
+        let samples = (self.duration_s() * STONE_SEARCH_HZ).ceil() as usize;
+        for stone in &constraints.stones {
+            let mut best = (f32::INFINITY, from_s);
+            for i in 0..=samples {
+                let t = self.start_s() + i as f32 / STONE_SEARCH_HZ;
+                if t < from_s {
+                    continue;
+                }
+                let d = self.at(t).position.distance_squared(stone.position);
+                if d < best.0 {
+                    best = (d, t.min(self.end_s()));
+                }
+            }
+            from_s = best.1;
+            stone_times_s.push(best.1);
+        }
+        self.constraints = constraints;
+        self.stone_times_s = stone_times_s;
+        Ok(self)
+    }
+
+    /// What the path asks beyond its curve.
+    pub fn constraints(&self) -> &Constraints {
+        &self.constraints
+    }
+
+    /// When the walk should reach each stone (the time of the path point nearest it), s.
+    pub fn stone_times_s(&self) -> &[f32] {
+        &self.stone_times_s
+    }
+
+    /// The facing asked at control point `i`: its own, or for the last point the stance's.
+    fn point_facing(&self, i: usize) -> Option<f32> {
+        let own = self.constraints.facing_at_point(i);
+        if i + 1 == self.points.len() { own.or(self.constraints.stance.map(|s| s.facing_rad)) } else { own }
+    }
+
+    /// The world yaw the path asks the body to face at `t_s`, rad, or `None` where it asks to face along travel.
+    ///
+    /// Between two points that ask a facing it turns on the shortest arc, evenly in time. Between one that asks
+    /// and one that does not, it turns on the shortest arc between the asked facing and the direction of travel,
+    /// so the body comes round over the segment instead of at an instant no walker could turn in. Between two
+    /// that do not, it asks nothing.
+    pub fn requested_facing(&self, t_s: f32) -> Option<f32> {
+        if !self.constraints.asks_facing() {
+            return None;
+        }
+        let t = t_s.clamp(self.start_s(), self.end_s());
+        let i = self.points.partition_point(|p| p.time_s <= t).saturating_sub(1).min(self.segments.len() - 1);
+        let (a, b) = (self.points[i], self.points[i + 1]);
+        let s = ((t - a.time_s) / (b.time_s - a.time_s)).clamp(0.0, 1.0);
+        let turn = |from: f32, to: f32, s: f32| wrap_angle(from + wrap_angle(to - from) * s);
+        match (self.point_facing(i), self.point_facing(i + 1)) {
+            (Some(f0), Some(f1)) => Some(turn(f0, f1, s)),
+            (Some(f0), None) => Some(turn(f0, yaw_of(self.at(t).tangent), s)),
+            (None, Some(f1)) => Some(turn(yaw_of(self.at(t).tangent), f1, s)),
+            (None, None) => None,
+        }
+    }
+
+    /// The world yaw the body should face at `t_s`: the facing asked, else along the tangent, rad.
+    pub fn facing(&self, t_s: f32) -> f32 {
+        self.requested_facing(t_s).unwrap_or_else(|| yaw_of(self.at(t_s).tangent))
     }
 
     /// Control points one second apart from `t = 0`, the report's convention.

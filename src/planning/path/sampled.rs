@@ -3,6 +3,7 @@
 use glam::Vec2;
 
 use super::Path;
+use crate::motion::ground::{wrap_angle, yaw_of};
 
 /// Positions and tangents of a path at a fixed rate, linearly interpolated between samples.
 #[derive(Clone, Debug)]
@@ -11,6 +12,9 @@ pub struct SampledPath {
     rate_hz: f32,
     positions: Vec<Vec2>,
     tangents: Vec<Vec2>,
+    /// The facing asked at each sample, rad, NaN where none is; empty when the path asks none anywhere, so such a
+    /// path faces exactly along its tangent as before facings existed.
+    facings: Vec<f32>,
 }
 
 impl SampledPath {
@@ -24,7 +28,12 @@ impl SampledPath {
             positions.push(s.position);
             tangents.push(s.tangent);
         }
-        Self { start_s: path.start_s(), rate_hz, positions, tangents }
+        let facings = if path.constraints().asks_facing() {
+            (0..count).map(|i| path.requested_facing(path.start_s() + i as f32 / rate_hz).unwrap_or(f32::NAN)).collect()
+        } else {
+            Vec::new()
+        };
+        Self { start_s: path.start_s(), rate_hz, positions, tangents, facings }
     }
 
     fn index(&self, t_s: f32) -> (usize, f32) {
@@ -50,5 +59,89 @@ impl SampledPath {
         }
         let (i, f) = self.index(t_s);
         self.tangents[i].lerp(self.tangents[i + 1], f).normalize_or(self.tangents[i])
+    }
+
+    /// The world yaw the body should face at `t_s`: the facing the path asks (turning on the shortest arc between
+    /// samples), else along the tangent, rad.
+    #[inline]
+    pub fn facing(&self, t_s: f32) -> f32 {
+        if self.facings.len() < 2 {
+            return yaw_of(self.tangent(t_s));
+        }
+        let (i, f) = self.index(t_s);
+        let (a, b) = (self.facings[i], self.facings[i + 1]);
+        match (a.is_nan(), b.is_nan()) {
+            (true, true) => yaw_of(self.tangent(t_s)),
+            // At the edge of a stretch that asks a facing: the asked one, not a blend with the tangent.
+            (true, false) => b,
+            (false, true) => a,
+            (false, false) => wrap_angle(a + wrap_angle(b - a) * f),
+        }
+    }
+
+    /// True when the path asks a facing at `t_s` (not merely along its tangent).
+    pub fn asks_facing(&self, t_s: f32) -> bool {
+        if self.facings.len() < 2 {
+            return false;
+        }
+        let (i, _) = self.index(t_s);
+        !self.facings[i].is_nan() || !self.facings[i + 1].is_nan()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec2;
+
+    use crate::motion::ground::{wrap_angle, yaw_of};
+    use crate::planning::path::{Constraints, Path, Stance};
+
+    fn line(facings: Vec<Option<f32>>) -> Path {
+        let positions: Vec<Vec2> = (0..=4).map(|i| Vec2::new(i as f32, 0.0)).collect();
+        let path = Path::one_second_apart("line", &positions).expect("valid");
+        path.with_constraints(Constraints { facing_rad: facings, ..Constraints::default() }).expect("valid")
+    }
+
+    #[test]
+    fn no_facing_is_exactly_the_tangent() {
+        let positions: Vec<Vec2> =
+            [(0.0, 0.0), (1.0, 0.3), (1.5, 1.2), (1.0, 2.0)].map(|(x, z)| Vec2::new(x, z)).into();
+        let path = Path::one_second_apart("bend", &positions).expect("valid");
+        let table = path.sampled(240.0);
+        for i in 0..300 {
+            let t = i as f32 * 0.01;
+            assert_eq!(table.facing(t).to_bits(), yaw_of(table.tangent(t)).to_bits(), "at {t} s");
+            assert!(!table.asks_facing(t));
+            assert_eq!(path.requested_facing(t), None);
+        }
+    }
+
+    #[test]
+    fn facings_turn_on_the_shortest_arc() {
+        // 170° to -170° is 20° through 180°, not 340° back through 0.
+        let (a, b) = (170f32.to_radians(), -170f32.to_radians());
+        let path = line(vec![None, Some(a), Some(b), None, None]);
+        let table = path.sampled(240.0);
+        let mid = path.requested_facing(1.5).expect("asked");
+        assert!(wrap_angle(mid - std::f32::consts::PI).abs() < 1e-4, "{}", mid.to_degrees());
+        assert!(wrap_angle(table.facing(1.5) - std::f32::consts::PI).abs() < 1e-3);
+        assert!(wrap_angle(table.facing(1.25) - 175f32.to_radians()).abs() < 1e-3);
+        // From a facing to a point without one it comes round to the direction of travel (0 on this line).
+        assert!(wrap_angle(path.requested_facing(2.5).expect("blend") - (-85f32).to_radians()).abs() < 1e-3);
+        assert!(path.requested_facing(3.5).is_none() && !table.asks_facing(3.5));
+        assert!(wrap_angle(path.requested_facing(0.5).expect("blend") - 85f32.to_radians()).abs() < 1e-3);
+        assert!(table.facing(3.5).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_stance_asks_its_facing_at_the_end() {
+        let positions: Vec<Vec2> = (0..=2).map(|i| Vec2::new(i as f32, 0.0)).collect();
+        let stance = Stance { left: Vec2::new(2.0, -0.1), right: Vec2::new(2.0, 0.1), facing_rad: 1.0 };
+        let path = Path::one_second_apart("to a stance", &positions)
+            .and_then(|p| p.with_constraints(Constraints { stance: Some(stance), ..Constraints::default() }))
+            .expect("valid");
+        assert!((path.facing(2.0) - 1.0).abs() < 1e-5);
+        assert!((path.facing(1.5) - 0.5).abs() < 1e-3);
+        assert_eq!(path.requested_facing(0.5), None);
     }
 }

@@ -27,7 +27,7 @@ pub fn footprint_instances(scene: &Scene) -> Vec<FootprintInstance> {
         .iter()
         .map(|f| FootprintInstance {
             place: [f.position.x, f.position.y, f.yaw, if f.side == Side::Left { 1.0 } else { -1.0 }],
-            color: footprint_color(f.side),
+            color: f.color.unwrap_or_else(|| footprint_color(f.side)),
             flags: [if f.highlight { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         })
         .collect()

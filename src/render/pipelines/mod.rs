@@ -17,10 +17,12 @@ macro_rules! wgsl {
 pub mod footprints;
 pub mod ground;
 pub mod lines;
+pub mod regions;
 pub mod skinned;
 
-/// Every pass, in draw order: opaque first (ground, characters), then the marks and lines blended over their depth.
-pub const PASSES: &[Registered] = &[ground::PASS, skinned::PASS, footprints::PASS, lines::PASS];
+/// Every pass, in draw order: opaque first (ground, characters), then what is blended over their depth: filled
+/// ground shapes, footprints over them, then lines and dots.
+pub const PASSES: &[Registered] = &[ground::PASS, skinned::PASS, regions::PASS, footprints::PASS, lines::PASS];
 
 /// A pass as the registry knows it: enough to build it and to check its shader without a GPU.
 pub struct Registered {

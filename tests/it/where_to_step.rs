@@ -1,0 +1,459 @@
+//! Where the feet go (issue 15): facing, a goal stance, keep-out ground and stepping stones, on the built-in courses
+//! planned with `best` over the bundled library; the path format against its JSON schema.
+//!
+//! `cargo test --release --test it -- where_to_step::course_table --nocapture` prints the measured table (alone, so
+//! the planning times are not shared with other tests).
+
+use std::path::{Path as FsPath, PathBuf};
+use std::sync::OnceLock;
+use std::time::Instant;
+
+use footfall::motion::ground::wrap_angle;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::footprint::FootOutline;
+use footfall::planning::metrics::{PlanMetrics, lag_warnings, measure, stance_errors, stone_errors};
+use footfall::planning::path::{COURSE_NAMES, Path, PathFile, Region};
+use footfall::planning::plan::Plan;
+use footfall::planning::{Method, fit, prepare_library};
+use serde_json::Value;
+
+fn root() -> &'static FsPath {
+    FsPath::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The default library, mirrored as `best` plans with it.
+fn library() -> &'static Library {
+    static LIB: OnceLock<Library> = OnceLock::new();
+    LIB.get_or_init(|| {
+        let built = Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {});
+        prepare_library(built.expect("bundled data builds").0, Method::BEST).0
+    })
+}
+
+/// One course planned and measured.
+struct Row {
+    name: &'static str,
+    path: Path,
+    plan: Plan,
+    metrics: PlanMetrics,
+    stones_m: Vec<f32>,
+    warnings: Vec<String>,
+}
+
+fn plan_course(name: &'static str) -> Row {
+    let path = PathFile::builtin(name).expect("built-in course");
+    // Timed on the second run, as the viewer's refits are: the first also starts the thread pool.
+    fit(library(), &path, Method::BEST).expect("fits");
+    let started = Instant::now();
+    let plan = fit(library(), &path, Method::BEST).expect("fits");
+    let metrics = measure(&plan, &path, started.elapsed().as_secs_f64() * 1e3);
+    let stones_m = stone_errors(&plan, &path);
+    let warnings = lag_warnings(&plan, &path, library());
+    Row { name, path, plan, metrics, stones_m, warnings }
+}
+
+fn rows() -> &'static [Row] {
+    static ROWS: OnceLock<Vec<Row>> = OnceLock::new();
+    ROWS.get_or_init(|| COURSE_NAMES.iter().map(|&n| plan_course(n)).collect())
+}
+
+fn row(name: &str) -> &'static Row {
+    rows().iter().find(|r| r.name == name).expect("a course")
+}
+
+fn show(v: Option<f32>, digits: usize) -> String {
+    v.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+#[test]
+fn course_table() {
+    println!(
+        "| course | keep-out violations | stone error max (m) | stance error L / R (m) | stance foot yaw / body facing \
+         (deg) | mean facing error (deg) | path error mean (m) | planning (ms) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in rows() {
+        let m = &r.metrics;
+        let stance = stance_errors(&r.plan, &r.path);
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {:.3} | {:.1} |",
+            r.name,
+            m.keep_out_violations.map_or("-".into(), |n| n.to_string()),
+            show(m.max_stone_error_m, 3),
+            stance.map_or("-".into(), |s| format!("{:.3} / {:.3}", s.left_m, s.right_m)),
+            stance.map_or("-".into(), |s| format!("{:.1} / {}", s.foot_yaw_deg, show(m.final_facing_error_deg, 1))),
+            show(m.mean_facing_error_deg, 1),
+            m.mean_path_error_m,
+            m.runtime_ms
+        );
+    }
+    for r in rows() {
+        for w in &r.warnings {
+            println!("{}: warning: {w}", r.name);
+        }
+    }
+}
+
+#[test]
+fn no_foot_touches_keep_out_ground() {
+    for name in ["door", "curb", "puddles"] {
+        let r = row(name);
+        assert_eq!(r.metrics.keep_out_violations, Some(0), "{name}: {:?}", r.warnings);
+        // Independently of the metric: every outline clear of every region.
+        for f in r.plan.footprints() {
+            let outline = FootOutline::of(f.position, f.yaw);
+            assert!(r.path.constraints().keep_out.iter().all(|k| !outline.touches(k)), "{name}: {f:?}");
+        }
+        assert!(r.metrics.reached_fraction > 0.95, "{name} reached {}", r.metrics.reached_fraction);
+    }
+}
+
+#[test]
+fn the_foot_before_the_curb_lands_close_short_of_it() {
+    let r = row("curb");
+    let Region::Polygon(strip) = &r.path.constraints().keep_out[0] else { panic!("the curb is a polygon") };
+    let near_x = strip.iter().map(|p| p.x).fold(f32::INFINITY, f32::min);
+    let prints = r.plan.footprints();
+    let before = prints.iter().filter(|f| f.position.x < near_x).max_by(|a, b| a.position.x.total_cmp(&b.position.x));
+    let before = before.expect("a footprint before the curb");
+    let gap = FootOutline::of(before.position, before.yaw).gap_m(&r.path.constraints().keep_out[0]);
+    // Measured: 0.096 m.
+    assert!((0.05..=0.25).contains(&gap), "the last foot before the curb stops {gap:.3} m short of it");
+}
+
+#[test]
+fn stones_are_stepped_on_in_order() {
+    let r = row("stones");
+    // Measured: every stone within a millimetre.
+    assert!(r.stones_m.iter().all(|&e| e <= 0.05), "stone errors {:?}", r.stones_m);
+    let prints = r.plan.footprints();
+    let mut last_time = f32::NEG_INFINITY;
+    for (stone, &e) in r.path.constraints().stones.iter().zip(&r.stones_m) {
+        let on = prints.iter().find(|f| f.position.distance(stone.position) <= e + 1e-6).expect("its footprint");
+        assert_eq!(Some(on.side), stone.side, "the foot the stone names");
+        assert!(on.time_s > last_time, "stones in order");
+        last_time = on.time_s;
+    }
+}
+
+#[test]
+fn the_door_walk_ends_standing_in_its_stance() {
+    let r = row("door");
+    let s = stance_errors(&r.plan, &r.path).expect("a stance");
+    // Measured: left 0.056 m, right 0.000 m, feet within 5.5 deg of square to the door (the aim, 5 cm and 5 deg,
+    // is missed by the closing step: the library's few steps that end at rest beside the other foot land turned).
+    assert!(s.left_m <= 0.08 && s.right_m <= 0.08, "{s:?}");
+    assert!(s.foot_yaw_deg <= 10.0, "{s:?}");
+    assert_eq!(r.metrics.final_stance_error_m, Some(s.worst_m()));
+    // The walk stops on a step that comes to rest, not mid-stride.
+    let last = r.plan.steps.last().expect("steps");
+    assert!(library().steps[last.library_step].ends_at_rest, "{}", last.source_file.display());
+}
+
+#[test]
+fn backing_up_faces_the_way_asked() {
+    let r = row("backup");
+    // The library has backward steps (bandai-1's walk-back); measured 7.9 deg.
+    let mean = r.metrics.mean_facing_error_deg.expect("asked");
+    assert!(mean <= 10.0, "mean facing error {mean:.1} deg; {:?}", r.warnings);
+    assert!(r.metrics.final_facing_error_deg.expect("asked") <= 10.0);
+}
+
+#[test]
+fn side_stepping_faces_as_far_round_as_the_library_goes() {
+    let r = row("sidestep");
+    let mean = r.metrics.mean_facing_error_deg.expect("asked");
+    // bandai-1's "sideways" captures walk at most about 55 deg off the pelvis' heading, not 90: measured 19 deg
+    // over the whole course. Facing along the travel instead would be 90 deg off for the 8 s of side-stepping.
+    assert!(mean <= 30.0, "mean facing error {mean:.1} deg");
+    if mean > 10.0 {
+        assert!(r.warnings.iter().any(|w| w.contains("the library's nearest step walks")), "{:?}", r.warnings);
+    }
+}
+
+#[test]
+fn live_refit_of_a_minute_with_constraints_stays_quick() {
+    // The 60 s path with a puddle on it and a stance at its end, as the viewer would refit it.
+    let long = PathFile::builtin("long").expect("long");
+    let mut file = PathFile::from_path(&long);
+    let last = file.control_points.len() - 1;
+    let (a, b) = (file.control_points[last - 1], file.control_points[last]);
+    let along = glam::Vec2::new(b.x - a.x, b.z - a.z).normalize();
+    let side = glam::Vec2::new(-along.y, along.x) * 0.1;
+    file.control_points[last].stance = Some(footfall::planning::path::FileStance {
+        left: footfall::planning::path::FileXZ { x: b.x - side.x, z: b.z - side.y },
+        right: footfall::planning::path::FileXZ { x: b.x + side.x, z: b.z + side.y },
+        facing_deg: footfall::motion::ground::yaw_of(along).to_degrees(),
+    });
+    let mid = file.control_points[30];
+    file.keep_out = vec![footfall::planning::path::FileRegion::Circle(footfall::planning::path::FileCircle {
+        x: mid.x,
+        z: mid.z + 0.2,
+        radius_m: 0.25,
+    })];
+    let path = file.to_path(FsPath::new("long-constrained.json")).expect("valid");
+    let time = |p: &Path| {
+        fit(library(), p, Method::BEST).expect("warm up the thread pool");
+        let started = Instant::now();
+        let plan = fit(library(), p, Method::BEST).expect("fits");
+        (started.elapsed().as_secs_f64() * 1e3, measure(&plan, p, 0.0))
+    };
+    let (plain_ms, _) = time(&long);
+    let (ms, m) = time(&path);
+    // Reported, not asserted: debug builds and shared machines vary by 10x.
+    println!(
+        "60 s path, {} library steps: {plain_ms:.1} ms as drawn, {ms:.1} ms with a keep-out disc and a stance ({} \
+         footprints on the disc, stance off by {:.3} m)",
+        library().steps.len(),
+        m.keep_out_violations.unwrap_or(0),
+        m.final_stance_error_m.unwrap_or(f32::NAN)
+    );
+    assert_eq!(m.keep_out_violations, Some(0));
+}
+
+#[test]
+fn an_impossible_course_says_which_constraint_and_why() {
+    // Stones 3 m apart: no step of the library is half as long.
+    let text = r#"{"name": "leaps", "control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}, {"x": 2, "z": 0},
+        {"x": 3, "z": 0}, {"x": 4, "z": 0}, {"x": 5, "z": 0}, {"x": 6, "z": 0}, {"x": 7, "z": 0}],
+        "stones": [{"x": 1.0, "z": -0.1}, {"x": 4.0, "z": 0.1}, {"x": 7.0, "z": -0.1}]}"#;
+    let origin = FsPath::new("leaps.json");
+    let path = PathFile::parse(text, origin).and_then(|f| f.to_path(origin)).expect("a valid path");
+    let plan = fit(library(), &path, Method::BEST).expect("a best attempt, not an error");
+    let m = measure(&plan, &path, 0.0);
+    let warnings = lag_warnings(&plan, &path, library());
+    for w in &warnings {
+        println!("warning: {w}");
+    }
+    assert!(m.max_stone_error_m.expect("stones") > 0.25, "{m:?}");
+    assert!(m.reached_fraction > 0.9, "the walk still goes on along the path");
+    let leap = warnings.iter().find(|w| w.contains("m from stone 0: longer")).expect("a warning about the gap");
+    assert!(leap.contains("longer than the library's longest step"), "{leap}");
+    // The CLI prints the same lines.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("leaps.json");
+    std::fs::write(&file, text).expect("written");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["fit", "--path", file.to_str().expect("utf-8")])
+        .current_dir(root())
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("warning: stone 1 at (4.00, 0.10)"), "{stderr}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("stones missed by up to"));
+}
+
+#[test]
+fn greedy_ignores_the_ground_but_its_metrics_do_not() {
+    let path = PathFile::builtin("puddles").expect("puddles");
+    let m = measure(&fit(library(), &path, Method::GREEDY).expect("fits"), &path, 0.0);
+    assert!(m.keep_out_violations.is_some());
+    assert_eq!(m.max_stone_error_m, None);
+    assert_eq!(m.final_stance_error_m, None);
+    assert_eq!(m.mean_facing_error_deg, None);
+}
+
+#[test]
+fn fit_json_has_the_constraint_keys_null_where_not_asked() {
+    let run = |path: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
+            .args(["fit", "--library", "assets/mocap/bandai", "--path", path, "--json"])
+            .current_dir(root())
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice::<Value>(&out.stdout).expect("JSON")
+    };
+    let keys = [
+        "keep_out_violations",
+        "max_stone_error_m",
+        "final_stance_error_m",
+        "final_facing_error_deg",
+        "mean_facing_error_deg",
+    ];
+    let line = run("line");
+    for key in keys {
+        assert_eq!(line.get(key), Some(&Value::Null), "{key} on the line");
+    }
+    let door = run("door");
+    for key in keys {
+        let asked = !matches!(key, "max_stone_error_m");
+        assert_eq!(door[key].is_number(), asked, "{key} on the door course: {door}");
+    }
+}
+
+// --- The path format against docs/path.schema.json -------------------------------------------------------------
+
+fn schema() -> Value {
+    serde_json::from_str(&std::fs::read_to_string(root().join("docs/path.schema.json")).expect("schema")).expect("JSON")
+}
+
+/// Follows a `$ref` within the schema.
+fn resolve<'a>(schema: &'a Value, node: &'a Value) -> &'a Value {
+    match node.get("$ref").and_then(Value::as_str) {
+        Some(r) => {
+            let name = r.strip_prefix("#/$defs/").expect("local refs only");
+            resolve(schema, &schema["$defs"][name])
+        }
+        None => node,
+    }
+}
+
+/// What is wrong with `v` against `node` of `schema`, checking the parts the format uses: types, required and
+/// known keys, array lengths, enums, exclusive minimums and one-of. Empty when it agrees.
+fn check(schema: &Value, node: &Value, v: &Value, at: &str) -> Vec<String> {
+    let node = resolve(schema, node);
+    let mut out = Vec::new();
+    if let Some(options) = node.get("oneOf").and_then(Value::as_array) {
+        let fits = options.iter().filter(|o| check(schema, o, v, at).is_empty()).count();
+        if fits != 1 {
+            out.push(format!("{at}: matches {fits} of the oneOf options"));
+        }
+        return out;
+    }
+    if let Some(allowed) = node.get("enum").and_then(Value::as_array)
+        && !allowed.contains(v)
+    {
+        out.push(format!("{at}: {v} is not one of {allowed:?}"));
+    }
+    match node.get("type").and_then(Value::as_str) {
+        Some("object") => {
+            let Some(map) = v.as_object() else { return vec![format!("{at}: expected an object")] };
+            let props = node.get("properties").and_then(Value::as_object);
+            for r in node.get("required").and_then(Value::as_array).into_iter().flatten() {
+                let key = r.as_str().expect("a key");
+                if !map.contains_key(key) {
+                    out.push(format!("{at}: missing required key {key}"));
+                }
+            }
+            for (key, value) in map {
+                match props.and_then(|p| p.get(key)) {
+                    Some(sub) => out.extend(check(schema, sub, value, &format!("{at}.{key}"))),
+                    None if node.get("additionalProperties") == Some(&Value::Bool(false)) => {
+                        out.push(format!("{at}: unknown key {key}"))
+                    }
+                    None => {}
+                }
+            }
+        }
+        Some("array") => {
+            let Some(items) = v.as_array() else { return vec![format!("{at}: expected an array")] };
+            let len = items.len() as u64;
+            if node.get("minItems").and_then(Value::as_u64).is_some_and(|m| len < m) {
+                out.push(format!("{at}: {len} items, fewer than allowed"));
+            }
+            if node.get("maxItems").and_then(Value::as_u64).is_some_and(|m| len > m) {
+                out.push(format!("{at}: {len} items, more than allowed"));
+            }
+            let prefix = node.get("prefixItems").and_then(Value::as_array);
+            for (i, item) in items.iter().enumerate() {
+                let sub = prefix.and_then(|p| p.get(i)).or(node.get("items"));
+                if let Some(sub) = sub {
+                    out.extend(check(schema, sub, item, &format!("{at}[{i}]")));
+                }
+            }
+        }
+        Some("number") => match v.as_f64() {
+            None => out.push(format!("{at}: expected a number")),
+            Some(x) => {
+                if node.get("exclusiveMinimum").and_then(Value::as_f64).is_some_and(|m| x <= m) {
+                    out.push(format!("{at}: {x} is not above the minimum"));
+                }
+            }
+        },
+        Some("string") if !v.is_string() => out.push(format!("{at}: expected a string")),
+        _ => {}
+    }
+    out
+}
+
+fn json_files(dir: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+        .expect("dir")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_bundled_path_agrees_with_the_schema() {
+    let schema = schema();
+    let files = json_files("assets/paths");
+    assert!(files.len() >= 11);
+    for file in files {
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&file).expect("read")).expect("JSON");
+        let problems = check(&schema, &schema, &v, "$");
+        assert!(problems.is_empty(), "{}: {problems:?}", file.display());
+        PathFile::load(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    }
+}
+
+#[test]
+fn bad_paths_fail_the_parser_and_the_schema_agrees_on_keys() {
+    let schema = schema();
+    for file in json_files("tests/paths_bad") {
+        let text = std::fs::read_to_string(&file).expect("read");
+        let err = PathFile::load(&file).expect_err(&file.display().to_string()).to_string();
+        // Where the schema itself refuses a key, the parser names that key too.
+        if let Ok(v) = serde_json::from_str::<Value>(&text) {
+            for problem in check(&schema, &schema, &v, "$") {
+                if let Some(key) = problem.split("unknown key ").nth(1) {
+                    assert!(
+                        err.contains(&format!("`{key}`")),
+                        "{}: schema says {problem}, parser says {err}",
+                        file.display()
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
+    let schema = schema();
+    let text = r#"{"name": "all", "description": "every field", "control_points": [
+        {"x": 0, "z": 0, "time_s": 0, "facing_deg": 0},
+        {"x": 1, "z": 0, "time_s": 1, "facing_deg": 10,
+         "stance": {"left": {"x": 1, "z": -0.1}, "right": {"x": 1, "z": 0.1}, "facing_deg": 0}}],
+        "keep_out": [{"circle": {"x": 3, "z": 3, "radius_m": 0.3}}, {"polygon": [[5, 5], [6, 5], [6, 6]]}],
+        "stones": [{"x": 0.5, "z": 0.1, "side": "left", "facing_deg": 5}]}"#;
+    let file: PathFile = PathFile::parse(text, FsPath::new("all.json")).expect("parses");
+    let written = serde_json::to_value(&file).expect("JSON");
+    assert!(check(&schema, &schema, &written, "$").is_empty());
+    // Every key the schema lists is one the parser reads: a document using them all parses (above), and each
+    // definition's keys appear in what it writes.
+    fn keys(v: &Value, out: &mut std::collections::BTreeSet<String>) {
+        match v {
+            Value::Object(m) => m.iter().for_each(|(k, v)| {
+                out.insert(k.clone());
+                keys(v, out);
+            }),
+            Value::Array(a) => a.iter().for_each(|v| keys(v, out)),
+            _ => {}
+        }
+    }
+    let mut written_keys = std::collections::BTreeSet::new();
+    keys(&written, &mut written_keys);
+    let mut schema_keys = std::collections::BTreeSet::new();
+    let mut collect = |node: &Value| {
+        if let Some(p) = node.get("properties").and_then(Value::as_object) {
+            schema_keys.extend(p.keys().cloned());
+        }
+    };
+    collect(&schema);
+    for (_, d) in schema["$defs"].as_object().expect("defs") {
+        collect(d);
+        for o in d.get("oneOf").and_then(Value::as_array).into_iter().flatten() {
+            collect(o);
+        }
+    }
+    assert_eq!(schema_keys, written_keys);
+    // Angles in the file are degrees, inside radians.
+    let path = file.to_path(FsPath::new("all.json")).expect("valid");
+    let ten = path.constraints().facing_at_point(1).expect("asked");
+    assert!(wrap_angle(ten - 10f32.to_radians()).abs() < 1e-6);
+}
