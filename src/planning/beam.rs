@@ -27,6 +27,10 @@
 //! next (or that one is missed), while any steps may come before the first and after the last. The stance's two
 //! feet are such a run of two. A plan that has stood both stance feet is finished.
 //!
+//! Where the path asks no facing, people walk forwards: steps that walk sideways or backwards ([`walks_forwards`])
+//! are candidates only where it asks one. Without that rule a library holding side walks crabs round every turn:
+//! with bandai-1 in the default library `best`'s spiral error went from 34 to 59 mm and its heading error doubled.
+//!
 //! Cost: O(steps × width × (library + candidates × frames per step)); memory O(steps × width).
 
 use glam::Vec2;
@@ -256,13 +260,39 @@ pub const BEST: PlannerSpec = PlannerSpec {
     build: |library| Box::new(BeamFit::new(library, BeamOptions::default()).named(BEST.name)),
 };
 
+/// How far off the body's heading a step may travel and still count as walking forwards, rad. Every straight-walk
+/// step of the bundled forward captures lies inside it (CMU 07 at most 7.1°, Bandai's straight walks 8.7°), most of
+/// bandai-1's side-walk steps outside (median 21°; backwards 171–180°). Measured frame by frame
+/// ([`super::travel_off_heading`]).
+pub const FORWARD_TOLERANCE_RAD: f32 = 10.0 * std::f32::consts::PI / 180.0;
+
+/// Steps shorter than this, m, count as forward whatever their direction: the shuffles that start and stop a walk
+/// (CMU 131's are 0.13–0.34 m), whose direction is the pelvis's sway more than a way of walking. Bandai-1's side
+/// walks are all longer (0.39–0.87 m).
+pub const SHUFFLE_M: f32 = 0.35;
+
+/// Steps that turn more than this, rad, count as forward: while the body turns its root swings wide of its
+/// heading (Bandai's 90° turns travel up to 60° off it), which is turning, not walking sideways.
+pub const TURNING_RAD: f32 = 15.0 * std::f32::consts::PI / 180.0;
+
+/// True unless `step` walks sideways or backwards: steadily (turning less than [`TURNING_RAD`]), over more than
+/// [`SHUFFLE_M`], more than [`FORWARD_TOLERANCE_RAD`] off its heading.
+pub fn walks_forwards(step: &crate::motion::steps::Step, f: &StepFeatures) -> bool {
+    f.travel_off_heading.abs() <= FORWARD_TOLERANCE_RAD
+        || step.length_m() < SHUFFLE_M
+        || step.turn().abs() > TURNING_RAD
+}
+
 /// The beam planner over one library.
 pub struct BeamFit<'a> {
     library: &'a Library,
     options: BeamOptions,
     name: &'static str,
     features: Vec<StepFeatures>,
+    /// Step indices by support side: every step, for where the path asks a facing.
     by_support: [Vec<usize>; 2],
+    /// The same, forward steps only, for where it asks none; every step where a side has no forward one.
+    forward_by_support: [Vec<usize>; 2],
 }
 
 /// A candidate taken onto the targets: its adaptation and pivot (changed where it lands on one), what that costs,
@@ -304,12 +334,21 @@ struct Seam {
 impl<'a> BeamFit<'a> {
     /// Prepares the planner; `library` must have steps of both sides (see [`super::check_library`]).
     pub fn new(library: &'a Library, options: BeamOptions) -> Self {
-        let features = library.steps.iter().map(StepFeatures::of).collect();
+        let features: Vec<StepFeatures> = library.steps.iter().map(StepFeatures::of).collect();
         let mut by_support = [Vec::new(), Vec::new()];
+        let mut forward_by_support = [Vec::new(), Vec::new()];
         for (i, s) in library.steps.iter().enumerate() {
             by_support[s.support().index()].push(i);
+            if walks_forwards(s, &features[i]) {
+                forward_by_support[s.support().index()].push(i);
+            }
         }
-        Self { library, options, features, by_support, name: BEAM.name }
+        for (all, forward) in by_support.iter().zip(forward_by_support.iter_mut()) {
+            if forward.is_empty() {
+                forward.clone_from(all);
+            }
+        }
+        Self { library, options, features, by_support, forward_by_support, name: BEAM.name }
     }
 
     /// The same planner reporting itself as `name` (a preset of the beam search).
@@ -612,8 +651,15 @@ impl<'a> BeamFit<'a> {
         let t0 = path.start_s();
         let rate = |n: &Node| n.total / (n.end_s - t0).max(1e-3);
         let mut arena: Vec<Node> = Vec::new();
+        let first_pool: Vec<usize> = if table.asks_facing(t0) {
+            (0..self.library.steps.len()).collect()
+        } else {
+            let mut both = [self.forward_by_support[0].as_slice(), self.forward_by_support[1].as_slice()].concat();
+            both.sort_unstable();
+            both
+        };
         let first = self.expand(
-            0..self.library.steps.len(),
+            first_pool.into_iter(),
             |i| {
                 let frame = place_first_step(&self.library.steps[i], &table, t0);
                 let seam = Seam {
@@ -671,7 +717,8 @@ impl<'a> BeamFit<'a> {
                         on_target: node.on_target,
                         owed_s: node.owed_s,
                     };
-                    let pool = self.by_support[node.swing.index()].iter().copied();
+                    let pools = if table.asks_facing(node.end_s) { &self.by_support } else { &self.forward_by_support };
+                    let pool = pools[node.swing.index()].iter().copied();
                     let place = |c| self.place(c, seam, node.end_s, &table, &asks);
                     // The last few steps, onto the goal stance, decide how the walk ends: score more of them frame
                     // by frame (stones need no more: each is one step on from the one before).

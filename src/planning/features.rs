@@ -2,7 +2,7 @@
 
 use glam::Vec2;
 
-use crate::motion::ground::{wrap_angle, yaw_of};
+use crate::motion::ground::yaw_of;
 use crate::motion::steps::Step;
 
 /// Rate at which a candidate's frames are compared with the path during search, Hz. The metrics use every frame;
@@ -98,13 +98,21 @@ impl StepFeatures {
 }
 
 /// Which way `step` travels relative to where the body faces, rad (see [`StepFeatures::travel_off_heading`]).
+///
+/// Frame by frame, weighted by distance: a step that turns while it walks forwards has its velocity along its
+/// heading at every moment, though its chord is not along its mean heading.
 pub fn travel_off_heading(step: &Step) -> f32 {
     let (Some(&a), Some(&b)) = (step.root.first(), step.root.last()) else { return 0.0 };
     if a.distance(b) < 0.05 {
         return 0.0;
     }
-    let n = step.root_heading.len().max(1) as f32;
-    let (s, c) = step.root_heading.iter().fold((0.0, 0.0), |(s, c), h| (s + h.sin(), c + h.cos()));
-    let heading = (s / n).atan2(c / n);
-    wrap_angle(yaw_of(b - a) - heading)
+    let (mut along, mut across) = (0.0, 0.0);
+    for (k, pair) in step.root.windows(2).enumerate() {
+        let moved = pair[1] - pair[0];
+        let Some(&heading) = step.root_heading.get(k + 1) else { break };
+        let off = yaw_of(moved) - heading;
+        along += moved.length() * off.cos();
+        across += moved.length() * off.sin();
+    }
+    f32::atan2(across, along)
 }

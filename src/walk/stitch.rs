@@ -211,8 +211,9 @@ fn find_planted(walk: &Walk, character: &Character) -> [Vec<Span>; 2] {
 }
 
 /// Two-bone IK in world space: new matrices for upper leg, lower leg and foot so the ankle reaches `target`, the knee
-/// staying in the plane of hip, knee and ankle and the foot keeping its world orientation.
-pub fn two_bone_ik(upper: Mat4, lower: Mat4, foot: Mat4, target: Vec3) -> (Mat4, Mat4, Mat4) {
+/// staying in the plane of hip, knee and ankle, bent forwards (`right` is the body's right, e.g. left hip to right
+/// hip), and the foot keeping its world orientation.
+pub fn two_bone_ik(upper: Mat4, lower: Mat4, foot: Mat4, target: Vec3, right: Vec3) -> (Mat4, Mat4, Mat4) {
     let (h, k, a) = (upper.w_axis.truncate(), lower.w_axis.truncate(), foot.w_axis.truncate());
     let (l1, l2) = (h.distance(k), k.distance(a));
     let to_target = target - h;
@@ -222,12 +223,12 @@ pub fn two_bone_ik(upper: Mat4, lower: Mat4, foot: Mat4, target: Vec3) -> (Mat4,
     // The bend direction: the leg's plane turned onto the new hip-target line (the knee keeps its hinge axis).
     // Projecting the old knee onto the new line instead flips the knee to the other side whenever the target
     // swings past it (a lock holding the foot back at lift-off), a jump of a shin's length in one frame.
+    // Knees bend forwards: the hinge points to the body's right. Near a straight leg the captured hinge is noise (its
+    // sign flips as the knee straightens past the hip-ankle line) and the knee would jump to the other side, 0.31 m in
+    // one frame on CMU 131's skeleton walking a Bandai step; there the body's right is the hinge.
     let hinge = (a - h).cross(k - h);
-    let bend = if hinge.length() > 1e-3 * l1 * (l1 + l2) {
-        hinge.normalize().cross(dir)
-    } else {
-        (k - h) - dir * (k - h).dot(dir)
-    };
+    let hinge = if hinge.length() > 1e-2 * l1 * (l1 + l2) { hinge * hinge.dot(right).signum() } else { right };
+    let bend = hinge.normalize_or(Vec3::Z).cross(dir);
     let bend = bend.normalize_or((k - h).cross(Vec3::Y).cross(dir).normalize_or(Vec3::Z));
     let knee = h + l1 * (cos_hip * dir + (1.0 - cos_hip * cos_hip).max(0.0).sqrt() * bend);
     let about =
@@ -295,7 +296,8 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
                 continue;
             }
             let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
-            let (nu, nl, nf) = two_bone_ik(world[u], world[l], world[f], *target);
+            let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
+            let (nu, nl, nf) = two_bone_ik(world[u], world[l], world[f], *target, right);
             let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
             let pose = &mut walk.poses[k];
             pose[u] = to_transform(parent.inverse() * nu);

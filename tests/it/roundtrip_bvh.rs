@@ -251,13 +251,14 @@ fn the_whole_librarys_walk_is_written_on_one_skeleton_in_metres_or_centimetres()
     let library = whole_library();
     // Mixed plans: steps of several skeletons retargeted onto the one that gave the most.
     let mut cases = vec![
-        on_source_skeleton(library, "all", "spiral", dir.path(), BvhUnits::M),
+        on_source_skeleton(library, "all", "stopgo", dir.path(), BvhUnits::M),
         on_source_skeleton(library, "all-cm", "zigzag", dir.path(), BvhUnits::Cm),
     ];
-    let plan = fit(library, &PathFile::builtin("spiral").expect("spiral"), Method::BEST).expect("plan");
+    // stopgo's starts and stops take steps from every data set (measured: all five).
+    let plan = fit(library, &PathFile::builtin("stopgo").expect("stopgo"), Method::BEST).expect("plan");
     let sources: std::collections::BTreeSet<&str> =
         plan.steps.iter().map(|p| library.sources[library.steps[p.library_step].source].dataset.as_str()).collect();
-    assert!(sources.len() > 1, "the spiral plan should mix data sets, has {sources:?}");
+    assert!(sources.len() > 1, "the stopgo plan should mix data sets, has {sources:?}");
     // A skeleton from a BVH file the user gives (--bvh-skeleton), here CMU subject 131's.
     let file = root().join("assets/mocap/cmu-131").read_dir().expect("cmu-131").flatten().next().expect("a file");
     let take = Take::load(&file.path(), &LoadOptions::default()).expect("loads");
@@ -265,8 +266,23 @@ fn the_whole_librarys_walk_is_written_on_one_skeleton_in_metres_or_centimetres()
     let (written, walk) =
         stitch_onto_skeleton(library, &plan, &target, Some(&take.clip.skeleton.end_sites), &StitchOptions::default())
             .expect("stitches");
+    println!("fps {} seams {:?}", walk.fps, walk.seams);
+    for p in &plan.steps {
+        let st = &library.steps[p.library_step];
+        println!(
+            "{:.2}s {} {} {:?} mirrored {} rest {}{} adapt {:?}",
+            p.start_s,
+            library.sources[st.source].dataset,
+            p.source_file.display(),
+            p.swing,
+            st.mirrored,
+            st.starts_from_rest as u8,
+            st.ends_at_rest as u8,
+            p.adapt
+        );
+    }
     cases.push(Case {
-        label: "all × spiral on cmu-131's file".into(),
+        label: "all × stopgo on cmu-131's file".into(),
         target,
         walk,
         written,
@@ -279,7 +295,7 @@ fn the_whole_librarys_walk_is_written_on_one_skeleton_in_metres_or_centimetres()
     let walk = stitch(library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
     let written = skeleton_walk(&character, &walk, None);
     cases.push(Case {
-        label: "all × spiral on CesiumMan".into(),
+        label: "all × stopgo on CesiumMan".into(),
         target: character,
         walk,
         written,
