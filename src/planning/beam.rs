@@ -283,6 +283,22 @@ pub fn walks_forwards(step: &crate::motion::steps::Step, f: &StepFeatures) -> bo
         || step.turn().abs() > TURNING_RAD
 }
 
+/// Most a step onto the goal stance may lengthen or shorten, m, whatever its length.
+pub const SETTLING_STRIDE_M: f32 = 0.10;
+
+/// The limits for a step that lands a foot of the goal stance. People place a settling foot where it must go: a
+/// shuffle of 0.2 m may become 0.3 m, which the walking limit (a fifth of its stride) would not let it (the door's
+/// closing step sat at that limit, its foot 5.6 cm off the stance). Its turn keeps the walking limit: a bend turns
+/// the foot and the body with it, away from the stance's facing (tried at 30°: the foot on its mark, 21° turned).
+fn settling_limits(walking: &AdaptLimits, stride_m: f32) -> AdaptLimits {
+    let by = SETTLING_STRIDE_M / stride_m.max(0.05);
+    AdaptLimits {
+        time_scale: walking.time_scale,
+        stride_scale: (walking.stride_scale.0.min(1.0 - by).max(0.5), walking.stride_scale.1.max(1.0 + by)),
+        bend_rad: walking.bend_rad,
+    }
+}
+
 /// The beam planner over one library.
 pub struct BeamFit<'a> {
     library: &'a Library,
@@ -489,11 +505,12 @@ impl<'a> BeamFit<'a> {
                 // Stride and turn that put the landing on the target: the bend first (it keeps the support
                 // foot still), the pivot for what the bend cannot turn.
                 let reach = step.swing_end.position;
+                let limits = if tg.stance { settling_limits(&o.limits, reach.length()) } else { o.limits };
                 let wanted = rotate(tg.position - seam.origin, -seam.yaw);
                 let turn = wrap_angle(yaw_of(wanted) - yaw_of(reach));
-                let bend = (turn - pivot_rad).clamp(-o.limits.bend_rad, o.limits.bend_rad);
+                let bend = (turn - pivot_rad).clamp(-limits.bend_rad, limits.bend_rad);
                 pivot_rad = (turn - bend).clamp(-max_pivot, max_pivot);
-                adapt = o.limits.clamp(Adaptation {
+                adapt = limits.clamp(Adaptation {
                     stride_scale: wanted.length() / reach.length().max(1e-3),
                     bend_rad: bend,
                     ..adapt
@@ -509,10 +526,12 @@ impl<'a> BeamFit<'a> {
                 hit = true;
                 if next_target == asks.targets.len() && tg.stance {
                     stood = true;
-                    // The body too ends facing the stance's way.
+                    // The body too ends facing the stance's way, and so does the first stance foot, which this
+                    // step may have pivoted.
                     if let Some(facing) = tg.facing_rad {
                         let heading_end = frame.yaw + adapt.bend_rad + f.heading_end;
                         asked += w.stone_yaw * wrap_angle(heading_end - facing).abs();
+                        asked += w.stone_yaw * wrap_angle(frame.yaw - facing).abs();
                     }
                     if !f.ends_at_rest {
                         // The walk ends on this step: best one that comes to rest.

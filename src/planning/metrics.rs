@@ -9,7 +9,7 @@ use crate::motion::ground::{wrap_angle, yaw_of};
 use crate::motion::library::Library;
 use crate::planning::AdaptLimits;
 use crate::planning::footprint::FootOutline;
-use crate::planning::path::Path;
+use crate::planning::path::{Path, Region};
 use crate::planning::plan::{Plan, WorldFootprint};
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
@@ -237,11 +237,22 @@ impl StanceErrors {
     }
 }
 
+/// Where each foot stands at the end of `plan` (left, right): its last landing, turned by any pivot it made as the
+/// support foot of a later step.
+pub fn final_feet(plan: &Plan) -> [Option<WorldFootprint>; 2] {
+    let mut feet = [None, None];
+    for s in &plan.steps {
+        feet[s.support.side.index()] = Some(s.support);
+        feet[s.landing.side.index()] = Some(s.landing);
+    }
+    feet
+}
+
 /// Where the feet end against the goal stance; `None` without a stance, infinite for a foot that never lands.
 pub fn stance_errors(plan: &Plan, path: &Path) -> Option<StanceErrors> {
     let stance = path.constraints().stance?;
-    let prints = plan.footprints();
-    let last = |side: Side| prints.iter().rev().find(|f| f.side == side);
+    let feet = final_feet(plan);
+    let last = |side: Side| feet[side.index()].as_ref();
     let error = |side: Side| last(side).map_or(f32::INFINITY, |f| f.position.distance(stance.foot(side)));
     let yaw = |side: Side| last(side).map_or(180.0, |f| wrap_angle(f.yaw - stance.facing_rad).abs().to_degrees());
     Some(StanceErrors {
@@ -307,6 +318,20 @@ pub fn lag_stretches(plan: &Plan, path: &Path) -> Vec<LagStretch> {
     out
 }
 
+/// First and last time the path itself runs over `region`, s (sampled every 20 ms); `None` where it never does.
+fn path_crossing(path: &Path, region: &Region) -> Option<(f32, f32)> {
+    let (mut from, mut to) = (f32::INFINITY, f32::NEG_INFINITY);
+    let n = (path.duration_s() / 0.02).ceil() as usize;
+    for i in 0..=n {
+        let t = path.start_s() + i as f32 * 0.02;
+        if region.signed_distance(path.at(t).position) < 0.0 {
+            from = from.min(t);
+            to = to.max(t);
+        }
+    }
+    (from <= to).then_some((from, to))
+}
+
 /// Every warning about `plan`: one line per lagging stretch, naming the time span and the likely reason, then one
 /// per constraint of the path it does not meet ([`constraint_warnings`]).
 pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
@@ -318,10 +343,34 @@ pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> 
 /// One line per lagging stretch, naming the time span and the likely reason.
 fn stretch_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
     let reach = LibraryReach::of(library);
+    let crossings: Vec<(usize, (f32, f32))> = path
+        .constraints()
+        .keep_out
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| path_crossing(path, r).map(|c| (i, c)))
+        .collect();
+    let span = StepSpan::of(library);
+    let stretch = AdaptLimits::default().stride_scale.1;
     lag_stretches(plan, path)
         .iter()
         .map(|s| {
-            let reason = if s.path_speed_mps > reach.speed_mps {
+            // A walk held up by ground it may not step on falls behind from where the path reaches that ground: the
+            // region is the reason, not the steps.
+            let blocking = crossings.iter().find(|(_, (from, to))| s.from_s <= to + LAG_MERGE_GAP_S && s.to_s >= *from);
+            let reason = if let Some(&(index, (from, to))) = blocking {
+                let region = &path.constraints().keep_out[index];
+                let across = path.at(to).arc_length_m - path.at(from).arc_length_m;
+                format!(
+                    "keep-out region {index} ({}) covers the path from {from:.1} s to {to:.1} s ({across:.2} m along it), \
+                     and no step fits over or beside it (the library's longest step is {:.2} m, {:.2} m \
+                     stretched by {:.0}%): the walk keeps off it and falls behind",
+                    region.describe(),
+                    span.longest_m,
+                    span.longest_m * stretch,
+                    100.0 * (stretch - 1.0)
+                )
+            } else if s.path_speed_mps > reach.speed_mps {
                 format!(
                     "the path moves at {:.2} m/s there but the library's fastest step makes {:.2} m/s",
                     s.path_speed_mps, reach.speed_mps
@@ -400,17 +449,7 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
         }
         let times: Vec<String> = here.iter().map(|t| format!("{:.1} s", prints[t.footprint].time_s)).collect();
         let deepest = here.iter().map(|t| t.depth_m).fold(0.0, f32::max);
-        // Where the path itself runs over the region (or within a foot's length of it).
-        let (mut from, mut to) = (f32::INFINITY, f32::NEG_INFINITY);
-        let n = (path.duration_s() / 0.02).ceil() as usize;
-        for i in 0..=n {
-            let t = path.start_s() + i as f32 * 0.02;
-            if region.signed_distance(path.at(t).position) < 0.0 {
-                from = from.min(t);
-                to = to.max(t);
-            }
-        }
-        let why = if from <= to {
+        let why = if let Some((from, to)) = path_crossing(path, region) {
             let across = path.at(to).arc_length_m - path.at(from).arc_length_m;
             format!(
                 "it covers the path from {from:.1} s to {to:.1} s ({across:.2} m along it) and no step fitted beside \

@@ -11,7 +11,7 @@ use std::time::Instant;
 use footfall::motion::ground::wrap_angle;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::footprint::FootOutline;
-use footfall::planning::metrics::{PlanMetrics, lag_warnings, measure, stance_errors, stone_errors};
+use footfall::planning::metrics::{PlanMetrics, final_feet, lag_warnings, measure, stance_errors, stone_errors};
 use footfall::planning::path::{COURSE_NAMES, Path, PathFile, Region};
 use footfall::planning::plan::Plan;
 use footfall::planning::{Method, fit, prepare_library};
@@ -140,10 +140,15 @@ fn stones_are_stepped_on_in_order() {
 fn the_door_walk_ends_standing_in_its_stance() {
     let r = row("door");
     let s = stance_errors(&r.plan, &r.path).expect("a stance");
-    // Measured: left 0.056 m, right 0.000 m, feet within 5.5 deg of square to the door (the aim, 5 cm and 5 deg,
-    // is missed by the closing step: the library's few steps that end at rest beside the other foot land turned).
-    assert!(s.left_m <= 0.08 && s.right_m <= 0.08, "{s:?}");
-    assert!(s.foot_yaw_deg <= 10.0, "{s:?}");
+    // Measured: left 0.033 m, right 0.000 m (the aim, 5 cm, met since the settling step may lengthen by 10 cm). The
+    // feet end within 14.3 deg of square to the door, the aim of 5 deg missed: the closing step (a CMU 131 shuffle,
+    // the library's few steps that end at rest beside the other foot) pivots the right foot its full 15 deg. The
+    // yaw counts that pivot: counting landings only, it read 5.5 deg.
+    assert!(s.left_m <= 0.05 && s.right_m <= 0.05, "{s:?}");
+    assert!(s.foot_yaw_deg <= 15.0, "{s:?}");
+    let feet = final_feet(&r.plan);
+    let support = r.plan.steps.last().expect("steps").support;
+    assert_eq!(feet[support.side.index()], Some(support), "a pivoted support foot ends as it pivoted");
     assert_eq!(r.metrics.final_stance_error_m, Some(s.worst_m()));
     // The walk stops on a step that comes to rest, not mid-stride.
     let last = r.plan.steps.last().expect("steps");
@@ -209,6 +214,24 @@ fn live_refit_of_a_minute_with_constraints_stays_quick() {
         m.final_stance_error_m.unwrap_or(f32::NAN)
     );
     assert_eq!(m.keep_out_violations, Some(0));
+}
+
+#[test]
+fn ground_too_wide_to_step_over_is_named_as_why_the_walk_falls_behind() {
+    // A 1.5 m strip across a line: no step of the library (at most 1.28 m stretched) reaches over it.
+    let text = r#"{"name": "moat", "control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}, {"x": 2, "z": 0},
+        {"x": 3, "z": 0}, {"x": 4, "z": 0}, {"x": 5, "z": 0}, {"x": 6, "z": 0}],
+        "keep_out": [{"polygon": [[2.5, -3], [4.0, -3], [4.0, 3], [2.5, 3]]}]}"#;
+    let origin = FsPath::new("moat.json");
+    let path = PathFile::parse(text, origin).and_then(|f| f.to_path(origin)).expect("a valid path");
+    let plan = fit(library(), &path, Method::BEST).expect("a best attempt, not an error");
+    let m = measure(&plan, &path, 0.0);
+    assert_eq!(m.keep_out_violations, Some(0), "the region is kept, the path is not");
+    assert!(m.reached_fraction < 0.6, "{m:?}");
+    let warnings = lag_warnings(&plan, &path, library());
+    let why = warnings.iter().find(|w| w.contains("keep-out region 0")).expect("the region named");
+    assert!(why.contains("no step fits over or beside it") && why.contains("falls behind"), "{why}");
+    assert!(!warnings.iter().any(|w| w.contains("drifted off")), "{warnings:?}");
 }
 
 #[test]
