@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: formatting and clippy (warnings are errors), the whole crate (GPU tests on Mesa lavapipe, software
-# Vulkan), then the motion core alone without the `render` feature. Installs the system packages the GPU tests need first, where they are missing.
+# Vulkan), then the crate without the `render` feature: clippy and its unit tests. Installs the system packages the
+# GPU tests need first, where they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -57,5 +58,9 @@ step() {
 step cargo fmt --check
 step cargo clippy --all-targets -- -D warnings
 
-step cargo test --all-targets
-step cargo test --no-default-features --lib --tests
+# Examples are type-checked by clippy above and not run by any test, so they are not built again here.
+step cargo test --lib --bins --tests --benches
+# Without the renderer: the motion core and the CLI's export build and pass their unit tests. The integration tests
+# are the same code with or without it, and run above.
+step cargo clippy --no-default-features --all-targets -- -D warnings
+step cargo test --no-default-features --lib
