@@ -39,9 +39,39 @@ pub enum Error {
     /// The captures behind the walk.
     #[error(transparent)]
     Motion(#[from] crate::motion::Error),
+    /// A plan that does not fit the library it is stitched or exported with.
+    #[error(transparent)]
+    Plan(#[from] PlanMismatch),
     /// A bone map or export file that cannot be read, written or used.
     #[error(transparent)]
     File(#[from] FileError),
+}
+
+/// A plan that cannot be walked with this library: one without steps, or one saved with another library (a step or
+/// capture index past its end).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum PlanMismatch {
+    /// No steps: nothing to walk.
+    #[error("plan: the plan has no steps to {0}")]
+    NoSteps(&'static str),
+    /// A planned step naming a library step the library does not have.
+    #[error("plan: step {planned} refers to library step {library_step}, past the library's {steps} steps")]
+    StepPastLibrary {
+        /// The step's index in the plan.
+        planned: usize,
+        /// The library step it names.
+        library_step: usize,
+        /// Steps in the library.
+        steps: usize,
+    },
+    /// A library step naming a capture the library does not have.
+    #[error("plan: capture {index} is past the library's {sources} captures")]
+    SourcePastLibrary {
+        /// The capture's index.
+        index: usize,
+        /// Captures in the library.
+        sources: usize,
+    },
 }
 
 impl From<crate::planning::PlanError> for Error {
@@ -54,7 +84,11 @@ impl Error {
     /// True when the user's input is at fault (CLI exit code 2), false for an output that failed (exit code 1).
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Error::Character(_) | Error::Retarget(_) | Error::CaptureRetarget { .. } | Error::BoneMap { .. } => true,
+            Error::Character(_)
+            | Error::Retarget(_)
+            | Error::CaptureRetarget { .. }
+            | Error::BoneMap { .. }
+            | Error::Plan(_) => true,
             Error::Planning(e) => e.is_bad_input(),
             Error::Motion(e) => e.is_bad_input(),
             Error::File(e) => e.is_bad_input(),

@@ -11,4 +11,4 @@ pub mod retarget;
 pub mod sample;
 pub mod stitch;
 
-pub use error::Error;
+pub use error::{Error, PlanMismatch};

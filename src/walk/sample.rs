@@ -11,7 +11,7 @@ use crate::motion::library::{Library, Source};
 use crate::motion::steps::Step;
 use crate::planning::Adaptation;
 use crate::planning::plan::{Plan, PlannedStep};
-use crate::walk::Error;
+use crate::walk::{Error, PlanMismatch};
 
 /// What a plan shows at one instant.
 pub struct PlanSample<'a> {
@@ -46,18 +46,17 @@ impl<'a> PlanSampler<'a> {
             self.step_index += 1;
         }
         let step_index = self.step_index;
-        let planned = steps.get(step_index).ok_or_else(|| Error::input("plan", "the plan has no steps to stitch"))?;
-        let step = self.library.steps.get(planned.library_step).ok_or_else(|| {
-            Error::input(
-                "plan",
-                format!("step {} refers to library step {}, past the library", step_index, planned.library_step),
-            )
+        let planned = steps.get(step_index).ok_or(PlanMismatch::NoSteps("stitch"))?;
+        let step = self.library.steps.get(planned.library_step).ok_or(PlanMismatch::StepPastLibrary {
+            planned: step_index,
+            library_step: planned.library_step,
+            steps: self.library.steps.len(),
         })?;
         let source = self
             .library
             .sources
             .get(step.source)
-            .ok_or_else(|| Error::input("plan", format!("source {} is past the library's sources", step.source)))?;
+            .ok_or(PlanMismatch::SourcePastLibrary { index: step.source, sources: self.library.sources.len() })?;
         let world_positions = world_positions(source, step, planned, t_s);
         Ok(PlanSample { step_index, step, source, world_positions })
     }

@@ -20,11 +20,11 @@ use crate::motion::contact::{ContactParams, Span, foot_contacts};
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
 use crate::planning::plan::Plan;
-use crate::walk::Error;
 use crate::walk::blend::{blend_seams, fade_weight};
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
 use crate::walk::sample::{PlanSample, PlanSampler};
+use crate::walk::{Error, PlanMismatch};
 
 /// How a plan is stitched.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,7 +98,7 @@ pub fn stitch(
 ) -> Result<Walk, Error> {
     let fps = options.fps.max(1.0);
     let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
-        return Err(Error::input("plan", "the plan has no steps to stitch"));
+        return Err(PlanMismatch::NoSteps("stitch").into());
     };
     // The character's own faults are named on its file, before any capture is read.
     crate::walk::retarget::check_target(character, target_map)?;
@@ -137,7 +137,7 @@ pub fn stitch(
     }
     let seams: Vec<usize> = (1..frames).filter(|&k| step_of_frame[k] != step_of_frame[k - 1]).collect();
     let poses = blend_seams(raw, &seams, (options.blend_s * fps).round() as usize);
-    let any = retargeters.values().next().ok_or_else(|| Error::input("plan", "no steps"))?;
+    let any = retargeters.values().next().ok_or(PlanMismatch::NoSteps("stitch"))?;
     let (legs, toes, ankle_height_m) = (any.legs, any.toes, any.ankle_height_m);
     let mut walk = Walk {
         fps,

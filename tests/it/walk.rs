@@ -225,3 +225,27 @@ fn the_hips_turn_with_a_cmu_walk() {
         .sum();
     assert!(turned.abs().to_degrees() > 270.0, "the hips turned {:.0}° over the spiral", turned.to_degrees());
 }
+
+#[test]
+fn a_plan_from_another_library_is_refused_naming_the_step() {
+    // Planned with the whole library, stitched with CMU 03's five steps: a plan file saved with another library.
+    let plan = fit(library(), &PathFile::builtin("line").expect("built-in"), Method::GREEDY).expect("plan");
+    let small =
+        Library::build(&[root().join("assets/mocap/cmu-03")], &BuildOptions::default(), &|_| {}).expect("builds").0;
+    let character = cesium_man();
+    let map = character_map(&character, None).expect("map");
+    let err = stitch(&small, &plan, &character, &map, &StitchOptions::default()).expect_err("refused");
+    let (planned, step) =
+        plan.steps.iter().enumerate().find(|(_, p)| p.library_step >= small.steps.len()).expect("a step past it");
+    let text = err.to_string();
+    assert!(
+        text.contains(&format!("step {planned} refers to library step {}", step.library_step))
+            && text.contains(&format!("past the library's {} steps", small.steps.len())),
+        "{text}"
+    );
+    assert!(err.is_bad_input());
+    // No steps at all says so.
+    let empty = footfall::planning::plan::Plan { steps: Vec::new(), ..plan };
+    let err = stitch(library(), &empty, &character, &map, &StitchOptions::default()).expect_err("refused");
+    assert_eq!(err.to_string(), "plan: the plan has no steps to stitch");
+}

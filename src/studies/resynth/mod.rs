@@ -32,6 +32,7 @@ use crate::motion::take::{LoadOptions, Take};
 use crate::planning::path::{Constraints, ControlPoint, Path};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep};
 use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library};
+use crate::walk::PlanMismatch;
 use crate::walk::character::Character;
 use crate::walk::retarget::BoneMap;
 use crate::walk::stitch::{StitchOptions, Walk, stitch};
@@ -161,7 +162,9 @@ pub struct Detail {
 /// Re-reads `library`'s source `source` and takes its longest continuous piece as ground truth (with `trim`, only
 /// from its first step's start to its last step's end).
 pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: bool) -> Result<GroundTruth, Error> {
-    let src = library.sources.get(source).ok_or_else(|| Error::input("library", format!("no source {source}")))?;
+    let src = library.sources.get(source).ok_or_else(|| {
+        crate::walk::Error::from(PlanMismatch::SourcePastLibrary { index: source, sources: library.sources.len() })
+    })?;
     let take = Take::load(&src.path, load)?;
     let piece = take
         .segments

@@ -20,10 +20,10 @@ use crate::motion::library::Library;
 use crate::motion::skeleton::Skeleton;
 use crate::motion::take::Take;
 use crate::planning::plan::Plan;
-use crate::walk::Error;
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints};
 use crate::walk::stitch::{StitchOptions, Walk, stitch};
+use crate::walk::{Error, PlanMismatch};
 
 /// A walk on a BVH skeleton: per frame every joint's local rotation and the translating joints' local translations.
 #[derive(Clone, Debug)]
@@ -74,11 +74,12 @@ impl FromStr for BvhUnits {
 /// steps, its source with most steps in the plan.
 pub fn most_used_source(library: &Library, plan: &Plan) -> Result<usize, Error> {
     let mut per_source = vec![0usize; library.sources.len()];
-    for planned in &plan.steps {
-        let step = library
-            .steps
-            .get(planned.library_step)
-            .ok_or_else(|| Error::input("plan", "a step of the plan is not in the library"))?;
+    for (index, planned) in plan.steps.iter().enumerate() {
+        let step = library.steps.get(planned.library_step).ok_or(PlanMismatch::StepPastLibrary {
+            planned: index,
+            library_step: planned.library_step,
+            steps: library.steps.len(),
+        })?;
         per_source[step.source] += 1;
     }
     let per_dataset = |d: &str| {
@@ -88,7 +89,7 @@ pub fn most_used_source(library: &Library, plan: &Plan) -> Result<usize, Error> 
     let best = (0..library.sources.len())
         .filter(|&i| per_source[i] > 0)
         .max_by_key(|&i| (per_dataset(&library.sources[i].dataset), per_source[i], std::cmp::Reverse(i)))
-        .ok_or_else(|| Error::input("plan", "the plan has no steps to export"))?;
+        .ok_or(PlanMismatch::NoSteps("export"))?;
     Ok(best)
 }
 
@@ -100,7 +101,7 @@ pub fn standing_source(library: &Library, source: usize) -> Result<Character, Er
     let src = library
         .sources
         .get(source)
-        .ok_or_else(|| Error::input("plan", format!("source {source} is past the library's sources")))?;
+        .ok_or(PlanMismatch::SourcePastLibrary { index: source, sources: library.sources.len() })?;
     let skeleton = &src.skeleton;
     let feet: Vec<usize> = src.feet.floor_joints().collect();
     // Both feet flat on the support foot's floor: the frame whose highest ankle or toe is lowest, among frames with
