@@ -489,10 +489,19 @@ fn the_door_course_is_edited_in_the_window_and_saved_with_what_it_asks() {
     let yellow = scene(&|p| p[0] > 230 && p[1] > 170 && p[2] < 90);
     assert!(pink > 5000 && violet > 100 && yellow > 150, "pink {pink}, violet {violet}, yellow {yellow}");
     // The panel's where-to-step section is open with the stance tool chosen: its button, second in the tool row,
-    // is the selection's light blue.
-    let chosen = (85..140).flat_map(|x| (85..115).map(move |y| (x, y))).filter(|&(x, y)| {
-        let p = img.get_pixel(x, y);
-        p[2] > 240 && p[0] < 170 && p[1] > 190
-    });
-    assert!(chosen.count() > 500, "the stance tool's button");
+    // is the selection's light blue. Searched down the whole panel: the status line above it wraps to two lines
+    // when it holds a warning, which moves the row.
+    let chosen: Vec<(u32, u32)> = (0..275)
+        .flat_map(|x| (40..720).map(move |y| (x, y)))
+        .filter(|&(x, y)| {
+            let p = img.get_pixel(x, y);
+            p[2] > 240 && p[0] < 170 && p[1] > 190
+        })
+        .collect();
+    let mean_x = chosen.iter().map(|&(x, _)| x as f32).sum::<f32>() / chosen.len().max(1) as f32;
+    assert!(
+        chosen.len() > 500 && (85.0..140.0).contains(&mean_x),
+        "the stance tool's button: {} px, x {mean_x}",
+        chosen.len()
+    );
 }
