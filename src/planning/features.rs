@@ -97,19 +97,23 @@ impl StepFeatures {
     }
 }
 
-/// Which way `step` travels relative to where the body faces, rad (see [`StepFeatures::travel_off_heading`]).
-///
-/// Frame by frame, weighted by distance: a step that turns while it walks forwards has its velocity along its
-/// heading at every moment, though its chord is not along its mean heading.
+/// Which way `step` travels relative to where the body faces, rad (see [`StepFeatures::travel_off_heading`]); 0 for
+/// a step whose root moves under 5 cm.
 pub fn travel_off_heading(step: &Step) -> f32 {
     let (Some(&a), Some(&b)) = (step.root.first(), step.root.last()) else { return 0.0 };
     if a.distance(b) < 0.05 {
         return 0.0;
     }
+    track_off_heading(&step.root, &step.root_heading)
+}
+
+/// Which way a ground track travels against its heading (per frame, rad), rad: frame by frame, weighted by distance,
+/// so a body that turns while it walks forwards has its velocity along its heading at every moment though its chord
+/// is not along its mean heading.
+pub fn track_off_heading(root: &[Vec2], heading: &[f32]) -> f32 {
     let (mut along, mut across) = (0.0, 0.0);
-    for (k, pair) in step.root.windows(2).enumerate() {
+    for (pair, &heading) in root.windows(2).zip(heading.iter().skip(1)) {
         let moved = pair[1] - pair[0];
-        let Some(&heading) = step.root_heading.get(k + 1) else { break };
         let off = yaw_of(moved) - heading;
         along += moved.length() * off.cos();
         across += moved.length() * off.sin();

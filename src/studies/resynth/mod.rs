@@ -25,13 +25,13 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::Error;
-use crate::motion::ground::{wrap_angle, yaw_of};
+use crate::motion::ground::wrap_angle;
 use crate::motion::kinematics::heading_from_hips;
 use crate::motion::library::Library;
 use crate::motion::take::{LoadOptions, Take};
 use crate::planning::path::{Constraints, ControlPoint, Path};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep};
-use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library};
+use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library, track_off_heading};
 use crate::walk::PlanMismatch;
 use crate::walk::character::Character;
 use crate::walk::retarget::BoneMap;
@@ -211,20 +211,6 @@ fn file_stem(path: &std::path::Path) -> String {
 /// standing pelvis moves by less.
 const MIN_POINT_GAP_M: f32 = 0.005;
 
-/// Which way the capture's pelvis travels against its body's heading over the whole piece, rad (0 forwards, π
-/// backwards): frame by frame, weighted by distance, as [`crate::planning::travel_off_heading`] does per step.
-pub fn travel_off_heading(truth: &GroundTruth) -> f32 {
-    let (mut along, mut across) = (0.0, 0.0);
-    for (k, pair) in truth.root.windows(2).enumerate() {
-        let Some(&heading) = truth.heading.get(k + 1) else { break };
-        let moved = pair[1] - pair[0];
-        let off = yaw_of(moved) - heading;
-        along += moved.length() * off.cos();
-        across += moved.length() * off.sin();
-    }
-    f32::atan2(across, along)
-}
-
 /// The path a user would draw for this capture: its pelvis track at the control times, with those times. A capture
 /// that walks sideways or backwards (more than [`FORWARD_TOLERANCE_RAD`] off its heading) also asks, at every
 /// point, the facing it had there, as a user wanting that walk would; one walking forwards asks none.
@@ -259,7 +245,8 @@ pub fn capture_path(truth: &GroundTruth, spacing: ControlSpacing, smooth_s: f32,
     }
     let path =
         Path::new(name, points).map_err(|e| Error::input(name, format!("its pelvis track is not a path: {e}")))?;
-    if travel_off_heading(truth).abs() <= FORWARD_TOLERANCE_RAD {
+    // Over the whole piece, as the planner measures each step.
+    if track_off_heading(&truth.root, &truth.heading).abs() <= FORWARD_TOLERANCE_RAD {
         return Ok(path);
     }
     let heading_at =
