@@ -14,7 +14,7 @@ pub mod plan;
 mod planner;
 
 pub use adapt::{AdaptLimits, Adaptation};
-pub use beam::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, STONE_REACH_M, STONE_SLACK_S};
+pub use beam::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, STONE_REACH_M, STONE_SLACK_S, walks_forwards};
 pub use cost::{CostWeights, KEEP_OUT_CLEARANCE_M};
 pub use features::{REST_SPEED_MPS, StepFeatures, track_off_heading, travel_off_heading};
 pub use greedy::{GreedyFit, place_first_step};

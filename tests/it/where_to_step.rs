@@ -14,7 +14,7 @@ use footfall::planning::footprint::FootOutline;
 use footfall::planning::metrics::{PlanMetrics, final_feet, lag_warnings, measure, stance_errors, stone_errors};
 use footfall::planning::path::{COURSE_NAMES, Path, PathFile, Region};
 use footfall::planning::plan::Plan;
-use footfall::planning::{Method, fit, prepare_library};
+use footfall::planning::{Method, StepFeatures, fit, prepare_library, walks_forwards};
 use serde_json::Value;
 
 fn root() -> &'static FsPath {
@@ -479,4 +479,25 @@ fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
     let path = file.to_path(FsPath::new("all.json")).expect("valid");
     let ten = path.constraints().facing_at_point(1).expect("asked");
     assert!(wrap_angle(ten - 10f32.to_radians()).abs() < 1e-6);
+}
+
+#[test]
+fn where_no_facing_is_asked_the_walk_goes_forwards() {
+    let lib = library();
+    let forwards = |plan: &Plan| {
+        plan.steps
+            .iter()
+            .filter(|p| walks_forwards(&lib.steps[p.library_step], &StepFeatures::of(&lib.steps[p.library_step])))
+            .count()
+    };
+    // The library holds bandai-1's side and back walks (off their heading by more than the tolerance)...
+    assert!(lib.steps.iter().filter(|s| !walks_forwards(s, &StepFeatures::of(s))).count() > 50);
+    // ...which a path asking no facing never gets: with them, `best` crabbed round the spiral (59 mm against 30).
+    for name in ["spiral", "zigzag", "stopgo"] {
+        let plan = fit(lib, &PathFile::builtin(name).expect("built in"), Method::BEST).expect("fits");
+        assert_eq!(forwards(&plan), plan.steps.len(), "{name}");
+    }
+    // Where the path asks to be walked backwards, it takes them.
+    let backup = &row("backup").plan;
+    assert!(forwards(backup) < backup.steps.len(), "backup walks backwards");
 }
