@@ -19,6 +19,22 @@ pub enum Error {
     /// Any other file that cannot be read, written or used.
     #[error(transparent)]
     File(#[from] FileError),
+    /// The viewer's window: no display to open it on, or its event loop failed.
+    #[cfg(feature = "render")]
+    #[error(transparent)]
+    Display(#[from] DisplayError),
+}
+
+/// Why the viewer's window cannot be shown: there is no file involved, only the display.
+#[cfg(feature = "render")]
+#[derive(Debug, thiserror::Error)]
+pub enum DisplayError {
+    /// No display to open a window on (no X11 or Wayland server, as on a headless machine).
+    #[error("cannot open the display: {0} (no X11 or Wayland? try xvfb-run, or `footfall render`)")]
+    Open(winit::error::EventLoopError),
+    /// The window opened, but its event loop stopped with an error.
+    #[error("the window's event loop failed: {0}")]
+    EventLoop(winit::error::EventLoopError),
 }
 
 impl From<crate::planning::PlanError> for Error {
@@ -47,6 +63,9 @@ impl Error {
             Error::Planning(e) => e.is_bad_input(),
             Error::Walk(e) => e.is_bad_input(),
             Error::File(e) => e.is_bad_input(),
+            // The machine's display, not the user's input.
+            #[cfg(feature = "render")]
+            Error::Display(_) => false,
         }
     }
 

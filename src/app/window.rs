@@ -23,8 +23,9 @@ use super::state::{Grab, Tool};
 use super::ui_paint::{UiFrame, UiPainter};
 use super::viewer::{SaveKind, ScriptAction, Viewer, ViewerInputs};
 use crate::Error;
+use crate::error::DisplayError;
 use crate::render::renderer::MSAA_SAMPLES;
-use crate::render::{GpuContext, HEADLESS_FORMAT, Renderer, render_offscreen_with};
+use crate::render::{GpuContext, HEADLESS_FORMAT, RenderError, Renderer, render_offscreen_with};
 
 struct Gpu {
     window: Arc<Window>,
@@ -45,6 +46,23 @@ impl Drop for Gpu {
         // Closed before the screenshot painter took them: egui asserts in debug builds that no delta is dropped.
         self.early_textures.iter_mut().for_each(egui::TexturesDelta::clear);
     }
+}
+
+/// Why a screenshot was not written; the viewer shows the message in its panel.
+#[derive(Debug, thiserror::Error)]
+enum ScreenshotError {
+    /// Asked for before the window had its GPU.
+    #[error("no GPU yet")]
+    NoGpuYet,
+    /// Asked for on the first frame, before the headless renderer behind screenshots is built.
+    #[error("the screenshot renderer is not ready")]
+    NotReady,
+    /// Drawing or reading the frame back failed.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// The PNG could not be encoded or written.
+    #[error(transparent)]
+    Write(#[from] Error),
 }
 
 /// The viewer in a window: the [`Viewer`], the GPU and the pointer's state.
@@ -100,19 +118,16 @@ impl WindowApp {
     }
 
     /// Writes the current view, interface included, through the headless path.
-    fn screenshot(&mut self, file: &std::path::Path, ui: &UiFrame) -> Result<(), String> {
+    fn screenshot(&mut self, file: &std::path::Path, ui: &UiFrame) -> Result<(), ScreenshotError> {
         let scene = self.viewer.scene();
-        let Some(gpu) = &mut self.gpu else { return Err("no GPU yet".into()) };
+        let Some(gpu) = &mut self.gpu else { return Err(ScreenshotError::NoGpuYet) };
         let (w, h) = (gpu.config.width, gpu.config.height);
-        let Some((renderer, painter)) = &mut gpu.shots else {
-            return Err("the screenshot renderer is not ready".into());
-        };
+        let Some((renderer, painter)) = &mut gpu.shots else { return Err(ScreenshotError::NotReady) };
         let ctx = &gpu.ctx;
         let (frame, _) =
-            render_offscreen_with(ctx, renderer, &scene, w, h, |view| painter.paint(ctx, view, (w, h), ui))
-                .map_err(|e| e.to_string())?;
+            render_offscreen_with(ctx, renderer, &scene, w, h, |view| painter.paint(ctx, view, (w, h), ui))?;
         let rgb: Vec<u8> = frame.rgba8.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        crate::plot::write_png(file, &rgb, frame.width, frame.height).map_err(|e| e.to_string())
+        Ok(crate::plot::write_png(file, &rgb, frame.width, frame.height)?)
     }
 
     fn handle_mouse(&mut self, event: &WindowEvent) {
@@ -264,7 +279,7 @@ impl WindowApp {
             match self.screenshot(&file, &ui) {
                 written if from_panel => self.viewer.saved(SaveKind::Screenshot, &file, written),
                 Ok(()) => {}
-                Err(e) => self.viewer.error = Some(e),
+                Err(e) => self.viewer.error = Some(e.to_string()),
             }
         }
         let Some(gpu) = &mut self.gpu else { return };
@@ -429,12 +444,7 @@ impl ApplicationHandler for WindowApp {
 
 /// Opens the window and runs until it is closed (or the script says `quit`).
 pub fn run(inputs: ViewerInputs) -> Result<(), Error> {
-    let event_loop = EventLoop::new().map_err(|e| {
-        Error::output(
-            "display",
-            format!("cannot open the display: {e} (no X11 or Wayland? try xvfb-run, or `footfall render`)"),
-        )
-    })?;
+    let event_loop = EventLoop::new().map_err(DisplayError::Open)?;
     let mut app = WindowApp::new(inputs);
-    event_loop.run_app(&mut app).map_err(|e| Error::output("display", format!("the window's event loop failed: {e}")))
+    Ok(event_loop.run_app(&mut app).map_err(DisplayError::EventLoop)?)
 }

@@ -25,7 +25,7 @@ use footfall::motion::library::{BuildOptions, Library};
 use footfall::motion::take::LoadOptions;
 use footfall::motion::units::{Units, UpAxis};
 use footfall::planning::path::{BUILTIN_NAMES, PathFile};
-use footfall::session::{LibrarySource, Note};
+use footfall::session::{LibrarySource, Note, Rig};
 
 /// A request the command line cannot act on, though every argument parsed.
 #[derive(Debug, thiserror::Error)]
@@ -70,6 +70,25 @@ impl LibraryArgs {
     /// The library the inputs name, captures read as `read` says.
     pub fn load(&self, read: &ReadArgs) -> Result<Library, Error> {
         Ok(load_library(&LibrarySource::of(&self.library)?, read)?.0)
+    }
+}
+
+/// The character walked and how its bones are mapped, for the commands that stitch one.
+#[derive(Args, Clone)]
+pub struct CharacterArgs {
+    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
+    #[arg(long)]
+    pub character: Option<PathBuf>,
+    /// A JSON bone map for the character (`{"names": {"left_foot": "..."}, "indices": {"hips": 0}}`); default:
+    /// `<character>.bonemap.json` beside it, else found by name.
+    #[arg(long)]
+    pub bone_map: Option<PathBuf>,
+}
+
+impl CharacterArgs {
+    /// The character these options name (else the bundled one), mapped by the bone map, its warnings printed.
+    pub fn load(&self) -> Result<Rig, Error> {
+        Rig::load(self.character.as_deref(), self.bone_map.as_deref(), &mut print_note)
     }
 }
 

@@ -14,12 +14,12 @@ use footfall::render::{Frame, Headless};
 use footfall::scene::Scene;
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
 use footfall::scene::camera::{FollowTrack, OrbitCamera};
-use footfall::session::{Rig, Session, prepare};
+use footfall::session::{Session, prepare};
 use footfall::walk::character::{Character, Transform};
 use footfall::walk::retarget::{BoneMap, Role};
 use footfall::walk::stitch::{StitchOptions, Walk, node_track};
 
-use super::{LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
+use super::{CharacterArgs, LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
 
 /// A frame size, `WxH`.
 #[derive(Clone, Copy, Debug)]
@@ -72,9 +72,8 @@ pub struct RenderArgs {
     /// Planner.
     #[arg(long, default_value = "best")]
     pub method: Method,
-    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
-    #[arg(long)]
-    pub character: Option<PathBuf>,
+    #[command(flatten)]
+    pub character: CharacterArgs,
     /// Time shown, s.
     #[arg(long, default_value_t = 0.0)]
     pub time: f32,
@@ -88,9 +87,6 @@ pub struct RenderArgs {
     /// (its hips' ground track, smoothed over about a second, so the gait does not shake it).
     #[arg(long)]
     pub follow: bool,
-    /// A JSON bone map for the character (`{"names": {"left_foot": "..."}, "indices": {"hips": 0}}`).
-    #[arg(long)]
-    pub bone_map: Option<PathBuf>,
     /// Stitch without foot locking.
     #[arg(long)]
     pub no_lock: bool,
@@ -190,7 +186,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
     let planned = session.plan(&mut print_note)?;
-    let rig = Rig::load(args.character.as_deref(), args.bone_map.as_deref(), &mut print_note)?;
+    let rig = args.character.load()?;
     let options = StitchOptions { lock_feet: !args.no_lock, ..Default::default() };
     let stitched = session.stitch(&planned.plan, &rig.character, &rig.map, &options)?;
     let shot =

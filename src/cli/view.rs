@@ -1,15 +1,14 @@
 //! `footfall view`: the interactive viewer, started on a library, a path and a character.
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
 use clap::Args;
 use footfall::app::sources::{LibrarySetup, bundled_characters};
 use footfall::app::viewer::ViewerInputs;
 use footfall::planning::Method;
-use footfall::session::{Rig, prepare};
+use footfall::session::prepare;
 
-use super::{LibraryArgs, PathArgs, ReadArgs, print_note};
+use super::{CharacterArgs, LibraryArgs, PathArgs, ReadArgs, print_note};
 
 /// Options of `footfall view`.
 #[derive(Args)]
@@ -21,12 +20,8 @@ pub struct ViewArgs {
     /// The planner it starts with (the panel switches between them).
     #[arg(long, default_value = "best")]
     pub method: Method,
-    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
-    #[arg(long)]
-    pub character: Option<PathBuf>,
-    /// A JSON bone map for the character.
-    #[arg(long)]
-    pub bone_map: Option<PathBuf>,
+    #[command(flatten)]
+    pub character: CharacterArgs,
     /// Start with no control points (click on the ground to add them).
     #[arg(long)]
     pub empty: bool,
@@ -57,7 +52,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     // The data-set panel lists the bundled sets even when --library names others; none where there are none.
     let mocap = if chosen.is_empty() { assets.mocap()? } else { assets.mocap().unwrap_or_default() };
     let setup = LibrarySetup::discover(&mocap, chosen, args.read.build_options());
-    let rig = Rig::load(args.character.as_deref(), args.bone_map.as_deref(), &mut print_note)?;
+    let rig = args.character.load()?;
     let shown = if args.empty { &[][..] } else { path.points() };
     let inputs = ViewerInputs {
         library: Arc::new(library),

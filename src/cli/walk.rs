@@ -8,7 +8,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 use footfall::motion::take::{LoadOptions, Take};
 use footfall::planning::Method;
-use footfall::session::{Planned, Rig, Session, Stitched, prepare};
+use footfall::session::{Planned, Session, Stitched, prepare};
 use footfall::walk::export::{
     BvhUnits, bvh_on_most_used_skeleton, skeleton_walk, standing_take, stitch_onto_skeleton, write_bvh, write_glb,
 };
@@ -16,7 +16,7 @@ use footfall::walk::metrics::WalkMetrics;
 use footfall::walk::retarget::Role;
 use footfall::walk::stitch::StitchOptions;
 
-use super::{LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
+use super::{CharacterArgs, LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
 
 /// Options of `footfall walk`.
 #[derive(Args)]
@@ -28,12 +28,8 @@ pub struct WalkArgs {
     /// Planner.
     #[arg(long, default_value = "best")]
     pub method: Method,
-    /// A rigged glTF/GLB character; default: the bundled CesiumMan.
-    #[arg(long)]
-    pub character: Option<PathBuf>,
-    /// A JSON bone map for the character (default: `<character>.bonemap.json` beside it, else found by name).
-    #[arg(long)]
-    pub bone_map: Option<PathBuf>,
+    #[command(flatten)]
+    pub character: CharacterArgs,
     /// Write the walk as a GLB: the character with one animation.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -139,7 +135,7 @@ pub fn run(args: WalkArgs) -> anyhow::Result<()> {
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
     let Planned { plan, .. } = session.plan(&mut print_note)?;
-    let rig = Rig::load(args.character.as_deref(), args.bone_map.as_deref(), &mut print_note)?;
+    let rig = args.character.load()?;
     let (character, map) = (&rig.character, &rig.map);
     if args.print_bone_map {
         let labels: Vec<String> = (0..character.nodes.len()).map(|i| character.node_label(i)).collect();
