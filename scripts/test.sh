@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: formatting and clippy (warnings are errors), the whole crate (GPU tests on Mesa lavapipe, software
-# Vulkan), then the crate without the `render` feature: clippy and its unit tests. Installs the system packages the
-# GPU tests need first, where they are missing.
+# Vulkan), then clippy on the crate without the `render` feature. Installs the system packages the GPU tests need
+# first, where they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -58,9 +58,9 @@ step() {
 step cargo fmt --check
 step cargo clippy --all-targets -- -D warnings
 
-# Examples are type-checked by clippy above and not run by any test, so they are not built again here.
-step cargo test --lib --bins --tests --benches
-# Without the renderer: the motion core and the CLI's export build and pass their unit tests. The integration tests
-# are the same code with or without it, and run above.
+# Examples are type-checked by clippy above and not run by any test, so they are not built again here; nor is the
+# binary's own test harness (`--bins`): it has no tests, and the integration tests build and run the binary itself.
+step cargo test --lib --tests --benches
+# Without the renderer the motion core and the CLI's export must still compile. Its unit tests are the ones run above
+# (no test depends on the feature), so running them again would only rebuild the crate.
 step cargo clippy --no-default-features --all-targets -- -D warnings
-step cargo test --no-default-features --lib
