@@ -305,13 +305,22 @@ impl AppState {
         current
     }
 
-    /// Moves the stance with the last point when an edit moved that from `before`: the stance is where the walk
-    /// ends, so it stays where it was relative to the end.
-    fn carry_stance(&mut self, before: Option<Vec2>) {
-        if let (Some(before), Some(&after), Some(s)) = (before, self.points.last(), &mut self.constraints.stance) {
-            let by = after - before;
-            s.left += by;
-            s.right += by;
+    /// The first and the last point, for [`Self::carry_stances`].
+    fn ends(&self) -> (Option<Vec2>, Option<Vec2>) {
+        (self.points.first().copied(), self.points.last().copied())
+    }
+
+    /// Moves the stances with the end points when an edit moved those from `before` (first, last): the goal stance
+    /// is where the walk ends and the start stance where it begins, so each stays where it was relative to its end.
+    fn carry_stances(&mut self, before: (Option<Vec2>, Option<Vec2>)) {
+        let (first, last) = self.ends();
+        for (was, now, stance) in
+            [(before.0, first, &mut self.constraints.start), (before.1, last, &mut self.constraints.stance)]
+        {
+            if let (Some(was), Some(now), Some(s)) = (was, now, stance) {
+                s.left += now - was;
+                s.right += now - was;
+            }
         }
     }
 
@@ -366,7 +375,7 @@ impl AppState {
     /// the one before.
     pub fn add_point(&mut self, p: Vec2, now: f64) {
         self.record(now);
-        let before = self.points.last().copied();
+        let before = self.ends();
         let n = self.points.len();
         let gap = match (n, self.timing) {
             (0, _) => 0.0,
@@ -380,7 +389,7 @@ impl AppState {
         self.constraints.facing_rad.resize(self.points.len(), None);
         self.selected = Some(self.points.len() - 1);
         self.item = None;
-        self.carry_stance(before);
+        self.carry_stances(before);
     }
 
     /// Replaces every point (a built-in or loaded path) with its times, as one undo step: equal gaps become
@@ -433,12 +442,12 @@ impl AppState {
         }
     }
 
-    /// Moves point `i` during a drag (the last one carries the stance with it).
+    /// Moves point `i` during a drag (the first and the last carry their stances with them).
     pub fn drag_to(&mut self, i: usize, p: Vec2, now: f64) {
-        let before = self.points.last().copied();
+        let before = self.ends();
         if let Some(q) = self.points.get_mut(i) {
             *q = p;
-            self.carry_stance(before);
+            self.carry_stances(before);
             self.mark_dirty(now);
         }
     }
@@ -453,12 +462,12 @@ impl AppState {
             if let Some(next) = self.gaps_s.get_mut(i) {
                 *next = if i == 0 { 0.0 } else { *next + removed };
             }
-            let before = self.points.last().copied();
+            let before = self.ends();
             self.points.remove(i);
             self.constraints.facing_rad.resize(self.points.len() + 1, None);
             self.constraints.facing_rad.remove(i);
             self.selected = None;
-            self.carry_stance(before);
+            self.carry_stances(before);
         }
     }
 
@@ -1073,6 +1082,12 @@ mod tests {
         s.drag_to(2, v(4.0, 2.0), 4.1);
         assert!(close(stance_centre(&s.constraints.stance.expect("kept")), v(4.0, 2.0)));
         s.add_point(v(5.0, 2.0), 5.0);
+        assert!(close(stance_centre(&s.constraints.stance.expect("kept")), v(5.0, 2.0)));
+        // A start stance (from a file) goes with the first point the same way, and the goal stance stays.
+        s.constraints.start = Some(stance_at(s.points[0], 0.0, 0.2));
+        s.begin_drag(0, 5.5);
+        s.drag_to(0, s.points[0] + v(0.0, 1.0), 5.6);
+        assert!(close(stance_centre(&s.constraints.start.expect("kept")), s.points[0]));
         assert!(close(stance_centre(&s.constraints.stance.expect("kept")), v(5.0, 2.0)));
         // Deleted with Delete once selected; undone back, then every edit undone to no stance at all.
         s.set_tool(Tool::Stance);

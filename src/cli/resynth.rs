@@ -32,6 +32,9 @@ pub struct ResynthArgs {
     /// Walk each capture only from its first step to its last, without the standing start and end.
     #[arg(long)]
     pub trim_to_steps: bool,
+    /// Leave out the stance each capture starts in: the plan starts wherever the path's first point fits best.
+    #[arg(long)]
+    pub no_start_stance: bool,
     /// Average the pelvis track over this many seconds before placing control points (0: as captured).
     #[arg(long, default_value_t = 0.0)]
     pub smooth_s: f32,
@@ -60,6 +63,7 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         spacing: args.control,
         load: args.read.build_options().load,
         trim_to_steps: args.trim_to_steps,
+        no_start_stance: args.no_start_stance,
         smooth_s: args.smooth_s,
         beam: (args.adapt_scale != 1.0).then(|| resynth::scaled_limits(args.adapt_scale)),
         ..Default::default()
@@ -101,10 +105,11 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         figures.push((what, file));
     }
     let settings = format!(
-        "{} captures, method `{}`, control points {}{}{}{}, stitched onto {}; {:.1} s in all.",
+        "{} captures, method `{}`, control points {}{}{}{}{}, stitched onto {}; {:.1} s in all.",
         results.len(),
         options.method.name(),
         options.spacing.describe(),
+        if options.no_start_stance { ", no start stance" } else { ", starting in the capture's first stance" },
         if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
         if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
         if options.beam.is_some() { ", adaptation limits scaled" } else { "" },

@@ -126,6 +126,25 @@ const TARGET_NEAR_M: f32 = 1.6;
 /// plan a little behind the path's clock still takes it.
 pub const STONE_SLACK_S: f32 = 1.0;
 
+/// Over how long the path's speed at its start is measured, s: a few frames, under a tenth of a step.
+const DEPARTURE_S: f32 = 0.05;
+
+/// Times a first step may wait for, s apart: a tenth of a step.
+const WAIT_STEP_S: f32 = 0.05;
+
+/// How far the path must have moved from its first point before the walk has to be under way, m.
+const DEPARTED_M: f32 = 0.05;
+
+/// When the path has moved [`DEPARTED_M`] from where it is at `t0` (`end_s` if it never does), s.
+fn departure_s(table: &SampledPath, t0: f32, end_s: f32) -> f32 {
+    let from = table.position(t0);
+    let mut t = t0;
+    while t < end_s && table.position(t).distance(from) < DEPARTED_M {
+        t += WAIT_STEP_S;
+    }
+    t.min(end_s)
+}
+
 /// How many times more candidates are scored, and partial plans kept, within [`NEAR_TARGET_S`] of the goal stance.
 const NEAR_TARGET_FACTOR: usize = 4;
 
@@ -677,25 +696,48 @@ impl<'a> BeamFit<'a> {
             both.sort_unstable();
             both
         };
-        let first = self.expand(
-            first_pool.into_iter(),
-            |i| {
-                let frame = place_first_step(&self.library.steps[i], &table, t0);
-                let seam = Seam {
-                    origin: frame.origin,
-                    yaw: frame.yaw,
-                    previous: None,
-                    next_target: 0,
-                    on_target: false,
-                    owed_s: f32::INFINITY,
-                };
-                self.place(i, seam, t0, &table, &asks)
-            },
-            None,
-            t0,
-            &table,
-            self.options.candidates,
-        );
+        let start = path.constraints().start;
+        // Standing in a start stance, the walker waits for the path to leave: the first step may start at any of
+        // these times up to when the path has moved away from its first point.
+        let delays: Vec<f32> = match start {
+            Some(_) => {
+                let leaves_s = departure_s(&table, t0, path.end_s());
+                (0..).map(|k| t0 + k as f32 * WAIT_STEP_S).take_while(|&t| t <= leaves_s).collect()
+            }
+            None => vec![t0],
+        };
+        let mut first = Vec::new();
+        for &t in &delays {
+            // How fast the path leaves: about 0 where it starts from standing.
+            let departure = (table.position(t + DEPARTURE_S) - table.position(t)) / DEPARTURE_S;
+            first.extend(self.expand(
+                first_pool.iter().copied(),
+                |i| {
+                    let step = &self.library.steps[i];
+                    let (origin, yaw, previous) = match start {
+                        // From the start stance: the first step stands on one of its feet, trails the other, and
+                        // leaves as fast as the path does, so its seam is scored like any other (where the path
+                        // starts slowly, that favours steps that start from standing) and it is adapted like any
+                        // other.
+                        Some(stance) => (
+                            stance.foot(step.support()),
+                            stance.facing_rad,
+                            Some((table.position(t), departure, stance.foot(step.swing))),
+                        ),
+                        None => {
+                            let frame = place_first_step(step, &table, t);
+                            (frame.origin, frame.yaw, None)
+                        }
+                    };
+                    let seam = Seam { origin, yaw, previous, next_target: 0, on_target: false, owed_s: f32::INFINITY };
+                    self.place(i, seam, t, &table, &asks)
+                },
+                None,
+                t,
+                &table,
+                self.options.candidates,
+            ));
+        }
         let mut beam: Vec<u32> = Vec::new();
         let mut done: Vec<u32> = Vec::new();
         // A plan that has stood both feet of the goal stance stops there, whatever the clock says.

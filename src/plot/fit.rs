@@ -14,6 +14,7 @@ const CONTROL_RED: RGBColor = RGBColor(220, 30, 30);
 const KEEP_OUT_RED: RGBColor = RGBColor(230, 120, 110);
 const STONE_GREEN: RGBColor = RGBColor(40, 160, 70);
 const STANCE_VIOLET: RGBColor = RGBColor(140, 60, 200);
+const START_GREY: RGBColor = RGBColor(110, 110, 110);
 
 /// Drawn radius of a stone and of a stance foot, m: about a foot's width.
 const TARGET_RADIUS_M: f32 = 0.07;
@@ -44,7 +45,7 @@ fn ring(x: f32, z: f32, radius_m: f32) -> Vec<(f32, f32)> {
 /// Draws `path` in black with its control points as red dots, the plan's root path in blue and its footprints as
 /// blue circles (left filled, right open, a tick towards the toes), axes in metres, `caption` on top. What the path
 /// asks of the ground is drawn under them: keep-out regions filled light red, stones as green rings, the goal stance's
-/// feet as violet rings.
+/// feet as violet rings and the start stance's as grey ones.
 pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Result<(), Error> {
     ensure_font();
     let (width, height) = (820u32, 720u32);
@@ -60,14 +61,16 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
     let regions: Vec<Vec<(f32, f32)>> = asks.keep_out.iter().map(outline).collect();
     let stones: Vec<Vec<(f32, f32)>> =
         asks.stones.iter().map(|s| ring(s.position.x, s.position.y, TARGET_RADIUS_M)).collect();
-    let stance: Vec<Vec<(f32, f32)>> =
-        asks.stance.iter().flat_map(|s| [s.left, s.right]).map(|f| ring(f.x, f.y, TARGET_RADIUS_M)).collect();
+    let rings_of = |stance: &Option<crate::planning::path::Stance>| -> Vec<Vec<(f32, f32)>> {
+        stance.iter().flat_map(|s| [s.left, s.right]).map(|f| ring(f.x, f.y, TARGET_RADIUS_M)).collect()
+    };
+    let (stance, start) = (rings_of(&asks.stance), rings_of(&asks.start));
     let mut bounds = (f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY);
     for &(x, y) in curve
         .iter()
         .chain(&root)
         .chain(footprints.iter().map(|f| (f.position.x, -f.position.y)).collect::<Vec<_>>().iter())
-        .chain(regions.iter().chain(&stones).chain(&stance).flatten())
+        .chain(regions.iter().chain(&stones).chain(&stance).chain(&start).flatten())
     {
         bounds = (bounds.0.min(x), bounds.1.max(x), bounds.2.min(y), bounds.3.max(y));
     }
@@ -83,9 +86,11 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
                 .label("keep-out ground")
                 .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], KEEP_OUT_RED.mix(0.45).filled()));
         }
-        for (rings, colour, label) in
-            [(&stones, STONE_GREEN, "stones, in order"), (&stance, STANCE_VIOLET, "goal stance")]
-        {
+        for (rings, colour, label) in [
+            (&stones, STONE_GREEN, "stones, in order"),
+            (&stance, STANCE_VIOLET, "goal stance"),
+            (&start, START_GREY, "start stance"),
+        ] {
             if rings.is_empty() {
                 continue;
             }

@@ -156,6 +156,35 @@ fn the_door_walk_ends_standing_in_its_stance() {
 }
 
 #[test]
+fn a_walk_from_a_start_stance_steps_off_one_of_its_feet_once_the_path_leaves() {
+    // The path creeps 3 cm in its first second, then walks 1 m/s along +x.
+    let text = |start: &str| {
+        format!(
+            r#"{{"control_points": [{{"x": 0, "z": 0, "time_s": 0{start}}}, {{"x": 0.03, "z": 0, "time_s": 1}},
+                {{"x": 1, "z": 0, "time_s": 2}}, {{"x": 2, "z": 0, "time_s": 3}}, {{"x": 3, "z": 0, "time_s": 4}}]}}"#
+        )
+    };
+    let parse = |t: &str| {
+        PathFile::parse(t, FsPath::new("start.json")).and_then(|f| f.to_path(FsPath::new("start.json"))).expect("ok")
+    };
+    let stance = r#", "stance": {"left": {"x": 0.05, "z": -0.11}, "right": {"x": -0.05, "z": 0.11}, "facing_deg": 0}"#;
+    let from_stance = fit(library(), &parse(&text(stance)), Method::BEST).expect("fits");
+    let first = &from_stance.steps[0];
+    let stood_on = if first.support.side.index() == 0 { (0.05, -0.11) } else { (-0.05, 0.11) };
+    assert!(
+        first.support.position.distance(glam::Vec2::new(stood_on.0, stood_on.1)) < 1e-4,
+        "the first step stands on the stance's {:?} foot: {:?}",
+        first.support.side,
+        first.support
+    );
+    // It stands until the path has moved 5 cm (about 1 s here), and then some of its first step's lift-off.
+    assert!((0.6..1.3).contains(&first.start_s), "first step at {} s", first.start_s);
+    let anywhere = fit(library(), &parse(&text("")), Method::BEST).expect("fits");
+    assert_eq!(anywhere.steps[0].start_s, 0.0, "with no start stance the walk starts at once");
+    assert!(anywhere.steps[0].support.position.distance(first.support.position) > 1e-3);
+}
+
+#[test]
 fn backing_up_faces_the_way_asked() {
     let r = row("backup");
     // The library has backward steps (bandai-1's walk-back); measured 7.9 deg.
@@ -439,7 +468,8 @@ fn bad_paths_fail_the_parser_and_the_schema_agrees_on_keys() {
 fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
     let schema = schema();
     let text = r#"{"name": "all", "description": "every field", "control_points": [
-        {"x": 0, "z": 0, "time_s": 0, "facing_deg": 0},
+        {"x": 0, "z": 0, "time_s": 0, "facing_deg": 0,
+         "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0}},
         {"x": 1, "z": 0, "time_s": 1, "facing_deg": 10,
          "stance": {"left": {"x": 1, "z": -0.1}, "right": {"x": 1, "z": 0.1}, "facing_deg": 0}}],
         "keep_out": [{"circle": {"x": 3, "z": 3, "radius_m": 0.3}}, {"polygon": [[5, 5], [6, 5], [6, 6]]}],

@@ -144,6 +144,9 @@ pub struct Constraints {
     pub facing_rad: Vec<Option<f32>>,
     /// Where the feet stand at the end (the last control point's).
     pub stance: Option<Stance>,
+    /// Where the feet stand when the walk begins (the first control point's): the first step starts from it, off
+    /// either foot, where no start is given it starts wherever the path's first point fits it best.
+    pub start: Option<Stance>,
     /// Ground no foot may touch.
     pub keep_out: Vec<Region>,
     /// Places the feet must land, in order.
@@ -155,6 +158,7 @@ impl Constraints {
     pub fn is_empty(&self) -> bool {
         self.facing_rad.iter().all(Option::is_none)
             && self.stance.is_none()
+            && self.start.is_none()
             && self.keep_out.is_empty()
             && self.stones.is_empty()
     }
@@ -181,13 +185,15 @@ impl Constraints {
                 return Err(PathError::FacingNotFinite { index });
             }
         }
-        if let Some(s) = &self.stance {
+        for (s, point) in [(&self.start, "first"), (&self.stance, "last")] {
+            let Some(s) = s else { continue };
+            let bad = |reason: String| PathError::BadStance { point, reason };
             if !(s.left.is_finite() && s.right.is_finite() && s.facing_rad.is_finite()) {
-                return Err(PathError::BadStance("its feet and facing must be finite numbers".into()));
+                return Err(bad("its feet and facing must be finite numbers".into()));
             }
             let width = s.left.distance(s.right);
             if width < MIN_STANCE_WIDTH_M {
-                return Err(PathError::BadStance(format!(
+                return Err(bad(format!(
                     "its feet are {width:.3} m apart; two feet need at least {MIN_STANCE_WIDTH_M} m between their \
                      centres"
                 )));

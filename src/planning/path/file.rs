@@ -5,7 +5,7 @@
 //! ```
 //! `time_s` may be left out: a point without it comes one second after the previous one (the first at 0 s).
 //! A point may ask the body to face a world yaw (`facing_deg`), the last point may carry the `stance` the walk ends
-//! in, and the path may list `keep_out` regions no foot may touch and `stones` the feet must land on in order.
+//! in and the first the one it starts from, and the path may list `keep_out` regions no foot may touch and `stones` the feet must land on in order.
 //! `docs/path.schema.json` is the format's JSON Schema. Unknown fields are refused, so a misspelt constraint is an
 //! error rather than silently ignored; fields left out are not written back, so a path without constraints writes
 //! exactly as it did before they existed.
@@ -77,7 +77,7 @@ pub struct FilePoint {
     /// World yaw the body should face here, degrees; along the direction of travel when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub facing_deg: Option<f32>,
-    /// Where the feet stand at the end: the last point only.
+    /// Where the feet stand: at the end on the last point, at the start on the first; no other point has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stance: Option<FileStance>,
 }
@@ -201,10 +201,11 @@ impl PathFile {
         Path::new(name, points).and_then(|p| p.with_constraints(constraints)).map_err(bad)
     }
 
-    /// The constraints the file asks, in radians; a stance anywhere but the last point is refused.
+    /// The constraints the file asks, in radians; a stance anywhere but the first or the last point is refused.
     fn constraints(&self) -> Result<Constraints, PathError> {
         let last = self.control_points.len().saturating_sub(1);
         if let Some(index) = self.control_points.iter().position(|p| p.stance.is_some())
+            && index != 0
             && index != last
         {
             return Err(PathError::StanceNotLast { index, last });
@@ -214,11 +215,15 @@ impl PathFile {
         } else {
             Vec::new()
         };
-        let stance = self.control_points.last().and_then(|p| p.stance).map(|s| Stance {
-            left: s.left.ground(),
-            right: s.right.ground(),
-            facing_rad: s.facing_deg.to_radians(),
-        });
+        let stance_of = |p: &FilePoint| {
+            p.stance.map(|s| Stance {
+                left: s.left.ground(),
+                right: s.right.ground(),
+                facing_rad: s.facing_deg.to_radians(),
+            })
+        };
+        let stance = self.control_points.last().and_then(stance_of);
+        let start = self.control_points.first().and_then(stance_of);
         let keep_out = self
             .keep_out
             .iter()
@@ -236,7 +241,7 @@ impl PathFile {
                 facing_rad: s.facing_deg.map(f32::to_radians),
             })
             .collect();
-        Ok(Constraints { facing_rad, stance, keep_out, stones })
+        Ok(Constraints { facing_rad, stance, start, keep_out, stones })
     }
 
     /// The file form of a path, every time written out.
@@ -252,7 +257,12 @@ impl PathFile {
                 z: p.position.y,
                 time_s: Some(p.time_s),
                 facing_deg: c.facing_at_point(i).map(f32::to_degrees),
-                stance: c.stance.filter(|_| i == last).map(|s| FileStance {
+                stance: match i {
+                    0 => c.start,
+                    _ if i == last => c.stance,
+                    _ => None,
+                }
+                .map(|s| FileStance {
                     left: FileXZ::of(s.left),
                     right: FileXZ::of(s.right),
                     facing_deg: s.facing_rad.to_degrees(),
@@ -382,7 +392,7 @@ mod tests {
     #[test]
     fn constraints_read_in_degrees_and_write_back_the_same() {
         let text = r#"{"name": "c", "control_points": [
-            {"x": 0, "z": 0, "facing_deg": 90},
+            {"x": 0, "z": 0, "facing_deg": 90, "stance": {"left": {"x": 0, "z": -0.12}, "right": {"x": 0.1, "z": 0.1}, "facing_deg": 10}},
             {"x": 1, "z": 0, "facing_deg": 180},
             {"x": 2, "z": 0, "stance": {"left": {"x": 2, "z": -0.1}, "right": {"x": 2, "z": 0.1}, "facing_deg": 0}}],
             "keep_out": [{"circle": {"x": 1, "z": 1, "radius_m": 0.2}}, {"polygon": [[0, 2], [1, 2], [1, 3]]}],
@@ -392,6 +402,8 @@ mod tests {
         assert!((c.facing_at_point(0).expect("asked") - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
         assert_eq!(c.facing_at_point(2), None);
         assert_eq!(c.stance.expect("stance").left, Vec2::new(2.0, -0.1));
+        let start = c.start.expect("start");
+        assert_eq!((start.right, start.facing_rad), (Vec2::new(0.1, 0.1), 10f32.to_radians()));
         assert_eq!(c.keep_out.len(), 2);
         assert_eq!(c.stones[0].side, Some(Side::Right));
         assert_eq!(c.stones[1].side, None);
@@ -408,12 +420,21 @@ mod tests {
 
     #[test]
     fn bad_constraints_name_what_and_where() {
-        let point = |extra: &str| format!(r#"{{"control_points": [{{"x": 0, "z": 0{extra}}}, {{"x": 1, "z": 0}}]}}"#);
+        let point = |extra: &str| {
+            format!(r#"{{"control_points": [{{"x": 0, "z": 0}}, {{"x": 1, "z": 0{extra}}}, {{"x": 2, "z": 0}}]}}"#)
+        };
         let e = parse(&point(r#", "facing": 90"#)).expect_err("unknown field");
         assert!(e.contains("unknown field `facing`") && e.contains("facing_deg"), "{e}");
         let stance = r#", "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0}"#;
-        let e = parse(&point(stance)).expect_err("stance on the first point");
-        assert!(e.contains("control point 0 has a stance, but only the last control point (1) may"), "{e}");
+        let e = parse(&point(stance)).expect_err("stance on a middle point");
+        assert!(
+            e.contains("control point 1 has a stance, but only the first control point") && e.contains("(2,"),
+            "{e}"
+        );
+        let narrow = r#", "stance": {"left": {"x": 0, "z": -0.02}, "right": {"x": 0, "z": 0.02}, "facing_deg": 0}"#;
+        let e = parse(&format!(r#"{{"control_points": [{{"x": 0, "z": 0{narrow}}}, {{"x": 1, "z": 0}}]}}"#))
+            .expect_err("feet on each other");
+        assert!(e.contains("stance on the first control point") && e.contains("0.040 m apart"), "{e}");
         let region = |r: &str| {
             format!(
                 r#"{{"control_points": [{{"x": 0, "z": 0}}, {{"x": 1, "z": 0}}], "keep_out": [{{"circle": {{"x": 0, "z": 1, "radius_m": 1}}}}, {r}]}}"#

@@ -129,10 +129,10 @@ pub enum PathError {
         /// Control points.
         points: usize,
     },
-    /// A stance on a point other than the last.
+    /// A stance on a point other than the first or the last.
     #[error(
-        "control point {index} has a stance, but only the last control point ({last}) may: a stance is where the \
-         walk ends"
+        "control point {index} has a stance, but only the first control point (where the walk starts standing) or \
+         the last ({last}, where it ends) may"
     )]
     StanceNotLast {
         /// Index of the point.
@@ -141,8 +141,13 @@ pub enum PathError {
         last: usize,
     },
     /// A stance that cannot be stood in.
-    #[error("the stance on the last control point is not one a person can stand in: {0}")]
-    BadStance(String),
+    #[error("the stance on the {point} control point is not one a person can stand in: {reason}")]
+    BadStance {
+        /// "first" or "last".
+        point: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
     /// A keep-out region that is not a region.
     #[error("keep_out region {index} is not a usable region: {reason}")]
     BadRegion {

@@ -25,11 +25,12 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::Error;
+use crate::motion::feet::Side;
 use crate::motion::ground::wrap_angle;
 use crate::motion::kinematics::heading_from_hips;
 use crate::motion::library::Library;
 use crate::motion::take::{LoadOptions, Take};
-use crate::planning::path::{Constraints, ControlPoint, Path};
+use crate::planning::path::{Constraints, ControlPoint, Path, Stance};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep};
 use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library, track_off_heading};
 use crate::walk::PlanMismatch;
@@ -91,6 +92,9 @@ pub struct ResynthOptions {
     /// Walk only from the capture's first step to the end of its last, leaving out the standing start and end (to
     /// measure what starting from rest costs).
     pub trim_to_steps: bool,
+    /// Plan from wherever the path's first point fits, instead of from the feet where the capture stands at its
+    /// start (to measure what the start stance is worth).
+    pub no_start_stance: bool,
     /// Average the pelvis track over this window before placing control points, s (0: none): a path through the
     /// walk's low-frequency part, without the sway of every step. Scores still compare with the track as captured.
     pub smooth_s: f32,
@@ -111,6 +115,8 @@ pub struct GroundTruth {
     pub heading: Vec<f32>,
     /// Its own steps placed where and when they were captured.
     pub plan: Plan,
+    /// Where its feet stand on its first frame, facing the hips' way: the stance the walk starts in.
+    pub start: Stance,
 }
 
 impl GroundTruth {
@@ -178,8 +184,14 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
         (Some(first), Some(end)) if trim => crate::motion::contact::Span { start: first, end: end.min(piece.end) },
         _ => piece,
     };
-    let (l, r) =
-        (take.feet.foot(crate::motion::feet::Side::Left).hip, take.feet.foot(crate::motion::feet::Side::Right).hip);
+    let (left, right) = (take.feet.foot(Side::Left), take.feet.foot(Side::Right));
+    let (l, r) = (left.hip, right.hip);
+    let on_ground = |joint: usize| crate::motion::ground::ground(take.poses.position(piece.start, joint));
+    let start = Stance {
+        left: on_ground(left.ankle),
+        right: on_ground(right.ankle),
+        facing_rad: heading_from_hips(take.poses.position(piece.start, l), take.poses.position(piece.start, r)),
+    };
     let root =
         (piece.start..piece.end).map(|f| crate::motion::ground::ground(take.poses.position(f, take.feet.pelvis)));
     let heading =
@@ -200,6 +212,7 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
         root: root.collect(),
         heading: heading.collect(),
         plan: Plan { method: "capture".into(), path: file_stem(&src.path), steps },
+        start,
     })
 }
 
@@ -211,10 +224,17 @@ fn file_stem(path: &std::path::Path) -> String {
 /// standing pelvis moves by less.
 const MIN_POINT_GAP_M: f32 = 0.005;
 
-/// The path a user would draw for this capture: its pelvis track at the control times, with those times. A capture
-/// that walks sideways or backwards (more than [`FORWARD_TOLERANCE_RAD`] off its heading) also asks, at every
-/// point, the facing it had there, as a user wanting that walk would; one walking forwards asks none.
-pub fn capture_path(truth: &GroundTruth, spacing: ControlSpacing, smooth_s: f32, name: &str) -> Result<Path, Error> {
+/// The path a user would draw for this capture: its pelvis track at the control times, with those times, starting
+/// in the stance the capture starts in (unless `no_start`), as a user placing a character where it stands would. A
+/// capture that walks sideways or backwards (more than [`FORWARD_TOLERANCE_RAD`] off its heading) also asks, at
+/// every point, the facing it had there, as a user wanting that walk would; one walking forwards asks none.
+pub fn capture_path(
+    truth: &GroundTruth,
+    spacing: ControlSpacing,
+    smooth_s: f32,
+    no_start: bool,
+    name: &str,
+) -> Result<Path, Error> {
     let end_s = truth.duration_s();
     let mut times: Vec<f32> = match spacing {
         ControlSpacing::Every(every_s) => {
@@ -245,15 +265,19 @@ pub fn capture_path(truth: &GroundTruth, spacing: ControlSpacing, smooth_s: f32,
     }
     let path =
         Path::new(name, points).map_err(|e| Error::input(name, format!("its pelvis track is not a path: {e}")))?;
+    // A capture that starts mid-stride may have its feet passing each other: no stance to start from.
+    let stands = truth.start.left.distance(truth.start.right) >= crate::planning::path::MIN_STANCE_WIDTH_M;
+    let start = (!no_start && stands).then_some(truth.start);
     // Over the whole piece, as the planner measures each step.
-    if track_off_heading(&truth.root, &truth.heading).abs() <= FORWARD_TOLERANCE_RAD {
-        return Ok(path);
-    }
-    let heading_at =
-        |t: f32| truth.heading[((t / truth.frame_time_s).round() as usize).min(truth.heading.len().saturating_sub(1))];
-    let facing_rad = path.points().iter().map(|p| Some(wrap_angle(heading_at(p.time_s)))).collect();
-    path.with_constraints(Constraints { facing_rad, ..Constraints::default() })
-        .map_err(|e| Error::input(name, format!("its headings are not a facing: {e}")))
+    let facing_rad = if track_off_heading(&truth.root, &truth.heading).abs() <= FORWARD_TOLERANCE_RAD {
+        Vec::new()
+    } else {
+        let last = truth.heading.len().saturating_sub(1);
+        let heading_at = |t: f32| truth.heading[((t / truth.frame_time_s).round() as usize).min(last)];
+        path.points().iter().map(|p| Some(wrap_angle(heading_at(p.time_s)))).collect()
+    };
+    path.with_constraints(Constraints { facing_rad, start, ..Constraints::default() })
+        .map_err(|e| Error::input(name, format!("its start stance or headings are not usable: {e}")))
 }
 
 /// The default beam settings with every adaptation limit and the pivot scaled by `k` about no change (0: steps as
@@ -323,7 +347,7 @@ fn resynth_one(
 ) -> Result<CaptureResult, Error> {
     let src = &captured.sources[source];
     let truth = ground_truth(captured, source, &options.load, options.trim_to_steps)?;
-    let path = capture_path(&truth, options.spacing, options.smooth_s, &file_stem(&src.path))?;
+    let path = capture_path(&truth, options.spacing, options.smooth_s, options.no_start_stance, &file_stem(&src.path))?;
     let library = leave_out(planning, source);
     let plan = match options.beam {
         Some(beam) if options.method == Method::BEST => {
