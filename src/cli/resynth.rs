@@ -35,6 +35,9 @@ pub struct ResynthArgs {
     /// Leave out the stance each capture starts in: the plan starts wherever the path's first point fits best.
     #[arg(long)]
     pub no_start_stance: bool,
+    /// Start every capture standing in its first stance, even one that begins mid-walk (not under way).
+    #[arg(long)]
+    pub standing_start: bool,
     /// Average the pelvis track over this many seconds before placing control points (0: as captured).
     #[arg(long, default_value_t = 0.0)]
     pub smooth_s: f32,
@@ -64,6 +67,7 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         load: args.read.build_options().load,
         trim_to_steps: args.trim_to_steps,
         no_start_stance: args.no_start_stance,
+        standing_start: args.standing_start,
         smooth_s: args.smooth_s,
         beam: (args.adapt_scale != 1.0).then(|| resynth::scaled_limits(args.adapt_scale)),
         ..Default::default()
@@ -109,7 +113,11 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         results.len(),
         options.method.name(),
         options.spacing.describe(),
-        if options.no_start_stance { ", no start stance" } else { ", starting in the capture's first stance" },
+        match (options.no_start_stance, options.standing_start) {
+            (true, _) => ", no start stance",
+            (false, true) => ", starting standing in the capture's first stance",
+            (false, false) => ", starting in the capture's first stance (under way where it begins walking)",
+        },
         if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
         if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
         if options.beam.is_some() { ", adaptation limits scaled" } else { "" },

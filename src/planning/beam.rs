@@ -247,6 +247,10 @@ struct Placed {
     step: usize,
     frame: GroundFrame,
     adapt: Adaptation,
+    /// When the step's first frame is, s (before the path's start for a first step joined part-way).
+    start_s: f32,
+    /// The first frame on the path's clock: 0, or how far in a walk under way joins its first step.
+    from_frame: usize,
     /// Seam and adaptation cost, the part that does not depend on the frames in between.
     fixed: f32,
     /// `fixed` plus the estimated end error.
@@ -364,6 +368,18 @@ struct Seam {
     on_target: bool,
     /// When a target already missed is paid for, s (infinite: none owed).
     owed_s: f32,
+    /// Frames of the step already behind when it begins: 0, except for the first step of a walk under way.
+    phase: usize,
+}
+
+/// Where the swing foot is on the ground at frame `k` of `step`, in the step's frame: its lift-off and landing
+/// blended by how far through the swing `k` is (eased, as a foot speeds up and slows down), for seams that join a
+/// step part-way.
+fn swing_foot_at(step: &crate::motion::steps::Step, k: usize) -> Vec2 {
+    let swing = step.touchdown_frame.saturating_sub(step.first_frame).max(1) as f32;
+    let x = (k as f32 / swing).clamp(0.0, 1.0);
+    let eased = x * x * (3.0 - 2.0 * x);
+    step.swing_start.position.lerp(step.swing_end.position, eased)
 }
 
 impl<'a> BeamFit<'a> {
@@ -391,16 +407,25 @@ impl<'a> BeamFit<'a> {
         Self { name, ..self }
     }
 
-    /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate.
+    /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate. `t` is when the step begins, or
+    /// for a seam that joins it part-way ([`Seam::phase`]) when that frame is.
     fn place(&self, i: usize, seam: Seam, t: f32, path: &SampledPath, asks: &Asks) -> Placed {
         let (o, w) = (&self.options, &self.options.weights);
         let f = &self.features[i];
         let step = &self.library.steps[i];
-        let d = f.duration_s.max(1e-3);
+        let from_frame = seam.phase.min(step.root.len().saturating_sub(1));
+        let skipped_s = from_frame as f32 * step.frame_time_s;
+        // What is left of the step from where it is joined: all of it but for a walk under way.
+        let d = (f.duration_s - skipped_s).max(1e-3);
+        let (root_from, speed) = if from_frame == 0 {
+            (f.root_start, f.speed_mps)
+        } else {
+            (step.root[from_frame], step.root[from_frame].distance(f.root_end) / d)
+        };
         let chord = path.position(t + d).distance(path.position(t)) / d;
-        let time_scale = if chord > 1e-3 { f.speed_mps / chord } else { o.limits.time_scale.1 };
+        let time_scale = if chord > 1e-3 { speed / chord } else { o.limits.time_scale.1 };
         let time_scale = time_scale.clamp(o.limits.time_scale.0, o.limits.time_scale.1);
-        let end_s = t + f.last_root_s * time_scale;
+        let end_s = t + (f.last_root_s - skipped_s) * time_scale;
         let target = path.position(end_s);
         let local = rotate(target - seam.origin, -seam.yaw);
         let max_pivot = o.max_pivot_rad;
@@ -432,9 +457,10 @@ impl<'a> BeamFit<'a> {
                 owed_s: seam.owed_s,
             }
         } else {
-            self.aim(i, seam, t, path, asks, adapt, pivot)
+            self.aim(i, seam, t - skipped_s * adapt.time_scale, path, asks, adapt, pivot)
         };
         let (adapt, pivot_rad, mut asked) = (aim.adapt, aim.pivot_rad, aim.asked);
+        let start_s = t - skipped_s * adapt.time_scale;
         let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
         if asks.keep_out.iter().any(|f| f.centre.distance(seam.origin) < f.radius_m + TARGET_NEAR_M) {
             let landing = frame.to_parent(adapt.ground(step.swing_end.position, 1.0));
@@ -454,11 +480,17 @@ impl<'a> BeamFit<'a> {
             - w.duration * d * adapt.time_scale
             + asked;
         if let Some((root, velocity, trailing)) = seam.previous {
-            fixed += w.seam_root_m * frame.to_parent(f.root_start).distance(root)
-                + w.seam_velocity * (rotate(f.velocity_start, frame.yaw) / adapt.time_scale).distance(velocity)
-                + w.seam_foot_m * frame.to_parent(step.swing_start.position).distance(trailing);
+            let (velocity_from, trailing_from) = if from_frame == 0 {
+                (f.velocity_start, step.swing_start.position)
+            } else {
+                let next = step.root[(from_frame + 1).min(step.root.len() - 1)];
+                ((next - root_from) / step.frame_time_s.max(1e-4), swing_foot_at(step, from_frame))
+            };
+            fixed += w.seam_root_m * frame.to_parent(root_from).distance(root)
+                + w.seam_velocity * (rotate(velocity_from, frame.yaw) / adapt.time_scale).distance(velocity)
+                + w.seam_foot_m * frame.to_parent(trailing_from).distance(trailing);
         }
-        let end_s = t + f.last_root_s * adapt.time_scale;
+        let end_s = start_s + f.last_root_s * adapt.time_scale;
         let target = path.position(end_s);
         let heading_error = wrap_angle(heading_end - path.facing(end_s)).abs();
         let heading_weight = if path.asks_facing(end_s) { w.facing } else { w.heading };
@@ -467,6 +499,8 @@ impl<'a> BeamFit<'a> {
             step: i,
             frame,
             adapt,
+            start_s,
+            from_frame,
             fixed,
             estimate,
             next_target: aim.next_target as u16,
@@ -606,14 +640,17 @@ impl<'a> BeamFit<'a> {
     }
 
     /// Scores a placed candidate frame by frame; returns its cost terms and the node it leads to.
-    fn score(&self, p: &Placed, parent: Option<(u32, &Node)>, t: f32, path: &SampledPath) -> Node {
+    fn score(&self, p: &Placed, parent: Option<(u32, &Node)>, path: &SampledPath) -> Node {
         let w = &self.options.weights;
         let step = &self.library.steps[p.step];
         let f = &self.features[p.step];
         let dt = step.frame_time_s * p.adapt.time_scale;
+        let t = p.start_s;
         let (mut path_sum, mut heading_sum, mut facing_sum) = (0.0, 0.0, 0.0);
         let mut last = Vec2::ZERO;
-        for &(k, wk) in &f.samples {
+        // Frames before the path's start (a first step joined part-way) are not on it.
+        let samples = || f.samples.iter().filter(|s| s.0 >= p.from_frame);
+        for &(k, wk) in samples() {
             let (scale, turn) = p.adapt.at(wk);
             let root = p.frame.to_parent(rotate(step.root[k] * scale, turn));
             let at = t + k as f32 * dt;
@@ -626,10 +663,11 @@ impl<'a> BeamFit<'a> {
                 heading_sum += error;
             }
         }
-        let n = f.samples.len().max(1) as f32;
+        let n = samples().count().max(1) as f32;
         let (path_m, heading_rad, facing_rad) = (path_sum / n, heading_sum / n, facing_sum / n);
-        let duration_s = step.root.len() as f32 * dt;
-        let end_s = t + duration_s;
+        let end_s = t + step.root.len() as f32 * dt;
+        // The part of the step on the path's clock.
+        let duration_s = (step.root.len() - p.from_frame) as f32 * dt;
         let final_m = last.distance(path.position(t + (step.root.len().saturating_sub(1)) as f32 * dt));
         // Where the path asks no facing the facing term is 0 and the sum is exactly the one without it.
         let total = duration_s * (w.path * path_m + w.heading * heading_rad + w.facing * facing_rad)
@@ -665,7 +703,6 @@ impl<'a> BeamFit<'a> {
         pool: impl Iterator<Item = usize>,
         place: impl Fn(usize) -> Placed,
         parent: Option<(u32, &Node)>,
-        t: f32,
         path: &SampledPath,
         keep: usize,
     ) -> Vec<Node> {
@@ -675,7 +712,7 @@ impl<'a> BeamFit<'a> {
             placed.select_nth_unstable_by(keep - 1, |a, b| a.estimate.total_cmp(&b.estimate));
             placed.truncate(keep);
         }
-        placed.iter().map(|p| self.score(p, parent, t, path)).collect()
+        placed.iter().map(|p| self.score(p, parent, path)).collect()
     }
 
     /// Plans a walk along `path` from its start to its end, naming `method` in the plan.
@@ -697,22 +734,35 @@ impl<'a> BeamFit<'a> {
             both
         };
         let start = path.constraints().start;
+        let under_way = start.is_some() && path.constraints().under_way;
         // Standing in a start stance, the walker waits for the path to leave: the first step may start at any of
-        // these times up to when the path has moved away from its first point.
+        // these times up to when the path has moved away from its first point. A walk under way does not wait.
         let delays: Vec<f32> = match start {
-            Some(_) => {
+            Some(_) if !under_way => {
                 let leaves_s = departure_s(&table, t0, path.end_s());
                 (0..).map(|k| t0 + k as f32 * WAIT_STEP_S).take_while(|&t| t <= leaves_s).collect()
             }
-            None => vec![t0],
+            _ => vec![t0],
         };
+        // Each first step with the frame the path's start joins it at: its first, or for a walk under way any
+        // frame WAIT_STEP_S apart, since the walker may be anywhere in a step when the path takes over.
+        let openings: Vec<(usize, usize)> = first_pool
+            .iter()
+            .flat_map(|&i| {
+                let step = &self.library.steps[i];
+                let every = ((WAIT_STEP_S / step.frame_time_s.max(1e-4)).round() as usize).max(1);
+                let phases = if under_way { step.root.len().saturating_sub(1) } else { 1 };
+                (0..phases.max(1)).step_by(every).map(move |k| (i, k))
+            })
+            .collect();
         let mut first = Vec::new();
         for &t in &delays {
             // How fast the path leaves: about 0 where it starts from standing.
             let departure = (table.position(t + DEPARTURE_S) - table.position(t)) / DEPARTURE_S;
             first.extend(self.expand(
-                first_pool.iter().copied(),
-                |i| {
+                0..openings.len(),
+                |o| {
+                    let (i, phase) = openings[o];
                     let step = &self.library.steps[i];
                     let (origin, yaw, previous) = match start {
                         // From the start stance: the first step stands on one of its feet, trails the other, and
@@ -729,11 +779,11 @@ impl<'a> BeamFit<'a> {
                             (frame.origin, frame.yaw, None)
                         }
                     };
-                    let seam = Seam { origin, yaw, previous, next_target: 0, on_target: false, owed_s: f32::INFINITY };
+                    let seam =
+                        Seam { origin, yaw, previous, next_target: 0, on_target: false, owed_s: f32::INFINITY, phase };
                     self.place(i, seam, t, &table, &asks)
                 },
                 None,
-                t,
                 &table,
                 self.options.candidates,
             ));
@@ -777,6 +827,7 @@ impl<'a> BeamFit<'a> {
                         next_target: node.next_target as usize,
                         on_target: node.on_target,
                         owed_s: node.owed_s,
+                        phase: 0,
                     };
                     let pools = if table.asks_facing(node.end_s) { &self.by_support } else { &self.forward_by_support };
                     let pool = pools[node.swing.index()].iter().copied();
@@ -784,7 +835,7 @@ impl<'a> BeamFit<'a> {
                     // The last few steps, onto the goal stance, decide how the walk ends: score more of them frame
                     // by frame (stones need no more: each is one step on from the one before).
                     let keep = self.options.candidates * if near_target(&node) { NEAR_TARGET_FACTOR } else { 1 };
-                    self.expand(pool, place, Some((i, &node)), node.end_s, &table, keep)
+                    self.expand(pool, place, Some((i, &node)), &table, keep)
                 })
                 .collect();
             let mut children: Vec<Node> = expanded.into_iter().flatten().collect();

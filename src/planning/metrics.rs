@@ -119,7 +119,8 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
     let (mut facing_sum, mut facing_count) = (0.0f64, 0usize);
     let mut last = None;
     let mut last_heading = None;
-    for r in plan.root_track() {
+    // A walk joined under way has frames before the path's start: not on it.
+    for r in plan.root_track().filter(|r| r.time_s >= path.start_s() - 1e-4) {
         let p = path.at(r.time_s);
         let d = r.position.distance(p.position);
         sum += d as f64;

@@ -30,40 +30,40 @@ struct Bounds {
 }
 
 const GUARDED: [Bounds; 3] = [
-    // Measured: root 0.029 / 0.234 m, footprints 0.049 m / 4.3°, heading 4.3°, slide 1.04, accel 0.93, Δ steps 0.
+    // Measured: root 0.030 / 0.277 m, footprints 0.051 m / 6.4°, heading 5.5°, slide 1.00, accel 0.98, Δ steps +1.
     Bounds {
         name: "dataset-2_walk_normal_002.bvh",
-        root_mean_m: 0.036,
-        root_max_m: 0.29,
+        root_mean_m: 0.038,
+        root_max_m: 0.34,
         footprint_m: 0.07,
-        footprint_yaw_deg: 6.0,
-        heading_deg: 5.5,
+        footprint_yaw_deg: 8.0,
+        heading_deg: 7.0,
         slide_ratio: 1.25,
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.029 / 0.161 m, footprints 0.058 m / 8.3°, heading 3.9°, slide 1.00, accel 0.95, Δ steps 0.
+    // Measured: root 0.028 / 0.116 m, footprints 0.078 m / 6.9°, heading 4.3°, slide 1.00, accel 0.97, Δ steps +1.
     Bounds {
         name: "dataset-2_walk-turn-left_normal_010.bvh",
-        root_mean_m: 0.037,
-        root_max_m: 0.20,
-        footprint_m: 0.08,
-        footprint_yaw_deg: 10.5,
-        heading_deg: 5.0,
+        root_mean_m: 0.036,
+        root_max_m: 0.15,
+        footprint_m: 0.10,
+        footprint_yaw_deg: 9.0,
+        heading_deg: 5.5,
         slide_ratio: 1.3,
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.069 / 0.254 m, footprints 0.422 m / 8.4°, heading 7.9°, slide 1.09, accel 1.03, Δ steps +1.
-    // It starts mid-stride (as most captures do), so its start stance has a foot in the air: starting from it costs
-    // this capture 2 cm of root error that the Bandai walks gain.
+    // Measured: root 0.035 / 0.255 m, footprints 0.079 m / 8.9°, heading 4.0°, slide 1.00, accel 0.97, Δ steps +1.
+    // It begins mid-stride, as most captures do: joined under way (its first step part-way through), it is within
+    // 4 cm; from its first frame's feet as a standing start it was 0.069 m.
     Bounds {
         name: "007_06.bvh",
-        root_mean_m: 0.085,
+        root_mean_m: 0.045,
         root_max_m: 0.31,
-        footprint_m: 0.50,
-        footprint_yaw_deg: 10.5,
-        heading_deg: 10.0,
+        footprint_m: 0.11,
+        footprint_yaw_deg: 11.0,
+        heading_deg: 5.5,
         slide_ratio: 1.3,
         accel_ratio: 1.2,
         max_step_difference: 2.0,
@@ -99,15 +99,15 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     assert_eq!(bandai.len(), 24);
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
-    // Measured: root 0.037 m, footprints 0.111 m / 10.1°, heading 7.2° (stride 5.1°), Δ steps 0.8, slide 1.03,
-    // accel 0.98. Without the start stance: root 0.046 m, footprints 0.347 m / 13.3°, heading 10.0°.
+    // Measured: root 0.035 m, footprints 0.121 m / 9.1°, heading 7.0° (stride 4.8°), Δ steps 1.1, slide 1.00,
+    // accel 0.97. Without the start stance: root 0.046 m, footprints 0.347 m / 13.3°, heading 10.0°.
     let checks = [
-        ("root mean (m)", s.root_mean_error_m, 0.045),
-        ("footprint (m)", s.footprint_error_m, 0.14),
-        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 12.5),
-        ("heading (deg)", s.heading_error_deg, 9.0),
-        ("stride heading (deg)", s.stride_heading_error_deg, 6.5),
-        ("|steps Δ|", s.step_count_difference, 1.2),
+        ("root mean (m)", s.root_mean_error_m, 0.043),
+        ("footprint (m)", s.footprint_error_m, 0.15),
+        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 11.5),
+        ("heading (deg)", s.heading_error_deg, 8.5),
+        ("stride heading (deg)", s.stride_heading_error_deg, 6.0),
+        ("|steps Δ|", s.step_count_difference, 1.5),
         ("foot slide ratio", s.foot_slide_ratio, 1.15),
         ("accel p99 ratio", s.accel_p99_ratio, 1.1),
     ];

@@ -185,6 +185,35 @@ fn a_walk_from_a_start_stance_steps_off_one_of_its_feet_once_the_path_leaves() {
 }
 
 #[test]
+fn a_walk_handed_over_under_way_joins_its_first_step_part_way() {
+    // Walking along +x at 1.2 m/s from the first point, the left foot planted and the right one 0.6 m behind it
+    // coming through (mid-stride, as a capture that begins walking is).
+    let text = |under_way: &str| {
+        format!(
+            r#"{{"control_points": [{{"x": 0, "z": 0, "time_s": 0, "stance": {{"left": {{"x": 0.1, "z": -0.1}},
+                "right": {{"x": -0.3, "z": 0.1}}, "facing_deg": 0{under_way}}}}},
+                {{"x": 1.2, "z": 0, "time_s": 1}}, {{"x": 2.4, "z": 0, "time_s": 2}}, {{"x": 3.6, "z": 0, "time_s": 3}}]}}"#
+        )
+    };
+    let parse = |t: &str| {
+        PathFile::parse(t, FsPath::new("handover.json"))
+            .and_then(|f| f.to_path(FsPath::new("handover.json")))
+            .expect("valid")
+    };
+    let joined = fit(library(), &parse(&text(r#", "under_way": true"#)), Method::BEST).expect("fits");
+    let first = &joined.steps[0];
+    assert!(first.start_s < -0.05, "joined part-way: its first frame at {} s, before the path's start", first.start_s);
+    let feet = [glam::Vec2::new(0.1, -0.1), glam::Vec2::new(-0.3, 0.1)];
+    assert!(feet.iter().any(|f| f.distance(first.support.position) < 1e-4), "{:?}", first.support);
+    // The path error counts the path's own time only, and stays that of a walk that follows it.
+    let m = measure(&joined, &parse(&text(r#", "under_way": true"#)), 0.0);
+    assert!(m.mean_path_error_m < 0.08, "{m:?}");
+    // Standing in the same stance (not under way) it steps off from the start of a step, at or after the path's.
+    let standing = fit(library(), &parse(&text("")), Method::BEST).expect("fits");
+    assert!(standing.steps[0].start_s >= 0.0, "{}", standing.steps[0].start_s);
+}
+
+#[test]
 fn backing_up_faces_the_way_asked() {
     let r = row("backup");
     // The library has backward steps (bandai-1's walk-back); measured 7.9 deg.
@@ -218,6 +247,7 @@ fn live_refit_of_a_minute_with_constraints_stays_quick() {
         left: footfall::planning::path::FileXZ { x: b.x - side.x, z: b.z - side.y },
         right: footfall::planning::path::FileXZ { x: b.x + side.x, z: b.z + side.y },
         facing_deg: footfall::motion::ground::yaw_of(along).to_degrees(),
+        under_way: false,
     });
     let mid = file.control_points[30];
     file.keep_out = vec![footfall::planning::path::FileRegion::Circle(footfall::planning::path::FileCircle {
@@ -415,6 +445,7 @@ fn check(schema: &Value, node: &Value, v: &Value, at: &str) -> Vec<String> {
             }
         },
         Some("string") if !v.is_string() => out.push(format!("{at}: expected a string")),
+        Some("boolean") if !v.is_boolean() => out.push(format!("{at}: expected true or false")),
         _ => {}
     }
     out
@@ -469,7 +500,7 @@ fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
     let schema = schema();
     let text = r#"{"name": "all", "description": "every field", "control_points": [
         {"x": 0, "z": 0, "time_s": 0, "facing_deg": 0,
-         "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0}},
+         "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0, "under_way": true}},
         {"x": 1, "z": 0, "time_s": 1, "facing_deg": 10,
          "stance": {"left": {"x": 1, "z": -0.1}, "right": {"x": 1, "z": 0.1}, "facing_deg": 0}}],
         "keep_out": [{"circle": {"x": 3, "z": 3, "radius_m": 0.3}}, {"polygon": [[5, 5], [6, 5], [6, 6]]}],

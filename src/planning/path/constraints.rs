@@ -147,6 +147,9 @@ pub struct Constraints {
     /// Where the feet stand when the walk begins (the first control point's): the first step starts from it, off
     /// either foot, where no start is given it starts wherever the path's first point fits it best.
     pub start: Option<Stance>,
+    /// With a start stance: the walk is already under way there (handed over mid-stride, as a capture that begins
+    /// walking is), so the first step may be joined part-way through and does not wait for the path to leave.
+    pub under_way: bool,
     /// Ground no foot may touch.
     pub keep_out: Vec<Region>,
     /// Places the feet must land, in order.

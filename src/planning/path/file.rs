@@ -51,7 +51,7 @@ impl FileXZ {
     }
 }
 
-/// Where the feet stand when the walk ends, as written in a file.
+/// Where the feet stand when the walk starts or ends, as written in a file.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FileStance {
@@ -61,6 +61,9 @@ pub struct FileStance {
     pub right: FileXZ,
     /// World yaw of the body and feet, degrees (0 faces +X, 90 faces −Z).
     pub facing_deg: f32,
+    /// The start stance only: the walk is already under way there, mid-stride ([`Constraints::under_way`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub under_way: bool,
 }
 
 /// A control point as written in a file.
@@ -224,6 +227,13 @@ impl PathFile {
         };
         let stance = self.control_points.last().and_then(stance_of);
         let start = self.control_points.first().and_then(stance_of);
+        let under_way = self.control_points.first().and_then(|p| p.stance).is_some_and(|s| s.under_way);
+        if last > 0 && self.control_points[last].stance.is_some_and(|s| s.under_way) {
+            return Err(PathError::BadStance {
+                point: "last",
+                reason: "it is under way, but only the start stance can be (a walk ends standing)".into(),
+            });
+        }
         let keep_out = self
             .keep_out
             .iter()
@@ -241,7 +251,7 @@ impl PathFile {
                 facing_rad: s.facing_deg.map(f32::to_radians),
             })
             .collect();
-        Ok(Constraints { facing_rad, stance, start, keep_out, stones })
+        Ok(Constraints { facing_rad, stance, start, under_way, keep_out, stones })
     }
 
     /// The file form of a path, every time written out.
@@ -266,6 +276,7 @@ impl PathFile {
                     left: FileXZ::of(s.left),
                     right: FileXZ::of(s.right),
                     facing_deg: s.facing_rad.to_degrees(),
+                    under_way: i == 0 && c.under_way,
                 }),
             })
             .collect();
@@ -392,7 +403,7 @@ mod tests {
     #[test]
     fn constraints_read_in_degrees_and_write_back_the_same() {
         let text = r#"{"name": "c", "control_points": [
-            {"x": 0, "z": 0, "facing_deg": 90, "stance": {"left": {"x": 0, "z": -0.12}, "right": {"x": 0.1, "z": 0.1}, "facing_deg": 10}},
+            {"x": 0, "z": 0, "facing_deg": 90, "stance": {"left": {"x": 0, "z": -0.12}, "right": {"x": 0.1, "z": 0.1}, "facing_deg": 10, "under_way": true}},
             {"x": 1, "z": 0, "facing_deg": 180},
             {"x": 2, "z": 0, "stance": {"left": {"x": 2, "z": -0.1}, "right": {"x": 2, "z": 0.1}, "facing_deg": 0}}],
             "keep_out": [{"circle": {"x": 1, "z": 1, "radius_m": 0.2}}, {"polygon": [[0, 2], [1, 2], [1, 3]]}],
@@ -404,6 +415,7 @@ mod tests {
         assert_eq!(c.stance.expect("stance").left, Vec2::new(2.0, -0.1));
         let start = c.start.expect("start");
         assert_eq!((start.right, start.facing_rad), (Vec2::new(0.1, 0.1), 10f32.to_radians()));
+        assert!(c.under_way);
         assert_eq!(c.keep_out.len(), 2);
         assert_eq!(c.stones[0].side, Some(Side::Right));
         assert_eq!(c.stones[1].side, None);
@@ -431,6 +443,10 @@ mod tests {
             e.contains("control point 1 has a stance, but only the first control point") && e.contains("(2,"),
             "{e}"
         );
+        let moving = r#", "stance": {"left": {"x": 2, "z": -0.1}, "right": {"x": 2, "z": 0.1}, "facing_deg": 0, "under_way": true}"#;
+        let e = parse(&format!(r#"{{"control_points": [{{"x": 0, "z": 0}}, {{"x": 2, "z": 0{moving}}}]}}"#))
+            .expect_err("a goal under way");
+        assert!(e.contains("last control point") && e.contains("only the start stance can be"), "{e}");
         let narrow = r#", "stance": {"left": {"x": 0, "z": -0.02}, "right": {"x": 0, "z": 0.02}, "facing_deg": 0}"#;
         let e = parse(&format!(r#"{{"control_points": [{{"x": 0, "z": 0{narrow}}}, {{"x": 1, "z": 0}}]}}"#))
             .expect_err("feet on each other");

@@ -95,6 +95,8 @@ pub struct ResynthOptions {
     /// Plan from wherever the path's first point fits, instead of from the feet where the capture stands at its
     /// start (to measure what the start stance is worth).
     pub no_start_stance: bool,
+    /// Start standing in that stance even where the capture begins mid-walk, instead of joining it under way.
+    pub standing_start: bool,
     /// Average the pelvis track over this window before placing control points, s (0: none): a path through the
     /// walk's low-frequency part, without the sway of every step. Scores still compare with the track as captured.
     pub smooth_s: f32,
@@ -124,7 +126,26 @@ impl GroundTruth {
     pub fn duration_s(&self) -> f32 {
         self.root.len().saturating_sub(1) as f32 * self.frame_time_s
     }
+
+    /// True when the pelvis moves faster than a standing one over the first [`MOVING_WINDOW_S`]: the capture begins
+    /// mid-walk. Measured on the bundled captures: 0.8–2.2 m/s but for 131_01, 131_02 and Bandai's walk_normal_001
+    /// (0.02–0.19 m/s).
+    pub fn starts_moving(&self) -> bool {
+        moves_at_start(&self.root, self.frame_time_s)
+    }
 }
+
+/// See [`GroundTruth::starts_moving`].
+fn moves_at_start(root: &[Vec2], frame_time_s: f32) -> bool {
+    let k = ((MOVING_WINDOW_S / frame_time_s.max(1e-4)).round() as usize).min(root.len().saturating_sub(1));
+    k > 0 && root[k].distance(root[0]) / (k as f32 * frame_time_s) > crate::planning::REST_SPEED_MPS
+}
+
+/// Over how long the hips' heading is averaged for the start stance's facing, s: about a stride.
+const STANCE_FACING_S: f32 = 1.0;
+
+/// Over how long a capture's first motion is measured, s: about half a step.
+const MOVING_WINDOW_S: f32 = 0.3;
 
 /// One capture resynthesized and scored.
 #[derive(Clone, Debug, Serialize)]
@@ -186,16 +207,18 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
     };
     let (left, right) = (take.feet.foot(Side::Left), take.feet.foot(Side::Right));
     let (l, r) = (left.hip, right.hip);
+    let root: Vec<Vec2> = (piece.start..piece.end)
+        .map(|f| crate::motion::ground::ground(take.poses.position(f, take.feet.pelvis)))
+        .collect();
+    let heading: Vec<f32> = (piece.start..piece.end)
+        .map(|f| heading_from_hips(take.poses.position(f, l), take.poses.position(f, r)))
+        .collect();
     let on_ground = |joint: usize| crate::motion::ground::ground(take.poses.position(piece.start, joint));
-    let start = Stance {
-        left: on_ground(left.ankle),
-        right: on_ground(right.ankle),
-        facing_rad: heading_from_hips(take.poses.position(piece.start, l), take.poses.position(piece.start, r)),
-    };
-    let root =
-        (piece.start..piece.end).map(|f| crate::motion::ground::ground(take.poses.position(f, take.feet.pelvis)));
-    let heading =
-        (piece.start..piece.end).map(|f| heading_from_hips(take.poses.position(f, l), take.poses.position(f, r)));
+    // Walking, the hips sway 10-20 deg either way with each step, so the body's facing is their heading over about
+    // a stride; standing, it is their heading.
+    let stride = if moves_at_start(&root, dt) { ((STANCE_FACING_S / dt.max(1e-4)).round() as usize).max(1) } else { 1 };
+    let facing = heading.iter().take(stride).map(|&h| Vec2::from_angle(h)).sum::<Vec2>();
+    let start = Stance { left: on_ground(left.ankle), right: on_ground(right.ankle), facing_rad: facing.to_angle() };
     let steps = library
         .steps
         .iter()
@@ -209,8 +232,8 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
     Ok(GroundTruth {
         source,
         frame_time_s: dt,
-        root: root.collect(),
-        heading: heading.collect(),
+        root,
+        heading,
         plan: Plan { method: "capture".into(), path: file_stem(&src.path), steps },
         start,
     })
@@ -225,14 +248,15 @@ fn file_stem(path: &std::path::Path) -> String {
 const MIN_POINT_GAP_M: f32 = 0.005;
 
 /// The path a user would draw for this capture: its pelvis track at the control times, with those times, starting
-/// in the stance the capture starts in (unless `no_start`), as a user placing a character where it stands would. A
+/// in the stance the capture starts in (unless `no_start`), as a user placing a character where it stands would,
+/// and under way there where the capture begins walking (unless `standing_start`): a take cut from a longer walk. A
 /// capture that walks sideways or backwards (more than [`FORWARD_TOLERANCE_RAD`] off its heading) also asks, at
 /// every point, the facing it had there, as a user wanting that walk would; one walking forwards asks none.
 pub fn capture_path(
     truth: &GroundTruth,
     spacing: ControlSpacing,
     smooth_s: f32,
-    no_start: bool,
+    (no_start, standing_start): (bool, bool),
     name: &str,
 ) -> Result<Path, Error> {
     let end_s = truth.duration_s();
@@ -268,6 +292,8 @@ pub fn capture_path(
     // A capture that starts mid-stride may have its feet passing each other: no stance to start from.
     let stands = truth.start.left.distance(truth.start.right) >= crate::planning::path::MIN_STANCE_WIDTH_M;
     let start = (!no_start && stands).then_some(truth.start);
+    // Most captures begin mid-walk (a take cut from a longer one): such a start is under way.
+    let under_way = start.is_some() && !standing_start && truth.starts_moving();
     // Over the whole piece, as the planner measures each step.
     let facing_rad = if track_off_heading(&truth.root, &truth.heading).abs() <= FORWARD_TOLERANCE_RAD {
         Vec::new()
@@ -276,7 +302,7 @@ pub fn capture_path(
         let heading_at = |t: f32| truth.heading[((t / truth.frame_time_s).round() as usize).min(last)];
         path.points().iter().map(|p| Some(wrap_angle(heading_at(p.time_s)))).collect()
     };
-    path.with_constraints(Constraints { facing_rad, start, ..Constraints::default() })
+    path.with_constraints(Constraints { facing_rad, start, under_way, ..Constraints::default() })
         .map_err(|e| Error::input(name, format!("its start stance or headings are not usable: {e}")))
 }
 
@@ -347,7 +373,13 @@ fn resynth_one(
 ) -> Result<CaptureResult, Error> {
     let src = &captured.sources[source];
     let truth = ground_truth(captured, source, &options.load, options.trim_to_steps)?;
-    let path = capture_path(&truth, options.spacing, options.smooth_s, options.no_start_stance, &file_stem(&src.path))?;
+    let path = capture_path(
+        &truth,
+        options.spacing,
+        options.smooth_s,
+        (options.no_start_stance, options.standing_start),
+        &file_stem(&src.path),
+    )?;
     let library = leave_out(planning, source);
     let plan = match options.beam {
         Some(beam) if options.method == Method::BEST => {
