@@ -59,8 +59,8 @@ step cargo fmt --check
 step cargo clippy --all-targets -- -D warnings
 
 # Examples and benches are type-checked by clippy above; building them too (criterion and its dependencies, and a
-# binary each) would only time them, which `cargo bench` does. Nor is the binary's own test harness (`--bins`)
-# built: it has no tests, and the integration tests build and run the binary itself.
+# binary each) would only time them, which `cargo bench` does. Nor is the binary's own test harness (`test = false`
+# in Cargo.toml): it has no tests, and the integration tests build and run the binary itself.
 step cargo test --lib --tests
 # Without the renderer the motion core and the CLI (its export included) must still compile. The unit tests there
 # are the ones run above (no test depends on the feature), so running them again would only rebuild the crate.
