@@ -121,8 +121,9 @@ pub fn document(results: &[CaptureResult], settings: &str, figures: &[(String, S
     let mut out = String::from(
         "# Leave-one-out resynthesis\n\n\
          Made by `footfall resynth` (do not edit by hand). Each bundled capture's pelvis ground track, with its \
-         timing, is the path; it is planned with the library *minus that capture and its mirror image*, stitched \
-         onto the character, and compared with the capture at the same times:\n\n\
+         timing, is the path, starting in the stance the capture is in on its first frame (under way, its first step \
+         joined part-way, where the capture begins mid-walk); it is planned with the library *minus that capture and \
+         its mirror image*, stitched onto the character, and compared with the capture at the same times:\n\n\
          - **root mean / max**: ground distance of the planned root to the captured pelvis, every capture frame of its \
          longest continuous piece (a plan that ends early stands where it stopped); for a data set the mean of the \
          means and the largest maximum.\n\
@@ -130,7 +131,9 @@ pub fn document(results: &[CaptureResult], settings: &str, figures: &[(String, S
          distance where an unpaired footprint costs 1 m, about a stride, so one extra or missed step shifts the \
          pairing once); \
          mean over the pairs.\n\
-         - **steps Δ**: planned minus captured steps (per data set: the mean absolute difference).\n\
+         - **steps Δ**: planned minus captured steps (per data set: the mean absolute difference). A capture that \
+         begins mid-step has that step planned but not cut (the cutter keeps whole steps), so +1 is its usual \
+         value.\n\
          - **heading**: the planned body heading (the steps' own, from the hips) against the capture's from its hips; \
          **stride heading**: the same with both averaged over ±0.5 s, about a stride, so the hips' sway with each \
          step, which the plan need not match in phase, does not count.\n\
