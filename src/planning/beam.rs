@@ -370,7 +370,16 @@ struct Seam {
     owed_s: f32,
     /// Frames of the step already behind when it begins: 0, except for the first step of a walk under way.
     phase: usize,
+    /// The first step from a standing start stance: the foot it lifts stands where the stance puts it.
+    standing: bool,
 }
+
+/// How much more the lifted foot's mismatch costs on the first step from a standing start: that foot is where the
+/// stance puts it, and a step that has it elsewhere makes it jump there when the walk begins. On a 5 m walk from
+/// feet side by side, ×1 took a walking step whose trailing foot was 0.44 m behind the stance; ×4 the same; ×10 a
+/// start step 0.10 m off (the library's nearest), at the cost of lagging a path that leaves at walking speed (path
+/// error 0.039 → 0.089 m).
+const STANDING_FOOT_FACTOR: f32 = 10.0;
 
 /// Where the swing foot is on the ground at frame `k` of `step`, in the step's frame: its lift-off and landing
 /// blended by how far through the swing `k` is (eased, as a foot speeds up and slows down), for seams that join a
@@ -486,9 +495,10 @@ impl<'a> BeamFit<'a> {
                 let next = step.root[(from_frame + 1).min(step.root.len() - 1)];
                 ((next - root_from) / step.frame_time_s.max(1e-4), swing_foot_at(step, from_frame))
             };
+            let foot_weight = if seam.standing { w.seam_foot_m * STANDING_FOOT_FACTOR } else { w.seam_foot_m };
             fixed += w.seam_root_m * frame.to_parent(root_from).distance(root)
                 + w.seam_velocity * (rotate(velocity_from, frame.yaw) / adapt.time_scale).distance(velocity)
-                + w.seam_foot_m * frame.to_parent(trailing_from).distance(trailing);
+                + foot_weight * frame.to_parent(trailing_from).distance(trailing);
         }
         let end_s = start_s + f.last_root_s * adapt.time_scale;
         let target = path.position(end_s);
@@ -779,8 +789,16 @@ impl<'a> BeamFit<'a> {
                             (frame.origin, frame.yaw, None)
                         }
                     };
-                    let seam =
-                        Seam { origin, yaw, previous, next_target: 0, on_target: false, owed_s: f32::INFINITY, phase };
+                    let seam = Seam {
+                        origin,
+                        yaw,
+                        previous,
+                        next_target: 0,
+                        on_target: false,
+                        owed_s: f32::INFINITY,
+                        phase,
+                        standing: start.is_some() && !under_way,
+                    };
                     self.place(i, seam, t, &table, &asks)
                 },
                 None,
@@ -828,6 +846,7 @@ impl<'a> BeamFit<'a> {
                         on_target: node.on_target,
                         owed_s: node.owed_s,
                         phase: 0,
+                        standing: false,
                     };
                     let pools = if table.asks_facing(node.end_s) { &self.by_support } else { &self.forward_by_support };
                     let pool = pools[node.swing.index()].iter().copied();

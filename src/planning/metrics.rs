@@ -263,6 +263,36 @@ pub fn stance_errors(plan: &Plan, path: &Path) -> Option<StanceErrors> {
     })
 }
 
+/// Where the walk's first step has its feet against the start stance: the foot it stands on, and (standing, not under
+/// way) the foot it lifts, as the step was captured. A warning where either is more than [`STONE_WARNING_M`] off.
+fn start_warning(
+    stance: &crate::planning::path::Stance,
+    first: &crate::planning::plan::PlannedStep,
+    library: &Library,
+    under_way: bool,
+    method: &str,
+) -> Option<String> {
+    let support = first.support.position.distance(stance.foot(first.support.side));
+    let trailing = library
+        .steps
+        .get(first.library_step)
+        .filter(|_| !under_way)
+        .map_or(0.0, |s| first.world_from_step.to_parent(s.swing_start.position).distance(stance.foot(s.swing)));
+    if support.max(trailing) <= STONE_WARNING_M {
+        return None;
+    }
+    let why = if support > STONE_WARNING_M {
+        format!("the {method} planner does not start from a start stance (use best or beam)")
+    } else {
+        "the steps that start the walk begin with their feet as they were captured, and none of those that fit \
+         the path begins with its feet as this stance has them; a stance as wide as the walker's own (about 0.2 m), \
+         or a path that starts slowly, lets a start step fit"
+            .to_string()
+    };
+    let (side, error) = if support > trailing { (first.support.side, support) } else { (first.swing, trailing) };
+    Some(format!("start stance: the {} foot starts {error:.2} m from where the stance puts it: {why}", side.name()))
+}
+
 /// Arc length of the path point nearest `p`, m (sampled every 20 ms).
 fn nearest_arc_length(path: &Path, p: glam::Vec2) -> f32 {
     let n = (path.duration_s() / 0.02).ceil() as usize;
@@ -524,6 +554,9 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
                 ));
             }
         }
+    }
+    if let (Some(stance), Some(first)) = (c.start, plan.steps.first()) {
+        out.extend(start_warning(&stance, first, library, c.under_way, &plan.method));
     }
     let metrics = measure(plan, path, 0.0);
     if let Some(f) = metrics.final_facing_error_deg

@@ -99,7 +99,7 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     assert_eq!(bandai.len(), 24);
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
-    // Measured: root 0.035 m, footprints 0.121 m / 9.1°, heading 7.0° (stride 4.8°), Δ steps 1.1, slide 1.00,
+    // Measured: root 0.035 m, footprints 0.121 m / 9.3°, heading 7.0° (stride 4.7°), Δ steps 1.2, slide 1.00,
     // accel 0.97. Without the start stance: root 0.046 m, footprints 0.347 m / 13.3°, heading 10.0°.
     let checks = [
         ("root mean (m)", s.root_mean_error_m, 0.043),

@@ -177,6 +177,12 @@ fn a_walk_from_a_start_stance_steps_off_one_of_its_feet_once_the_path_leaves() {
         first.support.side,
         first.support
     );
+    // The foot it lifts stands where the stance puts it (within what the library's start steps allow), so it does
+    // not jump when the walk begins: a plain walking step there has it 0.44 m behind.
+    let lifted = library().steps[first.library_step].swing_start.position;
+    let other = if first.support.side.index() == 0 { (-0.05, 0.11) } else { (0.05, -0.11) };
+    let trailing = first.world_from_step.to_parent(lifted).distance(glam::Vec2::new(other.0, other.1));
+    assert!(trailing < 0.15, "the lifted foot starts {trailing:.2} m from the stance's");
     // It stands until the path has moved 5 cm (about 1 s here), and then some of its first step's lift-off.
     assert!((0.6..1.3).contains(&first.start_s), "first step at {} s", first.start_s);
     let anywhere = fit(library(), &parse(&text("")), Method::BEST).expect("fits");

@@ -10,6 +10,13 @@ use crate::motion::ground::wrap_angle;
 /// Stance feet closer than this, centre to centre, would overlap, m (two feet side by side are 13 cm wide).
 pub const MIN_STANCE_WIDTH_M: f32 = 0.1;
 
+/// A stance whose left foot is further than this to the body's right of its right foot is refused, m: feet can cross
+/// by a little mid-stride, not by more.
+pub const CROSSED_FEET_M: f32 = 0.05;
+
+/// Farther than this from the first control point, a start stance is not where the walk starts, m.
+pub const MAX_START_OFFSET_M: f32 = 1.0;
+
 /// Where the feet stand when the walk ends, and which way the body faces.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stance {
@@ -193,6 +200,19 @@ impl Constraints {
             let bad = |reason: String| PathError::BadStance { point, reason };
             if !(s.left.is_finite() && s.right.is_finite() && s.facing_rad.is_finite()) {
                 return Err(bad("its feet and facing must be finite numbers".into()));
+            }
+            // The body's left, from its facing (yaw 0 faces +X, whose left is -Z).
+            let leftward = Vec2::new(-s.facing_rad.sin(), -s.facing_rad.cos());
+            let apart = (s.left - s.right).dot(leftward);
+            // Mid-stride, as a walk under way is, the swing foot may pass the other's line.
+            let walking = point == "first" && self.under_way;
+            if apart < -CROSSED_FEET_M && !walking {
+                return Err(bad(format!(
+                    "its left foot is {:.2} m to the right of its right foot, for a body facing {:.0} deg; left and \
+                     right swapped?",
+                    -apart,
+                    s.facing_rad.to_degrees()
+                )));
             }
             let width = s.left.distance(s.right);
             if width < MIN_STANCE_WIDTH_M {

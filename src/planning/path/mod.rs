@@ -131,8 +131,8 @@ pub enum PathError {
     },
     /// A stance on a point other than the first or the last.
     #[error(
-        "control point {index} has a stance, but only the first control point (where the walk starts standing) or \
-         the last ({last}, where it ends) may"
+        "control point {index} has a stance, but only the first control point (where the walk starts) or the last \
+         ({last}, where it ends) may"
     )]
     StanceNotLast {
         /// Index of the point.
@@ -141,7 +141,7 @@ pub enum PathError {
         last: usize,
     },
     /// A stance that cannot be stood in.
-    #[error("the stance on the {point} control point is not one a person can stand in: {reason}")]
+    #[error("the stance on the {point} control point cannot be used: {reason}")]
     BadStance {
         /// "first" or "last".
         point: &'static str,
@@ -258,6 +258,19 @@ impl Path {
     /// be stood in.
     pub fn with_constraints(mut self, constraints: Constraints) -> Result<Self, PathError> {
         constraints.check(self.points.len())?;
+        if let Some(s) = &constraints.start {
+            let off = (0.5 * (s.left + s.right)).distance(self.points[0].position);
+            if off > constraints::MAX_START_OFFSET_M {
+                return Err(PathError::BadStance {
+                    point: "first",
+                    reason: format!(
+                        "its feet are {off:.2} m from the first control point; the walk starts there, so they stand \
+                         beside it (within {} m)",
+                        constraints::MAX_START_OFFSET_M
+                    ),
+                });
+            }
+        }
         // Stones are reached in order, so each is looked for only after the one before: a path that passes the
         // same place twice puts a later stone on the later pass.
         let mut from_s = self.start_s();

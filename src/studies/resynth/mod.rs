@@ -302,8 +302,14 @@ pub fn capture_path(
         let heading_at = |t: f32| truth.heading[((t / truth.frame_time_s).round() as usize).min(last)];
         path.points().iter().map(|p| Some(wrap_angle(heading_at(p.time_s)))).collect()
     };
-    path.with_constraints(Constraints { facing_rad, start, under_way, ..Constraints::default() })
-        .map_err(|e| Error::input(name, format!("its start stance or headings are not usable: {e}")))
+    let asked = Constraints { facing_rad, start, under_way, ..Constraints::default() };
+    // A first frame mid-stride taken as a standing stance (`standing_start`) may have its feet crossed, which no one
+    // stands in: that capture then starts without one.
+    let without_start = Constraints { start: None, under_way: false, ..asked.clone() };
+    path.clone()
+        .with_constraints(asked)
+        .or_else(|_| path.with_constraints(without_start))
+        .map_err(|e| Error::input(name, format!("its headings are not a facing: {e}")))
 }
 
 /// The default beam settings with every adaptation limit and the pivot scaled by `k` about no change (0: steps as
