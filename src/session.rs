@@ -43,13 +43,19 @@ pub enum Note {
         /// What is odd.
         warning: String,
     },
+    /// The walk joins its first step part-way ([`crate::planning::path::Constraints::under_way`]): its frames begin
+    /// this long before the path does, so an exported clip's frame 0 is that much before the handover.
+    JoinedUnderWay {
+        /// How long before the path's start the walk's first frame is, s.
+        lead_s: f32,
+    },
 }
 
 impl Note {
     /// How the command line labels it: `note` for what is only worth knowing, `warning` for what may spoil a walk.
     pub fn level(&self) -> &'static str {
         match self {
-            Note::NotMirrored(_) | Note::SlowPlanning { .. } => "note",
+            Note::NotMirrored(_) | Note::SlowPlanning { .. } | Note::JoinedUnderWay { .. } => "note",
             Note::Character { .. } => "warning",
         }
     }
@@ -65,6 +71,11 @@ impl fmt::Display for Note {
                 method.name()
             ),
             Note::Character { file, warning } => write!(f, "{}: {warning}", file.display()),
+            Note::JoinedUnderWay { lead_s } => write!(
+                f,
+                "the walk is joined under way: its first step began {lead_s:.2} s before the path's start, so an \
+                 exported clip reaches the handover {lead_s:.2} s in"
+            ),
         }
     }
 }
@@ -206,6 +217,11 @@ impl<'a> Session<'a> {
         let started = Instant::now();
         let plan = fit(self.library, self.path, self.method)?;
         let mut metrics = measure(&plan, self.path, started.elapsed().as_secs_f64() * 1e3);
+        if let Some(first) = plan.steps.first()
+            && first.start_s < self.path.start_s() - 1e-3
+        {
+            notes(Note::JoinedUnderWay { lead_s: self.path.start_s() - first.start_s });
+        }
         metrics.warnings = lag_warnings(&plan, self.path, self.library);
         Ok(Planned { plan, metrics })
     }
@@ -278,5 +294,8 @@ mod tests {
         assert_eq!(slow.level(), "note");
         let odd = Note::Character { file: "a.glb".into(), warning: "two skins".into() };
         assert_eq!(format!("{}: {odd}", odd.level()), "warning: a.glb: two skins");
+        let joined = Note::JoinedUnderWay { lead_s: 0.36 };
+        assert_eq!(joined.level(), "note");
+        assert!(joined.to_string().contains("began 0.36 s before the path's start"), "{joined}");
     }
 }
