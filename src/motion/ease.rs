@@ -1,5 +1,5 @@
-//! The one easing curve that step adaptation, seam blending and foot locks share, so a change of curve reaches all
-//! three at once.
+//! The one easing curve that step adaptation, seam blending, foot locks and the planner's estimate of a swing foot
+//! part-way through its step share, so a change of curve reaches all of them at once.
 
 /// Cubic ease from 0 at `x ≤ 0` to 1 at `x ≥ 1`, with zero slope at both ends (nothing jumps in velocity where a
 /// blend starts or ends).

@@ -386,8 +386,7 @@ const STANDING_FOOT_FACTOR: f32 = 10.0;
 /// step part-way.
 fn swing_foot_at(step: &crate::motion::steps::Step, k: usize) -> Vec2 {
     let swing = step.touchdown_frame.saturating_sub(step.first_frame).max(1) as f32;
-    let x = (k as f32 / swing).clamp(0.0, 1.0);
-    let eased = x * x * (3.0 - 2.0 * x);
+    let eased = crate::motion::ease::smoothstep(k as f32 / swing);
     step.swing_start.position.lerp(step.swing_end.position, eased)
 }
 
