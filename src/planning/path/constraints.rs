@@ -195,7 +195,9 @@ impl Constraints {
                 return Err(PathError::FacingNotFinite { index });
             }
         }
-        for (s, point) in [(&self.start, "first"), (&self.stance, "last")] {
+        // Mid-stride, as a walk under way is, the swing foot may pass the other's line: only a standing stance is
+        // checked for crossed feet.
+        for (s, point, standing) in [(&self.start, "first", !self.under_way), (&self.stance, "last", true)] {
             let Some(s) = s else { continue };
             let bad = |reason: String| PathError::BadStance { point, reason };
             if !(s.left.is_finite() && s.right.is_finite() && s.facing_rad.is_finite()) {
@@ -204,9 +206,7 @@ impl Constraints {
             // The body's left, from its facing (yaw 0 faces +X, whose left is -Z).
             let leftward = Vec2::new(-s.facing_rad.sin(), -s.facing_rad.cos());
             let apart = (s.left - s.right).dot(leftward);
-            // Mid-stride, as a walk under way is, the swing foot may pass the other's line.
-            let walking = point == "first" && self.under_way;
-            if apart < -CROSSED_FEET_M && !walking {
+            if standing && apart < -CROSSED_FEET_M {
                 return Err(bad(format!(
                     "its left foot is {:.2} m to the right of its right foot, for a body facing {:.0} deg; left and \
                      right swapped?",

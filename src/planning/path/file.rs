@@ -5,7 +5,8 @@
 //! ```
 //! `time_s` may be left out: a point without it comes one second after the previous one (the first at 0 s).
 //! A point may ask the body to face a world yaw (`facing_deg`), the last point may carry the `stance` the walk ends
-//! in and the first the one it starts from, and the path may list `keep_out` regions no foot may touch and `stones` the feet must land on in order.
+//! in and the first the one it starts from, and the path may list `keep_out` regions no foot may touch and `stones`
+//! the feet must land on in order.
 //! `docs/path.schema.json` is the format's JSON Schema. Unknown fields are refused, so a misspelt constraint is an
 //! error rather than silently ignored; fields left out are not written back, so a path without constraints writes
 //! exactly as it did before they existed.
@@ -211,7 +212,7 @@ impl PathFile {
             && index != 0
             && index != last
         {
-            return Err(PathError::StanceNotLast { index, last });
+            return Err(PathError::StanceNotAtAnEnd { index, last });
         }
         let facing_rad: Vec<Option<f32>> = if self.control_points.iter().any(|p| p.facing_deg.is_some()) {
             self.control_points.iter().map(|p| p.facing_deg.map(f32::to_radians)).collect()

@@ -134,7 +134,7 @@ pub enum PathError {
         "control point {index} has a stance, but only the first control point (where the walk starts) or the last \
          ({last}, where it ends) may"
     )]
-    StanceNotLast {
+    StanceNotAtAnEnd {
         /// Index of the point.
         index: usize,
         /// Index of the last point.

@@ -30,7 +30,7 @@ use crate::motion::ground::wrap_angle;
 use crate::motion::kinematics::heading_from_hips;
 use crate::motion::library::Library;
 use crate::motion::take::{LoadOptions, Take};
-use crate::planning::path::{Constraints, ControlPoint, Path, Stance};
+use crate::planning::path::{Constraints, ControlPoint, Path, PathError, Stance};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep};
 use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library, track_off_heading};
 use crate::walk::PlanMismatch;
@@ -304,12 +304,13 @@ pub fn capture_path(
     };
     let asked = Constraints { facing_rad, start, under_way, ..Constraints::default() };
     // A first frame mid-stride taken as a standing stance (`standing_start`) may have its feet crossed, which no one
-    // stands in: that capture then starts without one.
+    // stands in: that capture then starts without one (and its result says so).
     let without_start = Constraints { start: None, under_way: false, ..asked.clone() };
-    path.clone()
-        .with_constraints(asked)
-        .or_else(|_| path.with_constraints(without_start))
-        .map_err(|e| Error::input(name, format!("its headings are not a facing: {e}")))
+    match path.clone().with_constraints(asked) {
+        Err(PathError::BadStance { point: "first", .. }) => path.with_constraints(without_start),
+        other => other,
+    }
+    .map_err(|e| Error::input(name, format!("its headings are not a facing: {e}")))
 }
 
 /// The default beam settings with every adaptation limit and the pivot scaled by `k` about no change (0: steps as
@@ -395,6 +396,9 @@ fn resynth_one(
         _ => fit(&library, &path, options.method)?,
     };
     let mut notes = Vec::new();
+    if !options.no_start_stance && path.constraints().start.is_none() {
+        notes.push("planned without a start stance: the capture's feet on its first frame are not one".into());
+    }
     let mut walk_of = |lib: &Library, plan: &Plan, what: &str| -> Option<Walk> {
         match stitch(lib, plan, character, map, &options.stitch) {
             Ok(w) => Some(w),
