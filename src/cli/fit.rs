@@ -78,6 +78,9 @@ impl fmt::Display for PlanReport<'_> {
         if let Some(e) = m.max_stone_error_m {
             asked.push(format!("stones missed by up to {e:.3} m"));
         }
+        if let Some(e) = m.start_stance_error_m {
+            asked.push(format!("start stance off by {e:.3} m"));
+        }
         if let Some(e) = m.final_stance_error_m {
             asked.push(format!("final stance off by {e:.3} m"));
         }

@@ -104,7 +104,7 @@ impl<'a> GreedyFit<'a> {
     /// Chains steps along `path` from its start to its end.
     pub fn fit(&self, path: &Path) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
-        let mut plan = Plan { method: SPEC.name.into(), path: path.name().into(), steps: Vec::new() };
+        let mut plan = Plan { method: SPEC.name.into(), path: path.name().into(), steps: Vec::new(), settle: None };
         let mut t = path.start_s();
         let first =
             self.best(0..self.library.steps.len(), |i| place_first_step(&self.library.steps[i], &table, t), t, &table);

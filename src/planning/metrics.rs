@@ -9,7 +9,7 @@ use crate::motion::ground::{wrap_angle, yaw_of};
 use crate::motion::library::Library;
 use crate::planning::AdaptLimits;
 use crate::planning::footprint::FootOutline;
-use crate::planning::path::{Path, Region};
+use crate::planning::path::{Path, Region, Stance};
 use crate::planning::plan::{Plan, WorldFootprint};
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
@@ -47,6 +47,9 @@ pub struct PlanMetrics {
     /// Largest distance from a stone to the footprint nearest it (of the foot it names, if any), m; `null` without
     /// stones.
     pub max_stone_error_m: Option<f32>,
+    /// The worse foot's distance from where the start stance puts it, as the walk begins, m: the foot the first
+    /// step stands on and, from standing, the one it lifts; `null` without a start stance.
+    pub start_stance_error_m: Option<f32>,
     /// The worse foot's distance from where the goal stance puts it, at the end of the walk, m; `null` without a
     /// stance.
     pub final_stance_error_m: Option<f32>,
@@ -160,6 +163,7 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
         reached_fraction,
         keep_out_violations: (!c.keep_out.is_empty()).then(|| keep_out_touches(plan, path).len()),
         max_stone_error_m: (!c.stones.is_empty()).then(|| stone_errors(plan, path).into_iter().fold(0.0, f32::max)),
+        start_stance_error_m: c.start.map(|stance| start_errors(plan, &stance).map_or(f32::INFINITY, |(_, e)| e)),
         final_stance_error_m: stance_errors(plan, path).map(|s| s.worst_m()),
         final_facing_error_deg: path
             .requested_facing(path.end_s())
@@ -239,14 +243,13 @@ impl StanceErrors {
 }
 
 /// Where each foot stands at the end of `plan` (left, right): its last landing, turned by any pivot it made as the
-/// support foot of a later step.
+/// support foot of a later step and by the settle.
 pub fn final_feet(plan: &Plan) -> [Option<WorldFootprint>; 2] {
-    let mut feet = [None, None];
-    for s in &plan.steps {
-        feet[s.support.side.index()] = Some(s.support);
-        feet[s.landing.side.index()] = Some(s.landing);
+    let feet = crate::planning::settle::last_feet(&plan.steps);
+    match plan.settle {
+        Some(settle) => feet.map(|f| f.map(|f| settle.turned(f))),
+        None => feet,
     }
-    feet
 }
 
 /// Where the feet end against the goal stance; `None` without a stance, infinite for a foot that never lands.
@@ -263,33 +266,30 @@ pub fn stance_errors(plan: &Plan, path: &Path) -> Option<StanceErrors> {
     })
 }
 
-/// Where the walk's first step has its feet against the start stance: the foot it stands on, and (standing, not under
-/// way) the foot it lifts, as the step was captured. A warning where either is more than [`STONE_WARNING_M`] off.
-fn start_warning(
-    stance: &crate::planning::path::Stance,
-    first: &crate::planning::plan::PlannedStep,
-    library: &Library,
-    under_way: bool,
-    method: &str,
-) -> Option<String> {
-    let support = first.support.position.distance(stance.foot(first.support.side));
-    let trailing = library
-        .steps
-        .get(first.library_step)
-        .filter(|_| !under_way)
-        .map_or(0.0, |s| first.world_from_step.to_parent(s.swing_start.position).distance(stance.foot(s.swing)));
-    if support.max(trailing) <= STONE_WARNING_M {
+/// The foot of the walk's first step furthest from where `stance` puts it, and how far, m: the foot it stands on and
+/// the one it lifts (from a standing start; under way that foot is in the air). `None` for a plan without steps.
+fn start_errors(plan: &Plan, stance: &Stance) -> Option<(Side, f32)> {
+    let first = plan.steps.first()?;
+    let support = (first.support.side, first.support.position.distance(stance.foot(first.support.side)));
+    let lifted = first.lifted.map(|f| (f.side, f.position.distance(stance.foot(f.side))));
+    Some(lifted.filter(|l| l.1 > support.1).unwrap_or(support))
+}
+
+/// A warning where either foot of the walk's first step is more than [`STONE_WARNING_M`] from the start stance.
+fn start_warning(stance: &Stance, plan: &Plan) -> Option<String> {
+    let first = plan.steps.first()?;
+    let (side, error) = start_errors(plan, stance)?;
+    if error <= STONE_WARNING_M {
         return None;
     }
-    let why = if support > STONE_WARNING_M {
-        format!("the {method} planner does not start from a start stance (use best or beam)")
+    let why = if first.support.position.distance(stance.foot(first.support.side)) > STONE_WARNING_M {
+        format!("the {} planner does not start from a start stance (use best or beam)", plan.method)
     } else {
         "the steps that start the walk begin with their feet as they were captured, and none of those that fit \
          the path begins with its feet as this stance has them; a stance as wide as the walker's own (about 0.2 m), \
          or a path that starts slowly, lets a start step fit"
             .to_string()
     };
-    let (side, error) = if support > trailing { (first.support.side, support) } else { (first.swing, trailing) };
     Some(format!("start stance: the {} foot starts {error:.2} m from where the stance puts it: {why}", side.name()))
 }
 
@@ -555,8 +555,8 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
             }
         }
     }
-    if let (Some(stance), Some(first)) = (c.start, plan.steps.first()) {
-        out.extend(start_warning(&stance, first, library, c.under_way, &plan.method));
+    if let Some(stance) = c.start {
+        out.extend(start_warning(&stance, plan));
     }
     let metrics = measure(plan, path, 0.0);
     if let Some(f) = metrics.final_facing_error_deg

@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod path;
 pub mod plan;
 mod planner;
+pub mod settle;
 
 pub use adapt::{AdaptLimits, Adaptation};
 pub use beam::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, STONE_REACH_M, STONE_SLACK_S, walks_forwards};

@@ -11,6 +11,7 @@ use crate::motion::ground::{GroundFrame, wrap_angle};
 use crate::motion::library::Library;
 use crate::planning::Adaptation;
 use crate::planning::Error;
+use crate::planning::settle::Settle;
 
 /// A foot planted in the world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -70,6 +71,10 @@ pub struct PlannedStep {
     pub root: Vec<Vec2>,
     /// Body heading per frame, world yaw, rad.
     pub root_heading: Vec<f32>,
+    /// Where the swing foot stood before it lifted: the first step of a walk from a standing start stance, the foot
+    /// that stance is measured against (absent on every other step).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lifted: Option<WorldFootprint>,
 }
 
 impl PlannedStep {
@@ -128,12 +133,24 @@ impl PlannedStep {
                 .enumerate()
                 .map(|(k, &h)| wrap_angle(h + world_from_step.yaw + adapt.at(weight(k)).1))
                 .collect(),
+            lifted: None,
         }
     }
 
     /// Duration, s.
     pub fn duration_s(&self) -> f32 {
         self.root.len() as f32 * self.frame_time_s
+    }
+
+    /// Where the swing foot stands as the step begins (`library` is the one it was planned from).
+    pub fn swing_start(&self, library: &Library) -> Option<WorldFootprint> {
+        let step = library.steps.get(self.library_step)?;
+        Some(WorldFootprint {
+            side: self.swing,
+            position: self.world_from_step.to_parent(step.swing_start.position),
+            yaw: wrap_angle(self.world_from_step.yaw + step.swing_start.yaw),
+            time_s: self.start_s,
+        })
     }
 
     /// When the next step starts, s.
@@ -151,6 +168,9 @@ pub struct Plan {
     pub path: String,
     /// Steps in time order; each support foot stands where the previous step's swing foot landed.
     pub steps: Vec<PlannedStep>,
+    /// The turn in place after the last step onto a goal stance, where it needs one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<Settle>,
 }
 
 /// One frame of a plan's root.
@@ -165,30 +185,49 @@ pub struct RootSample {
 }
 
 impl Plan {
-    /// Every footprint in order: the first support foot, then each landing.
+    /// Every footprint in order: the first support foot, then each landing; each foot's last as the settle leaves it.
     pub fn footprints(&self) -> Vec<WorldFootprint> {
         let mut out: Vec<WorldFootprint> = self.steps.first().map(|s| s.support).into_iter().collect();
         out.extend(self.steps.iter().map(|s| s.landing));
+        if let Some(settle) = self.settle {
+            for side in [Side::Left, Side::Right] {
+                if let Some(last) = out.iter_mut().rev().find(|f| f.side == side) {
+                    *last = settle.turned(*last);
+                }
+            }
+        }
         out
     }
 
-    /// The root frame by frame, in time order.
+    /// The root frame by frame, in time order, the settle included (at the last step's frame rate).
     pub fn root_track(&self) -> impl Iterator<Item = RootSample> + '_ {
-        self.steps.iter().flat_map(|s| {
+        let steps = self.steps.iter().flat_map(|s| {
             s.root.iter().zip(&s.root_heading).enumerate().map(move |(k, (&position, &heading))| RootSample {
                 time_s: s.start_s + k as f32 * s.frame_time_s,
                 position,
                 heading,
             })
-        })
+        });
+        let settle = self.settle.zip(self.steps.last()).into_iter().flat_map(|(settle, last)| {
+            let end = last.root.last().zip(last.root_heading.last());
+            let held = end.map(|(&position, &heading)| RootSample { time_s: last.end_s(), position, heading });
+            let dt = last.frame_time_s.max(1e-3);
+            let frames = (settle.duration_s / dt).ceil() as usize;
+            held.into_iter()
+                .flat_map(move |h| (1..=frames).map(move |k| settle.root_at(h, last.end_s() + k as f32 * dt)))
+        });
+        steps.chain(settle)
     }
 
-    /// From the first step's start to the last one's end, s.
+    /// When the walk ends: the last step's end, or its settle's, s.
+    pub fn end_s(&self) -> f32 {
+        let last = self.steps.last().map_or(0.0, PlannedStep::end_s);
+        self.settle.map_or(last, |s| s.end_s().max(last))
+    }
+
+    /// From the first step's start to the end of the walk, s.
     pub fn duration_s(&self) -> f32 {
-        match (self.steps.first(), self.steps.last()) {
-            (Some(a), Some(b)) => b.end_s() - a.start_s,
-            _ => 0.0,
-        }
+        self.steps.first().map_or(0.0, |a| self.end_s() - a.start_s)
     }
 
     /// Writes the plan as JSON (atomically).

@@ -6,6 +6,7 @@ use plotters::prelude::*;
 
 use super::{draw_footprints, draw_legend, ensure_font, equal_aspect, ground_chart, plot_error, write_png};
 use crate::Error;
+use crate::motion::ground::dir_of;
 use crate::planning::path::{Path, Region};
 use crate::planning::plan::Plan;
 
@@ -42,10 +43,13 @@ fn ring(x: f32, z: f32, radius_m: f32) -> Vec<(f32, f32)> {
         .collect()
 }
 
+/// Length of the tick that shows a stance foot's facing, m.
+const STANCE_TICK_M: f32 = 0.12;
+
 /// Draws `path` in black with its control points as red dots, the plan's root path in blue and its footprints as
 /// blue circles (left filled, right open, a tick towards the toes), axes in metres, `caption` on top. What the path
 /// asks of the ground is drawn under them: keep-out regions filled light red, stones as green rings, the goal stance's
-/// feet as violet rings and the start stance's as grey ones.
+/// feet as violet rings and the start stance's as grey ones, each ticked towards the stance's facing.
 pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Result<(), Error> {
     ensure_font();
     let (width, height) = (820u32, 720u32);
@@ -61,8 +65,18 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
     let regions: Vec<Vec<(f32, f32)>> = asks.keep_out.iter().map(outline).collect();
     let stones: Vec<Vec<(f32, f32)>> =
         asks.stones.iter().map(|s| ring(s.position.x, s.position.y, TARGET_RADIUS_M)).collect();
+    // Each stance foot as a ring with a tick out of it the way the stance faces (toes that way).
     let rings_of = |stance: &Option<crate::planning::path::Stance>| -> Vec<Vec<(f32, f32)>> {
-        stance.iter().flat_map(|s| [s.left, s.right]).map(|f| ring(f.x, f.y, TARGET_RADIUS_M)).collect()
+        stance
+            .iter()
+            .flat_map(|s| {
+                let toes = dir_of(s.facing_rad);
+                [s.left, s.right].into_iter().flat_map(move |f| {
+                    let (a, b) = (f + toes * TARGET_RADIUS_M, f + toes * (TARGET_RADIUS_M + STANCE_TICK_M));
+                    [ring(f.x, f.y, TARGET_RADIUS_M), vec![(a.x, -a.y), (b.x, -b.y)]]
+                })
+            })
+            .collect()
     };
     let (stance, start) = (rings_of(&asks.stance), rings_of(&asks.start));
     let mut bounds = (f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY);

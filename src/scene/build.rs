@@ -290,8 +290,14 @@ mod tests {
             adapt: Default::default(),
             root: vec![Vec2::new(0.5 * k as f32, 0.0); 5],
             root_heading: vec![0.0; 5],
+            lifted: None,
         };
-        Plan { method: "test".into(), path: "test".into(), steps: vec![step(0, Side::Left), step(1, Side::Right)] }
+        Plan {
+            method: "test".into(),
+            path: "test".into(),
+            steps: vec![step(0, Side::Left), step(1, Side::Right)],
+            settle: None,
+        }
     }
 
     #[test]

@@ -18,8 +18,10 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::motion::contact::{ContactParams, Span, foot_contacts};
 use crate::motion::feet::Side;
+use crate::motion::ground::yaw_rotation;
 use crate::motion::library::Library;
 use crate::planning::plan::Plan;
+use crate::planning::settle::Settle;
 use crate::walk::blend::{blend_seams, fade_weight};
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
@@ -97,7 +99,7 @@ pub fn stitch(
     options: &StitchOptions,
 ) -> Result<Walk, Error> {
     let fps = options.fps.max(1.0);
-    let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
+    let Some(first) = plan.steps.first() else {
         return Err(PlanMismatch::NoSteps("stitch").into());
     };
     // The character's own faults are named on its file, before any capture is read.
@@ -105,7 +107,7 @@ pub fn stitch(
     let floor = character.rest_floor_m();
     let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
     let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
-    let frames = ((last.end_s() - first.start_s) * fps).round().max(1.0) as usize;
+    let frames = ((plan.end_s() - first.start_s) * fps).round().max(1.0) as usize;
     let mut raw: Vec<Vec<Transform>> = Vec::with_capacity(frames);
     let mut step_of_frame = Vec::with_capacity(frames);
     let mut world_from_model = Mat4::IDENTITY;
@@ -170,7 +172,39 @@ pub fn stitch(
     if options.lock_feet {
         lock_feet(&mut walk, character, (options.release_s * fps).round() as usize);
     }
+    if let (Some(settle), Some(hips)) = (plan.settle, target_map.get(Role::Hips)) {
+        turn_in_place(&mut walk, character, hips, &settle);
+    }
     Ok(walk)
+}
+
+/// The settle after the last step (see [`crate::planning::settle`]): the hips turn about the middle of the feet, and
+/// each leg is solved again so its ankle stays where it stood while the foot turns about it.
+fn turn_in_place(walk: &mut Walk, character: &Character, hips: usize, settle: &Settle) {
+    let pivot = Vec3::new(settle.pivot.x, 0.0, settle.pivot.y);
+    let about = |turn: f32| {
+        Mat4::from_translation(pivot) * Mat4::from_quat(yaw_rotation(turn)) * Mat4::from_translation(-pivot)
+    };
+    for k in 0..walk.poses.len() {
+        let w = settle.weight(walk.start_s + k as f32 / walk.fps);
+        if w <= 0.0 {
+            continue;
+        }
+        let before = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let parent = character.nodes[hips].parent.map_or(walk.world_from_model, |p| before[p]);
+        walk.poses[k][hips] = to_transform(parent.inverse() * about(settle.body_turn_rad * w) * before[hips]);
+        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
+        for side in [Side::Left, Side::Right] {
+            let [u, l, f] = walk.legs[side.index()];
+            let (scale, rotation, _) = before[f].to_scale_rotation_translation();
+            let turned = yaw_rotation(settle.foot_turn_rad[side.index()] * w) * rotation;
+            let foot = Mat4::from_scale_rotation_translation(scale, turned, world[f].w_axis.truncate());
+            let solved = two_bone_ik(world[u], world[l], foot, before[f].w_axis.truncate(), right);
+            let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
+            set_leg(character, &mut walk.poses[k], parent, [u, l, f], solved);
+        }
+    }
 }
 
 /// Per side, the pitch of a source's foot→toe bone while that foot carries the body (the middle frame of each step
@@ -261,6 +295,18 @@ fn segment_world(character: &Character, pose: &[Transform], top: usize, top_worl
     chain.iter().rev().fold(top_world, |world, &p| world * pose[p].matrix())
 }
 
+/// Writes a leg solved in world space (upper, lower, foot, as [`two_bone_ik`] gives them) into `pose` as local
+/// transforms; `parent` is the upper leg's parent in the world. Twist or deform segments between thigh, shin and foot
+/// (Rigify's DEF-thigh.L.001) keep their local transforms and carry the bone below them.
+fn set_leg(character: &Character, pose: &mut [Transform], parent: Mat4, leg: [usize; 3], solved: (Mat4, Mat4, Mat4)) {
+    let ([u, l, f], (nu, nl, nf)) = (leg, solved);
+    pose[u] = to_transform(parent.inverse() * nu);
+    let above_lower = segment_world(character, pose, u, nu, l);
+    pose[l] = to_transform(above_lower.inverse() * nl);
+    let above_foot = segment_world(character, pose, l, nl, f);
+    pose[f] = to_transform(above_foot.inverse() * nf);
+}
+
 fn to_transform(m: Mat4) -> Transform {
     let (scale, rotation, translation) = m.to_scale_rotation_translation();
     Transform { translation, rotation: rotation.normalize(), scale }
@@ -297,16 +343,9 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
             }
             let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
             let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
-            let (nu, nl, nf) = two_bone_ik(world[u], world[l], world[f], *target, right);
+            let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
             let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
-            let pose = &mut walk.poses[k];
-            pose[u] = to_transform(parent.inverse() * nu);
-            // Twist or deform segments between thigh, shin and foot (Rigify's DEF-thigh.L.001) keep their local
-            // transforms and carry the bone below them.
-            let above_lower = segment_world(character, pose, u, nu, l);
-            pose[l] = to_transform(above_lower.inverse() * nl);
-            let above_foot = segment_world(character, pose, l, nl, f);
-            pose[f] = to_transform(above_foot.inverse() * nf);
+            set_leg(character, &mut walk.poses[k], parent, [u, l, f], solved);
         }
         if let Some(toe) = walk.toes[s] {
             keep_toe_up(walk, character, f, toe);

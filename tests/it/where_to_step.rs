@@ -8,13 +8,19 @@ use std::path::{Path as FsPath, PathBuf};
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use footfall::motion::ground::wrap_angle;
+use footfall::motion::feet::Side;
+use footfall::motion::ground::{wrap_angle, yaw_of};
+use footfall::motion::kinematics::heading_from_hips;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::footprint::FootOutline;
 use footfall::planning::metrics::{PlanMetrics, final_feet, lag_warnings, measure, stance_errors, stone_errors};
 use footfall::planning::path::{COURSE_NAMES, Path, PathFile, Region};
 use footfall::planning::plan::Plan;
 use footfall::planning::{Method, StepFeatures, fit, prepare_library, walks_forwards};
+use footfall::walk::character::Character;
+use footfall::walk::retarget::character_map;
+use footfall::walk::stitch::{StitchOptions, stitch};
+use glam::{Vec2, Vec3};
 use serde_json::Value;
 
 fn root() -> &'static FsPath {
@@ -141,18 +147,59 @@ fn the_door_walk_ends_standing_in_its_stance() {
     let r = row("door");
     let s = stance_errors(&r.plan, &r.path).expect("a stance");
     // Measured: left 0.033 m, right 0.000 m (the aim, 5 cm, met since the settling step may lengthen by 10 cm). The
-    // feet end within 14.3 deg of square to the door, the aim of 5 deg missed: the closing step (a CMU 131 shuffle,
-    // the library's few steps that end at rest beside the other foot) pivots the right foot its full 15 deg. The
-    // yaw counts that pivot: counting landings only, it read 5.5 deg.
+    // closing step (a CMU 131 shuffle, one of the library's few steps that end at rest beside the other foot) pivots
+    // the right foot its full 15 deg and leaves the body 22 deg off square; the settle after it turns both feet and
+    // the body onto the stance's facing in place.
     assert!(s.left_m <= 0.05 && s.right_m <= 0.05, "{s:?}");
-    assert!(s.foot_yaw_deg <= 15.0, "{s:?}");
-    let feet = final_feet(&r.plan);
-    let support = r.plan.steps.last().expect("steps").support;
-    assert_eq!(feet[support.side.index()], Some(support), "a pivoted support foot ends as it pivoted");
+    assert!(s.foot_yaw_deg <= 5.0, "{s:?}");
+    let settle = r.plan.settle.expect("a settle onto the stance");
+    let last = r.plan.steps.last().expect("steps");
+    assert!((settle.start_s - last.end_s()).abs() < 1e-6 && settle.duration_s < 1.0, "{settle:?}");
+    // Without the settle the feet end as the steps left them: the pivoted support foot as it pivoted.
+    let unsettled = Plan { settle: None, ..r.plan.clone() };
+    let feet = final_feet(&unsettled);
+    assert_eq!(feet[last.support.side.index()], Some(last.support), "a pivoted support foot ends as it pivoted");
+    assert!(stance_errors(&unsettled, &r.path).expect("a stance").foot_yaw_deg > 10.0, "the settle had work to do");
     assert_eq!(r.metrics.final_stance_error_m, Some(s.worst_m()));
     // The walk stops on a step that comes to rest, not mid-stride.
-    let last = r.plan.steps.last().expect("steps");
     assert!(library().steps[last.library_step].ends_at_rest, "{}", last.source_file.display());
+}
+
+#[test]
+fn the_character_squares_up_to_the_door_with_its_ankles_still() {
+    // Measured on the stitched CesiumMan, not the plan: hips and feet at the walk's last frame against the stance's
+    // facing, and the ankles while the settle turns them.
+    let r = row("door");
+    let settle = r.plan.settle.expect("a settle");
+    let facing = r.path.constraints().stance.expect("a stance").facing_rad;
+    let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
+    let map = character_map(&character, None).expect("map");
+    let walk = stitch(library(), &r.plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    assert!((walk.start_s + walk.duration_s() - settle.end_s()).abs() < 0.02, "the walk lasts to the settle's end");
+    let (from, to) = (walk.frame_at(settle.start_s), walk.poses.len() - 1);
+    let yaw_deg = |a: f32| wrap_angle(a - facing).to_degrees();
+    let ground = |v: Vec3| Vec2::new(v.x, v.z);
+    let world = |k: usize| character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+    let at = |k: usize, node: usize| world(k)[node].w_axis.truncate();
+    let [lu, ru] = [walk.legs[0][0], walk.legs[1][0]];
+    let hips_deg = |k: usize| yaw_deg(heading_from_hips(at(k, lu), at(k, ru)));
+    let (before, after) = (hips_deg(from), hips_deg(to));
+    for side in [Side::Left, Side::Right] {
+        let (ankle, toe) = (walk.legs[side.index()][2], walk.toes[side.index()].expect("CesiumMan has toes"));
+        let foot_deg = |k: usize| yaw_deg(yaw_of(ground(at(k, toe) - at(k, ankle))));
+        let drift = (from..=to).map(|k| ground(at(k, ankle)).distance(ground(at(from, ankle)))).fold(0.0, f32::max);
+        let turned = wrap_angle((foot_deg(to) - foot_deg(from)).to_radians());
+        println!(
+            "{side:?}: foot {:.1} -> {:.1} deg off the facing, ankle drift {:.1} mm",
+            foot_deg(from),
+            foot_deg(to),
+            drift * 1e3
+        );
+        assert!(drift < 0.005, "{side:?} ankle moved {drift} m while turning in place");
+        assert!((turned - settle.foot_turn_rad[side.index()]).abs() < 2f32.to_radians(), "{side:?} turned {turned}");
+    }
+    println!("hips {before:.1} -> {after:.1} deg off the facing");
+    assert!(before.abs() > 10.0 && after.abs() < 5.0, "hips {before:.1} -> {after:.1} deg");
 }
 
 #[test]
@@ -170,6 +217,7 @@ fn a_walk_from_a_start_stance_steps_off_one_of_its_feet_once_the_path_leaves() {
     let stance = r#", "stance": {"left": {"x": 0.05, "z": -0.11}, "right": {"x": -0.05, "z": 0.11}, "facing_deg": 0}"#;
     let from_stance = fit(library(), &parse(&text(stance)), Method::BEST).expect("fits");
     let first = &from_stance.steps[0];
+    let (stance_left, stance_right) = (glam::Vec2::new(0.05, -0.11), glam::Vec2::new(-0.05, 0.11));
     let stood_on = if first.support.side.index() == 0 { (0.05, -0.11) } else { (-0.05, 0.11) };
     assert!(
         first.support.position.distance(glam::Vec2::new(stood_on.0, stood_on.1)) < 1e-4,
@@ -183,6 +231,22 @@ fn a_walk_from_a_start_stance_steps_off_one_of_its_feet_once_the_path_leaves() {
     let other = if first.support.side.index() == 0 { (-0.05, 0.11) } else { (0.05, -0.11) };
     let trailing = first.world_from_step.to_parent(lifted).distance(glam::Vec2::new(other.0, other.1));
     assert!(trailing < 0.15, "the lifted foot starts {trailing:.2} m from the stance's");
+    // The plan says where it lifted from, and the metric is the worse of the two feet.
+    let lifted_from = first.lifted.expect("a standing start records the lifted foot");
+    assert_eq!(lifted_from.side, first.swing);
+    assert!(lifted_from.position.distance(glam::Vec2::new(other.0, other.1)) - trailing < 1e-5);
+    let path = parse(&text(stance));
+    let m = measure(&from_stance, &path, 0.0);
+    let worst = m.start_stance_error_m.expect("a start stance is measured");
+    assert!(
+        (worst - trailing.max(first.support.position.distance(glam::Vec2::new(stood_on.0, stood_on.1)))).abs() < 1e-5
+    );
+    // Greedy ignores the stance: its first foot is wherever the path fitted, measured all the same.
+    let greedy = fit(library(), &path, Method::GREEDY).expect("fits");
+    let g = &greedy.steps[0];
+    assert!(g.lifted.is_none(), "greedy does not stand on the stance");
+    let off = g.support.position.distance(if g.support.side.index() == 0 { stance_left } else { stance_right });
+    assert!((measure(&greedy, &path, 0.0).start_stance_error_m.expect("measured") - off).abs() < 1e-5);
     // It stands until the path has moved 5 cm (about 1 s here), and then some of its first step's lift-off.
     assert!((0.6..1.3).contains(&first.start_s), "first step at {} s", first.start_s);
     let anywhere = fit(library(), &parse(&text("")), Method::BEST).expect("fits");
@@ -356,6 +420,7 @@ fn fit_json_has_the_constraint_keys_null_where_not_asked() {
     let keys = [
         "keep_out_violations",
         "max_stone_error_m",
+        "start_stance_error_m",
         "final_stance_error_m",
         "final_facing_error_deg",
         "mean_facing_error_deg",
@@ -366,7 +431,7 @@ fn fit_json_has_the_constraint_keys_null_where_not_asked() {
     }
     let door = run("door");
     for key in keys {
-        let asked = !matches!(key, "max_stone_error_m");
+        let asked = !matches!(key, "max_stone_error_m" | "start_stance_error_m");
         assert_eq!(door[key].is_number(), asked, "{key} on the door course: {door}");
     }
 }

@@ -234,7 +234,7 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
         frame_time_s: dt,
         root,
         heading,
-        plan: Plan { method: "capture".into(), path: file_stem(&src.path), steps },
+        plan: Plan { method: "capture".into(), path: file_stem(&src.path), steps, settle: None },
         start,
     })
 }

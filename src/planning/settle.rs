@@ -1,0 +1,119 @@
+//! The turn in place that ends a walk on its goal stance.
+//!
+//! Few captured steps end at rest (14 of the bundled 403), so the step that puts the feet on the stance seldom ends
+//! square to it: on `door` the closing step (a CMU 131 shuffle, bent and pivoted to land on the marks) left the body
+//! 22° and the foot it pivoted on 14° off the stance's facing. People standing at a mark square up without another
+//! step: each foot turns on its heel and the hips turn over them. A settle is that, after the last step: the feet turn
+//! about their ankles onto the stance's facing and the body turns about the middle of the feet onto it, eased in over
+//! a time that grows with the largest turn. It never moves an ankle, so the footprints stay where the steps put
+//! them; a foot whose turned outline would touch a keep-out region does not turn.
+
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+
+use crate::motion::ease::smoothstep;
+use crate::motion::ground::{rotate, wrap_angle};
+use crate::planning::footprint::FootOutline;
+use crate::planning::path::Path;
+use crate::planning::plan::{PlannedStep, RootSample, WorldFootprint};
+
+/// Largest turn of the body or a foot in place, rad. 30°: what hips and feet turn standing (a quarter turn takes
+/// steps, which the planner chooses); a stance further off than this is left to the planner's own cost.
+pub const MAX_SETTLE_TURN_RAD: f32 = std::f32::consts::FRAC_PI_6;
+
+/// The feet must have reached the stance within this, m, for the walk to settle on it: turning in place anywhere
+/// else would not reach it.
+pub const SETTLE_REACH_M: f32 = 0.1;
+
+/// Shortest settle, s: weight shifts over about this long when people square up.
+const SETTLE_MIN_S: f32 = 0.3;
+
+/// How fast the settle turns beyond [`SETTLE_MIN_S`], rad/s (90°/s: an unhurried turn on the spot).
+const SETTLE_TURN_RATE: f32 = std::f32::consts::FRAC_PI_2;
+
+/// Turns smaller than this are not worth a settle, rad (1°).
+const SETTLE_LEAST_RAD: f32 = 0.0175;
+
+/// A turn in place after the last step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settle {
+    /// When it starts (the last step's end), s.
+    pub start_s: f32,
+    /// How long it takes, s.
+    pub duration_s: f32,
+    /// Where the body turns about: the middle of the two ankles, `(x, z)`, m.
+    pub pivot: Vec2,
+    /// The body's turn about `pivot`, rad (counter-clockwise from above, as yaw).
+    pub body_turn_rad: f32,
+    /// Each foot's turn about its ankle, rad, by `Side::index`.
+    pub foot_turn_rad: [f32; 2],
+}
+
+impl Settle {
+    /// The settle that squares `steps` (a plan's, in order) up to `path`'s goal stance: `None` where the path asks
+    /// no stance, the feet have not reached it, or they and the body already face its way.
+    pub fn onto_stance(steps: &[PlannedStep], path: &Path) -> Option<Self> {
+        let c = path.constraints();
+        let stance = c.stance?;
+        let last = steps.last()?;
+        let feet = last_feet(steps);
+        let [Some(left), Some(right)] = feet else { return None };
+        if [left, right].iter().any(|f| f.position.distance(stance.foot(f.side)) > SETTLE_REACH_M) {
+            return None;
+        }
+        let heading = *last.root_heading.last()?;
+        let turn = |from: f32| wrap_angle(stance.facing_rad - from).clamp(-MAX_SETTLE_TURN_RAD, MAX_SETTLE_TURN_RAD);
+        let foot_turn_rad = [left, right].map(|f| {
+            let t = turn(f.yaw);
+            let outline = FootOutline::of(f.position, f.yaw + t);
+            if c.keep_out.iter().any(|r| outline.touches(r)) { 0.0 } else { t }
+        });
+        let body_turn_rad = turn(heading);
+        let most = foot_turn_rad.iter().fold(body_turn_rad.abs(), |m, t| m.max(t.abs()));
+        if most < SETTLE_LEAST_RAD {
+            return None;
+        }
+        Some(Self {
+            start_s: last.end_s(),
+            duration_s: SETTLE_MIN_S + most / SETTLE_TURN_RATE,
+            pivot: (left.position + right.position) * 0.5,
+            body_turn_rad,
+            foot_turn_rad,
+        })
+    }
+
+    /// When it ends, s.
+    pub fn end_s(&self) -> f32 {
+        self.start_s + self.duration_s
+    }
+
+    /// How far it has turned at `t_s`: 0 before it starts, 1 once it ends.
+    pub fn weight(&self, t_s: f32) -> f32 {
+        smoothstep((t_s - self.start_s) / self.duration_s.max(1e-4))
+    }
+
+    /// `sample` (the last step's last root) as it is at `t_s` into the settle.
+    pub fn root_at(&self, sample: RootSample, t_s: f32) -> RootSample {
+        let turn = self.body_turn_rad * self.weight(t_s);
+        RootSample {
+            time_s: t_s,
+            position: self.pivot + rotate(sample.position - self.pivot, turn),
+            heading: wrap_angle(sample.heading + turn),
+        }
+    }
+
+    /// `foot` once the settle has turned it.
+    pub fn turned(&self, foot: WorldFootprint) -> WorldFootprint {
+        WorldFootprint { yaw: wrap_angle(foot.yaw + self.foot_turn_rad[foot.side.index()]), ..foot }
+    }
+}
+
+/// Where each foot last stood in `steps`, by `Side::index`.
+pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
+    let mut feet = [None, None];
+    for s in steps {
+        feet[s.support.side.index()] = Some(s.support);
+        feet[s.landing.side.index()] = Some(s.landing);
+    }
+    feet
+}
