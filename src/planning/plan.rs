@@ -199,24 +199,29 @@ impl Plan {
         out
     }
 
-    /// The root frame by frame, in time order, the settle included (at the last step's frame rate).
+    /// The root frame by frame, in time order, as the settle turns it: from the last step's touchdown, and held at
+    /// the last step's frame rate until the settle ends.
     pub fn root_track(&self) -> impl Iterator<Item = RootSample> + '_ {
-        let steps = self.steps.iter().flat_map(|s| {
-            s.root.iter().zip(&s.root_heading).enumerate().map(move |(k, (&position, &heading))| RootSample {
-                time_s: s.start_s + k as f32 * s.frame_time_s,
-                position,
-                heading,
+        let (settle, last) = (self.settle, self.steps.len().saturating_sub(1));
+        self.steps.iter().enumerate().flat_map(move |(i, s)| {
+            // The last step's root is held at its last frame for as long as the settle outlasts it.
+            let held = match settle {
+                Some(settle) if i == last => ((settle.end_s() - s.end_s()) / s.frame_time_s.max(1e-4)).ceil().max(0.0),
+                _ => 0.0,
+            } as usize;
+            let frames = s
+                .root
+                .iter()
+                .zip(&s.root_heading)
+                .chain(s.root.last().zip(s.root_heading.last()).into_iter().cycle().take(held));
+            frames.enumerate().map(move |(k, (&position, &heading))| {
+                let sample = RootSample { time_s: s.start_s + k as f32 * s.frame_time_s, position, heading };
+                match settle {
+                    Some(settle) if i == last => settle.root_at(sample),
+                    _ => sample,
+                }
             })
-        });
-        let settle = self.settle.zip(self.steps.last()).into_iter().flat_map(|(settle, last)| {
-            let end = last.root.last().zip(last.root_heading.last());
-            let held = end.map(|(&position, &heading)| RootSample { time_s: last.end_s(), position, heading });
-            let dt = last.frame_time_s.max(1e-3);
-            let frames = (settle.duration_s / dt).ceil() as usize;
-            held.into_iter()
-                .flat_map(move |h| (1..=frames).map(move |k| settle.root_at(h, last.end_s() + k as f32 * dt)))
-        });
-        steps.chain(settle)
+        })
     }
 
     /// When the walk ends: the last step's end, or its settle's, s.

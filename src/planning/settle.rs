@@ -3,9 +3,10 @@
 //! Few captured steps end at rest (14 of the bundled 403), so the step that puts the feet on the stance seldom ends
 //! square to it: on `door` the closing step (a CMU 131 shuffle, bent and pivoted to land on the marks) left the body
 //! 22° and the foot it pivoted on 14° off the stance's facing. People standing at a mark square up without another
-//! step: each foot turns on its heel and the hips turn over them. A settle is that, after the last step: the feet turn
-//! about their ankles onto the stance's facing and the body turns about the middle of the feet onto it, eased in over
-//! a time that grows with the largest turn. It never moves an ankle, so the footprints stay where the steps put
+//! step: each foot turns on its heel and the hips turn over them. A settle is that, from the last step's touchdown
+//! (both feet down) on: the feet turn about their ankles onto the stance's facing and the body turns about the middle
+//! of the feet onto it, added to the step's own motion and eased in over a time that grows with the largest turn; the
+//! walk lasts until it ends. It never moves an ankle, so the footprints stay where the steps put
 //! them; a foot whose turned outline would touch a keep-out region does not turn.
 
 use glam::Vec2;
@@ -37,7 +38,7 @@ const SETTLE_LEAST_RAD: f32 = 0.0175;
 /// A turn in place after the last step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Settle {
-    /// When it starts (the last step's end), s.
+    /// When it starts (the last step's touchdown: from then both feet are down), s.
     pub start_s: f32,
     /// How long it takes, s.
     pub duration_s: f32,
@@ -74,7 +75,7 @@ impl Settle {
             return None;
         }
         Some(Self {
-            start_s: last.end_s(),
+            start_s: last.landing.time_s,
             duration_s: SETTLE_MIN_S + most / SETTLE_TURN_RATE,
             pivot: (left.position + right.position) * 0.5,
             body_turn_rad,
@@ -92,13 +93,17 @@ impl Settle {
         smoothstep((t_s - self.start_s) / self.duration_s.max(1e-4))
     }
 
-    /// `sample` (the last step's last root) as it is at `t_s` into the settle.
-    pub fn root_at(&self, sample: RootSample, t_s: f32) -> RootSample {
-        let turn = self.body_turn_rad * self.weight(t_s);
+    /// `sample`, a root of the last step (or held after it), as the settle has turned it by then.
+    pub fn root_at(&self, sample: RootSample) -> RootSample {
+        let w = self.weight(sample.time_s);
+        if w <= 0.0 {
+            return sample;
+        }
+        let turn = self.body_turn_rad * w;
         RootSample {
-            time_s: t_s,
             position: self.pivot + rotate(sample.position - self.pivot, turn),
             heading: wrap_angle(sample.heading + turn),
+            ..sample
         }
     }
 

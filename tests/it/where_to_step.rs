@@ -154,7 +154,8 @@ fn the_door_walk_ends_standing_in_its_stance() {
     assert!(s.foot_yaw_deg <= 5.0, "{s:?}");
     let settle = r.plan.settle.expect("a settle onto the stance");
     let last = r.plan.steps.last().expect("steps");
-    assert!((settle.start_s - last.end_s()).abs() < 1e-6 && settle.duration_s < 1.0, "{settle:?}");
+    // From the closing step's touchdown, when both feet are down.
+    assert!((settle.start_s - last.landing.time_s).abs() < 1e-6 && settle.duration_s < 1.0, "{settle:?}");
     // Without the settle the feet end as the steps left them: the pivoted support foot as it pivoted.
     let unsettled = Plan { settle: None, ..r.plan.clone() };
     let feet = final_feet(&unsettled);
@@ -167,38 +168,51 @@ fn the_door_walk_ends_standing_in_its_stance() {
 
 #[test]
 fn the_character_squares_up_to_the_door_with_its_ankles_still() {
-    // Measured on the stitched CesiumMan, not the plan: hips and feet at the walk's last frame against the stance's
-    // facing, and the ankles while the settle turns them.
+    // Measured on the stitched CesiumMan, not the plan: the walk with its settle against the same plan without one,
+    // hips and feet at the last frame against the stance's facing, and every ankle frame by frame.
     let r = row("door");
     let settle = r.plan.settle.expect("a settle");
     let facing = r.path.constraints().stance.expect("a stance").facing_rad;
     let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("map");
-    let walk = stitch(library(), &r.plan, &character, &map, &StitchOptions::default()).expect("stitches");
-    assert!((walk.start_s + walk.duration_s() - settle.end_s()).abs() < 0.02, "the walk lasts to the settle's end");
-    let (from, to) = (walk.frame_at(settle.start_s), walk.poses.len() - 1);
+    let stitched =
+        |plan: &Plan| stitch(library(), plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    let (settled, unsettled) = (stitched(&r.plan), stitched(&Plan { settle: None, ..r.plan.clone() }));
+    assert!((settled.start_s + settled.duration_s() - r.plan.end_s()).abs() < 0.02, "the walk lasts to the plan's end");
     let yaw_deg = |a: f32| wrap_angle(a - facing).to_degrees();
     let ground = |v: Vec3| Vec2::new(v.x, v.z);
-    let world = |k: usize| character.world_from_nodes(&walk.poses[k], walk.world_from_model);
-    let at = |k: usize, node: usize| world(k)[node].w_axis.truncate();
-    let [lu, ru] = [walk.legs[0][0], walk.legs[1][0]];
-    let hips_deg = |k: usize| yaw_deg(heading_from_hips(at(k, lu), at(k, ru)));
-    let (before, after) = (hips_deg(from), hips_deg(to));
+    let at = |walk: &footfall::walk::stitch::Walk, k: usize, node: usize| {
+        let k = k.min(walk.poses.len() - 1);
+        character.world_from_nodes(&walk.poses[k], walk.world_from_model)[node].w_axis.truncate()
+    };
+    let [lu, ru] = [settled.legs[0][0], settled.legs[1][0]];
+    let hips_deg = |walk: &footfall::walk::stitch::Walk| {
+        let k = walk.poses.len() - 1;
+        yaw_deg(heading_from_hips(at(walk, k, lu), at(walk, k, ru)))
+    };
+    let (before, after) = (hips_deg(&unsettled), hips_deg(&settled));
+    let end = settled.poses.len() - 1;
     for side in [Side::Left, Side::Right] {
-        let (ankle, toe) = (walk.legs[side.index()][2], walk.toes[side.index()].expect("CesiumMan has toes"));
-        let foot_deg = |k: usize| yaw_deg(yaw_of(ground(at(k, toe) - at(k, ankle))));
-        let drift = (from..=to).map(|k| ground(at(k, ankle)).distance(ground(at(from, ankle)))).fold(0.0, f32::max);
-        let turned = wrap_angle((foot_deg(to) - foot_deg(from)).to_radians());
+        let (ankle, toe) = (settled.legs[side.index()][2], settled.toes[side.index()].expect("CesiumMan has toes"));
+        let foot_deg = |walk: &footfall::walk::stitch::Walk| {
+            let k = walk.poses.len() - 1;
+            yaw_deg(yaw_of(ground(at(walk, k, toe) - at(walk, k, ankle))))
+        };
+        // Past the unsettled walk's end its last frame stands for it.
+        let drift = (0..=end)
+            .map(|k| ground(at(&settled, k, ankle)).distance(ground(at(&unsettled, k, ankle))))
+            .fold(0.0, f32::max);
+        let turned = wrap_angle((foot_deg(&settled) - foot_deg(&unsettled)).to_radians());
         println!(
-            "{side:?}: foot {:.1} -> {:.1} deg off the facing, ankle drift {:.1} mm",
-            foot_deg(from),
-            foot_deg(to),
+            "{side:?}: foot {:.1} -> {:.1} deg off the facing, ankle {:.1} mm from the unsettled walk's at most",
+            foot_deg(&unsettled),
+            foot_deg(&settled),
             drift * 1e3
         );
         assert!(drift < 0.005, "{side:?} ankle moved {drift} m while turning in place");
         assert!((turned - settle.foot_turn_rad[side.index()]).abs() < 2f32.to_radians(), "{side:?} turned {turned}");
     }
-    println!("hips {before:.1} -> {after:.1} deg off the facing");
+    println!("hips {before:.1} -> {after:.1} deg off the facing at the last frame; {end} frames");
     assert!(before.abs() > 10.0 && after.abs() < 5.0, "hips {before:.1} -> {after:.1} deg");
 }
 

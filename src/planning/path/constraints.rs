@@ -195,8 +195,8 @@ impl Constraints {
                 return Err(PathError::FacingNotFinite { index });
             }
         }
-        // Mid-stride, as a walk under way is, the swing foot may pass the other's line: only a standing stance is
-        // checked for crossed feet.
+        // Mid-stride, as a walk under way is, the swing foot may pass the other's line and swing close by it: only a
+        // standing stance is checked for crossed feet and for its width.
         for (s, point, standing) in [(&self.start, "first", !self.under_way), (&self.stance, "last", true)] {
             let Some(s) = s else { continue };
             let bad = |reason: String| PathError::BadStance { point, reason };
@@ -215,7 +215,7 @@ impl Constraints {
                 )));
             }
             let width = s.left.distance(s.right);
-            if width < MIN_STANCE_WIDTH_M {
+            if standing && width < MIN_STANCE_WIDTH_M {
                 return Err(bad(format!(
                     "its feet are {width:.3} m apart; two feet need at least {MIN_STANCE_WIDTH_M} m between their \
                      centres"

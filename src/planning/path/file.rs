@@ -452,6 +452,10 @@ mod tests {
         let e = parse(&format!(r#"{{"control_points": [{{"x": 0, "z": 0{narrow}}}, {{"x": 1, "z": 0}}]}}"#))
             .expect_err("feet on each other");
         assert!(e.contains("stance on the first control point") && e.contains("0.040 m apart"), "{e}");
+        // Under way one foot may be swinging past the other.
+        let passing = narrow.replace(r#""facing_deg": 0}"#, r#""facing_deg": 0, "under_way": true}"#);
+        parse(&format!(r#"{{"control_points": [{{"x": 0, "z": 0{passing}}}, {{"x": 1, "z": 0}}]}}"#))
+            .expect("a walk under way with its feet passing");
         let region = |r: &str| {
             format!(
                 r#"{{"control_points": [{{"x": 0, "z": 0}}, {{"x": 1, "z": 0}}], "keep_out": [{{"circle": {{"x": 0, "z": 1, "radius_m": 1}}}}, {r}]}}"#

@@ -289,11 +289,12 @@ pub fn capture_path(
     }
     let path =
         Path::new(name, points).map_err(|e| Error::input(name, format!("its pelvis track is not a path: {e}")))?;
-    // A capture that starts mid-stride may have its feet passing each other: no stance to start from.
-    let stands = truth.start.left.distance(truth.start.right) >= crate::planning::path::MIN_STANCE_WIDTH_M;
+    // Most captures begin mid-walk (a take cut from a longer one): such a start is under way, and its feet may be
+    // passing each other. Taken as standing, feet that close are no stance to start from.
+    let moving = !standing_start && truth.starts_moving();
+    let stands = moving || truth.start.left.distance(truth.start.right) >= crate::planning::path::MIN_STANCE_WIDTH_M;
     let start = (!no_start && stands).then_some(truth.start);
-    // Most captures begin mid-walk (a take cut from a longer one): such a start is under way.
-    let under_way = start.is_some() && !standing_start && truth.starts_moving();
+    let under_way = start.is_some() && moving;
     // Over the whole piece, as the planner measures each step.
     let facing_rad = if track_off_heading(&truth.root, &truth.heading).abs() <= FORWARD_TOLERANCE_RAD {
         Vec::new()
