@@ -8,6 +8,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 use footfall::files::write_atomically;
 use footfall::planning::Method;
+use footfall::planning::footprint::FootOutline;
 use footfall::planning::path::Path;
 use footfall::planning::plan::Plan;
 use footfall::render::{Frame, Headless};
@@ -227,7 +228,15 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
             aspect,
         );
     } else {
-        camera.frame_all(&first.points(), aspect);
+        // The mesh, not just its joints (the top of the head is 0.2 m above CesiumMan's head joint), and whole
+        // footprints, not their ankles: on a short path, framing on joints and ankles cut off the head and the last
+        // foot.
+        let pose = &walk.poses[walk.frame_at(drawing.time_s)];
+        let mut points = first.points();
+        points.extend(character_points(character, pose, walk.world_from_model));
+        let outlines = first.footprints.iter().flat_map(|f| FootOutline::of(f.position, f.yaw).corners);
+        points.extend(outlines.map(|p| glam::Vec3::new(p.x, 0.0, p.y)));
+        camera.frame_all(&points, aspect);
     }
     if let Some(CameraArg(yaw, pitch, dist)) = drawing.camera {
         camera = OrbitCamera::new(camera.target, yaw.to_radians(), pitch.to_radians(), dist);

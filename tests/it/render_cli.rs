@@ -92,3 +92,32 @@ fn bad_requests_exit_2_with_one_line() {
         assert!(!png.exists(), "{args:?} left a file behind");
     }
 }
+
+#[test]
+fn a_short_walk_is_framed_whole_head_and_feet() {
+    // Two metres: the character is the tallest thing in the picture and the last footprint the furthest. Framed on
+    // joints and ankles, the head (0.2 m above its joint) and that foot were cut off at the picture's edges.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("short.json");
+    std::fs::write(
+        &path,
+        r#"{"name": "short", "control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}, {"x": 2, "z": 0}]}"#,
+    )
+    .expect("written");
+    let png = dir.path().join("short.png");
+    ok(&footfall(&["render", "--path", arg(&path), "--size", "320x180", "--out", arg(&png)]));
+    let frame = image::open(&png).expect("PNG written").to_rgb8();
+    // The ground is a grey beige with darker grid lines; the character, footprints, path and its dots are not.
+    let marked = |x: u32, y: u32| {
+        let [r, g, b] = frame.get_pixel(x, y).0;
+        let (hi, lo) = (r.max(g).max(b), r.min(g).min(b));
+        hi > 232 || hi - lo > 45
+    };
+    let (w, h) = (frame.width(), frame.height());
+    let edge: Vec<(u32, u32)> =
+        (0..w).flat_map(|x| [(x, 0), (x, h - 1)]).chain((0..h).flat_map(|y| [(0, y), (w - 1, y)])).collect();
+    let touching = edge.iter().filter(|&&(x, y)| marked(x, y)).count();
+    let inside = (0..w).flat_map(|x| (0..h).map(move |y| (x, y))).filter(|&(x, y)| marked(x, y)).count();
+    assert!(inside > 500, "the walk is drawn: {inside} marked pixels");
+    assert_eq!(touching, 0, "{touching} marked pixels on the picture's edge");
+}
