@@ -129,6 +129,15 @@ impl<'a> GreedyFit<'a> {
             let Some((index, frame, cost)) = chosen else { break };
             plan.steps.push(PlannedStep::place(self.library, index, frame, t, cost));
         }
+        // Greedy ignores a start stance, but where its first step lifts a foot from is measured against it all the
+        // same.
+        let c = path.constraints();
+        if c.start.is_some()
+            && !c.under_way
+            && let Some(first) = plan.steps.first_mut()
+        {
+            first.lifted = first.swing_start(self.library);
+        }
         plan
     }
 }

@@ -11,6 +11,7 @@ use crate::planning::AdaptLimits;
 use crate::planning::footprint::FootOutline;
 use crate::planning::path::{Path, Region, Stance};
 use crate::planning::plan::{Plan, WorldFootprint};
+use crate::planning::settle::{MAX_SETTLE_TURN_RAD, SETTLE_REACH_M, last_feet};
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
 const HEADING_MIN_SPEED_MPS: f32 = 0.1;
@@ -38,7 +39,7 @@ pub struct PlanMetrics {
     pub mean_seam_jump_m: f32,
     /// Largest such jump, m.
     pub max_seam_jump_m: f32,
-    /// Plan duration over path duration.
+    /// Plan duration over path duration; above 1 where the walk settles onto a goal stance after the path's end.
     pub coverage: f32,
     /// How far along the path the plan ends: arc length at its final root's nearest path point over path length.
     pub reached_fraction: f32,
@@ -48,10 +49,11 @@ pub struct PlanMetrics {
     /// stones.
     pub max_stone_error_m: Option<f32>,
     /// The worse foot's distance from where the start stance puts it, as the walk begins, m: the foot the first
-    /// step stands on and, from standing, the one it lifts; `null` without a start stance.
+    /// step stands on and, from standing, the one it lifts; `null` without a start stance (and for a plan without
+    /// steps, which is infinitely far: JSON has no infinity).
     pub start_stance_error_m: Option<f32>,
     /// The worse foot's distance from where the goal stance puts it, at the end of the walk, m; `null` without a
-    /// stance.
+    /// stance (and where a foot never lands, which is infinitely far: JSON has no infinity; `lag_warnings` says so).
     pub final_stance_error_m: Option<f32>,
     /// Body heading at the end of the walk against the facing asked there (the stance's, or the last point's),
     /// degrees; `null` where the path asks none at its end.
@@ -264,6 +266,43 @@ pub fn stance_errors(plan: &Plan, path: &Path) -> Option<StanceErrors> {
         right_m: error(Side::Right),
         foot_yaw_deg: yaw(Side::Left).max(yaw(Side::Right)),
     })
+}
+
+/// Why a walk that asks a goal stance does not square up to it in place (see [`crate::planning::settle`]): its feet
+/// ended too far from their marks for a turn in place to be the end of the walk, or keep-out ground stopped a foot's
+/// turn.
+fn settle_warnings(stance: &Stance, plan: &Plan, path: &Path) -> Vec<String> {
+    let feet = last_feet(&plan.steps);
+    let Some(settle) = plan.settle else {
+        let off = [Side::Left, Side::Right]
+            .map(|s| feet[s.index()].map_or(f32::INFINITY, |f| f.position.distance(stance.foot(s))))
+            .into_iter()
+            .fold(0.0, f32::max);
+        if plan.steps.is_empty() || off <= SETTLE_REACH_M {
+            return Vec::new();
+        }
+        let off = if off.is_finite() { format!("{off:.2} m from its mark") } else { "never on its mark".into() };
+        return vec![format!(
+            "goal stance: the walk does not square up to it in place: a foot ends {off}, and a turn in place ends a \
+             walk only with both feet within {SETTLE_REACH_M} m of theirs"
+        )];
+    };
+    let mut out = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        let Some(foot) = feet[side.index()] else { continue };
+        let wanted = wrap_angle(stance.facing_rad - foot.yaw).clamp(-MAX_SETTLE_TURN_RAD, MAX_SETTLE_TURN_RAD);
+        let turned = settle.foot_turn_rad[side.index()];
+        if (wanted - turned).abs() > 1f32.to_radians() && !path.constraints().keep_out.is_empty() {
+            out.push(format!(
+                "goal stance: the {} foot turns {:.0} of the {:.0} deg onto the stance's facing: turned further, it \
+                 would touch keep-out ground",
+                side.name(),
+                turned.abs().to_degrees(),
+                wanted.abs().to_degrees()
+            ));
+        }
+    }
+    out
 }
 
 /// The foot of the walk's first step furthest from where `stance` puts it, and how far, m: the foot it stands on and
@@ -554,6 +593,9 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
                 ));
             }
         }
+    }
+    if let Some(stance) = c.stance {
+        out.extend(settle_warnings(&stance, plan, path));
     }
     if let Some(stance) = c.start {
         out.extend(start_warning(&stance, plan));

@@ -11,7 +11,7 @@ use crate::motion::ground::{GroundFrame, wrap_angle};
 use crate::motion::library::Library;
 use crate::planning::Adaptation;
 use crate::planning::Error;
-use crate::planning::settle::Settle;
+use crate::planning::settle::{Settle, last_feet};
 
 /// A foot planted in the world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -71,8 +71,8 @@ pub struct PlannedStep {
     pub root: Vec<Vec2>,
     /// Body heading per frame, world yaw, rad.
     pub root_heading: Vec<f32>,
-    /// Where the swing foot stood before it lifted: the first step of a walk from a standing start stance, the foot
-    /// that stance is measured against (absent on every other step).
+    /// Where the swing foot stood before it lifted, on the first step of a path with a standing start stance: the
+    /// foot that stance is measured against (absent on every other step, and under way, where it is in the air).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lifted: Option<WorldFootprint>,
 }
@@ -189,10 +189,11 @@ impl Plan {
     pub fn footprints(&self) -> Vec<WorldFootprint> {
         let mut out: Vec<WorldFootprint> = self.steps.first().map(|s| s.support).into_iter().collect();
         out.extend(self.steps.iter().map(|s| s.landing));
+        // The settle turns each foot from where it ends, a later pivot included, not from its landing.
         if let Some(settle) = self.settle {
-            for side in [Side::Left, Side::Right] {
-                if let Some(last) = out.iter_mut().rev().find(|f| f.side == side) {
-                    *last = settle.turned(*last);
+            for (side, foot) in [Side::Left, Side::Right].into_iter().zip(last_feet(&self.steps)) {
+                if let (Some(last), Some(foot)) = (out.iter_mut().rev().find(|f| f.side == side), foot) {
+                    last.yaw = settle.turned(foot).yaw;
                 }
             }
         }
@@ -204,17 +205,17 @@ impl Plan {
     pub fn root_track(&self) -> impl Iterator<Item = RootSample> + '_ {
         let (settle, last) = (self.settle, self.steps.len().saturating_sub(1));
         self.steps.iter().enumerate().flat_map(move |(i, s)| {
-            // The last step's root is held at its last frame for as long as the settle outlasts it.
+            // Held frames on the step's own time grid, up to the first at or past the settle's end, so the track
+            // ends turned all the way.
             let held = match settle {
-                Some(settle) if i == last => ((settle.end_s() - s.end_s()) / s.frame_time_s.max(1e-4)).ceil().max(0.0),
-                _ => 0.0,
-            } as usize;
-            let frames = s
-                .root
-                .iter()
-                .zip(&s.root_heading)
-                .chain(s.root.last().zip(s.root_heading.last()).into_iter().cycle().take(held));
-            frames.enumerate().map(move |(k, (&position, &heading))| {
+                Some(settle) if i == last => {
+                    let last_frame_s = s.end_s() - s.frame_time_s;
+                    ((settle.end_s() - last_frame_s) / s.frame_time_s.max(1e-4)).ceil().max(0.0) as usize
+                }
+                _ => 0,
+            };
+            let hold = s.root.last().zip(s.root_heading.last()).into_iter().cycle().take(held);
+            s.root.iter().zip(&s.root_heading).chain(hold).enumerate().map(move |(k, (&position, &heading))| {
                 let sample = RootSample { time_s: s.start_s + k as f32 * s.frame_time_s, position, heading };
                 match settle {
                     Some(settle) if i == last => settle.root_at(sample),

@@ -7,7 +7,7 @@
 //! (both feet down) on: the feet turn about their ankles onto the stance's facing and the body turns about the middle
 //! of the feet onto it, added to the step's own motion and eased in over a time that grows with the largest turn; the
 //! walk lasts until it ends. It never moves an ankle, so the footprints stay where the steps put
-//! them; a foot whose turned outline would touch a keep-out region does not turn.
+//! them; a foot turns only as far as its outline stays clear of keep-out ground all the way round.
 
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
@@ -30,10 +30,14 @@ pub const SETTLE_REACH_M: f32 = 0.1;
 const SETTLE_MIN_S: f32 = 0.3;
 
 /// How fast the settle turns beyond [`SETTLE_MIN_S`], rad/s (90°/s: an unhurried turn on the spot).
-const SETTLE_TURN_RATE: f32 = std::f32::consts::FRAC_PI_2;
+const SETTLE_TURN_RAD_PER_S: f32 = std::f32::consts::FRAC_PI_2;
 
 /// Turns smaller than this are not worth a settle, rad (1°).
-const SETTLE_LEAST_RAD: f32 = 0.0175;
+const SETTLE_LEAST_RAD: f32 = std::f32::consts::PI / 180.0;
+
+/// Angles a foot's turn is checked at against keep-out ground, from the first eighth to the whole: the toes sweep
+/// an arc, and a turn that would cross a region stops short of it.
+const SWEEP_CHECKS: usize = 8;
 
 /// A turn in place after the last step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -66,8 +70,12 @@ impl Settle {
         let turn = |from: f32| wrap_angle(stance.facing_rad - from).clamp(-MAX_SETTLE_TURN_RAD, MAX_SETTLE_TURN_RAD);
         let foot_turn_rad = [left, right].map(|f| {
             let t = turn(f.yaw);
-            let outline = FootOutline::of(f.position, f.yaw + t);
-            if c.keep_out.iter().any(|r| outline.touches(r)) { 0.0 } else { t }
+            let clear = |k: usize| {
+                let outline = FootOutline::of(f.position, f.yaw + t * k as f32 / SWEEP_CHECKS as f32);
+                !c.keep_out.iter().any(|r| outline.touches(r))
+            };
+            let reach = (1..=SWEEP_CHECKS).take_while(|&k| clear(k)).last().unwrap_or(0);
+            t * reach as f32 / SWEEP_CHECKS as f32
         });
         let body_turn_rad = turn(heading);
         let most = foot_turn_rad.iter().fold(body_turn_rad.abs(), |m, t| m.max(t.abs()));
@@ -76,7 +84,7 @@ impl Settle {
         }
         Some(Self {
             start_s: last.landing.time_s,
-            duration_s: SETTLE_MIN_S + most / SETTLE_TURN_RATE,
+            duration_s: SETTLE_MIN_S + most / SETTLE_TURN_RAD_PER_S,
             pivot: (left.position + right.position) * 0.5,
             body_turn_rad,
             foot_turn_rad,
@@ -121,4 +129,79 @@ pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
         feet[s.landing.side.index()] = Some(s.landing);
     }
     feet
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::feet::Side;
+    use crate::motion::ground::GroundFrame;
+    use crate::planning::path::{Constraints, ControlPoint, Region, Stance};
+    use crate::planning::plan::CostTerms;
+
+    /// One step that lands the right foot beside the left, turned 0.5 rad, the body 0.3 rad off +X.
+    fn closing_step() -> PlannedStep {
+        let print =
+            |side, y: f32, yaw: f32, t: f32| WorldFootprint { side, position: Vec2::new(0.0, y), yaw, time_s: t };
+        PlannedStep {
+            library_step: 0,
+            source_file: Default::default(),
+            first_frame: 0,
+            end_frame: 5,
+            swing: Side::Right,
+            start_s: 0.5,
+            frame_time_s: 0.1,
+            world_from_step: GroundFrame { origin: Vec2::new(0.0, -0.1), yaw: 0.0 },
+            support: print(Side::Left, -0.1, 0.0, 0.5),
+            landing: print(Side::Right, 0.1, 0.5, 0.8),
+            cost: CostTerms::default(),
+            adapt: Default::default(),
+            root: vec![Vec2::ZERO; 5],
+            root_heading: vec![0.3; 5],
+            lifted: None,
+        }
+    }
+
+    fn stance_path(keep_out: Vec<Region>) -> Path {
+        let points = vec![
+            ControlPoint { position: Vec2::new(-1.0, 0.0), time_s: 0.0 },
+            ControlPoint { position: Vec2::ZERO, time_s: 1.0 },
+        ];
+        let stance = Stance { left: Vec2::new(0.0, -0.1), right: Vec2::new(0.0, 0.1), facing_rad: 0.0 };
+        let c = Constraints { stance: Some(stance), keep_out, ..Constraints::default() };
+        Path::new("stance", points).and_then(|p| p.with_constraints(c)).expect("a valid path")
+    }
+
+    #[test]
+    fn turns_feet_and_body_onto_the_stance_from_touchdown() {
+        let s = Settle::onto_stance(&[closing_step()], &stance_path(Vec::new())).expect("a settle");
+        assert_eq!(s.start_s, 0.8, "from the landing's touchdown");
+        assert!((s.body_turn_rad + 0.3).abs() < 1e-6 && (s.foot_turn_rad[1] + 0.5).abs() < 1e-6, "{s:?}");
+        assert_eq!(s.foot_turn_rad[0], 0.0, "the left foot is square already");
+        assert_eq!(s.pivot, Vec2::ZERO);
+        assert!((s.duration_s - (SETTLE_MIN_S + 0.5 / SETTLE_TURN_RAD_PER_S)).abs() < 1e-6);
+        assert_eq!((s.weight(0.8), s.weight(s.end_s())), (0.0, 1.0));
+    }
+
+    #[test]
+    fn a_foot_turns_only_as_far_as_keep_out_ground_lets_it() {
+        // A disc the right toe reaches once square (its outline ends 0.20 m ahead of the ankle) but clears at the
+        // foot's landing yaw.
+        let disc = Region::Circle { centre: Vec2::new(0.21, 0.15), radius_m: 0.03 };
+        let s = Settle::onto_stance(&[closing_step()], &stance_path(vec![disc.clone()])).expect("a settle");
+        let turn = s.foot_turn_rad[1];
+        assert!(turn < 0.0 && turn > -0.5, "part of the way: {turn}");
+        for k in 0..=16 {
+            let outline = FootOutline::of(Vec2::new(0.0, 0.1), 0.5 + turn * k as f32 / 16.0);
+            assert!(!outline.touches(&disc), "clear all the way round, at {k}/16");
+        }
+        assert!((s.body_turn_rad + 0.3).abs() < 1e-6, "the body turns all the same");
+    }
+
+    #[test]
+    fn no_settle_off_the_stance() {
+        let mut step = closing_step();
+        step.landing.position.y = 0.3;
+        assert!(Settle::onto_stance(&[step], &stance_path(Vec::new())).is_none(), "the right foot is 0.2 m off");
+    }
 }

@@ -65,7 +65,7 @@ pub fn plot_fit(path: &Path, plan: &Plan, caption: &str, file: &FsPath) -> Resul
     let regions: Vec<Vec<(f32, f32)>> = asks.keep_out.iter().map(outline).collect();
     let stones: Vec<Vec<(f32, f32)>> =
         asks.stones.iter().map(|s| ring(s.position.x, s.position.y, TARGET_RADIUS_M)).collect();
-    // Each stance foot as a ring with a tick out of it the way the stance faces (toes that way).
+    // A ring alone does not say which way a stance faces: a tick out of each points its toes' way.
     let rings_of = |stance: &Option<crate::planning::path::Stance>| -> Vec<Vec<(f32, f32)>> {
         stance
             .iter()

@@ -107,7 +107,12 @@ pub fn stitch(
     let floor = character.rest_floor_m();
     let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
     let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
-    let frames = ((plan.end_s() - first.start_s) * fps).round().max(1.0) as usize;
+    let steps_end_s = plan.steps.last().map_or(first.end_s(), |s| s.end_s());
+    let mut frames = ((steps_end_s - first.start_s) * fps).round().max(1.0) as usize;
+    if let Some(settle) = plan.settle {
+        // Up to the first frame at or past the settle's end: the walk ends turned all the way.
+        frames = frames.max(((settle.end_s() - first.start_s) * fps).ceil() as usize + 1);
+    }
     let mut raw: Vec<Vec<Transform>> = Vec::with_capacity(frames);
     let mut step_of_frame = Vec::with_capacity(frames);
     let mut world_from_model = Mat4::IDENTITY;

@@ -162,8 +162,30 @@ fn the_door_walk_ends_standing_in_its_stance() {
     assert_eq!(feet[last.support.side.index()], Some(last.support), "a pivoted support foot ends as it pivoted");
     assert!(stance_errors(&unsettled, &r.path).expect("a stance").foot_yaw_deg > 10.0, "the settle had work to do");
     assert_eq!(r.metrics.final_stance_error_m, Some(s.worst_m()));
+    // The root track ends turned all the way, and the drawn footprints end as the feet do.
+    assert!(r.metrics.final_facing_error_deg.expect("a facing") < 0.01, "{:?}", r.metrics);
+    let settled = final_feet(&r.plan);
+    for side in [Side::Left, Side::Right] {
+        let drawn = r.plan.footprints().into_iter().rev().find(|f| f.side == side).expect("a footprint");
+        assert_eq!(Some(drawn.yaw), settled[side.index()].map(|f| f.yaw), "{side:?}");
+    }
     // The walk stops on a step that comes to rest, not mid-stride.
     assert!(library().steps[last.library_step].ends_at_rest, "{}", last.source_file.display());
+}
+
+#[test]
+fn a_stance_the_walk_cannot_reach_is_not_squared_up_to_and_says_why() {
+    // The stance a metre to the side of the path's end: the feet end far from it, and a turn in place there would
+    // not reach it.
+    let text = r#"{"control_points": [{"x": 0, "z": 0, "time_s": 0}, {"x": 2, "z": 0, "time_s": 2,
+        "stance": {"left": {"x": 2, "z": -1.1}, "right": {"x": 2, "z": -0.9}, "facing_deg": 0}}]}"#;
+    let origin = FsPath::new("far.json");
+    let path = PathFile::parse(text, origin).and_then(|f| f.to_path(origin)).expect("a valid path");
+    let plan = fit(library(), &path, Method::BEST).expect("a best attempt");
+    assert!(plan.settle.is_none(), "{:?}", plan.settle);
+    let warnings = lag_warnings(&plan, &path, library());
+    let why = warnings.iter().find(|w| w.contains("does not square up")).expect("says why");
+    assert!(why.contains("within 0.1 m"), "{why}");
 }
 
 #[test]
@@ -255,11 +277,12 @@ fn a_walk_from_a_start_stance_steps_off_one_of_its_feet_once_the_path_leaves() {
     assert!(
         (worst - trailing.max(first.support.position.distance(glam::Vec2::new(stood_on.0, stood_on.1)))).abs() < 1e-5
     );
-    // Greedy ignores the stance: its first foot is wherever the path fitted, measured all the same.
+    // Greedy ignores the stance: its first feet are wherever the path fitted, measured all the same.
     let greedy = fit(library(), &path, Method::GREEDY).expect("fits");
     let g = &greedy.steps[0];
-    assert!(g.lifted.is_none(), "greedy does not stand on the stance");
-    let off = g.support.position.distance(if g.support.side.index() == 0 { stance_left } else { stance_right });
+    let mark = |side: footfall::motion::feet::Side| if side.index() == 0 { stance_left } else { stance_right };
+    let lifted = g.lifted.expect("greedy's lifted foot is recorded too");
+    let off = g.support.position.distance(mark(g.support.side)).max(lifted.position.distance(mark(lifted.side)));
     assert!((measure(&greedy, &path, 0.0).start_stance_error_m.expect("measured") - off).abs() < 1e-5);
     // It stands until the path has moved 5 cm (about 1 s here), and then some of its first step's lift-off.
     assert!((0.6..1.3).contains(&first.start_s), "first step at {} s", first.start_s);

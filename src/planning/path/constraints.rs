@@ -10,6 +10,9 @@ use crate::motion::ground::wrap_angle;
 /// Stance feet closer than this, centre to centre, would overlap, m (two feet side by side are 13 cm wide).
 pub const MIN_STANCE_WIDTH_M: f32 = 0.1;
 
+/// Under way, where one foot may be swinging past the other, ankles closer than this are one point given twice, m.
+pub const MIN_PASSING_WIDTH_M: f32 = 0.02;
+
 /// A stance whose left foot is further than this to the body's right of its right foot is refused, m: feet can cross
 /// by a little mid-stride, not by more.
 pub const CROSSED_FEET_M: f32 = 0.05;
@@ -215,10 +218,11 @@ impl Constraints {
                 )));
             }
             let width = s.left.distance(s.right);
-            if standing && width < MIN_STANCE_WIDTH_M {
+            let least = if standing { MIN_STANCE_WIDTH_M } else { MIN_PASSING_WIDTH_M };
+            if width < least {
                 return Err(bad(format!(
-                    "its feet are {width:.3} m apart; two feet need at least {MIN_STANCE_WIDTH_M} m between their \
-                     centres"
+                    "its feet are {width:.3} m apart; two feet need at least {least} m between their centres{}",
+                    if standing { "" } else { " (under way, one passing the other)" }
                 )));
             }
         }
