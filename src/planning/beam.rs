@@ -46,7 +46,7 @@ use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, rotate, wrap_angle, yaw_of};
 use crate::motion::library::Library;
 use crate::planning::path::{Path, Region, SampledPath};
-use crate::planning::plan::{CostTerms, Plan, PlannedStep};
+use crate::planning::plan::{CostTerms, Plan, PlannedStep, record_lifted};
 use crate::planning::settle::Settle;
 
 /// Settings of the beam planner.
@@ -899,13 +899,7 @@ impl<'a> BeamFit<'a> {
             .iter()
             .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))
             .collect();
-        // From a standing start the first step lifts its swing foot off the stance: where from is measured too.
-        if start.is_some()
-            && !under_way
-            && let Some(first) = steps.first_mut()
-        {
-            first.lifted = first.swing_start(self.library);
-        }
+        record_lifted(&mut steps, self.library, path);
         // Standing on the goal stance, the walk squares up to it in place (see `settle`).
         let settle = Settle::onto_stance(&steps, path);
         Plan { method: method.into(), path: path.name().into(), steps, settle }

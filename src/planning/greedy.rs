@@ -17,7 +17,7 @@ use crate::motion::ground::{GroundFrame, rotate, yaw_of};
 use crate::motion::library::Library;
 use crate::motion::steps::Step;
 use crate::planning::path::{Path, SampledPath};
-use crate::planning::plan::{CostTerms, Plan, PlannedStep};
+use crate::planning::plan::{CostTerms, Plan, PlannedStep, record_lifted};
 
 /// The greedy planner over one library, with what it precomputes per step.
 pub struct GreedyFit<'a> {
@@ -129,15 +129,8 @@ impl<'a> GreedyFit<'a> {
             let Some((index, frame, cost)) = chosen else { break };
             plan.steps.push(PlannedStep::place(self.library, index, frame, t, cost));
         }
-        // Greedy ignores a start stance, but where its first step lifts a foot from is measured against it all the
-        // same.
-        let c = path.constraints();
-        if c.start.is_some()
-            && !c.under_way
-            && let Some(first) = plan.steps.first_mut()
-        {
-            first.lifted = first.swing_start(self.library);
-        }
+        // Greedy ignores a start stance, but its first step is measured against it all the same.
+        record_lifted(&mut plan.steps, self.library, path);
         plan
     }
 }

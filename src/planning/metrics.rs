@@ -247,7 +247,7 @@ impl StanceErrors {
 /// Where each foot stands at the end of `plan` (left, right): its last landing, turned by any pivot it made as the
 /// support foot of a later step and by the settle.
 pub fn final_feet(plan: &Plan) -> [Option<WorldFootprint>; 2] {
-    let feet = crate::planning::settle::last_feet(&plan.steps);
+    let feet = last_feet(&plan.steps);
     match plan.settle {
         Some(settle) => feet.map(|f| f.map(|f| settle.turned(f))),
         None => feet,

@@ -159,6 +159,18 @@ impl PlannedStep {
     }
 }
 
+/// Records on the first of `steps` where its swing foot lifts from, where `path` starts from a standing stance: the
+/// foot that stance is measured against besides the one the step stands on.
+pub fn record_lifted(steps: &mut [PlannedStep], library: &Library, path: &crate::planning::path::Path) {
+    let c = path.constraints();
+    if c.start.is_some()
+        && !c.under_way
+        && let Some(first) = steps.first_mut()
+    {
+        first.lifted = first.swing_start(library);
+    }
+}
+
 /// A planned walk along a path.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Plan {

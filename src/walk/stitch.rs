@@ -99,7 +99,7 @@ pub fn stitch(
     options: &StitchOptions,
 ) -> Result<Walk, Error> {
     let fps = options.fps.max(1.0);
-    let Some(first) = plan.steps.first() else {
+    let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
         return Err(PlanMismatch::NoSteps("stitch").into());
     };
     // The character's own faults are named on its file, before any capture is read.
@@ -107,8 +107,7 @@ pub fn stitch(
     let floor = character.rest_floor_m();
     let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
     let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
-    let steps_end_s = plan.steps.last().map_or(first.end_s(), |s| s.end_s());
-    let mut frames = ((steps_end_s - first.start_s) * fps).round().max(1.0) as usize;
+    let mut frames = ((last.end_s() - first.start_s) * fps).round().max(1.0) as usize;
     if let Some(settle) = plan.settle {
         // Up to the first frame at or past the settle's end: the walk ends turned all the way.
         frames = frames.max(((settle.end_s() - first.start_s) * fps).ceil() as usize + 1);
@@ -183,8 +182,8 @@ pub fn stitch(
     Ok(walk)
 }
 
-/// The settle after the last step (see [`crate::planning::settle`]): the hips turn about the middle of the feet, and
-/// each leg is solved again so its ankle stays where it stood while the foot turns about it.
+/// The settle from the last step's touchdown on (see [`crate::planning::settle`]): the hips turn about the middle of
+/// the feet, and each leg is solved again so its ankle stays where it stood while the foot turns about it.
 fn turn_in_place(walk: &mut Walk, character: &Character, hips: usize, settle: &Settle) {
     let pivot = Vec3::new(settle.pivot.x, 0.0, settle.pivot.y);
     let about = |turn: f32| {
