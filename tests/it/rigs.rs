@@ -492,6 +492,53 @@ fn every_rig_convention_maps_its_legs_and_walks_the_spiral() {
 }
 
 #[test]
+fn every_rig_convention_squares_up_to_the_door_in_place() {
+    // The settle turns the hips and re-solves the legs on the rig's own nodes: measured on each variant against the
+    // same plan with a settle that turns nothing (same frames, same foot locks), the hips at the last frame and every
+    // ankle on every frame.
+    let (lib, _) = planned();
+    let path = PathFile::builtin("door").expect("door");
+    let plan = fit(lib, &path, Method::BEST).expect("plan");
+    let settle = plan.settle.expect("Bandai's steps stand the door's stance and settle onto it");
+    let facing = path.constraints().stance.expect("a stance").facing_rad;
+    let still = footfall::planning::settle::Settle { body_turn_rad: 0.0, foot_turn_rad: [0.0; 2], ..settle };
+    let unsettled = Plan { settle: Some(still), ..plan.clone() };
+    let mut failures = Vec::new();
+    let mut names: Vec<&&str> = results().keys().collect();
+    names.sort();
+    for name in names {
+        let (_, c, _, _) = &results()[*name];
+        let map = character_map(c, None).expect("map");
+        let stitched = |p: &Plan| stitch(lib, p, c, &map, &StitchOptions::default()).expect("stitches");
+        let (settled, held) = (stitched(&plan), stitched(&unsettled));
+        let at = |w: &Walk, k: usize, node: usize| {
+            c.world_from_nodes(&w.poses[k.min(w.poses.len() - 1)], w.world_from_model)[node].w_axis.truncate()
+        };
+        let hips_deg = |w: &Walk| {
+            let k = w.poses.len() - 1;
+            let h = footfall::motion::kinematics::heading_from_hips(at(w, k, w.legs[0][0]), at(w, k, w.legs[1][0]));
+            footfall::motion::ground::wrap_angle(h - facing).to_degrees()
+        };
+        let drift_m = (0..settled.poses.len())
+            .flat_map(|k| (0..2).map(move |s| (k, settled.legs[s][2])))
+            .map(|(k, ankle)| {
+                let (a, b) = (at(&settled, k, ankle), at(&held, k, ankle));
+                glam::Vec2::new(a.x - b.x, a.z - b.z).length()
+            })
+            .fold(0.0, f32::max);
+        let (before, after) = (hips_deg(&held), hips_deg(&settled));
+        println!("{name}: hips {before:.1} -> {after:.1} deg off the facing, ankles within {:.2} mm", drift_m * 1e3);
+        // The hips turn by what the plan asked, on every rig (the turn is at most 30 deg; Bandai's closing step leaves
+        // the body 36 deg off, so it ends 6 deg off).
+        let turned = footfall::motion::ground::wrap_angle((after - before).to_radians());
+        if (turned - settle.body_turn_rad).abs() > 1.5f32.to_radians() || drift_m > 0.001 {
+            failures.push(format!("{name}: hips turned {:.1} deg, an ankle moved {drift_m:.4} m", turned.to_degrees()));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
 fn the_corpus_is_what_it_says() {
     let make = |name: &str| (variants().into_iter().find(|v| v.name == name).expect("variant").make)();
     // Rests: arms horizontal for the T-pose, 45° down for the A-pose.

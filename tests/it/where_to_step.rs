@@ -190,8 +190,9 @@ fn a_stance_the_walk_cannot_reach_is_not_squared_up_to_and_says_why() {
 
 #[test]
 fn the_character_squares_up_to_the_door_with_its_ankles_still() {
-    // Measured on the stitched CesiumMan, not the plan: the walk with its settle against the same plan without one,
-    // hips and feet at the last frame against the stance's facing, and every ankle frame by frame.
+    // Measured on the stitched CesiumMan, not the plan: the walk with its settle against the same plan with a settle
+    // that turns nothing (the same frames and foot locks), hips and feet at the last frame against the stance's
+    // facing, and every ankle frame by frame.
     let r = row("door");
     let settle = r.plan.settle.expect("a settle");
     let facing = r.path.constraints().stance.expect("a stance").facing_rad;
@@ -199,7 +200,8 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
     let map = character_map(&character, None).expect("map");
     let stitched =
         |plan: &Plan| stitch(library(), plan, &character, &map, &StitchOptions::default()).expect("stitches");
-    let (settled, unsettled) = (stitched(&r.plan), stitched(&Plan { settle: None, ..r.plan.clone() }));
+    let still = footfall::planning::settle::Settle { body_turn_rad: 0.0, foot_turn_rad: [0.0; 2], ..settle };
+    let (settled, unsettled) = (stitched(&r.plan), stitched(&Plan { settle: Some(still), ..r.plan.clone() }));
     assert!((settled.start_s + settled.duration_s() - r.plan.end_s()).abs() < 0.02, "the walk lasts to the plan's end");
     let yaw_deg = |a: f32| wrap_angle(a - facing).to_degrees();
     let ground = |v: Vec3| Vec2::new(v.x, v.z);
@@ -220,7 +222,6 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
             let k = walk.poses.len() - 1;
             yaw_deg(yaw_of(ground(at(walk, k, toe) - at(walk, k, ankle))))
         };
-        // Past the unsettled walk's end its last frame stands for it.
         let drift = (0..=end)
             .map(|k| ground(at(&settled, k, ankle)).distance(ground(at(&unsettled, k, ankle))))
             .fold(0.0, f32::max);
@@ -231,7 +232,7 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
             foot_deg(&settled),
             drift * 1e3
         );
-        assert!(drift < 0.005, "{side:?} ankle moved {drift} m while turning in place");
+        assert!(drift < 0.001, "{side:?} ankle moved {drift} m while turning in place");
         assert!((turned - settle.foot_turn_rad[side.index()]).abs() < 2f32.to_radians(), "{side:?} turned {turned}");
     }
     println!("hips {before:.1} -> {after:.1} deg off the facing at the last frame; {end} frames");
