@@ -11,7 +11,7 @@ use crate::planning::AdaptLimits;
 use crate::planning::footprint::FootOutline;
 use crate::planning::path::{Path, Region, Stance};
 use crate::planning::plan::{Plan, WorldFootprint};
-use crate::planning::settle::{MAX_SETTLE_TURN_RAD, SETTLE_REACH_M, last_feet};
+use crate::planning::settle::{last_feet, settle_warnings};
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
 const HEADING_MIN_SPEED_MPS: f32 = 0.1;
@@ -266,43 +266,6 @@ pub fn stance_errors(plan: &Plan, path: &Path) -> Option<StanceErrors> {
         right_m: error(Side::Right),
         foot_yaw_deg: yaw(Side::Left).max(yaw(Side::Right)),
     })
-}
-
-/// Why a walk that asks a goal stance does not square up to it in place (see [`crate::planning::settle`]): its feet
-/// ended too far from their marks for a turn in place to be the end of the walk, or keep-out ground stopped a foot's
-/// turn.
-fn settle_warnings(stance: &Stance, plan: &Plan, path: &Path) -> Vec<String> {
-    let feet = last_feet(&plan.steps);
-    let Some(settle) = plan.settle else {
-        let off = [Side::Left, Side::Right]
-            .map(|s| feet[s.index()].map_or(f32::INFINITY, |f| f.position.distance(stance.foot(s))))
-            .into_iter()
-            .fold(0.0, f32::max);
-        if plan.steps.is_empty() || off <= SETTLE_REACH_M {
-            return Vec::new();
-        }
-        let off = if off.is_finite() { format!("{off:.2} m from its mark") } else { "never on its mark".into() };
-        return vec![format!(
-            "goal stance: the walk does not square up to it in place: a foot ends {off}, and a turn in place ends a \
-             walk only with both feet within {SETTLE_REACH_M} m of theirs"
-        )];
-    };
-    let mut out = Vec::new();
-    for side in [Side::Left, Side::Right] {
-        let Some(foot) = feet[side.index()] else { continue };
-        let wanted = wrap_angle(stance.facing_rad - foot.yaw).clamp(-MAX_SETTLE_TURN_RAD, MAX_SETTLE_TURN_RAD);
-        let turned = settle.foot_turn_rad[side.index()];
-        if (wanted - turned).abs() > 1f32.to_radians() && !path.constraints().keep_out.is_empty() {
-            out.push(format!(
-                "goal stance: the {} foot turns {:.0} of the {:.0} deg onto the stance's facing: turned further, it \
-                 would touch keep-out ground",
-                side.name(),
-                turned.abs().to_degrees(),
-                wanted.abs().to_degrees()
-            ));
-        }
-    }
-    out
 }
 
 /// The foot of the walk's first step furthest from where `stance` puts it, and how far, m: the foot it stands on and
@@ -595,7 +558,7 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
         }
     }
     if let Some(stance) = c.stance {
-        out.extend(settle_warnings(&stance, plan, path));
+        out.extend(settle_warnings(&stance, &plan.steps, plan.settle.as_ref(), path));
     }
     if let Some(stance) = c.start {
         out.extend(start_warning(&stance, plan));

@@ -13,9 +13,10 @@ use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
 use crate::motion::ease::smoothstep;
+use crate::motion::feet::Side;
 use crate::motion::ground::{rotate, wrap_angle};
 use crate::planning::footprint::FootOutline;
-use crate::planning::path::Path;
+use crate::planning::path::{Path, Stance};
 use crate::planning::plan::{PlannedStep, RootSample, WorldFootprint};
 
 /// Largest turn of the body or a foot in place, rad. 30°: what hips and feet turn standing (a quarter turn takes
@@ -63,11 +64,11 @@ impl Settle {
         let last = steps.last()?;
         let feet = last_feet(steps);
         let [Some(left), Some(right)] = feet else { return None };
-        if [left, right].iter().any(|f| f.position.distance(stance.foot(f.side)) > SETTLE_REACH_M) {
+        if off_stance_m(&feet, &stance) > SETTLE_REACH_M {
             return None;
         }
         let heading = *last.root_heading.last()?;
-        let turn = |from: f32| wrap_angle(stance.facing_rad - from).clamp(-MAX_SETTLE_TURN_RAD, MAX_SETTLE_TURN_RAD);
+        let turn = |from: f32| asked_turn_rad(&stance, from);
         let foot_turn_rad = [left, right].map(|f| {
             let t = turn(f.yaw);
             let clear = |k: usize| {
@@ -121,6 +122,53 @@ impl Settle {
     }
 }
 
+/// The turn in place from yaw `from` onto `stance`'s facing, rad, as far as one goes.
+pub fn asked_turn_rad(stance: &Stance, from: f32) -> f32 {
+    wrap_angle(stance.facing_rad - from).clamp(-MAX_SETTLE_TURN_RAD, MAX_SETTLE_TURN_RAD)
+}
+
+/// How far the worse of `feet` (by `Side::index`, as [`last_feet`] gives them) is from its mark in `stance`, m;
+/// infinite where a foot never stood.
+pub fn off_stance_m(feet: &[Option<WorldFootprint>; 2], stance: &Stance) -> f32 {
+    feet.iter()
+        .zip([Side::Left, Side::Right])
+        .map(|(f, side)| f.map_or(f32::INFINITY, |f| f.position.distance(stance.foot(side))))
+        .fold(0.0, f32::max)
+}
+
+/// Why a walk that asks a goal stance does not square up to it in place, or not all the way: its feet ended too far
+/// from their marks for a turn in place to end the walk there, or keep-out ground stopped a foot's turn.
+pub fn settle_warnings(stance: &Stance, steps: &[PlannedStep], settle: Option<&Settle>, path: &Path) -> Vec<String> {
+    let feet = last_feet(steps);
+    let Some(settle) = settle else {
+        let off = off_stance_m(&feet, stance);
+        if steps.is_empty() || off <= SETTLE_REACH_M {
+            return Vec::new();
+        }
+        let off = if off.is_finite() { format!("{off:.2} m from its mark") } else { "never on its mark".into() };
+        return vec![format!(
+            "goal stance: the walk does not square up to it in place: a foot ends {off}, and a turn in place ends a \
+             walk only with both feet within {SETTLE_REACH_M} m of theirs"
+        )];
+    };
+    let mut out = Vec::new();
+    for (foot, side) in feet.iter().zip([Side::Left, Side::Right]) {
+        let Some(foot) = foot else { continue };
+        let (wanted, turned) = (asked_turn_rad(stance, foot.yaw), settle.foot_turn_rad[side.index()]);
+        // Only keep-out ground stops a foot short of the asked turn.
+        if (wanted - turned).abs() > 1f32.to_radians() && !path.constraints().keep_out.is_empty() {
+            out.push(format!(
+                "goal stance: the {} foot turns {:.0} of the {:.0} deg onto the stance's facing: turned further, it \
+                 would touch keep-out ground",
+                side.name(),
+                turned.abs().to_degrees(),
+                wanted.abs().to_degrees()
+            ));
+        }
+    }
+    out
+}
+
 /// Where each foot last stood in `steps`, by `Side::index`.
 pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
     let mut feet = [None, None];
@@ -134,9 +182,8 @@ pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::motion::feet::Side;
     use crate::motion::ground::GroundFrame;
-    use crate::planning::path::{Constraints, ControlPoint, Region, Stance};
+    use crate::planning::path::{Constraints, ControlPoint, Region};
     use crate::planning::plan::CostTerms;
 
     /// One step that lands the right foot beside the left, turned 0.5 rad, the body 0.3 rad off +X.
@@ -199,9 +246,22 @@ mod tests {
     }
 
     #[test]
-    fn no_settle_off_the_stance() {
+    fn no_settle_off_the_stance_and_the_warnings_say_why() {
         let mut step = closing_step();
         step.landing.position.y = 0.3;
-        assert!(Settle::onto_stance(&[step], &stance_path(Vec::new())).is_none(), "the right foot is 0.2 m off");
+        let path = stance_path(Vec::new());
+        assert!(Settle::onto_stance(std::slice::from_ref(&step), &path).is_none(), "the right foot is 0.2 m off");
+        let stance = path.constraints().stance.expect("a stance");
+        let why = settle_warnings(&stance, &[step], None, &path);
+        assert!(why.len() == 1 && why[0].contains("ends 0.20 m from its mark"), "{why:?}");
+        // Stopped short by keep-out, the warning names the turn; turned all the way, there is none.
+        let disc = Region::Circle { centre: Vec2::new(0.21, 0.15), radius_m: 0.03 };
+        let blocked = stance_path(vec![disc]);
+        let s = Settle::onto_stance(&[closing_step()], &blocked).expect("a settle");
+        let why = settle_warnings(&stance, &[closing_step()], Some(&s), &blocked);
+        assert!(why.len() == 1 && why[0].contains("right foot turns") && why[0].contains("of the 29 deg"), "{why:?}");
+        let open = stance_path(Vec::new());
+        let s = Settle::onto_stance(&[closing_step()], &open).expect("a settle");
+        assert!(settle_warnings(&stance, &[closing_step()], Some(&s), &open).is_empty());
     }
 }
