@@ -49,13 +49,22 @@ pub enum Note {
         /// How long before the path's start the walk's first frame is, s.
         lead_s: f32,
     },
+    /// The walk goes on past the path's end ([`crate::planning::path::Constraints::ends_under_way`]): its last step
+    /// ends this long after it, so an exported clip runs that much past the path.
+    WalksOnPastEnd {
+        /// How long after the path's end the walk's last frame is, s.
+        tail_s: f32,
+    },
 }
 
 impl Note {
     /// How the command line labels it: `note` for what is only worth knowing, `warning` for what may spoil a walk.
     pub fn level(&self) -> &'static str {
         match self {
-            Note::NotMirrored(_) | Note::SlowPlanning { .. } | Note::JoinedUnderWay { .. } => "note",
+            Note::NotMirrored(_)
+            | Note::SlowPlanning { .. }
+            | Note::JoinedUnderWay { .. }
+            | Note::WalksOnPastEnd { .. } => "note",
             Note::Character { .. } => "warning",
         }
     }
@@ -75,6 +84,11 @@ impl fmt::Display for Note {
                 f,
                 "the walk is joined under way: its first step began {lead_s:.2} s before the path's start, so an \
                  exported clip reaches the handover {lead_s:.2} s in"
+            ),
+            Note::WalksOnPastEnd { tail_s } => write!(
+                f,
+                "the walk goes on past the path's end: its last step ends {tail_s:.2} s after it, and an exported \
+                 clip runs that long past the path"
             ),
         }
     }
@@ -222,6 +236,9 @@ impl<'a> Session<'a> {
         {
             notes(Note::JoinedUnderWay { lead_s: self.path.start_s() - first.start_s });
         }
+        if self.path.constraints().ends_under_way && plan.end_s() > self.path.end_s() + 1e-3 {
+            notes(Note::WalksOnPastEnd { tail_s: plan.end_s() - self.path.end_s() });
+        }
         metrics.warnings = lag_warnings(&plan, self.path, self.library);
         Ok(Planned { plan, metrics })
     }
@@ -297,5 +314,8 @@ mod tests {
         let joined = Note::JoinedUnderWay { lead_s: 0.36 };
         assert_eq!(joined.level(), "note");
         assert!(joined.to_string().contains("began 0.36 s before the path's start"), "{joined}");
+        let on = Note::WalksOnPastEnd { tail_s: 0.42 };
+        assert_eq!(on.level(), "note");
+        assert!(on.to_string().contains("ends 0.42 s after it"), "{on}");
     }
 }

@@ -38,6 +38,12 @@ pub struct ResynthArgs {
     /// Start every capture standing in its first stance, even one that begins mid-walk (not under way).
     #[arg(long)]
     pub standing_start: bool,
+    /// Stop at the path's end even where the capture ends mid-walk (not walking on past it).
+    #[arg(long)]
+    pub stop_at_end: bool,
+    /// Under way, let the first step swing either foot (not the one the capture has in the air).
+    #[arg(long)]
+    pub either_foot: bool,
     /// Average the pelvis track over this many seconds before placing control points (0: as captured).
     #[arg(long, default_value_t = 0.0)]
     pub smooth_s: f32,
@@ -68,6 +74,8 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         trim_to_steps: args.trim_to_steps,
         no_start_stance: args.no_start_stance,
         standing_start: args.standing_start,
+        stop_at_end: args.stop_at_end,
+        either_foot: args.either_foot,
         smooth_s: args.smooth_s,
         beam: (args.adapt_scale != 1.0).then(|| resynth::scaled_limits(args.adapt_scale)),
         ..Default::default()
@@ -96,27 +104,38 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         let ranked = label == "median" || label == "worst";
         let prefix = if ranked { format!("{label}: ") } else { String::new() };
         let caption = format!(
-            "{prefix}{}/{}, root error mean {:.3} m, max {:.3} m, steps planned {} / captured {}",
+            "{prefix}{}/{}, root error mean {:.3} m, max {:.3} m, footfalls planned {} / captured {}",
             r.dataset,
             stem(r).unwrap_or_default(),
             r.scores.root_mean_error_m,
             r.scores.root_max_error_m,
-            r.planned_steps,
-            r.captured_steps
+            r.planned_footfalls,
+            r.captured_footfalls
         );
         resynth::plot_case(r, &caption, &file)?;
         let what = if ranked { format!("The {label} capture by root mean error") } else { label.clone() };
         figures.push((what, file));
     }
     let settings = format!(
-        "{} captures, method `{}`, control points {}{}{}{}{}, stitched onto {}; {:.1} s in all.",
+        "{} captures, method `{}`, control points {}{}{}{}{}{}, stitched onto {}; {:.1} s in all.",
         results.len(),
         options.method.name(),
         options.spacing.describe(),
         match (options.no_start_stance, options.standing_start) {
             (true, _) => ", no start stance",
             (false, true) => ", starting standing in the capture's first stance",
-            (false, false) => ", starting in the capture's first stance (under way where it begins walking)",
+            (false, false) if options.either_foot => {
+                ", starting in the capture's first stance (under way where it begins walking, on either foot)"
+            }
+            (false, false) => {
+                ", starting in the capture's first stance (under way where it begins walking, the first step \
+                 swinging the foot the capture has in the air)"
+            }
+        },
+        if options.stop_at_end {
+            ", stopping at the end"
+        } else {
+            ", walking on past the end where the capture ends walking"
         },
         if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
         if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },

@@ -148,7 +148,9 @@ const FLAT_FOOT_M: f32 = 0.02;
 /// How far a foot with its heel or toe up may point from the flat foot and still count towards the footprint, rad.
 const PITCHED_FOOT_LIMIT_RAD: f32 = std::f32::consts::PI / 6.0;
 
-fn footprint(take: &Take, side: Side, span: Span) -> Footprint {
+/// Where and which way `side`'s foot stands over the contact `span`, in the take's world: the ankle's mean place, and
+/// the heel-to-toe direction of its flat frames (and of those rolled onto heel or toe that point near them).
+pub fn footprint(take: &Take, side: Side, span: Span) -> Footprint {
     let foot = take.feet.foot(side);
     let frames = span.start..span.end;
     let height = |f: usize, j: usize| take.poses.position(f, j).y;

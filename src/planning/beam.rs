@@ -745,6 +745,7 @@ impl<'a> BeamFit<'a> {
         };
         let start = path.constraints().start;
         let under_way = start.is_some() && path.constraints().under_way;
+        let ends_under_way = path.constraints().ends_under_way;
         // Standing in a start stance, the walker waits for the path to leave: the first step may start at any of
         // these times up to when the path has moved away from its first point. A walk under way does not wait.
         let delays: Vec<f32> = match start {
@@ -756,12 +757,19 @@ impl<'a> BeamFit<'a> {
         };
         // Each first step with the frame the path's start joins it at: its first, or for a walk under way any
         // frame WAIT_STEP_S apart, since the walker may be anywhere in a step when the path takes over.
+        // Under way with the foot in the air named, the first step swings that foot and is joined before it lands.
+        let swinging = path.constraints().swinging.filter(|_| under_way);
         let openings: Vec<(usize, usize)> = first_pool
             .iter()
+            .filter(|&&i| swinging.is_none_or(|side| self.library.steps[i].swing == side))
             .flat_map(|&i| {
                 let step = &self.library.steps[i];
                 let every = ((WAIT_STEP_S / step.frame_time_s.max(1e-4)).round() as usize).max(1);
-                let phases = if under_way { step.root.len().saturating_sub(1) } else { 1 };
+                let phases = match (under_way, swinging) {
+                    (false, _) => 1,
+                    (true, None) => step.root.len().saturating_sub(1),
+                    (true, Some(_)) => step.touchdown_frame.saturating_sub(step.first_frame),
+                };
                 (0..phases.max(1)).step_by(every).map(move |k| (i, k))
             })
             .collect();
@@ -825,10 +833,11 @@ impl<'a> BeamFit<'a> {
             let (ended, open): (Vec<u32>, Vec<u32>) = beam.iter().partition(|&&i| finished(&arena[i as usize]));
             done.extend(ended);
             // A plan may also stop short of the end by less than half its last step: with no step short enough
-            // left, walking on past the end would be further off than stopping.
+            // left, walking on past the end would be further off than stopping. A walk that goes on past the end
+            // walks on.
             done.extend(open.iter().copied().filter(|&i| {
                 let n = &arena[i as usize];
-                path.end_s() - n.end_s < 0.5 * (n.end_s - n.start_s)
+                !ends_under_way && path.end_s() - n.end_s < 0.5 * (n.end_s - n.start_s)
             }));
             if open.is_empty() {
                 break;
@@ -874,8 +883,10 @@ impl<'a> BeamFit<'a> {
             .min_by(|&a, &b| {
                 let score = |i: u32| {
                     let n = &arena[i as usize];
-                    let mut s =
-                        rate(n) + self.options.weights.final_m * n.root_end.distance(end) / path.duration_s().max(1.0);
+                    // Where the walk goes on past the end, its steps' own ends were scored against the path
+                    // carried on; only a walk that stops there is measured from where it stops.
+                    let stop_m = if ends_under_way { 0.0 } else { n.root_end.distance(end) };
+                    let mut s = rate(n) + self.options.weights.final_m * stop_m / path.duration_s().max(1.0);
                     if !asks.targets.is_empty() {
                         // Targets the plan ended before reaching are missed too.
                         let left = asks.targets.len().saturating_sub(n.next_target as usize) as f32

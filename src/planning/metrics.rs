@@ -124,8 +124,10 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
     let (mut facing_sum, mut facing_count) = (0.0f64, 0usize);
     let mut last = None;
     let mut last_heading = None;
-    // A walk joined under way has frames before the path's start: not on it.
-    for r in plan.root_track().filter(|r| r.time_s >= path.start_s() - 1e-4) {
+    // A walk joined under way has frames before the path's start, and one that goes on past its end frames after
+    // that: neither is on it.
+    let until_s = if c.ends_under_way { path.end_s() + 1e-4 } else { f32::INFINITY };
+    for r in plan.root_track().filter(|r| r.time_s >= path.start_s() - 1e-4 && r.time_s <= until_s) {
         let p = path.at(r.time_s);
         let d = r.position.distance(p.position);
         sum += d as f64;

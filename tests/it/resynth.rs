@@ -30,23 +30,24 @@ struct Bounds {
 }
 
 const GUARDED: [Bounds; 3] = [
-    // Measured: root 0.030 / 0.277 m, footprints 0.051 m / 6.4°, heading 5.5°, slide 1.00, accel 0.98, Δ steps +1.
+    // Measured: root 0.024 / 0.068 m, footprints 0.055 m / 6.9°, heading 5.4°, slide 1.01, accel 0.96, Δ footfalls 0.
+    // Stopping at its end, where the capture walks on, its worst moment was 0.277 m; on either first foot, 0.030 m.
     Bounds {
         name: "dataset-2_walk_normal_002.bvh",
-        root_mean_m: 0.038,
-        root_max_m: 0.34,
-        footprint_m: 0.07,
-        footprint_yaw_deg: 8.0,
+        root_mean_m: 0.031,
+        root_max_m: 0.10,
+        footprint_m: 0.075,
+        footprint_yaw_deg: 8.5,
         heading_deg: 7.0,
         slide_ratio: 1.25,
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.028 / 0.116 m, footprints 0.078 m / 6.9°, heading 4.3°, slide 1.00, accel 0.97, Δ steps +1.
+    // Measured: root 0.027 / 0.080 m, footprints 0.072 m / 6.9°, heading 4.3°, slide 1.01, accel 0.99, Δ footfalls 0.
     Bounds {
         name: "dataset-2_walk-turn-left_normal_010.bvh",
-        root_mean_m: 0.036,
-        root_max_m: 0.15,
+        root_mean_m: 0.034,
+        root_max_m: 0.11,
         footprint_m: 0.10,
         footprint_yaw_deg: 9.0,
         heading_deg: 5.5,
@@ -54,19 +55,19 @@ const GUARDED: [Bounds; 3] = [
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.035 / 0.255 m, footprints 0.079 m / 8.9°, heading 4.0°, slide 1.00, accel 0.97, Δ steps +1.
+    // Measured: root 0.029 / 0.080 m, footprints 0.069 m / 8.9°, heading 3.7°, slide 0.98, accel 0.99, Δ footfalls 0.
     // It begins mid-stride, as most captures do: joined under way (its first step part-way through), it is within
-    // 4 cm; from its first frame's feet as a standing start it was 0.069 m.
+    // 3 cm; from its first frame's feet as a standing start it was 0.069 m.
     Bounds {
         name: "007_06.bvh",
-        root_mean_m: 0.045,
-        root_max_m: 0.31,
-        footprint_m: 0.11,
+        root_mean_m: 0.036,
+        root_max_m: 0.11,
+        footprint_m: 0.09,
         footprint_yaw_deg: 11.0,
-        heading_deg: 5.5,
+        heading_deg: 5.0,
         slide_ratio: 1.3,
         accel_ratio: 1.2,
-        max_step_difference: 2.0,
+        max_step_difference: 1.0,
     },
 ];
 
@@ -99,15 +100,17 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     assert_eq!(bandai.len(), 24);
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
-    // Measured: root 0.035 m, footprints 0.121 m / 9.3°, heading 7.0° (stride 4.7°), Δ steps 1.2, slide 1.00,
-    // accel 0.97. Without the start stance: root 0.046 m, footprints 0.347 m / 13.3°, heading 10.0°.
+    // Measured: root 0.032 / 0.742 m (the worst a turn-about the rest of the library has no steps for), footprints
+    // 0.108 m / 9.1°, heading 6.7° (stride 4.6°), Δ footfalls 0.2, slide 1.00, accel 0.98. Stopping at the end
+    // instead: root 0.035 / 0.932 m; without the start stance: root 0.046 m, footprints 0.347 m / 13.3°.
     let checks = [
-        ("root mean (m)", s.root_mean_error_m, 0.043),
-        ("footprint (m)", s.footprint_error_m, 0.15),
-        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 11.5),
-        ("heading (deg)", s.heading_error_deg, 8.5),
-        ("stride heading (deg)", s.stride_heading_error_deg, 6.0),
-        ("|steps Δ|", s.step_count_difference, 1.5),
+        ("root mean (m)", s.root_mean_error_m, 0.038),
+        ("root max (m)", s.root_max_error_m, 0.85),
+        ("footprint (m)", s.footprint_error_m, 0.13),
+        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 10.5),
+        ("heading (deg)", s.heading_error_deg, 7.8),
+        ("stride heading (deg)", s.stride_heading_error_deg, 5.5),
+        ("|footfalls Δ|", s.step_count_difference, 0.6),
         ("foot slide ratio", s.foot_slide_ratio, 1.15),
         ("accel p99 ratio", s.accel_p99_ratio, 1.1),
     ];
@@ -133,7 +136,7 @@ fn real_walks_left_out_of_the_library_are_resynthesized_within_the_measured_boun
             ("heading (deg)", s.heading_error_deg, b.heading_deg),
             ("foot slide ratio", s.foot_slide_ratio, b.slide_ratio),
             ("accel p99 ratio", s.accel_p99_ratio, b.accel_ratio),
-            ("|steps Δ|", s.step_count_difference.abs(), b.max_step_difference),
+            ("|footfalls Δ|", s.step_count_difference.abs(), b.max_step_difference),
         ];
         for (what, value, bound) in checks {
             // NaN fails too: every guarded score must be measured.

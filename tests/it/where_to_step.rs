@@ -319,6 +319,50 @@ fn a_walk_handed_over_under_way_joins_its_first_step_part_way() {
     // Standing in the same stance (not under way) it steps off from the start of a step, at or after the path's.
     let standing = fit(library(), &parse(&text("")), Method::BEST).expect("fits");
     assert!(standing.steps[0].start_s >= 0.0, "{}", standing.steps[0].start_s);
+    // Naming the foot in the air decides which foot the first step swings, and it is joined before that foot lands.
+    for side in ["left", "right"] {
+        let path = parse(&text(&format!(r#", "under_way": true, "swinging": "{side}""#)));
+        let plan = fit(library(), &path, Method::BEST).expect("fits");
+        let first = &plan.steps[0];
+        assert_eq!(format!("{:?}", first.swing).to_lowercase(), side);
+        assert!(first.landing.time_s > 0.0, "{side} lands at {} s, before the path starts", first.landing.time_s);
+    }
+}
+
+#[test]
+fn a_walk_cut_from_a_longer_one_walks_on_through_its_end() {
+    // Along +x at 1.3 m/s, ending at 3.25 s mid-stride, as a take cut from a longer walk does.
+    let text = |ends: &str| {
+        format!(
+            r#"{{"control_points": [{{"x": 0, "z": 0, "time_s": 0}}, {{"x": 1.3, "z": 0, "time_s": 1}},
+                {{"x": 2.6, "z": 0, "time_s": 2}}, {{"x": 4.225, "z": 0, "time_s": 3.25}}]{ends}}}"#
+        )
+    };
+    let parse = |t: &str| {
+        PathFile::parse(t, FsPath::new("cut.json")).and_then(|f| f.to_path(FsPath::new("cut.json"))).expect("valid")
+    };
+    let end = glam::Vec2::new(4.225, 0.0);
+    // Where the root is at `t_s`, and how fast it moves there.
+    let at = |plan: &footfall::planning::plan::Plan, t_s: f32| {
+        let track: Vec<_> = plan.root_track().collect();
+        let k = track.partition_point(|r| r.time_s < t_s).min(track.len() - 1);
+        let back = track[k.saturating_sub(6)];
+        let speed = track[k].position.distance(back.position) / (track[k].time_s - back.time_s).max(1e-3);
+        (track[k].position, speed)
+    };
+    let on = parse(&text(r#", "ends_under_way": true"#));
+    let walking = fit(library(), &on, Method::BEST).expect("fits");
+    let last = walking.steps.last().expect("steps");
+    assert!(last.end_s() > on.end_s() + 0.05, "its last step ends at {} s, not past the end", last.end_s());
+    let (root, speed) = at(&walking, on.end_s());
+    assert!(root.distance(end) < 0.1, "at the path's end the root is {root:?}, {} m off", root.distance(end));
+    assert!(speed > 1.0, "still walking there: {speed:.2} m/s");
+    // Only the path's own time is measured, and the walker's frames past the end are not held against it.
+    let m = measure(&walking, &on, 0.0);
+    assert!(m.mean_path_error_m < 0.06 && m.final_error_m < 0.1, "{m:?}");
+    // The same path ending standing stops at or short of its end.
+    let stopping = fit(library(), &parse(&text("")), Method::BEST).expect("fits");
+    assert!(stopping.end_s() < last.end_s(), "{} s against {} s", stopping.end_s(), last.end_s());
 }
 
 #[test]
@@ -356,6 +400,7 @@ fn live_refit_of_a_minute_with_constraints_stays_quick() {
         right: footfall::planning::path::FileXZ { x: b.x + side.x, z: b.z + side.y },
         facing_deg: footfall::motion::ground::yaw_of(along).to_degrees(),
         under_way: false,
+        swinging: None,
     });
     let mid = file.control_points[30];
     file.keep_out = vec![footfall::planning::path::FileRegion::Circle(footfall::planning::path::FileCircle {
@@ -609,7 +654,8 @@ fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
     let schema = schema();
     let text = r#"{"name": "all", "description": "every field", "control_points": [
         {"x": 0, "z": 0, "time_s": 0, "facing_deg": 0,
-         "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0, "under_way": true}},
+         "stance": {"left": {"x": 0, "z": -0.1}, "right": {"x": 0, "z": 0.1}, "facing_deg": 0, "under_way": true,
+                    "swinging": "left"}},
         {"x": 1, "z": 0, "time_s": 1, "facing_deg": 10,
          "stance": {"left": {"x": 1, "z": -0.1}, "right": {"x": 1, "z": 0.1}, "facing_deg": 0}}],
         "keep_out": [{"circle": {"x": 3, "z": 3, "radius_m": 0.3}}, {"polygon": [[5, 5], [6, 5], [6, 6]]}],
@@ -631,6 +677,13 @@ fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
     }
     let mut written_keys = std::collections::BTreeSet::new();
     keys(&written, &mut written_keys);
+    // A walk that goes on past its end has no goal stance, so that key comes from a path of its own.
+    let walking_on = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}], "ends_under_way": true}"#;
+    let walking_on = PathFile::parse(walking_on, FsPath::new("on.json")).expect("parses");
+    walking_on.to_path(FsPath::new("on.json")).expect("valid");
+    let walking_on = serde_json::to_value(&walking_on).expect("JSON");
+    assert!(check(&schema, &schema, &walking_on, "$").is_empty());
+    keys(&walking_on, &mut written_keys);
     let mut schema_keys = std::collections::BTreeSet::new();
     let mut collect = |node: &Value| {
         if let Some(p) = node.get("properties").and_then(Value::as_object) {

@@ -160,6 +160,13 @@ pub struct Constraints {
     /// With a start stance: the walk is already under way there (handed over mid-stride, as a capture that begins
     /// walking is), so the first step may be joined part-way through and does not wait for the path to leave.
     pub under_way: bool,
+    /// Under way: the foot in the air on the first frame, or the next to lift where both are down; the first step
+    /// swings it. Where it is not said, either may: two feet on the ground do not show which is about to move.
+    pub swinging: Option<Side>,
+    /// The walk goes on past the path's last point (a take cut from a longer walk, as most captures end): the path
+    /// carries on from there at its end velocity, the last step may run past the end, and the walk is measured only
+    /// up to it. No goal stance goes with it: a walk that stands ends standing.
+    pub ends_under_way: bool,
     /// Ground no foot may touch.
     pub keep_out: Vec<Region>,
     /// Places the feet must land, in order.
@@ -172,6 +179,7 @@ impl Constraints {
         self.facing_rad.iter().all(Option::is_none)
             && self.stance.is_none()
             && self.start.is_none()
+            && !self.ends_under_way
             && self.keep_out.is_empty()
             && self.stones.is_empty()
     }
@@ -197,6 +205,20 @@ impl Constraints {
             {
                 return Err(PathError::FacingNotFinite { index });
             }
+        }
+        if self.swinging.is_some() && !(self.under_way && self.start.is_some()) {
+            return Err(PathError::BadStance {
+                point: "first",
+                reason: "it names the foot swinging, but only a start stance under way has one in the air".into(),
+            });
+        }
+        if self.ends_under_way && self.stance.is_some() {
+            return Err(PathError::BadStance {
+                point: "last",
+                reason: "the path ends under way, walking on, so no stance can end it (a walk that stands there \
+                         ends standing: leave out ends_under_way)"
+                    .into(),
+            });
         }
         // Mid-stride, as a walk under way is, the swing foot may pass the other's line and swing close by it: only a
         // standing stance is checked for crossed feet and for its width.

@@ -65,6 +65,9 @@ pub struct FileStance {
     /// The start stance only: the walk is already under way there, mid-stride ([`Constraints::under_way`]).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub under_way: bool,
+    /// Under way only: the foot in the air, or the next to lift ([`Constraints::swinging`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub swinging: Option<FileSide>,
 }
 
 /// A control point as written in a file.
@@ -170,6 +173,9 @@ pub struct PathFile {
     /// Places the feet must land, in order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stones: Vec<FileStone>,
+    /// The walk goes on past the last point instead of stopping there ([`Constraints::ends_under_way`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ends_under_way: bool,
 }
 
 impl PathFile {
@@ -229,10 +235,19 @@ impl PathFile {
         let stance = self.control_points.last().and_then(stance_of);
         let start = self.control_points.first().and_then(stance_of);
         let under_way = self.control_points.first().and_then(|p| p.stance).is_some_and(|s| s.under_way);
+        let swinging = self.control_points.first().and_then(|p| p.stance).and_then(|s| s.swinging).map(Side::from);
+        if last > 0 && self.control_points[last].stance.is_some_and(|s| s.swinging.is_some()) {
+            return Err(PathError::BadStance {
+                point: "last",
+                reason: "it names a foot swinging, but a walk ends with both feet down".into(),
+            });
+        }
         if last > 0 && self.control_points[last].stance.is_some_and(|s| s.under_way) {
             return Err(PathError::BadStance {
                 point: "last",
-                reason: "it is under way, but only the start stance can be (a walk ends standing)".into(),
+                reason: "it is under way, but only the start stance can be: a stance is where a walk stands (one \
+                         that walks on past its end says so with the path's ends_under_way, and no stance)"
+                    .into(),
             });
         }
         let keep_out = self
@@ -252,7 +267,16 @@ impl PathFile {
                 facing_rad: s.facing_deg.map(f32::to_radians),
             })
             .collect();
-        Ok(Constraints { facing_rad, stance, start, under_way, keep_out, stones })
+        Ok(Constraints {
+            facing_rad,
+            stance,
+            start,
+            under_way,
+            swinging,
+            ends_under_way: self.ends_under_way,
+            keep_out,
+            stones,
+        })
     }
 
     /// The file form of a path, every time written out.
@@ -278,6 +302,7 @@ impl PathFile {
                     right: FileXZ::of(s.right),
                     facing_deg: s.facing_rad.to_degrees(),
                     under_way: i == 0 && c.under_way,
+                    swinging: if i == 0 { c.swinging.map(FileSide::from) } else { None },
                 }),
             })
             .collect();
@@ -301,7 +326,14 @@ impl PathFile {
                 facing_deg: s.facing_rad.map(f32::to_degrees),
             })
             .collect();
-        Self { name: path.name().to_string(), description: String::new(), control_points, keep_out, stones }
+        Self {
+            name: path.name().to_string(),
+            description: String::new(),
+            control_points,
+            keep_out,
+            stones,
+            ends_under_way: c.ends_under_way,
+        }
     }
 
     /// Reads and checks a path file.
@@ -404,7 +436,7 @@ mod tests {
     #[test]
     fn constraints_read_in_degrees_and_write_back_the_same() {
         let text = r#"{"name": "c", "control_points": [
-            {"x": 0, "z": 0, "facing_deg": 90, "stance": {"left": {"x": 0, "z": -0.12}, "right": {"x": 0.1, "z": 0.1}, "facing_deg": 10, "under_way": true}},
+            {"x": 0, "z": 0, "facing_deg": 90, "stance": {"left": {"x": 0, "z": -0.12}, "right": {"x": 0.1, "z": 0.1}, "facing_deg": 10, "under_way": true, "swinging": "left"}},
             {"x": 1, "z": 0, "facing_deg": 180},
             {"x": 2, "z": 0, "stance": {"left": {"x": 2, "z": -0.1}, "right": {"x": 2, "z": 0.1}, "facing_deg": 0}}],
             "keep_out": [{"circle": {"x": 1, "z": 1, "radius_m": 0.2}}, {"polygon": [[0, 2], [1, 2], [1, 3]]}],
@@ -417,6 +449,8 @@ mod tests {
         let start = c.start.expect("start");
         assert_eq!((start.right, start.facing_rad), (Vec2::new(0.1, 0.1), 10f32.to_radians()));
         assert!(c.under_way);
+        assert_eq!(c.swinging, Some(Side::Left));
+        assert!(!c.ends_under_way);
         assert_eq!(c.keep_out.len(), 2);
         assert_eq!(c.stones[0].side, Some(Side::Right));
         assert_eq!(c.stones[1].side, None);
@@ -426,9 +460,16 @@ mod tests {
         // A path without constraints writes no constraint keys at all.
         let plain =
             serde_json::to_string(&PathFile::from_path(&PathFile::builtin("line").expect("line"))).expect("json");
-        for key in ["facing_deg", "stance", "keep_out", "stones"] {
+        for key in ["facing_deg", "stance", "keep_out", "stones", "under_way", "swinging"] {
             assert!(!plain.contains(key), "{plain}");
         }
+        // A path that walks on past its end says so once, and keeps saying it.
+        let on = parse(r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}], "ends_under_way": true}"#);
+        let on = on.expect("valid");
+        assert!(on.constraints().ends_under_way);
+        let text = serde_json::to_string(&PathFile::from_path(&on)).expect("json");
+        assert!(text.contains(r#""ends_under_way":true"#), "{text}");
+        assert!(parse(&text).expect("valid").constraints().ends_under_way);
     }
 
     #[test]

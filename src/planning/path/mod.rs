@@ -377,8 +377,18 @@ impl Path {
         self.arc_at_point[self.arc_at_point.len() - 1]
     }
 
-    /// The path at time `t` (clamped to its start and end; standing still outside them).
+    /// The path at time `t`: standing still before its start and after its end, or, where it ends under way
+    /// ([`Constraints::ends_under_way`]), going on straight from its end at the speed it ends with.
     pub fn at(&self, t_s: f32) -> PathSample {
+        if self.constraints.ends_under_way && t_s > self.end_s() {
+            let end = self.at(self.end_s());
+            let past_m = end.speed_mps * (t_s - self.end_s());
+            return PathSample {
+                position: end.position + end.tangent * past_m,
+                arc_length_m: end.arc_length_m + past_m,
+                ..end
+            };
+        }
         let t = t_s.clamp(self.start_s(), self.end_s());
         let i = self.points.partition_point(|p| p.time_s <= t).saturating_sub(1).min(self.segments.len() - 1);
         let (a, b) = (self.points[i], self.points[i + 1]);
@@ -414,6 +424,7 @@ impl Path {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::motion::feet::Side;
 
     fn wiggly() -> Path {
         let p = [(0.0, 0.0), (1.0, 0.2), (1.6, 1.1), (1.5, 2.3), (0.4, 2.9), (-0.3, 2.0)];
@@ -456,6 +467,41 @@ mod tests {
         assert!((s.speed_mps - 1.0).abs() < 1e-3);
         assert!((s.tangent - Vec2::X).length() < 1e-4);
         assert_eq!(path.at(20.0).position, path.at(10.0).position);
+    }
+
+    #[test]
+    fn a_path_that_ends_under_way_goes_on_straight_at_its_end_speed() {
+        let path = wiggly();
+        let end = path.at(path.end_s());
+        assert!(end.speed_mps > 0.5, "the wiggly path ends walking: {end:?}");
+        let on = path
+            .clone()
+            .with_constraints(Constraints { ends_under_way: true, ..Constraints::default() })
+            .expect("valid");
+        let later = on.at(path.end_s() + 2.0);
+        let expected = end.position + end.tangent * end.speed_mps * 2.0;
+        assert!(later.position.distance(expected) < 1e-4, "{later:?} vs {expected:?}");
+        assert!((later.speed_mps - end.speed_mps).abs() < 1e-6);
+        assert!((later.arc_length_m - (path.length_m() + 2.0 * end.speed_mps)).abs() < 1e-3);
+        // Within its time the path is the same one; one that stops stands at its end.
+        assert_eq!(on.at(3.7).position, path.at(3.7).position);
+        assert_eq!(path.at(path.end_s() + 2.0).position, end.position);
+        // The table the planner reads goes on too.
+        let table = on.sampled(120.0);
+        assert!(table.position(path.end_s() + 2.0).distance(expected) < 1e-3);
+    }
+
+    #[test]
+    fn a_walk_under_way_at_an_end_has_no_stance_there_and_only_a_start_under_way_swings() {
+        let stance = Stance { left: Vec2::new(-0.3, -0.1), right: Vec2::new(-0.3, 0.1), facing_rad: 0.0 };
+        let end = Constraints { stance: Some(stance), ends_under_way: true, ..Constraints::default() };
+        let err = wiggly().with_constraints(end).expect_err("a stance cannot end a walk that goes on");
+        assert!(err.to_string().contains("ends under way"), "{err}");
+        let start = Stance { left: Vec2::new(0.0, -0.1), right: Vec2::new(0.0, 0.1), facing_rad: 0.0 };
+        let standing = Constraints { start: Some(start), swinging: Some(Side::Left), ..Constraints::default() };
+        let err = wiggly().with_constraints(standing.clone()).expect_err("standing, no foot is in the air");
+        assert!(err.to_string().contains("only a start stance under way"), "{err}");
+        wiggly().with_constraints(Constraints { under_way: true, ..standing }).expect("under way it may be named");
     }
 
     #[test]

@@ -5,6 +5,11 @@ use glam::Vec2;
 use super::Path;
 use crate::motion::ground::{wrap_angle, yaw_of};
 
+/// How far past its end a path that ends under way is tabulated, s: longer than any step's tail beyond the end
+/// (the last step starts before the end; the bundled library's longest step lasts 1.5 s, so even slowed by half
+/// again, as twice the default adaptation limits allow, it ends within this).
+pub const PAST_END_S: f32 = 2.5;
+
 /// Positions and tangents of a path at a fixed rate, linearly interpolated between samples.
 #[derive(Clone, Debug)]
 pub struct SampledPath {
@@ -18,10 +23,11 @@ pub struct SampledPath {
 }
 
 impl SampledPath {
-    /// Tabulates `path` at `rate_hz` over its duration.
+    /// Tabulates `path` at `rate_hz` over its duration, and [`PAST_END_S`] beyond where it ends under way.
     pub fn new(path: &Path, rate_hz: f32) -> Self {
         let rate_hz = rate_hz.max(1.0);
-        let count = (path.duration_s() * rate_hz).ceil() as usize + 1;
+        let past_s = if path.constraints().ends_under_way { PAST_END_S } else { 0.0 };
+        let count = ((path.duration_s() + past_s) * rate_hz).ceil() as usize + 1;
         let (mut positions, mut tangents) = (Vec::with_capacity(count), Vec::with_capacity(count));
         for i in 0..count {
             let s = path.at(path.start_s() + i as f32 / rate_hz);
@@ -42,7 +48,7 @@ impl SampledPath {
         (i, x - i as f32)
     }
 
-    /// Where the walker should be at `t_s` (clamped to the path's time span).
+    /// Where the walker should be at `t_s` (clamped to the time span tabulated).
     #[inline]
     pub fn position(&self, t_s: f32) -> Vec2 {
         if self.positions.len() == 1 {

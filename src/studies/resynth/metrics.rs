@@ -36,7 +36,8 @@ pub struct Scores {
     pub footprint_time_error_s: f32,
     /// Footprints of either walk left without a partner.
     pub unpaired_footprints: f32,
-    /// Planned steps minus captured steps (for a group: the mean of its captures' absolute differences).
+    /// Feet landing while the capture runs, planned minus captured ([`footfalls`]; for a group: the mean of its
+    /// captures' absolute differences).
     pub step_count_difference: f32,
     /// Mean difference of the planned body heading to the capture's (both from the hips), degrees.
     pub heading_error_deg: f32,
@@ -73,24 +74,30 @@ pub fn score(
     }
     let n = if track.is_empty() { 0 } else { truth.root.len() };
     let mean = |sum: f64| if n > 0 { (sum / n as f64) as f32 } else { f32::NAN };
-    let planned = plan.footprints();
-    let captured = truth.plan.footprints();
-    let pairs = align_footprints(&planned, &captured);
-    let over_pairs = |f: &dyn Fn(&WorldFootprint, &WorldFootprint) -> f32| {
-        if pairs.is_empty() {
-            f32::NAN
-        } else {
-            pairs.iter().map(|&(i, j)| f(&planned[i], &captured[j])).sum::<f32>() / pairs.len() as f32
-        }
+    // Footprints the capture has time for: a walk that goes on past its end lands its last step after it.
+    let end_s = truth.duration_s() + 0.5 * truth.frame_time_s;
+    let planned: Vec<WorldFootprint> = plan.footprints().into_iter().filter(|f| f.time_s <= end_s).collect();
+    let captured = &truth.footprints;
+    let pairs = align_footprints(&planned, captured);
+    let footfalls = footfalls(plan, truth);
+    // A foot already down on the capture's first frame (time 0) has no touchdown in it, and its direction there
+    // may be its toes rolling off: only its place counts.
+    let over_pairs = |f: &dyn Fn(&WorldFootprint, &WorldFootprint) -> f32, placed_only: bool| {
+        let values: Vec<f32> = pairs
+            .iter()
+            .filter(|&&(_, j)| placed_only || captured[j].time_s > 0.0)
+            .map(|&(i, j)| f(&planned[i], &captured[j]))
+            .collect();
+        if values.is_empty() { f32::NAN } else { values.iter().sum::<f32>() / values.len() as f32 }
     };
     let mut scores = Scores {
         root_mean_error_m: mean(sum_err),
         root_max_error_m: if n > 0 { max_err } else { f32::NAN },
-        footprint_error_m: over_pairs(&|a, b| a.position.distance(b.position)),
-        footprint_yaw_error_deg: over_pairs(&|a, b| wrap_angle(a.yaw - b.yaw).abs().to_degrees()),
-        footprint_time_error_s: over_pairs(&|a, b| (a.time_s - b.time_s).abs()),
+        footprint_error_m: over_pairs(&|a, b| a.position.distance(b.position), true),
+        footprint_yaw_error_deg: over_pairs(&|a, b| wrap_angle(a.yaw - b.yaw).abs().to_degrees(), false),
+        footprint_time_error_s: over_pairs(&|a, b| (a.time_s - b.time_s).abs(), false),
         unpaired_footprints: (planned.len() + captured.len() - 2 * pairs.len()) as f32,
-        step_count_difference: plan.steps.len() as f32 - truth.plan.steps.len() as f32,
+        step_count_difference: footfalls.0 as f32 - footfalls.1 as f32,
         heading_error_deg: mean(sum_heading).to_degrees(),
         stride_heading_error_deg: stride_heading_error_deg(truth, &track),
         foot_slide_ratio: f32::NAN,
@@ -108,6 +115,16 @@ pub fn score(
             ratio(seam_velocity_jump(synth, character), seam_velocity_jump(own, character));
     }
     scores
+}
+
+/// Feet landing while the capture runs, planned and captured: the steps both took in its time, counted alike
+/// whether the cutter kept them whole or the file's start or end cut them (a foot already down on the first frame
+/// did not land in it).
+pub fn footfalls(plan: &Plan, truth: &GroundTruth) -> (usize, usize) {
+    let end_s = truth.duration_s() + 0.5 * truth.frame_time_s;
+    let within = |t: f32| t > 0.0 && t <= end_s;
+    let planned = plan.steps.iter().filter(|s| within(s.landing.time_s)).count();
+    (planned, truth.footprints.iter().filter(|f| within(f.time_s)).count())
 }
 
 /// Half a stride, s: headings averaged over twice this leave out the sway of the hips with each step.

@@ -12,7 +12,7 @@ mod plot;
 mod report;
 
 pub use metrics::{
-    Phase, PhaseErrors, SLOW_FRACTION, Scores, TURNING_DEG_PER_S, align_footprints, errors_by_phase, phases,
+    Phase, PhaseErrors, SLOW_FRACTION, Scores, TURNING_DEG_PER_S, align_footprints, errors_by_phase, footfalls, phases,
 };
 pub use plot::plot_case;
 pub use report::{Group, document, figure_cases, summarise, table};
@@ -31,7 +31,7 @@ use crate::motion::kinematics::heading_from_hips;
 use crate::motion::library::Library;
 use crate::motion::take::{LoadOptions, Take};
 use crate::planning::path::{Constraints, ControlPoint, Path, PathError, Stance};
-use crate::planning::plan::{CostTerms, Plan, PlannedStep};
+use crate::planning::plan::{CostTerms, Plan, PlannedStep, WorldFootprint};
 use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library, track_off_heading};
 use crate::walk::PlanMismatch;
 use crate::walk::character::Character;
@@ -97,6 +97,10 @@ pub struct ResynthOptions {
     pub no_start_stance: bool,
     /// Start standing in that stance even where the capture begins mid-walk, instead of joining it under way.
     pub standing_start: bool,
+    /// Stop at the path's end even where the capture ends mid-walk, instead of walking on past it.
+    pub stop_at_end: bool,
+    /// Under way, let the first step swing either foot instead of the one the capture has in the air.
+    pub either_foot: bool,
     /// Average the pelvis track over this window before placing control points, s (0: none): a path through the
     /// walk's low-frequency part, without the sway of every step. Scores still compare with the track as captured.
     pub smooth_s: f32,
@@ -115,10 +119,18 @@ pub struct GroundTruth {
     pub root: Vec<Vec2>,
     /// Body heading from the hips per frame, rad.
     pub heading: Vec<f32>,
-    /// Its own steps placed where and when they were captured.
+    /// Its own steps placed where and when they were captured: whole steps only, as the cutter keeps.
     pub plan: Plan,
+    /// Every footprint the capture has, in the order the feet were planted: one per contact of either foot in the
+    /// piece, so the steps the cutter leaves out at the file's ends are there too. A foot already down on the first
+    /// frame has time 0 (its touchdown is not in the file; of two such, the one that lifts first comes first), and
+    /// its frames there may show only its toes rolling off, so only its place is compared.
+    pub footprints: Vec<WorldFootprint>,
     /// Where its feet stand on its first frame, facing the hips' way: the stance the walk starts in.
     pub start: Stance,
+    /// The foot in the air on its first frame, or where both are down the one that lifts first; `None` where
+    /// neither lifts in the piece.
+    pub swinging: Option<Side>,
 }
 
 impl GroundTruth {
@@ -132,6 +144,13 @@ impl GroundTruth {
     /// (0.02–0.19 m/s).
     pub fn starts_moving(&self) -> bool {
         moves_at_start(&self.root, self.frame_time_s)
+    }
+
+    /// The same at the end: the pelvis still moves over the last [`MOVING_WINDOW_S`], so the take was cut from a
+    /// walk that went on. Measured on the bundled captures: 45 of the 52 end so (Bandai's walks and turns all do).
+    pub fn ends_moving(&self) -> bool {
+        let reversed: Vec<Vec2> = self.root.iter().rev().copied().collect();
+        moves_at_start(&reversed, self.frame_time_s)
     }
 }
 
@@ -156,10 +175,10 @@ pub struct CaptureResult {
     pub dataset: String,
     /// Length of the piece walked, s.
     pub duration_s: f32,
-    /// Steps cut from it.
-    pub captured_steps: usize,
-    /// Steps the planner took.
-    pub planned_steps: usize,
+    /// Feet landing while it runs ([`metrics::footfalls`]), whether the cutter kept their steps whole or not.
+    pub captured_footfalls: usize,
+    /// Feet the plan lands in that time.
+    pub planned_footfalls: usize,
     /// Steps the planner chose from (the library without this capture, mirrored where the method mirrors).
     pub library_steps: usize,
     /// The scores.
@@ -229,11 +248,45 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
             PlannedStep::place(library, i, s.capture_from_step, start_s, CostTerms::default())
         })
         .collect();
+    let mut contacts: Vec<(Side, crate::motion::contact::Span)> = [Side::Left, Side::Right]
+        .into_iter()
+        .flat_map(|side| {
+            take.contacts[side.index()].iter().filter_map(move |c| {
+                let on = crate::motion::contact::Span { start: c.start.max(piece.start), end: c.end.min(piece.end) };
+                (!on.is_empty()).then_some((side, on))
+            })
+        })
+        .collect();
+    contacts.sort_by_key(|(_, c)| (c.start, c.end));
+    // When each foot first lifts: at once for a foot in the air on the first frame.
+    let lifts = |side: Side| {
+        let first = contacts.iter().find(|(s, _)| *s == side).map(|(_, c)| *c);
+        match first {
+            Some(c) if c.start == piece.start => (c.end < piece.end).then_some(c.end),
+            _ => Some(piece.start),
+        }
+    };
+    let swinging = match (lifts(Side::Left), lifts(Side::Right)) {
+        (Some(l), Some(r)) if l != r => Some(if l < r { Side::Left } else { Side::Right }),
+        (Some(_), None) => Some(Side::Left),
+        (None, Some(_)) => Some(Side::Right),
+        _ => None,
+    };
+    let footprints: Vec<WorldFootprint> = contacts
+        .into_iter()
+        .map(|(side, on)| {
+            let print = crate::motion::steps::footprint(&take, side, on);
+            let time_s = (on.start - piece.start) as f32 * dt;
+            WorldFootprint { side, position: print.position, yaw: print.yaw, time_s }
+        })
+        .collect();
     Ok(GroundTruth {
         source,
         frame_time_s: dt,
         root,
         heading,
+        footprints,
+        swinging,
         plan: Plan { method: "capture".into(), path: file_stem(&src.path), steps, settle: None },
         start,
     })
@@ -249,14 +302,15 @@ const MIN_POINT_GAP_M: f32 = 0.005;
 
 /// The path a user would draw for this capture: its pelvis track at the control times, with those times, starting
 /// in the stance the capture starts in (unless `no_start`), as a user placing a character where it stands would,
-/// and under way there where the capture begins walking (unless `standing_start`): a take cut from a longer walk. A
+/// and under way there where the capture begins walking (unless `standing_start`): a take cut from a longer walk; it
+/// likewise walks on past its end where the capture ends walking (unless `stop_at_end`). A
 /// capture that walks sideways or backwards (more than [`FORWARD_TOLERANCE_RAD`] off its heading) also asks, at
 /// every point, the facing it had there, as a user wanting that walk would; one walking forwards asks none.
 pub fn capture_path(
     truth: &GroundTruth,
     spacing: ControlSpacing,
     smooth_s: f32,
-    (no_start, standing_start): (bool, bool),
+    (no_start, standing_start, stop_at_end, either_foot): (bool, bool, bool, bool),
     name: &str,
 ) -> Result<Path, Error> {
     let end_s = truth.duration_s();
@@ -267,8 +321,7 @@ pub fn capture_path(
             (0..=n).map(|i| i as f32 * every_s).filter(|&t| t < end_s - 0.5 * every_s).collect()
         }
         ControlSpacing::Footfalls => {
-            let mut t: Vec<f32> =
-                truth.plan.footprints().iter().map(|f| f.time_s).filter(|&t| t > 0.0 && t < end_s).collect();
+            let mut t: Vec<f32> = truth.footprints.iter().map(|f| f.time_s).filter(|&t| t > 0.0 && t < end_s).collect();
             t.insert(0, 0.0);
             t
         }
@@ -303,10 +356,14 @@ pub fn capture_path(
         let heading_at = |t: f32| truth.heading[((t / truth.frame_time_s).round() as usize).min(last)];
         path.points().iter().map(|p| Some(wrap_angle(heading_at(p.time_s)))).collect()
     };
-    let asked = Constraints { facing_rad, start, under_way, ..Constraints::default() };
+    // A take cut from a longer walk ends mid-stride as well: the walk goes on past the path's end.
+    let ends_under_way = !stop_at_end && truth.ends_moving();
+    // Two feet on the ground do not say which is about to move; the capture's contacts do.
+    let swinging = truth.swinging.filter(|_| under_way && !either_foot);
+    let asked = Constraints { facing_rad, start, under_way, swinging, ends_under_way, ..Constraints::default() };
     // A first frame mid-stride taken as a standing stance (`standing_start`) may have its feet crossed, which no one
     // stands in: that capture then starts without one (and its result says so).
-    let without_start = Constraints { start: None, under_way: false, ..asked.clone() };
+    let without_start = Constraints { start: None, under_way: false, swinging: None, ..asked.clone() };
     match path.clone().with_constraints(asked) {
         Err(PathError::BadStance { point: "first", .. }) => path.with_constraints(without_start),
         other => other,
@@ -385,7 +442,7 @@ fn resynth_one(
         &truth,
         options.spacing,
         options.smooth_s,
-        (options.no_start_stance, options.standing_start),
+        (options.no_start_stance, options.standing_start, options.stop_at_end, options.either_foot),
         &file_stem(&src.path),
     )?;
     let library = leave_out(planning, source);
@@ -421,8 +478,8 @@ fn resynth_one(
         file: src.path.clone(),
         dataset: src.dataset.clone(),
         duration_s: truth.duration_s(),
-        captured_steps: truth.plan.steps.len(),
-        planned_steps: plan.steps.len(),
+        captured_footfalls: metrics::footfalls(&plan, &truth).1,
+        planned_footfalls: metrics::footfalls(&plan, &truth).0,
         library_steps: library.steps.len(),
         scores,
         by_phase: metrics::errors_by_phase(&truth, &plan),

@@ -30,7 +30,7 @@ pub fn plot_case(case: &CaptureResult, caption: &str, file: &FsPath) -> Result<(
     };
     let planned_root: Vec<(f32, f32)> = d.plan.root_track().map(|r| flip(r.position)).collect();
     let captured_root: Vec<(f32, f32)> = d.truth.root.iter().map(|&p| flip(p)).collect();
-    let (planned, captured) = (d.plan.footprints(), d.truth.plan.footprints());
+    let (planned, captured) = (d.plan.footprints(), d.truth.footprints.clone());
     let mut bounds = (f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY);
     let prints = planned.iter().chain(&captured).map(|f| flip(f.position));
     for (x, y) in curve.iter().chain(&planned_root).chain(&captured_root).copied().chain(prints) {

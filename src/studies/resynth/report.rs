@@ -105,11 +105,11 @@ pub fn table(results: &[CaptureResult]) -> (String, String) {
         row(&mut summary, &g.name, &g.captures.to_string(), &g.scores);
     }
     row(&mut summary, "**all**", &all.captures.to_string(), &all.scores);
-    let mut captures = format!("| capture | steps captured / planned {HEADER}{RULE}");
+    let mut captures = format!("| capture | footfalls captured / planned {HEADER}{RULE}");
     for r in results {
         let name = r.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let name = format!("{}/{name}", r.dataset);
-        row(&mut captures, &name, &format!("{} / {}", r.captured_steps, r.planned_steps), &r.scores);
+        row(&mut captures, &name, &format!("{} / {}", r.captured_footfalls, r.planned_footfalls), &r.scores);
     }
     (summary, captures)
 }
@@ -122,18 +122,20 @@ pub fn document(results: &[CaptureResult], settings: &str, figures: &[(String, S
         "# Leave-one-out resynthesis\n\n\
          Made by `footfall resynth` (do not edit by hand). Each bundled capture's pelvis ground track, with its \
          timing, is the path, starting in the stance the capture is in on its first frame (under way, its first step \
-         joined part-way, where the capture begins mid-walk); it is planned with the library *minus that capture and \
+         joined part-way, where the capture begins mid-walk) and, where the capture ends mid-walk, walking on past its \
+         end; it is planned with the library *minus that capture and \
          its mirror image*, stitched onto the character, and compared with the capture at the same times:\n\n\
          - **root mean / max**: ground distance of the planned root to the captured pelvis, every capture frame of its \
-         longest continuous piece (a plan that ends early stands where it stopped); for a data set the mean of the \
+         longest continuous piece (a plan that stops early stands where it stopped); for a data set the mean of the \
          means and the largest maximum.\n\
-         - **footprint, yaw, time**: planned footprints paired in order with the capture's own (same side, an edit \
-         distance where an unpaired footprint costs 1 m, about a stride, so one extra or missed step shifts the \
-         pairing once); \
-         mean over the pairs.\n\
-         - **steps Δ**: planned minus captured steps (per data set: the mean absolute difference). A capture that \
-         begins mid-step has that step planned but not cut (the cutter keeps whole steps), so +1 is its usual \
-         value.\n\
+         - **footprint, yaw, time**: planned footprints paired in order with the capture's own, one per contact of \
+         either foot (those the file's start or end cut included: a foot down on its first frame, one that lands \
+         before its last), same side, by an edit distance where an unpaired footprint costs 1 m, about a stride, so \
+         one extra or missed step shifts the pairing once; mean over the pairs. Planned footprints after the \
+         capture's end are left out.\n\
+         - **steps Δ**: feet landing while the capture runs, planned minus captured (per data set: the mean \
+         absolute difference); a step the file's start or end cuts counts where its foot lands in that time, on \
+         both sides.\n\
          - **heading**: the planned body heading (the steps' own, from the hips) against the capture's from its hips; \
          **stride heading**: the same with both averaged over ±0.5 s, about a stride, so the hips' sway with each \
          step, which the plan need not match in phase, does not count.\n\
