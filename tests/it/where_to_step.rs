@@ -202,7 +202,13 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
         |plan: &Plan| stitch(library(), plan, &character, &map, &StitchOptions::default()).expect("stitches");
     let still = footfall::planning::settle::Settle { body_turn_rad: 0.0, foot_turn_rad: [0.0; 2], ..settle };
     let (settled, unsettled) = (stitched(&r.plan), stitched(&Plan { settle: Some(still), ..r.plan.clone() }));
-    assert!((settled.start_s + settled.duration_s() - r.plan.end_s()).abs() < 0.02, "the walk lasts to the plan's end");
+    // Its last frame is the first at or past the settle's end: within a frame of it.
+    let last_frame_s = settled.start_s + (settled.poses.len() - 1) as f32 / settled.fps;
+    let end_off_s = last_frame_s - r.plan.end_s();
+    assert!(
+        (-1e-4..=1.0 / settled.fps + 1e-4).contains(&end_off_s),
+        "the last frame is {end_off_s:.3} s past the plan's end"
+    );
     let yaw_deg = |a: f32| wrap_angle(a - facing).to_degrees();
     let ground = |v: Vec3| Vec2::new(v.x, v.z);
     let at = |walk: &footfall::walk::stitch::Walk, k: usize, node: usize| {
