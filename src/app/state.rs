@@ -541,6 +541,8 @@ impl AppState {
         }
         self.record(now);
         self.constraints.stance = Some(stance_at(centre, yaw_rad, width_m.max(MIN_STANCE_WIDTH_M)));
+        // A walk that stands in a stance at its end does not walk on past it.
+        self.constraints.ends_under_way = false;
         if let Some(last) = self.points.last_mut() {
             *last = centre;
         }
@@ -1056,11 +1058,14 @@ mod tests {
     #[test]
     fn the_stance_is_placed_turned_moved_and_ends_the_walk() {
         let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)]);
+        // A path opened from a file that walks on past its end stops there once a stance is placed.
+        s.constraints.ends_under_way = true;
         s.set_tool(Tool::Stance);
         let mut grab = s.press(v(3.0, 1.0), 0.1, 1.0).expect("places it");
         assert_eq!(grab, Grab::StanceTurn);
         let st = s.constraints.stance.expect("placed");
         assert!(close(stance_centre(&st), v(3.0, 1.0)) && close(s.points[2], v(3.0, 1.0)), "the walk ends in it");
+        assert!(!s.constraints.ends_under_way && s.path().is_ok(), "{:?}", s.path().err());
         assert!((st.left.distance(st.right) - DEFAULT_STANCE_WIDTH_M).abs() < 1e-5);
         // Facing +X the left foot is at −Z.
         assert!(st.facing_rad.abs() < 1e-5 && st.left.y < st.right.y, "{st:?}");

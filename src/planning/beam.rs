@@ -833,8 +833,8 @@ impl<'a> BeamFit<'a> {
             let (ended, open): (Vec<u32>, Vec<u32>) = beam.iter().partition(|&&i| finished(&arena[i as usize]));
             done.extend(ended);
             // A plan may also stop short of the end by less than half its last step: with no step short enough
-            // left, walking on past the end would be further off than stopping. A walk that goes on past the end
-            // walks on.
+            // left, walking on past the end would be further off than stopping. A path that goes on past its end
+            // is never closer where the walk stops short of it.
             done.extend(open.iter().copied().filter(|&i| {
                 let n = &arena[i as usize];
                 !ends_under_way && path.end_s() - n.end_s < 0.5 * (n.end_s - n.start_s)

@@ -148,6 +148,15 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
     let jumps: Vec<f32> =
         plan.steps.windows(2).filter_map(|w| Some(w[0].root.last()?.distance(*w[1].root.first()?))).collect();
     let end = path.at(path.end_s()).position;
+    // A walk that goes on through the path's end is measured where it is then, between its frames either side.
+    if c.ends_under_way {
+        let track: Vec<_> = plan.root_track().collect();
+        let k = track.partition_point(|r| r.time_s <= path.end_s());
+        if let (Some(a), Some(b)) = (k.checked_sub(1).and_then(|i| track.get(i)), track.get(k)) {
+            let u = ((path.end_s() - a.time_s) / (b.time_s - a.time_s).max(1e-6)).clamp(0.0, 1.0);
+            last = Some(a.position.lerp(b.position, u));
+        }
+    }
     let final_error_m = last.map_or(f32::NAN, |p| p.distance(end));
     let reached_fraction = last.map_or(0.0, |p| nearest_arc_length(path, p) / path.length_m());
     PlanMetrics {

@@ -79,15 +79,16 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
     let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0).max(1e-6);
     let seam_max = walk.seams.iter().filter_map(|&k| moves.get(k.wrapping_sub(1))).copied().fold(0.0, f32::max);
     let hips = hips_track(walk, character);
-    let path_error = hips
+    // A walk that goes on past the path's end is measured up to it, as its plan is.
+    let until_s = if path.constraints().ends_under_way { path.end_s() + 1e-4 } else { f32::INFINITY };
+    let on_path: Vec<f32> = hips
         .iter()
         .enumerate()
-        .map(|(k, h)| {
-            let p = path.at(walk.start_s + k as f32 / walk.fps).position;
-            glam::Vec2::new(h.x, h.z).distance(p)
-        })
-        .sum::<f32>()
-        / frames.max(1) as f32;
+        .map(|(k, h)| (walk.start_s + k as f32 / walk.fps, h))
+        .take_while(|(t, _)| *t <= until_s)
+        .map(|(t, h)| glam::Vec2::new(h.x, h.z).distance(path.at(t).position))
+        .collect();
+    let path_error = on_path.iter().sum::<f32>() / on_path.len().max(1) as f32;
     WalkMetrics {
         frames,
         duration_s: walk.duration_s(),

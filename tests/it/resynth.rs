@@ -31,7 +31,7 @@ struct Bounds {
 
 const GUARDED: [Bounds; 3] = [
     // Measured: root 0.024 / 0.068 m, footprints 0.055 m / 6.9°, heading 5.4°, slide 1.01, accel 0.96, Δ footfalls 0.
-    // Stopping at its end, where the capture walks on, its worst moment was 0.277 m; on either first foot, 0.030 m.
+    // Stopping at its end, where the capture walks on, its worst moment is 0.226 m (`--stop-at-end`).
     Bounds {
         name: "dataset-2_walk_normal_002.bvh",
         root_mean_m: 0.031,
@@ -57,7 +57,7 @@ const GUARDED: [Bounds; 3] = [
     },
     // Measured: root 0.029 / 0.080 m, footprints 0.069 m / 8.9°, heading 3.7°, slide 0.98, accel 0.99, Δ footfalls 0.
     // It begins mid-stride, as most captures do: joined under way (its first step part-way through), it is within
-    // 3 cm; from its first frame's feet as a standing start it was 0.069 m.
+    // 3 cm; from its first frame's feet as a standing start (`--standing-start`) it is 0.141 m.
     Bounds {
         name: "007_06.bvh",
         root_mean_m: 0.036,
@@ -102,7 +102,7 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     let s = &groups[0].scores;
     // Measured: root 0.032 / 0.742 m (the worst a turn-about the rest of the library has no steps for), footprints
     // 0.108 m / 9.1°, heading 6.7° (stride 4.6°), Δ footfalls 0.2, slide 1.00, accel 0.98. Stopping at the end
-    // instead: root 0.035 / 0.932 m; without the start stance: root 0.046 m, footprints 0.347 m / 13.3°.
+    // instead: root 0.035 / 0.932 m; without the start stance: root 0.043 m, footprints 0.348 m / 12.6°.
     let checks = [
         ("root mean (m)", s.root_mean_error_m, 0.038),
         ("root max (m)", s.root_max_error_m, 0.85),

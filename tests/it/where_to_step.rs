@@ -365,7 +365,8 @@ fn a_walk_cut_from_a_longer_one_walks_on_through_its_end() {
     assert!(speed > 1.0, "still walking there: {speed:.2} m/s");
     // Only the path's own time is measured, and the walker's frames past the end are not held against it.
     let m = measure(&walking, &on, 0.0);
-    assert!(m.mean_path_error_m < 0.06 && m.final_error_m < 0.1, "{m:?}");
+    // Measured: 0.031 m along the way, 0.046 m at the end (where the root is then, between its frames).
+    assert!(m.mean_path_error_m < 0.06 && m.final_error_m < 0.08, "{m:?}");
     // The same path ending standing stops at or short of its end.
     let stopping = fit(library(), &parse(&text("")), Method::BEST).expect("fits");
     assert!(stopping.end_s() < last.end_s(), "{} s against {} s", stopping.end_s(), last.end_s());

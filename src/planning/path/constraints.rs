@@ -209,14 +209,16 @@ impl Constraints {
         if self.swinging.is_some() && !(self.under_way && self.start.is_some()) {
             return Err(PathError::BadStance {
                 point: "first",
-                reason: "it names the foot swinging, but only a start stance under way has one in the air".into(),
+                reason: "it names the foot swinging, but only a start stance under way has one in the air: add \
+                         \"under_way\": true or remove \"swinging\""
+                    .into(),
             });
         }
         if self.ends_under_way && self.stance.is_some() {
             return Err(PathError::BadStance {
                 point: "last",
-                reason: "the path ends under way, walking on, so no stance can end it (a walk that stands there \
-                         ends standing: leave out ends_under_way)"
+                reason: "the path has ends_under_way (the walk goes on past its end), so no stance can end it: \
+                         remove the stance on the last point or ends_under_way"
                     .into(),
             });
         }

@@ -496,7 +496,7 @@ mod tests {
         let stance = Stance { left: Vec2::new(-0.3, -0.1), right: Vec2::new(-0.3, 0.1), facing_rad: 0.0 };
         let end = Constraints { stance: Some(stance), ends_under_way: true, ..Constraints::default() };
         let err = wiggly().with_constraints(end).expect_err("a stance cannot end a walk that goes on");
-        assert!(err.to_string().contains("ends under way"), "{err}");
+        assert!(err.to_string().contains("has ends_under_way"), "{err}");
         let start = Stance { left: Vec2::new(0.0, -0.1), right: Vec2::new(0.0, 0.1), facing_rad: 0.0 };
         let standing = Constraints { start: Some(start), swinging: Some(Side::Left), ..Constraints::default() };
         let err = wiggly().with_constraints(standing.clone()).expect_err("standing, no foot is in the air");

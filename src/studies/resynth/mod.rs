@@ -128,8 +128,8 @@ pub struct GroundTruth {
     pub footprints: Vec<WorldFootprint>,
     /// Where its feet stand on its first frame, facing the hips' way: the stance the walk starts in.
     pub start: Stance,
-    /// The foot in the air on its first frame, or where both are down the one that lifts first; `None` where
-    /// neither lifts in the piece.
+    /// The foot in the air on its first frame, or where both are down the one that lifts first; `None` where that
+    /// does not say one foot (neither lifts in the piece, both are in the air, or both lift on the same frame).
     pub swinging: Option<Side>,
 }
 
@@ -474,12 +474,13 @@ fn resynth_one(
         walk_of(captured, &truth.plan, "capture's own walk")
     };
     let scores = metrics::score(&truth, &plan, synth.as_ref().zip(own.as_ref()), character, &path);
+    let footfalls = metrics::footfalls(&plan, &truth);
     Ok(CaptureResult {
         file: src.path.clone(),
         dataset: src.dataset.clone(),
         duration_s: truth.duration_s(),
-        captured_footfalls: metrics::footfalls(&plan, &truth).1,
-        planned_footfalls: metrics::footfalls(&plan, &truth).0,
+        captured_footfalls: footfalls.1,
+        planned_footfalls: footfalls.0,
         library_steps: library.steps.len(),
         scores,
         by_phase: metrics::errors_by_phase(&truth, &plan),
