@@ -6,7 +6,7 @@ use std::path::{Path as FsPath, PathBuf};
 use std::sync::OnceLock;
 
 use footfall::motion::library::{BuildOptions, Library};
-use footfall::planning::path::{ControlPoint, Path};
+use footfall::planning::path::{Constraints, ControlPoint, Path};
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::walk::character::Character;
 use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role};
@@ -59,6 +59,23 @@ proptest! {
 proptest! {
     // Each case plans twice; 12 cases keep the debug build's run short.
     #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_path_that_ends_under_way_is_walked_through_its_end(points in drawn_points()) {
+        let walks_on = Constraints { ends_under_way: true, ..Constraints::default() };
+        let path = Path::new("drawn", points).expect("valid points").with_constraints(walks_on).expect("valid");
+        let plan = fit(library(), &path, Method::BEST).expect("fits");
+        let last = plan.steps.last().expect("steps");
+        // It never stops short: its last step ends at or after the end, and is then no more than one step past it.
+        prop_assert!(last.end_s() >= path.end_s() - 1e-4, "ends at {} s, the path at {} s", last.end_s(), path.end_s());
+        prop_assert!(last.start_s < path.end_s() + 1e-4, "a step begun after the end: {} s", last.start_s);
+        for pair in plan.steps.windows(2) {
+            prop_assert_eq!(pair[1].swing, pair[0].swing.other());
+            prop_assert!(pair[1].support.position.distance(pair[0].landing.position) < 1e-4);
+        }
+        let m = footfall::planning::metrics::measure(&plan, &path, 0.0);
+        prop_assert!(m.mean_path_error_m.is_finite() && m.final_error_m.is_finite(), "{:?}", m);
+    }
 
     #[test]
     fn plans_alternate_feet_chain_footprints_and_run_forward(points in drawn_points()) {
