@@ -5,7 +5,7 @@ use egui::{Color32, Pos2, Stroke};
 use glam::Vec3;
 
 use super::sources::short_name;
-use super::state::{AppState, Item, Timing, Tool};
+use super::state::{AppState, End, Item, Timing, Tool};
 use super::viewer::{DialogKind, SaveKind, Viewer};
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
@@ -23,8 +23,8 @@ const HELP: &[&str] = &[
     "Space: play/pause; ← →: one frame",
     "ctrl+Z / ctrl+Y: undo / redo",
     "drag the arrow at the selected point: the way it faces; right click its tip: along travel again",
-    "keys 1-5: points, stance, circle, rectangle, stone tools; Esc: points",
-    "stance: click to place it, drag to turn it; circle: click the centre, drag the radius",
+    "keys 1-6: points, stance, circle, rectangle, stone, start tools; Esc: points",
+    "stance, start: click to place it, drag to turn it; circle: click the centre, drag the radius",
     "rectangle: drag corner to corner; stone: click for the next one",
     "with a tool: drag what it made to move it; right click or Delete: remove it",
     "click a footprint: its step; double click: orbit it",
@@ -203,6 +203,9 @@ impl Viewer {
             plural(facings, "facing", "facings"),
         ];
         summary.push(if c.stance.is_some() { "a goal stance".into() } else { "no stance".into() });
+        if c.start.is_some() {
+            summary.push("a start stance".into());
+        }
         ui.label(summary.join(", "));
         if let Some(plan) = plan.filter(|_| !c.stones.is_empty()) {
             let hit = c.stones.iter().filter(|st| crate::scene::build::stone_hit(Some(plan), st)).count();
@@ -213,7 +216,7 @@ impl Viewer {
                 ui.colored_label(WARN, text)
             };
         }
-        let item = s.item.or(s.constraints.stance.filter(|_| s.tool == Tool::Stance).map(|_| Item::Stance));
+        let item = s.item.or(s.tool.end().filter(|&end| s.stance(end).is_some()).map(End::item));
         match (s.tool, item, s.selected) {
             (Tool::Points, _, Some(i)) if i < s.points.len() => {
                 ui.horizontal_wrapped(|ui| {
@@ -239,26 +242,28 @@ impl Viewer {
                     }
                 });
             }
-            (_, Some(Item::Stance), _) => {
-                if let Some(stance) = s.constraints.stance {
+            (_, Some(Item::Stance | Item::Start), _) => {
+                if let Some(end) = item.and_then(Item::end)
+                    && let Some(stance) = s.stance(end)
+                {
                     ui.horizontal_wrapped(|ui| {
-                        ui.label("stance: width");
-                        let mut width = s.stance_width_m();
+                        ui.label(format!("{}: width", end.name()));
+                        let mut width = s.stance_width_m(end);
                         let w = egui::DragValue::new(&mut width)
                             .range(crate::planning::path::MIN_STANCE_WIDTH_M..=0.8)
                             .speed(0.005)
                             .suffix(" m");
                         if ui.add(w).on_hover_text("between the ankles, centre to centre").changed() {
-                            s.set_stance_width(width, now);
+                            s.set_stance_width(end, width, now);
                         }
                         ui.label("facing");
                         let mut deg = stance.facing_rad.to_degrees();
                         if ui.add(egui::DragValue::new(&mut deg).speed(1.0).suffix("°").fixed_decimals(0)).changed() {
-                            s.set_stance_facing(crate::motion::ground::wrap_angle(deg.to_radians()), now);
+                            s.set_stance_facing(end, crate::motion::ground::wrap_angle(deg.to_radians()), now);
                         }
                     });
-                    if ui.button("delete stance").clicked() {
-                        s.delete_item(Item::Stance, now);
+                    if ui.button(format!("delete {}", end.name())).clicked() {
+                        s.delete_item(end.item(), now);
                     }
                 }
             }

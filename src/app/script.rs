@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use glam::Vec2;
 
-use super::state::Tool;
+use super::state::{End, Tool};
 use crate::motion::feet::Side;
 
 /// What a scripted `select` picks.
@@ -17,8 +17,8 @@ pub enum Pick {
     Region(usize),
     /// Stone I.
     Stone(usize),
-    /// The goal stance.
-    Stance,
+    /// The goal stance (`select stance`) or the start stance (`select start`).
+    Stance(End),
 }
 
 /// One scripted action.
@@ -61,11 +61,12 @@ pub enum ScriptCommand {
     Rect(Vec2, Vec2),
     /// Add the next stone at (x, z), m, for either foot or the one named.
     Stone(Vec2, Option<Side>),
-    /// Put the goal stance at (x, z), m, facing a world yaw in degrees, its feet this far apart (m; default 0.2).
-    Stance(Vec2, f32, Option<f32>),
+    /// Put the goal stance (`stance`) or the start stance (`start`) at (x, z), m, facing a world yaw in degrees, its
+    /// feet this far apart (m; default 0.2).
+    Stance(End, Vec2, f32, Option<f32>),
     /// Ask control point I to face a world yaw in degrees, or (`None`) along travel.
     Facing(usize, Option<f32>),
-    /// Select a point, region, stone or the stance.
+    /// Select a point, region, stone or stance.
     Select(Pick),
     /// Delete what is selected.
     Delete,
@@ -95,9 +96,9 @@ pub struct ScriptError {
 
 const ACTIONS: &str = "one of add X,Z | play | pause | frame | camera YAW,PITCH,DIST[,X,Z] | time SECONDS | \
      hover FOOTPRINT | numbers | only SECTION | wait FRAMES | drop FILE | path NAME | \
-     tool points|stance|circle|rectangle|stone | click X,Z | drag X,Z X,Z | keepout X,Z,R | rect X,Z,X,Z | \
-     stone X,Z[,left|right] | stance X,Z,DEG[,WIDTH] | facing I,DEG|none | select point I|region I|stone I|stance | \
-     delete | undo | redo | save FILE | screenshot FILE | quit";
+     tool points|stance|start|circle|rectangle|stone | click X,Z | drag X,Z X,Z | keepout X,Z,R | rect X,Z,X,Z | \
+     stone X,Z[,left|right] | stance|start X,Z,DEG[,WIDTH] | facing I,DEG|none | \
+     select point I|region I|stone I|stance|start | delete | undo | redo | save FILE | screenshot FILE | quit";
 
 /// Comma-separated finite numbers, exactly `n` of them.
 fn numbers(text: &str, n: usize) -> Option<Vec<f32>> {
@@ -147,9 +148,9 @@ fn parse_one(index: usize, text: &str) -> Result<ScriptCommand, ScriptError> {
         // A dropped file's name may have spaces in it; it is the rest of the action.
         ["drop", file @ ..] if !file.is_empty() => ScriptCommand::Drop(PathBuf::from(file.join(" "))),
         ["path", name @ ..] if !name.is_empty() => ScriptCommand::Path(name.join(" ")),
-        ["tool", name] => {
-            ScriptCommand::Tool(Tool::from_name(name).ok_or_else(|| fail("tool points|stance|circle|rectangle|stone"))?)
-        }
+        ["tool", name] => ScriptCommand::Tool(
+            Tool::from_name(name).ok_or_else(|| fail("tool points|stance|start|circle|rectangle|stone"))?,
+        ),
         ["click", xz] => ScriptCommand::Click(ground(xz).ok_or_else(|| fail("click X,Z with two numbers, metres"))?),
         ["drag", from, to] => match (ground(from), ground(to)) {
             (Some(a), Some(b)) => ScriptCommand::Drag(a, b),
@@ -172,14 +173,15 @@ fn parse_one(index: usize, text: &str) -> Result<ScriptCommand, ScriptError> {
             };
             ScriptCommand::Stone(ground(xz).ok_or_else(|| fail(expected))?, side)
         }
-        ["stance", v] => {
-            let expected = "stance X,Z,DEGREES or X,Z,DEGREES,WIDTH (metres, the width at least 0.1)";
+        [which @ ("stance" | "start"), v] => {
+            let end = if *which == "start" { End::Start } else { End::Goal };
+            let expected = "stance|start X,Z,DEGREES or X,Z,DEGREES,WIDTH (metres, the width at least 0.1)";
             let v = numbers(v, 3).or_else(|| numbers(v, 4)).ok_or_else(|| fail(expected))?;
             let width = v.get(3).copied();
             if width.is_some_and(|w| w < crate::planning::path::MIN_STANCE_WIDTH_M) {
                 return Err(fail(expected));
             }
-            ScriptCommand::Stance(Vec2::new(v[0], v[1]), v[2], width)
+            ScriptCommand::Stance(end, Vec2::new(v[0], v[1]), v[2], width)
         }
         ["facing", v] => {
             let expected = "facing POINT,DEGREES or POINT,none";
@@ -191,9 +193,10 @@ fn parse_one(index: usize, text: &str) -> Result<ScriptCommand, ScriptError> {
             };
             ScriptCommand::Facing(i, deg)
         }
-        ["select", "stance"] => ScriptCommand::Select(Pick::Stance),
+        ["select", "stance"] => ScriptCommand::Select(Pick::Stance(End::Goal)),
+        ["select", "start"] => ScriptCommand::Select(Pick::Stance(End::Start)),
         ["select", kind, i] => {
-            let expected = "select point I, select region I, select stone I or select stance";
+            let expected = "select point I, select region I, select stone I, select stance or select start";
             let i = i.parse::<usize>().map_err(|_| fail(expected))?;
             ScriptCommand::Select(match *kind {
                 "point" => Pick::Point(i),
@@ -245,7 +248,8 @@ mod tests {
         let script = parse(
             "path door; camera -60,45,6; camera 10,80,3,1,2; tool stance; click 1,2; drag 0,0 1,-1; \
              keepout 2.5,0.2,0.3; rect 0,0,1,0.5; stone 1,2; stone 1,2,left; stance 6.5,-0.7,0; stance 1,1,90,0.3; facing 2,45; facing 3,none; select point 1; \
-             select stance; select region 0; select stone 2; delete; undo; redo; save out/p.json",
+             select stance; select region 0; select stone 2; delete; undo; redo; save out/p.json; tool start; \
+             start -1,0.5,90; start 0,0,0,0.25; select start",
         )
         .expect("reads");
         let v = Vec2::new;
@@ -262,18 +266,22 @@ mod tests {
                 ScriptCommand::Rect(v(0.0, 0.0), v(1.0, 0.5)),
                 ScriptCommand::Stone(v(1.0, 2.0), None),
                 ScriptCommand::Stone(v(1.0, 2.0), Some(Side::Left)),
-                ScriptCommand::Stance(v(6.5, -0.7), 0.0, None),
-                ScriptCommand::Stance(v(1.0, 1.0), 90.0, Some(0.3)),
+                ScriptCommand::Stance(End::Goal, v(6.5, -0.7), 0.0, None),
+                ScriptCommand::Stance(End::Goal, v(1.0, 1.0), 90.0, Some(0.3)),
                 ScriptCommand::Facing(2, Some(45.0)),
                 ScriptCommand::Facing(3, None),
                 ScriptCommand::Select(Pick::Point(1)),
-                ScriptCommand::Select(Pick::Stance),
+                ScriptCommand::Select(Pick::Stance(End::Goal)),
                 ScriptCommand::Select(Pick::Region(0)),
                 ScriptCommand::Select(Pick::Stone(2)),
                 ScriptCommand::Delete,
                 ScriptCommand::Undo,
                 ScriptCommand::Redo,
                 ScriptCommand::Save(PathBuf::from("out/p.json")),
+                ScriptCommand::Tool(Tool::Start),
+                ScriptCommand::Stance(End::Start, v(-1.0, 0.5), 90.0, None),
+                ScriptCommand::Stance(End::Start, v(0.0, 0.0), 0.0, Some(0.25)),
+                ScriptCommand::Select(Pick::Stance(End::Start)),
             ]
         );
         for bad in [
@@ -287,6 +295,7 @@ mod tests {
             "stone 1,2,up",
             "stance 1,2",
             "stance 1,2,0,0.05",
+            "start 1,2",
             "facing 1",
             "facing x,10",
             "facing 1,left",

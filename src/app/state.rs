@@ -1,6 +1,6 @@
-//! The viewer's state and its edits, with no window: path editing with undo, what the path asks (facings, a goal
-//! stance, keep-out ground, stones) with the tools that draw it, picking, playback and refit scheduling, all unit
-//! tested.
+//! The viewer's state and its edits, with no window: path editing with undo, what the path asks (facings, a start
+//! and a goal stance, keep-out ground, stones) with the tools that draw it, picking, playback and refit scheduling,
+//! all unit tested.
 
 use glam::Vec2;
 
@@ -30,6 +30,8 @@ pub enum Tool {
     Points,
     /// The goal stance: a click places it (the last control point goes with it), a drag turns it.
     Stance,
+    /// The start stance, as the goal's tool does on the first control point.
+    Start,
     /// Keep-out discs: a click places one at its centre, a drag sets its radius.
     Circle,
     /// Keep-out rectangles: a drag from one corner to the other, a click a square half a metre wide.
@@ -40,13 +42,14 @@ pub enum Tool {
 
 impl Tool {
     /// Every tool, in the panel's order.
-    pub const ALL: [Tool; 5] = [Tool::Points, Tool::Stance, Tool::Circle, Tool::Rectangle, Tool::Stone];
+    pub const ALL: [Tool; 6] = [Tool::Points, Tool::Stance, Tool::Circle, Tool::Rectangle, Tool::Stone, Tool::Start];
 
     /// Its name in the panel and in `--script`'s `tool NAME`.
     pub fn name(self) -> &'static str {
         match self {
             Tool::Points => "points",
             Tool::Stance => "stance",
+            Tool::Start => "start",
             Tool::Circle => "circle",
             Tool::Rectangle => "rectangle",
             Tool::Stone => "stone",
@@ -63,10 +66,74 @@ impl Tool {
         match self {
             Tool::Points => "click: add a control point; drag the arrow at the selected point: the way it faces",
             Tool::Stance => "click: put the goal stance there (the walk ends in it); drag: turn it",
+            Tool::Start => "click: put the start stance there (the walk starts standing in it); drag: turn it",
             Tool::Circle => "keep-out disc: click its centre, drag its radius",
             Tool::Rectangle => "keep-out rectangle: drag corner to corner",
             Tool::Stone => "click: the next stepping stone",
         }
+    }
+
+    /// The stance it places, for the two stance tools.
+    pub fn end(self) -> Option<End> {
+        match self {
+            Tool::Stance => Some(End::Goal),
+            Tool::Start => Some(End::Start),
+            Tool::Points | Tool::Circle | Tool::Rectangle | Tool::Stone => None,
+        }
+    }
+}
+
+/// Which end of the walk a stance stands at: the same tool, grabs and panel edit either.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// On the first control point ([`Constraints::start`]): the walk starts standing in it.
+    Start,
+    /// On the last control point ([`Constraints::stance`]): the walk ends standing in it.
+    Goal,
+}
+
+impl End {
+    /// Both, in the panel's order.
+    pub const BOTH: [End; 2] = [End::Start, End::Goal];
+
+    /// In the panel's words.
+    pub fn name(self) -> &'static str {
+        match self {
+            End::Start => "start stance",
+            End::Goal => "stance",
+        }
+    }
+
+    /// What is selected while it is.
+    pub fn item(self) -> Item {
+        match self {
+            End::Start => Item::Start,
+            End::Goal => Item::Stance,
+        }
+    }
+
+    /// The tool that places and edits it.
+    pub fn tool(self) -> Tool {
+        match self {
+            End::Start => Tool::Start,
+            End::Goal => Tool::Stance,
+        }
+    }
+}
+
+/// Where `constraints` keep the stance at `end`.
+fn stance_slot(constraints: &mut Constraints, end: End) -> &mut Option<Stance> {
+    match end {
+        End::Start => &mut constraints.start,
+        End::Goal => &mut constraints.stance,
+    }
+}
+
+/// The control point the stance at `end` stands on.
+fn end_point(points: &mut [Vec2], end: End) -> Option<&mut Vec2> {
+    match end {
+        End::Start => points.first_mut(),
+        End::Goal => points.last_mut(),
     }
 }
 
@@ -79,6 +146,19 @@ pub enum Item {
     Stone(usize),
     /// The goal stance.
     Stance,
+    /// The start stance.
+    Start,
+}
+
+impl Item {
+    /// The stance it is, if it is one.
+    pub fn end(self) -> Option<End> {
+        match self {
+            Item::Stance => Some(End::Goal),
+            Item::Start => Some(End::Start),
+            Item::Region(_) | Item::Stone(_) => None,
+        }
+    }
 }
 
 /// What a press picked up, that the pointer now moves.
@@ -88,10 +168,10 @@ pub enum Grab {
     Point(usize),
     /// The facing handle of a control point.
     Facing(usize),
-    /// The goal stance, held this far from its centre.
-    Stance(Vec2),
-    /// The goal stance's facing arrow.
-    StanceTurn,
+    /// A stance, held this far from its centre.
+    Stance(End, Vec2),
+    /// A stance's facing arrow.
+    StanceTurn(End),
     /// A region, held at this ground point.
     Region(usize, Vec2),
     /// A disc's rim.
@@ -117,8 +197,8 @@ enum EditKey {
     Timing,
     Gap(usize),
     Facing(usize),
-    StanceWidth,
-    StanceFacing,
+    StanceWidth(End),
+    StanceFacing(End),
     Radius(usize),
 }
 
@@ -479,7 +559,7 @@ impl AppState {
         }
     }
 
-    /// Selects a region, stone or the stance, with the tool that edits it.
+    /// Selects a region, stone or stance, with the tool that edits it.
     pub fn select_item(&mut self, item: Item) {
         let tool = match item {
             Item::Region(i) => match self.constraints.keep_out.get(i) {
@@ -488,8 +568,11 @@ impl AppState {
                 None => return,
             },
             Item::Stone(i) if i < self.constraints.stones.len() => Tool::Stone,
-            Item::Stance if self.constraints.stance.is_some() => Tool::Stance,
-            Item::Stone(_) | Item::Stance => return,
+            Item::Stone(_) => return,
+            Item::Stance | Item::Start => match item.end().filter(|&end| self.stance(end).is_some()) {
+                Some(end) => end.tool(),
+                None => return,
+            },
         };
         self.set_tool(tool);
         self.item = Some(item);
@@ -533,40 +616,55 @@ impl AppState {
         self.constraints.facing_rad[i] = yaw_rad;
     }
 
-    /// Puts the goal stance at `centre` facing `yaw_rad`, its feet `width_m` apart (at least
-    /// [`MIN_STANCE_WIDTH_M`]); the last control point moves to its centre, since the walk ends there.
-    pub fn set_stance(&mut self, centre: Vec2, yaw_rad: f32, width_m: f32, now: f64) {
+    /// The stance at `end`, if one is asked.
+    pub fn stance(&self, end: End) -> Option<Stance> {
+        match end {
+            End::Start => self.constraints.start,
+            End::Goal => self.constraints.stance,
+        }
+    }
+
+    /// Puts the stance at `end` at `centre` facing `yaw_rad`, its feet `width_m` apart (at least
+    /// [`MIN_STANCE_WIDTH_M`]); that end's control point moves to its centre, since the walk starts or ends there.
+    pub fn set_stance(&mut self, end: End, centre: Vec2, yaw_rad: f32, width_m: f32, now: f64) {
         if !(centre.is_finite() && yaw_rad.is_finite() && width_m.is_finite()) {
             return;
         }
         self.record(now);
-        self.constraints.stance = Some(stance_at(centre, yaw_rad, width_m.max(MIN_STANCE_WIDTH_M)));
-        // A walk that stands in a stance at its end does not walk on past it.
-        self.constraints.ends_under_way = false;
-        if let Some(last) = self.points.last_mut() {
-            *last = centre;
+        *stance_slot(&mut self.constraints, end) = Some(stance_at(centre, yaw_rad, width_m.max(MIN_STANCE_WIDTH_M)));
+        match end {
+            // A file's hand-over under way stays; without it no foot can be in the air.
+            End::Start if !self.constraints.under_way => self.constraints.swinging = None,
+            End::Start => {}
+            // A walk that stands in a stance at its end does not walk on past it.
+            End::Goal => self.constraints.ends_under_way = false,
         }
-        self.item = Some(Item::Stance);
+        if let Some(point) = end_point(&mut self.points, end) {
+            *point = centre;
+        }
+        self.item = Some(end.item());
         self.selected = None;
     }
 
-    /// The goal stance's width, centre to centre, m.
-    pub fn stance_width_m(&self) -> f32 {
-        self.constraints.stance.map_or(DEFAULT_STANCE_WIDTH_M, |s| s.left.distance(s.right))
+    /// The width of the stance at `end`, centre to centre, m (a new stance's where there is none).
+    pub fn stance_width_m(&self, end: End) -> f32 {
+        self.stance(end).map_or(DEFAULT_STANCE_WIDTH_M, |s| s.left.distance(s.right))
     }
 
-    /// Sets the goal stance's width about its centre, m (at least [`MIN_STANCE_WIDTH_M`]).
-    pub fn set_stance_width(&mut self, width_m: f32, now: f64) {
-        let Some(s) = self.constraints.stance.filter(|_| width_m.is_finite()) else { return };
-        self.record_coalesced(EditKey::StanceWidth, now);
-        self.constraints.stance = Some(stance_at(stance_centre(&s), s.facing_rad, width_m.max(MIN_STANCE_WIDTH_M)));
+    /// Sets the width of the stance at `end` about its centre, m (at least [`MIN_STANCE_WIDTH_M`]).
+    pub fn set_stance_width(&mut self, end: End, width_m: f32, now: f64) {
+        let Some(s) = self.stance(end).filter(|_| width_m.is_finite()) else { return };
+        self.record_coalesced(EditKey::StanceWidth(end), now);
+        let width_m = width_m.max(MIN_STANCE_WIDTH_M);
+        *stance_slot(&mut self.constraints, end) = Some(stance_at(stance_centre(&s), s.facing_rad, width_m));
     }
 
-    /// Turns the goal stance about its centre to face world yaw `yaw_rad`.
-    pub fn set_stance_facing(&mut self, yaw_rad: f32, now: f64) {
-        let Some(s) = self.constraints.stance.filter(|_| yaw_rad.is_finite()) else { return };
-        self.record_coalesced(EditKey::StanceFacing, now);
-        self.constraints.stance = Some(stance_at(stance_centre(&s), yaw_rad, s.left.distance(s.right)));
+    /// Turns the stance at `end` about its centre to face world yaw `yaw_rad`.
+    pub fn set_stance_facing(&mut self, end: End, yaw_rad: f32, now: f64) {
+        let Some(s) = self.stance(end).filter(|_| yaw_rad.is_finite()) else { return };
+        self.record_coalesced(EditKey::StanceFacing(end), now);
+        *stance_slot(&mut self.constraints, end) =
+            Some(stance_at(stance_centre(&s), yaw_rad, s.left.distance(s.right)));
     }
 
     /// Adds a keep-out region and selects it.
@@ -604,13 +702,14 @@ impl AppState {
         }
     }
 
-    /// Deletes a region, a stone or the stance.
+    /// Deletes a region, a stone or a stance.
     pub fn delete_item(&mut self, item: Item, now: f64) {
         let c = &self.constraints;
         let exists = match item {
             Item::Region(i) => i < c.keep_out.len(),
             Item::Stone(i) => i < c.stones.len(),
             Item::Stance => c.stance.is_some(),
+            Item::Start => c.start.is_some(),
         };
         if !exists {
             return;
@@ -624,6 +723,11 @@ impl AppState {
                 self.constraints.stones.remove(i);
             }
             Item::Stance => self.constraints.stance = None,
+            Item::Start => {
+                self.constraints.start = None;
+                // Only a start stance under way has a foot in the air.
+                self.constraints.swinging = None;
+            }
         }
         self.item = None;
     }
@@ -661,9 +765,9 @@ impl AppState {
             .map(|(i, _)| i)
     }
 
-    /// True when `p` is on the stance's ghost feet or between them.
-    fn on_stance(&self, p: Vec2, radius_m: f32) -> bool {
-        self.constraints.stance.is_some_and(|s| {
+    /// True when `p` is on the ghost feet of the stance at `end` or between them.
+    fn on_stance(&self, end: End, p: Vec2, radius_m: f32) -> bool {
+        self.stance(end).is_some_and(|s| {
             let on_foot = |ankle| signed_distance_to_convex(&FootOutline::of(ankle, s.facing_rad).corners, p) <= 0.0;
             on_foot(s.left) || on_foot(s.right) || stance_centre(&s).distance(p) <= radius_m.max(0.15)
         })
@@ -684,24 +788,27 @@ impl AppState {
                 self.begin_drag(i, now);
                 Some(Grab::Point(i))
             }
-            Tool::Stance => {
+            Tool::Stance | Tool::Start => {
+                let end = if self.tool == Tool::Start { End::Start } else { End::Goal };
                 self.selected = None;
-                if near(self.constraints.stance.as_ref().map(stance_handle)) {
+                if near(self.stance(end).as_ref().map(stance_handle)) {
                     self.record(now);
-                    self.item = Some(Item::Stance);
-                    return Some(Grab::StanceTurn);
+                    self.item = Some(end.item());
+                    return Some(Grab::StanceTurn(end));
                 }
-                if let Some(s) = self.constraints.stance.filter(|_| self.on_stance(p, radius_m)) {
+                if let Some(s) = self.stance(end).filter(|_| self.on_stance(end, p, radius_m)) {
                     self.record(now);
-                    self.item = Some(Item::Stance);
-                    return Some(Grab::Stance(stance_centre(&s) - p));
+                    self.item = Some(end.item());
+                    return Some(Grab::Stance(end, stance_centre(&s) - p));
                 }
-                let yaw = self.constraints.stance.map_or_else(
-                    || self.points.len().checked_sub(1).map_or(0.0, |last| self.travel_yaw(last)),
-                    |s| s.facing_rad,
-                );
-                self.set_stance(p, yaw, self.stance_width_m(), now);
-                Some(Grab::StanceTurn)
+                // A new stance faces along travel at its end; one moved elsewhere keeps its facing.
+                let at = match end {
+                    End::Start => (!self.points.is_empty()).then_some(0),
+                    End::Goal => self.points.len().checked_sub(1),
+                };
+                let yaw = self.stance(end).map_or_else(|| at.map_or(0.0, |i| self.travel_yaw(i)), |s| s.facing_rad);
+                self.set_stance(end, p, yaw, self.stance_width_m(end), now);
+                Some(Grab::StanceTurn(end))
             }
             Tool::Circle | Tool::Rectangle => {
                 self.selected = None;
@@ -755,20 +862,21 @@ impl AppState {
                     c.facing_rad[*i] = Some(yaw_of(p - at));
                 }
             }
-            Grab::Stance(offset) => {
-                let Some(s) = &mut c.stance else { return };
+            Grab::Stance(end, offset) => {
+                let Some(s) = stance_slot(c, *end) else { return };
                 let by = p + *offset - stance_centre(s);
                 s.left += by;
                 s.right += by;
-                if let Some(last) = self.points.last_mut() {
-                    *last += by;
+                if let Some(point) = end_point(&mut self.points, *end) {
+                    *point += by;
                 }
             }
-            Grab::StanceTurn => {
-                let Some(s) = c.stance else { return };
+            Grab::StanceTurn(end) => {
+                let slot = stance_slot(c, *end);
+                let Some(s) = *slot else { return };
                 let centre = stance_centre(&s);
                 if p.distance(centre) > 0.1 {
-                    c.stance = Some(stance_at(centre, yaw_of(p - centre), s.left.distance(s.right)));
+                    *slot = Some(stance_at(centre, yaw_of(p - centre), s.left.distance(s.right)));
                 }
             }
             Grab::Region(i, held) => {
@@ -816,7 +924,8 @@ impl AppState {
                 self.delete_point(i, now);
                 return true;
             }
-            Tool::Stance => self.on_stance(p, radius_m).then_some(Item::Stance),
+            Tool::Stance => self.on_stance(End::Goal, p, radius_m).then_some(Item::Stance),
+            Tool::Start => self.on_stance(End::Start, p, radius_m).then_some(Item::Start),
             Tool::Circle | Tool::Rectangle => self.pick_region(p, 0.5 * radius_m).map(Item::Region),
             Tool::Stone => self.pick_stone(p, radius_m).map(Item::Stone),
         };
@@ -1062,7 +1171,7 @@ mod tests {
         s.constraints.ends_under_way = true;
         s.set_tool(Tool::Stance);
         let mut grab = s.press(v(3.0, 1.0), 0.1, 1.0).expect("places it");
-        assert_eq!(grab, Grab::StanceTurn);
+        assert_eq!(grab, Grab::StanceTurn(End::Goal));
         let st = s.constraints.stance.expect("placed");
         assert!(close(stance_centre(&st), v(3.0, 1.0)) && close(s.points[2], v(3.0, 1.0)), "the walk ends in it");
         assert!(!s.constraints.ends_under_way && s.path().is_ok(), "{:?}", s.path().err());
@@ -1075,12 +1184,12 @@ mod tests {
         assert!((st.facing_rad - std::f32::consts::FRAC_PI_2).abs() < 1e-5 && st.left.x < st.right.x, "{st:?}");
         // Its body drags it, the last point with it; the width is edited about its centre.
         let mut grab = s.press(v(3.0, 1.02), 0.1, 2.0).expect("on its feet");
-        assert!(matches!(grab, Grab::Stance(_)));
+        assert!(matches!(grab, Grab::Stance(End::Goal, _)));
         s.drag(&mut grab, v(4.0, 1.02), 2.1);
         assert!(close(s.points[2], v(4.0, 1.0)));
-        s.set_stance_width(0.3, 3.0);
-        s.set_stance_width(0.05, 3.1);
-        assert!((s.stance_width_m() - MIN_STANCE_WIDTH_M).abs() < 1e-5, "never narrower than two feet");
+        s.set_stance_width(End::Goal, 0.3, 3.0);
+        s.set_stance_width(End::Goal, 0.05, 3.1);
+        assert!((s.stance_width_m(End::Goal) - MIN_STANCE_WIDTH_M).abs() < 1e-5, "never narrower than two feet");
         assert!(s.path().is_ok());
         // Moving the last point carries the stance; adding one past it moves the stance to the new end.
         s.begin_drag(2, 4.0);
@@ -1104,6 +1213,112 @@ mod tests {
         while s.undo(8.0) {}
         assert!(s.constraints.stance.is_none());
         assert!(close(s.points[2], v(2.0, 0.0)));
+    }
+
+    #[test]
+    fn the_start_stance_is_placed_turned_moved_and_begins_the_walk() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)]);
+        s.set_tool(Tool::Start);
+        assert_eq!(Tool::from_name("start"), Some(Tool::Start));
+        let mut grab = s.press(v(-1.0, 0.5), 0.1, 1.0).expect("places it");
+        assert_eq!((grab, s.item), (Grab::StanceTurn(End::Start), Some(Item::Start)));
+        let st = s.constraints.start.expect("placed");
+        assert!(close(stance_centre(&st), v(-1.0, 0.5)) && close(s.points[0], v(-1.0, 0.5)), "the walk starts in it");
+        assert!(s.constraints.stance.is_none() && close(s.points[2], v(2.0, 0.0)), "the goal end is left alone");
+        assert!((st.left.distance(st.right) - DEFAULT_STANCE_WIDTH_M).abs() < 1e-5);
+        // It faces the way the path sets off from its first point, +X, so its left foot is at −Z.
+        assert!(st.facing_rad.abs() < 1e-5 && st.left.y < st.right.y, "{st:?}");
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
+        // Dragged towards −Z it turns to face there.
+        s.drag(&mut grab, v(-1.0, -0.5), 1.1);
+        let st = s.constraints.start.expect("placed");
+        assert!((st.facing_rad - std::f32::consts::FRAC_PI_2).abs() < 1e-5 && st.left.x < st.right.x, "{st:?}");
+        // Its body drags it, the first point with it.
+        let mut grab = s.press(v(-0.98, 0.5), 0.1, 2.0).expect("on its feet");
+        assert!(matches!(grab, Grab::Stance(End::Start, _)));
+        s.drag(&mut grab, v(-0.48, 0.0), 2.1);
+        assert!(close(stance_centre(&s.constraints.start.expect("kept")), v(-0.5, 0.0)));
+        assert!(close(s.points[0], v(-0.5, 0.0)));
+        // The panel's width and facing, about its centre; never narrower than two feet.
+        s.set_stance_width(End::Start, 0.05, 3.0);
+        assert!((s.stance_width_m(End::Start) - MIN_STANCE_WIDTH_M).abs() < 1e-5);
+        s.set_stance_width(End::Start, 0.3, 3.1);
+        s.set_stance_facing(End::Start, 1.0, 4.0);
+        let st = s.constraints.start.expect("kept");
+        assert!((st.left.distance(st.right) - 0.3).abs() < 1e-5 && (st.facing_rad - 1.0).abs() < 1e-5, "{st:?}");
+        assert!(close(stance_centre(&st), v(-0.5, 0.0)) && close(s.points[0], v(-0.5, 0.0)));
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
+        // Placed again elsewhere it keeps its facing and width, and a file's hand-over under way stays as it was.
+        s.constraints.under_way = true;
+        s.constraints.swinging = Some(Side::Left);
+        s.press(v(-1.0, -1.0), 0.1, 5.0).expect("placed again");
+        let st = s.constraints.start.expect("kept");
+        assert!(close(stance_centre(&st), v(-1.0, -1.0)) && close(s.points[0], v(-1.0, -1.0)));
+        assert!((st.facing_rad - 1.0).abs() < 1e-5 && (s.stance_width_m(End::Start) - 0.3).abs() < 1e-5);
+        assert_eq!((s.constraints.under_way, s.constraints.swinging), (true, Some(Side::Left)));
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
+        s.constraints.under_way = false;
+        s.constraints.swinging = None;
+        // Beside a goal stance, each tool edits its own.
+        s.set_tool(Tool::Stance);
+        s.press(v(3.0, 0.0), 0.1, 6.0).expect("a goal stance");
+        assert!(close(s.points[0], v(-1.0, -1.0)) && close(s.points[2], v(3.0, 0.0)));
+        let path = s.path().expect("valid with both");
+        assert!(path.constraints().start.is_some() && path.constraints().stance.is_some());
+        // Deleted with Delete once selected, the goal kept; undone and redone; a right click removes it too.
+        s.select_item(Item::Start);
+        assert_eq!(s.tool, Tool::Start, "a start stance is edited with the start tool");
+        s.delete_selected(7.0);
+        assert!(s.constraints.start.is_none() && s.constraints.stance.is_some());
+        assert!(s.undo(8.0));
+        assert!(close(stance_centre(&s.constraints.start.expect("back")), v(-1.0, -1.0)));
+        assert!(s.redo(8.5) && s.constraints.start.is_none());
+        assert!(s.undo(9.0));
+        assert!(s.remove_at(v(-1.0, -1.0), 0.1, 9.5));
+        assert!(s.constraints.start.is_none());
+        while s.undo(10.0) {}
+        assert!(s.constraints.start.is_none() && s.constraints.stance.is_none());
+        assert!(close(s.points[0], v(0.0, 0.0)));
+    }
+
+    #[test]
+    fn the_planner_starts_the_walk_from_a_drawn_start_stance() {
+        use crate::motion::library::{BuildOptions, Library};
+        use crate::planning::metrics::measure;
+        use crate::planning::{Method, fit};
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap/bandai");
+        let (library, _) = Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("builds");
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0), v(3.0, 0.0)]);
+        s.set_tool(Tool::Start);
+        s.press(v(-0.2, 0.1), 0.1, 1.0).expect("places it");
+        let path = s.path().expect("valid");
+        let plan = fit(&library, &path, Method::BEST).expect("plans from it");
+        let st = s.constraints.start.expect("placed");
+        let first = &plan.steps[0];
+        let stood_on = if first.support.side == Side::Left { st.left } else { st.right };
+        assert!(first.support.position.distance(stood_on) < 1e-4, "the first step stands on one of its feet");
+        // The foot it lifts starts as near its place as Bandai's few start steps allow (0.17 m here).
+        let error = measure(&plan, &path, 0.0).start_stance_error_m.expect("measured against it");
+        assert!(error < 0.2, "the lifted foot starts {error} m from the stance's");
+    }
+
+    #[test]
+    fn a_start_stance_removed_takes_its_swinging_foot_with_it() {
+        // A path file handed over under way, one foot in the air: without a start stance no foot can be.
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0)]);
+        s.set_stance(End::Start, v(0.0, 0.0), 0.0, 0.2, 1.0);
+        s.constraints.under_way = true;
+        s.constraints.swinging = Some(Side::Right);
+        assert!(s.path().is_ok());
+        s.delete_item(Item::Start, 2.0);
+        assert_eq!((s.constraints.start, s.constraints.swinging), (None, None));
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
+        // A start placed by hand where the walk is not under way is a standing one.
+        s.constraints.swinging = Some(Side::Right);
+        s.constraints.under_way = false;
+        s.set_stance(End::Start, v(0.0, 0.0), 0.0, 0.2, 3.0);
+        assert_eq!(s.constraints.swinging, None);
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
     }
 
     #[test]
@@ -1184,7 +1399,7 @@ mod tests {
         use crate::planning::path::PathFile;
         let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.5), v(3.0, 0.5)]);
         s.set_facing(1, Some(0.3), 1.0);
-        s.set_stance(v(3.2, 0.5), -0.2, 0.25, 2.0);
+        s.set_stance(End::Goal, v(3.2, 0.5), -0.2, 0.25, 2.0);
         s.add_region(Region::Circle { centre: v(1.5, 0.6), radius_m: 0.2 }, 3.0);
         s.add_region(rectangle(v(2.0, -1.0), v(2.3, -0.5)), 4.0);
         s.add_stone(v(1.2, 0.1), Some(Side::Left), 5.0);

@@ -11,7 +11,7 @@ use glam::{Vec2, Vec3};
 use super::jobs::{Job, JobError, take_done};
 use super::script::{Pick, ScriptCommand};
 use super::sources::{BuiltLibrary, LibrarySetup, load_character};
-use super::state::{AppState, Item, Tool, stance_centre, stance_handle};
+use super::state::{AppState, End, Item, Tool, stance_centre, stance_handle};
 use crate::Error;
 use crate::motion::library::Library;
 use crate::planning::Method;
@@ -900,18 +900,19 @@ impl Viewer {
                     marks.lines.insert(0, Polyline { points: outline(&ring), color: yellow, width_px: 4.0 });
                 }
             }
-            Some(Item::Stance) | None => {}
+            Some(Item::Stance | Item::Start) | None => {}
         }
-        if let Some(stance) = &c.stance
-            && (s.tool == Tool::Stance || s.item == Some(Item::Stance))
-        {
-            let selected = s.item == Some(Item::Stance);
+        for end in End::BOTH {
+            let Some(stance) = s.stance(end).filter(|_| s.tool == end.tool() || s.item == Some(end.item())) else {
+                continue;
+            };
+            let selected = s.item == Some(end.item());
             if selected {
-                let ring = FillShape::Disc { centre: stance_centre(stance), radius_m: 0.28 };
+                let ring = FillShape::Disc { centre: stance_centre(&stance), radius_m: 0.28 };
                 marks.lines.insert(0, Polyline { points: outline(&ring), color: yellow, width_px: 3.0 });
             }
             let color = if selected { yellow } else { crate::scene::build::stance_color() };
-            marks.dots.push(Dot { position: ground(stance_handle(stance)), color, diameter_px: 13.0 });
+            marks.dots.push(Dot { position: ground(stance_handle(&stance)), color, diameter_px: 13.0 });
         }
     }
 
@@ -963,15 +964,15 @@ impl Viewer {
             ScriptCommand::KeepOut(centre, radius_m) => self.state.add_region(Region::Circle { centre, radius_m }, now),
             ScriptCommand::Rect(a, b) => self.state.add_region(super::state::rectangle(a, b), now),
             ScriptCommand::Stone(p, side) => self.state.add_stone(p, side, now),
-            ScriptCommand::Stance(p, deg, width) => {
-                let width = width.unwrap_or_else(|| self.state.stance_width_m());
-                self.state.set_stance(p, deg.to_radians(), width, now);
+            ScriptCommand::Stance(end, p, deg, width) => {
+                let width = width.unwrap_or_else(|| self.state.stance_width_m(end));
+                self.state.set_stance(end, p, deg.to_radians(), width, now);
             }
             ScriptCommand::Facing(i, deg) => self.state.set_facing(i, deg.map(f32::to_radians), now),
             ScriptCommand::Select(Pick::Point(i)) => self.state.select_point(i),
             ScriptCommand::Select(Pick::Region(i)) => self.state.select_item(Item::Region(i)),
             ScriptCommand::Select(Pick::Stone(i)) => self.state.select_item(Item::Stone(i)),
-            ScriptCommand::Select(Pick::Stance) => self.state.select_item(Item::Stance),
+            ScriptCommand::Select(Pick::Stance(end)) => self.state.select_item(end.item()),
             ScriptCommand::Delete => self.state.delete_selected(now),
             ScriptCommand::Undo => {
                 self.state.undo(now);

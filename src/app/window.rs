@@ -219,7 +219,7 @@ impl WindowApp {
             Key::Named(NamedKey::ArrowLeft) => self.viewer.state.time_s = (self.viewer.state.time_s - step).max(0.0),
             Key::Named(NamedKey::Delete) | Key::Named(NamedKey::Backspace) => self.viewer.state.delete_selected(now),
             Key::Named(NamedKey::Escape) => self.viewer.state.set_tool(Tool::Points),
-            Key::Character(c) if !self.ctrl && matches!(c.as_str(), "1" | "2" | "3" | "4" | "5") => {
+            Key::Character(c) if !self.ctrl && matches!(c.as_str(), "1" | "2" | "3" | "4" | "5" | "6") => {
                 let k = usize::from(c.as_bytes()[0] - b'1');
                 self.viewer.state.set_tool(Tool::ALL[k]);
             }

@@ -29,11 +29,12 @@ pub struct ViewArgs {
     /// `pause`, `time T`, `frame`, `camera YAW,PITCH,DIST[,X,Z]` (degrees and metres, looking at ground point
     /// X,Z), `wait N`, `hover FOOTPRINT`, `numbers`, `only SECTION` (open one panel section), `drop FILE`,
     /// `screenshot FILE`, `quit`; and editing what the path asks (metres and degrees, yaw 0 facing +X, 90 facing
-    /// -Z): `path NAME` (a built-in or a JSON file), `tool points|stance|circle|rectangle|stone`, `click X,Z` and
-    /// `drag X,Z X,Z` (as the mouse does with the current tool), `keepout X,Z,RADIUS`, `rect X,Z,X,Z` (two
-    /// corners), `stone X,Z[,left|right]`, `stance X,Z,DEG[,WIDTH]` (the last control point moves to it),
-    /// `facing POINT,DEG` or `facing POINT,none`, `select point I|region I|stone I|stance`, `delete`, `undo`,
-    /// `redo`, `save FILE` (the path JSON).
+    /// -Z): `path NAME` (a built-in or a JSON file), `tool points|stance|circle|rectangle|stone|start`, `click X,Z`
+    /// and `drag X,Z X,Z` (as the mouse does with the current tool), `keepout X,Z,RADIUS`, `rect X,Z,X,Z` (two
+    /// corners), `stone X,Z[,left|right]`, `stance X,Z,DEG[,WIDTH]` (the last control point moves to it), `start
+    /// X,Z,DEG[,WIDTH]` (the start stance; the first control point moves to it), `facing POINT,DEG` or `facing
+    /// POINT,none`, `select point I|region I|stone I|stance|start`, `delete`, `undo`, `redo`, `save FILE` (the path
+    /// JSON).
     #[arg(long)]
     pub script: Option<String>,
     #[command(flatten)]

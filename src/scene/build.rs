@@ -141,7 +141,7 @@ pub fn draw_constraints(scene: &mut Scene, constraints: &Constraints, points: &[
             scene.lines.extend(arrow(stone.position, yaw, 0.8 * STONE_MARK_M + 0.1, stone_edge(), 2.0));
         }
     }
-    // The start stance, where a file gives one (the viewer edits only the goal), is drawn like the goal.
+    // The start stance is drawn like the goal.
     for stance in constraints.start.iter().chain(&constraints.stance) {
         for (side, position) in [(Side::Left, stance.left), (Side::Right, stance.right)] {
             let color = Some(stance_color());
