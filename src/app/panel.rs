@@ -216,6 +216,17 @@ impl Viewer {
                 ui.colored_label(WARN, text)
             };
         }
+        let mut walks_on = s.constraints.ends_under_way;
+        let hint = if s.constraints.stance.is_some() {
+            "a walk that ends in a goal stance stops there"
+        } else {
+            "the walk goes on past the last point (a clip cut from a longer walk) instead of stopping"
+        };
+        let toggle =
+            ui.add_enabled(s.constraints.stance.is_none(), egui::Checkbox::new(&mut walks_on, "walk on past the end"));
+        if toggle.on_hover_text(hint).on_disabled_hover_text(hint).changed() {
+            s.set_ends_under_way(walks_on, now);
+        }
         let item = s.item.or(s.tool.end().filter(|&end| s.stance(end).is_some()).map(End::item));
         match (s.tool, item, s.selected) {
             (Tool::Points, _, Some(i)) if i < s.points.len() => {
@@ -262,6 +273,25 @@ impl Viewer {
                             s.set_stance_facing(end, crate::motion::ground::wrap_angle(deg.to_radians()), now);
                         }
                     });
+                    if end == End::Start {
+                        ui.horizontal_wrapped(|ui| {
+                            let mut under_way = s.constraints.under_way;
+                            let hint = "handed over mid-stride: the first step may be joined part-way";
+                            if ui.checkbox(&mut under_way, "under way").on_hover_text(hint).changed() {
+                                s.set_under_way(under_way, now);
+                            }
+                            if s.constraints.under_way {
+                                ui.label("in the air");
+                                for (side, name) in
+                                    [(None, "either"), (Some(Side::Left), "left"), (Some(Side::Right), "right")]
+                                {
+                                    if ui.selectable_label(s.constraints.swinging == side, name).clicked() {
+                                        s.set_swinging(side, now);
+                                    }
+                                }
+                            }
+                        });
+                    }
                     if ui.button(format!("delete {}", end.name())).clicked() {
                         s.delete_item(end.item(), now);
                     }

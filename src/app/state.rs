@@ -667,6 +667,39 @@ impl AppState {
             Some(stance_at(stance_centre(&s), yaw_rad, s.left.distance(s.right)));
     }
 
+    /// Says whether the walk is handed over mid-stride at its start stance ([`Constraints::under_way`]); taken
+    /// back, no foot is in the air there any more.
+    pub fn set_under_way(&mut self, under_way: bool, now: f64) {
+        if self.constraints.start.is_none() || self.constraints.under_way == under_way {
+            return;
+        }
+        self.record(now);
+        self.constraints.under_way = under_way;
+        if !under_way {
+            self.constraints.swinging = None;
+        }
+    }
+
+    /// Names the foot in the air at a start stance under way, or none ([`Constraints::swinging`]).
+    pub fn set_swinging(&mut self, swinging: Option<Side>, now: f64) {
+        let under_way = self.constraints.start.is_some() && self.constraints.under_way;
+        if (swinging.is_some() && !under_way) || self.constraints.swinging == swinging {
+            return;
+        }
+        self.record(now);
+        self.constraints.swinging = swinging;
+    }
+
+    /// Says whether the walk goes on past the last point ([`Constraints::ends_under_way`]); a walk that ends in a
+    /// goal stance stops there, so it is refused while there is one.
+    pub fn set_ends_under_way(&mut self, walks_on: bool, now: f64) {
+        if (walks_on && self.constraints.stance.is_some()) || self.constraints.ends_under_way == walks_on {
+            return;
+        }
+        self.record(now);
+        self.constraints.ends_under_way = walks_on;
+    }
+
     /// Adds a keep-out region and selects it.
     pub fn add_region(&mut self, region: Region, now: f64) {
         self.record(now);
@@ -1300,6 +1333,32 @@ mod tests {
         // The foot it lifts starts as near its place as Bandai's few start steps allow (0.17 m here).
         let error = measure(&plan, &path, 0.0).start_stance_error_m.expect("measured against it");
         assert!(error < 0.2, "the lifted foot starts {error} m from the stance's");
+    }
+
+    #[test]
+    fn the_ends_of_the_walk_are_said_to_go_on_only_where_they_can() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)]);
+        // Without a start stance there is nothing to hand over, and no foot to swing.
+        s.set_under_way(true, 1.0);
+        s.set_swinging(Some(Side::Left), 1.1);
+        assert!(!s.constraints.under_way && s.constraints.swinging.is_none());
+        s.set_stance(End::Start, v(0.0, 0.0), 0.0, 0.2, 2.0);
+        s.set_under_way(true, 2.1);
+        s.set_swinging(Some(Side::Left), 2.2);
+        assert!(s.constraints.under_way && s.constraints.swinging == Some(Side::Left));
+        assert!(s.path().is_ok_and(|p| p.constraints().swinging == Some(Side::Left)));
+        // Standing again, no foot is in the air; undo brings both back, one step each.
+        s.set_under_way(false, 2.3);
+        assert_eq!((s.constraints.under_way, s.constraints.swinging), (false, None));
+        assert!(s.undo(2.4));
+        assert_eq!((s.constraints.under_way, s.constraints.swinging), (true, Some(Side::Left)));
+        // Walking on past the end, until a goal stance is placed; with one it cannot be asked.
+        s.set_ends_under_way(true, 3.0);
+        assert!(s.path().is_ok_and(|p| p.constraints().ends_under_way));
+        s.set_stance(End::Goal, v(2.0, 0.0), 0.0, 0.2, 3.1);
+        assert!(!s.constraints.ends_under_way);
+        s.set_ends_under_way(true, 3.2);
+        assert!(!s.constraints.ends_under_way && s.path().is_ok());
     }
 
     #[test]
