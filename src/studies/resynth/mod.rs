@@ -147,7 +147,7 @@ impl GroundTruth {
     }
 
     /// The same at the end: the pelvis still moves over the last [`MOVING_WINDOW_S`], so the take was cut from a
-    /// walk that went on. Measured on the bundled captures: 45 of the 52 end so (Bandai's walks and turns all do).
+    /// walk that went on. Measured on the bundled captures: 50 of the 52 end so, all but subject 131's two, which stop.
     pub fn ends_moving(&self) -> bool {
         let reversed: Vec<Vec2> = self.root.iter().rev().copied().collect();
         moves_at_start(&reversed, self.frame_time_s)
