@@ -10,7 +10,7 @@ use crate::motion::library::Library;
 use crate::planning::AdaptLimits;
 use crate::planning::footprint::FootOutline;
 use crate::planning::path::{Path, Region, Stance};
-use crate::planning::plan::{Plan, WorldFootprint};
+use crate::planning::plan::{Plan, WorldFootprint, root_at};
 use crate::planning::settle::{last_feet, settle_warnings};
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
@@ -151,11 +151,7 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
     // A walk that goes on through the path's end is measured where it is then, between its frames either side.
     if c.ends_under_way {
         let track: Vec<_> = plan.root_track().collect();
-        let k = track.partition_point(|r| r.time_s <= path.end_s());
-        if let (Some(a), Some(b)) = (k.checked_sub(1).and_then(|i| track.get(i)), track.get(k)) {
-            let u = ((path.end_s() - a.time_s) / (b.time_s - a.time_s).max(1e-6)).clamp(0.0, 1.0);
-            last = Some(a.position.lerp(b.position, u));
-        }
+        last = root_at(&track, path.end_s()).map(|r| r.position).or(last);
     }
     let final_error_m = last.map_or(f32::NAN, |p| p.distance(end));
     let reached_fraction = last.map_or(0.0, |p| nearest_arc_length(path, p) / path.length_m());

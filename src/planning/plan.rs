@@ -196,6 +196,25 @@ pub struct RootSample {
     pub heading: f32,
 }
 
+/// The plan's root at `t_s`, interpolated between its frames; held at its ends (a walk that stops stands there).
+pub fn root_at(track: &[RootSample], t_s: f32) -> Option<RootSample> {
+    let (first, last) = (track.first()?, track.last()?);
+    if t_s <= first.time_s {
+        return Some(*first);
+    }
+    if t_s >= last.time_s {
+        return Some(*last);
+    }
+    let k = track.partition_point(|s| s.time_s <= t_s).clamp(1, track.len() - 1);
+    let (a, b) = (track[k - 1], track[k]);
+    let u = ((t_s - a.time_s) / (b.time_s - a.time_s).max(1e-6)).clamp(0.0, 1.0);
+    Some(RootSample {
+        time_s: t_s,
+        position: a.position.lerp(b.position, u),
+        heading: wrap_angle(a.heading + u * wrap_angle(b.heading - a.heading)),
+    })
+}
+
 impl Plan {
     /// Every footprint in order: the first support foot, then each landing; each foot's last as the settle leaves it.
     pub fn footprints(&self) -> Vec<WorldFootprint> {
@@ -260,5 +279,21 @@ impl Plan {
         let text = std::fs::read_to_string(file).map_err(|e| Error::read(file, &e))?;
         serde_json::from_str(&text)
             .map_err(|e| Error::input(file, format!("{}; expected a footfall plan", crate::files::json_problem(&e))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_root_is_held_past_the_plan_s_end() {
+        let track = [
+            RootSample { time_s: 0.0, position: Vec2::ZERO, heading: 0.0 },
+            RootSample { time_s: 1.0, position: Vec2::X, heading: 0.0 },
+        ];
+        assert_eq!(root_at(&track, 0.5).map(|s| s.position), Some(Vec2::new(0.5, 0.0)));
+        assert_eq!(root_at(&track, 3.0).map(|s| s.position), Some(Vec2::X));
+        assert!(root_at(&[], 0.0).is_none());
     }
 }

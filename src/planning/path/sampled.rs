@@ -6,9 +6,9 @@ use super::Path;
 use crate::motion::ground::{wrap_angle, yaw_of};
 
 /// How far past its end a path that ends under way is tabulated, s: longer than any step's tail beyond the end
-/// (the last step starts before the end; the bundled library's longest step lasts 1.5 s, so even slowed by half
-/// again, as twice the default adaptation limits allow, it ends within this). A longer tail is scored against the
-/// table's last sample, a walker standing there.
+/// (the last step starts before the end; the bundled library's longest step lasts 0.97 s, 1.5 s slowed by half again
+/// as twice the default adaptation limits allow). A longer tail is scored against the table's last sample, a walker
+/// standing there.
 pub const PAST_END_S: f32 = 2.5;
 
 /// Positions and tangents of a path at a fixed rate, linearly interpolated between samples.

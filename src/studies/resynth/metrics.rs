@@ -6,7 +6,7 @@ use serde::Serialize;
 use super::GroundTruth;
 use crate::motion::ground::wrap_angle;
 use crate::planning::path::Path;
-use crate::planning::plan::{Plan, RootSample, WorldFootprint};
+use crate::planning::plan::{Plan, RootSample, WorldFootprint, root_at};
 use crate::walk::character::Character;
 use crate::walk::metrics::measure_walk;
 use crate::walk::stitch::{Walk, node_track};
@@ -66,7 +66,7 @@ pub fn score(
     let track: Vec<RootSample> = plan.root_track().collect();
     let (mut sum_err, mut max_err, mut sum_heading) = (0.0f64, 0.0f32, 0.0f64);
     for (f, (&p, &h)) in truth.root.iter().zip(&truth.heading).enumerate() {
-        let Some(s) = sample(&track, f as f32 * truth.frame_time_s) else { continue };
+        let Some(s) = root_at(&track, f as f32 * truth.frame_time_s) else { continue };
         let e = s.position.distance(p);
         sum_err += f64::from(e);
         max_err = max_err.max(e);
@@ -75,8 +75,7 @@ pub fn score(
     let n = if track.is_empty() { 0 } else { truth.root.len() };
     let mean = |sum: f64| if n > 0 { (sum / n as f64) as f32 } else { f32::NAN };
     // Footprints the capture has time for: a walk that goes on past its end lands its last step after it.
-    let end_s = truth.duration_s() + 0.5 * truth.frame_time_s;
-    let planned: Vec<WorldFootprint> = plan.footprints().into_iter().filter(|f| f.time_s <= end_s).collect();
+    let planned: Vec<WorldFootprint> = plan.footprints().into_iter().filter(|f| f.time_s <= truth.last_s()).collect();
     let captured = &truth.footprints;
     let pairs = align_footprints(&planned, captured);
     let footfalls = footfalls(plan, truth);
@@ -121,8 +120,7 @@ pub fn score(
 /// whether the cutter kept them whole or the file's start or end cut them (a foot already down on the first frame
 /// did not land in it).
 pub fn footfalls(plan: &Plan, truth: &GroundTruth) -> (usize, usize) {
-    let end_s = truth.duration_s() + 0.5 * truth.frame_time_s;
-    let within = |t: f32| t > 0.0 && t <= end_s;
+    let within = |t: f32| t > 0.0 && t <= truth.last_s();
     let planned = plan.steps.iter().filter(|s| within(s.landing.time_s)).count();
     (planned, truth.footprints.iter().filter(|f| within(f.time_s)).count())
 }
@@ -135,7 +133,7 @@ fn stride_heading_error_deg(truth: &GroundTruth, track: &[RootSample]) -> f32 {
     let dt = truth.frame_time_s;
     let half = (STRIDE_HALF_S / dt).round() as usize;
     let planned: Vec<f32> =
-        (0..truth.root.len()).filter_map(|k| sample(track, k as f32 * dt).map(|s| s.heading)).collect();
+        (0..truth.root.len()).filter_map(|k| root_at(track, k as f32 * dt).map(|s| s.heading)).collect();
     if planned.len() != truth.heading.len() || planned.is_empty() {
         return f32::NAN;
     }
@@ -151,25 +149,6 @@ fn stride_heading_error_deg(truth: &GroundTruth, track: &[RootSample]) -> f32 {
 /// `a / b`, NaN where either is unmeasured or `b` is not positive.
 fn ratio(a: f32, b: f32) -> f32 {
     if a.is_finite() && b.is_finite() && b > 0.0 { a / b } else { f32::NAN }
-}
-
-/// The plan's root at `t_s`, interpolated between its frames; held at its ends (a walk that stops stands there).
-fn sample(track: &[RootSample], t_s: f32) -> Option<RootSample> {
-    let (first, last) = (track.first()?, track.last()?);
-    if t_s <= first.time_s {
-        return Some(*first);
-    }
-    if t_s >= last.time_s {
-        return Some(*last);
-    }
-    let k = track.partition_point(|s| s.time_s <= t_s).clamp(1, track.len() - 1);
-    let (a, b) = (track[k - 1], track[k]);
-    let u = ((t_s - a.time_s) / (b.time_s - a.time_s).max(1e-6)).clamp(0.0, 1.0);
-    Some(RootSample {
-        time_s: t_s,
-        position: a.position.lerp(b.position, u),
-        heading: wrap_angle(a.heading + u * wrap_angle(b.heading - a.heading)),
-    })
 }
 
 /// Pairs `(planned, captured)` of same-side footprints keeping both orders, chosen to minimise the summed distance
@@ -373,7 +352,7 @@ pub fn errors_by_phase(truth: &GroundTruth, plan: &Plan) -> [PhaseErrors; 4] {
     let track: Vec<RootSample> = plan.root_track().collect();
     let mut out = [PhaseErrors::default(); 4];
     for (k, phase) in phases(truth).into_iter().enumerate() {
-        let Some(s) = sample(&track, k as f32 * truth.frame_time_s) else { continue };
+        let Some(s) = root_at(&track, k as f32 * truth.frame_time_s) else { continue };
         let i = Phase::ALL.iter().position(|&p| p == phase).unwrap_or(0);
         let dt = f64::from(truth.frame_time_s);
         out[i].duration_s += dt;
@@ -411,16 +390,5 @@ mod tests {
     fn sides_never_pair_across() {
         let pairs = align_footprints(&[print(Side::Left, 0.0)], &[print(Side::Right, 0.0)]);
         assert!(pairs.is_empty());
-    }
-
-    #[test]
-    fn the_root_is_held_past_the_plan_s_end() {
-        let track = [
-            RootSample { time_s: 0.0, position: Vec2::ZERO, heading: 0.0 },
-            RootSample { time_s: 1.0, position: Vec2::X, heading: 0.0 },
-        ];
-        assert_eq!(sample(&track, 0.5).map(|s| s.position), Some(Vec2::new(0.5, 0.0)));
-        assert_eq!(sample(&track, 3.0).map(|s| s.position), Some(Vec2::X));
-        assert!(sample(&[], 0.0).is_none());
     }
 }

@@ -149,14 +149,19 @@ impl GroundTruth {
     /// The same at the end: the pelvis still moves over the last [`MOVING_WINDOW_S`], so the take was cut from a
     /// walk that went on. Measured on the bundled captures: 50 of the 52 end so, all but subject 131's two, which stop.
     pub fn ends_moving(&self) -> bool {
-        let reversed: Vec<Vec2> = self.root.iter().rev().copied().collect();
-        moves_at_start(&reversed, self.frame_time_s)
+        let tail: Vec<Vec2> = self.root.iter().rev().take(moving_frames(self.frame_time_s) + 1).copied().collect();
+        moves_at_start(&tail, self.frame_time_s)
+    }
+
+    /// The latest a footprint counts as the capture's, s: its last frame, to the nearest frame.
+    pub fn last_s(&self) -> f32 {
+        self.duration_s() + 0.5 * self.frame_time_s
     }
 }
 
 /// See [`GroundTruth::starts_moving`].
 fn moves_at_start(root: &[Vec2], frame_time_s: f32) -> bool {
-    let k = ((MOVING_WINDOW_S / frame_time_s.max(1e-4)).round() as usize).min(root.len().saturating_sub(1));
+    let k = moving_frames(frame_time_s).min(root.len().saturating_sub(1));
     k > 0 && root[k].distance(root[0]) / (k as f32 * frame_time_s) > crate::planning::REST_SPEED_MPS
 }
 
@@ -165,6 +170,11 @@ const STANCE_FACING_S: f32 = 1.0;
 
 /// Over how long a capture's first motion is measured, s: about half a step.
 const MOVING_WINDOW_S: f32 = 0.3;
+
+/// [`MOVING_WINDOW_S`] in frames.
+fn moving_frames(frame_time_s: f32) -> usize {
+    (MOVING_WINDOW_S / frame_time_s.max(1e-4)).round() as usize
+}
 
 /// One capture resynthesized and scored.
 #[derive(Clone, Debug, Serialize)]
