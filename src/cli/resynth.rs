@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use footfall::Error;
-use footfall::planning::Method;
+use footfall::planning::{BeamOptions, Method};
 use footfall::session::{LibrarySource, Rig};
 use footfall::studies::resynth::{self, CaptureResult, ControlSpacing, ResynthOptions};
 
@@ -50,6 +50,9 @@ pub struct ResynthArgs {
     /// Scale the best planner's adaptation limits and pivot by this (1: as elsewhere; 0: steps as captured).
     #[arg(long, default_value_t = 1.0)]
     pub adapt_scale: f32,
+    /// Turn about as along a curve: no wider bend and pivot where the path doubles back (the default before).
+    #[arg(long)]
+    pub no_turn_about: bool,
     /// Also draw these captures (file stems, e.g. 007_05) into resynth-STEM.png.
     #[arg(long, num_args = 1..)]
     pub plot: Vec<String>,
@@ -77,7 +80,10 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         stop_at_end: args.stop_at_end,
         either_foot: args.either_foot,
         smooth_s: args.smooth_s,
-        beam: (args.adapt_scale != 1.0).then(|| resynth::scaled_limits(args.adapt_scale)),
+        beam: (args.adapt_scale != 1.0 || args.no_turn_about).then(|| {
+            let scaled = resynth::scaled_limits(args.adapt_scale);
+            if args.no_turn_about { BeamOptions { turn_about_rad: 0.0, ..scaled } } else { scaled }
+        }),
         ..Default::default()
     };
     let out_dir = &args.out_dir;
@@ -139,7 +145,13 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         },
         if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
         if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
-        if options.beam.is_some() { ", adaptation limits scaled" } else { "" },
+        [
+            (args.adapt_scale != 1.0).then_some(", adaptation limits scaled"),
+            args.no_turn_about.then_some(", no wider turns where the path turns about"),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<String>(),
         file_name(&rig.character.path),
         started.elapsed().as_secs_f64()
     );

@@ -31,6 +31,10 @@
 //! are candidates only where it asks one. Without that rule a library holding side walks crabs round every turn:
 //! with bandai-1 in the default library `best`'s spiral error went from 34 to 59 mm and its heading error doubled.
 //!
+//! Where the path doubles back ([`super::turn_about`]), the bend and pivot limits widen to a turn-about's and a step
+//! turning the other way round from the path's pays for it; a path that never doubles back is planned as if the
+//! wider turn did not exist.
+//!
 //! Cost: O(steps × width × (library + candidates × frames per step)); memory O(steps × width).
 
 use glam::Vec2;
@@ -48,6 +52,9 @@ use crate::motion::library::Library;
 use crate::planning::path::{Path, Region, SampledPath};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep, record_lifted};
 use crate::planning::settle::Settle;
+use crate::planning::turn_about::{
+    TURN_ABOUT_LIMIT_RAD, WRONG_WAY_S, WRONG_WAY_TOLERANCE_RAD, the_way_round, turn_about,
+};
 
 /// Settings of the beam planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,6 +67,8 @@ pub struct BeamOptions {
     pub limits: AdaptLimits,
     /// Largest turn of the support foot in place at a seam, rad.
     pub max_pivot_rad: f32,
+    /// Largest bend and pivot where the path turns about ([`super::turn_about`]), rad; 0: as elsewhere.
+    pub turn_about_rad: f32,
     /// The cost's weights.
     pub weights: CostWeights,
 }
@@ -73,6 +82,7 @@ impl Default for BeamOptions {
             candidates: 8,
             limits: AdaptLimits::default(),
             max_pivot_rad: 15f32.to_radians(),
+            turn_about_rad: TURN_ABOUT_LIMIT_RAD,
             weights: CostWeights::default(),
         }
     }
@@ -81,7 +91,7 @@ impl Default for BeamOptions {
 impl BeamOptions {
     /// The same search with steps used as captured.
     pub fn unadapted() -> Self {
-        Self { limits: AdaptLimits::NONE, ..Self::default() }
+        Self { limits: AdaptLimits::NONE, turn_about_rad: 0.0, ..Self::default() }
     }
 }
 
@@ -373,6 +383,8 @@ struct Seam {
     phase: usize,
     /// The first step from a standing start stance: the foot it lifts stands where the stance puts it.
     standing: bool,
+    /// Which way round the path turns about here (+1 as yaw, -1), if it does and the planner adapts steps for it.
+    turn_about: Option<f32>,
 }
 
 /// How much more the lifted foot's mismatch costs on the first step from a standing start: that foot is where the
@@ -416,6 +428,11 @@ impl<'a> BeamFit<'a> {
         Self { name, ..self }
     }
 
+    /// Which way round the path turns about at `t`, where this planner adapts steps to it.
+    fn turns_about(&self, path: &SampledPath, t: f32) -> Option<f32> {
+        (self.options.turn_about_rad > 0.0).then(|| turn_about(path, t)).flatten()
+    }
+
     /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate. `t` is when the step begins, or
     /// for a seam that joins it part-way ([`Seam::phase`]) when that frame is.
     fn place(&self, i: usize, seam: Seam, t: f32, path: &SampledPath, asks: &Asks) -> Placed {
@@ -432,12 +449,19 @@ impl<'a> BeamFit<'a> {
             (step.root[from_frame], step.root[from_frame].distance(f.root_end) / d)
         };
         let chord = path.position(t + d).distance(path.position(t)) / d;
-        let time_scale = if chord > 1e-3 { speed / chord } else { o.limits.time_scale.1 };
-        let time_scale = time_scale.clamp(o.limits.time_scale.0, o.limits.time_scale.1);
+        // Turning about, a step turns as far as the captured turn-about's do; elsewhere as along a curve.
+        let (limits, max_pivot) = match seam.turn_about {
+            Some(_) => (
+                AdaptLimits { bend_rad: o.limits.bend_rad.max(o.turn_about_rad), ..o.limits },
+                o.max_pivot_rad.max(o.turn_about_rad),
+            ),
+            None => (o.limits, o.max_pivot_rad),
+        };
+        let time_scale = if chord > 1e-3 { speed / chord } else { limits.time_scale.1 };
+        let time_scale = time_scale.clamp(limits.time_scale.0, limits.time_scale.1);
         let end_s = t + (f.last_root_s - skipped_s) * time_scale;
         let target = path.position(end_s);
         let local = rotate(target - seam.origin, -seam.yaw);
-        let max_pivot = o.max_pivot_rad;
         let (stride, pivot, bend) = if seam.previous.is_none() {
             // The first step has no footprint to stand on: it stays where the report puts it, only its time warped.
             (1.0, 0.0, 0.0)
@@ -445,16 +469,19 @@ impl<'a> BeamFit<'a> {
             // The support foot pivots so the step travels the way the path does, and the bend puts its end on the
             // path. Turning by the bend alone is unstable: the bend turns the landing foot too, the next step
             // inherits that yaw and must bend back further, and the feet zigzag; the pivot resets the yaw each step.
-            let along = wrap_angle(yaw_of(target - path.position(t)) - seam.yaw - f.travel_yaw);
-            let onto = wrap_angle(yaw_of(local) - f.root_end_yaw);
+            let mut along = wrap_angle(yaw_of(target - path.position(t)) - seam.yaw - f.travel_yaw);
+            let mut onto = wrap_angle(yaw_of(local) - f.root_end_yaw);
+            if let Some(sense) = seam.turn_about {
+                (along, onto) = (the_way_round(along, sense), the_way_round(onto, sense));
+            }
             let pivot = along.clamp(-max_pivot, max_pivot);
-            let bend = (onto - pivot).clamp(-o.limits.bend_rad, o.limits.bend_rad);
+            let bend = (onto - pivot).clamp(-limits.bend_rad, limits.bend_rad);
             (local.length() / f.root_end_m, (onto - bend).clamp(-max_pivot, max_pivot), bend)
         } else {
             // A turn on the spot: only the heading can be matched.
             (1.0, 0.0, wrap_angle(path.facing(end_s) - seam.yaw - f.heading_end))
         };
-        let adapt = o.limits.clamp(Adaptation { time_scale, stride_scale: stride, bend_rad: bend });
+        let adapt = limits.clamp(Adaptation { time_scale, stride_scale: stride, bend_rad: bend });
         let aim = if asks.targets.is_empty() {
             Aim {
                 adapt,
@@ -482,7 +509,17 @@ impl<'a> BeamFit<'a> {
         }
         let end = frame.to_parent(adapt.ground(f.root_end, 1.0));
         let heading_end = frame.yaw + adapt.bend_rad + f.heading_end;
-        let mut fixed = w.time_warp * adapt.time_scale.ln().abs()
+        // In a turn-about, turning the other way round from the path's is facing ever further off until the walker
+        // has turned all the way: priced as the turn held for a turn-about's time.
+        let wrong_way = match seam.turn_about {
+            Some(sense) => {
+                let turn = pivot_rad + adapt.bend_rad + f.heading_end;
+                if turn * sense < -WRONG_WAY_TOLERANCE_RAD { w.heading * turn.abs() * WRONG_WAY_S } else { 0.0 }
+            }
+            None => 0.0,
+        };
+        let mut fixed = wrong_way
+            + w.time_warp * adapt.time_scale.ln().abs()
             + w.stride * (adapt.stride_scale - 1.0).abs()
             + w.bend * adapt.bend_rad.abs()
             + w.foot_yaw * pivot_rad.abs()
@@ -777,6 +814,7 @@ impl<'a> BeamFit<'a> {
         for &t in &delays {
             // How fast the path leaves: about 0 where it starts from standing.
             let departure = (table.position(t + DEPARTURE_S) - table.position(t)) / DEPARTURE_S;
+            let turn_about = self.turns_about(&table, t);
             first.extend(self.expand(
                 0..openings.len(),
                 |o| {
@@ -806,6 +844,7 @@ impl<'a> BeamFit<'a> {
                         owed_s: f32::INFINITY,
                         phase,
                         standing: start.is_some() && !under_way,
+                        turn_about,
                     };
                     self.place(i, seam, t, &table, &asks)
                 },
@@ -856,6 +895,7 @@ impl<'a> BeamFit<'a> {
                         owed_s: node.owed_s,
                         phase: 0,
                         standing: false,
+                        turn_about: self.turns_about(&table, node.end_s),
                     };
                     let pools = if table.asks_facing(node.end_s) { &self.by_support } else { &self.forward_by_support };
                     let pool = pools[node.swing.index()].iter().copied();

@@ -13,6 +13,7 @@ pub mod path;
 pub mod plan;
 mod planner;
 pub mod settle;
+pub mod turn_about;
 
 pub use adapt::{AdaptLimits, Adaptation};
 pub use beam::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, STONE_REACH_M, STONE_SLACK_S, walks_forwards};

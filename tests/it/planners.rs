@@ -8,7 +8,9 @@ use footfall::motion::ground::wrap_angle;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::metrics::measure;
 use footfall::planning::path::PathFile;
-use footfall::planning::{AdaptLimits, Method, fit, prepare_library};
+use footfall::planning::path::{ControlPoint, Path};
+use footfall::planning::{AdaptLimits, BeamFit, BeamOptions, Method, fit, prepare_library};
+use glam::Vec2;
 
 fn library(dataset: &str) -> Library {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);
@@ -65,6 +67,43 @@ fn adapted_plans_chain_feet_time_and_stay_within_their_limits() {
         }
         assert!(plan.steps.iter().any(|s| !s.adapt.is_identity()), "{name}: steps are adapted");
         assert!(plan.steps.iter().any(|s| all().steps[s.library_step].mirrored), "{name}: mirrored steps are used");
+    }
+}
+
+/// Out 3.3 m at 1.2 m/s, round a loop 0.4 m across and back: a user doubling back on a path (`side` says which side
+/// the loop is on).
+fn there_and_back(side: f32) -> Path {
+    let points =
+        [(0.0, 0.0), (1.2, 0.0), (2.4, 0.0), (3.3, 0.0), (3.8, 0.15), (3.4, 0.35), (2.4, 0.4), (1.2, 0.4), (0.0, 0.4)];
+    let times = [0.0, 1.0, 2.0, 2.8, 3.5, 4.2, 5.0, 6.0, 7.0];
+    let points = points
+        .iter()
+        .zip(times)
+        .map(|(&(x, z), time_s)| ControlPoint { position: Vec2::new(x, side * z), time_s })
+        .collect();
+    Path::new("there and back", points).expect("valid")
+}
+
+#[test]
+fn a_path_that_doubles_back_is_walked_round_its_loop() {
+    // Subject 07's steps walk straight: none turns more than a few degrees. Measured: the root at most 0.27 m off
+    // the path, heading 9.4°, turning about as the captured turn-about does (90° of bend and pivot a step); with the
+    // 15° allowed along a curve the walk overshoots the loop and comes back late, 2.63 m off at worst and 25° of
+    // heading. With the whole library: 0.10 m against 0.61 m.
+    let (lib, _) = prepare_library(library("cmu-07"), Method::BEST);
+    for side in [1.0, -1.0] {
+        let path = there_and_back(side);
+        let turning = measure(&BeamFit::new(&lib, BeamOptions::default()).fit(&path, "best"), &path, 0.0);
+        let along_a_curve = BeamOptions { turn_about_rad: 0.0, ..BeamOptions::default() };
+        let curving = measure(&BeamFit::new(&lib, along_a_curve).fit(&path, "best"), &path, 0.0);
+        assert!(turning.max_path_error_m < 0.35, "side {side}: max {} m", turning.max_path_error_m);
+        assert!(turning.mean_heading_error_deg < 12.0, "side {side}: heading {} deg", turning.mean_heading_error_deg);
+        assert!(
+            curving.max_path_error_m > 3.0 * turning.max_path_error_m,
+            "side {side}: {} m without the wider turn, {} m with it",
+            curving.max_path_error_m,
+            turning.max_path_error_m
+        );
     }
 }
 

@@ -1,5 +1,5 @@
-//! Regression guard for leave-one-out resynthesis: three bundled captures (a Bandai walk, a Bandai turn and a CMU
-//! subject 07 walk), each planned with the rest of the library and compared with itself. The bounds come from
+//! Regression guard for leave-one-out resynthesis: four bundled captures (a Bandai walk, a Bandai turn, Bandai's
+//! turn-about and a CMU subject 07 walk), each planned with the rest of the library and compared with itself. The bounds come from
 //! docs/evaluation/resynth.md (`footfall resynth`, method best, control points every 0.5 s, CesiumMan): each is the
 //! capture's measured figure there with a margin, noted beside it, so a change that makes real walks worse fails
 //! here even where the built-in paths do not notice.
@@ -29,7 +29,7 @@ struct Bounds {
     max_step_difference: f32,
 }
 
-const GUARDED: [Bounds; 3] = [
+const GUARDED: [Bounds; 4] = [
     // Measured: root 0.024 / 0.068 m, footprints 0.055 m / 6.9°, heading 5.4°, slide 1.01, accel 0.96, Δ footfalls 0.
     // Stopping at its end, where the capture walks on, its worst moment is 0.226 m (`--stop-at-end`).
     Bounds {
@@ -54,6 +54,21 @@ const GUARDED: [Bounds; 3] = [
         slide_ratio: 1.3,
         accel_ratio: 1.15,
         max_step_difference: 1.0,
+    },
+    // Measured: root 0.041 / 0.152 m, footprints 0.095 m / 14.8°, heading 11.9°, slide 0.99, accel 0.94, Δ footfalls
+    // -2 (it turns about in fewer steps than the capture). Turning about only as along a curve (`--no-turn-about`,
+    // as before the turn-about was planned for) it was 0.083 / 0.742 m, heading 24.3°: the plan could not turn round
+    // before the capture ended.
+    Bounds {
+        name: "dataset-2_walk-turn-right_normal_004.bvh",
+        root_mean_m: 0.05,
+        root_max_m: 0.25,
+        footprint_m: 0.12,
+        footprint_yaw_deg: 17.0,
+        heading_deg: 14.0,
+        slide_ratio: 1.25,
+        accel_ratio: 1.15,
+        max_step_difference: 2.0,
     },
     // Measured: root 0.029 / 0.080 m, footprints 0.069 m / 8.9°, heading 3.7°, slide 0.98, accel 0.99, Δ footfalls 0.
     // It begins mid-stride, as most captures do: joined under way (its first step part-way through), it is within
@@ -100,16 +115,17 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     assert_eq!(bandai.len(), 24);
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
-    // Measured: root 0.032 / 0.742 m (the worst a turn-about the rest of the library has no steps for), footprints
-    // 0.108 m / 9.1°, heading 6.7° (stride 4.6°), Δ footfalls 0.2, slide 1.00, accel 0.98. Stopping at the end
-    // instead: root 0.035 / 0.932 m; without the start stance: root 0.043 m, footprints 0.348 m / 12.6°.
+    // Measured: root 0.030 / 0.152 m (the worst the turn-about), footprints 0.105 m / 8.7°, heading 6.2° (stride
+    // 3.9°), Δ footfalls 0.3, slide 1.00, accel 0.98. Turning about only as along a curve: root 0.032 / 0.742 m,
+    // heading 6.7°; stopping at the end as well: root 0.035 / 0.932 m; without the start stance: root 0.043 m,
+    // footprints 0.348 m / 12.6°.
     let checks = [
-        ("root mean (m)", s.root_mean_error_m, 0.038),
-        ("root max (m)", s.root_max_error_m, 0.85),
-        ("footprint (m)", s.footprint_error_m, 0.13),
+        ("root mean (m)", s.root_mean_error_m, 0.035),
+        ("root max (m)", s.root_max_error_m, 0.25),
+        ("footprint (m)", s.footprint_error_m, 0.125),
         ("footprint yaw (deg)", s.footprint_yaw_error_deg, 10.5),
-        ("heading (deg)", s.heading_error_deg, 7.8),
-        ("stride heading (deg)", s.stride_heading_error_deg, 5.5),
+        ("heading (deg)", s.heading_error_deg, 7.3),
+        ("stride heading (deg)", s.stride_heading_error_deg, 5.0),
         ("|footfalls Δ|", s.step_count_difference, 0.6),
         ("foot slide ratio", s.foot_slide_ratio, 1.15),
         ("accel p99 ratio", s.accel_p99_ratio, 1.1),

@@ -394,6 +394,7 @@ pub fn scaled_limits(k: f32) -> BeamOptions {
             bend_rad: k * l.bend_rad,
         },
         max_pivot_rad: k * d.max_pivot_rad,
+        turn_about_rad: k * d.turn_about_rad,
         ..d
     }
 }
