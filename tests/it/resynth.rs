@@ -117,8 +117,8 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     let s = &groups[0].scores;
     // Measured: root 0.030 / 0.152 m (the worst the turn-about), footprints 0.105 m / 8.7°, heading 6.2° (stride
     // 3.9°), Δ footfalls 0.3, slide 1.00, accel 0.98. Turning about only as along a curve: root 0.032 / 0.742 m,
-    // heading 6.7°; stopping at the end as well: root 0.035 / 0.932 m; without the start stance: root 0.043 m,
-    // footprints 0.348 m / 12.6°.
+    // heading 6.7°; stopping at the end: root 0.033 / 0.314 m; without the start stance: root 0.041 m, footprints
+    // 0.344 m / 11.9°.
     let checks = [
         ("root mean (m)", s.root_mean_error_m, 0.035),
         ("root max (m)", s.root_max_error_m, 0.25),
