@@ -86,7 +86,7 @@ mod tests {
     use glam::Vec2;
 
     use super::*;
-    use crate::planning::path::{ControlPoint, Path, PathFile};
+    use crate::planning::path::{BUILTIN_NAMES, ControlPoint, Path, PathFile};
 
     fn sampled(points: &[(f32, f32)], every_s: f32) -> SampledPath {
         let points = points
@@ -123,19 +123,25 @@ mod tests {
         assert_eq!(turn_about(&sampled(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (4.0, 0.0)], 1.0), 2.0), None);
     }
 
+    /// The times (0.1 s apart) at which a built-in path turns about.
+    fn turns_about_at(name: &str) -> Vec<f32> {
+        let path = PathFile::builtin(name).expect("built in");
+        let table = path.sampled(30.0);
+        let steps = ((path.end_s() - path.start_s()) / 0.1).floor() as usize;
+        (0..=steps).map(|k| path.start_s() + k as f32 * 0.1).filter(|&t| turn_about(&table, t).is_some()).collect()
+    }
+
     #[test]
-    fn no_built_in_path_turns_about() {
-        for name in
-            ["line", "spiral", "long", "zigzag", "stopgo", "door", "curb", "puddles", "stones", "sidestep", "backup"]
-        {
-            let path = PathFile::builtin(name).expect("built in");
-            let table = path.sampled(30.0);
-            let mut t = path.start_s();
-            while t <= path.end_s() {
-                assert_eq!(turn_about(&table, t), None, "{name} at {t} s");
-                t += 0.1;
-            }
+    fn only_the_turn_about_path_turns_about() {
+        // So every other built-in path is planned exactly as without the wider turns.
+        for name in BUILTIN_NAMES.iter().filter(|&&n| n != "uturn") {
+            assert_eq!(turns_about_at(name), Vec::<f32>::new(), "{name}");
         }
+        // uturn doubles back at about 3.5 s; measured: the test holds from 2.3 to 4.3 s, the last steps out to the
+        // first step back.
+        let times = turns_about_at("uturn");
+        let (first, last) = (times[0], times[times.len() - 1]);
+        assert!((2.0..2.6).contains(&first) && (4.0..4.6).contains(&last), "{first}..{last} s");
     }
 
     #[test]

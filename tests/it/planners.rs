@@ -70,17 +70,12 @@ fn adapted_plans_chain_feet_time_and_stay_within_their_limits() {
     }
 }
 
-/// Out 3.3 m at 1.2 m/s, round a loop 0.4 m across and back: a user doubling back on a path (`side` says which side
-/// the loop is on).
+/// The built-in `uturn` (out 3.3 m at 1.2 m/s, round a loop 0.4 m across and back: a user doubling back on a path),
+/// or its mirror image (`side` -1), whose loop curls the other way.
 fn there_and_back(side: f32) -> Path {
+    let uturn = PathFile::builtin("uturn").expect("built-in");
     let points =
-        [(0.0, 0.0), (1.2, 0.0), (2.4, 0.0), (3.3, 0.0), (3.8, 0.15), (3.4, 0.35), (2.4, 0.4), (1.2, 0.4), (0.0, 0.4)];
-    let times = [0.0, 1.0, 2.0, 2.8, 3.5, 4.2, 5.0, 6.0, 7.0];
-    let points = points
-        .iter()
-        .zip(times)
-        .map(|(&(x, z), time_s)| ControlPoint { position: Vec2::new(x, side * z), time_s })
-        .collect();
+        uturn.points().iter().map(|p| ControlPoint { position: p.position * Vec2::new(1.0, side), ..*p }).collect();
     Path::new("there and back", points).expect("valid")
 }
 

@@ -21,16 +21,16 @@ use crate::files::{FileError, json_problem, write_atomically};
 use crate::motion::feet::Side;
 use crate::planning::Error;
 
-/// The walking paths: the report's three and the evaluation's two. The studies plan these (their tables stay
-/// comparable as courses are added).
-pub const WALKING_NAMES: [&str; 5] = ["line", "spiral", "long", "zigzag", "stopgo"];
+/// The walking paths: the report's three, the evaluation's two and a turn-about. The studies plan these (their tables
+/// stay comparable as courses are added).
+pub const WALKING_NAMES: [&str; 6] = ["line", "spiral", "long", "zigzag", "stopgo", "uturn"];
 
 /// The test courses for where the feet go: facing, a goal stance, keep-out ground and stepping stones.
 pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sidestep", "backup"];
 
 /// Names accepted by [`PathFile::builtin`]: the walking paths, then the courses.
-pub const BUILTIN_NAMES: [&str; 11] =
-    ["line", "spiral", "long", "zigzag", "stopgo", "door", "curb", "puddles", "stones", "sidestep", "backup"];
+pub const BUILTIN_NAMES: [&str; 12] =
+    ["line", "spiral", "long", "zigzag", "stopgo", "uturn", "door", "curb", "puddles", "stones", "sidestep", "backup"];
 
 /// A ground point as written in a file, m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -357,6 +357,7 @@ impl PathFile {
             "long" => include_str!("../../../assets/paths/long.json"),
             "zigzag" => include_str!("../../../assets/paths/zigzag.json"),
             "stopgo" => include_str!("../../../assets/paths/stopgo.json"),
+            "uturn" => include_str!("../../../assets/paths/uturn.json"),
             "door" => include_str!("../../../assets/paths/door.json"),
             "curb" => include_str!("../../../assets/paths/curb.json"),
             "puddles" => include_str!("../../../assets/paths/puddles.json"),
