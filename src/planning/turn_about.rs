@@ -51,9 +51,22 @@ const CHORD_S: f32 = 0.25;
 const SENSE_STEP_S: f32 = 0.1;
 
 /// Which way the path turns about near `t_s` (+1 counter-clockwise from above, as yaw, or -1), or `None` where it
-/// does not double back within [`LOOK_BEHIND_S`] before and [`LOOK_AHEAD_S`] after.
+/// does not double back within [`LOOK_BEHIND_S`] before and [`LOOK_AHEAD_S`] after. Where the path asks a facing
+/// there, that facing says how the body turns: the walker turns about where it turns half round, and a path that
+/// doubles back facing one way is walked backwards, not turned round.
 pub fn turn_about(path: &SampledPath, t_s: f32) -> Option<f32> {
     let from = t_s - LOOK_BEHIND_S;
+    let steps = ((LOOK_BEHIND_S + LOOK_AHEAD_S) / SENSE_STEP_S).round() as usize;
+    let at = |k: usize| from + k as f32 * SENSE_STEP_S;
+    if (0..=steps).any(|k| path.asks_facing(at(k))) {
+        let mut turned = 0.0f32;
+        let (mut least, mut most) = (0.0f32, 0.0f32);
+        for k in 0..steps {
+            turned += wrap_angle(path.facing(at(k + 1)) - path.facing(at(k)));
+            (least, most) = (least.min(turned), most.max(turned));
+        }
+        return (most - least > TURN_ABOUT_RAD).then_some(if turned >= 0.0 { 1.0 } else { -1.0 });
+    }
     let chords = ((LOOK_BEHIND_S + LOOK_AHEAD_S) / CHORD_S).round() as usize;
     let directions: Vec<Vec2> = (0..chords)
         .filter_map(|k| {
@@ -69,8 +82,7 @@ pub fn turn_about(path: &SampledPath, t_s: f32) -> Option<f32> {
     }
     // The tangent, unlike the chords, still has a direction where the path slows to reverse: its turn through that
     // moment is the way round.
-    let steps = ((LOOK_BEHIND_S + LOOK_AHEAD_S) / SENSE_STEP_S).round() as usize;
-    let yaw = |k: usize| yaw_of(path.tangent(from + k as f32 * SENSE_STEP_S));
+    let yaw = |k: usize| yaw_of(path.tangent(at(k)));
     let turned: f32 = (0..steps).map(|k| wrap_angle(yaw(k + 1) - yaw(k))).sum();
     Some(if turned >= 0.0 { 1.0 } else { -1.0 })
 }
@@ -86,7 +98,7 @@ mod tests {
     use glam::Vec2;
 
     use super::*;
-    use crate::planning::path::{BUILTIN_NAMES, ControlPoint, Path, PathFile};
+    use crate::planning::path::{BUILTIN_NAMES, Constraints, ControlPoint, Path, PathFile};
 
     fn sampled(points: &[(f32, f32)], every_s: f32) -> SampledPath {
         let points = points
@@ -142,6 +154,28 @@ mod tests {
         let times = turns_about_at("uturn");
         let (first, last) = (times[0], times[times.len() - 1]);
         assert!((2.0..2.6).contains(&first) && (4.0..4.6).contains(&last), "{first}..{last} s");
+    }
+
+    #[test]
+    fn with_a_facing_asked_the_facing_says_whether_the_walker_turns_about() {
+        let out_and_back = |facing_back: f32| {
+            let path = Path::new(
+                "t",
+                [(0.0, 0.0), (1.2, 0.0), (2.4, 0.0), (3.3, 0.0), (3.6, 0.1), (3.0, 0.2), (1.8, 0.2), (0.6, 0.2)]
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(x, z))| ControlPoint { position: Vec2::new(x, z), time_s: i as f32 * 0.7 })
+                    .collect(),
+            )
+            .expect("valid");
+            let facing = (0..8).map(|i| Some(if i < 4 { 0.0 } else { facing_back })).collect();
+            path.with_constraints(Constraints { facing_rad: facing, ..Constraints::default() }).expect("valid")
+        };
+        // Backing up along the way it came, facing as it went: no turn, though the path reverses.
+        assert_eq!(turn_about(&out_and_back(0.0).sampled(30.0), 2.5), None);
+        // Facing the way back: a turn about, the way the facing turns.
+        assert_eq!(turn_about(&out_and_back(PI - 0.2).sampled(30.0), 2.5), Some(1.0));
+        assert_eq!(turn_about(&out_and_back(-PI + 0.2).sampled(30.0), 2.5), Some(-1.0));
     }
 
     #[test]
