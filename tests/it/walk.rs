@@ -94,6 +94,42 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
 }
 
 #[test]
+fn a_standing_foot_points_where_its_footprint_does_on_every_rig() {
+    // Subject 07 toes out and stands its foot→toe bone at another pitch than CesiumMan's or RiggedFigure's. Mapping
+    // that pitch by turning the foot about the body's left (as first built) turned the feet on the ground too: 16°
+    // from their footprints on average on CesiumMan, 22° at most. Measured now: 0.3° on average, 0.8° at most, on
+    // both rigs.
+    let lib =
+        Library::build(&[root().join("assets/mocap/cmu-07")], &BuildOptions::default(), &|_| {}).expect("builds").0;
+    let path = PathFile::builtin("line").expect("built-in");
+    let plan = fit(&lib, &path, Method::GREEDY).expect("plan");
+    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
+        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
+        let map = character_map(&character, None).expect("map");
+        let walk = stitch(&lib, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+        let mut errors = Vec::new();
+        for step in &plan.steps {
+            // Halfway through the step its support foot stands flat on its footprint.
+            let t = 0.5 * (step.start_s + step.end_s());
+            let k = (((t - walk.start_s) * walk.fps).round() as usize).min(walk.poses.len() - 1);
+            let side = step.support.side.index();
+            let (ankle, toe) = (walk.legs[side][2], walk.toes[side].expect("toes mapped"));
+            let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+            let d = world[toe].w_axis.truncate() - world[ankle].w_axis.truncate();
+            let yaw = footfall::motion::ground::yaw_of(glam::Vec2::new(d.x, d.z));
+            errors.push(footfall::motion::ground::wrap_angle(yaw - step.support.yaw).to_degrees().abs());
+        }
+        let mean = errors.iter().sum::<f32>() / errors.len() as f32;
+        let worst = errors.iter().copied().fold(0.0, f32::max);
+        println!("{file}: feet {mean:.1}° from their footprints on average, {worst:.1}° at most");
+        assert!(
+            mean < 1.5 && worst < 3.0,
+            "{file}: feet {mean:.1}° from their footprints on average, {worst:.1}° at most"
+        );
+    }
+}
+
+#[test]
 fn riggedfigure_walks_with_its_shipped_bone_map() {
     let c = Character::load(&root().join("assets/characters/RiggedFigure/RiggedFigure.gltf")).expect("loads");
     let map = character_map(&c, None).expect("the shipped map beside it");

@@ -386,7 +386,12 @@ impl Retargeter {
             let across = ss.vector(source_positions);
             let mut direction = source_positions[st] - source_positions[sf];
             if f.pitch != 0.0 {
-                direction = Quat::from_axis_angle(across.normalize_or(Vec3::X), f.pitch) * direction;
+                // Pitched about its own level cross axis, the foot keeps its direction on the ground; about the
+                // body's left, a toed-out foot turned further out as it pitched (CesiumMan's feet pointed 5–8° from
+                // their footprints).
+                let level = Vec3::Y.cross(direction);
+                let axis = if level.dot(across) < 0.0 { -level } else { level };
+                direction = Quat::from_axis_angle(axis.normalize_or(across.normalize_or(Vec3::X)), f.pitch) * direction;
             }
             let align = frame_alignment(tp[tt] - tp[tf], ts.vector(tp), direction, across);
             let rotation = (align * self.rest_world_rotation[i]).normalize();
