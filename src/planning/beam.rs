@@ -433,10 +433,23 @@ impl<'a> BeamFit<'a> {
         (self.options.turn_about_rad > 0.0).then(|| turn_about(path, t)).flatten()
     }
 
+    /// The adaptation limits and the largest pivot for a step on `seam`: a turn-about's where the path turns about
+    /// there, else those along a curve.
+    fn limits_on(&self, seam: &Seam) -> (AdaptLimits, f32) {
+        let o = &self.options;
+        match seam.turn_about {
+            Some(_) => (
+                AdaptLimits { bend_rad: o.limits.bend_rad.max(o.turn_about_rad), ..o.limits },
+                o.max_pivot_rad.max(o.turn_about_rad),
+            ),
+            None => (o.limits, o.max_pivot_rad),
+        }
+    }
+
     /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate. `t` is when the step begins, or
     /// for a seam that joins it part-way ([`Seam::phase`]) when that frame is.
     fn place(&self, i: usize, seam: Seam, t: f32, path: &SampledPath, asks: &Asks) -> Placed {
-        let (o, w) = (&self.options, &self.options.weights);
+        let w = &self.options.weights;
         let f = &self.features[i];
         let step = &self.library.steps[i];
         let from_frame = seam.phase.min(step.root.len().saturating_sub(1));
@@ -449,14 +462,7 @@ impl<'a> BeamFit<'a> {
             (step.root[from_frame], step.root[from_frame].distance(f.root_end) / d)
         };
         let chord = path.position(t + d).distance(path.position(t)) / d;
-        // Turning about, a step turns as far as the captured turn-about's do; elsewhere as along a curve.
-        let (limits, max_pivot) = match seam.turn_about {
-            Some(_) => (
-                AdaptLimits { bend_rad: o.limits.bend_rad.max(o.turn_about_rad), ..o.limits },
-                o.max_pivot_rad.max(o.turn_about_rad),
-            ),
-            None => (o.limits, o.max_pivot_rad),
-        };
+        let (limits, max_pivot) = self.limits_on(&seam);
         let time_scale = if chord > 1e-3 { speed / chord } else { limits.time_scale.1 };
         let time_scale = time_scale.clamp(limits.time_scale.0, limits.time_scale.1);
         let end_s = t + (f.last_root_s - skipped_s) * time_scale;
@@ -479,7 +485,8 @@ impl<'a> BeamFit<'a> {
             (local.length() / f.root_end_m, (onto - bend).clamp(-max_pivot, max_pivot), bend)
         } else {
             // A turn on the spot: only the heading can be matched.
-            (1.0, 0.0, wrap_angle(path.facing(end_s) - seam.yaw - f.heading_end))
+            let turn = wrap_angle(path.facing(end_s) - seam.yaw - f.heading_end);
+            (1.0, 0.0, seam.turn_about.map_or(turn, |sense| the_way_round(turn, sense)))
         };
         let adapt = limits.clamp(Adaptation { time_scale, stride_scale: stride, bend_rad: bend });
         let aim = if asks.targets.is_empty() {
@@ -513,8 +520,13 @@ impl<'a> BeamFit<'a> {
         // has turned all the way: priced as the turn held for a turn-about's time.
         let wrong_way = match seam.turn_about {
             Some(sense) => {
+                // Where the body ends, turned from the foot it stood on as that foot landed (the way the walker was
+                // headed), unwrapped through the pivot and the bend. Counting only the body's own turn over the step
+                // instead (from the frame it is joined at) chose steps that turned the right way but carried the walk
+                // on past the turn: Bandai's turn-about 0.152 -> 0.560 m at worst (with 90° limits).
                 let turn = pivot_rad + adapt.bend_rad + f.heading_end;
-                if turn * sense < -WRONG_WAY_TOLERANCE_RAD { w.heading * turn.abs() * WRONG_WAY_S } else { 0.0 }
+                let weight = if path.asks_facing(start_s) { w.facing } else { w.heading };
+                if turn * sense < -WRONG_WAY_TOLERANCE_RAD { weight * turn.abs() * WRONG_WAY_S } else { 0.0 }
             }
             None => 0.0,
         };
@@ -571,9 +583,9 @@ impl<'a> BeamFit<'a> {
         mut adapt: Adaptation,
         mut pivot_rad: f32,
     ) -> Aim {
-        let (o, w) = (&self.options, &self.options.weights);
+        let w = &self.options.weights;
         let (f, step) = (&self.features[i], &self.library.steps[i]);
-        let max_pivot = o.max_pivot_rad;
+        let (walking, max_pivot) = self.limits_on(&seam);
         let mut asked = 0.0;
         let mut next_target = seam.next_target;
         let (mut stood, mut hit) = (false, false);
@@ -605,9 +617,10 @@ impl<'a> BeamFit<'a> {
                 // Stride and turn that put the landing on the target: the bend first (it keeps the support
                 // foot still), the pivot for what the bend cannot turn.
                 let reach = step.swing_end.position;
-                let limits = if tg.stance { settling_limits(&o.limits, reach.length()) } else { o.limits };
+                let limits = if tg.stance { settling_limits(&walking, reach.length()) } else { walking };
                 let wanted = rotate(tg.position - seam.origin, -seam.yaw);
                 let turn = wrap_angle(yaw_of(wanted) - yaw_of(reach));
+                let turn = seam.turn_about.map_or(turn, |sense| the_way_round(turn, sense));
                 let bend = (turn - pivot_rad).clamp(-limits.bend_rad, limits.bend_rad);
                 pivot_rad = (turn - bend).clamp(-max_pivot, max_pivot);
                 adapt = limits.clamp(Adaptation {

@@ -32,9 +32,11 @@ pub const LOOK_AHEAD_S: f32 = 1.5;
 /// every way (CMU 131 shuffles at 0.1–0.3 m/s), a walk moves at 1 m/s or more.
 pub const MOVING_MPS: f32 = 0.4;
 
-/// The most a step may bend and pivot in a turn-about, rad each: about the 109–117° the captured turn-about turns in
-/// its middle steps, shared between the swinging foot and the planted one.
-pub const TURN_ABOUT_LIMIT_RAD: f32 = 90.0 * PI / 180.0;
+/// The most a step may bend and pivot in a turn-about, rad each, so up to 150° a step: the captured turn-about's
+/// middle steps turn 109° and 117°. Measured on that capture planned with the rest of the library (worst moment):
+/// 45°, 60°, 75°, 90° and 120° gave 0.37, 0.28, 0.12, 0.15 and 0.56 m; wider, the search turns round in one step and
+/// swings the root out.
+pub const TURN_ABOUT_LIMIT_RAD: f32 = 75.0 * PI / 180.0;
 
 /// A step in a turn-about that turns against the path's way round by more than [`WRONG_WAY_TOLERANCE_RAD`] pays as
 /// if it faced that far off for this long, s: about the time a turn-about takes, so no cheaper fit elsewhere makes
@@ -45,15 +47,18 @@ pub const WRONG_WAY_S: f32 = 2.0;
 /// each way with every step.
 pub const WRONG_WAY_TOLERANCE_RAD: f32 = 20.0 * PI / 180.0;
 
-/// Chords of the path this long are compared, s.
+/// Chords of the path this long are compared, s: under half a step, so a reversal within a step shows, and long enough
+/// at walking speed (0.3 m) that the pelvis's sway across the path (a few centimetres) cannot turn one round.
 const CHORD_S: f32 = 0.25;
-/// The tangent is followed at this spacing to tell which way round the path turns, s.
+/// The tangent is followed at this spacing to tell which way round the path turns, s: fine enough that no two
+/// samples are more than a half turn apart on a path reversing within a step (or the turn's sign would be a guess).
 const SENSE_STEP_S: f32 = 0.1;
 
 /// Which way the path turns about near `t_s` (+1 counter-clockwise from above, as yaw, or -1), or `None` where it
 /// does not double back within [`LOOK_BEHIND_S`] before and [`LOOK_AHEAD_S`] after. Where the path asks a facing
-/// there, that facing says how the body turns: the walker turns about where it turns half round, and a path that
-/// doubles back facing one way is walked backwards, not turned round.
+/// there, that facing says how the body turns: the walker turns about where it turns more than [`TURN_ABOUT_RAD`],
+/// and a path that doubles back facing one way is walked backwards, not turned round. A path that reverses along a
+/// straight line, curling neither way, leaves the way round to rounding: either way is as good there.
 pub fn turn_about(path: &SampledPath, t_s: f32) -> Option<f32> {
     let from = t_s - LOOK_BEHIND_S;
     let steps = ((LOOK_BEHIND_S + LOOK_AHEAD_S) / SENSE_STEP_S).round() as usize;
@@ -152,7 +157,7 @@ mod tests {
         // uturn doubles back at about 3.5 s; measured: the test holds from 2.3 to 4.3 s, the last steps out to the
         // first step back.
         let times = turns_about_at("uturn");
-        let (first, last) = (times[0], times[times.len() - 1]);
+        let (Some(&first), Some(&last)) = (times.first(), times.last()) else { panic!("uturn never turns about") };
         assert!((2.0..2.6).contains(&first) && (4.0..4.6).contains(&last), "{first}..{last} s");
     }
 

@@ -8,7 +8,7 @@ use footfall::motion::ground::wrap_angle;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::metrics::measure;
 use footfall::planning::path::PathFile;
-use footfall::planning::path::{ControlPoint, Path};
+use footfall::planning::path::{Constraints, ControlPoint, Path};
 use footfall::planning::{AdaptLimits, BeamFit, BeamOptions, Method, fit, prepare_library};
 use glam::Vec2;
 
@@ -80,15 +80,17 @@ fn there_and_back(side: f32) -> Path {
 }
 
 #[test]
-fn a_path_that_doubles_back_is_walked_round_its_loop() {
+fn a_path_that_doubles_back_is_walked_round_its_loop_the_way_it_curls() {
     // Subject 07's steps walk straight: none turns more than a few degrees. Measured: the root at most 0.27 m off
-    // the path, heading 9.4°, turning about as the captured turn-about does (90° of bend and pivot a step); with the
-    // 15° allowed along a curve the walk overshoots the loop and comes back late, 2.63 m off at worst and 25° of
-    // heading. With the whole library: 0.10 m against 0.61 m.
+    // the path, heading 9.4°, turning about as the captured turn-about does (up to 75° of bend and of pivot a step);
+    // with the 15° allowed along a curve the walk overshoots the loop and comes back late, 2.63 m off at worst and 25°
+    // of heading. With the whole library: 0.12 m against 0.61 m.
     let (lib, _) = prepare_library(library("cmu-07"), Method::BEST);
+    let widest = footfall::planning::turn_about::TURN_ABOUT_LIMIT_RAD + 1e-4;
     for side in [1.0, -1.0] {
         let path = there_and_back(side);
-        let turning = measure(&BeamFit::new(&lib, BeamOptions::default()).fit(&path, "best"), &path, 0.0);
+        let plan = BeamFit::new(&lib, BeamOptions::default()).fit(&path, "best");
+        let turning = measure(&plan, &path, 0.0);
         let along_a_curve = BeamOptions { turn_about_rad: 0.0, ..BeamOptions::default() };
         let curving = measure(&BeamFit::new(&lib, along_a_curve).fit(&path, "best"), &path, 0.0);
         assert!(turning.max_path_error_m < 0.35, "side {side}: max {} m", turning.max_path_error_m);
@@ -99,7 +101,47 @@ fn a_path_that_doubles_back_is_walked_round_its_loop() {
             curving.max_path_error_m,
             turning.max_path_error_m
         );
+        // The body turns round through the side the loop is on: a loop towards +Z (side 1) turns clockwise seen
+        // from above, against the yaw.
+        let track: Vec<_> = plan.root_track().collect();
+        let turned: f32 = track.windows(2).map(|w| wrap_angle(w[1].heading - w[0].heading)).sum();
+        assert!(-side * turned.to_degrees() > 135.0, "side {side}: the body turned {:.0}°", turned.to_degrees());
+        for pair in plan.steps.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            assert_eq!(b.swing, a.swing.other(), "side {side}: feet alternate");
+            assert!(b.support.position.distance(a.landing.position) < 1e-4, "side {side}: support on the landing");
+            let pivot = wrap_angle(b.support.yaw - a.landing.yaw).abs();
+            assert!(pivot <= widest, "side {side}: pivot {:.1}°", pivot.to_degrees());
+            assert!(b.adapt.bend_rad.abs() <= widest, "side {side}: bend {:.1}°", b.adapt.bend_rad.to_degrees());
+        }
     }
+}
+
+#[test]
+fn a_path_backed_up_facing_one_way_is_not_turned_round() {
+    // Out along +X and back along the same line, facing +X all the way: the facing says walk backwards, so the plan
+    // is the one the planner makes without the turn-about's wider turns (before that rule it turned round: 0.097 m
+    // off the path against 0.075 m).
+    let (points, times) =
+        ([0.0, 1.0, 2.0, 3.0, 3.3, 3.0, 2.4, 1.8, 1.2], [0.0, 1.0, 2.0, 3.0, 3.7, 4.4, 5.4, 6.4, 7.4]);
+    let points: Vec<ControlPoint> = points
+        .iter()
+        .zip(times)
+        .enumerate()
+        .map(|(i, (&x, time_s))| ControlPoint { position: Vec2::new(x, if i >= 4 { 0.1 } else { 0.0 }), time_s })
+        .collect();
+    let facing = vec![Some(0.0); points.len()];
+    let path = Path::new("backing up", points)
+        .expect("valid")
+        .with_constraints(Constraints { facing_rad: facing, ..Constraints::default() })
+        .expect("valid");
+    let lib = all();
+    let plan = BeamFit::new(lib, BeamOptions::default()).fit(&path, "best");
+    let without = BeamFit::new(lib, BeamOptions { turn_about_rad: 0.0, ..BeamOptions::default() }).fit(&path, "best");
+    let steps =
+        |p: &footfall::planning::plan::Plan| p.steps.iter().map(|s| (s.library_step, s.start_s)).collect::<Vec<_>>();
+    assert_eq!(steps(&plan), steps(&without));
+    assert!(measure(&plan, &path, 0.0).mean_facing_error_deg.is_some_and(|e| e < 20.0));
 }
 
 #[test]

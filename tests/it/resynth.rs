@@ -1,8 +1,8 @@
 //! Regression guard for leave-one-out resynthesis: four bundled captures (a Bandai walk, a Bandai turn, Bandai's
-//! turn-about and a CMU subject 07 walk), each planned with the rest of the library and compared with itself. The bounds come from
-//! docs/evaluation/resynth.md (`footfall resynth`, method best, control points every 0.5 s, CesiumMan): each is the
-//! capture's measured figure there with a margin, noted beside it, so a change that makes real walks worse fails
-//! here even where the built-in paths do not notice.
+//! turn-about and a CMU subject 07 walk), each planned with the rest of the library and compared with itself. The
+//! bounds come from docs/evaluation/resynth.md (`footfall resynth`, method best, control points every 0.5 s,
+//! CesiumMan): each is the capture's measured figure there with a margin, noted beside it, so a change that makes
+//! real walks worse fails here even where the built-in paths do not notice.
 
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -55,17 +55,17 @@ const GUARDED: [Bounds; 4] = [
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.041 / 0.152 m, footprints 0.095 m / 14.8°, heading 11.9°, slide 0.99, accel 0.94, Δ footfalls
+    // Measured: root 0.038 / 0.109 m, footprints 0.091 m / 12.5°, heading 10.9°, slide 0.99, accel 0.94, Δ footfalls
     // -2 (it turns about in fewer steps than the capture). Turning about only as along a curve (`--no-turn-about`,
     // as before the turn-about was planned for) it was 0.083 / 0.742 m, heading 24.3°: the plan could not turn round
     // before the capture ended.
     Bounds {
         name: "dataset-2_walk-turn-right_normal_004.bvh",
         root_mean_m: 0.05,
-        root_max_m: 0.25,
+        root_max_m: 0.18,
         footprint_m: 0.12,
-        footprint_yaw_deg: 17.0,
-        heading_deg: 14.0,
+        footprint_yaw_deg: 15.0,
+        heading_deg: 13.0,
         slide_ratio: 1.25,
         accel_ratio: 1.15,
         max_step_difference: 2.0,
@@ -115,13 +115,13 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     assert_eq!(bandai.len(), 24);
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
-    // Measured: root 0.030 / 0.152 m (the worst the turn-about), footprints 0.105 m / 8.7°, heading 6.2° (stride
+    // Measured: root 0.030 / 0.118 m (the worst walk_normal_001), footprints 0.105 m / 8.6°, heading 6.1° (stride
     // 3.9°), Δ footfalls 0.3, slide 1.00, accel 0.98. Turning about only as along a curve: root 0.032 / 0.742 m,
-    // heading 6.7°; stopping at the end: root 0.033 / 0.314 m; without the start stance: root 0.041 m, footprints
-    // 0.344 m / 11.9°.
+    // heading 6.7°; stopping at the end: root 0.033 / 0.314 m; without the start stance: root 0.040 m, footprints
+    // 0.343 m / 12.0°.
     let checks = [
         ("root mean (m)", s.root_mean_error_m, 0.035),
-        ("root max (m)", s.root_max_error_m, 0.25),
+        ("root max (m)", s.root_max_error_m, 0.18),
         ("footprint (m)", s.footprint_error_m, 0.125),
         ("footprint yaw (deg)", s.footprint_yaw_error_deg, 10.5),
         ("heading (deg)", s.heading_error_deg, 7.3),
