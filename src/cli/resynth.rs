@@ -53,6 +53,9 @@ pub struct ResynthArgs {
     /// Turn about as along a curve: no wider bend and pivot where the path doubles back (the default before).
     #[arg(long)]
     pub no_turn_about: bool,
+    /// Partial plans the best planner keeps (its beam's width; 8 as elsewhere).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(1..=512))]
+    pub beam_width: u16,
     /// Also draw these captures (file stems, e.g. 007_05) into resynth-STEM.png.
     #[arg(long, num_args = 1..)]
     pub plot: Vec<String>,
@@ -80,10 +83,14 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         stop_at_end: args.stop_at_end,
         either_foot: args.either_foot,
         smooth_s: args.smooth_s,
-        beam: (args.adapt_scale != 1.0 || args.no_turn_about).then(|| {
-            let scaled = resynth::scaled_limits(args.adapt_scale);
-            if args.no_turn_about { BeamOptions { turn_about_rad: 0.0, ..scaled } } else { scaled }
-        }),
+        beam: (args.adapt_scale != 1.0
+            || args.no_turn_about
+            || usize::from(args.beam_width) != BeamOptions::default().width)
+            .then(|| {
+                let scaled = resynth::scaled_limits(args.adapt_scale);
+                let turn_about_rad = if args.no_turn_about { 0.0 } else { scaled.turn_about_rad };
+                BeamOptions { turn_about_rad, width: args.beam_width.into(), ..scaled }
+            }),
         ..Default::default()
     };
     let out_dir = &args.out_dir;
@@ -151,6 +158,11 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         ]
         .into_iter()
         .flatten()
+        .map(str::to_string)
+        .chain(
+            (usize::from(args.beam_width) != BeamOptions::default().width)
+                .then(|| format!(", beam width {}", args.beam_width))
+        )
         .collect::<String>(),
         file_name(&rig.character.path),
         started.elapsed().as_secs_f64()
