@@ -784,7 +784,12 @@ impl<'a> BeamFit<'a> {
             end_s: path.end_s(),
         };
         let t0 = path.start_s();
-        let rate = |n: &Node| n.total / (n.end_s - t0).max(1e-3);
+        // Partial plans are ranked with the miss they already owe (a run of stones broken, paid only when the walk
+        // passes the stone so that reaching the run early is not punished): ranked without it, a wide beam filled
+        // with plans that had broken the run and looked cheap until they paid, and on the stones course 32 partial
+        // plans returned one missing a stone (cost 13.3 against 3.3 with 8).
+        let owes = |n: &Node| self.options.weights.stone_miss * f32::from(u8::from(n.owed_s.is_finite()));
+        let rate = |n: &Node| (n.total + owes(n)) / (n.end_s - t0).max(1e-3);
         let mut arena: Vec<Node> = Vec::new();
         let first_pool: Vec<usize> = if table.asks_facing(t0) {
             (0..self.library.steps.len()).collect()
@@ -941,9 +946,8 @@ impl<'a> BeamFit<'a> {
                     let stop_m = if ends_under_way { 0.0 } else { n.root_end.distance(end) };
                     let mut s = rate(n) + self.options.weights.final_m * stop_m / path.duration_s().max(1.0);
                     if !asks.targets.is_empty() {
-                        // Targets the plan ended before reaching are missed too.
-                        let left = asks.targets.len().saturating_sub(n.next_target as usize) as f32
-                            + f32::from(u8::from(n.owed_s.is_finite()));
+                        // Targets the plan ended before reaching are missed too (one it owes is in its rate).
+                        let left = asks.targets.len().saturating_sub(n.next_target as usize) as f32;
                         s += self.options.weights.stone_miss * left / path.duration_s().max(1.0);
                     }
                     s

@@ -145,6 +145,19 @@ fn a_path_backed_up_facing_one_way_is_not_turned_round() {
 }
 
 #[test]
+fn a_wider_beam_still_steps_on_every_stone() {
+    // Partial plans ranked without the miss they already owed (a run of stones broken, paid when the walk passes the
+    // stone): 32 of them returned a plan missing a stone, its nearest footprint 0.31 m off (cost 13.3 against 3.3 with
+    // 8). Measured now: every stone stepped on at 8, 16, 32 and 40.
+    let path = PathFile::builtin("stones").expect("built-in");
+    for width in [8, 32] {
+        let plan = BeamFit::new(all(), BeamOptions { width, ..BeamOptions::default() }).fit(&path, "best");
+        let off = measure(&plan, &path, 0.0).max_stone_error_m.expect("stones measured");
+        assert!(off < 0.01, "width {width}: a stone {off} m from the nearest footprint");
+    }
+}
+
+#[test]
 fn every_method_leaves_the_captured_indices_alone() {
     let (mirrored, _) = prepare_library(library("cmu-07"), Method::BEST);
     let captured = library("cmu-07");
