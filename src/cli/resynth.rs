@@ -152,6 +152,7 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         },
         if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
         if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
+        // The beam's settings apply to the best planner only (`resynth` plans the others as `fit` does).
         [
             (args.adapt_scale != 1.0).then_some(", adaptation limits scaled"),
             args.no_turn_about.then_some(", no wider turns where the path turns about"),
@@ -161,8 +162,9 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         .map(str::to_string)
         .chain(
             (usize::from(args.beam_width) != BeamOptions::default().width)
-                .then(|| format!(", beam width {}", args.beam_width))
+                .then(|| format!(", beam width {}", args.beam_width)),
         )
+        .filter(|_| options.method == Method::BEST)
         .collect::<String>(),
         file_name(&rig.character.path),
         started.elapsed().as_secs_f64()

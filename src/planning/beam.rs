@@ -74,8 +74,10 @@ pub struct BeamOptions {
 }
 
 impl Default for BeamOptions {
-    /// Width 8 and 8 candidates: on the bundled paths wider beams change the mean error by under a millimetre while
-    /// the runtime grows linearly. Pivots up to 15°, about what a walker turns on a planted foot.
+    /// Width 8 and 8 candidates: the runtime grows linearly with the width. Wider is better on resynthesis and on some
+    /// built-in rows (40: Bandai's left-out walks 0.027 m against 0.030 m, ten built-in rows better by more than 5 mm,
+    /// none worse) but 3–4 times slower and it stands the door course's stance 0.16 m off
+    /// (docs/evaluation/resynth-causes.md). Pivots up to 15°, about what a walker turns on a planted foot.
     fn default() -> Self {
         Self {
             width: 8,
@@ -553,7 +555,10 @@ impl<'a> BeamFit<'a> {
         let target = path.position(end_s);
         let heading_error = wrap_angle(heading_end - path.facing(end_s)).abs();
         let heading_weight = if path.asks_facing(end_s) { w.facing } else { w.heading };
-        let estimate = fixed + w.final_m * end.distance(target) + heading_weight * heading_error * d * adapt.time_scale;
+        // A run of stones this step breaks is owed from now on, as partial plans are ranked.
+        let owes = if aim.owed_s.is_finite() && !seam.owed_s.is_finite() { w.stone_miss } else { 0.0 };
+        let estimate =
+            fixed + owes + w.final_m * end.distance(target) + heading_weight * heading_error * d * adapt.time_scale;
         Placed {
             step: i,
             frame,
