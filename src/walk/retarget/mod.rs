@@ -159,9 +159,9 @@ struct Follow {
     source: (usize, usize, Second),
     /// The same in target node indices (for the bind pose).
     target: (usize, usize, Second),
-    /// Turn of the source direction about its own level cross axis, rad: a foot's pitch at rest differs between skeletons
-    /// (an ankle high above a short foot points its foot→toe bone steeply down), so the source foot's flat pitch is
-    /// mapped to the target's flat pitch, not copied; elsewhere 0.
+    /// Turn of the source direction about its own level cross axis, rad: a foot's pitch at rest differs between
+    /// skeletons (an ankle high above a short foot points its foot→toe bone steeply down), so the source foot's flat
+    /// pitch is mapped to the target's flat pitch, not copied; elsewhere 0.
     pitch: f32,
 }
 
@@ -387,9 +387,9 @@ impl Retargeter {
             let mut direction = source_positions[st] - source_positions[sf];
             if f.pitch != 0.0 {
                 // Pitched about its own level cross axis, the foot keeps its direction on the ground; about the
-                // body's left, a toed-out foot turned further out as it pitched (CesiumMan's feet pointed 5–8° from
-                // their footprints).
-                // A foot pointing (nearly) straight down has no level direction of its own: the body's left then.
+                // body's left, a toed-out foot turned further out as it pitched (CesiumMan's standing feet pointed
+                // 5–22° from their footprints). A foot pointing (nearly) straight down has no level direction of its
+                // own: the body's left then.
                 let level = Vec3::Y.cross(direction);
                 let axis = if level.length_squared() < 1e-4 * direction.length_squared() {
                     across
