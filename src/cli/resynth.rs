@@ -56,6 +56,10 @@ pub struct ResynthArgs {
     /// Partial plans the best planner keeps (its beam's width; 8 as elsewhere).
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(1..=512))]
     pub beam_width: u16,
+    /// Partial plans of the best planner's second, wider search, whose plan is kept where it scores better
+    /// (0: no second search; 40 as elsewhere).
+    #[arg(long, default_value_t = BeamOptions::default().wider as u16, value_parser = clap::value_parser!(u16).range(0..=512))]
+    pub wider_beam: u16,
     /// Also draw these captures (file stems, e.g. 007_05) into resynth-STEM.png.
     #[arg(long, num_args = 1..)]
     pub plot: Vec<String>,
@@ -85,11 +89,13 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         smooth_s: args.smooth_s,
         beam: (args.adapt_scale != 1.0
             || args.no_turn_about
-            || usize::from(args.beam_width) != BeamOptions::default().width)
+            || usize::from(args.beam_width) != BeamOptions::default().width
+            || usize::from(args.wider_beam) != BeamOptions::default().wider)
             .then(|| {
                 let scaled = resynth::scaled_limits(args.adapt_scale);
                 let turn_about_rad = if args.no_turn_about { 0.0 } else { scaled.turn_about_rad };
-                BeamOptions { turn_about_rad, width: args.beam_width.into(), ..scaled }
+                let (width, wider) = (args.beam_width.into(), args.wider_beam.into());
+                BeamOptions { turn_about_rad, width, wider, ..scaled }
             }),
         ..Default::default()
     };
@@ -163,6 +169,10 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         .chain(
             (usize::from(args.beam_width) != BeamOptions::default().width)
                 .then(|| format!(", beam width {}", args.beam_width)),
+        )
+        .chain(
+            (usize::from(args.wider_beam) != BeamOptions::default().wider)
+                .then(|| format!(", wider search {}", args.wider_beam)),
         )
         .filter(|_| options.method == Method::BEST)
         .collect::<String>(),

@@ -14,6 +14,10 @@
 //! descends from it, so a step is judged by the steps it leaves room for: this is the look-ahead that lets the
 //! planner take a shorter step now to land a turn later.
 //!
+//! The search runs twice, `width` and `wider` partial plans wide, and the plan that scores better is kept. Neither
+//! width is best everywhere: a wide beam finds cheaper plans on most paths, but can prune the one plan that stands a
+//! goal stance, whose cost only shows when it is reached.
+//!
 //! What a path asks beyond its curve enters the same search. Heading terms compare the body with the facing the
 //! path asks ([`SampledPath::facing`]; the tangent where it asks none), so a step that walks sideways or backwards
 //! wins where the path asks to be walked that way. Every footprint (the landing, and the support foot as it pivots)
@@ -35,7 +39,7 @@
 //! turning the other way round from the path's pays for it; a path that never doubles back is planned as if the
 //! wider turn did not exist.
 //!
-//! Cost: O(steps × width × (library + candidates × frames per step)); memory O(steps × width).
+//! Cost: O((width + wider) × steps × (library + candidates × frames per step)); memory O(steps × wider).
 
 use glam::Vec2;
 use rayon::prelude::*;
@@ -67,6 +71,9 @@ pub struct BeamOptions {
     pub limits: AdaptLimits,
     /// Largest turn of the support foot in place at a seam, rad.
     pub max_pivot_rad: f32,
+    /// Partial plans kept by a second search run beside the first, whose plan is taken where it scores better
+    /// (at most `width`: no second search).
+    pub wider: usize,
     /// Largest bend and pivot where the path turns about ([`super::turn_about`]), rad; 0: as elsewhere.
     pub turn_about_rad: f32,
     /// The cost's weights.
@@ -74,13 +81,17 @@ pub struct BeamOptions {
 }
 
 impl Default for BeamOptions {
-    /// Width 8 and 8 candidates: the runtime grows linearly with the width. Wider is better on resynthesis and on some
-    /// built-in rows (40: Bandai's left-out walks 0.027 m against 0.030 m, ten built-in rows better by more than 5 mm,
-    /// none worse) but 3–4 times slower and it stands the door course's stance 0.16 m off
-    /// (docs/evaluation/resynth-causes.md). Pivots up to 15°, about what a walker turns on a planted foot.
+    /// Two searches, 8 and 40 partial plans wide, with 8 candidates each; the plan that scores better by the
+    /// planner's own measure is kept. Wider finds cheaper plans on most paths (Bandai's left-out walks: root
+    /// 0.030 → 0.027 m, footprints 0.105 → 0.084 m, heading 6.1° → 5.1°) but not on all: at 40 alone the door
+    /// course's stance is stood 0.16 m off, where 8 stands it within 0.03 m, since the plan that stands it is
+    /// pruned on the way (docs/evaluation/resynth-causes.md). Kept side by side, neither search's plan is lost,
+    /// at about five times the planning time of 8 alone (`long`: 31 → 164 ms). Pivots up to 15°, about what a
+    /// walker turns on a planted foot.
     fn default() -> Self {
         Self {
             width: 8,
+            wider: 40,
             candidates: 8,
             limits: AdaptLimits::default(),
             max_pivot_rad: 15f32.to_radians(),
@@ -788,6 +799,27 @@ impl<'a> BeamFit<'a> {
             keep_out: path.constraints().keep_out.iter().map(Fence::new).collect(),
             end_s: path.end_s(),
         };
+        let widths =
+            [Some(self.options.width), (self.options.wider > self.options.width).then_some(self.options.wider)];
+        let chain = widths
+            .into_iter()
+            .flatten()
+            .map(|width| self.search(path, &table, &asks, width))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, chain)| chain)
+            .unwrap_or_default();
+        let mut steps: Vec<PlannedStep> = chain
+            .iter()
+            .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))
+            .collect();
+        record_lifted(&mut steps, self.library, path);
+        // Standing on the goal stance, the walk squares up to it in place (see `settle`).
+        let settle = Settle::onto_stance(&steps, path);
+        Plan { method: method.into(), path: path.name().into(), steps, settle }
+    }
+
+    /// The cheapest plan a search keeping `width` partial plans finds, its steps in order, with its score.
+    fn search(&self, path: &Path, table: &SampledPath, asks: &Asks, width: usize) -> (f32, Vec<Node>) {
         let t0 = path.start_s();
         // Partial plans are ranked with the miss they already owe (a run of stones broken, paid only when the walk
         // passes the stone so that reaching the run early is not punished): ranked without it, a wide beam filled
@@ -810,7 +842,7 @@ impl<'a> BeamFit<'a> {
         // these times up to when the path has moved away from its first point. A walk under way does not wait.
         let delays: Vec<f32> = match start {
             Some(_) if !under_way => {
-                let leaves_s = departure_s(&table, t0, path.end_s());
+                let leaves_s = departure_s(table, t0, path.end_s());
                 (0..).map(|k| t0 + k as f32 * WAIT_STEP_S).take_while(|&t| t <= leaves_s).collect()
             }
             _ => vec![t0],
@@ -837,7 +869,7 @@ impl<'a> BeamFit<'a> {
         for &t in &delays {
             // How fast the path leaves: about 0 where it starts from standing.
             let departure = (table.position(t + DEPARTURE_S) - table.position(t)) / DEPARTURE_S;
-            let turn_about = self.turns_about(&table, t);
+            let turn_about = self.turns_about(table, t);
             first.extend(self.expand(
                 0..openings.len(),
                 |o| {
@@ -854,7 +886,7 @@ impl<'a> BeamFit<'a> {
                             Some((table.position(t), departure, stance.foot(step.swing))),
                         ),
                         None => {
-                            let frame = place_first_step(step, &table, t);
+                            let frame = place_first_step(step, table, t);
                             (frame.origin, frame.yaw, None)
                         }
                     };
@@ -869,10 +901,10 @@ impl<'a> BeamFit<'a> {
                         standing: start.is_some() && !under_way,
                         turn_about,
                     };
-                    self.place(i, seam, t, &table, &asks)
+                    self.place(i, seam, t, table, asks)
                 },
                 None,
-                &table,
+                table,
                 self.options.candidates,
             ));
         }
@@ -918,15 +950,15 @@ impl<'a> BeamFit<'a> {
                         owed_s: node.owed_s,
                         phase: 0,
                         standing: false,
-                        turn_about: self.turns_about(&table, node.end_s),
+                        turn_about: self.turns_about(table, node.end_s),
                     };
                     let pools = if table.asks_facing(node.end_s) { &self.by_support } else { &self.forward_by_support };
                     let pool = pools[node.swing.index()].iter().copied();
-                    let place = |c| self.place(c, seam, node.end_s, &table, &asks);
+                    let place = |c| self.place(c, seam, node.end_s, table, asks);
                     // The last few steps, onto the goal stance, decide how the walk ends: score more of them frame
                     // by frame (stones need no more: each is one step on from the one before).
                     let keep = self.options.candidates * if near_target(&node) { NEAR_TARGET_FACTOR } else { 1 };
-                    self.expand(pool, place, Some((i, &node)), &table, keep)
+                    self.expand(pool, place, Some((i, &node)), table, keep)
                 })
                 .collect();
             let mut children: Vec<Node> = expanded.into_iter().flatten().collect();
@@ -934,48 +966,39 @@ impl<'a> BeamFit<'a> {
             // Near the stance keep more partial plans too: how the steps before it are spaced decides whether the
             // feet can land on it, which the cost per second cannot see until they do.
             let near = open.iter().any(|&i| near_target(&arena[i as usize]));
-            children.truncate(self.options.width.max(1) * if near { 2 } else { 1 });
+            children.truncate(width.max(1) * if near { 2 } else { 1 });
             beam.clear();
             push(&mut arena, children, &mut beam);
         }
         done.extend(beam.iter().copied().filter(|&i| finished(&arena[i as usize])));
         let end = table.position(path.end_s());
+        let score = |i: u32| {
+            let n = &arena[i as usize];
+            // Where the walk goes on past the end, its steps' own ends were scored against the path carried on;
+            // only a walk that stops there is measured from where it stops.
+            let stop_m = if ends_under_way { 0.0 } else { n.root_end.distance(end) };
+            let mut s = rate(n) + self.options.weights.final_m * stop_m / path.duration_s().max(1.0);
+            if !asks.targets.is_empty() {
+                // Targets the plan ended before reaching are missed too (one it owes is in its rate).
+                let left = asks.targets.len().saturating_sub(n.next_target as usize) as f32;
+                s += self.options.weights.stone_miss * left / path.duration_s().max(1.0);
+            }
+            s
+        };
         let best = done
             .iter()
-            .copied()
-            .min_by(|&a, &b| {
-                let score = |i: u32| {
-                    let n = &arena[i as usize];
-                    // Where the walk goes on past the end, its steps' own ends were scored against the path
-                    // carried on; only a walk that stops there is measured from where it stops.
-                    let stop_m = if ends_under_way { 0.0 } else { n.root_end.distance(end) };
-                    let mut s = rate(n) + self.options.weights.final_m * stop_m / path.duration_s().max(1.0);
-                    if !asks.targets.is_empty() {
-                        // Targets the plan ended before reaching are missed too (one it owes is in its rate).
-                        let left = asks.targets.len().saturating_sub(n.next_target as usize) as f32;
-                        s += self.options.weights.stone_miss * left / path.duration_s().max(1.0);
-                    }
-                    s
-                };
-                score(a).total_cmp(&score(b))
-            })
-            .or_else(|| beam.first().copied());
+            .map(|&i| (score(i), i))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .or_else(|| beam.first().map(|&i| (f32::INFINITY, i)));
         let mut chain = Vec::new();
-        let mut at = best;
+        let mut at = best.map(|(_, i)| i);
         while let Some(i) = at {
             let n = &arena[i as usize];
             chain.push(*n);
             at = n.parent;
         }
         chain.reverse();
-        let mut steps: Vec<PlannedStep> = chain
-            .iter()
-            .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))
-            .collect();
-        record_lifted(&mut steps, self.library, path);
-        // Standing on the goal stance, the walk squares up to it in place (see `settle`).
-        let settle = Settle::onto_stance(&steps, path);
-        Plan { method: method.into(), path: path.name().into(), steps, settle }
+        (best.map_or(f32::INFINITY, |(s, _)| s), chain)
     }
 }
 

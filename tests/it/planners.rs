@@ -151,10 +151,43 @@ fn a_wider_beam_still_steps_on_every_stone() {
     // 8). Measured now: every stone stepped on at 8, 16, 32 and 40.
     let path = PathFile::builtin("stones").expect("built-in");
     for width in [8, 32] {
-        let plan = BeamFit::new(all(), BeamOptions { width, ..BeamOptions::default() }).fit(&path, "best");
+        let options = BeamOptions { width, wider: 0, ..BeamOptions::default() };
+        let plan = BeamFit::new(all(), options).fit(&path, "best");
         let off = measure(&plan, &path, 0.0).max_stone_error_m.expect("stones measured");
         assert!(off < 0.01, "width {width}: a stone {off} m from the nearest footprint");
     }
+}
+
+#[test]
+fn of_the_narrow_and_the_wide_search_the_plan_that_scores_better_is_kept() {
+    let steps = |plan: &footfall::planning::plan::Plan| plan.steps.iter().map(|s| s.library_step).collect::<Vec<_>>();
+    let plans = |name: &str| {
+        let path = PathFile::builtin(name).expect("built-in");
+        let [both, narrow, wide] = [
+            BeamOptions::default(),
+            BeamOptions { wider: 0, ..BeamOptions::default() },
+            BeamOptions { width: BeamOptions::default().wider, wider: 0, ..BeamOptions::default() },
+        ]
+        .map(|o| BeamFit::new(all(), o).fit(&path, "best"));
+        (path, both, narrow, wide)
+    };
+    // Measured: the door's stance stood within 0.033 m by the narrow search, 0.162 m off by the wide one, whose plan
+    // that stands it was pruned on the way; kept side by side, the narrow one's plan is taken.
+    let (door, both, narrow, wide) = plans("door");
+    let off = |plan| footfall::planning::metrics::stance_errors(plan, &door).expect("a stance").worst_m();
+    assert!(off(&wide) > 0.1, "the wide search alone stands the door's stance {} m off", off(&wide));
+    assert_eq!(steps(&both), steps(&narrow));
+    assert!(off(&both) < 0.05, "the door's stance {} m off", off(&both));
+    // Measured: among the puddles the wide search's plan is 0.029 m off the path, the narrow one's 0.044 m.
+    let (puddles, both, narrow, wide) = plans("puddles");
+    let error = |plan| measure(plan, &puddles, 0.0).mean_path_error_m;
+    assert_eq!(steps(&both), steps(&wide));
+    assert!(
+        error(&both) + 0.01 < error(&narrow),
+        "{} m against the narrow search's {} m",
+        error(&both),
+        error(&narrow)
+    );
 }
 
 #[test]

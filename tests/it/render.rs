@@ -232,8 +232,9 @@ fn each_course_from_above_with_what_it_asks() {
         let c = path.constraints();
         let facings = c.facing_rad.iter().any(Option::is_some);
         let asks = [!c.keep_out.is_empty(), c.stance.is_some(), !c.stones.is_empty(), facings];
-        // Anti-aliased edges of other marks pass for a few of these colours; what is drawn gives hundreds.
-        if seen.iter().zip([350, 40, 40, 100]).map(|(n, least)| *n > least).ne(asks) {
+        // Anti-aliased edges of other marks pass for a few of these colours (keep-out's pink: up to 170 pixels on
+        // courses without it); what is drawn gives hundreds (the curb, the smallest, about 320).
+        if seen.iter().zip([250, 40, 40, 100]).map(|(n, least)| *n > least).ne(asks) {
             failures.push(format!("{name}: keep-out, stance, stone, facing pixels {seen:?}, expected {asks:?}"));
         }
     }

@@ -30,15 +30,16 @@ struct Bounds {
 }
 
 const GUARDED: [Bounds; 4] = [
-    // Measured: root 0.024 / 0.068 m, footprints 0.055 m / 6.9°, heading 5.4°, slide 1.01, accel 0.96, Δ footfalls 0.
-    // Stopping at its end, where the capture walks on, its worst moment is 0.226 m (`--stop-at-end`).
+    // Measured: root 0.028 / 0.090 m, footprints 0.046 m / 3.8°, heading 3.6°, slide 1.02, accel 0.95, Δ footfalls 0
+    // (with the 8-wide search alone: 0.024 / 0.068 m, footprints 0.055 m / 6.9°, heading 5.4°). Stopping at its end,
+    // where the capture walks on, its worst moment is 0.193 m (`--stop-at-end`).
     Bounds {
         name: "dataset-2_walk_normal_002.bvh",
-        root_mean_m: 0.031,
-        root_max_m: 0.10,
-        footprint_m: 0.075,
-        footprint_yaw_deg: 8.5,
-        heading_deg: 7.0,
+        root_mean_m: 0.034,
+        root_max_m: 0.11,
+        footprint_m: 0.065,
+        footprint_yaw_deg: 6.0,
+        heading_deg: 5.0,
         slide_ratio: 1.25,
         accel_ratio: 1.15,
         max_step_difference: 1.0,
@@ -55,22 +56,23 @@ const GUARDED: [Bounds; 4] = [
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.038 / 0.109 m, footprints 0.091 m / 12.5°, heading 10.9°, slide 0.99, accel 0.94, Δ footfalls
-    // -2 (it turns about in fewer steps than the capture). Turning about only as along a curve (`--no-turn-about`,
-    // as before the turn-about was planned for) it was 0.083 / 0.742 m, heading 24.3°: the plan could not turn round
-    // before the capture ended.
+    // Measured: root 0.030 / 0.111 m, footprints 0.158 m / 18.6°, heading 11.4°, slide 1.02, accel 0.94, Δ footfalls
+    // -1 (it turns about in one step, where the capture takes three, so its footprints pair off one out from there
+    // on; the 8-wide search alone turns sooner and further on: 0.038 / 0.109 m, footprints 0.091 m / 12.5°).
+    // Turning about only as along a curve (`--no-turn-about`, as before the turn-about was planned for) it is
+    // 0.077 / 0.632 m, heading 25.7°: the plan cannot turn round before the capture ends.
     Bounds {
         name: "dataset-2_walk-turn-right_normal_004.bvh",
-        root_mean_m: 0.05,
-        root_max_m: 0.18,
-        footprint_m: 0.12,
-        footprint_yaw_deg: 15.0,
+        root_mean_m: 0.04,
+        root_max_m: 0.15,
+        footprint_m: 0.18,
+        footprint_yaw_deg: 21.0,
         heading_deg: 13.0,
         slide_ratio: 1.25,
         accel_ratio: 1.15,
         max_step_difference: 2.0,
     },
-    // Measured: root 0.029 / 0.080 m, footprints 0.069 m / 8.9°, heading 3.7°, slide 0.98, accel 0.99, Δ footfalls 0.
+    // Measured: root 0.028 / 0.067 m, footprints 0.082 m / 10.0°, heading 4.2°, slide 0.95, accel 1.02, Δ footfalls 0.
     // It begins mid-stride, as most captures do: joined under way (its first step part-way through), it is within
     // 3 cm; from its first frame's feet as a standing start (`--standing-start`) it is 0.141 m.
     Bounds {
@@ -115,18 +117,19 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     assert_eq!(bandai.len(), 24);
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
-    // Measured: root 0.030 / 0.118 m (the worst walk_normal_001), footprints 0.105 m / 8.6°, heading 6.1° (stride
-    // 3.9°), Δ footfalls 0.3, slide 1.00, accel 0.98. Turning about only as along a curve: root 0.032 / 0.742 m,
-    // heading 6.7°; stopping at the end: root 0.033 / 0.314 m; without the start stance: root 0.040 m, footprints
-    // 0.343 m / 12.0°.
+    // Measured: root 0.027 / 0.111 m (the worst the turn-about), footprints 0.084 m / 8.1°, heading 5.1° (stride
+    // 3.4°), Δ footfalls 0.2, slide 1.00, accel 0.97; the footprint and heading bounds are issue 14's aims. With the
+    // 8-wide search alone: root 0.030 / 0.118 m, footprints 0.105 m / 8.6°, heading 6.1°. Turning about only as along
+    // a curve: root 0.029 / 0.632 m; stopping at the end: root 0.030 / 0.275 m; without the start stance: root
+    // 0.039 m, footprints 0.310 m / 11.2°.
     let checks = [
-        ("root mean (m)", s.root_mean_error_m, 0.035),
-        ("root max (m)", s.root_max_error_m, 0.18),
-        ("footprint (m)", s.footprint_error_m, 0.125),
-        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 10.5),
-        ("heading (deg)", s.heading_error_deg, 7.3),
-        ("stride heading (deg)", s.stride_heading_error_deg, 5.0),
-        ("|footfalls Δ|", s.step_count_difference, 0.6),
+        ("root mean (m)", s.root_mean_error_m, 0.03),
+        ("root max (m)", s.root_max_error_m, 0.14),
+        ("footprint (m)", s.footprint_error_m, 0.10),
+        ("footprint yaw (deg)", s.footprint_yaw_error_deg, 9.5),
+        ("heading (deg)", s.heading_error_deg, 6.0),
+        ("stride heading (deg)", s.stride_heading_error_deg, 4.0),
+        ("|footfalls Δ|", s.step_count_difference, 0.5),
         ("foot slide ratio", s.foot_slide_ratio, 1.15),
         ("accel p99 ratio", s.accel_p99_ratio, 1.1),
     ];
