@@ -53,11 +53,11 @@ pub struct ResynthArgs {
     /// Turn about as along a curve: no wider bend and pivot where the path doubles back (the default before).
     #[arg(long)]
     pub no_turn_about: bool,
-    /// Partial plans the best planner keeps (its beam's width; 8 as elsewhere).
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(1..=512))]
+    /// Partial plans the best planner's first search keeps (its beam's width; 8 as elsewhere).
+    #[arg(long, default_value_t = BeamOptions::default().width as u16, value_parser = clap::value_parser!(u16).range(1..=512))]
     pub beam_width: u16,
-    /// Partial plans of the best planner's second, wider search, whose plan is kept where it scores better
-    /// (0: no second search; 40 as elsewhere).
+    /// Partial plans the best planner's second search keeps, whose plan is taken where it scores better (0, or
+    /// the same as --beam-width: no second search; 40 as elsewhere).
     #[arg(long, default_value_t = BeamOptions::default().wider as u16, value_parser = clap::value_parser!(u16).range(0..=512))]
     pub wider_beam: u16,
     /// Also draw these captures (file stems, e.g. 007_05) into resynth-STEM.png.
@@ -171,8 +171,12 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
                 .then(|| format!(", beam width {}", args.beam_width)),
         )
         .chain(
-            (usize::from(args.wider_beam) != BeamOptions::default().wider)
-                .then(|| format!(", wider search {}", args.wider_beam)),
+            (usize::from(args.wider_beam) != BeamOptions::default().wider || args.wider_beam == args.beam_width).then(
+                || match args.wider_beam {
+                    w if w == 0 || w == args.beam_width => ", one search".to_string(),
+                    w => format!(", second search {w} wide"),
+                }
+            ),
         )
         .filter(|_| options.method == Method::BEST)
         .collect::<String>(),

@@ -63,7 +63,7 @@ use crate::planning::turn_about::{
 /// Settings of the beam planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BeamOptions {
-    /// Partial plans kept.
+    /// Partial plans kept by the first search.
     pub width: usize,
     /// Candidates per partial plan scored frame by frame.
     pub candidates: usize,
@@ -72,7 +72,7 @@ pub struct BeamOptions {
     /// Largest turn of the support foot in place at a seam, rad.
     pub max_pivot_rad: f32,
     /// Partial plans kept by a second search run beside the first, whose plan is taken where it scores better
-    /// (at most `width`: no second search).
+    /// (0, or equal to `width`: no second search).
     pub wider: usize,
     /// Largest bend and pivot where the path turns about ([`super::turn_about`]), rad; 0: as elsewhere.
     pub turn_about_rad: f32,
@@ -84,9 +84,9 @@ impl Default for BeamOptions {
     /// Two searches, 8 and 40 partial plans wide, with 8 candidates each; the plan that scores better by the
     /// planner's own measure is kept. Wider finds cheaper plans on most paths (Bandai's left-out walks: root
     /// 0.030 → 0.027 m, footprints 0.105 → 0.084 m, heading 6.1° → 5.1°) but not on all: at 40 alone the door
-    /// course's stance is stood 0.16 m off, where 8 stands it within 0.03 m, since the plan that stands it is
+    /// course's stance is stood 0.16 m off, where 8 stands it within 0.033 m, since the plan that stands it is
     /// pruned on the way (docs/evaluation/resynth-causes.md). Kept side by side, neither search's plan is lost,
-    /// at about five times the planning time of 8 alone (`long`: 31 → 164 ms). Pivots up to 15°, about what a
+    /// at 3.6–5.3 times the planning time of 8 alone (`long`: 33 → 162 ms). Pivots up to 15°, about what a
     /// walker turns on a planted foot.
     fn default() -> Self {
         Self {
@@ -102,7 +102,7 @@ impl Default for BeamOptions {
 }
 
 impl BeamOptions {
-    /// The same search with steps used as captured.
+    /// The same two searches with steps used as captured.
     pub fn unadapted() -> Self {
         Self { limits: AdaptLimits::NONE, turn_about_rad: 0.0, ..Self::default() }
     }
@@ -294,7 +294,7 @@ pub const BEAM: PlannerSpec = PlannerSpec {
     name: "beam",
     about: "beam search with the richer cost, steps used as captured",
     mirrors: false,
-    cost_per_step_second_s: 1.0e-6,
+    cost_per_step_second_s: 4.1e-6,
     build: |library| Box::new(BeamFit::new(library, BeamOptions::unadapted()).named(BEAM.name)),
 };
 
@@ -303,7 +303,7 @@ pub const BEST: PlannerSpec = PlannerSpec {
     name: "best",
     about: "the default: beam search over the library and its mirror image, with adapted steps",
     mirrors: true,
-    cost_per_step_second_s: 1.0e-6,
+    cost_per_step_second_s: 3.4e-6,
     build: |library| Box::new(BeamFit::new(library, BeamOptions::default()).named(BEST.name)),
 };
 
@@ -799,15 +799,16 @@ impl<'a> BeamFit<'a> {
             keep_out: path.constraints().keep_out.iter().map(Fence::new).collect(),
             end_s: path.end_s(),
         };
-        let widths =
-            [Some(self.options.width), (self.options.wider > self.options.width).then_some(self.options.wider)];
-        let chain = widths
-            .into_iter()
-            .flatten()
-            .map(|width| self.search(path, &table, &asks, width))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, chain)| chain)
-            .unwrap_or_default();
+        // The first steps do not depend on the width: placed once, for both searches.
+        let first = self.first_steps(path, &table, &asks);
+        let (width, wider) = (self.options.width, self.options.wider);
+        let (score, mut chain) = self.search(path, &table, &asks, &first, width);
+        if wider != 0 && wider != width {
+            let (wide_score, wide_chain) = self.search(path, &table, &asks, &first, wider);
+            if wide_score < score {
+                chain = wide_chain;
+            }
+        }
         let mut steps: Vec<PlannedStep> = chain
             .iter()
             .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))
@@ -818,16 +819,9 @@ impl<'a> BeamFit<'a> {
         Plan { method: method.into(), path: path.name().into(), steps, settle }
     }
 
-    /// The cheapest plan a search keeping `width` partial plans finds, its steps in order, with its score.
-    fn search(&self, path: &Path, table: &SampledPath, asks: &Asks, width: usize) -> (f32, Vec<Node>) {
+    /// Every first step the path's start allows, each with the best `candidates` of its openings scored.
+    fn first_steps(&self, path: &Path, table: &SampledPath, asks: &Asks) -> Vec<Node> {
         let t0 = path.start_s();
-        // Partial plans are ranked with the miss they already owe (a run of stones broken, paid only when the walk
-        // passes the stone so that reaching the run early is not punished): ranked without it, a wide beam filled
-        // with plans that had broken the run and looked cheap until they paid, and on the stones course 32 partial
-        // plans returned one missing a stone (cost 13.3 against 3.3 with 8).
-        let owes = |n: &Node| self.options.weights.stone_miss * f32::from(u8::from(n.owed_s.is_finite()));
-        let rate = |n: &Node| (n.total + owes(n)) / (n.end_s - t0).max(1e-3);
-        let mut arena: Vec<Node> = Vec::new();
         let first_pool: Vec<usize> = if table.asks_facing(t0) {
             (0..self.library.steps.len()).collect()
         } else {
@@ -837,7 +831,6 @@ impl<'a> BeamFit<'a> {
         };
         let start = path.constraints().start;
         let under_way = start.is_some() && path.constraints().under_way;
-        let ends_under_way = path.constraints().ends_under_way;
         // Standing in a start stance, the walker waits for the path to leave: the first step may start at any of
         // these times up to when the path has moved away from its first point. A walk under way does not wait.
         let delays: Vec<f32> = match start {
@@ -908,6 +901,21 @@ impl<'a> BeamFit<'a> {
                 self.options.candidates,
             ));
         }
+        first
+    }
+
+    /// The cheapest plan a search keeping `width` partial plans finds from the `first` steps, its steps in order,
+    /// with its score (infinite where no plan reaches the end).
+    fn search(&self, path: &Path, table: &SampledPath, asks: &Asks, first: &[Node], width: usize) -> (f32, Vec<Node>) {
+        let t0 = path.start_s();
+        let ends_under_way = path.constraints().ends_under_way;
+        // Partial plans are ranked with the miss they already owe (a run of stones broken, paid only when the walk
+        // passes the stone so that reaching the run early is not punished): ranked without it, a wide beam filled
+        // with plans that had broken the run and looked cheap until they paid, and on the stones course 32 partial
+        // plans returned one missing a stone (cost 13.3 against 3.3 with 8).
+        let owes = |n: &Node| self.options.weights.stone_miss * f32::from(u8::from(n.owed_s.is_finite()));
+        let rate = |n: &Node| (n.total + owes(n)) / (n.end_s - t0).max(1e-3);
+        let mut arena: Vec<Node> = Vec::new();
         let mut beam: Vec<u32> = Vec::new();
         let mut done: Vec<u32> = Vec::new();
         // A plan that has stood both feet of the goal stance stops there, whatever the clock says.
@@ -921,7 +929,7 @@ impl<'a> BeamFit<'a> {
                 beam.push((arena.len() - 1) as u32);
             }
         };
-        push(&mut arena, first, &mut beam);
+        push(&mut arena, first.to_vec(), &mut beam);
         let most_steps = (path.duration_s() / 0.05).ceil() as usize + 1;
         for _ in 0..most_steps {
             let (ended, open): (Vec<u32>, Vec<u32>) = beam.iter().partition(|&&i| finished(&arena[i as usize]));

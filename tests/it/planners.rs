@@ -26,7 +26,7 @@ fn mean_error(dataset: &str, path: &str, method: Method) -> f32 {
 
 #[test]
 fn best_halves_greedys_error_on_the_spiral_with_bandai_turns() {
-    // Measured: greedy 1.730 m, best 0.268 m.
+    // Measured: greedy 1.730 m, best 0.196 m.
     let greedy = mean_error("bandai", "spiral", Method::GREEDY);
     let best = mean_error("bandai", "spiral", Method::BEST);
     assert!(best <= 0.5 * greedy, "best {best} m against greedy {greedy} m");
@@ -34,7 +34,7 @@ fn best_halves_greedys_error_on_the_spiral_with_bandai_turns() {
 
 #[test]
 fn best_keeps_subject_07_on_the_line_within_5_cm() {
-    // Measured: 0.041 m (greedy drifts off by metres: 6.4 m).
+    // Measured: 0.040 m (greedy drifts off by metres: 5.5 m).
     let best = mean_error("cmu-07", "line", Method::BEST);
     assert!(best <= 0.05, "best {best} m");
 }
@@ -81,10 +81,10 @@ fn there_and_back(side: f32) -> Path {
 
 #[test]
 fn a_path_that_doubles_back_is_walked_round_its_loop_the_way_it_curls() {
-    // Subject 07's steps walk straight: none turns more than a few degrees. Measured: the root at most 0.27 m off
-    // the path, heading 9.4°, turning about as the captured turn-about does (up to 75° of bend and of pivot a step);
-    // with the 15° allowed along a curve the walk overshoots the loop and comes back late, 2.63 m off at worst and 25°
-    // of heading. With the whole library: 0.12 m against 0.61 m.
+    // Subject 07's steps walk straight: none turns more than a few degrees. Measured: the root at most 0.24 m off
+    // the path, heading 8.0°, turning about as the captured turn-about does (up to 75° of bend and of pivot a step);
+    // with the 15° allowed along a curve the walk overshoots the loop and comes back late, 2.62 m off at worst and 26°
+    // of heading. With the whole library: 0.081 m against 0.47 m.
     let (lib, _) = prepare_library(library("cmu-07"), Method::BEST);
     let widest = footfall::planning::turn_about::TURN_ABOUT_LIMIT_RAD + 1e-4;
     for side in [1.0, -1.0] {

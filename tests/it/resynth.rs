@@ -57,8 +57,8 @@ const GUARDED: [Bounds; 4] = [
         max_step_difference: 1.0,
     },
     // Measured: root 0.030 / 0.111 m, footprints 0.158 m / 18.6°, heading 11.4°, slide 1.02, accel 0.94, Δ footfalls
-    // -1 (it turns about in one step, where the capture takes three, so its footprints pair off one out from there
-    // on; the 8-wide search alone turns sooner and further on: 0.038 / 0.109 m, footprints 0.091 m / 12.5°).
+    // -1 (it turns about in one step at 5.85 s, where the capture takes three). The 8-wide search alone turns in the
+    // same step and differs around it: 0.038 / 0.109 m, footprints 0.091 m / 12.5°, Δ footfalls -2.
     // Turning about only as along a curve (`--no-turn-about`, as before the turn-about was planned for) it is
     // 0.077 / 0.632 m, heading 25.7°: the plan cannot turn round before the capture ends.
     Bounds {

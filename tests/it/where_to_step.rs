@@ -375,7 +375,7 @@ fn a_walk_cut_from_a_longer_one_walks_on_through_its_end() {
 #[test]
 fn backing_up_faces_the_way_asked() {
     let r = row("backup");
-    // The library has backward steps (bandai-1's walk-back); measured 7.9 deg.
+    // The library has backward steps (bandai-1's walk-back); measured 7.4 deg.
     let mean = r.metrics.mean_facing_error_deg.expect("asked");
     assert!(mean <= 10.0, "mean facing error {mean:.1} deg; {:?}", r.warnings);
     assert!(r.metrics.final_facing_error_deg.expect("asked") <= 10.0);
