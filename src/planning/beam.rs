@@ -86,7 +86,7 @@ impl Default for BeamOptions {
     /// 0.030 → 0.027 m, footprints 0.105 → 0.084 m, heading 6.1° → 5.1°) but not on all: at 40 alone the door
     /// course's stance is stood 0.16 m off, where 8 stands it within 0.033 m, since the plan that stands it is
     /// pruned on the way (docs/evaluation/resynth-causes.md). Kept side by side, neither search's plan is lost,
-    /// at 3.6–5.3 times the planning time of 8 alone (`long`: 33 → 162 ms). Pivots up to 15°, about what a
+    /// at 3.4–4.6 times the planning time of 8 alone (`long`: 33 → 155 ms). Pivots up to 15°, about what a
     /// walker turns on a planted foot.
     fn default() -> Self {
         Self {
@@ -802,13 +802,14 @@ impl<'a> BeamFit<'a> {
         // The first steps do not depend on the width: placed once, for both searches.
         let first = self.first_steps(path, &table, &asks);
         let (width, wider) = (self.options.width, self.options.wider);
-        let (score, mut chain) = self.search(path, &table, &asks, &first, width);
-        if wider != 0 && wider != width {
-            let (wide_score, wide_chain) = self.search(path, &table, &asks, &first, wider);
-            if wide_score < score {
-                chain = wide_chain;
-            }
-        }
+        let search = |w: usize| self.search(path, &table, &asks, &first, w);
+        let chain = if wider != 0 && wider != width {
+            // Side by side: the narrow search alone leaves a core idle between its few partial plans.
+            let ((score, chain), (wide_score, wide_chain)) = rayon::join(|| search(width), || search(wider));
+            if wide_score < score { wide_chain } else { chain }
+        } else {
+            search(width).1
+        };
         let mut steps: Vec<PlannedStep> = chain
             .iter()
             .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))

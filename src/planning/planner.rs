@@ -141,7 +141,7 @@ impl std::str::FromStr for Method {
 
 /// Roughly how long `method` takes to plan `path` with `library`, s: linear in steps × path seconds, from the
 /// release benchmarks on this project's 2-core machine (the whole mirrored library of 806 steps on the 60 s path:
-/// 162 ms for `best`, 99 ms for `beam` with its 403).
+/// 155 ms for `best`, 99 ms for `beam` with its 403).
 pub fn estimated_runtime_s(library: &Library, path: &Path, method: Method) -> f64 {
     library.steps.len() as f64 * f64::from(path.duration_s()) * method.0.cost_per_step_second_s
 }
