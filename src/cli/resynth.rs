@@ -170,14 +170,12 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
             (usize::from(args.beam_width) != BeamOptions::default().width)
                 .then(|| format!(", beam width {}", args.beam_width)),
         )
-        .chain(
-            (usize::from(args.wider_beam) != BeamOptions::default().wider || args.wider_beam == args.beam_width).then(
-                || match args.wider_beam {
-                    w if w == 0 || w == args.beam_width => ", one search".to_string(),
-                    w => format!(", second search {w} wide"),
-                }
-            ),
-        )
+        .chain(if args.wider_beam == 0 || args.wider_beam == args.beam_width {
+            Some(", one search".to_string())
+        } else {
+            (usize::from(args.wider_beam) != BeamOptions::default().wider)
+                .then(|| format!(", second search {} wide", args.wider_beam))
+        })
         .filter(|_| options.method == Method::BEST)
         .collect::<String>(),
         file_name(&rig.character.path),
