@@ -16,7 +16,9 @@ pub mod settle;
 pub mod turn_about;
 
 pub use adapt::{AdaptLimits, Adaptation};
-pub use beam::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, STONE_REACH_M, STONE_SLACK_S, walks_forwards};
+pub use beam::{
+    BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S, TURNING_RAD, walks_forwards,
+};
 pub use cost::{CostWeights, KEEP_OUT_CLEARANCE_M};
 pub use features::{REST_SPEED_MPS, StepFeatures, track_off_heading, travel_off_heading};
 pub use greedy::{GreedyFit, place_first_step};

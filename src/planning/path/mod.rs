@@ -16,7 +16,7 @@ pub use file::{
     BUILTIN_NAMES, COURSE_NAMES, FileCircle, FilePoint, FileRegion, FileSide, FileStance, FileStone, FileXZ, PathFile,
     WALKING_NAMES,
 };
-pub use sampled::SampledPath;
+pub use sampled::{PAST_END_S, SampledPath};
 
 use glam::Vec2;
 use serde::{Deserialize, Serialize};

@@ -169,7 +169,7 @@ fn moves_at_start(root: &[Vec2], frame_time_s: f32) -> bool {
 const STANCE_FACING_S: f32 = 1.0;
 
 /// Over how long a capture's first motion is measured, s: about half a step.
-const MOVING_WINDOW_S: f32 = 0.3;
+pub const MOVING_WINDOW_S: f32 = 0.3;
 
 /// [`MOVING_WINDOW_S`] in frames.
 fn moving_frames(frame_time_s: f32) -> usize {
