@@ -122,9 +122,9 @@ pub struct ReadArgs {
     /// Length unit of the files; inferred from the skeleton by default.
     #[arg(long, ignore_case = true)]
     pub units: Option<Units>,
-    /// Up axis of the files.
-    #[arg(long, default_value = "y", ignore_case = true)]
-    pub up: UpAxis,
+    /// Up axis of the files; inferred from where the legs point by default.
+    #[arg(long, ignore_case = true)]
+    pub up: Option<UpAxis>,
     /// Left ankle joint name, where the automatic search fails.
     #[arg(long)]
     pub left_foot: Option<String>,

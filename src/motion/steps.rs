@@ -473,6 +473,7 @@ mod tests {
             },
             units: Units::M,
             units_inferred: false,
+            up: crate::motion::units::UpAxis::Y,
             segments: vec![Span { start: 0, end: n }],
             dropped_frames: Vec::new(),
             contacts,

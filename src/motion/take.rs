@@ -10,15 +10,15 @@ use crate::motion::clip::{Clip, clip_from_bvh, file_skeleton};
 use crate::motion::contact::{ContactParams, Span, foot_contacts};
 use crate::motion::feet::{Feet, FeetOverride, Side, find_feet};
 use crate::motion::kinematics::{Poses, forward_kinematics};
-use crate::motion::units::{Units, UpAxis};
+use crate::motion::units::{HUMAN_LEG_LENGTH_M, TYPICAL_LEG_LENGTH_M, Units, UpAxis};
 
 /// How to read a capture.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LoadOptions {
     /// Length unit of the file; inferred from the skeleton when `None`.
     pub units: Option<Units>,
-    /// Which axis is up in the file.
-    pub up: UpAxis,
+    /// Which axis is up in the file; inferred from where the legs point when `None`.
+    pub up: Option<UpAxis>,
     /// Foot joint names, where the automatic search fails.
     pub feet: FeetOverride,
     /// Contact detection.
@@ -58,6 +58,8 @@ pub struct Take {
     pub units: Units,
     /// True if the unit was inferred rather than given.
     pub units_inferred: bool,
+    /// Up axis the file was read with.
+    pub up: UpAxis,
     /// Continuous pieces of motion, after dropping jumps.
     pub segments: Vec<Span>,
     /// Frames that belong to no segment.
@@ -97,28 +99,79 @@ impl Take {
         let mut warnings = Vec::new();
         let raw = file_skeleton(bvh);
         let feet = find_feet(&raw, &options.feet).map_err(|problem| Error::Feet { path: path.into(), problem })?;
-        let (units, units_inferred) = match options.units {
-            Some(u) => (u, false),
-            None => {
-                let leg = 0.5
-                    * (raw.chain_length(feet.pelvis, feet.foot(Side::Left).ankle)
-                        + raw.chain_length(feet.pelvis, feet.foot(Side::Right).ankle));
-                let u = Units::infer_from_leg(leg).ok_or_else(|| {
-                    Error::input(
-                        path,
-                        format!("cannot infer the length unit: the legs have length {leg}; pass --units"),
-                    )
-                })?;
-                (u, true)
+        let leg = 0.5
+            * (raw.chain_length(feet.pelvis, feet.foot(Side::Left).ankle)
+                + raw.chain_length(feet.pelvis, feet.foot(Side::Right).ankle));
+        let inferred = Units::infer_from_leg(leg);
+        let (units, units_inferred) = match (options.units, inferred) {
+            (Some(u), _) => (u, false),
+            (None, Some(u)) => (u, true),
+            (None, None) => {
+                return Err(Error::input(
+                    path,
+                    format!("cannot infer the length unit: the legs have length {leg}; pass --units"),
+                ));
             }
         };
+        // A unit that makes no human leg reads every step at the wrong scale; the steps alone would not say why.
+        let leg_m = leg * units.metres();
+        if !(HUMAN_LEG_LENGTH_M.0..=HUMAN_LEG_LENGTH_M.1).contains(&leg_m) {
+            let how = if units_inferred { "inferred" } else { "given" };
+            let other = inferred
+                .filter(|&u| u != units)
+                .map(|u| format!("; --units {u} makes them {:.2} m", leg * u.metres()))
+                .unwrap_or_default();
+            warnings.push(format!(
+                "with the {how} unit {units} the legs are {leg_m:.2} m long, where a person's are about \
+                 {TYPICAL_LEG_LENGTH_M} m{other}: is the unit right?"
+            ));
+        }
         for side in [Side::Left, Side::Right] {
             if feet.foot(side).toe.is_none() {
                 warnings.push(format!("no {} toe joint found; contacts use the ankle alone", side.name()));
             }
         }
-        let clip = clip_from_bvh(bvh, units.metres(), options.up);
-        let poses = forward_kinematics(&clip);
+        let read = |up: UpAxis| {
+            let clip = clip_from_bvh(bvh, units.metres(), up);
+            let poses = forward_kinematics(&clip);
+            (clip, poses)
+        };
+        let (mut clip, mut poses) = read(options.up.unwrap_or_default());
+        let legs = leg_direction(&poses, &feet);
+        let up = match options.up {
+            Some(up) => {
+                if legs.normalize_or_zero().y > -0.5 {
+                    warnings.push(format!(
+                        "read with --up {} the legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not down: is \
+                         the up axis right?",
+                        up.name(),
+                        legs.x,
+                        legs.y,
+                        legs.z
+                    ));
+                }
+                up
+            }
+            // Read as Y up, the file's own axes: its legs say which way is down.
+            None => match UpAxis::infer_from_legs(legs) {
+                Some(UpAxis::Y) => UpAxis::Y,
+                Some(UpAxis::Z) => {
+                    (clip, poses) = read(UpAxis::Z);
+                    warnings.push("read as Z up: its legs point along -Z (--up y reads it as Y up)".into());
+                    UpAxis::Z
+                }
+                None => {
+                    return Err(Error::input(
+                        path,
+                        format!(
+                            "cannot tell which axis is up: from the pelvis the legs point along ({:.2}, {:.2}, \
+                             {:.2}), neither down Y nor down Z; pass --up y or --up z",
+                            legs.x, legs.y, legs.z
+                        ),
+                    ));
+                }
+            },
+        };
         let root = poses.track(feet.pelvis);
         let (segments, dropped_frames) = continuous_segments(&root, clip.frame_time_s, &options.cleaning);
         if !dropped_frames.is_empty() {
@@ -150,6 +203,7 @@ impl Take {
             feet,
             units,
             units_inferred,
+            up,
             segments,
             dropped_frames,
             contacts,
@@ -162,6 +216,20 @@ impl Take {
     pub fn duration_s(&self) -> f32 {
         self.clip.frame_count() as f32 * self.clip.frame_time_s
     }
+}
+
+/// From the pelvis to the ankles, both legs, averaged over every frame, m.
+fn leg_direction(poses: &Poses, feet: &Feet) -> glam::Vec3 {
+    let pelvis = poses.track(feet.pelvis);
+    let frames = pelvis.len().max(1) as f32;
+    [Side::Left, Side::Right]
+        .iter()
+        .map(|&side| {
+            let ankle = poses.track(feet.foot(side).ankle);
+            ankle.iter().zip(&pelvis).map(|(a, p)| *a - *p).sum::<glam::Vec3>() / frames
+        })
+        .sum::<glam::Vec3>()
+        / 2.0
 }
 
 /// Roots, then joints whose local translation moves by more than 0.1 mm from the rest pose in some frame.

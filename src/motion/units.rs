@@ -77,6 +77,10 @@ impl FromStr for Units {
     }
 }
 
+/// A human pelvis-to-ankle length, m: anything outside this is a wrong unit (or not a person), not a tall or short
+/// adult (0.75–1.15 m in the bundled captures, whose subjects span 1.5–1.9 m).
+pub const HUMAN_LEG_LENGTH_M: (f32, f32) = (0.5, 1.5);
+
 /// Which axis points up in the file.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum UpAxis {
@@ -86,6 +90,34 @@ pub enum UpAxis {
     /// Z up (some exporters); rotated to Y up on load.
     Z,
 }
+
+impl UpAxis {
+    /// The up axis of a file whose legs point along `legs` (from the pelvis to the ankles, in the file's own axes,
+    /// averaged over the motion): down along −Y or −Z. `None` where they point neither way, which no file of a
+    /// person standing or walking does.
+    pub fn infer_from_legs(legs: glam::Vec3) -> Option<UpAxis> {
+        let down = legs.normalize_or_zero();
+        if down.y < -HALF_DOWN {
+            Some(UpAxis::Y)
+        } else if down.z < -HALF_DOWN {
+            Some(UpAxis::Z)
+        } else {
+            None
+        }
+    }
+
+    /// Short name, as the CLI takes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            UpAxis::Y => "y",
+            UpAxis::Z => "z",
+        }
+    }
+}
+
+/// How far down a leg must point, as the cosine of its angle from straight down: within 60°. A walking leg swings
+/// about 30° either side of vertical.
+const HALF_DOWN: f32 = 0.5;
 
 impl FromStr for UpAxis {
     type Err = String;
@@ -114,6 +146,17 @@ mod tests {
         assert_eq!(Units::infer_from_leg(0.0), None);
         assert_eq!("CMU".parse::<Units>(), Ok(Units::Cmu));
         assert!("furlong".parse::<Units>().is_err());
+    }
+
+    #[test]
+    fn the_up_axis_is_where_the_legs_point_away_from() {
+        use glam::Vec3;
+        assert_eq!(UpAxis::infer_from_legs(Vec3::new(0.1, -0.9, 0.2)), Some(UpAxis::Y));
+        assert_eq!(UpAxis::infer_from_legs(Vec3::new(0.1, 0.2, -0.9)), Some(UpAxis::Z));
+        // Upside down, lying along X, or no legs at all: no guess.
+        assert_eq!(UpAxis::infer_from_legs(Vec3::new(0.0, 0.9, 0.0)), None);
+        assert_eq!(UpAxis::infer_from_legs(Vec3::new(-0.9, 0.1, 0.1)), None);
+        assert_eq!(UpAxis::infer_from_legs(Vec3::ZERO), None);
     }
 
     #[test]

@@ -239,3 +239,102 @@ fn saved_library_round_trips() {
     let e = Library::from_bytes(&bytes, &path).unwrap_err().to_string();
     assert!(e.contains("format version 99"), "{e}");
 }
+
+/// `bvh` as a Z-up exporter writes it: the root's offset, translation and rotation turned +90° about X, so what
+/// was up along +Y is up along +Z. Rotations are written back in the root's own channel order.
+fn z_up_variant(bvh: &footfall::motion::bvh::Bvh) -> footfall::motion::bvh::Bvh {
+    use footfall::motion::bvh::Channel;
+    use glam::{EulerRot, Quat, Vec3};
+    let turn = Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+    let mut out = bvh.clone();
+    let root = out.joints.iter().position(|j| j.parent.is_none()).expect("a root");
+    out.joints[root].offset = turn * out.joints[root].offset;
+    let (channels, first) = (out.joints[root].channels.clone(), out.joints[root].first_channel);
+    let slot = |c: Channel| channels.iter().position(|&x| x == c).map(|k| first + k);
+    let position = [Channel::Xposition, Channel::Yposition, Channel::Zposition].map(slot);
+    let rotation: Vec<(usize, Channel)> = channels
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| matches!(c, Channel::Xrotation | Channel::Yrotation | Channel::Zrotation))
+        .map(|(k, &c)| (first + k, c))
+        .collect();
+    let order: String = rotation.iter().map(|(_, c)| format!("{c:?}").remove(0)).collect();
+    let euler = match order.as_str() {
+        "XYZ" => EulerRot::XYZ,
+        "XZY" => EulerRot::XZY,
+        "YXZ" => EulerRot::YXZ,
+        "YZX" => EulerRot::YZX,
+        "ZXY" => EulerRot::ZXY,
+        "ZYX" => EulerRot::ZYX,
+        other => panic!("root rotation order {other}"),
+    };
+    for frame in out.values.chunks_mut(bvh.channel_count) {
+        let p = position.map(|s| s.map_or(0.0, |s| frame[s]));
+        let turned = turn * Vec3::from(p);
+        for (s, v) in position.iter().zip(turned.to_array()) {
+            if let Some(s) = s {
+                frame[*s] = v;
+            }
+        }
+        let cs: Vec<Channel> = rotation.iter().map(|r| r.1).collect();
+        let vs: Vec<f32> = rotation.iter().map(|r| frame[r.0]).collect();
+        let (a, b, c) = (turn * footfall::motion::clip::channel_rotation(&cs, &vs)).to_euler(euler);
+        for ((s, _), v) in rotation.iter().zip([a, b, c]) {
+            frame[*s] = v.to_degrees();
+        }
+    }
+    out
+}
+
+/// A Z-up export of a capture reads as the capture: the up axis is found from where its legs point, with nothing to
+/// pass, and the steps are the same. Read as Y up on purpose, it says why its steps are wrong.
+#[test]
+fn a_z_up_capture_is_read_as_z_up_without_being_told() {
+    use footfall::motion::bvh::Bvh;
+    use footfall::motion::steps::{StepParams, extract_steps};
+    use footfall::motion::take::{LoadOptions, Take};
+    use footfall::motion::units::UpAxis;
+    for file in ["bandai/dataset-2_walk_normal_001.bvh", "cmu-07/007_05.bvh", "cmu-131/131_01.bvh"] {
+        let path = assets().join(file);
+        let bvh = Bvh::from_path(&path).unwrap();
+        let steps = |bvh: &Bvh, up: Option<UpAxis>| {
+            let take = Take::from_bvh(bvh, &path, &LoadOptions { up, ..LoadOptions::default() }).unwrap();
+            let lengths: Vec<f32> =
+                extract_steps(&take, 0, &StepParams::default()).steps.iter().map(|s| s.length_m()).collect();
+            (take.up, take.warnings, lengths)
+        };
+        let (up, warnings, original) = steps(&bvh, None);
+        assert_eq!(up, UpAxis::Y, "{file}");
+        assert!(!warnings.iter().any(|w| w.contains("up")), "{file}: {warnings:?}");
+        assert!(original.len() >= 2, "{file}: {} steps", original.len());
+        let z_up = z_up_variant(&bvh);
+        let (up, warnings, lengths) = steps(&z_up, None);
+        assert_eq!(up, UpAxis::Z, "{file}");
+        assert!(warnings.iter().any(|w| w.contains("read as Z up")), "{file}: {warnings:?}");
+        assert_eq!(lengths.len(), original.len(), "{file}");
+        for (a, b) in lengths.iter().zip(&original) {
+            assert!((a - b).abs() < 1e-3, "{file}: step {a} m, as captured {b} m");
+        }
+        // Told Y up, the same file walks on its side: steps a fraction of their length, and a warning that says so.
+        let (_, warnings, wrong) = steps(&z_up, Some(UpAxis::Y));
+        assert!(warnings.iter().any(|w| w.contains("is the up axis right?")), "{file}: {warnings:?}");
+        let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len().max(1) as f32;
+        assert!(mean(&wrong) < 0.5 * mean(&original), "{file}: {} against {}", mean(&wrong), mean(&original));
+    }
+}
+
+/// A unit that makes no human leg is said to be wrong, with the unit that would make one.
+#[test]
+fn a_unit_that_makes_no_person_is_named() {
+    use footfall::motion::take::{LoadOptions, Take};
+    let path = assets().join("bandai/dataset-2_walk_normal_001.bvh");
+    let take = |units| Take::load(&path, &LoadOptions { units, ..LoadOptions::default() }).unwrap().warnings;
+    assert!(!take(None).iter().any(|w| w.contains("unit")), "{:?}", take(None));
+    for wrong in [Units::M, Units::Mm] {
+        let warnings = take(Some(wrong));
+        assert!(
+            warnings.iter().any(|w| w.contains("is the unit right?") && w.contains("--units cm makes them 0.87 m")),
+            "{wrong}: {warnings:?}"
+        );
+    }
+}
