@@ -154,7 +154,9 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
         last = root_at(&track, path.end_s()).map(|r| r.position).or(last);
     }
     let final_error_m = last.map_or(f32::NAN, |p| p.distance(end));
-    let reached_fraction = last.map_or(0.0, |p| nearest_arc_length(path, p) / path.length_m());
+    let walked =
+        plan.root_track().filter(|r| r.time_s >= path.start_s() - 1e-4 && r.time_s <= until_s).map(|r| r.position);
+    let reached_fraction = if last.is_some() { progress_arc_length(path, walked) / path.length_m() } else { 0.0 };
     PlanMetrics {
         method: plan.method.clone(),
         steps: plan.steps.len(),
@@ -302,19 +304,40 @@ fn start_warning(stance: &Stance, plan: &Plan) -> Option<String> {
     Some(format!("start stance: the {} foot starts {error:.2} m from where the stance puts it: {why}", side.name()))
 }
 
-/// Arc length of the path point nearest `p`, m (sampled every 20 ms).
-fn nearest_arc_length(path: &Path, p: glam::Vec2) -> f32 {
+/// How far along `path` a walk through `track` (ground positions in time order) got, m: each position is matched
+/// to the nearest point of the path from the last match on, up to the distance walked since the last position,
+/// [`PROGRESS_AHEAD_M`] and as far again as the walk was from its last match further (a walk far off the path may
+/// rejoin it anywhere near). Matched against the whole path instead, a walk that ends where it began (out and back,
+/// or round a loop) reached 0%, its end nearest the path's start; matched in order without the window, a walk that
+/// turns back early on such a path would reach its end.
+fn progress_arc_length(path: &Path, track: impl Iterator<Item = glam::Vec2>) -> f32 {
     let n = (path.duration_s() / 0.02).ceil() as usize;
-    let mut best = (f32::INFINITY, 0.0);
-    for i in 0..=n {
-        let s = path.at(path.start_s() + i as f32 * 0.02);
-        let d = s.position.distance_squared(p);
-        if d < best.0 {
-            best = (d, s.arc_length_m);
+    let samples: Vec<(glam::Vec2, f32)> = (0..=n)
+        .map(|i| {
+            let s = path.at(path.start_s() + i as f32 * 0.02);
+            (s.position, s.arc_length_m)
+        })
+        .collect();
+    let (mut progress, mut off, mut previous): (f32, f32, Option<glam::Vec2>) = (0.0, 0.0, None);
+    for p in track {
+        let walked = previous.map_or(0.0, |q| q.distance(p));
+        let to = progress + walked + PROGRESS_AHEAD_M + off;
+        let first = samples.partition_point(|s| s.1 < progress);
+        let nearest = samples[first..]
+            .iter()
+            .take_while(|s| s.1 <= to)
+            .min_by(|a, b| a.0.distance_squared(p).total_cmp(&b.0.distance_squared(p)));
+        if let Some(&(position, arc)) = nearest {
+            (progress, off) = (arc, position.distance(p));
         }
+        previous = Some(p);
     }
-    best.1
+    progress
 }
+
+/// How much further along the path than the distance walked a walk's position is looked for, m: more than the
+/// pelvis sways across the path, less than the gap between two passes of a path that doubles back within a step.
+const PROGRESS_AHEAD_M: f32 = 0.5;
 
 /// Stretches where the plan is more than [`LAG_WARNING_M`] from the path.
 pub fn lag_stretches(plan: &Plan, path: &Path) -> Vec<LagStretch> {

@@ -56,3 +56,29 @@ fn fast_walks_follow_the_line_and_short_steps_fall_behind() {
     assert!(m.reached_fraction < 0.7, "cmu-131 reached {}", m.reached_fraction);
     assert!(m.final_error_m > 2.0, "cmu-131 final error {}", m.final_error_m);
 }
+
+/// How far a walk got is measured along the path it walked, not by where it ends: a walk out and back ends at the
+/// path's start, and a loop passes its start again, yet both reached their ends. One that falls behind on the way
+/// out has not.
+#[test]
+fn a_walk_that_ends_where_it_began_reached_the_end() {
+    let path_of = |name: &str, xs: &[f32]| {
+        let points: Vec<glam::Vec2> = xs.iter().map(|&x| glam::Vec2::new(x, 0.0)).collect();
+        footfall::planning::path::Path::one_second_apart(name, &points).expect("a valid path")
+    };
+    // Out 3 m and back exactly onto the start, and out, back and out again.
+    for path in [
+        path_of("out and back", &[0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0]),
+        path_of("loop", &[0.0, 1.5, 3.0, 1.5, 0.0, 1.5, 3.0]),
+    ] {
+        let plan = fit(all(), &path, Method::BEST).expect("fits");
+        let m = measure(&plan, &path, 0.0);
+        assert!(m.mean_path_error_m < 0.1, "{}: follows it ({} m)", path.name(), m.mean_path_error_m);
+        assert!(m.reached_fraction > 0.95, "{}: reached {}", path.name(), m.reached_fraction);
+    }
+    // Subject 131's short steps on a path twice as fast as a walk: it turns back with the clock long before the far
+    // end (20% of the way).
+    let fast = path_of("fast out and back", &[0.0, 2.0, 4.0, 6.0, 4.0, 2.0, 0.0]);
+    let m = measure(&fit(&library("cmu-131"), &fast, Method::GREEDY).expect("fits"), &fast, 0.0);
+    assert!(m.reached_fraction < 0.5, "cmu-131 reached {}", m.reached_fraction);
+}
