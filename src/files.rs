@@ -74,6 +74,21 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     })
 }
 
+/// Fails unless a file can be written at `path`: its folder made where missing, and a scratch file created there
+/// and removed. Checked before a long job, so that a job with several outputs does not write some and then fail on
+/// another.
+pub fn check_writable(path: &Path) -> Result<(), FileError> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let probe = dir.join(format!(".{name}.{}.probe", std::process::id()));
+    if path.is_dir() {
+        return Err(FileError::output(path, "is a folder, not a file"));
+    }
+    std::fs::create_dir_all(dir).and_then(|_| std::fs::File::create(&probe)).map_err(|e| FileError::write(path, &e))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// "line L, column C: problem", without serde's own trailing position.
 pub fn json_problem(e: &serde_json::Error) -> String {
     let message = e.to_string();

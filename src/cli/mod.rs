@@ -40,6 +40,33 @@ pub enum Usage {
     #[cfg(feature = "render")]
     #[error("nothing to write: give --out FRAME.png, --out-dir DIR (with --frames) or --gif FILE")]
     NothingToWrite,
+    /// Two outputs of one command on the same file: only the last written would be kept.
+    #[error("{first} and {second} both name {file}: give each output its own file")]
+    SameOutput {
+        /// The options, as typed.
+        first: &'static str,
+        /// See `first`.
+        second: &'static str,
+        /// The file.
+        file: PathBuf,
+    },
+}
+
+/// Refuses, before any work, outputs (option name, file) that name one file twice or cannot be written: a command
+/// that plans and stitches and then fails on its second output would leave its first written, and two outputs on
+/// one file would keep only the one written last.
+pub fn check_outputs(outputs: &[(&'static str, Option<&Path>)]) -> anyhow::Result<()> {
+    let given: Vec<(&'static str, &Path)> = outputs.iter().filter_map(|(name, file)| Some((*name, (*file)?))).collect();
+    let key = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    for (i, (first, a)) in given.iter().enumerate() {
+        if let Some((second, _)) = given[i + 1..].iter().find(|(_, b)| key(a) == key(b)) {
+            anyhow::bail!(Usage::SameOutput { first, second, file: a.to_path_buf() });
+        }
+    }
+    for (_, file) in given {
+        footfall::files::check_writable(file)?;
+    }
+    Ok(())
 }
 
 /// True when the user's input is at fault: a bad file, path or library, or a [`Usage`] error.

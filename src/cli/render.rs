@@ -63,6 +63,14 @@ fn frame_rate(s: &str) -> Result<f32, String> {
     }
 }
 
+/// A time to show: seconds, not negative.
+fn time_shown(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        _ => Err(format!("{s} is not a time in seconds from the walk's start (0 or more)")),
+    }
+}
+
 /// Options of `footfall render`.
 #[derive(Args)]
 pub struct RenderArgs {
@@ -75,8 +83,8 @@ pub struct RenderArgs {
     pub method: Method,
     #[command(flatten)]
     pub character: CharacterArgs,
-    /// Time shown, s.
-    #[arg(long, default_value_t = 0.0)]
+    /// Time shown, s (from the walk's start; past its end, its last frame).
+    #[arg(long, default_value_t = 0.0, value_parser = time_shown)]
     pub time: f32,
     /// Frame size.
     #[arg(long, default_value = "960x540")]
@@ -101,7 +109,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write this many frames from --time on into --out-dir.
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub frames: Option<u32>,
     /// Frames per second of sequences and GIFs.
     #[arg(long, default_value_t = 15.0, value_parser = frame_rate)]
@@ -183,6 +191,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if args.out.is_none() && args.gif.is_none() && args.out_dir.is_none() {
         bail!(Usage::NothingToWrite);
     }
+    super::check_outputs(&[("--out", args.out.as_deref()), ("--gif", args.gif.as_deref())])?;
     let path = args.path.resolve()?;
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
@@ -190,6 +199,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let rig = args.character.load()?;
     let options = StitchOptions { lock_feet: !args.no_lock, ..Default::default() };
     let stitched = session.stitch(&planned.plan, &rig.character, &rig.map, &options)?;
+    let end_s = stitched.walk.start_s + stitched.walk.duration_s();
+    if args.time > end_s {
+        eprintln!("warning: --time {} s is past the walk's end ({end_s:.2} s): its last frame is shown", args.time);
+    }
     let shot =
         Shot { path: &path, plan: &planned.plan, character: &rig.character, map: &rig.map, walk: &stitched.walk };
     let drawing = Drawing {

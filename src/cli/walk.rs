@@ -131,6 +131,11 @@ pub fn run(args: WalkArgs) -> anyhow::Result<()> {
     if !args.writes() && !args.json && !args.print_bone_map {
         bail!(Usage::NothingToDo { give: OUTPUTS });
     }
+    #[cfg(feature = "render")]
+    let gif = args.gif.as_deref();
+    #[cfg(not(feature = "render"))]
+    let gif = None;
+    super::check_outputs(&[("--out", args.out.as_deref()), ("--bvh", args.bvh.as_deref()), ("--gif", gif)])?;
     let path = args.path.resolve()?;
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);

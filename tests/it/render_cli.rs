@@ -84,6 +84,10 @@ fn bad_requests_exit_2_with_one_line() {
         (vec!["render", "--character", "tests/gltf_bad/no_skin.gltf", "--out", arg(&png)], "has no skin"),
         (vec!["render", "--character", "nowhere.glb", "--out", arg(&png)], "nowhere.glb"),
         (vec!["render", "--library", "assets/mocap/cmu-03"], "nothing to write"),
+        (vec!["render", "--time", "nan", "--out", arg(&png)], "nan is not a time in seconds"),
+        (vec!["render", "--time=-5", "--out", arg(&png)], "-5 is not a time in seconds"),
+        (vec!["render", "--frames", "0", "--out-dir", arg(dir.path())], "0 is not in 1.."),
+        (vec!["render", "--out", arg(&png), "--gif", arg(&png)], "--out and --gif both name"),
     ] {
         let out = footfall(&args);
         let err = String::from_utf8_lossy(&out.stderr);

@@ -285,3 +285,32 @@ fn a_plan_from_another_library_is_refused_naming_the_step() {
     let err = stitch(library(), &empty, &character, &map, &StitchOptions::default()).expect_err("refused");
     assert_eq!(err.to_string(), "plan: the plan has no steps to stitch");
 }
+
+/// Outputs are checked before the walk is planned: two on one file are refused (the file would hold only the last),
+/// and one that cannot be written stops the command before any other is written.
+#[test]
+fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
+            .current_dir(dir.path())
+            .arg("walk")
+            .args(args)
+            .output()
+            .expect("runs");
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let (code, stderr) = run(&["--out", "w.glb", "--bvh", "./w.glb"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("--out and --bvh both name w.glb"), "{stderr}");
+    assert!(!dir.path().join("w.glb").exists());
+    // A folder where the BVH should go: nothing is written, not even the GLB before it.
+    std::fs::create_dir(dir.path().join("taken.bvh")).expect("a folder");
+    let (code, stderr) = run(&["--out", "w.glb", "--bvh", "taken.bvh"]);
+    assert_ne!(code, Some(0), "{stderr}");
+    assert!(stderr.contains("taken.bvh") && stderr.contains("is a folder"), "{stderr}");
+    assert!(!dir.path().join("w.glb").exists(), "the GLB was written before the BVH failed");
+    // No scratch files are left behind by the checks.
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("taken.bvh")], "{left:?}");
+}
