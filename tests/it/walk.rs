@@ -154,6 +154,26 @@ fn rigs_that_cannot_walk_say_why() {
     std::fs::write(&bad, r#"{"indices": {"hips": 99}}"#).expect("write");
     let err = character_map(&cesium_man(), Some(&bad)).expect_err("index past the skin").to_string();
     assert!(err.contains("past the skin"), "{err}");
+    // CesiumMan in centimetres with no scale to metres: a figure 150 m tall, which walks with feet never planted.
+    // The size says what is wrong; one scaled back to metres at a new root walks.
+    for (scale, walks) in [(100.0, false), (0.01, false), (1.0, true)] {
+        let mut g =
+            crate::rig_corpus::Glb::read_glb(&std::fs::read(root().join("assets/characters/CesiumMan.glb")).unwrap());
+        let top = g.parents().iter().position(|p| p.is_none()).expect("a scene root");
+        g.insert_parent(top, "units", glam::Mat4::from_scale(glam::Vec3::splat(scale)), false);
+        let file = dir.path().join(format!("scaled_{scale}.glb"));
+        g.write(&file);
+        let rig = Character::load(&file).expect("loads");
+        let map = character_map(&rig, None).expect("a map");
+        match stitch(library(), &plan, &rig, &map, &StitchOptions::default()) {
+            Ok(_) => assert!(walks, "×{scale} walked"),
+            Err(e) => {
+                assert!(!walks, "×{scale}: {e}");
+                let e = e.to_string();
+                assert!(e.contains("its legs are") && e.contains("scaled_"), "×{scale}: {e}");
+            }
+        }
+    }
 }
 
 fn validator() -> Option<PathBuf> {

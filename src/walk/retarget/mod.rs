@@ -52,7 +52,23 @@ pub enum RetargetError {
         /// Each such role with its node's name.
         idle: Vec<(Role, String)>,
     },
+    /// The legs, in the rest pose and in the world, are no person's length: a file in other units.
+    #[error(
+        "{what}: its legs are {leg_m:.2} m long (hip to ankle in its rest pose), where a person's are about 0.9 m: \
+         written in centimetres or millimetres with no scale to metres at its root? Export it in metres, or with \
+         that scale on its root node"
+    )]
+    NotPersonSized {
+        /// Which file.
+        what: String,
+        /// The legs' length, m.
+        leg_m: f32,
+    },
 }
+
+/// Legs shorter or longer than this (m) are a unit mistake, not a small or a tall figure: a tenth and ten times a
+/// person's (about 0.9 m). A character in centimetres read as metres has legs of 90 m, one in inches 35 m.
+pub const PERSON_LEG_RANGE_M: (f32, f32) = (0.09, 9.0);
 
 /// Joint names shown in [`RetargetError::NoLegs`].
 const SHOWN_JOINTS: usize = 30;
@@ -93,11 +109,20 @@ pub fn require_legs(map: &BoneMap, what: &str, names: &[String]) -> Result<(), R
     })
 }
 
-/// Checks that a character can be driven through `map`: every required role mapped, each moving some of its mesh.
+/// Checks that a character can be driven through `map`: every required role mapped, each moving some of its mesh,
+/// and legs of a person's size in metres.
 pub fn check_target(target: &Character, map: &BoneMap) -> Result<(), RetargetError> {
     let names: Vec<String> = target.nodes.iter().map(|n| n.name.clone()).collect();
     require_legs(map, &target.path.display().to_string(), &names)?;
-    drives_mesh(target, map)
+    drives_mesh(target, map)?;
+    let world: Vec<Vec3> =
+        target.world_from_nodes(&target.rest_pose(), Mat4::IDENTITY).iter().map(|m| m.w_axis.truncate()).collect();
+    let leg_m = leg_length(&world, map);
+    if (PERSON_LEG_RANGE_M.0..=PERSON_LEG_RANGE_M.1).contains(&leg_m) {
+        Ok(())
+    } else {
+        Err(RetargetError::NotPersonSized { what: target.path.display().to_string(), leg_m })
+    }
 }
 
 /// Checks that every required role of a character moves some of its mesh: a node that is no skin's joint and has
