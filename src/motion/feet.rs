@@ -216,6 +216,22 @@ fn best_match(skeleton: &Skeleton, side: Side, parts: &[&str], below: Option<usi
         .map(|(_, _, j)| j)
 }
 
+/// A joint below `below` named only one of `parts`, with no side (a `Toe` under `LeftFoot`).
+fn unsided_match(skeleton: &Skeleton, parts: &[&str], below: usize) -> Option<usize> {
+    (0..skeleton.joint_count())
+        .filter(|&j| j != below && skeleton.is_ancestor(below, j))
+        .filter_map(|j| {
+            let words = name_words(&skeleton.names[j]);
+            let name = words.concat();
+            (words.iter().all(|w| side_of_word(w).is_none()))
+                .then(|| parts.iter().position(|p| *p == name))
+                .flatten()
+                .map(|k| (k, j))
+        })
+        .min()
+        .map(|(_, j)| j)
+}
+
 fn candidates(skeleton: &Skeleton) -> String {
     const HINTS: &[&str] = &["foot", "ankle", "toe", "leg", "knee", "calf", "shin", "thigh", "hip"];
     // Names that hint at legs, and the ends of chains (a foot is usually at or next to one).
@@ -249,10 +265,20 @@ pub fn find_feet(skeleton: &Skeleton, overrides: &FeetOverride) -> Result<Feet, 
             Side::Left => (&overrides.left_foot, &overrides.left_toe, "left foot", "left toe"),
             Side::Right => (&overrides.right_foot, &overrides.right_toe, "right foot", "right toe"),
         };
-        let ankle = match foot_name {
-            Some(name) => named(skeleton, name, what_foot)?,
-            None => best_match(skeleton, side, FOOT_PARTS, None)
-                .ok_or_else(|| FeetError::NotFound { side: side.name(), candidates: candidates(skeleton) })?,
+        let (ankle, foot_below) = match foot_name {
+            Some(name) => (named(skeleton, name, what_foot)?, None),
+            None => {
+                let foot = best_match(skeleton, side, FOOT_PARTS, None)
+                    .ok_or_else(|| FeetError::NotFound { side: side.name(), candidates: candidates(skeleton) })?;
+                // An ankle above the joint named foot (SMPL's L_Ankle over L_Foot): the ankle is the ankle, and the
+                // foot below it the ball of the foot, where a toe would be.
+                match best_match(skeleton, side, &["ankle"], None)
+                    .filter(|&a| a != foot && skeleton.is_ancestor(a, foot))
+                {
+                    Some(upper) => (upper, Some(foot)),
+                    None => (foot, None),
+                }
+            }
         };
         let toe = match toe_name {
             Some(name) => {
@@ -262,7 +288,12 @@ pub fn find_feet(skeleton: &Skeleton, overrides: &FeetOverride) -> Result<Feet, 
                 }
                 Some(toe)
             }
-            None => best_match(skeleton, side, TOE_PARTS, Some(ankle)),
+            // Below the ankle a toe is that foot's, whatever side its name says (an ankle given by name may be
+            // either side's) or none.
+            None => best_match(skeleton, side, TOE_PARTS, Some(ankle))
+                .or_else(|| best_match(skeleton, side.other(), TOE_PARTS, Some(ankle)))
+                .or_else(|| unsided_match(skeleton, TOE_PARTS, ankle))
+                .or(foot_below),
         };
         found[side.index()] = (ankle, toe);
     }
@@ -377,6 +408,32 @@ mod tests {
         assert_eq!(feet.foot(Side::Left).toe, Some(5));
         assert_eq!(feet.foot(Side::Right).toe, None);
         assert_eq!(feet.foot(Side::Left).hip, 1);
+    }
+
+    #[test]
+    fn smpl_s_ankle_is_the_ankle_and_its_foot_the_toe() {
+        // SMPL and AMASS: L_Ankle above L_Foot, which is the ball of the foot.
+        let s = rig(
+            &["Pelvis", "L_Hip", "L_Knee", "L_Ankle", "L_Foot", "R_Hip", "R_Knee", "R_Ankle", "R_Foot"],
+            &[None, Some(0), Some(1), Some(2), Some(3), Some(0), Some(5), Some(6), Some(7)],
+        );
+        let feet = find_feet(&s, &FeetOverride::default()).unwrap();
+        assert_eq!((feet.foot(Side::Left).ankle, feet.foot(Side::Left).toe), (3, Some(4)));
+        assert_eq!((feet.foot(Side::Right).ankle, feet.foot(Side::Right).toe), (7, Some(8)));
+    }
+
+    #[test]
+    fn a_foot_given_by_name_still_gets_the_toe_below_it() {
+        // Named by hand, each ankle keeps the toe under it, whatever side the toe's name or none says.
+        let s = rig(
+            &["Hips", "UpLeg_L", "Leg_L", "Foot_L", "Toes_L", "UpLeg_R", "Leg_R", "Foot_R", "Toe"],
+            &[None, Some(0), Some(1), Some(2), Some(3), Some(0), Some(5), Some(6), Some(7)],
+        );
+        let o =
+            FeetOverride { left_foot: Some("Foot_R".into()), right_foot: Some("Foot_L".into()), ..Default::default() };
+        let feet = find_feet(&s, &o).unwrap();
+        assert_eq!((feet.foot(Side::Left).ankle, feet.foot(Side::Left).toe), (7, Some(8)));
+        assert_eq!((feet.foot(Side::Right).ankle, feet.foot(Side::Right).toe), (3, Some(4)));
     }
 
     #[test]
