@@ -26,9 +26,15 @@ pub struct ExtractArgs {
 
 /// Runs `footfall extract`.
 pub fn run(args: ExtractArgs) -> anyhow::Result<()> {
+    super::check_outputs(&[("--out", args.out.as_deref())])?;
     let (library, skipped) = load_library(&LibrarySource::captures(&args.paths)?, &args.read)?;
     let report = ExtractReport::new(&library, skipped);
     if let Some(out) = &args.out {
+        // Saved, a library without steps would only fail later, in whatever plans with it.
+        if library.steps.is_empty() {
+            print!("{}", report.to_text());
+            anyhow::bail!(super::Usage::EmptyLibrary(out.clone()));
+        }
         library.save(out)?;
     }
     if args.json {

@@ -40,6 +40,9 @@ pub enum Usage {
     #[cfg(feature = "render")]
     #[error("nothing to write: give --out FRAME.png, --out-dir DIR (with --frames) or --gif FILE")]
     NothingToWrite,
+    /// `extract --out` where no capture gave a step.
+    #[error("{}: not saved: no capture gave any steps (each file's warnings above say why; check --contact-speed)", .0.display())]
+    EmptyLibrary(PathBuf),
     /// Two outputs of one command on the same file: only the last written would be kept.
     #[error("{first} and {second} both name {file}: give each output its own file")]
     SameOutput {

@@ -151,6 +151,10 @@ impl Bvh {
                 return Err(BvhError::new(path, line, BvhErrorKind::NotUtf8));
             }
         };
+        // Classic Mac OS ends lines with a carriage return alone: read as line feeds, its lines count as lines.
+        if text.contains('\r') && !text.contains('\n') {
+            return Self::parse_str(&text.replace('\r', "\n"), path);
+        }
         Self::parse_str(text, path)
     }
 
@@ -715,6 +719,12 @@ mod tests {
         let clean = parse(TINY).unwrap();
         assert_eq!(parse(&dirty).unwrap(), Bvh { joints: parse(&dirty).unwrap().joints, ..clean.clone() });
         assert_eq!(parse(&dirty).unwrap().joints[1].name, "Left\tLeg");
+        // Classic Mac OS line ends, and an error in such a file still names its line.
+        let mac = TINY.replace('\n', "\r");
+        assert_eq!(Bvh::parse_bytes(mac.as_bytes(), Path::new("mac.bvh")).unwrap(), clean);
+        let broken = TINY.replace("Frames: 2", "Frames: 3").replace('\n', "\r");
+        let e = Bvh::parse_bytes(broken.as_bytes(), Path::new("mac.bvh")).unwrap_err();
+        assert_eq!(e.line, 20, "{e}");
     }
 
     #[test]

@@ -104,7 +104,7 @@ pub enum FeetError {
         candidates: String,
     },
     /// An override names a joint the skeleton lacks.
-    #[error("no joint named '{name}' (given for the {what}); joints: {candidates}")]
+    #[error("no joint named '{name}' (given for the {what}); joints that may be legs: {candidates}")]
     NoSuchJoint {
         /// The name given.
         name: String,
@@ -162,7 +162,15 @@ pub fn name_words(name: &str) -> Vec<String> {
     if !current.is_empty() {
         words.push(current);
     }
+    // All in one case (`leftfoot`, `RIGHTTOEBASE`) nothing marks where the side ends: a leading `left` or `right`
+    // is split off.
     words
+        .into_iter()
+        .flat_map(|w| match ["left", "right"].into_iter().find(|side| w.len() > side.len() && w.starts_with(side)) {
+            Some(side) => vec![side.to_string(), w[side.len()..].to_string()],
+            None => vec![w],
+        })
+        .collect()
 }
 
 /// The side a joint name says it is on (`LeftArm`, `leg_joint_R_1`, `hand.L`), if any.
@@ -338,6 +346,8 @@ mod tests {
     fn splits_names() {
         assert_eq!(name_words("CC_Base_L_ToeBase"), ["cc", "base", "l", "toe", "base"]);
         assert_eq!(name_words("mixamorig:LeftToeBase"), ["left", "toe", "base"]);
+        assert_eq!(name_words("leftfoot"), ["left", "foot"]);
+        assert_eq!(name_words("RIGHTTOEBASE"), ["right", "toebase"]);
         assert_eq!(name_words("LHipJoint"), ["l", "hip", "joint"]);
         assert_eq!(name_words("foot.L"), ["foot", "l"]);
     }

@@ -90,8 +90,17 @@ pub fn list_datasets(root: &Path) -> Result<Vec<(String, PathBuf)>, Error> {
     Ok(out)
 }
 
-/// Lists the `.bvh` files under each path (files as given, folders searched recursively), sorted per folder.
+/// Lists the `.bvh` files under each path (files as given, folders searched recursively), sorted per folder, each
+/// once: a file named twice, or also inside a folder given, would count its steps twice.
 pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let mut seen = std::collections::HashSet::new();
+    Ok(collect_listed(paths)?
+        .into_iter()
+        .filter(|p| seen.insert(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone())))
+        .collect())
+}
+
+fn collect_listed(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut out = Vec::new();
     for path in paths {
         let meta = std::fs::metadata(path).map_err(|e| Error::read(path, &e))?;

@@ -174,7 +174,16 @@ impl Take {
         };
         let root = poses.track(feet.pelvis);
         let (segments, dropped_frames) = continuous_segments(&root, clip.frame_time_s, &options.cleaning);
-        if !dropped_frames.is_empty() {
+        let jumps =
+            root.windows(2).filter(|w| w[1].distance(w[0]) > options.cleaning.max_root_speed_mps * clip.frame_time_s);
+        if !dropped_frames.is_empty() && jumps.count() == 0 {
+            // Nothing jumps: the whole file is one piece, too short to keep.
+            warnings.push(format!(
+                "the file is {:.2} s long, shorter than the {} s a piece of motion needs: no steps come from it",
+                clip.frame_count() as f32 * clip.frame_time_s,
+                options.cleaning.min_segment_s
+            ));
+        } else if !dropped_frames.is_empty() {
             warnings.push(format!(
                 "dropped {} frame(s) where the pelvis jumps (first: frame {})",
                 dropped_frames.len(),

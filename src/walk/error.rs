@@ -24,15 +24,9 @@ pub enum Error {
         /// Why.
         source: RetargetError,
     },
-    /// A bone map file that does not fit its character. The message names the file twice (here and in `source`);
-    /// that is how the message read before the error was typed, and changing it is left to its own change.
-    #[error("{}: {source}", file.display())]
-    BoneMap {
-        /// The bone map file.
-        file: PathBuf,
-        /// Why.
-        source: BoneMapError,
-    },
+    /// A bone map file that does not fit its character (the message names the file).
+    #[error(transparent)]
+    BoneMap(#[from] BoneMapError),
     /// The plan behind the walk.
     #[error(transparent)]
     Planning(#[from] crate::planning::Error),
@@ -87,7 +81,7 @@ impl Error {
             Error::Character(_)
             | Error::Retarget(_)
             | Error::CaptureRetarget { .. }
-            | Error::BoneMap { .. }
+            | Error::BoneMap(_)
             | Error::Plan(_) => true,
             Error::Planning(e) => e.is_bad_input(),
             Error::Motion(e) => e.is_bad_input(),

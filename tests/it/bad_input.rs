@@ -142,3 +142,53 @@ fn streamed_and_whole_file_reads_agree_on_every_file() {
         assert_eq!(streamed, whole, "{}", file.display());
     }
 }
+
+/// What a user's odd inputs get: a file given twice (or also inside a folder given) counts once, a capture too
+/// short to give steps says so and saves no library, and resynthesis of a single capture says why it cannot run.
+#[test]
+fn odd_inputs_say_what_they_are() {
+    let bin = env!("CARGO_BIN_EXE_footfall");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let walk = root.join("assets/mocap/bandai/dataset-2_walk_normal_001.bvh");
+    let json = |args: &[&std::ffi::OsStr]| {
+        let out = Command::new(bin).arg("extract").arg("--json").args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let once = json(&[walk.as_os_str()]);
+    let twice = json(&[walk.as_os_str(), walk.as_os_str(), walk.parent().unwrap().as_os_str()]);
+    assert_eq!(once["files"].as_array().unwrap().len(), 1);
+    assert_eq!(twice["files"].as_array().unwrap().len(), 24, "the folder's 24 files, the one named twice among them");
+
+    // Its first third of a second: one piece of motion, too short for any step.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(&walk).unwrap();
+    let (head, frames) = text.split_once("Frame Time:").unwrap();
+    let (time_line, rows) = frames.split_once('\n').unwrap();
+    let short: String = rows.lines().take(10).map(|l| format!("{l}\n")).collect();
+    let head = head.replace(head.lines().find(|l| l.starts_with("Frames:")).unwrap(), "Frames: 10");
+    let file = dir.path().join("short.bvh");
+    std::fs::write(&file, format!("{head}Frame Time:{time_line}\n{short}")).unwrap();
+    let report = json(&[file.as_os_str()]);
+    let warnings = report["files"][0]["warnings"].to_string();
+    assert!(warnings.contains("0.33 s long, shorter than the 0.5 s"), "{warnings}");
+    let lib = dir.path().join("lib.fflib");
+    let out = Command::new(bin).arg("extract").arg(&file).arg("--out").arg(&lib).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not saved: no capture gave any steps"));
+    assert!(!lib.exists());
+
+    let one = dir.path().join("one");
+    std::fs::create_dir(&one).unwrap();
+    std::fs::copy(&walk, one.join("walk.bvh")).unwrap();
+    let out = Command::new(bin)
+        .args(["resynth", "--mocap"])
+        .arg(&one)
+        .arg("--out-dir")
+        .arg(dir.path().join("rs"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("needs at least two captures"), "{stderr}");
+}

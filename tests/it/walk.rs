@@ -150,7 +150,8 @@ fn rigs_that_cannot_walk_say_why() {
     let bad = dir.path().join("bad.json");
     std::fs::write(&bad, r#"{"names": {"left_foot": "NoSuchJoint"}}"#).expect("write");
     let err = character_map(&cesium_man(), Some(&bad)).expect_err("unknown joint").to_string();
-    assert!(err.contains("no joint named 'NoSuchJoint'") && err.contains("bad.json"), "{err}");
+    assert!(err.contains("no joint named 'NoSuchJoint' for left_foot"), "{err}");
+    assert_eq!(err.matches("bad.json").count(), 1, "the file named once: {err}");
     std::fs::write(&bad, r#"{"indices": {"hips": 99}}"#).expect("write");
     let err = character_map(&cesium_man(), Some(&bad)).expect_err("index past the skin").to_string();
     assert!(err.contains("past the skin"), "{err}");

@@ -181,6 +181,8 @@ pub struct PathFile {
 impl PathFile {
     /// Parses JSON text; `origin` names the file in errors.
     pub fn parse(text: &str, origin: &FsPath) -> Result<Self, Error> {
+        // Windows editors start UTF-8 files with a byte-order mark, which JSON does not allow.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         serde_json::from_str(text).map_err(|e| {
             Error::input(
                 origin,
@@ -432,6 +434,12 @@ mod tests {
     fn parse(text: &str) -> Result<Path, String> {
         let origin = FsPath::new("c.json");
         PathFile::parse(text, origin).and_then(|f| f.to_path(origin)).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_the_json() {
+        let text = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}]}"#;
+        assert_eq!(parse(&format!("\u{feff}{text}")).map(|p| p.length_m()), parse(text).map(|p| p.length_m()));
     }
 
     #[test]

@@ -457,6 +457,13 @@ fn resynth_one(
         &file_stem(&src.path),
     )?;
     let library = leave_out(planning, source);
+    if library.steps.is_empty() {
+        return Err(Error::input(
+            &src.path,
+            "left out, no steps remain to plan it with: each capture is planned with the others' steps, so \
+             resynthesis needs at least two captures that give steps",
+        ));
+    }
     let plan = match options.beam {
         Some(beam) if options.method == Method::BEST => {
             crate::planning::check_library(&library)?;

@@ -185,7 +185,7 @@ pub struct BoneMapFile {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BoneMapError {
     /// A role is given a joint name the skeleton lacks.
-    #[error("{}: no joint named '{name}' for {role:?}", origin.display())]
+    #[error("{}: no joint named '{name}' for {}", origin.display(), role.name())]
     NoSuchJoint {
         /// The bone map file.
         origin: PathBuf,
@@ -195,7 +195,7 @@ pub enum BoneMapError {
         name: String,
     },
     /// A role is given a joint index past the skeleton's joints.
-    #[error("{}: joint index {index} for {role:?} is past the {joints} joints", origin.display())]
+    #[error("{}: joint index {index} for {} is past the {joints} joints", origin.display(), role.name())]
     PastTheJoints {
         /// The bone map file.
         origin: PathBuf,

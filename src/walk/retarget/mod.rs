@@ -479,7 +479,8 @@ pub fn character_map(
     let beside = character.path.with_extension("bonemap.json");
     let Some(file) = override_file.or(beside.exists().then_some(beside.as_path())) else { return Ok(found) };
     let text = std::fs::read_to_string(file).map_err(|e| crate::walk::Error::read(file, &e))?;
-    let mut parsed: BoneMapFile = serde_json::from_str(&text).map_err(|e| {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let mut parsed: BoneMapFile = serde_json::from_str(text).map_err(|e| {
         crate::walk::Error::input(
             file,
             format!(
@@ -492,11 +493,9 @@ pub fn character_map(
         *index = *character.joints.get(*index).ok_or_else(|| {
             crate::walk::Error::input(
                 file,
-                format!("{role:?}: skin joint {index} is past the skin's {} joints", character.joints.len()),
+                format!("{}: skin joint {index} is past the skin's {} joints", role.name(), character.joints.len()),
             )
         })?;
     }
-    found
-        .with_overrides(&parsed, &joints, file)
-        .map_err(|e| crate::walk::Error::BoneMap { file: file.into(), source: e })
+    found.with_overrides(&parsed, &joints, file).map_err(crate::walk::Error::from)
 }
