@@ -57,8 +57,8 @@ step() {
 }
 step cargo fmt --check
 step cargo clippy --all-targets -- -D warnings
-# The library's documentation, its links included: a newcomer reads the core from it.
-step env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib
+# The library's documentation, private items and links included: a newcomer reads the core from it.
+step env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib --document-private-items
 
 # Examples and benches are type-checked by clippy above; building them too (criterion and its dependencies, and a
 # binary each) would only time them, which `cargo bench` does. Nor is the binary's own test harness (`test = false`

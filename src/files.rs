@@ -74,17 +74,30 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     })
 }
 
-/// Fails unless a file can be written at `path`: its folder made where missing, and a scratch file created there
-/// and removed. Checked before a long job, so that a job with several outputs does not write some and then fail on
-/// another.
+/// Fails unless a file can be written at `path`: a scratch file is created and removed in its folder, or where
+/// that folder does not exist yet, in the nearest one above it that does (which `write_atomically` would make the
+/// rest in). Nothing is left behind, no folder made. Checked before a long job, so that a job with several outputs
+/// does not write some and then fail on another.
 pub fn check_writable(path: &Path) -> Result<(), FileError> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    let probe = dir.join(format!(".{name}.{}.probe", std::process::id()));
     if path.is_dir() {
         return Err(FileError::output(path, "is a folder, not a file"));
     }
-    std::fs::create_dir_all(dir).and_then(|_| std::fs::File::create(&probe)).map_err(|e| FileError::write(path, &e))?;
+    let mut dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    while !dir.exists() {
+        match dir.parent() {
+            Some(up) if !up.as_os_str().is_empty() => dir = up,
+            _ => {
+                dir = Path::new(".");
+                break;
+            }
+        }
+    }
+    if !dir.is_dir() {
+        return Err(FileError::output(path, format!("cannot be made: {} is a file, not a folder", dir.display())));
+    }
+    let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let probe = dir.join(format!(".{name}.{}.probe", std::process::id()));
+    std::fs::File::create(&probe).map_err(|e| FileError::write(path, &e))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }

@@ -32,7 +32,11 @@ pub fn run(args: ExtractArgs) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
         // Saved, a library without steps would only fail later, in whatever plans with it.
         if library.steps.is_empty() {
-            print!("{}", report.to_text());
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&report).context("encoding the report")?);
+            } else {
+                print!("{}", report.to_text());
+            }
             anyhow::bail!(super::Usage::EmptyLibrary(out.clone()));
         }
         library.save(out)?;

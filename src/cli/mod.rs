@@ -60,7 +60,14 @@ pub enum Usage {
 /// one file would keep only the one written last.
 pub fn check_outputs(outputs: &[(&'static str, Option<&Path>)]) -> anyhow::Result<()> {
     let given: Vec<(&'static str, &Path)> = outputs.iter().filter_map(|(name, file)| Some((*name, (*file)?))).collect();
-    let key = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    // The folder as the file system resolves it (`..`, symbolic links), where it exists, with the file's name.
+    let key = |p: &Path| {
+        let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        match (std::fs::canonicalize(parent), p.file_name()) {
+            (Ok(dir), Some(name)) => dir.join(name),
+            _ => std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()),
+        }
+    };
     for (i, (first, a)) in given.iter().enumerate() {
         if let Some((second, _)) = given[i + 1..].iter().find(|(_, b)| key(a) == key(b)) {
             anyhow::bail!(Usage::SameOutput { first, second, file: a.to_path_buf() });

@@ -47,10 +47,12 @@ impl std::str::FromStr for CameraArg {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let v: Vec<f32> = s.split(',').filter_map(|x| x.trim().parse().ok()).filter(|x: &f32| x.is_finite()).collect();
-        match v[..] {
-            [yaw, pitch, dist] if dist > 0.0 => Ok(CameraArg(yaw, pitch, dist)),
-            _ => Err(format!("'{s}' is not YAW_DEG,PITCH_DEG,DISTANCE_M (e.g. -50,25,8)")),
+        let v: Option<Vec<f32>> =
+            s.split(',').map(|x| x.trim().parse::<f32>().ok().filter(|x| x.is_finite())).collect();
+        match v.as_deref() {
+            Some(&[yaw, pitch, dist]) if dist > 0.0 => Ok(CameraArg(yaw, pitch, dist)),
+            Some(&[_, _, dist]) => Err(format!("'{s}': the distance, {dist}, must be more than 0 m")),
+            _ => Err(format!("'{s}' is not YAW_DEG,PITCH_DEG,DISTANCE_M: three numbers (e.g. -50,25,8)")),
         }
     }
 }
@@ -63,11 +65,11 @@ fn frame_rate(s: &str) -> Result<f32, String> {
     }
 }
 
-/// A time to show: seconds, not negative.
+/// A time to show, s: a number.
 fn time_shown(s: &str) -> Result<f32, String> {
     match s.trim().parse::<f32>() {
-        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
-        _ => Err(format!("{s} is not a time in seconds from the walk's start (0 or more)")),
+        Ok(t) if t.is_finite() => Ok(t),
+        _ => Err(format!("{s} is not a time in seconds")),
     }
 }
 
@@ -83,8 +85,9 @@ pub struct RenderArgs {
     pub method: Method,
     #[command(flatten)]
     pub character: CharacterArgs,
-    /// Time shown, s (from the walk's start; past its end, its last frame).
-    #[arg(long, default_value_t = 0.0, value_parser = time_shown)]
+    /// Time shown, s, on the path's clock (0: its first point; a walk joined under way starts a little before, and
+    /// past either end of the walk its first or last frame is shown).
+    #[arg(long, default_value_t = 0.0, value_parser = time_shown, allow_negative_numbers = true)]
     pub time: f32,
     /// Frame size.
     #[arg(long, default_value = "960x540")]
@@ -199,9 +202,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let rig = args.character.load()?;
     let options = StitchOptions { lock_feet: !args.no_lock, ..Default::default() };
     let stitched = session.stitch(&planned.plan, &rig.character, &rig.map, &options)?;
-    let end_s = stitched.walk.start_s + stitched.walk.duration_s();
+    let (start_s, end_s) = (stitched.walk.start_s, stitched.walk.start_s + stitched.walk.duration_s());
     if args.time > end_s {
         eprintln!("warning: --time {} s is past the walk's end ({end_s:.2} s): its last frame is shown", args.time);
+    } else if args.time < start_s {
+        eprintln!(
+            "warning: --time {} s is before the walk's start ({start_s:.2} s): its first frame is shown",
+            args.time
+        );
     }
     let shot =
         Shot { path: &path, plan: &planned.plan, character: &rig.character, map: &rig.map, walk: &stitched.walk };

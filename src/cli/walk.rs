@@ -157,25 +157,28 @@ pub fn run(args: WalkArgs) -> anyhow::Result<()> {
     }
     let options = StitchOptions { lock_feet: !args.no_lock, ..Default::default() };
     let Stitched { walk, metrics, stitch_ms } = session.stitch(&plan, character, map, &options)?;
-    if let Some(out) = &args.out {
-        write_glb(character, &walk, out)?;
-    }
-    if let Some(bvh) = &args.bvh {
-        let on_skeleton = match args.bvh_skeleton.as_deref() {
-            Some(p) if p == FsPath::new("character") => skeleton_walk(character, &walk, None),
-            Some(file) => {
-                let take = Take::load(file, &LoadOptions::default())?;
-                let target = standing_take(&take);
-                stitch_onto_skeleton(&library, &plan, &target, Some(&take.clip.skeleton.end_sites), &options)?.0
-            }
-            None => bvh_on_most_used_skeleton(&library, &plan, &options)?.0,
-        };
-        write_bvh(&on_skeleton, args.bvh_units, bvh)?;
-    }
+    // Whatever can fail on the user's input comes before the first file is written: the BVH's skeleton, then the
+    // GIF (the slowest, written whole at its end); the GLB and the BVH only encode what is already there.
+    let on_skeleton = match (&args.bvh, args.bvh_skeleton.as_deref()) {
+        (None, _) => None,
+        (Some(_), Some(p)) if p == FsPath::new("character") => Some(skeleton_walk(character, &walk, None)),
+        (Some(_), Some(file)) => {
+            let take = Take::load(file, &LoadOptions::default())?;
+            let target = standing_take(&take);
+            Some(stitch_onto_skeleton(&library, &plan, &target, Some(&take.clip.skeleton.end_sites), &options)?.0)
+        }
+        (Some(_), None) => Some(bvh_on_most_used_skeleton(&library, &plan, &options)?.0),
+    };
     #[cfg(feature = "render")]
     if let Some(gif) = &args.gif {
         let shot = super::render::Shot { path: &path, plan: &plan, character, map, walk: &walk };
         super::render::draw(&shot, &super::render::Drawing::gif(gif.clone()))?;
+    }
+    if let Some(out) = &args.out {
+        write_glb(character, &walk, out)?;
+    }
+    if let (Some(bvh), Some(on_skeleton)) = (&args.bvh, &on_skeleton) {
+        write_bvh(on_skeleton, args.bvh_units, bvh)?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&metrics).context("encoding the metrics")?);

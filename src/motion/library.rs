@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::files::write_atomically;
 use crate::motion::Error;
+use crate::motion::contact::Span;
 use crate::motion::feet::{Feet, Side};
 use crate::motion::skeleton::Skeleton;
 use crate::motion::steps::{Extraction, Step, StepParams, extract_steps};
@@ -131,6 +132,24 @@ fn collect_listed(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     Ok(out)
 }
 
+/// Why a file that was read gave no step, where nothing has said so yet: a capture standing still or shuffling in
+/// place reads as nothing at all otherwise.
+fn no_steps_warning(extraction: &Extraction, segments: &[Span], contacts: &[Vec<Span>; 2]) -> Option<String> {
+    if !extraction.steps.is_empty() || segments.is_empty() {
+        return None;
+    }
+    let lifts = contacts.iter().map(|c| c.len().saturating_sub(1)).sum::<usize>();
+    Some(if lifts == 0 {
+        "no steps: neither foot lifts off (both stay slower than --contact-speed throughout)".to_string()
+    } else {
+        format!(
+            "no steps: of its {lifts} lift-offs none is a step ({} cut off by the start or end, {} with the other foot off \
+             the ground too)",
+            extraction.cut_off, extraction.no_support
+        )
+    })
+}
+
 /// One file's contribution to a library build.
 pub struct FileResult {
     /// The file.
@@ -193,7 +212,11 @@ impl Library {
                 dropped_frames: take.dropped_frames.len(),
                 cut_off_swings: extraction.cut_off,
                 unsupported_swings: extraction.no_support,
-                warnings: take.warnings,
+                warnings: take
+                    .warnings
+                    .into_iter()
+                    .chain(no_steps_warning(&extraction, &take.segments, &take.contacts))
+                    .collect(),
             });
             library.steps.extend(extraction.steps.into_iter().map(|mut s| {
                 s.source = source;

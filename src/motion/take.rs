@@ -161,14 +161,14 @@ impl Take {
                     UpAxis::Z
                 }
                 None => {
-                    return Err(Error::input(
-                        path,
-                        format!(
-                            "cannot tell which axis is up: from the pelvis the legs point along ({:.2}, {:.2}, \
-                             {:.2}), neither down Y nor down Z; pass --up y or --up z",
-                            legs.x, legs.y, legs.z
-                        ),
+                    // Lying down or sitting: read as Y up, as most files are, and said. Refused, one such capture
+                    // would stop a whole library build.
+                    warnings.push(format!(
+                        "read as Y up, though its legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not clearly \
+                         down Y or Z: pass --up y or --up z to say which",
+                        legs.x, legs.y, legs.z
                     ));
+                    UpAxis::Y
                 }
             },
         };

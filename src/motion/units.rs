@@ -93,13 +93,14 @@ pub enum UpAxis {
 
 impl UpAxis {
     /// The up axis of a file whose legs point along `legs` (from the pelvis to the ankles, in the file's own axes,
-    /// averaged over the motion): down along −Y or −Z. `None` where they point neither way, which no file of a
-    /// person standing or walking does.
+    /// averaged over the motion): the one of −Y and −Z they point down along, clearly more than along the other.
+    /// `None` where they point neither way (a capture lying down or upside down) or both about equally (sitting,
+    /// crouching, a crawl), where only the file's maker knows.
     pub fn infer_from_legs(legs: glam::Vec3) -> Option<UpAxis> {
         let down = legs.normalize_or_zero();
-        if down.y < -HALF_DOWN {
+        if down.y < -HALF_DOWN && down.y < down.z - CLEARLY {
             Some(UpAxis::Y)
-        } else if down.z < -HALF_DOWN {
+        } else if down.z < -HALF_DOWN && down.z < down.y - CLEARLY {
             Some(UpAxis::Z)
         } else {
             None
@@ -118,6 +119,10 @@ impl UpAxis {
 /// How far down a leg must point, as the cosine of its angle from straight down: within 60°. A walking leg swings
 /// about 30° either side of vertical.
 const HALF_DOWN: f32 = 0.5;
+
+/// How much more the legs must point down one axis than the other for that one to be up: a thigh held level (sitting)
+/// points as much along the other axis as the shin does down.
+const CLEARLY: f32 = 0.2;
 
 impl FromStr for UpAxis {
     type Err = String;
@@ -157,6 +162,8 @@ mod tests {
         assert_eq!(UpAxis::infer_from_legs(Vec3::new(0.0, 0.9, 0.0)), None);
         assert_eq!(UpAxis::infer_from_legs(Vec3::new(-0.9, 0.1, 0.1)), None);
         assert_eq!(UpAxis::infer_from_legs(Vec3::ZERO), None);
+        // Sitting in either file: as far down one axis as along the other.
+        assert_eq!(UpAxis::infer_from_legs(Vec3::new(0.0, -0.7, -0.7)), None);
     }
 
     #[test]

@@ -306,8 +306,8 @@ fn start_warning(stance: &Stance, plan: &Plan) -> Option<String> {
 
 /// How far along `path` a walk through `track` (ground positions in time order) got, m: each position is matched
 /// to the nearest point of the path from the last match on, up to the distance walked since the last position,
-/// [`PROGRESS_AHEAD_M`] and as far again as the walk was from its last match further (a walk far off the path may
-/// rejoin it anywhere near). Matched against the whole path instead, a walk that ends where it began (out and back,
+/// [`PROGRESS_AHEAD_M`] and as far again as the walk was from its last match further, up to [`PROGRESS_OFF_MAX_M`]
+/// (a walk off the path may rejoin it further on, one far off is not credited with every pass it is near). Matched against the whole path instead, a walk that ends where it began (out and back,
 /// or round a loop) reached 0%, its end nearest the path's start; matched in order without the window, a walk that
 /// turns back early on such a path would reach its end.
 fn progress_arc_length(path: &Path, track: impl Iterator<Item = glam::Vec2>) -> f32 {
@@ -328,7 +328,7 @@ fn progress_arc_length(path: &Path, track: impl Iterator<Item = glam::Vec2>) -> 
             .take_while(|s| s.1 <= to)
             .min_by(|a, b| a.0.distance_squared(p).total_cmp(&b.0.distance_squared(p)));
         if let Some(&(position, arc)) = nearest {
-            (progress, off) = (arc, position.distance(p));
+            (progress, off) = (arc, position.distance(p).min(PROGRESS_OFF_MAX_M));
         }
         previous = Some(p);
     }
@@ -338,6 +338,9 @@ fn progress_arc_length(path: &Path, track: impl Iterator<Item = glam::Vec2>) -> 
 /// How much further along the path than the distance walked a walk's position is looked for, m: more than the
 /// pelvis sways across the path, less than the gap between two passes of a path that doubles back within a step.
 const PROGRESS_AHEAD_M: f32 = 0.5;
+
+/// The most that being off the path widens the look ahead, m: a corner cut by a step or two.
+const PROGRESS_OFF_MAX_M: f32 = 1.0;
 
 /// Stretches where the plan is more than [`LAG_WARNING_M`] from the path.
 pub fn lag_stretches(plan: &Plan, path: &Path) -> Vec<LagStretch> {

@@ -172,6 +172,13 @@ fn odd_inputs_say_what_they_are() {
     let report = json(&[file.as_os_str()]);
     let warnings = report["files"][0]["warnings"].to_string();
     assert!(warnings.contains("0.33 s long, shorter than the 0.5 s"), "{warnings}");
+    // Standing still for two seconds: read, and said to give no steps because no foot lifts.
+    let still: String = std::iter::repeat_n(format!("{}\n", rows.lines().next().unwrap()), 60).collect();
+    let head_still = head.replace("Frames: 10", "Frames: 60");
+    let file_still = dir.path().join("still.bvh");
+    std::fs::write(&file_still, format!("{head_still}Frame Time:{time_line}\n{still}")).unwrap();
+    let warnings = json(&[file_still.as_os_str()])["files"][0]["warnings"].to_string();
+    assert!(warnings.contains("no steps: neither foot lifts off"), "{warnings}");
     let lib = dir.path().join("lib.fflib");
     let out = Command::new(bin).arg("extract").arg(&file).arg("--out").arg(&lib).output().unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));

@@ -81,11 +81,12 @@ fn bad_requests_exit_2_with_one_line() {
     for (args, expected) in [
         (vec!["render", "--size", "0x10", "--out", arg(&png)], "width and height must be whole numbers"),
         (vec!["render", "--camera", "1,2", "--out", arg(&png)], "YAW_DEG,PITCH_DEG,DISTANCE_M"),
+        (vec!["render", "--camera", "0,90,0", "--out", arg(&png)], "the distance, 0, must be more than 0 m"),
         (vec!["render", "--character", "tests/gltf_bad/no_skin.gltf", "--out", arg(&png)], "has no skin"),
         (vec!["render", "--character", "nowhere.glb", "--out", arg(&png)], "nowhere.glb"),
         (vec!["render", "--library", "assets/mocap/cmu-03"], "nothing to write"),
         (vec!["render", "--time", "nan", "--out", arg(&png)], "nan is not a time in seconds"),
-        (vec!["render", "--time=-5", "--out", arg(&png)], "-5 is not a time in seconds"),
+        (vec!["render", "--time", "inf", "--out", arg(&png)], "inf is not a time in seconds"),
         (vec!["render", "--frames", "0", "--out-dir", arg(dir.path())], "0 is not in 1.."),
         (vec!["render", "--out", arg(&png), "--gif", arg(&png)], "--out and --gif both name"),
     ] {

@@ -327,11 +327,15 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
     assert!(!dir.path().join("w.glb").exists());
     // A folder where the BVH should go: nothing is written, not even the GLB before it.
     std::fs::create_dir(dir.path().join("taken.bvh")).expect("a folder");
-    let (code, stderr) = run(&["--out", "w.glb", "--bvh", "taken.bvh"]);
+    let (code, stderr) = run(&["--out", "new/w.glb", "--bvh", "taken.bvh"]);
     assert_ne!(code, Some(0), "{stderr}");
     assert!(stderr.contains("taken.bvh") && stderr.contains("is a folder"), "{stderr}");
-    assert!(!dir.path().join("w.glb").exists(), "the GLB was written before the BVH failed");
-    // No scratch files are left behind by the checks.
+    // No scratch file is left behind by the checks, nor the folder the GLB would have gone in.
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, vec![std::ffi::OsString::from("taken.bvh")], "{left:?}");
+    // Through `..` or a link to the folder, one file is still one file.
+    std::os::unix::fs::symlink(dir.path(), dir.path().join("here")).expect("a link");
+    let (code, stderr) = run(&["--out", "here/w.glb", "--bvh", "taken.bvh/../w.glb"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("both name"), "{stderr}");
 }

@@ -1,4 +1,4 @@
-//! Beam search over step sequences, with the richer cost and adapted steps.
+//! Beam search over step sequences, with a richer cost than the report's greedy fit and adapted steps.
 //!
 //! What it optimises: the sum over the plan's steps of [`CostWeights`]' terms — path and heading error integrated
 //! over time, end-of-step error, seam mismatch (root jump, root velocity change, trailing foot, support foot yaw),
@@ -21,7 +21,7 @@
 //! What a path asks beyond its curve enters the same search. Heading terms compare the body with the facing the
 //! path asks ([`SampledPath::facing`]; the tangent where it asks none), so a step that walks sideways or backwards
 //! wins where the path asks to be walked that way. Every footprint (the landing, and the support foot as it pivots)
-//! is checked against the keep-out regions by its whole outline ([`FootOutline`]); one that touches costs so much
+//! is checked against the keep-out regions by its whole outline ([`super::footprint::FootOutline`]); one that touches costs so much
 //! that it is never taken while another fits, but is never refused, so the beam always returns a best attempt.
 //! Stones, and the goal stance's two feet after them, are targets taken in order: each partial plan carries the
 //! index of its next one; a candidate whose landing comes within [`STONE_REACH_M`] of it is re-adapted in closed

@@ -183,6 +183,13 @@ impl PathFile {
     pub fn parse(text: &str, origin: &FsPath) -> Result<Self, Error> {
         // Windows editors start UTF-8 files with a byte-order mark, which JSON does not allow.
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // serde reads a list as the fields in order and complains about the first ("expected a string").
+        if text.trim_start().starts_with('[') {
+            return Err(Error::input(
+                origin,
+                "line 1: a list, where a path is an object: {\"control_points\": [{\"x\": .., \"z\": .., \"time_s\": ..}, ..]}",
+            ));
+        }
         serde_json::from_str(text).map_err(|e| {
             Error::input(
                 origin,
@@ -440,6 +447,8 @@ mod tests {
     fn a_byte_order_mark_is_not_the_json() {
         let text = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}]}"#;
         assert_eq!(parse(&format!("\u{feff}{text}")).map(|p| p.length_m()), parse(text).map(|p| p.length_m()));
+        let e = parse(r#"[{"x": 0, "z": 0}, {"x": 1, "z": 0}]"#).unwrap_err();
+        assert!(e.contains("a list, where a path is an object"), "{e}");
     }
 
     #[test]
