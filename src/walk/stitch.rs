@@ -18,10 +18,10 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::motion::contact::{ContactParams, Span, foot_contacts};
 use crate::motion::feet::Side;
-use crate::motion::ground::yaw_rotation;
+use crate::motion::ground::{wrap_angle, yaw_of, yaw_rotation};
 use crate::motion::library::Library;
 use crate::planning::plan::Plan;
-use crate::planning::settle::Settle;
+use crate::planning::settle::{Settle, last_feet};
 use crate::walk::blend::{blend_seams, fade_weight};
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
@@ -177,14 +177,20 @@ pub fn stitch(
         lock_feet(&mut walk, character, (options.release_s * fps).round() as usize);
     }
     if let (Some(settle), Some(hips)) = (plan.settle, target_map.get(Role::Hips)) {
-        turn_in_place(&mut walk, character, hips, &settle);
+        let end_yaw = last_feet(&plan.steps).map(|f| f.map(|f| settle.turned(f).yaw));
+        turn_in_place(&mut walk, character, hips, &settle, end_yaw);
     }
     Ok(walk)
 }
 
 /// The settle from the last step's touchdown on (see [`crate::planning::settle`]): the hips turn about the middle of
 /// the feet, and each leg is solved again so its ankle stays where it stood while the foot turns about it.
-fn turn_in_place(walk: &mut Walk, character: &Character, hips: usize, settle: &Settle) {
+fn turn_in_place(walk: &mut Walk, character: &Character, hips: usize, settle: &Settle, end_yaw: [Option<f32>; 2]) {
+    // The settle turns each foot by its footprint's error. A foot that turns as it stands (CMU 131's closing shuffle,
+    // 7-10° in the door course) ends that much off its footprint, which is the foot's mean over its steps: it turns by
+    // that too, so on the last frame it points where its footprint, turned, does.
+    let drift = [Side::Left, Side::Right]
+        .map(|side| foot_correction(walk, character, side, settle.foot_turn_rad[side.index()], end_yaw[side.index()]));
     let pivot = Vec3::new(settle.pivot.x, 0.0, settle.pivot.y);
     let about = |turn: f32| {
         Mat4::from_translation(pivot) * Mat4::from_quat(yaw_rotation(turn)) * Mat4::from_translation(-pivot)
@@ -202,7 +208,7 @@ fn turn_in_place(walk: &mut Walk, character: &Character, hips: usize, settle: &S
         for side in [Side::Left, Side::Right] {
             let [u, l, f] = walk.legs[side.index()];
             let (scale, rotation, _) = before[f].to_scale_rotation_translation();
-            let turned = yaw_rotation(settle.foot_turn_rad[side.index()] * w) * rotation;
+            let turned = yaw_rotation((settle.foot_turn_rad[side.index()] + drift[side.index()]) * w) * rotation;
             let foot = Mat4::from_scale_rotation_translation(scale, turned, world[f].w_axis.truncate());
             let solved = two_bone_ik(world[u], world[l], foot, before[f].w_axis.truncate(), right);
             let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
@@ -210,6 +216,22 @@ fn turn_in_place(walk: &mut Walk, character: &Character, hips: usize, settle: &S
         }
     }
 }
+
+/// How far `side`'s foot must turn, beyond the settle's own turn of `turn_rad`, for its ankle→toe direction on the
+/// ground to end at `end_yaw` on the walk's last frame, rad; 0 without a toe or a yaw to end at, and where it would be
+/// more than [`MOST_FOOT_CORRECTION_RAD`] (a rig whose toe bone points elsewhere than its foot).
+fn foot_correction(walk: &Walk, character: &Character, side: Side, turn_rad: f32, end_yaw: Option<f32>) -> f32 {
+    let (Some(toe), Some(end_yaw), Some(last)) = (walk.toes[side.index()], end_yaw, walk.poses.last()) else {
+        return 0.0;
+    };
+    let world = character.world_from_nodes(last, walk.world_from_model);
+    let v = world[toe].w_axis.truncate() - world[walk.legs[side.index()][2]].w_axis.truncate();
+    let correction = wrap_angle(end_yaw - yaw_of(glam::Vec2::new(v.x, v.z)) - turn_rad);
+    if correction.abs() <= MOST_FOOT_CORRECTION_RAD { correction } else { 0.0 }
+}
+
+/// The most [`foot_correction`] turns a foot, rad: a closing shuffle's feet turn 7-10° as they stand.
+const MOST_FOOT_CORRECTION_RAD: f32 = 25.0 * std::f32::consts::PI / 180.0;
 
 /// Per side, the pitch of a source's foot→toe bone while that foot carries the body (the middle frame of each step
 /// it supports, median over the source's steps), rad below the horizontal; `None` without toes or steps.

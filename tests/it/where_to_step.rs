@@ -239,6 +239,9 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
             drift * 1e3
         );
         assert!(drift < 0.001, "{side:?} ankle moved {drift} m while turning in place");
+        // The closing shuffle turns its feet as they stand, 7-10° from their footprints by the last frame; the
+        // settle turns them onto the facing all the same.
+        assert!(foot_deg(&settled).abs() < 1.0, "{side:?} foot {:.1}° off the facing", foot_deg(&settled));
         assert!((turned - settle.foot_turn_rad[side.index()]).abs() < 2f32.to_radians(), "{side:?} turned {turned}");
     }
     println!("hips {before:.1} -> {after:.1} deg off the facing at the last frame; {end} frames");
