@@ -403,8 +403,26 @@ fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) 
         let v = tip - ankle;
         let r = v.length();
         let h = (floor - ankle.y).clamp(-r, r);
-        let ahead = Vec3::new(v.x, 0.0, v.z).normalize_or(Vec3::Z) * (r * r - h * h).max(0.0).sqrt();
-        let turn = Quat::from_rotation_arc(v.normalize_or(Vec3::Y), (ahead + Vec3::Y * h).normalize_or(Vec3::Y));
+        // The toe is put back ahead of the ankle along the foot's own direction on the ground; a foot pointing
+        // nearly straight down or back (toe-off) has none to trust, and its toe is put ahead along the body's
+        // forward instead, coming round smoothly: taken from the foot alone, that direction swung the foot 50° in a
+        // frame.
+        let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
+        let body = Vec3::Y.cross(right).normalize_or(Vec3::Z);
+        let level = Vec3::new(v.x, 0.0, v.z);
+        // Trusted while the foot points well off vertical and forwards (a toed-out foot included), never backwards.
+        let forwards = level.normalize_or(body).dot(body);
+        let own = crate::motion::ease::smoothstep((level.length() / r.max(1e-6) - 0.15) / 0.25)
+            * crate::motion::ease::smoothstep(forwards / 0.5);
+        let along = (level.normalize_or(body) * own + body * (1.0 - own)).normalize_or(body);
+        // Pitched about the level axis across `along`, and only pitched: the shortest arc onto the wanted direction
+        // also rolls the foot, by an amount that jumps as the foot passes straight down.
+        let across = Vec3::Y.cross(along).normalize_or(Vec3::X);
+        let in_plane = v - across * v.dot(across);
+        let rho = in_plane.length().max(1e-6);
+        let now = in_plane.dot(Vec3::Y).atan2(in_plane.dot(along));
+        let wanted = (h / rho).clamp(-1.0, 1.0).asin();
+        let turn = Quat::from_axis_angle(across, now - wanted);
         let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
         let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
         walk.poses[k][foot] = to_transform(parent.inverse() * about * world[foot]);

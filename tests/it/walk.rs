@@ -339,3 +339,36 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
     assert_eq!(code, Some(2), "{stderr}");
     assert!(stderr.contains("both name"), "{stderr}");
 }
+
+/// A foot turns smoothly from frame to frame, toe-off included. Where the source's foot points nearly straight down,
+/// the retargeter's and the toe clamp's directions on the ground were taken from a vector with almost none, the
+/// foot's flat-pitch turn took it past vertical, and on the line CesiumMan's feet turned more than 20° from one frame
+/// to the next in 72 frames (65° at most). Measured now: 17 on CesiumMan and 22 on RiggedFigure (50° and 51° at
+/// most): fewer, not none (the toe clamp still turns a foot pointing back past vertical forward where its toe dips).
+#[test]
+fn feet_do_not_snap_at_toe_off() {
+    let path = PathFile::builtin("line").expect("line");
+    let plan = fit(library(), &path, Method::BEST).expect("plan");
+    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
+        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
+        let map = character_map(&character, None).expect("map");
+        let walk = stitch(library(), &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+        let mut snaps = 0;
+        let mut worst = 0.0f32;
+        for side in 0..2 {
+            let foot = walk.legs[side][2];
+            let rotation = |k: usize| {
+                character.world_from_nodes(&walk.poses[k], walk.world_from_model)[foot]
+                    .to_scale_rotation_translation()
+                    .1
+            };
+            for k in 1..walk.poses.len() {
+                let turn = rotation(k - 1).angle_between(rotation(k)).to_degrees();
+                worst = worst.max(turn);
+                snaps += usize::from(turn > 20.0);
+            }
+        }
+        println!("{file}: {snaps} frames with a foot turning more than 20°, {worst:.1}° at most");
+        assert!(snaps <= 24, "{file}: {snaps} frames with a foot turning more than 20° ({worst:.1}° at most)");
+    }
+}

@@ -184,10 +184,22 @@ struct Follow {
     source: (usize, usize, Second),
     /// The same in target node indices (for the bind pose).
     target: (usize, usize, Second),
-    /// Turn of the source direction about its own level cross axis, rad: a foot's pitch at rest differs between
-    /// skeletons (an ankle high above a short foot points its foot→toe bone steeply down), so the source foot's flat
-    /// pitch is mapped to the target's flat pitch, not copied; elsewhere 0.
+    /// Turn of the source direction about its own level cross axis where it stands flat, rad: a foot's pitch at rest
+    /// differs between skeletons (an ankle high above a short foot points its foot→toe bone steeply down), so the
+    /// source foot's flat pitch is mapped to the target's flat pitch, not copied; elsewhere 0.
     pitch: f32,
+    /// The source foot's flat pitch, rad below the horizontal: from it down to straight down the turn eases to
+    /// nothing ([`pitch_turn`]).
+    flat: f32,
+}
+
+/// How far a source foot pitched `pitch` rad below the horizontal is turned, for a foot whose flat pitch `flat` is
+/// turned by `turn`: all of it from flat up (a heel strike), less and less down to none at straight down, so a
+/// vertical source foot stays vertical. Added at toe-off, the whole turn took CesiumMan's foot past vertical (its toe
+/// behind its ankle), and the foot flipped 50° from one frame to the next where it came back.
+fn pitch_turn(pitch: f32, flat: f32, turn: f32) -> f32 {
+    let down = std::f32::consts::FRAC_PI_2;
+    if pitch <= flat || flat >= down { turn } else { turn * ((down - pitch) / (down - flat)).max(0.0) }
 }
 
 /// Precomputed matching of one source skeleton onto one character.
@@ -222,6 +234,21 @@ pub fn leg_length(p: &[Vec3], map: &BoneMap) -> f32 {
         }
     };
     0.5 * (one(Side::Left) + one(Side::Right))
+}
+
+/// The axis a foot pointing along `direction` is pitched about: its own level cross axis (on the body's left side of
+/// it, `across`), coming round to `across` as the foot points straight down or across the body.
+fn pitch_axis(direction: Vec3, across: Vec3) -> Vec3 {
+    let across = across.normalize_or(Vec3::X);
+    let level = Vec3::Y.cross(direction);
+    let (Some(unit), Some(d)) = (level.try_normalize(), direction.try_normalize()) else { return across };
+    let side = unit.dot(across);
+    let own = if side < 0.0 { -unit } else { unit };
+    // Trusted fully while the foot is within about 70° of level and 60° of the body's forward.
+    let h = Vec3::new(d.x, 0.0, d.z).length();
+    let trust =
+        crate::motion::ease::smoothstep((h - 0.15) / 0.2) * crate::motion::ease::smoothstep((side.abs() - 0.2) / 0.3);
+    (own * trust + across * (1.0 - trust)).normalize_or(across)
 }
 
 /// How far `v` points below the horizontal, rad.
@@ -322,7 +349,7 @@ impl Retargeter {
         let mut follow = vec![None; target.nodes.len()];
         for &(role, tf, tt, ts) in &target_bones {
             if let Some(&(_, sf, st, ss)) = source_bones.iter().find(|b| b.0 == role) {
-                follow[tf] = Some(Follow { source: (sf, st, ss), target: (tf, tt, ts), pitch: 0.0 });
+                follow[tf] = Some(Follow { source: (sf, st, ss), target: (tf, tt, ts), pitch: 0.0, flat: 0.0 });
             }
         }
         // Joints between mapped ones that both skeletons name alike (CMU's LHipJoint, LeftCollar, lowerneck) follow
@@ -348,7 +375,7 @@ impl Retargeter {
                 let (Some(sj), [child]) = (source.find(&target.nodes[i].name), children.as_slice()) else { continue };
                 let Some(sc) = source.find(&target.nodes[*child].name) else { continue };
                 if source.parents[sc] == Some(sj) {
-                    *slot = Some(Follow { source: (sj, sc, ss), target: (i, *child, ts), pitch: 0.0 });
+                    *slot = Some(Follow { source: (sj, sc, ss), target: (i, *child, ts), pitch: 0.0, flat: 0.0 });
                 }
             }
             // A role bone aimed past such a joint aims at it instead, so the joint lands where its source is.
@@ -413,17 +440,11 @@ impl Retargeter {
             if f.pitch != 0.0 {
                 // Pitched about its own level cross axis, the foot keeps its direction on the ground; about the
                 // body's left, a toed-out foot turned further out as it pitched (CesiumMan's standing feet pointed
-                // 5–22° from their footprints). A foot pointing (nearly) straight down has no level direction of its
-                // own: the body's left then.
-                let level = Vec3::Y.cross(direction);
-                let axis = if level.length_squared() < 1e-4 * direction.length_squared() {
-                    across
-                } else if level.dot(across) < 0.0 {
-                    -level
-                } else {
-                    level
-                };
-                direction = Quat::from_axis_angle(axis.normalize_or(Vec3::X), f.pitch) * direction;
+                // 5–22° from their footprints). A foot pointing nearly straight down (at toe-off) or across the body
+                // has no level direction to trust: there the axis comes round to the body's left, smoothly, since a
+                // switch between the two turned the foot up to 60° from one frame to the next.
+                let turn = pitch_turn(pitch_of(direction), f.flat, f.pitch);
+                direction = Quat::from_axis_angle(pitch_axis(direction, across), turn) * direction;
             }
             let align = frame_alignment(tp[tt] - tp[tf], ts.vector(tp), direction, across);
             let rotation = (align * self.rest_world_rotation[i]).normalize();
@@ -445,7 +466,7 @@ impl Retargeter {
             let foot = self.legs[s][2];
             let bind = pitch_of(self.rest_positions[toe] - self.rest_positions[foot]);
             if let Some(f) = self.follow[foot].as_mut().filter(|f| f.target.1 == toe) {
-                f.pitch = bind - flat;
+                (f.pitch, f.flat) = (bind - flat, flat);
             }
         }
     }
