@@ -174,7 +174,7 @@ pub fn stitch(
         ));
     }
     if options.lock_feet {
-        lock_feet(&mut walk, character, (options.release_s * fps).round() as usize);
+        lock_feet(&mut walk, character, (options.release_s * fps).round() as usize, &footprint_times(plan));
     }
     if let (Some(settle), Some(hips)) = (plan.settle, target_map.get(Role::Hips)) {
         let end_yaw = last_feet(&plan.steps).map(|f| f.map(|f| settle.turned(f).yaw));
@@ -340,7 +340,20 @@ fn to_transform(m: Mat4) -> Transform {
 
 /// Holds planted feet at their planted place on the floor (ankle at its bind-pose height), fading the hold in and
 /// out over `fade` frames, and lifts any ankle that would go below that height.
-fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
+/// Per side, where the plan puts each of its footprints and from when to when, s: a step's support foot over the
+/// step, and the last step's landing foot from its end on.
+fn footprint_times(plan: &Plan) -> [Vec<(f32, f32, glam::Vec2)>; 2] {
+    let mut out = [Vec::new(), Vec::new()];
+    for step in &plan.steps {
+        out[step.support.side.index()].push((step.start_s, step.end_s(), step.support.position));
+    }
+    if let Some(last) = plan.steps.last() {
+        out[last.landing.side.index()].push((last.end_s(), f32::INFINITY, last.landing.position));
+    }
+    out
+}
+
+fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[Vec<(f32, f32, glam::Vec2)>; 2]) {
     for side in [Side::Left, Side::Right] {
         let s = side.index();
         let [u, l, f] = walk.legs[s];
@@ -349,7 +362,19 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
         let mut targets: Vec<Vec3> = ankle.clone();
         for span in &walk.planted[s] {
             let mean = (span.start..span.end).map(|k| ankle[k]).sum::<Vec3>() / span.len().max(1) as f32;
-            let lock = Vec3::new(mean.x, floor, mean.z);
+            // Held on the plan's footprint, where stones, stances and keep-out ground were planned for: the
+            // character's own ankle stands a few centimetres from the capture's (4.4 cm on CesiumMan, its legs and
+            // feet proportioned otherwise). A stand the plan has no footprint for keeps the ankle's own mean.
+            let middle_s = walk.start_s + 0.5 * (span.start + span.end) as f32 / walk.fps;
+            let planned = footprints[s]
+                .iter()
+                .find(|(from, to, _)| (*from..=*to).contains(&middle_s))
+                .map(|&(_, _, p)| p)
+                .filter(|p| p.distance(glam::Vec2::new(mean.x, mean.z)) < FOOTPRINT_REACH_M);
+            let lock = match planned {
+                Some(p) => Vec3::new(p.x, floor, p.y),
+                None => Vec3::new(mean.x, floor, mean.z),
+            };
             let (from, to) = (span.start.saturating_sub(fade), (span.end + fade).min(walk.poses.len()));
             for (k, target) in targets.iter_mut().enumerate().take(to).skip(from) {
                 let w = if k < span.start {
@@ -378,6 +403,10 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize) {
         }
     }
 }
+
+/// Farther than this from where the character's ankle stands, m, a footprint is not the one it stands on: the
+/// plan's footprints and the character's ankles differ by the proportions of the two skeletons' feet, centimetres.
+const FOOTPRINT_REACH_M: f32 = 0.15;
 
 /// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
 /// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.

@@ -372,3 +372,30 @@ fn feet_do_not_snap_at_toe_off() {
         assert!(snaps <= 24, "{file}: {snaps} frames with a foot turning more than 20° ({worst:.1}° at most)");
     }
 }
+
+/// The character stands where the plan puts its feet: on the stones course every support ankle, halfway through its
+/// step, is on its footprint, so the stones the plan lands on are the ones the exported character steps on. The
+/// character's own ankle stood 4.4 cm from the capture's on CesiumMan (2.5 cm on RiggedFigure), its legs and feet
+/// proportioned otherwise, and was held there.
+#[test]
+fn planted_ankles_stand_on_the_plan_s_footprints() {
+    let path = PathFile::builtin("stones").expect("stones");
+    let plan = fit(library(), &path, Method::BEST).expect("plan");
+    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
+        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
+        let map = character_map(&character, None).expect("map");
+        let walk = stitch(library(), &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+        let worst = plan
+            .steps
+            .iter()
+            .map(|step| {
+                let t = 0.5 * (step.start_s + step.end_s());
+                let k = (((t - walk.start_s) * walk.fps).round() as usize).min(walk.poses.len() - 1);
+                let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+                let a = world[walk.legs[step.support.side.index()][2]].w_axis;
+                glam::Vec2::new(a.x, a.z).distance(step.support.position)
+            })
+            .fold(0.0, f32::max);
+        assert!(worst < 0.005, "{file}: a support ankle {worst:.3} m from its footprint");
+    }
+}
