@@ -359,22 +359,41 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[
         let [u, l, f] = walk.legs[s];
         let ankle = node_track(walk, character, f);
         let floor = walk.ankle_height_m[s];
-        let mut targets: Vec<Vec3> = ankle.clone();
-        for span in &walk.planted[s] {
-            let mean = (span.start..span.end).map(|k| ankle[k]).sum::<Vec3>() / span.len().max(1) as f32;
-            // Held on the plan's footprint, where stones, stances and keep-out ground were planned for: the
-            // character's own ankle stands a few centimetres from the capture's (4.4 cm on CesiumMan, its legs and
-            // feet proportioned otherwise). A stand the plan has no footprint for keeps the ankle's own mean.
-            let middle_s = walk.start_s + 0.5 * (span.start + span.end) as f32 / walk.fps;
-            let planned = footprints[s]
-                .iter()
-                .find(|(from, to, _)| (*from..=*to).contains(&middle_s))
-                .map(|&(_, _, p)| p)
-                .filter(|p| p.distance(glam::Vec2::new(mean.x, mean.z)) < FOOTPRINT_REACH_M);
-            let lock = match planned {
-                Some(p) => Vec3::new(p.x, floor, p.y),
-                None => Vec3::new(mean.x, floor, mean.z),
-            };
+        // Each stand's lock: on the plan's footprint, where stones, stances and keep-out ground were planned for.
+        // The character's own ankle stands a few centimetres from the capture's (4.4 cm on CesiumMan, its legs and
+        // feet proportioned otherwise); a stand the plan has no footprint for keeps the ankle's own mean.
+        let locks: Vec<(Span, Vec3, Vec3)> = walk.planted[s]
+            .iter()
+            .map(|span| {
+                let mean = (span.start..span.end).map(|k| ankle[k]).sum::<Vec3>() / span.len().max(1) as f32;
+                let middle_s = walk.start_s + 0.5 * (span.start + span.end) as f32 / walk.fps;
+                let planned = footprints[s]
+                    .iter()
+                    .find(|(from, to, _)| (*from..=*to).contains(&middle_s))
+                    .map(|&(_, _, p)| p)
+                    .filter(|p| p.distance(glam::Vec2::new(mean.x, mean.z)) < FOOTPRINT_REACH_M);
+                let lock = planned.map_or(Vec3::new(mean.x, floor, mean.z), |p| Vec3::new(p.x, floor, p.y));
+                (*span, lock, Vec3::new(lock.x - mean.x, 0.0, lock.z - mean.z))
+            })
+            .collect();
+        // The foot carries the offset from its own stand to the plan's through the swing, from one stand's to the
+        // next's: held only while planted, it was pulled there within the lock's fade, and the seams' joint jumps
+        // doubled.
+        let carried = |k: usize| match locks.iter().position(|(span, _, _)| span.start > k) {
+            Some(0) => locks[0].2,
+            Some(i) => {
+                let ((before, _, a), (after, _, b)) = (&locks[i - 1], &locks[i]);
+                if k < before.end {
+                    *a
+                } else {
+                    let t = (k + 1 - before.end) as f32 / (after.start + 1 - before.end).max(1) as f32;
+                    a.lerp(*b, crate::motion::ease::smoothstep(t))
+                }
+            }
+            None => locks.last().map_or(Vec3::ZERO, |l| l.2),
+        };
+        let mut targets: Vec<Vec3> = (0..ankle.len()).map(|k| ankle[k] + carried(k)).collect();
+        for &(span, lock, _) in &locks {
             let (from, to) = (span.start.saturating_sub(fade), (span.end + fade).min(walk.poses.len()));
             for (k, target) in targets.iter_mut().enumerate().take(to).skip(from) {
                 let w = if k < span.start {
@@ -384,7 +403,7 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[
                 } else {
                     1.0
                 };
-                *target = ankle[k].lerp(lock, w);
+                *target = target.lerp(lock, w);
             }
         }
         for (k, target) in targets.iter_mut().enumerate() {
