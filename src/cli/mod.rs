@@ -106,7 +106,22 @@ pub struct LibraryArgs {
 impl LibraryArgs {
     /// The library the inputs name, captures read as `read` says.
     pub fn load(&self, read: &ReadArgs) -> Result<Library, Error> {
-        Ok(load_library(&LibrarySource::of(&self.library)?, read)?.0)
+        let source = LibrarySource::of(&self.library)?;
+        let (library, skipped) = load_library(&source, read)?;
+        // The user's own captures say what went wrong reading them (a wrong --units, a file --skip-bad passed
+        // over), as `extract` does; otherwise the only sign is a plan that cannot keep up. The bundled ones are
+        // known and would only repeat themselves on every run.
+        if matches!(source, LibrarySource::Captures(_)) && !self.library.is_empty() {
+            for skipped in &skipped {
+                eprintln!("warning: skipped {skipped}");
+            }
+            for src in &library.sources {
+                for warning in &src.warnings {
+                    eprintln!("warning: {}: {warning}", src.path.display());
+                }
+            }
+        }
+        Ok(library)
     }
 }
 

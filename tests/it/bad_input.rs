@@ -185,6 +185,12 @@ fn odd_inputs_say_what_they_are() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("not saved: no capture gave any steps"));
     assert!(!lib.exists());
 
+    // Planning with one's own captures shows what reading them warned about, as extract does.
+    let out =
+        Command::new(bin).args(["fit", "--path", "line", "--units", "mm", "--library"]).arg(&walk).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("with the given unit mm the legs are 0.09 m long"), "{stderr}");
+
     let one = dir.path().join("one");
     std::fs::create_dir(&one).unwrap();
     std::fs::copy(&walk, one.join("walk.bvh")).unwrap();
