@@ -112,16 +112,21 @@ impl LibraryArgs {
         // over), as `extract` does; otherwise the only sign is a plan that cannot keep up. The bundled ones are
         // known and would only repeat themselves on every run.
         if matches!(source, LibrarySource::Captures(_)) && !self.library.is_empty() {
-            for skipped in &skipped {
-                eprintln!("warning: skipped {skipped}");
-            }
-            for src in &library.sources {
-                for warning in &src.warnings {
-                    eprintln!("warning: {}: {warning}", src.path.display());
-                }
-            }
+            print_reading_warnings(&library, &skipped);
         }
         Ok(library)
+    }
+}
+
+/// Prints on stderr the files a library build skipped and what reading each capture warned about.
+pub fn print_reading_warnings(library: &Library, skipped: &[String]) {
+    for skipped in skipped {
+        eprintln!("warning: skipped {skipped}");
+    }
+    for src in &library.sources {
+        for warning in &src.warnings {
+            eprintln!("warning: {}: {warning}", src.path.display());
+        }
     }
 }
 

@@ -76,6 +76,7 @@ fn stem(r: &CaptureResult) -> Option<String> {
 
 /// Runs `footfall resynth`: every capture under the mocap folder resynthesized leave-one-out.
 pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
+    let user_mocap = args.mocap.is_some();
     let mocap = mocap_or_default(args.mocap)?;
     let options = ResynthOptions {
         method: args.method,
@@ -101,7 +102,11 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
     };
     let out_dir = &args.out_dir;
     let started = Instant::now();
-    let (library, _) = load_library(&LibrarySource::captures(std::slice::from_ref(&mocap))?, &args.read)?;
+    let (library, skipped) = load_library(&LibrarySource::captures(std::slice::from_ref(&mocap))?, &args.read)?;
+    // The user's own captures say what reading them warned about; the bundled ones' known warnings stay quiet.
+    if user_mocap {
+        super::print_reading_warnings(&library, &skipped);
+    }
     let rig = Rig::load(args.character.as_deref(), None, &mut print_note)?;
     let results = resynth::run(&library, None, &options, &rig.character, &rig.map)?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::write(out_dir, &e))?;

@@ -204,4 +204,14 @@ fn odd_inputs_say_what_they_are() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("needs at least two captures"), "{stderr}");
+    // And resynthesis of one's own folder says what reading it warned about.
+    let out = Command::new(bin)
+        .args(["resynth", "--units", "mm", "--mocap"])
+        .arg(&one)
+        .arg("--out-dir")
+        .arg(dir.path().join("rs"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("with the given unit mm the legs are 0.09 m long"), "{stderr}");
 }
