@@ -338,8 +338,6 @@ fn to_transform(m: Mat4) -> Transform {
     Transform { translation, rotation: rotation.normalize(), scale }
 }
 
-/// Holds planted feet at their planted place on the floor (ankle at its bind-pose height), fading the hold in and
-/// out over `fade` frames, and lifts any ankle that would go below that height.
 /// Per side, where the plan puts each of its footprints and from when to when, s: a step's support foot over the
 /// step, and the last step's landing foot from its end on.
 fn footprint_times(plan: &Plan) -> [Vec<(f32, f32, glam::Vec2)>; 2] {
@@ -353,6 +351,8 @@ fn footprint_times(plan: &Plan) -> [Vec<(f32, f32, glam::Vec2)>; 2] {
     out
 }
 
+/// Holds planted feet on the floor (ankle at its bind-pose height) on the plan's `footprints`, fading the hold in and
+/// out over `fade` frames, and lifts any ankle that would go below that height.
 fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[Vec<(f32, f32, glam::Vec2)>; 2]) {
     for side in [Side::Left, Side::Right] {
         let s = side.index();

@@ -194,24 +194,22 @@ fn odd_inputs_say_what_they_are() {
     let one = dir.path().join("one");
     std::fs::create_dir(&one).unwrap();
     std::fs::copy(&walk, one.join("walk.bvh")).unwrap();
-    let out = Command::new(bin)
-        .args(["resynth", "--mocap"])
-        .arg(&one)
-        .arg("--out-dir")
-        .arg(dir.path().join("rs"))
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    let resynth = |extra: &[&str]| {
+        let out = Command::new(bin)
+            .arg("resynth")
+            .args(extra)
+            .arg("--mocap")
+            .arg(&one)
+            .arg("--out-dir")
+            .arg(dir.path().join("rs"))
+            .output()
+            .unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let (code, stderr) = resynth(&[]);
+    assert_eq!(code, Some(2), "{stderr}");
     assert!(stderr.contains("needs at least two captures"), "{stderr}");
     // And resynthesis of one's own folder says what reading it warned about.
-    let out = Command::new(bin)
-        .args(["resynth", "--units", "mm", "--mocap"])
-        .arg(&one)
-        .arg("--out-dir")
-        .arg(dir.path().join("rs"))
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let (_, stderr) = resynth(&["--units", "mm"]);
     assert!(stderr.contains("with the given unit mm the legs are 0.09 m long"), "{stderr}");
 }
