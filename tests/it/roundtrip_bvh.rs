@@ -13,13 +13,14 @@ use footfall::motion::take::{LoadOptions, Take};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::walk::character::Character;
+use footfall::motion::bvh::Bvh;
 use footfall::walk::export::{
-    BvhUnits, SkeletonWalk, most_used_source, skeleton_walk, standing_source, standing_take, stitch_onto_skeleton,
+    BvhUnits, SkeletonWalk, euler_near, most_used_source, skeleton_walk, standing_source, standing_take, stitch_onto_skeleton,
     write_bvh,
 };
 use footfall::walk::retarget::{Role, character_map};
 use footfall::walk::stitch::{StitchOptions, Walk, stitch};
-use glam::Vec3;
+use glam::{EulerRot, Vec3};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -183,11 +184,89 @@ fn assert_plausible(case: &Case) -> [f32; 3] {
     [lowest_hips, body.0, leg.0]
 }
 
+/// How the rotation channels move between frames against how far their joints turn: per frame and joint, the
+/// largest change of one channel and the joint's own turn (the angle between its local rotations), degrees.
+struct ChannelMotion {
+    /// Frames where some channel changes by more than 30°.
+    frames_over_30: usize,
+    /// The largest change of one channel in one frame.
+    steepest_deg: f64,
+    /// The largest amount by which a channel's change exceeds twice its joint's turn.
+    worst_excess_deg: f64,
+}
+
+fn channel_motion(walk: &SkeletonWalk, channels: impl Fn(usize, usize) -> [f64; 3]) -> ChannelMotion {
+    let mut m = ChannelMotion { frames_over_30: 0, steepest_deg: 0.0, worst_excess_deg: 0.0 };
+    for f in 1..walk.rotations.len() {
+        let mut over = false;
+        for j in 0..walk.skeleton.joint_count() {
+            let (a, b) = (channels(f - 1, j), channels(f, j));
+            let change = (0..3).map(|k| (b[k] - a[k]).abs()).fold(0.0, f64::max);
+            let turn = f64::from(walk.rotations[f - 1][j].angle_between(walk.rotations[f][j]).to_degrees());
+            over |= change > 30.0;
+            m.steepest_deg = m.steepest_deg.max(change);
+            m.worst_excess_deg = m.worst_excess_deg.max(change - 2.0 * turn);
+        }
+        m.frames_over_30 += usize::from(over);
+    }
+    m
+}
+
+/// The written file's rotation channels (degrees, in the file's order) and, for comparison, Z X Y on every joint as
+/// the export wrote before it picked orders.
+fn written_and_zxy_motion(case: &Case) -> (ChannelMotion, ChannelMotion) {
+    let bvh = Bvh::from_path(&case.file).expect("reads back");
+    let written = &case.written;
+    let joint_of: Vec<&footfall::motion::bvh::BvhJoint> = written
+        .skeleton
+        .names
+        .iter()
+        .map(|n| bvh.joints.iter().find(|j| j.name == *n).expect("every joint written"))
+        .collect();
+    let file = channel_motion(written, |f, j| {
+        let joint = joint_of[j];
+        let values = bvh.frame(f);
+        let mut e = [0.0; 3];
+        let rotations = joint.channels.iter().enumerate().filter(|(_, c)| !c.is_position());
+        for (slot, (i, _)) in e.iter_mut().zip(rotations) {
+            *slot = f64::from(values[joint.first_channel + i]);
+        }
+        e
+    });
+    let mut zxy: Vec<Vec<[f64; 3]>> = Vec::new();
+    for frame in &written.rotations {
+        let previous = zxy.last();
+        zxy.push(
+            frame
+                .iter()
+                .enumerate()
+                .map(|(j, &q)| euler_near(q, EulerRot::ZXY, previous.map(|p| p[j])))
+                .collect(),
+        );
+    }
+    let zxy_motion = channel_motion(written, |f, j| zxy[f][j].map(f64::to_degrees));
+    (file, zxy_motion)
+}
+
 fn check(cases: Vec<Case>) {
     let mut plausible = Vec::new();
     for case in &cases {
         write_bvh(&case.written, case.units, &case.file).expect("writes");
         plausible.push(assert_plausible(case));
+    }
+    println!("| export | frames with a channel over 30° (Z X Y) | steepest channel (Z X Y) | worst over twice the joint's turn (Z X Y) |\n|---|---|---|---|");
+    let motions: Vec<(ChannelMotion, ChannelMotion)> = cases.iter().map(written_and_zxy_motion).collect();
+    for (case, (file, zxy)) in cases.iter().zip(&motions) {
+        println!(
+            "| {} | {} ({}) | {:.1}° ({:.1}°) | {:.1}° ({:.1}°) |",
+            case.label,
+            file.frames_over_30,
+            zxy.frames_over_30,
+            file.steepest_deg,
+            zxy.steepest_deg,
+            file.worst_excess_deg,
+            zxy.worst_excess_deg
+        );
     }
     let results = read_back(&cases);
     println!(
@@ -207,6 +286,20 @@ fn check(cases: Vec<Case>) {
     }
     for (case, (worst, _)) in cases.iter().zip(&results) {
         assert!(*worst < 1e-3, "{}: bvhio reads joints {:.2} mm from the walk", case.label, worst * 1e3);
+    }
+    // Z X Y on every joint moved some channel 27–79° further than twice its joint's turn on 14 of these 16 exports
+    // (CC_Base's calves and feet, Bandai's feet on spiral); with each joint's order picked, 13° at most on a source
+    // skeleton and 33° on Bandai's upper arm in the mixed walk, where no order keeps clear of its lock.
+    for (case, (file, zxy)) in cases.iter().zip(&motions) {
+        assert!(
+            file.worst_excess_deg < 35.0 && file.frames_over_30 <= zxy.frames_over_30,
+            "{}: a rotation channel moves {:.1}° more than twice its joint's turn; {} frames with a channel over 30° \
+             (Z X Y: {})",
+            case.label,
+            file.worst_excess_deg,
+            file.frames_over_30,
+            zxy.frames_over_30
+        );
     }
 }
 

@@ -373,6 +373,37 @@ fn feet_do_not_snap_at_toe_off() {
     }
 }
 
+/// Arms swing; they do not spin about themselves. Each arm bone's frame once took the chest's forward as its second
+/// axis, and where a forearm or upper arm pointed forward (a bent elbow; subject 131 walks crouched, elbows bent) it
+/// turned half a turn about its own length from one frame to the next: the hand and sleeve of the mesh spun. With
+/// the elbow's hinge as the second axis, measured on CesiumMan walking `line` with subject 131's steps: frames where
+/// an upper arm or forearm turns more than 30° in a frame, 56 before (174° at most), none now (8.5° at most).
+#[test]
+fn arms_do_not_spin_about_themselves() {
+    let (library, _) =
+        Library::build(&[root().join("assets/mocap/cmu-131")], &BuildOptions::default(), &|_| {}).expect("builds");
+    let library = footfall::planning::prepare_library(library, Method::BEST).0;
+    let plan = fit(&library, &PathFile::builtin("line").expect("line"), Method::BEST).expect("plan");
+    let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
+    let map = character_map(&character, None).expect("map");
+    let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    let world: Vec<Vec<Mat4>> =
+        walk.poses.iter().map(|pose| character.world_from_nodes(pose, walk.world_from_model)).collect();
+    let arms = [Role::LeftUpperArm, Role::LeftLowerArm, Role::RightUpperArm, Role::RightLowerArm];
+    let mut spins = 0;
+    let mut worst = 0.0f32;
+    for bone in arms.map(|r| map.get(r).expect("CesiumMan has arms")) {
+        for k in 1..world.len() {
+            let rotation = |k: usize| world[k][bone].to_scale_rotation_translation().1;
+            let turn = rotation(k - 1).angle_between(rotation(k)).to_degrees();
+            worst = worst.max(turn);
+            spins += usize::from(turn > 30.0);
+        }
+    }
+    println!("{spins} frames with an arm bone turning more than 30°, {worst:.1}° at most");
+    assert!(spins == 0, "{spins} frames with an arm bone turning more than 30° ({worst:.1}° at most)");
+}
+
 /// The character stands where the plan puts its feet: on the stones course every support ankle, halfway through its
 /// step, is on its footprint, so the stones the plan lands on are the ones the exported character steps on. The
 /// character's own ankle stood 4.4 cm from the capture's on CesiumMan (2.5 cm on RiggedFigure), its legs and feet

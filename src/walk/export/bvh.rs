@@ -267,27 +267,72 @@ fn bvh_name(name: &str, node: usize) -> String {
     if word.is_empty() { format!("node{node}") } else { word }
 }
 
-/// Euler angles of `q` as BVH's `Zrotation Xrotation Yrotation` (R = Rz Rx Ry), radians, chosen of the two
-/// equivalent triples and their 2π shifts as the one nearest `previous`, so a track never jumps by 360° (or flips
-/// to the other solution) between frames. In f64: near X = ±90° (rigs with a bone turned a quarter about X, like
-/// CC_Base's facial bones) an f32 decomposition is off by a few milliradians.
-pub fn zxy_near(q: Quat, previous: Option<[f64; 3]>) -> [f64; 3] {
-    use std::f64::consts::{PI, TAU};
-    let (z, x, y) = q.as_dquat().normalize().to_euler(EulerRot::ZXY);
-    let Some(prev) = previous else { return [z, x, y] };
-    let near = |a: f64, p: f64| a + ((p - a) / TAU).round() * TAU;
-    [[z, x, y], [z + PI, PI - x, y + PI]]
-        .into_iter()
-        .map(|c| [near(c[0], prev[0]), near(c[1], prev[1]), near(c[2], prev[2])])
-        .min_by(|a, b| {
-            let d = |c: &[f64; 3]| (0..3).map(|i| (c[i] - prev[i]).abs()).sum::<f64>();
-            d(a).total_cmp(&d(b))
+/// The six orders a joint's three rotation channels may be written in (BVH allows any, per joint; glam's
+/// intrinsic `ABC` is BVH's `Arotation Brotation Crotation`, R = Ra Rb Rc).
+pub const ROTATION_ORDERS: [EulerRot; 6] =
+    [EulerRot::ZXY, EulerRot::ZYX, EulerRot::YXZ, EulerRot::YZX, EulerRot::XYZ, EulerRot::XZY];
+
+/// The middle angle past which a joint leaves Z X Y: 30° short of that order's gimbal lock, where the outer two
+/// angles turn twice as fast as the joint does.
+const LOCK_MARGIN_RAD: f64 = std::f64::consts::FRAC_PI_3;
+
+/// The order each joint's rotation channels are written in. Z X Y (the most common) unless the joint comes within
+/// 30° of its gimbal lock on some frame; then the order whose middle angle stays smallest over the walk. Near the
+/// lock the outer two angles swing through tens of degrees a frame for a small turn of the joint, which tools that
+/// blend or resample channels (and an animator editing curves) turn into a spin: CC_Base's calves and feet stand at
+/// X ≈ −89° in Z X Y.
+pub fn rotation_orders(walk: &SkeletonWalk) -> Vec<EulerRot> {
+    let worst_middle = |j: usize, order: EulerRot| {
+        walk.rotations.iter().map(|r| r[j].as_dquat().normalize().to_euler(order).1.abs()).fold(0.0, f64::max)
+    };
+    (0..walk.skeleton.joint_count())
+        .map(|j| {
+            if worst_middle(j, EulerRot::ZXY) <= LOCK_MARGIN_RAD {
+                return EulerRot::ZXY;
+            }
+            ROTATION_ORDERS
+                .into_iter()
+                .map(|order| (order, worst_middle(j, order)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map_or(EulerRot::ZXY, |(order, _)| order)
         })
-        .unwrap_or([z, x, y])
+        .collect()
 }
 
-/// The BVH text of a walk: hierarchy with the skeleton's offsets and end sites, `Zrotation Xrotation Yrotation` on
-/// every joint, positions on the translating ones, lengths in `units`.
+/// BVH's names of the channels of `order`, e.g. `Zrotation Xrotation Yrotation`.
+pub fn rotation_channels(order: EulerRot) -> &'static str {
+    match order {
+        EulerRot::ZYX => "Zrotation Yrotation Xrotation",
+        EulerRot::YXZ => "Yrotation Xrotation Zrotation",
+        EulerRot::YZX => "Yrotation Zrotation Xrotation",
+        EulerRot::XYZ => "Xrotation Yrotation Zrotation",
+        EulerRot::XZY => "Xrotation Zrotation Yrotation",
+        _ => "Zrotation Xrotation Yrotation",
+    }
+}
+
+/// Euler angles of `q` in `order` (one of [`ROTATION_ORDERS`]), radians in the order the channels are written,
+/// chosen of the two equivalent triples and their 2π shifts as the one nearest `previous`, so a track never jumps by
+/// 360° (or flips to the other solution) between frames. In f64: near the middle angle's ±90° (rigs with a bone
+/// turned a quarter about X, like CC_Base's facial bones in Z X Y) an f32 decomposition is off by a few milliradians.
+pub fn euler_near(q: Quat, order: EulerRot, previous: Option<[f64; 3]>) -> [f64; 3] {
+    use std::f64::consts::{PI, TAU};
+    let (a, b, c) = q.as_dquat().normalize().to_euler(order);
+    let Some(prev) = previous else { return [a, b, c] };
+    let near = |a: f64, p: f64| a + ((p - a) / TAU).round() * TAU;
+    // For any three distinct axes, (a + π, π − b, c + π) is the same rotation.
+    [[a, b, c], [a + PI, PI - b, c + PI]]
+        .into_iter()
+        .map(|e| [near(e[0], prev[0]), near(e[1], prev[1]), near(e[2], prev[2])])
+        .min_by(|x, y| {
+            let d = |e: &[f64; 3]| (0..3).map(|i| (e[i] - prev[i]).abs()).sum::<f64>();
+            d(x).total_cmp(&d(y))
+        })
+        .unwrap_or([a, b, c])
+}
+
+/// The BVH text of a walk: hierarchy with the skeleton's offsets and end sites, rotation channels on every joint in
+/// the order [`rotation_orders`] picks, positions on the translating ones, lengths in `units`.
 pub fn bvh_text(walk: &SkeletonWalk, units: BvhUnits) -> String {
     let s = &walk.skeleton;
     let k = units.per_metre();
@@ -296,23 +341,32 @@ pub fn bvh_text(walk: &SkeletonWalk, units: BvhUnits) -> String {
     let mut out = String::from("HIERARCHY\n");
     // Channel values follow the hierarchy's depth-first order, as written.
     let mut order = Vec::new();
-    fn write_joint(out: &mut String, walk: &SkeletonWalk, kids: &[Vec<usize>], j: usize, depth: usize, k: f32) {
+    let orders = rotation_orders(walk);
+    struct Writer<'a> {
+        walk: &'a SkeletonWalk,
+        kids: &'a [Vec<usize>],
+        orders: &'a [EulerRot],
+        per_metre: f32,
+    }
+    fn write_joint(out: &mut String, w: &Writer, j: usize, depth: usize) {
+        let (walk, k) = (w.walk, w.per_metre);
         let s = &walk.skeleton;
         let pad = "  ".repeat(depth);
         let kind = if s.parents[j].is_none() { "ROOT" } else { "JOINT" };
         // A root's position channels add to its OFFSET when read, so the root's whole translation goes in them.
         let o = if s.parents[j].is_none() { Vec3::ZERO } else { s.rest_translations[j] * k };
         let _ = writeln!(out, "{pad}{kind} {}\n{pad}{{\n{pad}  OFFSET {:.6} {:.6} {:.6}", s.names[j], o.x, o.y, o.z);
+        let rotation = rotation_channels(w.orders[j]);
         let channels = if walk.translating.contains(&j) {
-            "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+            format!("6 Xposition Yposition Zposition {rotation}")
         } else {
-            "3 Zrotation Xrotation Yrotation"
+            format!("3 {rotation}")
         };
         let _ = writeln!(out, "{pad}  CHANNELS {channels}");
-        for &c in &kids[j] {
-            write_joint(out, walk, kids, c, depth + 1, k);
+        for &c in &w.kids[j] {
+            write_joint(out, w, c, depth + 1);
         }
-        if kids[j].is_empty() {
+        if w.kids[j].is_empty() {
             let e = s.end_sites[j].unwrap_or(Vec3::ZERO) * k;
             let _ = writeln!(
                 out,
@@ -328,8 +382,9 @@ pub fn bvh_text(walk: &SkeletonWalk, units: BvhUnits) -> String {
             visit(c, kids, order);
         }
     }
+    let writer = Writer { walk, kids: &kids, orders: &orders, per_metre: k };
     for root in (0..s.joint_count()).filter(|&j| s.parents[j].is_none()) {
-        write_joint(&mut out, walk, &kids, root, 0, k);
+        write_joint(&mut out, &writer, root, 0);
         visit(root, &kids, &mut order);
     }
     let _ = writeln!(out, "MOTION\nFrames: {}\nFrame Time: {:.8}", walk.rotations.len(), 1.0 / walk.fps);
@@ -343,7 +398,7 @@ pub fn bvh_text(walk: &SkeletonWalk, units: BvhUnits) -> String {
                 let p = tr[i] * k;
                 let _ = write!(line, "{:.6} {:.6} {:.6} ", p.x, p.y, p.z);
             }
-            let e = zxy_near(rot[j], previous[j]);
+            let e = euler_near(rot[j], orders[j], previous[j]);
             previous[j] = Some(e);
             let _ = write!(line, "{:.5} {:.5} {:.5} ", e[0].to_degrees(), e[1].to_degrees(), e[2].to_degrees());
         }
@@ -364,22 +419,74 @@ mod tests {
 
     #[test]
     fn euler_triples_are_the_rotation_and_stay_near_the_previous_frame() {
-        let mut previous = None;
-        let mut last = [0.0f64; 3];
-        // A full turn and a half about a tilted axis: the raw decomposition wraps and flips along the way.
-        for i in 0..=540 {
-            let q = Quat::from_axis_angle(Vec3::new(0.3, 1.0, 0.2).normalize(), (i as f32).to_radians());
-            let e = zxy_near(q, previous);
-            let back = Quat::from_euler(EulerRot::ZXY, e[0] as f32, e[1] as f32, e[2] as f32);
-            assert!(back.dot(q).abs() > 1.0 - 1e-5, "frame {i}: {e:?} is not the rotation");
-            if previous.is_some() {
-                let jump = (0..3).map(|k| (e[k] - last[k]).abs()).fold(0.0, f64::max);
-                assert!(jump < 5f64.to_radians(), "frame {i}: jump of {:.1}°", jump.to_degrees());
+        for order in ROTATION_ORDERS {
+            let mut previous = None;
+            let mut last = [0.0f64; 3];
+            // A full turn and a half about a tilted axis: the raw decomposition wraps and flips along the way. A wrap
+            // or a flip jumps by well over 20°; orders whose middle axis is Y pass within a few degrees of their lock
+            // and turn up to 6° in a frame there.
+            for i in 0..=540 {
+                let q = Quat::from_axis_angle(Vec3::new(0.3, 1.0, 0.2).normalize(), (i as f32).to_radians());
+                let e = euler_near(q, order, previous);
+                let back = Quat::from_euler(order, e[0] as f32, e[1] as f32, e[2] as f32);
+                assert!(back.dot(q).abs() > 1.0 - 1e-5, "{order:?} frame {i}: {e:?} is not the rotation");
+                if previous.is_some() {
+                    let jump = (0..3).map(|k| (e[k] - last[k]).abs()).fold(0.0, f64::max);
+                    assert!(jump < 20f64.to_radians(), "{order:?} frame {i}: jump of {:.1}°", jump.to_degrees());
+                }
+                previous = Some(e);
+                last = e;
             }
-            previous = Some(e);
-            last = e;
+            assert!(last.iter().any(|a| a.abs() > 3.0), "{order:?}: unwrapped past ±180°");
         }
-        assert!(last[1].abs() > 3.0 || last[0].abs() > 3.0 || last[2].abs() > 3.0, "unwrapped past ±180°");
+    }
+
+    #[test]
+    fn a_joint_near_gimbal_lock_in_z_x_y_is_written_in_an_order_away_from_it() {
+        // Joint 0 swings about Y while bent 89° about X (a CC_Base calf: Z X Y's middle angle at −89°); joint 1 bends
+        // a little and stays in Z X Y.
+        let frames: Vec<Vec<Quat>> = (0..60)
+            .map(|f| {
+                let swing = (f as f32 * 0.1).sin() * 0.3;
+                vec![
+                    Quat::from_rotation_x(-89f32.to_radians()) * Quat::from_rotation_z(swing),
+                    Quat::from_rotation_y(swing) * Quat::from_rotation_x(0.4),
+                ]
+            })
+            .collect();
+        let walk = SkeletonWalk {
+            skeleton: Skeleton {
+                names: vec!["a".into(), "b".into()],
+                parents: vec![None, Some(0)],
+                rest_translations: vec![Vec3::ZERO, Vec3::Y],
+                end_sites: vec![None, None],
+            },
+            translating: vec![0],
+            fps: 30.0,
+            translations: vec![vec![Vec3::ZERO]; frames.len()],
+            rotations: frames,
+        };
+        let orders = rotation_orders(&walk);
+        assert_eq!(orders[1], EulerRot::ZXY);
+        assert_ne!(orders[0], EulerRot::ZXY);
+        let text = bvh_text(&walk, BvhUnits::M);
+        assert!(text.contains(&format!("CHANNELS 6 Xposition Yposition Zposition {}", rotation_channels(orders[0]))));
+        assert!(text.contains("CHANNELS 3 Zrotation Xrotation Yrotation"));
+        // In its order the joint's channels move as smoothly as the joint (under 2° a frame); in Z X Y they would not.
+        let steepest = |order: EulerRot| {
+            let mut previous = None;
+            let mut steepest = 0.0f64;
+            for r in &walk.rotations {
+                let e = euler_near(r[0], order, previous);
+                if let Some(p) = previous {
+                    steepest = steepest.max((0..3).map(|k| (e[k] - p[k]).abs()).fold(0.0, f64::max));
+                }
+                previous = Some(e);
+            }
+            steepest.to_degrees()
+        };
+        assert!(steepest(orders[0]) < 2.0, "{:.1}° a frame in {:?}", steepest(orders[0]), orders[0]);
+        assert!(steepest(EulerRot::ZXY) > 10.0, "Z X Y: {:.1}° a frame", steepest(EulerRot::ZXY));
     }
 
     #[test]

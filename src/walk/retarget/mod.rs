@@ -3,7 +3,7 @@
 //! The BVH files' zero poses are not usable rest poses (CC_Base's has the legs pointing up, Bandai's offsets are
 //! overwritten by its channels), so bones are matched by what they do, not by their rest rotations: each mapped
 //! target bone is turned so that a frame built from two of its world vectors in the bind pose (the bone's direction,
-//! and a second axis: the knee's hinge for legs, the body's left for the trunk and feet, the chest's forward for arms)
+//! and a second axis: the knee's hinge for legs, the body's left for the trunk and feet, the elbow's hinge for arms)
 //! lands on the same frame built from the source's animated joint positions. Rest-pose differences (T-pose against
 //! A-pose, other bone axes, another facing) never enter. Unmapped joints, hands and toes keep their bind pose
 //! relative to their parent. One rest difference does matter: how steeply the foot→toe bone points down when the
@@ -160,8 +160,12 @@ enum Second {
     Across(usize, usize),
     /// A hinge: the normal of (a→b, b→c), leaning on the body's left where the limb is straight.
     Hinge(usize, usize, usize, usize, usize),
-    /// The chest's forward: across × up.
-    Forward(usize, usize, usize, usize),
+    /// An arm's hinge: the normal of (shoulder→elbow, elbow→wrist), leaning on the normal the elbow would have bent
+    /// forward (shoulder→elbow × the chest's forward, that from left and right arm, chest and neck), so a straight
+    /// arm, hanging or held out, has a frame too. Arms once took the chest's forward alone as the second axis, and a
+    /// forearm or upper arm pointing forward (a bent elbow, a crouch) spun half a turn about itself between frames:
+    /// CMU subject 131's forearms turned up to 160° in a frame.
+    Elbow { shoulder: usize, elbow: usize, wrist: Option<usize>, left: usize, right: usize, chest: usize, neck: usize },
 }
 
 impl Second {
@@ -172,7 +176,12 @@ impl Second {
                 let n = (p[b] - p[a]).normalize_or_zero().cross((p[c] - p[b]).normalize_or_zero());
                 n + 0.15 * (p[l] - p[r]).normalize_or_zero()
             }
-            Second::Forward(l, r, lo, hi) => (p[l] - p[r]).cross(p[hi] - p[lo]),
+            Second::Elbow { shoulder, elbow, wrist, left, right, chest, neck } => {
+                let forward = (p[left] - p[right]).cross(p[neck] - p[chest]).normalize_or_zero();
+                let upper = (p[elbow] - p[shoulder]).normalize_or_zero();
+                let bend = wrist.map_or(Vec3::ZERO, |w| upper.cross((p[w] - p[elbow]).normalize_or_zero()));
+                bend + 0.15 * upper.cross(forward).normalize_or_zero()
+            }
         }
     }
 }
@@ -315,10 +324,12 @@ fn plan_bones(m: &BoneMap, parents: &[Option<usize>], at_parent: &[bool]) -> Vec
         }
         push(f, g(t), across_legs);
         let [_, ua, la, hand] = Role::arm(side);
-        if let (Some(chest), Some(neck), (Some(al), Some(ar))) = (g(Chest), g(Neck).or(g(Head)), arms) {
-            let forward = Second::Forward(al, ar, chest, neck);
-            push(ua, g(la), forward);
-            push(la, g(hand), forward);
+        if let (Some(chest), Some(neck), (Some(left), Some(right)), Some(shoulder), Some(elbow)) =
+            (g(Chest), g(Neck).or(g(Head)), arms, g(ua), g(la))
+        {
+            let hinge = Second::Elbow { shoulder, elbow, wrist: g(hand), left, right, chest, neck };
+            push(ua, Some(elbow), hinge);
+            push(la, g(hand), hinge);
         }
     }
     out
