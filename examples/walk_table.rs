@@ -19,9 +19,9 @@ fn main() -> anyhow::Result<()> {
     let character = Character::load(&root.join("assets/characters/CesiumMan.glb"))?;
     let map = character_map(&character, None)?;
     println!(
-        "| data set | path | locking | frames | skate (mm/frame) | sliding (mm/frame) | max seam jump / median | path error (m) | below floor (mm) | stitch (ms) |"
+        "| data set | path | locking | frames | skate (mm/frame) | sliding (mm/frame) | max seam jump / median | path error (m) | below floor (mm) | skin below floor (mm) | stitch (ms) |"
     );
-    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for dataset in ["bandai", "cmu-03", "cmu-07", "cmu-131", ""] {
         let (library, _) =
             Library::build(&[root.join("assets/mocap").join(dataset)], &BuildOptions::default(), &|_| {})?;
@@ -40,7 +40,7 @@ fn main() -> anyhow::Result<()> {
                 let ms = started.elapsed().as_secs_f64() * 1e3;
                 let m = measure_walk(&walk, &character, &path);
                 println!(
-                    "| {} | {name} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {ms:.0} |",
+                    "| {} | {name} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.1} | {:.1} | {ms:.0} |",
                     if dataset.is_empty() { "all" } else { dataset },
                     if lock { "on" } else { "off" },
                     m.frames,
@@ -48,7 +48,8 @@ fn main() -> anyhow::Result<()> {
                     m.foot_slide_mm_per_frame,
                     m.max_seam_jump_ratio,
                     m.mean_path_error_m,
-                    m.feet_below_floor_mm
+                    m.feet_below_floor_mm,
+                    m.skin_below_floor_mm
                 );
             }
         }

@@ -318,18 +318,11 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
 /// What --follow frames: the character's skin in `pose`, its vertices skinned on the CPU (its joints alone would
 /// leave the head out: CesiumMan's top joint is 0.4 m below the top of its head), else its joints; drawn or not.
 fn character_points(character: &Character, pose: &[Transform], world_from_model: glam::Mat4) -> Vec<glam::Vec3> {
-    let mut points = Vec::new();
-    for m in character.instances(pose, world_from_model) {
-        for ((p, joints), weights) in m.mesh.positions.iter().zip(&m.mesh.joints).zip(&m.mesh.weights) {
-            let rest = glam::Vec3::from(*p);
-            let skinned: glam::Vec3 = joints
-                .iter()
-                .zip(weights)
-                .filter_map(|(&j, &w)| m.joint_matrices.get(j as usize).map(|matrix| matrix.transform_point3(rest) * w))
-                .sum();
-            points.push(skinned);
-        }
-    }
+    let mut points: Vec<glam::Vec3> = character
+        .instances(pose, world_from_model)
+        .iter()
+        .flat_map(|m| m.skinned_positions().collect::<Vec<_>>())
+        .collect();
     if points.is_empty() {
         let world = character.world_from_nodes(pose, world_from_model);
         points = character.joints.iter().map(|&j| world[j].w_axis.truncate()).collect();

@@ -112,12 +112,13 @@ impl fmt::Display for WalkReport<'_> {
         writeln!(
             f,
             "  foot skate {} mm/frame (height-weighted sliding {}), largest seam jump {}x the median frame motion, \
-             path error {:.3} m, feet below floor {:.1} mm",
+             path error {:.3} m, feet below floor {:.1} mm (their skin {} mm)",
             shown(m.foot_skate_mm_per_frame, 2),
             shown(m.foot_slide_mm_per_frame, 2),
             shown(m.max_seam_jump_ratio, 2),
             m.mean_path_error_m,
-            m.feet_below_floor_mm
+            m.feet_below_floor_mm,
+            shown(m.skin_below_floor_mm, 1)
         )?;
         if !self.missing.is_empty() {
             writeln!(f, "  unmapped roles (keep their bind pose): {:?}", self.missing)?;

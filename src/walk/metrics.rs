@@ -32,6 +32,9 @@ pub struct WalkMetrics {
     pub mean_path_error_m: f32,
     /// Deepest an ankle or toe goes below its rest height above the floor, mm.
     pub feet_below_floor_mm: f32,
+    /// Deepest the skin goes below the floor (the rest pose's lowest vertex), mm: what the joints do not show, a toe's
+    /// or heel's mesh beyond its joint; NaN for a character without a mesh.
+    pub skin_below_floor_mm: f32,
 }
 
 /// Scores `walk` on `character` against `path`.
@@ -97,7 +100,22 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
         max_seam_jump_ratio: if walk.seams.is_empty() { f32::NAN } else { seam_max / median },
         mean_path_error_m: path_error,
         feet_below_floor_mm: 1e3 * below.max(0.0),
+        skin_below_floor_mm: skin_below_floor_mm(walk, character),
     }
+}
+
+/// The deepest skinned vertex under the floor over the walk, mm (0 where none goes under); NaN without a mesh.
+fn skin_below_floor_mm(walk: &Walk, character: &Character) -> f32 {
+    if character.meshes.iter().all(|m| m.positions.is_empty()) {
+        return f32::NAN;
+    }
+    let lowest = walk
+        .poses
+        .iter()
+        .flat_map(|pose| character.instances(pose, walk.world_from_model))
+        .map(|instance| instance.skinned_positions().map(|p| p.y).fold(f32::INFINITY, f32::min))
+        .fold(f32::INFINITY, f32::min);
+    1e3 * (-lowest).max(0.0)
 }
 
 /// The hips (the legs' common parent) per frame.

@@ -10,5 +10,6 @@ pub mod metrics;
 pub mod retarget;
 pub mod sample;
 pub mod stitch;
+mod toes;
 
 pub use error::{Error, PlanMismatch};

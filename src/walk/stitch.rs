@@ -9,8 +9,9 @@
 //! the blended motion, the same rule as for the captures) it is held at its mean planted position by two-bone leg IK,
 //! the knee kept in its plane and the foot keeping its orientation, with the lock faded in and out over `release_s`
 //! at touchdown and lift-off. No ankle goes below its bind-pose height, and a toe that would (a foot longer or an
-//! ankle lower than the capture's, pitched down at toe-off) turns the foot about the ankle instead. A walk whose feet
-//! are never planted is refused: its metrics would read 0 for a rig that is not being driven.
+//! ankle lower than the capture's, pitched down at toe-off) turns the foot about the ankle instead, and the toe bends
+//! up where its skin would go through the floor (`walk::toes`). A walk whose feet are never planted is refused: its
+//! metrics would read 0 for a rig that is not being driven.
 
 use std::collections::HashMap;
 
@@ -26,6 +27,7 @@ use crate::walk::blend::{blend_seams, fade_weight};
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
 use crate::walk::sample::{PlanSample, PlanSampler};
+use crate::walk::toes::{ankle_height_for, bend_toe, heel_points, keep_toe_up};
 use crate::walk::{Error, PlanMismatch};
 
 /// How a plan is stitched.
@@ -333,7 +335,7 @@ fn set_leg(character: &Character, pose: &mut [Transform], parent: Mat4, leg: [us
     pose[f] = to_transform(above_foot.inverse() * nf);
 }
 
-fn to_transform(m: Mat4) -> Transform {
+pub(crate) fn to_transform(m: Mat4) -> Transform {
     let (scale, rotation, translation) = m.to_scale_rotation_translation();
     Transform { translation, rotation: rotation.normalize(), scale }
 }
@@ -406,12 +408,14 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[
                 *target = target.lerp(lock, w);
             }
         }
+        let heel = heel_points(walk, character, f);
         for (k, target) in targets.iter_mut().enumerate() {
-            target.y = target.y.max(floor);
+            let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+            // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.
+            target.y = target.y.max(floor).max(ankle_height_for(world[f], &heel));
             if target.distance(ankle[k]) < 1e-5 {
                 continue;
             }
-            let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
             let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
             let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
             let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
@@ -419,6 +423,7 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[
         }
         if let Some(toe) = walk.toes[s] {
             keep_toe_up(walk, character, f, toe);
+            bend_toe(walk, character, f, toe);
         }
     }
 }
@@ -426,53 +431,3 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[
 /// Farther than this from where the character's ankle stands, m, a footprint is not the one it stands on: the
 /// plan's footprints and the character's ankles differ by the proportions of the two skeletons' feet, centimetres.
 const FOOTPRINT_REACH_M: f32 = 0.15;
-
-/// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
-/// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.
-/// The joints below the toe count too (CC_Base's toe tips hang beyond its toe base, and went 3.5 cm under the floor).
-fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
-    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
-    let mut tips = vec![toe];
-    for (j, node) in character.nodes.iter().enumerate() {
-        if node.parent.is_some_and(|p| tips.contains(&p)) {
-            tips.push(j);
-        }
-    }
-    for k in 0..walk.poses.len() {
-        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
-        let deepest =
-            tips.iter().map(|&j| (world[j].w_axis.y - rest[j].w_axis.y, j)).min_by(|a, b| a.0.total_cmp(&b.0));
-        let Some((dip, toe)) = deepest else { continue };
-        if dip >= -1e-5 {
-            continue;
-        }
-        let floor = rest[toe].w_axis.y;
-        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
-        let v = tip - ankle;
-        let r = v.length();
-        let h = (floor - ankle.y).clamp(-r, r);
-        // The toe is put back ahead of the ankle along the foot's own direction on the ground; a foot pointing
-        // nearly straight down or back (toe-off) has none to trust, and its toe is put ahead along the body's
-        // forward instead, coming round smoothly: taken from the foot alone, that direction swung the foot 50° in a
-        // frame.
-        let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
-        let body = Vec3::Y.cross(right).normalize_or(Vec3::Z);
-        let level = Vec3::new(v.x, 0.0, v.z);
-        // Trusted while the foot points well off vertical and forwards (a toed-out foot included), never backwards.
-        let forwards = level.normalize_or(body).dot(body);
-        let own = crate::motion::ease::smoothstep((level.length() / r.max(1e-6) - 0.15) / 0.25)
-            * crate::motion::ease::smoothstep(forwards / 0.5);
-        let along = (level.normalize_or(body) * own + body * (1.0 - own)).normalize_or(body);
-        // Pitched about the level axis across `along`, and only pitched: the shortest arc onto the wanted direction
-        // also rolls the foot, by an amount that jumps as the foot passes straight down.
-        let across = Vec3::Y.cross(along).normalize_or(Vec3::X);
-        let in_plane = v - across * v.dot(across);
-        let rho = in_plane.length().max(1e-6);
-        let now = in_plane.dot(Vec3::Y).atan2(in_plane.dot(along));
-        let wanted = (h / rho).clamp(-1.0, 1.0).asin();
-        let turn = Quat::from_axis_angle(across, now - wanted);
-        let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
-        let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
-        walk.poses[k][foot] = to_transform(parent.inverse() * about * world[foot]);
-    }
-}

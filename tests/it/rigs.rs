@@ -4,7 +4,7 @@
 //!
 //! - the bone map picks the joints the variant named for the legs and hips;
 //! - no ankle goes more than 10 mm below its rest height above the floor, on any frame;
-//! - a planted ankle moves at most 1 mm per frame;
+//! - a planted ankle moves at most 1 mm per frame on the ground;
 //! - the hips follow the path as well as CesiumMan's do (within 5 cm of its mean error).
 //!
 //! `FOOTFALL_RIG_TABLE=1` prints the table of every variant. Every variant is drawn headless against a golden in
@@ -395,7 +395,9 @@ fn walk_variant(v: &Variant) -> Walked {
         for span in &walk.planted[s] {
             planted_fraction[s] += span.len() as f32 / walk.poses.len() as f32;
             for k in span.start + 1..span.end {
-                let d = ankle[k].distance(ankle[k - 1]) * 1e3;
+                // On the ground: a planted ankle rises a little where its foot is pitched (heel strike, heel-off).
+                let ground = |v: Vec3| glam::Vec2::new(v.x, v.z);
+                let d = ground(ankle[k]).distance(ground(ankle[k - 1])) * 1e3;
                 most = most.max(d);
                 sum += d;
                 n += 1;

@@ -8,15 +8,15 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use footfall::motion::bvh::Bvh;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::motion::take::{LoadOptions, Take};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::walk::character::Character;
-use footfall::motion::bvh::Bvh;
 use footfall::walk::export::{
-    BvhUnits, SkeletonWalk, euler_near, most_used_source, skeleton_walk, standing_source, standing_take, stitch_onto_skeleton,
-    write_bvh,
+    BvhUnits, SkeletonWalk, euler_near, most_used_source, skeleton_walk, standing_source, standing_take,
+    stitch_onto_skeleton, write_bvh,
 };
 use footfall::walk::retarget::{Role, character_map};
 use footfall::walk::stitch::{StitchOptions, Walk, stitch};
@@ -237,11 +237,7 @@ fn written_and_zxy_motion(case: &Case) -> (ChannelMotion, ChannelMotion) {
     for frame in &written.rotations {
         let previous = zxy.last();
         zxy.push(
-            frame
-                .iter()
-                .enumerate()
-                .map(|(j, &q)| euler_near(q, EulerRot::ZXY, previous.map(|p| p[j])))
-                .collect(),
+            frame.iter().enumerate().map(|(j, &q)| euler_near(q, EulerRot::ZXY, previous.map(|p| p[j]))).collect(),
         );
     }
     let zxy_motion = channel_motion(written, |f, j| zxy[f][j].map(f64::to_degrees));
@@ -254,7 +250,9 @@ fn check(cases: Vec<Case>) {
         write_bvh(&case.written, case.units, &case.file).expect("writes");
         plausible.push(assert_plausible(case));
     }
-    println!("| export | frames with a channel over 30° (Z X Y) | steepest channel (Z X Y) | worst over twice the joint's turn (Z X Y) |\n|---|---|---|---|");
+    println!(
+        "| export | frames with a channel over 30° (Z X Y) | steepest channel (Z X Y) | worst over twice the joint's turn (Z X Y) |\n|---|---|---|---|"
+    );
     let motions: Vec<(ChannelMotion, ChannelMotion)> = cases.iter().map(written_and_zxy_motion).collect();
     for (case, (file, zxy)) in cases.iter().zip(&motions) {
         println!(

@@ -83,12 +83,46 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
     assert!(locked.max_seam_jump_ratio < 3.0, "{locked:?}");
     assert!(locked.feet_below_floor_mm < 10.0, "{locked:?}");
     assert!(locked.mean_path_error_m < 0.1, "{locked:?}");
-    // A planted foot's ankle is within 1 mm of where it was planted throughout each contact.
+    // A planted foot's ankle is within 1 mm of where it was planted on the ground throughout each contact, and the
+    // foot's skin touches the floor: its lowest vertex within 5 mm above it and 0.5 mm under. The ankle itself rises a
+    // little where the foot is pitched (heel strike, heel-off), as the heel or the ball stays on the floor.
     let ankle = footfall::walk::stitch::node_track(&walk, &c, walk.legs[0][2]);
+    let ground = |v: Vec3| glam::Vec2::new(v.x, v.z);
     for span in &walk.planted[0] {
-        let first = ankle[span.start];
+        let first = ground(ankle[span.start]);
         for (k, a) in ankle.iter().enumerate().take(span.end).skip(span.start) {
-            assert!(a.distance(first) < 1e-3, "frame {k} moved {:.2} mm", a.distance(first) * 1e3);
+            let moved = ground(*a).distance(first);
+            assert!(moved < 1e-3, "frame {k} moved {:.2} mm", moved * 1e3);
+            let sole = c
+                .instances(&walk.poses[k], walk.world_from_model)
+                .iter()
+                .flat_map(|i| i.skinned_positions().collect::<Vec<_>>())
+                .filter(|p| ground(*p).distance(first) < 0.25)
+                .map(|p| p.y)
+                .fold(f32::INFINITY, f32::min);
+            assert!((-5e-4..0.005).contains(&sole), "frame {k}: the planted foot's sole at {:.1} mm", sole * 1e3);
+        }
+    }
+}
+
+/// No skin goes through the floor. The joints did not (at most 0.2 mm under their standing heights), but the toe
+/// segment's skin reaches 15 cm ahead of CesiumMan's toe joint and went 64 mm under on `spiral` with the whole
+/// library at toe-off (67 frames more than 2 cm under), and the heel 22 mm at heel strike on `line`, where the foot
+/// is pitched toe-up on an ankle held at its standing height. Now the toe bends up at its joint and the ankle stands
+/// as high as the heel needs: measured 0.2 mm at most on CesiumMan and 0.5 mm on RiggedFigure.
+#[test]
+fn no_skin_goes_through_the_floor() {
+    let library = footfall::planning::prepare_library(library().clone(), Method::BEST).0;
+    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
+        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
+        let map = character_map(&character, None).expect("map");
+        for name in ["line", "spiral"] {
+            let path = PathFile::builtin(name).expect("built-in");
+            let plan = fit(&library, &path, Method::BEST).expect("plan");
+            let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+            let m = measure_walk(&walk, &character, &path);
+            println!("{file} on {name}: skin {:.1} mm below the floor at most", m.skin_below_floor_mm);
+            assert!(m.skin_below_floor_mm < 3.0, "{file} on {name}: skin {:.1} mm under", m.skin_below_floor_mm);
         }
     }
 }

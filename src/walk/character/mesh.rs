@@ -57,3 +57,18 @@ pub struct SkinnedInstance {
     /// World position of each joint, m (for framing and drawing the skeleton).
     pub joint_positions: Vec<Vec3>,
 }
+
+impl SkinnedInstance {
+    /// The mesh's vertices as drawn, skinned on the CPU (linear blend, as the shader does): for framing and for
+    /// measuring what the skin does that the joints do not (a toe's mesh through the floor).
+    pub fn skinned_positions(&self) -> impl Iterator<Item = Vec3> + '_ {
+        self.mesh.positions.iter().zip(&self.mesh.joints).zip(&self.mesh.weights).map(|((p, joints), weights)| {
+            let rest = Vec3::from(*p);
+            joints
+                .iter()
+                .zip(weights)
+                .filter_map(|(&j, &w)| self.joint_matrices.get(j as usize).map(|m| m.transform_point3(rest) * w))
+                .sum()
+        })
+    }
+}

@@ -213,20 +213,11 @@ impl Character {
 
     /// Lowest point of the meshes in the rest pose, m: how far to lift the model so its feet touch the ground.
     pub fn rest_floor_m(&self) -> f32 {
-        let instances = self.instances(&self.rest_pose(), Mat4::IDENTITY);
-        let mut lowest = f32::INFINITY;
-        for inst in &instances {
-            for (v, (j, w)) in inst.mesh.positions.iter().zip(inst.mesh.joints.iter().zip(&inst.mesh.weights)) {
-                let p = Vec3::from(*v);
-                let mut skinned = Vec3::ZERO;
-                for k in 0..4 {
-                    if let Some(m) = inst.joint_matrices.get(j[k] as usize) {
-                        skinned += m.transform_point3(p) * w[k];
-                    }
-                }
-                lowest = lowest.min(skinned.y);
-            }
-        }
+        let lowest = self
+            .instances(&self.rest_pose(), Mat4::IDENTITY)
+            .iter()
+            .flat_map(|inst| inst.skinned_positions().map(|p| p.y).collect::<Vec<_>>())
+            .fold(f32::INFINITY, f32::min);
         if lowest.is_finite() { lowest } else { 0.0 }
     }
 }

@@ -4,7 +4,7 @@ mod bvh;
 mod glb;
 
 pub use bvh::{
-    BvhUnits, SkeletonWalk, bvh_on_most_used_skeleton, bvh_text, most_used_source, skeleton_walk, standing_source,
-    standing_take, stitch_onto_skeleton, write_bvh, ROTATION_ORDERS, euler_near, rotation_channels, rotation_orders,
+    BvhUnits, ROTATION_ORDERS, SkeletonWalk, bvh_on_most_used_skeleton, bvh_text, euler_near, most_used_source,
+    rotation_channels, rotation_orders, skeleton_walk, standing_source, standing_take, stitch_onto_skeleton, write_bvh,
 };
 pub use glb::{glb_container, write_glb};

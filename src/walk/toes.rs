@@ -1,0 +1,182 @@
+//! The ends of the feet against the floor, after the feet are locked. The ankle is held at its standing height, but
+//! a foot pitched heel-up at toe-off takes everything beyond the ankle down with it: the toe joint (turned back up by
+//! turning the foot about the ankle, `keep_toe_up`) and the toe segment's skin, which on CesiumMan reaches 15 cm
+//! ahead of its toe joint and went 6 cm through the floor on `spiral` while every joint stood above it. So the toe
+//! then bends up at its joint, as a foot's toes do at toe-off (`bend_toe`).
+
+use glam::{Mat4, Quat, Vec3};
+
+use crate::walk::character::Character;
+use crate::walk::stitch::{Walk, to_transform};
+
+/// Most a toe bends up at its joint, rad: about what a walking foot's toes do at toe-off.
+const MOST_TOE_BEND_RAD: f32 = 1.05;
+
+/// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
+/// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.
+/// The joints below the toe count too (CC_Base's toe tips hang beyond its toe base, and went 3.5 cm under the floor).
+pub(crate) fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
+    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+    let mut tips = vec![toe];
+    for (j, node) in character.nodes.iter().enumerate() {
+        if node.parent.is_some_and(|p| tips.contains(&p)) {
+            tips.push(j);
+        }
+    }
+    for k in 0..walk.poses.len() {
+        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let deepest =
+            tips.iter().map(|&j| (world[j].w_axis.y - rest[j].w_axis.y, j)).min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((dip, toe)) = deepest else { continue };
+        if dip >= -1e-5 {
+            continue;
+        }
+        let floor = rest[toe].w_axis.y;
+        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
+        let v = tip - ankle;
+        let r = v.length();
+        let h = (floor - ankle.y).clamp(-r, r);
+        // The toe is put back ahead of the ankle along the foot's own direction on the ground; a foot pointing
+        // nearly straight down or back (toe-off) has none to trust, and its toe is put ahead along the body's
+        // forward instead, coming round smoothly: taken from the foot alone, that direction swung the foot 50° in a
+        // frame.
+        let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
+        let body = Vec3::Y.cross(right).normalize_or(Vec3::Z);
+        let level = Vec3::new(v.x, 0.0, v.z);
+        // Trusted while the foot points well off vertical and forwards (a toed-out foot included), never backwards.
+        let forwards = level.normalize_or(body).dot(body);
+        let own = crate::motion::ease::smoothstep((level.length() / r.max(1e-6) - 0.15) / 0.25)
+            * crate::motion::ease::smoothstep(forwards / 0.5);
+        let along = (level.normalize_or(body) * own + body * (1.0 - own)).normalize_or(body);
+        // Pitched about the level axis across `along`, and only pitched: the shortest arc onto the wanted direction
+        // also rolls the foot, by an amount that jumps as the foot passes straight down.
+        let across = Vec3::Y.cross(along).normalize_or(Vec3::X);
+        let in_plane = v - across * v.dot(across);
+        let rho = in_plane.length().max(1e-6);
+        let now = in_plane.dot(Vec3::Y).atan2(in_plane.dot(along));
+        let wanted = (h / rho).clamp(-1.0, 1.0).asin();
+        let turn = Quat::from_axis_angle(across, now - wanted);
+        let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
+        let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
+        walk.poses[k][foot] = to_transform(parent.inverse() * about * world[foot]);
+    }
+}
+
+/// The rest pose's skin vertices (in the walk's world, standing on the floor) carried at least `least` (of a weight
+/// of 1) by the nodes marked in `carriers`.
+fn skin_carried_by(walk: &Walk, character: &Character, carriers: &[bool], least: f32) -> Vec<Vec3> {
+    let mut points = Vec::new();
+    for instance in character.instances(&character.rest_pose(), walk.world_from_model) {
+        let mesh = &instance.mesh;
+        for (p, (joints, weights)) in instance.skinned_positions().zip(mesh.joints.iter().zip(&mesh.weights)) {
+            let carried: f32 = joints
+                .iter()
+                .zip(weights)
+                .filter(|&(&j, _)| character.joints.get(j as usize).is_some_and(|&node| carriers[node]))
+                .map(|(_, &w)| w)
+                .sum();
+            if carried >= least {
+                points.push(p);
+            }
+        }
+    }
+    points
+}
+
+/// Points of the toe segment ahead of its joint, in the toe joint's frame, each with its standing height (the floor
+/// it must not go under, m): the skin's vertices carried mostly by the toe and the joints below it, and those joints
+/// themselves (a skeleton without a mesh). Points behind the joint or beside it would ask the toe to bend down.
+fn toe_points(walk: &Walk, character: &Character, foot: usize, toe: usize) -> Vec<(Vec3, f32)> {
+    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+    let mut carried = vec![false; character.nodes.len()];
+    carried[toe] = true;
+    for (j, node) in character.nodes.iter().enumerate() {
+        if node.parent.is_some_and(|p| carried[p]) {
+            carried[j] = true;
+        }
+    }
+    let joint = rest[toe].w_axis.truncate();
+    let ahead = ((joint - rest[foot].w_axis.truncate()) * Vec3::new(1.0, 0.0, 1.0)).normalize_or_zero();
+    let joints = (0..character.nodes.len()).filter(|&j| carried[j] && j != toe).map(|j| rest[j].w_axis.truncate());
+    let toe_from_world = rest[toe].inverse();
+    joints
+        .chain(skin_carried_by(walk, character, &carried, 0.5))
+        .filter(|p| (*p - joint).dot(ahead) > 0.005)
+        .map(|p| (toe_from_world.transform_point3(p), p.y))
+        .collect()
+}
+
+/// The foot's own skin (vertices a quarter or more carried by the foot joint: heel, sole, instep, and the ball, which
+/// CesiumMan's foot and toe carry half each), in the foot joint's frame, each with its standing height; empty for a
+/// skeleton without a mesh.
+pub(crate) fn heel_points(walk: &Walk, character: &Character, foot: usize) -> Vec<(Vec3, f32)> {
+    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+    let mut carried = vec![false; character.nodes.len()];
+    carried[foot] = true;
+    let foot_from_world = rest[foot].inverse();
+    skin_carried_by(walk, character, &carried, 0.25)
+        .into_iter()
+        .map(|p| (foot_from_world.transform_point3(p), p.y))
+        .collect()
+}
+
+/// How high the ankle must stand, m, for a foot turned as `world_from_foot` is to keep every one of `points` (from
+/// [`heel_points`]) at or above its standing height: at heel strike a foot pitched toe-up on an ankle held at its
+/// standing height put CesiumMan's heel 2 cm through the floor. `-inf` without points.
+pub(crate) fn ankle_height_for(world_from_foot: Mat4, points: &[(Vec3, f32)]) -> f32 {
+    let ankle = world_from_foot.w_axis.y;
+    points
+        .iter()
+        .map(|(p, floor)| floor - (world_from_foot.transform_point3(*p).y - ankle))
+        .fold(f32::NEG_INFINITY, f32::max)
+}
+
+/// Bends each frame's toe up at its joint, by the least angle that keeps every point of its segment ahead of the
+/// joint at or above its standing height, and never more than [`MOST_TOE_BEND_RAD`]. The least angle is a maximum of
+/// terms continuous in the pose, so the bend comes and goes smoothly, and a frame whose toe stays clear is untouched.
+pub(crate) fn bend_toe(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
+    let points = toe_points(walk, character, foot, toe);
+    if points.is_empty() {
+        return;
+    }
+    let centroid = points.iter().map(|p| p.0).sum::<Vec3>() / points.len() as f32;
+    for k in 0..walk.poses.len() {
+        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let m = world[toe];
+        let joint = m.w_axis.truncate();
+        let lowest = points.iter().map(|(p, floor)| m.transform_point3(*p).y - floor).fold(f32::INFINITY, f32::min);
+        if lowest >= -1e-4 {
+            continue;
+        }
+        // Bent in the vertical plane the segment points along (the foot's, where the segment points straight down).
+        let level = |v: Vec3| Vec3::new(v.x, 0.0, v.z);
+        let along = level(m.transform_point3(centroid) - joint)
+            .try_normalize()
+            .or_else(|| level(joint - world[foot].w_axis.truncate()).try_normalize());
+        let Some(along) = along else { continue };
+        let across = Vec3::Y.cross(along);
+        let mut bend = 0.0f32;
+        for (p, floor) in &points {
+            let v = m.transform_point3(*p) - joint;
+            let in_plane = v - across * v.dot(across);
+            let rho = in_plane.length();
+            if rho < 1e-4 {
+                continue;
+            }
+            let now = in_plane.y.atan2(in_plane.dot(along));
+            // A point that cannot rise to its floor on this circle rises as far as it can: straight up.
+            let wanted = ((floor - joint.y) / rho).clamp(-1.0, 1.0).asin();
+            bend = bend.max(wanted - now);
+        }
+        let bend = bend.min(MOST_TOE_BEND_RAD);
+        if bend <= 0.0 {
+            continue;
+        }
+        // Rotating about `across` by a negative angle raises what lies along `along`.
+        let about = Mat4::from_translation(joint)
+            * Mat4::from_quat(Quat::from_axis_angle(across, -bend))
+            * Mat4::from_translation(-joint);
+        let parent = character.nodes[toe].parent.map_or(walk.world_from_model, |p| world[p]);
+        walk.poses[k][toe] = to_transform(parent.inverse() * about * m);
+    }
+}
