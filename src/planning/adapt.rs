@@ -5,7 +5,8 @@
 //! horizontally by `1 + (stride_scale − 1)·w` and turned by `bend_rad·w` about the support foot, where `w` eases
 //! from 0 at the step's start to 1 at touchdown and stays 1 after. So the step starts exactly as captured (its seam
 //! with the previous step is untouched), the support foot only pivots in place, and once the swing foot is down the
-//! whole body is moved rigidly: the landed foot does not slide. Time is stretched uniformly by `time_scale`.
+//! whole body is moved rigidly: the landed foot does not slide. Time is stretched uniformly by `time_scale`. In a
+//! turn-about part of the support foot's pivot is eased in as well (`eased_pivot_rad`), early in the swing.
 
 use glam::{Quat, Vec2, Vec3};
 use serde::{Deserialize, Serialize};
@@ -23,12 +24,26 @@ pub struct Adaptation {
     pub stride_scale: f32,
     /// Extra turn about the support foot, reached at touchdown, rad.
     pub bend_rad: f32,
+    /// The part of the support foot's pivot (the turn of the step's frame) that is eased in instead of taken at the
+    /// seam, rad: the step starts turned back by this and spins onto its frame on the planted foot early in the swing
+    /// (`PIVOT_EASED_BY`), so the root does not jump round the foot where it begins. 0 but in a turn-about
+    /// ([`crate::planning::turn_about::EASED_PIVOT_SHARE`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub eased_pivot_rad: f32,
+}
+
+/// How far the bend has eased in (its weight) when an eased pivot is all taken: half, early in the swing, as a
+/// walker turning about spins on the ball of the planted foot while the other leaves the ground.
+pub const PIVOT_EASED_BY: f32 = 1.0 / 2.0;
+
+fn is_zero(v: &f32) -> bool {
+    *v == 0.0
 }
 
 impl Default for Adaptation {
     /// The step as captured.
     fn default() -> Self {
-        Self { time_scale: 1.0, stride_scale: 1.0, bend_rad: 0.0 }
+        Self { time_scale: 1.0, stride_scale: 1.0, bend_rad: 0.0, eased_pivot_rad: 0.0 }
     }
 }
 
@@ -62,6 +77,7 @@ impl AdaptLimits {
             time_scale: a.time_scale.clamp(self.time_scale.0, self.time_scale.1),
             stride_scale: a.stride_scale.clamp(self.stride_scale.0, self.stride_scale.1),
             bend_rad: a.bend_rad.clamp(-self.bend_rad, self.bend_rad),
+            eased_pivot_rad: a.eased_pivot_rad,
         }
     }
 }
@@ -78,9 +94,10 @@ impl Adaptation {
         smoothstep(f / touchdown)
     }
 
-    /// Scale and turn at weight `w`.
+    /// Scale and turn at weight `w`: the bend eased in, less what is still to come of an eased pivot.
     pub fn at(&self, w: f32) -> (f32, f32) {
-        (1.0 + (self.stride_scale - 1.0) * w, self.bend_rad * w)
+        let pivot_left = self.eased_pivot_rad * (1.0 - (w / PIVOT_EASED_BY).min(1.0));
+        (1.0 + (self.stride_scale - 1.0) * w, self.bend_rad * w - pivot_left)
     }
 
     /// A ground point of the step's frame, adapted at weight `w`.

@@ -23,8 +23,10 @@ pub struct WalkMetrics {
     pub duration_s: f32,
     /// Mean horizontal ankle motion while planted, mm per output frame; NaN where no foot is ever planted.
     pub foot_skate_mm_per_frame: f32,
-    /// Height-weighted sliding: horizontal foot speed weighted by `2 - 2^(h/H)` for heights `h` under `H` = 2.5 cm
-    /// above rest, averaged over frames and both feet, mm per frame (the measure of the motion-synthesis literature).
+    /// Height-weighted sliding: horizontal foot speed weighted by `2 - 2^(h/H)` for heights `h` under `H` = 2.5 cm,
+    /// averaged over frames and both feet, mm per frame (the measure of the motion-synthesis literature). The foot is
+    /// its skin's lowest vertex (its own motion and height above the floor), or without a mesh the ankle (its motion
+    /// and height above its standing height).
     pub foot_slide_mm_per_frame: f32,
     /// Largest joint jump at a seam over the median per-frame motion of the busiest joint; NaN for a walk of one step.
     pub max_seam_jump_ratio: f32,
@@ -47,6 +49,7 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
     // Skating inside planted spans.
     let (mut skate, mut skate_n) = (0.0f64, 0usize);
     let (mut slide, mut slide_n) = (0.0f64, 0usize);
+    let skin = skin_floor(walk, character);
     let mut below = 0.0f32;
     for s in 0..2 {
         let ankle = walk.legs[s][2];
@@ -63,9 +66,13 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
         });
         for k in 1..frames {
             let a = pos(k, ankle);
-            let h = a.y - rest_ankle;
+            // Where the foot has skin, its lowest vertex, how high and how far it moved (an ankle stands higher
+            // where its foot is pitched on heel or ball, and swings on while the ball stays put); else the ankle over
+            // its standing height.
+            let (h, moved) =
+                skin.as_ref().map_or((a.y - rest_ankle, flat(a - pos(k - 1, ankle)).length()), |skin| skin.soles[s][k]);
             let weight = (2.0 - 2f32.powf(h.max(0.0) / SLIDE_HEIGHT_M)).clamp(0.0, 1.0);
-            slide += (flat(a - pos(k - 1, ankle)).length() * weight) as f64;
+            slide += (moved * weight) as f64;
             slide_n += 1;
             below = below.max(rest_ankle - a.y);
             if let (Some(t), Some(tr)) = (walk.toes[s], toe_rest) {
@@ -100,22 +107,95 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
         max_seam_jump_ratio: if walk.seams.is_empty() { f32::NAN } else { seam_max / median },
         mean_path_error_m: path_error,
         feet_below_floor_mm: 1e3 * below.max(0.0),
-        skin_below_floor_mm: skin_below_floor_mm(walk, character),
+        skin_below_floor_mm: skin
+            .as_ref()
+            .map_or(f32::NAN, |skin| 1e3 * (-skin.lowest.iter().copied().fold(f32::INFINITY, f32::min)).max(0.0)),
     }
 }
 
-/// The deepest skinned vertex under the floor over the walk, mm (0 where none goes under); NaN without a mesh.
-fn skin_below_floor_mm(walk: &Walk, character: &Character) -> f32 {
+/// What the skin says about the feet, per frame: the deepest vertex anywhere, and per side the foot's lowest vertex
+/// (of those carried at least half by the foot and the joints below it), with its height above the floor, m, and how
+/// far that same vertex moved on the ground since the frame before, m. A foot rolling heel to toe touches the floor
+/// with one vertex after another, each still while it touches, so the lowest vertex's own motion is the slide; the
+/// ankle's is not (it swings forward while the ball stays put). `None` without a mesh.
+struct SkinFloor {
+    lowest: Vec<f32>,
+    soles: [Vec<(f32, f32)>; 2],
+}
+
+fn skin_floor(walk: &Walk, character: &Character) -> Option<SkinFloor> {
     if character.meshes.iter().all(|m| m.positions.is_empty()) {
-        return f32::NAN;
+        return None;
     }
-    let lowest = walk
-        .poses
+    let below = |foot: usize| {
+        let mut carried = vec![false; character.nodes.len()];
+        carried[foot] = true;
+        for (j, node) in character.nodes.iter().enumerate() {
+            if node.parent.is_some_and(|p| carried[p]) {
+                carried[j] = true;
+            }
+        }
+        carried
+    };
+    let chains = [below(walk.legs[0][2]), below(walk.legs[1][2])];
+    // Per mesh and vertex, the foot that carries it, if one does.
+    let side_of: Vec<Vec<Option<usize>>> = character
+        .meshes
         .iter()
-        .flat_map(|pose| character.instances(pose, walk.world_from_model))
-        .map(|instance| instance.skinned_positions().map(|p| p.y).fold(f32::INFINITY, f32::min))
-        .fold(f32::INFINITY, f32::min);
-    1e3 * (-lowest).max(0.0)
+        .map(|mesh| {
+            mesh.joints
+                .iter()
+                .zip(&mesh.weights)
+                .map(|(joints, weights)| {
+                    (0..2).find(|&s| {
+                        let on: f32 = joints
+                            .iter()
+                            .zip(weights)
+                            .filter(|&(&j, _)| character.joints.get(j as usize).is_some_and(|&n| chains[s][n]))
+                            .map(|(_, &w)| w)
+                            .sum();
+                        on >= 0.5
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let mut out = SkinFloor { lowest: Vec::new(), soles: [Vec::new(), Vec::new()] };
+    let mut previous: Vec<Vec<Vec3>> = Vec::new();
+    for pose in &walk.poses {
+        let skinned: Vec<Vec<Vec3>> = character
+            .instances(pose, walk.world_from_model)
+            .iter()
+            .map(|instance| instance.skinned_positions().collect())
+            .collect();
+        out.lowest.push(skinned.iter().flatten().map(|p| p.y).fold(f32::INFINITY, f32::min));
+        for s in 0..2 {
+            // (mesh, vertex) of the side's lowest vertex.
+            let sole = skinned
+                .iter()
+                .zip(&side_of)
+                .enumerate()
+                .flat_map(|(m, (points, sides))| {
+                    points
+                        .iter()
+                        .zip(sides)
+                        .enumerate()
+                        .filter(move |(_, (_, side))| **side == Some(s))
+                        .map(move |(v, (p, _))| (m, v, *p))
+                })
+                .min_by(|a, b| a.2.y.total_cmp(&b.2.y));
+            let entry = sole.map_or((f32::INFINITY, 0.0), |(m, v, p)| {
+                let moved = previous
+                    .get(m)
+                    .and_then(|points| points.get(v))
+                    .map_or(0.0, |q| glam::Vec2::new(p.x - q.x, p.z - q.z).length());
+                (p.y, moved)
+            });
+            out.soles[s].push(entry);
+        }
+        previous = skinned;
+    }
+    Some(out)
 }
 
 /// The hips (the legs' common parent) per frame.

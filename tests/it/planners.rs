@@ -81,8 +81,9 @@ fn there_and_back(side: f32) -> Path {
 
 #[test]
 fn a_path_that_doubles_back_is_walked_round_its_loop_the_way_it_curls() {
-    // Subject 07's steps walk straight: none turns more than a few degrees. Measured: the root at most 0.24 m off
-    // the path, heading 8.0°, turning about as the captured turn-about does (up to 75° of bend and of pivot a step);
+    // Subject 07's steps walk straight: none turns more than a few degrees. Measured: the root at most 0.13 m off
+    // the path (0.24 m before part of a turn-about's pivot was eased in), heading 8.3°, turning about as the captured
+    // turn-about does (up to 75° of bend and of pivot a step);
     // with the 15° allowed along a curve the walk overshoots the loop and comes back late, 2.62 m off at worst and 26°
     // of heading. With the whole library: 0.081 m against 0.47 m.
     let (lib, _) = prepare_library(library("cmu-07"), Method::BEST);
@@ -93,6 +94,13 @@ fn a_path_that_doubles_back_is_walked_round_its_loop_the_way_it_curls() {
         let turning = measure(&plan, &path, 0.0);
         let along_a_curve = BeamOptions { turn_about_rad: 0.0, ..BeamOptions::default() };
         let curving = measure(&BeamFit::new(&lib, along_a_curve).fit(&path, "best"), &path, 0.0);
+        println!(
+            "side {side}: turning about {:.3} m at worst, heading {:.1}°; along a curve {:.2} m, {:.1}°",
+            turning.max_path_error_m,
+            turning.mean_heading_error_deg,
+            curving.max_path_error_m,
+            curving.mean_heading_error_deg
+        );
         assert!(turning.max_path_error_m < 0.35, "side {side}: max {} m", turning.max_path_error_m);
         assert!(turning.mean_heading_error_deg < 12.0, "side {side}: heading {} deg", turning.mean_heading_error_deg);
         assert!(

@@ -9,7 +9,7 @@ use crate::motion::ground::{GroundFrame, rotate, wrap_angle, yaw_of};
 use crate::planning::adapt::Adaptation;
 use crate::planning::path::SampledPath;
 use crate::planning::plan::CostTerms;
-use crate::planning::turn_about::{WRONG_WAY_S, WRONG_WAY_TOLERANCE_RAD, the_way_round};
+use crate::planning::turn_about::{EASED_PIVOT_SHARE, WRONG_WAY_S, WRONG_WAY_TOLERANCE_RAD, the_way_round};
 
 /// How much more the lifted foot's mismatch costs on the first step from a standing start: that foot is where the
 /// stance puts it, and a step that has it elsewhere makes it jump there when the walk begins. On a 5 m walk from
@@ -70,7 +70,7 @@ impl BeamFit<'_> {
             let turn = wrap_angle(path.facing(end_s) - seam.yaw - f.heading_end);
             (1.0, 0.0, seam.turn_about.map_or(turn, |sense| the_way_round(turn, sense)))
         };
-        let adapt = limits.clamp(Adaptation { time_scale, stride_scale: stride, bend_rad: bend });
+        let adapt = limits.clamp(Adaptation { time_scale, stride_scale: stride, bend_rad: bend, eased_pivot_rad: 0.0 });
         let aim = if asks.targets.is_empty() {
             Aim {
                 adapt,
@@ -84,7 +84,12 @@ impl BeamFit<'_> {
         } else {
             self.aim(i, seam, t - skipped_s * adapt.time_scale, path, asks, adapt, pivot)
         };
-        let (adapt, pivot_rad, mut asked) = (aim.adapt, aim.pivot_rad, aim.asked);
+        let (mut adapt, pivot_rad, mut asked) = (aim.adapt, aim.pivot_rad, aim.asked);
+        if seam.turn_about.is_some() {
+            // Turning about, the walker spins on the planted foot as the other lifts, rather than the root jumping
+            // round it at the seam.
+            adapt.eased_pivot_rad = EASED_PIVOT_SHARE * pivot_rad;
+        }
         let start_s = t - skipped_s * adapt.time_scale;
         let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
         if asks.keep_out.iter().any(|f| f.centre.distance(seam.origin) < f.radius_m + TARGET_NEAR_M) {
@@ -120,6 +125,9 @@ impl BeamFit<'_> {
             - w.duration * d * adapt.time_scale
             + asked;
         if let Some((root, velocity, trailing)) = seam.previous {
+            // Where part of the pivot is eased in, the step starts turned back by what is still to come of it.
+            let w0 = Adaptation::weight(step, from_frame as f32);
+            let frame = GroundFrame { yaw: frame.yaw + adapt.at(w0).1 - adapt.bend_rad * w0, ..frame };
             let (velocity_from, trailing_from) = if from_frame == 0 {
                 (f.velocity_start, step.swing_start.position)
             } else {
