@@ -32,8 +32,9 @@ pub struct EvaluateArgs {
 
 /// Runs `footfall evaluate`.
 pub fn run(args: EvaluateArgs) -> anyhow::Result<()> {
+    let users_own = args.mocap.is_some();
     let mocap = mocap_or_default(args.mocap)?;
-    let libraries = dataset_libraries(&mocap, &args.read)?;
+    let libraries = dataset_libraries(&mocap, &args.read, users_own)?;
     // The walking paths only: the courses for where the feet go are measured by their own tests, and this keeps
     // the table comparable with earlier ones.
     let paths: Vec<Path> = WALKING_NAMES.iter().filter_map(|n| PathFile::builtin(n)).collect();

@@ -31,8 +31,9 @@ pub struct ExperimentArgs {
 
 /// Runs `footfall experiment`.
 pub fn run(args: ExperimentArgs) -> anyhow::Result<()> {
+    let users_own = args.mocap.is_some();
     let mocap = mocap_or_default(args.mocap)?;
-    let libraries = dataset_libraries(&mocap, &args.read)?;
+    let libraries = dataset_libraries(&mocap, &args.read, users_own)?;
     let paths: Vec<Path> = PATHS.iter().filter_map(|n| PathFile::builtin(n)).collect();
     let out_dir = &args.out_dir;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::write(out_dir, &e))?;

@@ -252,13 +252,19 @@ pub fn mocap_or_default(mocap: Option<PathBuf>) -> Result<PathBuf, Error> {
     }
 }
 
-/// The data sets under `mocap`: each subfolder holding BVH files, by name, plus everything together as "all".
-pub fn dataset_libraries(mocap: &Path, read: &ReadArgs) -> Result<Vec<(String, Library)>, Error> {
+/// The data sets under `mocap`: each subfolder holding BVH files, by name, plus everything together as "all". With
+/// `warn` (the user's own captures), what reading them warned about is printed once, from "all", which reads every
+/// file the data sets do.
+pub fn dataset_libraries(mocap: &Path, read: &ReadArgs, warn: bool) -> Result<Vec<(String, Library)>, Error> {
     let mut out = Vec::new();
     for (name, folder) in footfall::assets::list_datasets(mocap)? {
         out.push((name, load_library(&LibrarySource::captures(&[folder])?, read)?.0));
     }
-    out.push(("all".to_string(), load_library(&LibrarySource::captures(&[mocap.to_path_buf()])?, read)?.0));
+    let (all, skipped) = load_library(&LibrarySource::captures(&[mocap.to_path_buf()])?, read)?;
+    if warn {
+        print_reading_warnings(&all, &skipped);
+    }
+    out.push(("all".to_string(), all));
     Ok(out)
 }
 

@@ -75,9 +75,10 @@ pub struct Walk {
 }
 
 impl Walk {
-    /// Duration, s.
+    /// From the first frame to the last, s: the exported animation's length, its last key's time. It was the frame
+    /// count over the rate, one frame longer than the GLB's animation.
     pub fn duration_s(&self) -> f32 {
-        self.poses.len() as f32 / self.fps
+        self.poses.len().saturating_sub(1) as f32 / self.fps
     }
 
     /// The frame shown at plan time `t_s`.

@@ -88,3 +88,29 @@ fn json_report_has_the_documented_keys_and_outputs_are_written() {
     let png = image::open(&figure).expect("figure written");
     assert_eq!((png.width(), png.height()), (820, 720));
 }
+
+/// `evaluate` and `experiment` read the user's `--mocap` one data set at a time; what reading it warned about is
+/// said once, as `fit` and `walk` say it (they said nothing: a capture read in the wrong unit or with frames dropped
+/// went into the tables unremarked). Subject 07's third file drops a frame where its pelvis jumps.
+#[test]
+fn evaluate_and_experiment_say_what_reading_the_user_s_captures_warned_about() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let dataset = dir.path().join("mine/walks");
+    std::fs::create_dir_all(&dataset).expect("folder");
+    std::fs::copy(root().join("assets/mocap/cmu-07/007_03.bvh"), dataset.join("007_03.bvh")).expect("copies");
+    let mocap = dir.path().join("mine");
+    let out_dir = dir.path().join("out");
+    for command in ["evaluate", "experiment"] {
+        let out = footfall(&[
+            command,
+            "--mocap",
+            mocap.to_str().expect("utf-8"),
+            "--out-dir",
+            out_dir.to_str().expect("utf-8"),
+        ]);
+        let err = stderr_of(&out);
+        assert_eq!(out.status.code(), Some(0), "{command}: {err}");
+        let warned = err.lines().filter(|l| l.contains("007_03.bvh") && l.contains("dropped 1 frame")).count();
+        assert_eq!(warned, 1, "{command}: the warning once, got:\n{err}");
+    }
+}

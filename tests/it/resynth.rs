@@ -197,3 +197,23 @@ fn the_json_has_the_documented_fields_and_the_left_out_capture_is_not_planned_fr
         );
     }
 }
+
+/// A copy of a capture left in the library would hand the planner the capture's own steps: leaving a capture out
+/// leaves out every source with the same motion, whatever its file is called, and only those.
+#[test]
+fn leaving_a_capture_out_leaves_its_copies_out_too() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let walks = root().join("assets/mocap/cmu-07");
+    std::fs::copy(walks.join("007_01.bvh"), dir.path().join("007_01.bvh")).expect("copies");
+    std::fs::copy(walks.join("007_02.bvh"), dir.path().join("007_02.bvh")).expect("copies");
+    std::fs::create_dir(dir.path().join("again")).expect("folder");
+    std::fs::copy(walks.join("007_01.bvh"), dir.path().join("again/first_walk.bvh")).expect("copies");
+    let library = Library::build(&[dir.path().to_path_buf()], &BuildOptions::default(), &|_| {}).expect("builds").0;
+    let named = |name: &str| library.sources.iter().position(|s| s.path.ends_with(name)).expect("read");
+    let (original, copy, other) = (named("007_01.bvh"), named("first_walk.bvh"), named("007_02.bvh"));
+    let left = footfall::studies::resynth::leave_out(&library, original);
+    let from = |s: usize| left.steps.iter().filter(|step| step.source == s).count();
+    assert_eq!((from(original), from(copy)), (0, 0), "the capture and its copy left out");
+    let others = library.steps.iter().filter(|step| step.source == other).count();
+    assert!(others > 0 && from(other) == others, "the other capture's {others} steps kept, {} left", from(other));
+}

@@ -227,7 +227,7 @@ fn exported_glb_reads_back_and_passes_the_khronos_validator() {
     write_glb(&c, &walk, &glb).expect("writes");
     let back = Character::load(&glb).expect("reads back");
     assert_eq!(back.animations.len(), 1);
-    assert!((back.animations[0].duration_s - (walk.poses.len() - 1) as f32 / walk.fps).abs() < 1e-3);
+    assert!((back.animations[0].duration_s - walk.duration_s()).abs() < 1e-3);
     // The animation replays the walk: same ankle position at a frame in the middle.
     let k = walk.poses.len() / 2;
     let t = k as f32 / walk.fps;

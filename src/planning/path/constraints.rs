@@ -17,7 +17,8 @@ pub const MIN_PASSING_WIDTH_M: f32 = 0.02;
 /// by a little mid-stride, not by more.
 pub const CROSSED_FEET_M: f32 = 0.05;
 
-/// Farther than this from the first control point, a start stance is not where the walk starts, m.
+/// Farther than this from the first control point, a start stance is not where the walk starts, m; and from the last,
+/// a goal stance is not where it ends (the planner walked to one 5 m away in the path's last step and called it met).
 pub const MAX_START_OFFSET_M: f32 = 1.0;
 
 /// Where the feet stand when the walk ends, and which way the body faces.

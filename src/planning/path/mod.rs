@@ -258,14 +258,16 @@ impl Path {
     /// be stood in.
     pub fn with_constraints(mut self, constraints: Constraints) -> Result<Self, PathError> {
         constraints.check(self.points.len())?;
-        if let Some(s) = &constraints.start {
-            let off = (0.5 * (s.left + s.right)).distance(self.points[0].position);
+        let ends = [(&constraints.start, "first", "starts"), (&constraints.stance, "last", "ends")];
+        for ((stance, point, verb), at) in ends.into_iter().zip([self.points.first(), self.points.last()]) {
+            let (Some(s), Some(at)) = (stance, at) else { continue };
+            let off = (0.5 * (s.left + s.right)).distance(at.position);
             if off > constraints::MAX_START_OFFSET_M {
                 return Err(PathError::BadStance {
-                    point: "first",
+                    point,
                     reason: format!(
-                        "its feet are {off:.2} m from the first control point; the walk starts there, so they stand \
-                         beside it (within {} m)",
+                        "its feet are {off:.2} m from the {point} control point; the walk {verb} there, so they \
+                         stand beside it (within {} m)",
                         constraints::MAX_START_OFFSET_M
                     ),
                 });

@@ -409,12 +409,35 @@ fn smoothed(track: &[Vec2], half: usize) -> Vec<Vec2> {
         .collect()
 }
 
-/// The library without `source`'s steps and their mirror images; sources keep their indices.
+/// The library without `source`'s steps and their mirror images, nor those of any copy of it (a source whose captured
+/// steps are the same motion: the file again under another name or in another folder, which would leave the
+/// capture's own steps in for the planner to rebuild it from); sources keep their indices.
 pub fn leave_out(library: &Library, source: usize) -> Library {
+    let motions = step_motions(library);
+    let same = |s: usize| s == source || (motions[s] != 0 && motions[s] == motions[source]);
     Library {
         sources: library.sources.clone(),
-        steps: library.steps.iter().filter(|s| s.source != source).cloned().collect(),
+        steps: library.steps.iter().filter(|s| !same(s.source)).cloned().collect(),
     }
+}
+
+/// Per source, a fingerprint of its captured steps' motion (where each is cut, its root track and first pose, bit
+/// for bit), 0 for a source without steps. Equal fingerprints are the same capture.
+fn step_motions(library: &Library) -> Vec<u64> {
+    use std::hash::{Hash, Hasher};
+    let mut hashers: Vec<Option<std::collections::hash_map::DefaultHasher>> = vec![None; library.sources.len()];
+    for step in library.steps.iter().filter(|s| !s.mirrored) {
+        let Some(h) = hashers.get_mut(step.source) else { continue };
+        let h = h.get_or_insert_with(Default::default);
+        (step.first_frame, step.end_frame).hash(h);
+        for p in &step.root {
+            (p.x.to_bits(), p.y.to_bits()).hash(h);
+        }
+        for q in step.pose_rotations.iter().take(64) {
+            q.to_array().map(f32::to_bits).hash(h);
+        }
+    }
+    hashers.into_iter().map(|h| h.map_or(0, |h| h.finish().max(1))).collect()
 }
 
 /// Resynthesizes every source of `library` (captured steps only; mirrored ones are made here where the method uses
