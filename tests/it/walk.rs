@@ -377,8 +377,10 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
 /// A foot turns smoothly from frame to frame, toe-off included. Where the source's foot points nearly straight down,
 /// the retargeter's and the toe clamp's directions on the ground were taken from a vector with almost none, the
 /// foot's flat-pitch turn took it past vertical, and on the line CesiumMan's feet turned more than 20° from one frame
-/// to the next in 72 frames (65° at most). Measured now: 17 on CesiumMan and 22 on RiggedFigure (50° and 51° at
-/// most): fewer, not none (the toe clamp still turns a foot pointing back past vertical forward where its toe dips).
+/// to the next in 72 frames (65° at most). Then 17 on CesiumMan and 22 on RiggedFigure (50° and 51° at most), the
+/// toe clamp turning a foot that pointed back past vertical forward where its toe dipped. Since the ankle stands as
+/// high as the foot's skin needs (the foot pivoting on its ball, `walk::toes`), the clamp has little left to do:
+/// none, 12.6° and 11.9° at most.
 #[test]
 fn feet_do_not_snap_at_toe_off() {
     let path = PathFile::builtin("line").expect("line");
@@ -403,7 +405,7 @@ fn feet_do_not_snap_at_toe_off() {
             }
         }
         println!("{file}: {snaps} frames with a foot turning more than 20°, {worst:.1}° at most");
-        assert!(snaps <= 24, "{file}: {snaps} frames with a foot turning more than 20° ({worst:.1}° at most)");
+        assert!(snaps == 0, "{file}: {snaps} frames with a foot turning more than 20° ({worst:.1}° at most)");
     }
 }
 
