@@ -33,7 +33,8 @@ pub struct Adaptation {
 }
 
 /// How far the bend has eased in (its weight) when an eased pivot is all taken: half, early in the swing, as a
-/// walker turning about spins on the ball of the planted foot while the other leaves the ground.
+/// walker turning about spins on the ball of the planted foot while the other leaves the ground. The pivot eases in
+/// and out over that (a smoothstep), so the spin neither starts nor stops in a frame.
 pub const PIVOT_EASED_BY: f32 = 1.0 / 2.0;
 
 fn is_zero(v: &f32) -> bool {
@@ -96,7 +97,7 @@ impl Adaptation {
 
     /// Scale and turn at weight `w`: the bend eased in, less what is still to come of an eased pivot.
     pub fn at(&self, w: f32) -> (f32, f32) {
-        let pivot_left = self.eased_pivot_rad * (1.0 - (w / PIVOT_EASED_BY).min(1.0));
+        let pivot_left = self.eased_pivot_rad * (1.0 - smoothstep((w / PIVOT_EASED_BY).min(1.0)));
         (1.0 + (self.stride_scale - 1.0) * w, self.bend_rad * w - pivot_left)
     }
 
@@ -110,5 +111,29 @@ impl Adaptation {
     pub fn point(&self, p: Vec3, w: f32) -> Vec3 {
         let (scale, turn) = self.at(w);
         Quat::from_rotation_y(turn) * Vec3::new(p.x * scale, p.y, p.z * scale)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_eased_pivot_starts_turned_back_and_is_all_taken_by_half_the_bend() {
+        let a = Adaptation { bend_rad: 0.3, eased_pivot_rad: 0.5, ..Adaptation::default() };
+        assert!((a.at(0.0).1 + 0.5).abs() < 1e-6, "starts turned back by the eased part: {}", a.at(0.0).1);
+        for w in [PIVOT_EASED_BY, 0.7, 1.0] {
+            assert!((a.at(w).1 - 0.3 * w).abs() < 1e-6, "at {w} only the bend is left: {}", a.at(w).1);
+        }
+        // It comes round without a jump or a kink: small steps in the weight, small steps in the turn, and the
+        // turn's rate eases to the bend's own where the pivot is all taken.
+        let turns: Vec<f32> = (0..=1000).map(|i| a.at(i as f32 / 1000.0).1).collect();
+        let steps: Vec<f32> = turns.windows(2).map(|t| t[1] - t[0]).collect();
+        assert!(steps.iter().all(|d| d.abs() < 0.005), "a jump of {:?}", steps.iter().copied().fold(0.0, f32::max));
+        let at = (PIVOT_EASED_BY * 1000.0) as usize;
+        assert!((steps[at - 1] - steps[at]).abs() < 1e-4, "a kink where the pivot is taken");
+        // Without an eased pivot the step is as before.
+        let plain = Adaptation { eased_pivot_rad: 0.0, ..a };
+        assert!((plain.at(0.0).1).abs() < 1e-6 && (plain.at(0.4).1 - 0.12).abs() < 1e-6);
     }
 }

@@ -43,7 +43,7 @@ pub const TURN_ABOUT_LIMIT_RAD: f32 = 75.0 * PI / 180.0;
 /// root standing r from the ankle by 1.2 r between two frames; 0.09 m in one plan of Bandai's turn-about). Measured
 /// on Bandai's turn-about planned with the rest of the library (`walk-turn-right_normal_004`): its worst moment
 /// 0.111 m with none eased, 0.086 m with 0.4 (docs/evaluation/resynth-causes.md). On `uturn` (`best`) the path
-/// errors move by up to 5.0 mm the worse way (CMU 131's mean, 0.0480 → 0.0530 m) and up to 0.11 m the better (CMU
+/// errors move by up to 5.1 mm the worse way (CMU 131's mean, 0.0480 → 0.0531 m) and up to 0.11 m the better (CMU
 /// 07's worst, 0.244 → 0.132 m). Shares of 0.4 to 0.5, the pivot taken by a quarter, a third or a half of the bend,
 /// all did about as well (CMU 131's mean 5.0–5.5 mm worse); 0.3 and 0.35 moved some `uturn` row 63 and 43 mm the
 /// worse way, and the whole pivot eased in over the whole swing 76 mm.

@@ -34,8 +34,8 @@ pub struct WalkMetrics {
     pub mean_path_error_m: f32,
     /// Deepest an ankle or toe goes below its rest height above the floor, mm.
     pub feet_below_floor_mm: f32,
-    /// Deepest the skin goes below the floor (the rest pose's lowest vertex), mm: what the joints do not show, a toe's
-    /// or heel's mesh beyond its joint; NaN for a character without a mesh.
+    /// Deepest the feet's skin goes below the floor (the rest pose's lowest vertex), mm: what the joints do not show,
+    /// a toe's or heel's mesh beyond its joint; NaN for a character without skin on its feet.
     pub skin_below_floor_mm: f32,
 }
 
@@ -49,9 +49,9 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
     // Skating inside planted spans.
     let (mut skate, mut skate_n) = (0.0f64, 0usize);
     let (mut slide, mut slide_n) = (0.0f64, 0usize);
-    let skin = skin_floor(walk, character);
+    let soles = soles(walk, character);
     let mut below = 0.0f32;
-    for s in 0..2 {
+    for (s, sole) in soles.iter().enumerate() {
         let ankle = walk.legs[s][2];
         for span in &walk.planted[s] {
             for k in span.start + 1..span.end {
@@ -70,7 +70,7 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
             // where its foot is pitched on heel or ball, and swings on while the ball stays put); else the ankle over
             // its standing height.
             let (h, moved) =
-                skin.as_ref().map_or((a.y - rest_ankle, flat(a - pos(k - 1, ankle)).length()), |skin| skin.soles[s][k]);
+                sole.as_ref().map_or((a.y - rest_ankle, flat(a - pos(k - 1, ankle)).length()), |sole| sole[k]);
             let weight = (2.0 - 2f32.powf(h.max(0.0) / SLIDE_HEIGHT_M)).clamp(0.0, 1.0);
             slide += (moved * weight) as f64;
             slide_n += 1;
@@ -107,95 +107,69 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
         max_seam_jump_ratio: if walk.seams.is_empty() { f32::NAN } else { seam_max / median },
         mean_path_error_m: path_error,
         feet_below_floor_mm: 1e3 * below.max(0.0),
-        skin_below_floor_mm: skin
-            .as_ref()
-            .map_or(f32::NAN, |skin| 1e3 * (-skin.lowest.iter().copied().fold(f32::INFINITY, f32::min)).max(0.0)),
+        skin_below_floor_mm: if soles.iter().all(Option::is_none) {
+            f32::NAN
+        } else {
+            1e3 * (-soles.iter().flatten().flatten().map(|(h, _)| *h).fold(f32::INFINITY, f32::min)).max(0.0)
+        },
     }
 }
 
-/// What the skin says about the feet, per frame: the deepest vertex anywhere, and per side the foot's lowest vertex
-/// (of those carried at least half by the foot and the joints below it), with its height above the floor, m, and how
-/// far that same vertex moved on the ground since the frame before, m. A foot rolling heel to toe touches the floor
-/// with one vertex after another, each still while it touches, so the lowest vertex's own motion is the slide; the
-/// ankle's is not (it swings forward while the ball stays put). `None` without a mesh.
-struct SkinFloor {
-    lowest: Vec<f32>,
-    soles: [Vec<(f32, f32)>; 2],
-}
-
-fn skin_floor(walk: &Walk, character: &Character) -> Option<SkinFloor> {
-    if character.meshes.iter().all(|m| m.positions.is_empty()) {
-        return None;
-    }
-    let below = |foot: usize| {
-        let mut carried = vec![false; character.nodes.len()];
-        carried[foot] = true;
-        for (j, node) in character.nodes.iter().enumerate() {
-            if node.parent.is_some_and(|p| carried[p]) {
-                carried[j] = true;
-            }
-        }
-        carried
-    };
-    let chains = [below(walk.legs[0][2]), below(walk.legs[1][2])];
-    // Per mesh and vertex, the foot that carries it, if one does.
-    let side_of: Vec<Vec<Option<usize>>> = character
-        .meshes
-        .iter()
-        .map(|mesh| {
-            mesh.joints
+/// What the feet's skin does, per frame and side: the foot's lowest vertex (of those carried at least half by the
+/// foot and the joints below it), its height above the floor, m, and how far that same vertex moved on the ground
+/// since the frame before, m. A foot rolling heel to toe touches the floor with one vertex after another, each still
+/// while it touches, so the lowest vertex's own motion is the slide; the ankle's is not (it swings forward while the
+/// ball stays put). Only the feet's vertices are skinned. `None` for a side without such vertices.
+fn soles(walk: &Walk, character: &Character) -> [Option<Vec<(f32, f32)>>; 2] {
+    let mut out = [None, None];
+    for (s, slot) in out.iter_mut().enumerate() {
+        let chain = character.node_and_below(walk.legs[s][2]);
+        let on_foot = |joints: &[u32; 4], weights: &[f32; 4]| {
+            let on: f32 = joints
                 .iter()
-                .zip(&mesh.weights)
-                .map(|(joints, weights)| {
-                    (0..2).find(|&s| {
-                        let on: f32 = joints
-                            .iter()
-                            .zip(weights)
-                            .filter(|&(&j, _)| character.joints.get(j as usize).is_some_and(|&n| chains[s][n]))
-                            .map(|(_, &w)| w)
-                            .sum();
-                        on >= 0.5
-                    })
-                })
-                .collect()
-        })
-        .collect();
-    let mut out = SkinFloor { lowest: Vec::new(), soles: [Vec::new(), Vec::new()] };
-    let mut previous: Vec<Vec<Vec3>> = Vec::new();
-    for pose in &walk.poses {
-        let skinned: Vec<Vec<Vec3>> = character
-            .instances(pose, walk.world_from_model)
+                .zip(weights)
+                .filter(|&(&j, _)| character.joints.get(j as usize).is_some_and(|&n| chain[n]))
+                .map(|(_, &w)| w)
+                .sum();
+            on >= 0.5
+        };
+        // Every mesh's vertices the foot carries, with their joints and weights.
+        let carried: Vec<(Vec3, [u32; 4], [f32; 4])> = character
+            .meshes
             .iter()
-            .map(|instance| instance.skinned_positions().collect())
+            .flat_map(|mesh| mesh.positions.iter().zip(mesh.joints.iter().zip(&mesh.weights)))
+            .filter(|(_, (joints, weights))| on_foot(joints, weights))
+            .map(|(p, (j, w))| (Vec3::from(*p), *j, *w))
             .collect();
-        out.lowest.push(skinned.iter().flatten().map(|p| p.y).fold(f32::INFINITY, f32::min));
-        for s in 0..2 {
-            // (mesh, vertex) of the side's lowest vertex.
-            let sole = skinned
-                .iter()
-                .zip(&side_of)
-                .enumerate()
-                .flat_map(|(m, (points, sides))| {
-                    points
-                        .iter()
-                        .zip(sides)
-                        .enumerate()
-                        .filter(move |(_, (_, side))| **side == Some(s))
-                        .map(move |(v, (p, _))| (m, v, *p))
-                })
-                .min_by(|a, b| a.2.y.total_cmp(&b.2.y));
-            let entry = sole.map_or((f32::INFINITY, 0.0), |(m, v, p)| {
-                let moved = previous
-                    .get(m)
-                    .and_then(|points| points.get(v))
-                    .map_or(0.0, |q| glam::Vec2::new(p.x - q.x, p.z - q.z).length());
-                (p.y, moved)
-            });
-            out.soles[s].push(entry);
+        if carried.is_empty() {
+            continue;
         }
-        previous = skinned;
+        let mut track = Vec::with_capacity(walk.poses.len());
+        let mut previous: Vec<Vec3> = Vec::new();
+        for pose in &walk.poses {
+            let world = character.world_from_nodes(pose, walk.world_from_model);
+            let matrices: Vec<glam::Mat4> =
+                character.joints.iter().zip(&character.inverse_bind).map(|(&j, inverse)| world[j] * *inverse).collect();
+            let skinned: Vec<Vec3> = carried
+                .iter()
+                .map(|(p, joints, weights)| {
+                    joints
+                        .iter()
+                        .zip(weights)
+                        .filter_map(|(&j, &w)| matrices.get(j as usize).map(|m| m.transform_point3(*p) * w))
+                        .sum()
+                })
+                .collect();
+            let lowest = skinned.iter().enumerate().min_by(|a, b| a.1.y.total_cmp(&b.1.y));
+            track.push(lowest.map_or((f32::INFINITY, 0.0), |(v, p)| {
+                let moved = previous.get(v).map_or(0.0, |q| glam::Vec2::new(p.x - q.x, p.z - q.z).length());
+                (p.y, moved)
+            }));
+            previous = skinned;
+        }
+        *slot = Some(track);
     }
-    Some(out)
+    out
 }
 
 /// The hips (the legs' common parent) per frame.

@@ -27,7 +27,7 @@ use crate::walk::blend::{blend_seams, fade_weight};
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
 use crate::walk::sample::{PlanSample, PlanSampler};
-use crate::walk::toes::{ankle_height_for, bend_toe, heel_points, keep_toe_up};
+use crate::walk::toes::{ankle_height_for, bend_toe, foot_skin_points, keep_toe_up};
 use crate::walk::{Error, PlanMismatch};
 
 /// How a plan is stitched.
@@ -409,7 +409,7 @@ fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[
                 *target = target.lerp(lock, w);
             }
         }
-        let heel = heel_points(walk, character, f);
+        let heel = foot_skin_points(walk, character, f, walk.toes[s]);
         for (k, target) in targets.iter_mut().enumerate() {
             let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
             // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.

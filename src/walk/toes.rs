@@ -83,45 +83,55 @@ fn skin_carried_by(walk: &Walk, character: &Character, carriers: &[bool], least:
     points
 }
 
-/// Points of the toe segment ahead of its joint, in the toe joint's frame, each with its standing height (the floor
-/// it must not go under, m): the skin's vertices carried mostly by the toe and the joints below it, and those joints
-/// themselves (a skeleton without a mesh). Points behind the joint or beside it would ask the toe to bend down.
+/// Points of the toe segment's skin ahead of its joint, in the toe joint's frame, each with its standing height (the
+/// floor it must not go under, m): the vertices carried mostly by the toe and the joints below it, and of those only
+/// the ones at least a third as far from the joint as the farthest (the tip and the sole under it, which a bend
+/// raises). Points behind the joint or beside it, or near it, would ask for a bend down or a huge one for a millimetre:
+/// on CC_Base's toe joints, which sit beside the toe base a few millimetres from it, the bend jumped to its limit and
+/// back in a frame. A skeleton without a mesh has no points, and its toes do not bend.
 fn toe_points(walk: &Walk, character: &Character, foot: usize, toe: usize) -> Vec<(Vec3, f32)> {
     let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
-    let mut carried = vec![false; character.nodes.len()];
-    carried[toe] = true;
-    for (j, node) in character.nodes.iter().enumerate() {
-        if node.parent.is_some_and(|p| carried[p]) {
-            carried[j] = true;
-        }
-    }
+    let toe_from_world = rest[toe].inverse();
+    toe_skin(walk, character, foot, toe).0.into_iter().map(|p| (toe_from_world.transform_point3(p), p.y)).collect()
+}
+
+/// The toe segment's skin in the walk's rest pose: its points far enough from the joint for a bend to raise (see
+/// [`toe_points`]), and the rest, which move with the foot.
+fn toe_skin(walk: &Walk, character: &Character, foot: usize, toe: usize) -> (Vec<Vec3>, Vec<Vec3>) {
+    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
     let joint = rest[toe].w_axis.truncate();
     let ahead = ((joint - rest[foot].w_axis.truncate()) * Vec3::new(1.0, 0.0, 1.0)).normalize_or_zero();
-    let joints = (0..character.nodes.len()).filter(|&j| carried[j] && j != toe).map(|j| rest[j].w_axis.truncate());
-    let toe_from_world = rest[toe].inverse();
-    joints
-        .chain(skin_carried_by(walk, character, &carried, 0.5))
-        .filter(|p| (*p - joint).dot(ahead) > 0.005)
-        .map(|p| (toe_from_world.transform_point3(p), p.y))
-        .collect()
+    let skin = skin_carried_by(walk, character, &character.node_and_below(toe), 0.5);
+    let is_ahead = |p: &Vec3| (*p - joint).dot(ahead) > 0.005;
+    let reach = skin.iter().filter(|p| is_ahead(p)).map(|p| p.distance(joint)).fold(0.0, f32::max);
+    skin.into_iter().partition(|p| is_ahead(p) && p.distance(joint) >= reach / 3.0)
 }
 
 /// The foot's own skin (vertices a quarter or more carried by the foot joint: heel, sole, instep, and the ball, which
-/// CesiumMan's foot and toe carry half each), in the foot joint's frame, each with its standing height; empty for a
-/// skeleton without a mesh.
-pub(crate) fn heel_points(walk: &Walk, character: &Character, foot: usize) -> Vec<(Vec3, f32)> {
+/// CesiumMan's foot and toe carry half each) and the toe's skin too near its joint for a bend to raise, in the foot
+/// joint's frame, each with its standing height; empty for a skeleton without a mesh.
+pub(crate) fn foot_skin_points(
+    walk: &Walk,
+    character: &Character,
+    foot: usize,
+    toe: Option<usize>,
+) -> Vec<(Vec3, f32)> {
     let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
     let mut carried = vec![false; character.nodes.len()];
-    carried[foot] = true;
+    if let Some(c) = carried.get_mut(foot) {
+        *c = true;
+    }
+    let near_toe = toe.map_or(Vec::new(), |toe| toe_skin(walk, character, foot, toe).1);
     let foot_from_world = rest[foot].inverse();
     skin_carried_by(walk, character, &carried, 0.25)
         .into_iter()
+        .chain(near_toe)
         .map(|p| (foot_from_world.transform_point3(p), p.y))
         .collect()
 }
 
 /// How high the ankle must stand, m, for a foot turned as `world_from_foot` is to keep every one of `points` (from
-/// [`heel_points`]) at or above its standing height: at heel strike a foot pitched toe-up on an ankle held at its
+/// [`foot_skin_points`]) at or above its floor: at heel strike a foot pitched toe-up on an ankle held at its
 /// standing height put CesiumMan's heel 2 cm through the floor. `-inf` without points.
 pub(crate) fn ankle_height_for(world_from_foot: Mat4, points: &[(Vec3, f32)]) -> f32 {
     let ankle = world_from_foot.w_axis.y;
@@ -133,7 +143,8 @@ pub(crate) fn ankle_height_for(world_from_foot: Mat4, points: &[(Vec3, f32)]) ->
 
 /// Bends each frame's toe up at its joint, by the least angle that keeps every point of its segment ahead of the
 /// joint at or above its standing height, and never more than [`MOST_TOE_BEND_RAD`]. The least angle is a maximum of
-/// terms continuous in the pose, so the bend comes and goes smoothly, and a frame whose toe stays clear is untouched.
+/// terms continuous in the pose (a point that cannot reach its floor left out), so the bend comes and goes with the pose,
+/// and a frame whose toe stays clear is untouched.
 pub(crate) fn bend_toe(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
     let points = toe_points(walk, character, foot, toe);
     if points.is_empty() {
@@ -164,9 +175,12 @@ pub(crate) fn bend_toe(walk: &mut Walk, character: &Character, foot: usize, toe:
                 continue;
             }
             let now = in_plane.y.atan2(in_plane.dot(along));
-            // A point that cannot rise to its floor on this circle rises as far as it can: straight up.
-            let wanted = ((floor - joint.y) / rho).clamp(-1.0, 1.0).asin();
-            bend = bend.max(wanted - now);
+            // A point that cannot rise to its floor on this circle is left to the ankle and the foot's turn.
+            let sine = (floor - joint.y) / rho;
+            if sine > 1.0 {
+                continue;
+            }
+            bend = bend.max(sine.max(-1.0).asin() - now);
         }
         let bend = bend.min(MOST_TOE_BEND_RAD);
         if bend <= 0.0 {

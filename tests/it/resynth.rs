@@ -30,7 +30,7 @@ struct Bounds {
 }
 
 const GUARDED: [Bounds; 4] = [
-    // Measured: root 0.028 / 0.090 m, footprints 0.046 m / 3.8°, heading 3.6°, slide 1.00, accel 0.95, Δ footfalls 0
+    // Measured: root 0.028 / 0.090 m, footprints 0.046 m / 3.8°, heading 3.6°, slide 1.01, accel 0.95, Δ footfalls 0
     // (with the 8-wide search alone: 0.024 / 0.068 m, footprints 0.055 m / 6.9°, heading 5.4°). Stopping at its end,
     // where the capture walks on, its worst moment is 0.193 m (`--stop-at-end`).
     Bounds {
@@ -44,7 +44,7 @@ const GUARDED: [Bounds; 4] = [
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.027 / 0.080 m, footprints 0.072 m / 6.9°, heading 4.3°, slide 1.00, accel 0.99, Δ footfalls 0.
+    // Measured: root 0.027 / 0.080 m, footprints 0.072 m / 6.9°, heading 4.3°, slide 1.01, accel 0.99, Δ footfalls 0.
     Bounds {
         name: "dataset-2_walk-turn-left_normal_010.bvh",
         root_mean_m: 0.034,
@@ -56,7 +56,7 @@ const GUARDED: [Bounds; 4] = [
         accel_ratio: 1.15,
         max_step_difference: 1.0,
     },
-    // Measured: root 0.027 / 0.086 m, footprints 0.158 m / 17.0°, heading 12.8°, slide 1.04, accel 0.94, Δ footfalls
+    // Measured: root 0.027 / 0.086 m, footprints 0.158 m / 17.0°, heading 12.8°, slide 1.05, accel 0.94, Δ footfalls
     // -1 (it turns about in one step at 5.85 s, where the capture takes three). With the whole pivot of that step
     // taken at its seam, as before part of it was eased in: 0.030 / 0.111 m, footprints 0.158 m / 18.6°, heading
     // 11.4°. The 8-wide search alone turned in the same step and differed around it: 0.038 / 0.109 m, footprints
@@ -120,7 +120,7 @@ fn bandai_as_a_whole_stays_within_its_measured_row() {
     let (groups, _) = summarise(&bandai);
     let s = &groups[0].scores;
     // Measured: root 0.027 / 0.098 m (the worst `walk_normal_001`; the turn-about 0.111 m before part of its pivot
-    // was eased in), footprints 0.084 m / 8.1°, heading 5.2° (stride 3.4°), Δ footfalls 0.2, slide 0.99, accel 0.97;
+    // was eased in), footprints 0.084 m / 8.1°, heading 5.2° (stride 3.4°), Δ footfalls 0.2, slide 1.00, accel 0.97;
     // the root max, footprint and heading bounds are issue 14's aims. With the 8-wide search alone: root 0.030 / 0.118 m, footprints 0.105 m / 8.6°, heading 6.1°. Turning about only as along
     // a curve: root 0.029 / 0.632 m; stopping at the end: root 0.030 / 0.275 m; without the start stance: root
     // 0.039 m, footprints 0.310 m / 11.2°.

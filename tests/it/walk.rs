@@ -93,6 +93,9 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
         for (k, a) in ankle.iter().enumerate().take(span.end).skip(span.start) {
             let moved = ground(*a).distance(first);
             assert!(moved < 1e-3, "frame {k} moved {:.2} mm", moved * 1e3);
+            // Rising and settling as the foot rolls, never popping.
+            let rose = (a.y - ankle[k.saturating_sub(1).max(span.start)].y).abs();
+            assert!(rose < 0.005, "frame {k}: the planted ankle moved {:.1} mm up or down in a frame", rose * 1e3);
             let sole = c
                 .instances(&walk.poses[k], walk.world_from_model)
                 .iter()

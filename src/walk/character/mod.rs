@@ -135,6 +135,21 @@ impl Character {
         marked
     }
 
+    /// Per node, whether it is `node` or below it: what moves with it.
+    pub fn node_and_below(&self, node: usize) -> Vec<bool> {
+        let mut marked = vec![false; self.nodes.len()];
+        if let Some(m) = marked.get_mut(node) {
+            *m = true;
+        }
+        // Parents come before their children.
+        for (j, n) in self.nodes.iter().enumerate() {
+            if n.parent.is_some_and(|p| marked[p]) {
+                marked[j] = true;
+            }
+        }
+        marked
+    }
+
     /// Every node at its rest transform.
     pub fn rest_pose(&self) -> Vec<Transform> {
         self.nodes.iter().map(|n| n.rest).collect()

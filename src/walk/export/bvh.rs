@@ -300,14 +300,16 @@ pub fn rotation_orders(walk: &SkeletonWalk) -> Vec<EulerRot> {
 }
 
 /// BVH's names of the channels of `order`, e.g. `Zrotation Xrotation Yrotation`.
-pub fn rotation_channels(order: EulerRot) -> &'static str {
+/// `None` for a glam order BVH cannot write (extrinsic, or turning about one axis twice).
+pub fn rotation_channels(order: EulerRot) -> Option<&'static str> {
     match order {
-        EulerRot::ZYX => "Zrotation Yrotation Xrotation",
-        EulerRot::YXZ => "Yrotation Xrotation Zrotation",
-        EulerRot::YZX => "Yrotation Zrotation Xrotation",
-        EulerRot::XYZ => "Xrotation Yrotation Zrotation",
-        EulerRot::XZY => "Xrotation Zrotation Yrotation",
-        _ => "Zrotation Xrotation Yrotation",
+        EulerRot::ZXY => Some("Zrotation Xrotation Yrotation"),
+        EulerRot::ZYX => Some("Zrotation Yrotation Xrotation"),
+        EulerRot::YXZ => Some("Yrotation Xrotation Zrotation"),
+        EulerRot::YZX => Some("Yrotation Zrotation Xrotation"),
+        EulerRot::XYZ => Some("Xrotation Yrotation Zrotation"),
+        EulerRot::XZY => Some("Xrotation Zrotation Yrotation"),
+        _ => None,
     }
 }
 
@@ -356,7 +358,8 @@ pub fn bvh_text(walk: &SkeletonWalk, units: BvhUnits) -> String {
         // A root's position channels add to its OFFSET when read, so the root's whole translation goes in them.
         let o = if s.parents[j].is_none() { Vec3::ZERO } else { s.rest_translations[j] * k };
         let _ = writeln!(out, "{pad}{kind} {}\n{pad}{{\n{pad}  OFFSET {:.6} {:.6} {:.6}", s.names[j], o.x, o.y, o.z);
-        let rotation = rotation_channels(w.orders[j]);
+        // Every order rotation_orders picks is one of ROTATION_ORDERS, which BVH can write.
+        let rotation = rotation_channels(w.orders[j]).unwrap_or("Zrotation Xrotation Yrotation");
         let channels = if walk.translating.contains(&j) {
             format!("6 Xposition Yposition Zposition {rotation}")
         } else {
@@ -470,7 +473,10 @@ mod tests {
         assert_eq!(orders[1], EulerRot::ZXY);
         assert_ne!(orders[0], EulerRot::ZXY);
         let text = bvh_text(&walk, BvhUnits::M);
-        assert!(text.contains(&format!("CHANNELS 6 Xposition Yposition Zposition {}", rotation_channels(orders[0]))));
+        assert!(text.contains(&format!(
+            "CHANNELS 6 Xposition Yposition Zposition {}",
+            rotation_channels(orders[0]).expect("a BVH order")
+        )));
         assert!(text.contains("CHANNELS 3 Zrotation Xrotation Yrotation"));
         // In its order the joint's channels move as smoothly as the joint (under 2° a frame); in Z X Y they would not.
         let steepest = |order: EulerRot| {
@@ -487,6 +493,12 @@ mod tests {
         };
         assert!(steepest(orders[0]) < 2.0, "{:.1}° a frame in {:?}", steepest(orders[0]), orders[0]);
         assert!(steepest(EulerRot::ZXY) > 10.0, "Z X Y: {:.1}° a frame", steepest(EulerRot::ZXY));
+    }
+
+    #[test]
+    fn every_order_picked_is_one_bvh_writes() {
+        assert!(ROTATION_ORDERS.iter().all(|&o| rotation_channels(o).is_some()));
+        assert_eq!(rotation_channels(EulerRot::ZXYEx), None);
     }
 
     #[test]

@@ -164,7 +164,7 @@ enum Second {
     /// forward (shoulder→elbow × the chest's forward, that from left and right arm, chest and neck), so a straight
     /// arm, hanging or held out, has a frame too. Arms once took the chest's forward alone as the second axis, and a
     /// forearm or upper arm pointing forward (a bent elbow, a crouch) spun half a turn about itself between frames:
-    /// CMU subject 131's forearms turned up to 160° in a frame.
+    /// CMU subject 131's forearms turned up to 174° in a frame on CesiumMan.
     Elbow { shoulder: usize, elbow: usize, wrist: Option<usize>, left: usize, right: usize, chest: usize, neck: usize },
 }
 
