@@ -124,21 +124,12 @@ fn soles(walk: &Walk, character: &Character) -> [Option<Vec<(f32, f32)>>; 2] {
     let mut out = [None, None];
     for (s, slot) in out.iter_mut().enumerate() {
         let chain = character.node_and_below(walk.legs[s][2]);
-        let on_foot = |joints: &[u32; 4], weights: &[f32; 4]| {
-            let on: f32 = joints
-                .iter()
-                .zip(weights)
-                .filter(|&(&j, _)| character.joints.get(j as usize).is_some_and(|&n| chain[n]))
-                .map(|(_, &w)| w)
-                .sum();
-            on >= 0.5
-        };
         // Every mesh's vertices the foot carries, with their joints and weights.
         let carried: Vec<(Vec3, [u32; 4], [f32; 4])> = character
             .meshes
             .iter()
             .flat_map(|mesh| mesh.positions.iter().zip(mesh.joints.iter().zip(&mesh.weights)))
-            .filter(|(_, (joints, weights))| on_foot(joints, weights))
+            .filter(|(_, (joints, weights))| character.weight_on(joints, weights, &chain) >= 0.5)
             .map(|(p, (j, w))| (Vec3::from(*p), *j, *w))
             .collect();
         if carried.is_empty() {

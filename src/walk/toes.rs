@@ -17,12 +17,8 @@ const MOST_TOE_BEND_RAD: f32 = 1.05;
 /// The joints below the toe count too (CC_Base's toe tips hang beyond its toe base, and went 3.5 cm under the floor).
 pub(crate) fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
     let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
-    let mut tips = vec![toe];
-    for (j, node) in character.nodes.iter().enumerate() {
-        if node.parent.is_some_and(|p| tips.contains(&p)) {
-            tips.push(j);
-        }
-    }
+    let below = character.node_and_below(toe);
+    let tips: Vec<usize> = (0..character.nodes.len()).filter(|&j| below[j]).collect();
     for k in 0..walk.poses.len() {
         let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
         let deepest =
@@ -69,13 +65,7 @@ fn skin_carried_by(walk: &Walk, character: &Character, carriers: &[bool], least:
     for instance in character.instances(&character.rest_pose(), walk.world_from_model) {
         let mesh = &instance.mesh;
         for (p, (joints, weights)) in instance.skinned_positions().zip(mesh.joints.iter().zip(&mesh.weights)) {
-            let carried: f32 = joints
-                .iter()
-                .zip(weights)
-                .filter(|&(&j, _)| character.joints.get(j as usize).is_some_and(|&node| carriers[node]))
-                .map(|(_, &w)| w)
-                .sum();
-            if carried >= least {
+            if character.weight_on(joints, weights, carriers) >= least {
                 points.push(p);
             }
         }

@@ -377,6 +377,23 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
     assert!(stderr.contains("both name"), "{stderr}");
 }
 
+/// For `nodes` of `character` over `walk`: the frames (per node) where one turns more than `limit_deg` in the world
+/// from the frame before, and the most any turns in a frame, degrees.
+fn fast_turns(character: &Character, walk: &Walk, nodes: &[usize], limit_deg: f32) -> (usize, f32) {
+    let world: Vec<Vec<Mat4>> =
+        walk.poses.iter().map(|pose| character.world_from_nodes(pose, walk.world_from_model)).collect();
+    let (mut count, mut worst) = (0, 0.0f32);
+    for &node in nodes {
+        for k in 1..world.len() {
+            let rotation = |k: usize| world[k][node].to_scale_rotation_translation().1;
+            let turn = rotation(k - 1).angle_between(rotation(k)).to_degrees();
+            worst = worst.max(turn);
+            count += usize::from(turn > limit_deg);
+        }
+    }
+    (count, worst)
+}
+
 /// A foot turns smoothly from frame to frame, toe-off included. Where the source's foot points nearly straight down,
 /// the retargeter's and the toe clamp's directions on the ground were taken from a vector with almost none, the
 /// foot's flat-pitch turn took it past vertical, and on the line CesiumMan's feet turned more than 20° from one frame
@@ -392,21 +409,7 @@ fn feet_do_not_snap_at_toe_off() {
         let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
         let map = character_map(&character, None).expect("map");
         let walk = stitch(library(), &plan, &character, &map, &StitchOptions::default()).expect("stitches");
-        let mut snaps = 0;
-        let mut worst = 0.0f32;
-        for side in 0..2 {
-            let foot = walk.legs[side][2];
-            let rotation = |k: usize| {
-                character.world_from_nodes(&walk.poses[k], walk.world_from_model)[foot]
-                    .to_scale_rotation_translation()
-                    .1
-            };
-            for k in 1..walk.poses.len() {
-                let turn = rotation(k - 1).angle_between(rotation(k)).to_degrees();
-                worst = worst.max(turn);
-                snaps += usize::from(turn > 20.0);
-            }
-        }
+        let (snaps, worst) = fast_turns(&character, &walk, &[walk.legs[0][2], walk.legs[1][2]], 20.0);
         println!("{file}: {snaps} frames with a foot turning more than 20°, {worst:.1}° at most");
         assert!(snaps == 0, "{file}: {snaps} frames with a foot turning more than 20° ({worst:.1}° at most)");
     }
@@ -426,19 +429,8 @@ fn arms_do_not_spin_about_themselves() {
     let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("map");
     let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
-    let world: Vec<Vec<Mat4>> =
-        walk.poses.iter().map(|pose| character.world_from_nodes(pose, walk.world_from_model)).collect();
     let arms = [Role::LeftUpperArm, Role::LeftLowerArm, Role::RightUpperArm, Role::RightLowerArm];
-    let mut spins = 0;
-    let mut worst = 0.0f32;
-    for bone in arms.map(|r| map.get(r).expect("CesiumMan has arms")) {
-        for k in 1..world.len() {
-            let rotation = |k: usize| world[k][bone].to_scale_rotation_translation().1;
-            let turn = rotation(k - 1).angle_between(rotation(k)).to_degrees();
-            worst = worst.max(turn);
-            spins += usize::from(turn > 30.0);
-        }
-    }
+    let (spins, worst) = fast_turns(&character, &walk, &arms.map(|r| map.get(r).expect("CesiumMan has arms")), 30.0);
     println!("{spins} frames with an arm bone turning more than 30°, {worst:.1}° at most");
     assert!(spins == 0, "{spins} frames with an arm bone turning more than 30° ({worst:.1}° at most)");
 }

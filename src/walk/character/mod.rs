@@ -150,6 +150,16 @@ impl Character {
         marked
     }
 
+    /// How much of a vertex with skin `joints` and `weights` the nodes marked in `nodes` carry, of 1.
+    pub fn weight_on(&self, joints: &[u32; 4], weights: &[f32; 4], nodes: &[bool]) -> f32 {
+        joints
+            .iter()
+            .zip(weights)
+            .filter(|&(&j, _)| self.joints.get(j as usize).is_some_and(|&n| nodes.get(n).copied().unwrap_or(false)))
+            .map(|(_, &w)| w)
+            .sum()
+    }
+
     /// Every node at its rest transform.
     pub fn rest_pose(&self) -> Vec<Transform> {
         self.nodes.iter().map(|n| n.rest).collect()
