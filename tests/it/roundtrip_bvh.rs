@@ -154,6 +154,18 @@ fn assert_plausible(case: &Case) -> [f32; 3] {
             worst.1 + 1
         );
     }
+    // The upper body goes with the hips: CC_Base's spine hangs from the pelvis's parent, and moving only the pelvis
+    // left its neck standing at the start, 2 m from the feet by frame 300 of `spiral`.
+    if let Some(neck) = map.get(Role::Neck).or(map.get(Role::Head)).or(map.get(Role::Chest)) {
+        let standing = truth[0][neck].distance(truth[0][hips]);
+        let farthest = truth.iter().map(|p| p[neck].distance(p[hips])).fold(0.0f32, f32::max);
+        assert!(
+            farthest < 1.25 * standing,
+            "{}: {} up to {farthest:.2} m from the hips, {standing:.2} m on the first frame",
+            case.label,
+            names[neck]
+        );
+    }
     for s in 0..2 {
         let ankle = case.walk.legs[s][2];
         let lowest = truth.iter().map(|p| p[ankle].y).fold(f32::INFINITY, f32::min);

@@ -223,6 +223,10 @@ pub struct Retargeter {
     pub world_from_model: Mat4,
     /// Target hips node and source hips joint.
     hips: (usize, usize),
+    /// The target node that carries the body's translation: the hips, or where the spine does not hang from them
+    /// (CC_Base's spine hangs from `CC_Base_Hip`, the pelvis's parent) the lowest node above both. Moving only the
+    /// pelvis left CC_Base's upper body standing at the start while its legs walked away.
+    carrier: usize,
     /// Target legs' nodes: upper, lower, foot per side.
     pub legs: [[usize; 3]; 2],
     /// Target toes per side, where mapped.
@@ -335,6 +339,31 @@ fn plan_bones(m: &BoneMap, parents: &[Option<usize>], at_parent: &[bool]) -> Vec
     out
 }
 
+/// The node that carries the body's translation for a skeleton mapped by `map` (see `Retargeter::carrier`): the
+/// hips, unless the spine (or chest, or neck) is not below them; then the lowest node above the hips that the spine
+/// hangs from too.
+fn body_carrier(map: &BoneMap, parents: &[Option<usize>]) -> usize {
+    let Some(hips) = map.get(Role::Hips) else { return 0 };
+    let Some(spine) = map.get(Role::Spine).or(map.get(Role::Chest)).or(map.get(Role::Neck)) else { return hips };
+    let above = |mut n: usize, ancestor: usize| loop {
+        if n == ancestor {
+            return true;
+        }
+        match parents.get(n).copied().flatten() {
+            Some(p) => n = p,
+            None => return false,
+        }
+    };
+    let mut carrier = hips;
+    while !above(spine, carrier) {
+        match parents.get(carrier).copied().flatten() {
+            Some(p) => carrier = p,
+            None => return hips,
+        }
+    }
+    carrier
+}
+
 impl Retargeter {
     /// Matches `source` (mapped by `source_map`) with `target` (mapped by `target_map`, roles indexing nodes).
     pub fn new(
@@ -425,6 +454,7 @@ impl Retargeter {
             rest_positions,
             world_from_model,
             hips: (g(target_map, Role::Hips), g(source_map, Role::Hips)),
+            carrier: body_carrier(target_map, &target_parents),
             legs,
             toes,
             ankle_height_m,
@@ -441,7 +471,16 @@ impl Retargeter {
             let parent = node.parent.map_or(self.world_from_model, |p| world[p]);
             let rest_world = parent * self.rest[i].matrix();
             let Some(f) = self.follow[i] else {
-                world.push(rest_world);
+                if i == self.carrier && i != self.hips.0 {
+                    // Placed so the hips below it land at `hips_world`; the nodes between stay at rest.
+                    let lift = hips_world - (tp[self.hips.0] - tp[i]) - rest_world.w_axis.truncate();
+                    let placed = Mat4::from_translation(lift) * rest_world;
+                    let (ls, lr, lt) = (parent.inverse() * placed).to_scale_rotation_translation();
+                    local[i] = Transform { translation: lt, rotation: lr.normalize(), scale: ls };
+                    world.push(placed);
+                } else {
+                    world.push(rest_world);
+                }
                 continue;
             };
             let (sf, st, ss) = f.source;
