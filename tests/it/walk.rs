@@ -29,6 +29,17 @@ fn cesium_man() -> Character {
     Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads")
 }
 
+/// The two bundled rigs the feet tests run on, under `assets/characters`.
+const RIGS: [&str; 2] = ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"];
+
+/// `plan` stitched with the defaults onto the bundled character `file`, with the character.
+fn stitched_onto(file: &str, library: &Library, plan: &footfall::planning::plan::Plan) -> (Character, Walk) {
+    let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
+    let map = character_map(&character, None).expect("map");
+    let walk = stitch(library, plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    (character, walk)
+}
+
 fn walk_on(character: &Character, path: &str, lock: bool) -> (Walk, WalkMetrics) {
     let path = PathFile::builtin(path).expect("built-in");
     let plan = fit(library(), &path, Method::GREEDY).expect("plan");
@@ -116,13 +127,11 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
 #[test]
 fn no_skin_goes_through_the_floor() {
     let library = footfall::planning::prepare_library(library().clone(), Method::BEST).0;
-    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
-        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
-        let map = character_map(&character, None).expect("map");
+    for file in RIGS {
         for name in ["line", "spiral"] {
             let path = PathFile::builtin(name).expect("built-in");
             let plan = fit(&library, &path, Method::BEST).expect("plan");
-            let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+            let (character, walk) = stitched_onto(file, &library, &plan);
             let m = measure_walk(&walk, &character, &path);
             println!("{file} on {name}: skin {:.1} mm below the floor at most", m.skin_below_floor_mm);
             assert!(m.skin_below_floor_mm < 3.0, "{file} on {name}: skin {:.1} mm under", m.skin_below_floor_mm);
@@ -140,10 +149,8 @@ fn a_standing_foot_points_where_its_footprint_does_on_every_rig() {
         Library::build(&[root().join("assets/mocap/cmu-07")], &BuildOptions::default(), &|_| {}).expect("builds").0;
     let path = PathFile::builtin("line").expect("built-in");
     let plan = fit(&lib, &path, Method::GREEDY).expect("plan");
-    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
-        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
-        let map = character_map(&character, None).expect("map");
-        let walk = stitch(&lib, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    for file in RIGS {
+        let (character, walk) = stitched_onto(file, &lib, &plan);
         let mut errors = Vec::new();
         for step in &plan.steps {
             // Halfway through the step its support foot stands flat on its footprint.
@@ -405,10 +412,8 @@ fn fast_turns(character: &Character, walk: &Walk, nodes: &[usize], limit_deg: f3
 fn feet_do_not_snap_at_toe_off() {
     let path = PathFile::builtin("line").expect("line");
     let plan = fit(library(), &path, Method::BEST).expect("plan");
-    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
-        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
-        let map = character_map(&character, None).expect("map");
-        let walk = stitch(library(), &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    for file in RIGS {
+        let (character, walk) = stitched_onto(file, library(), &plan);
         let (snaps, worst) = fast_turns(&character, &walk, &[walk.legs[0][2], walk.legs[1][2]], 20.0);
         println!("{file}: {snaps} frames with a foot turning more than 20°, {worst:.1}° at most");
         assert!(snaps == 0, "{file}: {snaps} frames with a foot turning more than 20° ({worst:.1}° at most)");
@@ -443,10 +448,8 @@ fn arms_do_not_spin_about_themselves() {
 fn planted_ankles_stand_on_the_plan_s_footprints() {
     let path = PathFile::builtin("stones").expect("stones");
     let plan = fit(library(), &path, Method::BEST).expect("plan");
-    for file in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
-        let character = Character::load(&root().join("assets/characters").join(file)).expect("loads");
-        let map = character_map(&character, None).expect("map");
-        let walk = stitch(library(), &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    for file in RIGS {
+        let (character, walk) = stitched_onto(file, library(), &plan);
         let worst = plan
             .steps
             .iter()
