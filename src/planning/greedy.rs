@@ -34,6 +34,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     about: "the report's greedy fit, one step at a time",
     mirrors: false,
     cost_per_step_second_s: 2.5e-7,
+    placed_at_most: usize::MAX,
     build: |library| Box::new(GreedyFit::new(library)),
 };
 

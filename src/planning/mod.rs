@@ -17,7 +17,8 @@ pub mod turn_about;
 
 pub use adapt::{AdaptLimits, Adaptation};
 pub use beam::{
-    BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S, TURNING_RAD, walks_forwards,
+    BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, SHORTLIST, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S, TURNING_RAD,
+    walks_forwards,
 };
 pub use cost::{CostWeights, KEEP_OUT_CLEARANCE_M};
 pub use features::{REST_SPEED_MPS, StepFeatures, track_off_heading, travel_off_heading};

@@ -46,6 +46,9 @@ pub struct PlannerSpec {
     pub mirrors: bool,
     /// Seconds it takes per library step per path second on one core, from the release benchmarks.
     pub cost_per_step_second_s: f64,
+    /// Most library steps it places per choice, however large the library: beyond this the beam planners search
+    /// their step tree instead of placing every step (`usize::MAX`: every step, always).
+    pub placed_at_most: usize,
     /// Builds it over a library that has steps of both sides (see [`check_library`]).
     pub build: for<'a> fn(&'a Library) -> Box<dyn Planner + 'a>,
 }
@@ -139,11 +142,13 @@ impl std::str::FromStr for Method {
     }
 }
 
-/// Roughly how long `method` takes to plan `path` with `library`, s: linear in steps × path seconds, from the
-/// release benchmarks on this project's 2-core machine (the whole mirrored library of 806 steps on the 60 s path:
-/// 155 ms for `best`, 99 ms for `beam` with its 403).
+/// Roughly how long `method` takes to plan `path` with `library`, s: linear in the steps it places (the library,
+/// up to [`PlannerSpec::placed_at_most`]) × path seconds, from the release benchmarks on this project's 2-core
+/// machine (the whole mirrored library of 806 steps on the 60 s path: 155 ms for `best`, 99 ms for `beam` with its
+/// 403).
 pub fn estimated_runtime_s(library: &Library, path: &Path, method: Method) -> f64 {
-    library.steps.len() as f64 * f64::from(path.duration_s()) * method.0.cost_per_step_second_s
+    let placed = library.steps.len().min(method.0.placed_at_most);
+    placed as f64 * f64::from(path.duration_s()) * method.0.cost_per_step_second_s
 }
 
 /// Checks that `library` can be planned with: steps on both sides.

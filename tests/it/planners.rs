@@ -209,3 +209,45 @@ fn every_method_leaves_the_captured_indices_alone() {
     let a = fit(&captured, &path, Method::GREEDY).expect("fits");
     assert!(a.steps.iter().all(|s| s.library_step < captured.steps.len()));
 }
+
+/// The bundled captures' steps repeated `copies` times, every copy after the first scaled in space by up to 3 %, as
+/// a larger database's near-duplicate steps are.
+fn replicated(copies: usize) -> Library {
+    let mut out = library("");
+    let originals = out.steps.clone();
+    for copy in 1..copies {
+        let scale = 0.97 + 0.06 * (copy as f32 * 0.618).fract();
+        out.steps.extend(originals.iter().map(|s| {
+            let mut s = s.clone();
+            s.root.iter_mut().for_each(|r| *r *= scale);
+            s.swing_start.position *= scale;
+            s.swing_end.position *= scale;
+            s
+        }));
+    }
+    out
+}
+
+#[test]
+fn a_library_too_large_to_place_whole_is_planned_through_the_tree_as_well() {
+    // 2,015 steps, about a thousand a side: over the four times the tree's budget (8 candidates × 16 places)
+    // below which a pool is placed whole. One narrow search keeps the test quick.
+    let library = replicated(5);
+    let path = PathFile::builtin("spiral").expect("built-in");
+    let options = BeamOptions { wider: 0, ..BeamOptions::default() };
+    let through_tree = BeamFit::new(&library, options).fit(&path, "beam");
+    let every_step = BeamFit::new(&library, BeamOptions { shortlist: 0, ..options }).fit(&path, "beam");
+    let [tree, every] = [&through_tree, &every_step].map(|p| measure(p, &path, 0.0));
+    // Measured: both 0.055 m mean, 0.126 m at most. Ordering the tree's search by its representatives alone, the
+    // near duplicates drew it into one corner of the library: 0.123 m mean, 0.349 m at most.
+    assert!(
+        tree.mean_path_error_m <= every.mean_path_error_m + 0.005
+            && tree.max_path_error_m <= every.max_path_error_m + 0.05,
+        "through the tree {} / {} m, every step {} / {} m",
+        tree.mean_path_error_m,
+        tree.max_path_error_m,
+        every.mean_path_error_m,
+        every.max_path_error_m
+    );
+    assert!(tree.coverage > 0.95);
+}

@@ -39,11 +39,18 @@
 //! turning the other way round from the path's pays for it; a path that never doubles back is planned as if the
 //! wider turn did not exist.
 //!
-//! Cost: O((width + wider) × steps × (library + candidates × frames per step)); memory O(steps × wider).
+//! Where a side's pool of steps is more than four times the places a choice may make (`candidates` ×
+//! `shortlist`, 128), the candidates are found through a tree over the steps ([`index`]): a capture database of
+//! thousands of steps is planned in about the time of the bundled library's few hundred, approximately. Smaller
+//! pools, the bundled library's among them, are placed whole, exactly as before the tree.
+//!
+//! Cost: O((width + wider) × steps × (min(library, 1024) + candidates × frames per step)), and O(library × log
+//! library) to build the tree; memory O(library + steps × wider).
 //!
 //! The search itself is in [`search`], placing and scoring one candidate in [`place`], and what the ground asks
 //! (stones, the goal stance, keep-out regions) in [`targets`]; the working types they share are here.
 
+mod index;
 mod place;
 mod search;
 mod targets;
@@ -64,6 +71,12 @@ use crate::planning::turn_about::{TURN_ABOUT_LIMIT_RAD, turn_about};
 
 pub use targets::{STONE_REACH_M, STONE_SLACK_S};
 
+/// Candidates per partial plan scored frame by frame ([`BeamOptions::candidates`]).
+const CANDIDATES: usize = 8;
+
+/// Steps placed per candidate a partial plan keeps ([`BeamOptions::shortlist`]).
+pub const SHORTLIST: usize = 16;
+
 /// Settings of the beam planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BeamOptions {
@@ -82,6 +95,9 @@ pub struct BeamOptions {
     pub turn_about_rad: f32,
     /// The cost's weights.
     pub weights: CostWeights,
+    /// Steps placed per candidate kept, found best first through a tree over the steps where a side's pool holds
+    /// more than four times that many (else the pool is placed whole); 0: place every step, always.
+    pub shortlist: usize,
 }
 
 impl Default for BeamOptions {
@@ -96,11 +112,12 @@ impl Default for BeamOptions {
         Self {
             width: 8,
             wider: 40,
-            candidates: 8,
+            candidates: CANDIDATES,
             limits: AdaptLimits::default(),
             max_pivot_rad: 15f32.to_radians(),
             turn_about_rad: TURN_ABOUT_LIMIT_RAD,
             weights: CostWeights::default(),
+            shortlist: SHORTLIST,
         }
     }
 }
@@ -118,6 +135,7 @@ pub const BEAM: PlannerSpec = PlannerSpec {
     about: "beam search with the richer cost, steps used as captured",
     mirrors: false,
     cost_per_step_second_s: 4.1e-6,
+    placed_at_most: search::PLACED_AT_MOST,
     build: |library| Box::new(BeamFit::new(library, BeamOptions::unadapted()).named(BEAM.name)),
 };
 
@@ -127,6 +145,7 @@ pub const BEST: PlannerSpec = PlannerSpec {
     about: "the default: beam search over the library and its mirror image, with adapted steps",
     mirrors: true,
     cost_per_step_second_s: 3.4e-6,
+    placed_at_most: search::PLACED_AT_MOST,
     build: |library| Box::new(BeamFit::new(library, BeamOptions::default()).named(BEST.name)),
 };
 
@@ -163,6 +182,9 @@ pub struct BeamFit<'a> {
     by_support: [Vec<usize>; 2],
     /// The same, forward steps only, for where it asks none; every step where a side has no forward one.
     forward_by_support: [Vec<usize>; 2],
+    /// Trees over `by_support` and `forward_by_support`, for finding candidates ([`index`]).
+    trees: [index::StepTree; 2],
+    forward_trees: [index::StepTree; 2],
 }
 
 impl<'a> BeamFit<'a> {
@@ -182,7 +204,24 @@ impl<'a> BeamFit<'a> {
                 forward.clone_from(all);
             }
         }
-        Self { library, options, features, by_support, forward_by_support, name: BEAM.name }
+        // Without a shortlist no tree is searched, nor built.
+        let tree = |pool: &Vec<usize>| {
+            let pool = if options.shortlist > 0 { pool.as_slice() } else { &[] };
+            index::StepTree::new(&library.steps, &features, pool)
+        };
+        let trees = [tree(&by_support[0]), tree(&by_support[1])];
+        let forward_trees = [tree(&forward_by_support[0]), tree(&forward_by_support[1])];
+        Self { library, options, features, by_support, forward_by_support, trees, forward_trees, name: BEAM.name }
+    }
+
+    /// What its tables (step features and trees) hold, bytes: the memory it needs beyond the library's and its
+    /// searches' partial plans.
+    pub fn table_bytes(&self) -> usize {
+        let features: usize =
+            self.features.iter().map(|f| std::mem::size_of_val(f) + f.samples.len() * 8).sum::<usize>();
+        let pools: usize = self.by_support.iter().chain(&self.forward_by_support).map(|p| p.len() * 8).sum();
+        let trees: usize = self.trees.iter().chain(&self.forward_trees).map(index::StepTree::bytes).sum();
+        features + pools + trees
     }
 
     /// The same planner reporting itself as `name` (a preset of the beam search).

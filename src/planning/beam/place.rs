@@ -3,6 +3,7 @@
 
 use glam::Vec2;
 
+use super::index::{SeamBound, polar};
 use super::targets::{TARGET_NEAR_M, keep_out_cost};
 use super::{Aim, Asks, BeamFit, Node, Placed, Seam};
 use crate::motion::ground::{GroundFrame, rotate, wrap_angle, yaw_of};
@@ -162,8 +163,33 @@ impl BeamFit<'_> {
         }
     }
 
+    /// What bounds [`Self::place`]'s estimate on `seam` at `t` from below, term by term (see [`super::index`]): the
+    /// seam's three terms, the end of the step unless a target may re-adapt it, and the duration reward. Only for a
+    /// seam that follows a step and joins the next at its first frame.
+    pub(super) fn seam_bound<'p>(&'p self, seam: &Seam, t: f32, path: &'p SampledPath, asks: &Asks) -> SeamBound<'p> {
+        let w = &self.options.weights;
+        let (limits, max_pivot) = self.limits_on(seam);
+        let (root, velocity, trailing) = seam.previous.unwrap_or_default();
+        let local = |v: Vec2| polar(rotate(v, -seam.yaw));
+        SeamBound {
+            root: local(root - seam.origin),
+            velocity: local(velocity),
+            trailing: local(trailing - seam.origin),
+            seam_foot: if seam.standing { w.seam_foot_m * STANDING_FOOT_FACTOR } else { w.seam_foot_m },
+            weights: w,
+            limits,
+            max_pivot_rad: max_pivot,
+            aimed: !asks.targets.is_empty(),
+            turning_about: seam.turn_about.is_some(),
+            start_s: t,
+            origin: seam.origin,
+            yaw: seam.yaw,
+            path,
+        }
+    }
+
     /// Scores a placed candidate frame by frame; returns its cost terms and the node it leads to.
-    fn score(&self, p: &Placed, parent: Option<(u32, &Node)>, path: &SampledPath) -> Node {
+    pub(super) fn score(&self, p: &Placed, parent: Option<(u32, &Node)>, path: &SampledPath) -> Node {
         let w = &self.options.weights;
         let step = &self.library.steps[p.step];
         let f = &self.features[p.step];

@@ -26,6 +26,16 @@ fn departure_s(table: &SampledPath, t0: f32, end_s: f32) -> f32 {
     t.min(end_s)
 }
 
+/// A pool is placed whole unless the tree's budget of places is under this share of it (1 in 4): searching the tree
+/// for a large share of a small pool saves little and may miss the best candidates, while placing every step keeps
+/// exactly the best. So the bundled library (about 350 steps a side) is planned exactly as before the tree, and a
+/// capture database of thousands of steps through it.
+const WHOLE_POOL_SHARE: usize = 4;
+
+/// The most steps a choice places with the default options, both sides together: each side's pool whole up to
+/// [`WHOLE_POOL_SHARE`] times the tree's budget, and about the budget beyond.
+pub(super) const PLACED_AT_MOST: usize = 2 * WHOLE_POOL_SHARE * super::CANDIDATES * super::SHORTLIST;
+
 /// How many times more candidates are scored, and partial plans kept, within [`NEAR_TARGET_S`] of the goal stance.
 const NEAR_TARGET_FACTOR: usize = 4;
 
@@ -181,13 +191,22 @@ impl BeamFit<'_> {
                         standing: false,
                         turn_about: self.turns_about(table, node.end_s),
                     };
-                    let pools = if table.asks_facing(node.end_s) { &self.by_support } else { &self.forward_by_support };
-                    let pool = pools[node.swing.index()].iter().copied();
+                    let facing = table.asks_facing(node.end_s);
                     let place = |c| self.place(c, seam, node.end_s, table, asks);
                     // The last few steps, onto the goal stance, decide how the walk ends: score more of them frame
                     // by frame (stones need no more: each is one step on from the one before).
                     let keep = self.options.candidates * if near_target(&node) { NEAR_TARGET_FACTOR } else { 1 };
-                    self.expand(pool, place, Some((i, &node)), table, keep)
+                    let side = node.swing.index();
+                    let pool = if facing { &self.by_support[side] } else { &self.forward_by_support[side] };
+                    let budget = keep * self.options.shortlist;
+                    if budget > 0 && budget * WHOLE_POOL_SHARE < pool.len() {
+                        let tree = if facing { &self.trees[side] } else { &self.forward_trees[side] };
+                        let bound = self.seam_bound(&seam, node.end_s, table, asks);
+                        let placed = tree.best(keep, budget, &bound, place);
+                        placed.iter().map(|p| self.score(p, Some((i, &node)), table)).collect()
+                    } else {
+                        self.expand(pool.iter().copied(), place, Some((i, &node)), table, keep)
+                    }
                 })
                 .collect();
             let mut children: Vec<Node> = expanded.into_iter().flatten().collect();

@@ -21,7 +21,14 @@ pub struct SampledPath {
     /// The facing asked at each sample, rad, NaN where none is; empty when the path asks none anywhere, so such a
     /// path faces exactly along its tangent as before facings existed.
     facings: Vec<f32>,
+    /// The direction of each tangent, rad, so that facing along the path costs no arctangent per lookup.
+    tangent_yaws: Vec<f32>,
+    /// The greatest speed between samples over each run of [`SPEED_BLOCK`] samples, m/s.
+    block_speeds_mps: Vec<f32>,
 }
+
+/// Samples per run whose greatest speed is kept, for bounding how far the path goes in a time: 1/15 s.
+const SPEED_BLOCK: usize = 16;
 
 impl SampledPath {
     /// Tabulates `path` at `rate_hz` over its duration, and [`PAST_END_S`] beyond where it ends under way.
@@ -40,7 +47,15 @@ impl SampledPath {
         } else {
             Vec::new()
         };
-        Self { start_s: path.start_s(), rate_hz, positions, tangents, facings }
+        let block_speeds_mps = positions
+            .windows(2)
+            .map(|p| p[0].distance(p[1]) * rate_hz)
+            .collect::<Vec<f32>>()
+            .chunks(SPEED_BLOCK)
+            .map(|c| c.iter().copied().fold(0.0, f32::max))
+            .collect();
+        let tangent_yaws = tangents.iter().map(|&t| yaw_of(t)).collect();
+        Self { start_s: path.start_s(), rate_hz, positions, tangents, facings, tangent_yaws, block_speeds_mps }
     }
 
     fn index(&self, t_s: f32) -> (usize, f32) {
@@ -59,6 +74,21 @@ impl SampledPath {
         self.positions[i].lerp(self.positions[i + 1], f)
     }
 
+    /// At least the greatest speed of [`Self::position`] between `from_s` and `to_s`, m/s (it may be more: the
+    /// greatest over the runs of samples the span touches), so the path stays within that speed times the time
+    /// from where it is at any moment of the span.
+    pub fn max_speed_mps(&self, from_s: f32, to_s: f32) -> f32 {
+        if self.block_speeds_mps.is_empty() {
+            return 0.0;
+        }
+        let segment = |t: f32| {
+            let x = ((t - self.start_s) * self.rate_hz).clamp(0.0, (self.positions.len() - 2) as f32);
+            x as usize / SPEED_BLOCK
+        };
+        let (a, b) = (segment(from_s.min(to_s)), segment(from_s.max(to_s)));
+        self.block_speeds_mps[a..=b.min(self.block_speeds_mps.len() - 1)].iter().copied().fold(0.0, f32::max)
+    }
+
     /// Unit direction of travel at `t_s`.
     pub fn tangent(&self, t_s: f32) -> Vec2 {
         if self.tangents.len() == 1 {
@@ -68,17 +98,28 @@ impl SampledPath {
         self.tangents[i].lerp(self.tangents[i + 1], f).normalize_or(self.tangents[i])
     }
 
+    /// The direction of travel at `t_s`, rad: between samples turned on the shorter arc, which for samples a few
+    /// milliseconds apart is the direction of [`Self::tangent`] to within a microradian.
+    fn tangent_yaw(&self, t_s: f32) -> f32 {
+        if self.tangent_yaws.len() == 1 {
+            return self.tangent_yaws[0];
+        }
+        let (i, f) = self.index(t_s);
+        let (a, b) = (self.tangent_yaws[i], self.tangent_yaws[i + 1]);
+        wrap_angle(a + wrap_angle(b - a) * f)
+    }
+
     /// The world yaw the body should face at `t_s`: the facing the path asks (turning on the shortest arc between
     /// samples), else along the tangent, rad.
     #[inline]
     pub fn facing(&self, t_s: f32) -> f32 {
         if self.facings.len() < 2 {
-            return yaw_of(self.tangent(t_s));
+            return self.tangent_yaw(t_s);
         }
         let (i, f) = self.index(t_s);
         let (a, b) = (self.facings[i], self.facings[i + 1]);
         match (a.is_nan(), b.is_nan()) {
-            (true, true) => yaw_of(self.tangent(t_s)),
+            (true, true) => self.tangent_yaw(t_s),
             // At the edge of a stretch that asks a facing: the asked one, not a blend with the tangent.
             (true, false) => b,
             (false, true) => a,
@@ -117,7 +158,10 @@ mod tests {
         let table = path.sampled(240.0);
         for i in 0..300 {
             let t = i as f32 * 0.01;
-            assert_eq!(table.facing(t).to_bits(), yaw_of(table.tangent(t)).to_bits(), "at {t} s");
+            // Interpolated between the samples' directions rather than taken from the interpolated tangent (an
+            // arctangent per lookup, a tenth of planning's time): the same to within a few float steps.
+            let off = wrap_angle(table.facing(t) - yaw_of(table.tangent(t))).abs();
+            assert!(off < 1e-5, "at {t} s the facing is {off} rad off the tangent");
             assert!(!table.asks_facing(t));
             assert_eq!(path.requested_facing(t), None);
         }
