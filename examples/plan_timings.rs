@@ -1,6 +1,6 @@
 //! Plans built-in paths with a library and prints each plan's median planning time and quality, and optionally
 //! writes the plans, to compare planners or builds: `cargo run --release --example plan_timings -- [--library
-//! LIB.fflib] [--method best] [--repeats 5] [--dump DIR] [PATH...]` (default: every built-in path, the bundled
+//! LIB.fflib] [--method best] [--repeats 5] [--shortlist N] [--copies STEPS] [--dump DIR] [PATH...]` (default: every built-in path, the bundled
 //! captures).
 
 use std::path::PathBuf;
@@ -15,6 +15,7 @@ use footfall::planning::{BeamFit, BeamOptions, Method, fit, prepare_library};
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
     let mut shortlist = usize::MAX;
+    let mut copies = None::<usize>;
     let (mut library_file, mut method, mut repeats, mut dump, mut paths) =
         (None::<PathBuf>, Method::BEST, 5usize, None::<PathBuf>, Vec::new());
     while let Some(a) = args.next() {
@@ -23,6 +24,7 @@ fn main() -> anyhow::Result<()> {
             "--method" => method = args.next().context("--method NAME")?.parse().map_err(anyhow::Error::msg)?,
             "--repeats" => repeats = args.next().context("--repeats N")?.parse()?,
             "--shortlist" => shortlist = args.next().context("--shortlist N")?.parse()?,
+            "--copies" => copies = Some(args.next().context("--copies STEPS")?.parse()?),
             "--dump" => dump = Some(args.next().context("--dump DIR")?.into()),
             s if s.starts_with("--") => bail!("unknown option {s}"),
             s => paths.push(s.to_string()),
@@ -38,7 +40,27 @@ fn main() -> anyhow::Result<()> {
             Library::build(&[mocap], &BuildOptions::default(), &|_| {})?.0
         }
     };
-    let (library, _) = prepare_library(captured, method);
+    let captured_steps = captured.steps.len();
+    let (mut library, _) = prepare_library(captured, method);
+    if let Some(size) = copies {
+        // Copied as the bench does: the library as planned, to `size` captured steps.
+        let factor = library.steps.len() / captured_steps.max(1);
+        let originals = library.steps.clone();
+        let mut k = 0usize;
+        while library.steps.len() < size * factor {
+            let mut step = originals[k % originals.len()].clone();
+            let copy = (k / originals.len() + 1) as f32;
+            let space = 0.97 + 0.06 * (copy * 0.618).fract();
+            step.root.iter_mut().for_each(|r| *r *= space);
+            step.swing_start.position *= space;
+            step.swing_end.position *= space;
+            step.frame_time_s *= 0.97 + 0.06 * (copy * 0.414).fract();
+            step.pose_rotations.clear();
+            step.pose_translations.clear();
+            library.steps.push(step);
+            k += 1;
+        }
+    }
     if let Some(dir) = &dump {
         std::fs::create_dir_all(dir)?;
     }
