@@ -232,4 +232,157 @@ mod tests {
         drop_short(&mut m, 2);
         assert_eq!(m.last(), Some(&false));
     }
+
+    #[test]
+    fn spans_are_half_open() {
+        let s = Span { start: 2, end: 5 };
+        assert_eq!(s.len(), 3);
+        assert!(!s.is_empty());
+        assert!(Span { start: 4, end: 4 }.is_empty() && Span { start: 5, end: 4 }.is_empty());
+        assert_eq!([1, 2, 4, 5].map(|f| s.contains(f)), [false, true, true, false]);
+    }
+
+    #[test]
+    fn spans_of_finds_every_run_including_one_at_the_end() {
+        assert_eq!(spans_of(&[]), []);
+        let mask = [true, true, false, true, false, false, true];
+        let spans = [Span { start: 0, end: 2 }, Span { start: 3, end: 4 }, Span { start: 6, end: 7 }];
+        assert_eq!(spans_of(&mask), spans);
+        assert_eq!(spans_of(&[false, false]), []);
+    }
+
+    #[test]
+    fn speeds_are_central_differences_one_sided_at_the_ends() {
+        // A 3-4-5 hop, a pause, a 12 m rise, half a second apart: by hand, 5/0.5, |p2 - p0|/1, |p3 - p1|/1, 12/0.5.
+        let track = [Vec3::ZERO, Vec3::new(3.0, 4.0, 0.0), Vec3::new(3.0, 4.0, 0.0), Vec3::new(3.0, 4.0, 12.0)];
+        assert_eq!(speeds(&track, 0.5), [10.0, 5.0, 12.0, 24.0]);
+        assert_eq!(speeds(&track[..1], 0.5), [0.0], "one frame is still");
+        assert_eq!(speeds(&[], 0.5), Vec::<f32>::new());
+    }
+
+    #[test]
+    fn moving_average_is_centred_and_shrinks_at_the_ends() {
+        let v = [1.0, 2.0, 3.0, 10.0];
+        // Width 3: (1+2)/2, (1+2+3)/3, (2+3+10)/3, (3+10)/2.
+        assert_eq!(moving_average(&v, 3), [1.5, 2.0, 5.0, 6.5]);
+        // An even width reaches half of it on each side: frames 0..3, 0..4, 0..4, 1..4.
+        assert_eq!(moving_average(&v, 4), [2.0, 4.0, 4.0, 5.0]);
+        assert_eq!(moving_average(&v, 1), v);
+        assert_eq!(moving_average(&v, 0), v);
+    }
+
+    #[test]
+    fn a_gap_of_exactly_the_merge_length_stays_open() {
+        let mask = [false, true, false, false, true, false];
+        let mut merged = mask;
+        merge_gaps(&mut merged, 2);
+        assert_eq!(merged, mask, "a 2-frame gap is not shorter than 2");
+        merge_gaps(&mut merged, 3);
+        assert_eq!(merged, [false, true, true, true, true, false], "only the gap between two runs is filled");
+    }
+
+    #[test]
+    fn a_run_of_exactly_the_minimum_stays() {
+        let mut mask = [true, true, false, true, true, true, false, true];
+        drop_short(&mut mask, 3);
+        assert_eq!(mask, [false, false, false, true, true, true, false, false]);
+    }
+
+    #[test]
+    fn seconds_round_to_frames() {
+        assert_eq!(frames(0.1, 1.0 / 30.0), 3);
+        assert_eq!(frames(0.25, 0.1), 3, "half a frame rounds up");
+        assert_eq!(frames(0.24, 0.1), 2);
+        assert_eq!(frames(-1.0, 0.1), 0);
+    }
+
+    /// Parameters in round numbers for tracks half a second apart: one frame of averaging, no merging.
+    fn exact(threshold_mps: f32, height_tolerance_m: f32) -> ContactParams {
+        ContactParams {
+            speed_threshold_mps: threshold_mps,
+            speed_window_s: 0.5,
+            merge_gap_s: 0.0,
+            min_contact_s: 0.0,
+            height_tolerance_m,
+        }
+    }
+
+    #[test]
+    fn a_speed_equal_to_the_threshold_is_not_contact() {
+        // 0.25 m per half second is 0.5 m/s at every frame, exactly (central and one-sided differences alike).
+        let track = |step_m: f32| (0..6).map(|i| Vec3::new(step_m * i as f32, 0.0, 0.0)).collect::<Vec<_>>();
+        assert_eq!(speeds(&track(0.25), 0.5), [0.5; 6]);
+        assert_eq!(joint_contact_mask(&track(0.25), 0.5, &exact(0.5, 1.0)), [false; 6]);
+        assert_eq!(joint_contact_mask(&track(0.125), 0.5, &exact(0.5, 1.0)), [true; 6]);
+    }
+
+    #[test]
+    fn a_joint_exactly_the_tolerance_above_its_floor_is_on_it() {
+        // Ten seconds a frame: every frame is slow, so only the height gate decides.
+        let track: Vec<Vec3> = [0.0, 0.0, 0.25, 0.25, 0.5, 0.5].iter().map(|&y| Vec3::new(0.0, y, 0.0)).collect();
+        let mask = joint_contact_mask(&track, 10.0, &exact(1.0, 0.25));
+        assert_eq!(mask, [true, true, true, true, false, false]);
+    }
+
+    #[test]
+    fn each_slow_span_has_its_own_floor() {
+        // Slow on the floor, a fast hop onto a box 0.3 m up, slow on its top: both spans are contact.
+        let mut track = vec![Vec3::ZERO; 4];
+        track.extend([Vec3::new(5.0, 0.3, 0.0), Vec3::new(10.0, 0.3, 0.0)]);
+        track.extend(vec![Vec3::new(10.0, 0.3, 0.0); 4]);
+        let mask = joint_contact_mask(&track, 1.0, &exact(1.0, 0.05));
+        assert_eq!(spans_of(&mask), [Span { start: 0, end: 3 }, Span { start: 6, end: 10 }]);
+    }
+
+    #[test]
+    fn merging_in_the_joint_mask_counts_the_merge_gap_in_frames() {
+        // One fast frame between slow ones makes three fast frames of central differences.
+        let mut track = vec![Vec3::ZERO; 5];
+        track.extend(vec![Vec3::X; 5]);
+        let slow = |merge_gap_s: f32| {
+            let params = ContactParams { merge_gap_s, ..exact(0.4, 1.0) };
+            spans_of(&joint_contact_mask(&track, 1.0, &params))
+        };
+        assert_eq!(slow(0.0), [Span { start: 0, end: 4 }, Span { start: 6, end: 10 }]);
+        assert_eq!(slow(2.0), [Span { start: 0, end: 4 }, Span { start: 6, end: 10 }], "2 frames are not under 2");
+        assert_eq!(slow(3.0), [Span { start: 0, end: 10 }]);
+    }
+
+    /// A joint still from `from` to `to` (frames) and moving 1 m a frame elsewhere, one frame a second.
+    fn still_between(from: usize, to: usize, n: usize) -> Vec<Vec3> {
+        let mut x = 0.0;
+        (0..n)
+            .map(|i| {
+                if !(from..to).contains(&i) {
+                    x += 1.0;
+                }
+                Vec3::new(x, 0.0, 0.0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_foot_is_down_while_its_ankle_or_its_toe_is() {
+        let params = exact(0.4, 1.0);
+        // The ankle still over frames 2..8, the toe over 6..14 (heel-off with the toe planted), 20 frames.
+        let (ankle, toe) = (still_between(2, 8, 20), still_between(6, 14, 20));
+        let alone = foot_contacts(&ankle, None, 1.0, &params);
+        assert_eq!(alone, [Span { start: 2, end: 7 }], "central differences see the move at frame 7");
+        assert_eq!(foot_contacts(&toe, None, 1.0, &params), [Span { start: 6, end: 13 }]);
+        assert_eq!(foot_contacts(&ankle, Some(&toe), 1.0, &params), [Span { start: 2, end: 13 }]);
+    }
+
+    #[test]
+    fn a_foot_s_contacts_merge_across_short_gaps_and_short_ones_drop() {
+        // Ankle down over 2..5, toe down over 7..12: the union has a gap of 2 frames (5, 6) between them.
+        let (ankle, toe) = (still_between(2, 6, 20), still_between(7, 13, 20));
+        let contacts = |merge_gap_s: f32, min_contact_s: f32| {
+            let params = ContactParams { merge_gap_s, min_contact_s, ..exact(0.4, 1.0) };
+            foot_contacts(&ankle, Some(&toe), 1.0, &params)
+        };
+        assert_eq!(contacts(0.0, 0.0), [Span { start: 2, end: 5 }, Span { start: 7, end: 12 }]);
+        assert_eq!(contacts(3.0, 0.0), [Span { start: 2, end: 12 }]);
+        assert_eq!(contacts(0.0, 3.0), [Span { start: 2, end: 5 }, Span { start: 7, end: 12 }], "3 frames stay");
+        assert_eq!(contacts(0.0, 4.0), [Span { start: 7, end: 12 }]);
+    }
 }

@@ -387,9 +387,7 @@ mod tests {
     use super::*;
     use crate::motion::clip::Clip;
     use crate::motion::contact::{ContactParams, foot_contacts};
-    use crate::motion::feet::{Feet, Foot};
     use crate::motion::kinematics::Poses;
-    use crate::motion::units::Units;
 
     const DT: f32 = 1.0 / 30.0;
     const SWING_S: f32 = 0.4;
@@ -458,28 +456,18 @@ mod tests {
         let contacts = [(2, 3), (5, 6)]
             .map(|(ankle, toe)| foot_contacts(&track(ankle), Some(&track(toe)), DT, &ContactParams::default()));
         let rotations = vec![Quat::IDENTITY; n * j];
-        Take {
-            path: "synthetic.bvh".into(),
-            clip: Clip {
-                skeleton,
-                frame_time_s: DT,
-                local_translations: positions.clone(),
-                local_rotations: rotations.clone(),
-            },
-            poses: Poses { joint_count: j, positions, rotations },
-            feet: Feet {
-                feet: [Foot { ankle: 2, toe: Some(3), hip: 1 }, Foot { ankle: 5, toe: Some(6), hip: 4 }],
-                pelvis: 0,
-            },
-            units: Units::M,
-            units_inferred: false,
-            up: crate::motion::units::UpAxis::Y,
-            segments: vec![Span { start: 0, end: n }],
-            dropped_frames: Vec::new(),
+        let clip = Clip {
+            skeleton,
+            frame_time_s: DT,
+            local_translations: positions.clone(),
+            local_rotations: rotations.clone(),
+        };
+        super::closed_form::synthetic_take(
+            clip,
+            Poses { joint_count: j, positions, rotations },
             contacts,
-            translating_joints: (0..j).collect(),
-            warnings: Vec::new(),
-        }
+            vec![Span { start: 0, end: n }],
+        )
     }
 
     /// Checks that every step faces +X (support foot and hips) whichever way it goes, and that only the first step
@@ -550,3 +538,7 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "steps_tests.rs"]
+mod closed_form;

@@ -134,3 +134,169 @@ impl<'a> GreedyFit<'a> {
         plan
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::ground::GroundFrame;
+    use crate::motion::steps::Footprint;
+    use crate::planning::path::ControlPoint;
+
+    /// A step of `swing` whose pelvis follows `root` (in its support foot's frame) at `frame_time_s`, landing the
+    /// swing foot at `landing`.
+    fn step(swing: Side, root: Vec<Vec2>, frame_time_s: f32, landing: Vec2) -> Step {
+        let n = root.len();
+        Step {
+            source: 0,
+            swing,
+            first_frame: 10,
+            touchdown_frame: 10 + n / 2,
+            end_frame: 10 + n,
+            frame_time_s,
+            starts_from_rest: false,
+            ends_at_rest: false,
+            capture_from_step: GroundFrame { origin: Vec2::ZERO, yaw: 0.0 },
+            floor_height_m: 0.0,
+            swing_start: Footprint { position: Vec2::new(-landing.x, landing.y), yaw: 0.0 },
+            swing_end: Footprint { position: landing, yaw: 0.0 },
+            root_height_m: vec![0.9; n],
+            root_heading: vec![0.0; n],
+            root,
+            pose_rotations: Vec::new(),
+            pose_translations: Vec::new(),
+            mirrored: false,
+        }
+    }
+
+    fn library(steps: Vec<Step>) -> Library {
+        Library { sources: Vec::new(), steps }
+    }
+
+    /// A path through `points`, one second apart from 0 s.
+    fn path(points: &[(f32, f32)]) -> Path {
+        let points: Vec<Vec2> = points.iter().map(|&(x, z)| Vec2::new(x, z)).collect();
+        Path::one_second_apart("test", &points).expect("a valid path")
+    }
+
+    /// Along +X at 1 m/s for 4 s.
+    fn line() -> Path {
+        path(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (4.0, 0.0)])
+    }
+
+    fn close(a: f32, b: f32) -> bool {
+        (a - b).abs() < 1e-5
+    }
+
+    #[test]
+    fn the_cost_s_three_terms_by_hand() {
+        // Placed at (1, 0) turned by atan2(0.8, 0.6) (cos 0.6, sin 0.8), the three roots land at (1, 0.2), (1.5, 0.1)
+        // and (2, −0.3): local (x, y) goes to (1 + 0.6x + 0.8y, −0.8x + 0.6y). Starting at 1 s, half a second apart,
+        // the path is then at (1, 0), (1.5, 0), (2, 0): 0.2, 0.1 and 0.3 m away. E_path is their mean, 0.2 m; E_final
+        // the last, 0.3 m; E_time minus the 1.5 s the step lasts; the total 0.2 + 0.3 − 1.5 / 10 = 0.35.
+        let roots = vec![Vec2::new(-0.16, 0.12), Vec2::new(0.22, 0.46), Vec2::new(0.84, 0.62)];
+        let s = step(Side::Left, roots, 0.5, Vec2::new(0.6, -0.2));
+        let frame = GroundFrame { origin: Vec2::new(1.0, 0.0), yaw: 0.8f32.atan2(0.6) };
+        let table = line().sampled(PATH_TABLE_HZ);
+        let cost = score(&s, frame, 1.0, &table);
+        assert!(close(cost.path_m, 0.2) && close(cost.final_m, 0.3), "{cost:?}");
+        assert_eq!(cost.time_s, -1.5);
+        assert!(close(cost.total, 0.35), "{cost:?}");
+    }
+
+    #[test]
+    fn the_first_step_stands_its_first_root_on_the_path_facing_along_it() {
+        // The diagonal faces −π/4 (atan2(−1, 1)); the step's body starts 0.25 rad to the left of its foot's +X.
+        let mut s = step(Side::Right, vec![Vec2::new(0.1, 0.2), Vec2::new(0.3, 0.2)], 0.5, Vec2::new(0.5, 0.2));
+        s.root_heading = vec![0.25, 0.25];
+        let table = path(&[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0), (3.0, 3.0)]).sampled(PATH_TABLE_HZ);
+        let frame = place_first_step(&s, &table, 1.0);
+        assert!(close(frame.yaw, -std::f32::consts::FRAC_PI_4 - 0.25), "{}", frame.yaw);
+        assert!(frame.to_parent(s.root[0]).distance(Vec2::new(1.0, 1.0)) < 1e-5, "{frame:?}");
+    }
+
+    #[test]
+    fn the_best_candidate_is_the_cheapest_and_the_first_of_equals() {
+        let root = |z: f32| vec![Vec2::new(0.0, z), Vec2::new(0.5, z)];
+        let steps = vec![
+            step(Side::Left, root(0.2), 0.5, Vec2::X),
+            step(Side::Left, root(0.2), 0.5, Vec2::X),
+            step(Side::Left, root(0.1), 0.5, Vec2::X),
+        ];
+        let lib = library(steps);
+        let fit = GreedyFit::new(&lib);
+        let table = line().sampled(PATH_TABLE_HZ);
+        let at_origin = |_: usize| GroundFrame { origin: Vec2::ZERO, yaw: 0.0 };
+        let best = |candidates: Vec<usize>| fit.best(candidates.into_iter(), at_origin, 0.0, &table).map(|b| b.0);
+        assert_eq!(best(vec![0, 1]), Some(0), "equal costs: the first");
+        assert_eq!(best(vec![0, 2]), Some(2), "0.1 m off the path beats 0.2 m");
+        assert_eq!(best(vec![2, 0]), Some(2));
+        assert_eq!(best(Vec::new()), None);
+    }
+
+    /// A left and a right step, half a second each, their pelvis 0.1 m ahead and to the swing side of the support
+    /// foot moving at 1 m/s, landing the swing foot 0.5 m ahead and 0.2 m across.
+    fn alternating() -> Library {
+        let step_of = |swing: Side, across: f32| {
+            let root = vec![Vec2::new(0.1, across / 2.0), Vec2::new(0.35, across / 2.0)];
+            step(swing, root, 0.25, Vec2::new(0.5, across))
+        };
+        library(vec![step_of(Side::Left, -0.2), step_of(Side::Right, 0.2)])
+    }
+
+    #[test]
+    fn a_walk_along_a_line_chains_the_steps_foot_to_foot() {
+        // The first step stands its pelvis on the path at 0 s (the left step, first of two equals); each next one
+        // stands where the last landed, turned so its pelvis points at the path: from (0.4, −0.1) to (0.5, 0) is
+        // −π/4, as is the right step's first root from its support foot, so it goes straight on. Six steps fill 3 s.
+        let lib = alternating();
+        let fit = GreedyFit::new(&lib);
+        assert_eq!(fit.name(), "greedy");
+        let plan = fit.plan(&path(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0)])).expect("a plan");
+        assert_eq!(plan.method, "greedy");
+        assert_eq!(plan.steps.len(), 6);
+        for (k, p) in plan.steps.iter().enumerate() {
+            let (swing, index, across) = if k % 2 == 0 { (Side::Left, 0, 0.1) } else { (Side::Right, 1, -0.1) };
+            assert_eq!((p.swing, p.library_step, p.start_s), (swing, index, 0.5 * k as f32), "step {k}");
+            let origin = Vec2::new(0.5 * k as f32 - 0.1, across);
+            let f = p.world_from_step;
+            assert!(f.origin.distance(origin) < 1e-4 && f.yaw.abs() < 1e-4, "step {k}: {f:?}");
+            assert!(p.cost.path_m < 1e-4 && p.cost.final_m < 1e-4 && close(p.cost.total, -0.05), "{:?}", p.cost);
+        }
+    }
+
+    #[test]
+    fn a_foot_landing_on_the_path_turns_along_its_tangent() {
+        // Along +Z (yaw −π/2): the first step lands its swing foot 0.05 mm beside where the path is when it ends,
+        // too close to point at, so the next step faces along the path.
+        let still = || vec![Vec2::ZERO; 2];
+        let landing = Vec2::new(0.5, 5e-5);
+        let lib = library(vec![step(Side::Left, still(), 0.25, landing), step(Side::Right, still(), 0.25, landing)]);
+        let plan = GreedyFit::new(&lib).fit(&path(&[(0.0, 0.0), (0.0, 1.0), (0.0, 2.0)]));
+        let second = plan.steps[1].world_from_step;
+        assert!(close(second.yaw, -std::f32::consts::FRAC_PI_2), "{second:?}");
+        assert!(second.origin.distance(Vec2::new(0.0, 0.5)) < 1e-4, "{second:?}");
+    }
+
+    #[test]
+    fn the_walk_stops_at_the_path_s_end_to_within_a_tenth_of_a_millisecond() {
+        // One-frame steps lasting exactly the path's 1 s less 0.1 ms: the first reaches the end, no second is taken.
+        let dt = 1.0f32 - 1e-4;
+        let lib = library(vec![
+            step(Side::Left, vec![Vec2::ZERO], dt, Vec2::X),
+            step(Side::Right, vec![Vec2::ZERO], dt, Vec2::X),
+        ]);
+        let points =
+            vec![ControlPoint { position: Vec2::ZERO, time_s: 0.0 }, ControlPoint { position: Vec2::X, time_s: 1.0 }];
+        let plan = GreedyFit::new(&lib).fit(&Path::new("second", points).expect("valid"));
+        assert_eq!(plan.steps.len(), 1);
+    }
+
+    #[test]
+    fn steps_of_no_length_stop_after_one_per_twentieth_of_a_second() {
+        // 1 s of path: at most 1 / 0.05 + 1 = 21 steps, however little time they take.
+        let lib =
+            library(vec![step(Side::Left, Vec::new(), 0.5, Vec2::X), step(Side::Right, Vec::new(), 0.5, Vec2::X)]);
+        let plan = GreedyFit::new(&lib).fit(&path(&[(0.0, 0.0), (1.0, 0.0)]));
+        assert_eq!(plan.steps.len(), 21);
+    }
+}

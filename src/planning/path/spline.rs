@@ -103,4 +103,49 @@ mod tests {
             assert!((v - 1.0).abs() < 1e-6);
         }
     }
+
+    #[test]
+    fn a_segment_passes_its_knots_and_between_them_matches_the_tangent_form() {
+        // Chords 1, 2 and √5 long: centripetal knots 0, 1, 1 + √2, 1 + √2 + 5^¼. Between p1 and p2 the curve is the
+        // cubic Hermite with the tangents of Yuksel et al., (t2 − t1)((p1 − p0)/(t1 − t0) − (p2 − p0)/(t2 − t0) +
+        // (p2 − p1)/(t2 − t1)) at p1 and likewise at p2, evaluated independently (in f64) for these values.
+        let p = [Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::new(1.0, 2.0), Vec2::new(3.0, 3.0)];
+        let s = Segment::new(p[0], p[1], p[2], p[3]);
+        assert!(s.point(0.0).distance(p[1]) < 1e-6 && s.point(1.0).distance(p[2]) < 1e-6);
+        let expected = [(0.25, 1.073_402, 0.359_268), (0.5, 0.988_632, 0.917_607), (0.75, 0.909_546, 1.517_143)];
+        for (u, x, y) in expected {
+            assert!(s.point(u).distance(Vec2::new(x, y)) < 1e-5, "at {u}: {}", s.point(u));
+        }
+        // Equal chords make the uniform spline: by symmetry the middle of this S is (1, 0.5).
+        let uniform = Segment::new(Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::new(2.0, 1.0));
+        assert!(uniform.point(0.5).distance(Vec2::new(1.0, 0.5)) < 1e-6);
+    }
+
+    #[test]
+    fn monotone_slopes_are_the_end_secants_and_a_weighted_harmonic_mean_between() {
+        // Secants 2 and 0.5 over widths 1 and 2: weights 2·2 + 1 = 5 and 2 + 2·1 = 4, so (5 + 4)/(5/2 + 4/0.5) = 6/7.
+        let m = monotone_slopes(&[0.0, 1.0, 3.0], &[0.0, 2.0, 3.0]);
+        assert_eq!(m[0], 2.0);
+        assert_eq!(m[2], 0.5);
+        assert!((m[1] - 6.0 / 7.0).abs() < 1e-6, "{m:?}");
+        // A fall after a rise is a turning point: slope 0.
+        assert_eq!(monotone_slopes(&[0.0, 1.0, 2.0], &[0.0, 1.0, 0.5])[1], 0.0);
+    }
+
+    #[test]
+    fn hermite_values_and_slopes_at_the_ends_and_between() {
+        // Zero end slopes from 0 to 1 over [2, 4]: the smoothstep 3s² − 2s³, slope (6s − 6s²)/2.
+        let at = |x: f32| hermite(2.0, 4.0, 0.0, 1.0, 0.0, 0.0, x);
+        assert_eq!(at(2.0), (0.0, 0.0));
+        assert_eq!(at(4.0), (1.0, 0.0));
+        let (v, d) = at(2.5);
+        assert!((v - 0.15625).abs() < 1e-6 && (d - 0.5625).abs() < 1e-6, "{v} {d}");
+        // End slopes equal to the secant make a straight line; outside the interval it is clamped to the ends.
+        let (v, d) = hermite(0.0, 2.0, 1.0, 3.0, 1.0, 1.0, 0.5);
+        assert!((v - 1.5).abs() < 1e-6 && (d - 1.0).abs() < 1e-6, "{v} {d}");
+        assert_eq!(hermite(0.0, 2.0, 1.0, 3.0, 1.0, 1.0, 5.0).0, 3.0);
+        // The given slopes hold at the ends.
+        assert!((hermite(0.0, 1.0, 0.0, 0.0, 2.0, -3.0, 0.0).1 - 2.0).abs() < 1e-6);
+        assert!((hermite(0.0, 1.0, 0.0, 0.0, 2.0, -3.0, 1.0).1 + 3.0).abs() < 1e-6);
+    }
 }
