@@ -13,7 +13,8 @@ const SLIDE_HEIGHT_M: f32 = 0.025;
 /// A stitched walk's scores.
 ///
 /// A score that cannot be measured on a walk is NaN (`null` in JSON, "not measured" in reports), never 0: skating
-/// with no planted frame, a seam ratio with no seam. [`crate::walk::stitch::stitch`] refuses a walk whose feet are
+/// with no planted frame, a seam ratio with no seam, the feet's scores where the foot joints are not what is seen
+/// (`not_measured` says why). [`crate::walk::stitch::stitch`] refuses a walk whose feet are
 /// never planted, so a skate of 0 always means feet held still.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct WalkMetrics {
@@ -37,6 +38,10 @@ pub struct WalkMetrics {
     /// Deepest the feet's skin goes below the floor (the rest pose's lowest vertex), mm: what the joints do not show,
     /// a toe's or heel's mesh beyond its joint; NaN for a character without skin on its feet.
     pub skin_below_floor_mm: f32,
+    /// Why the feet's scores (skate, sliding, below floor, skin below floor) are NaN where they are: a foot joint that
+    /// travels less than a tenth as far as the hips (it is not the joint the foot's mesh follows), or one that carries
+    /// none of the character's mesh. Empty where they were measured.
+    pub not_measured: Vec<String>,
 }
 
 /// Scores `walk` on `character` against `path`.
@@ -99,20 +104,37 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
         .map(|(t, h)| glam::Vec2::new(h.x, h.z).distance(path.at(t).position))
         .collect();
     let path_error = on_path.iter().sum::<f32>() / on_path.len().max(1) as f32;
+    let not_measured = unseen_feet(walk, character, &soles);
+    let seen = |v: f32| if not_measured.is_empty() { v } else { f32::NAN };
     WalkMetrics {
         frames,
         duration_s: walk.duration_s(),
-        foot_skate_mm_per_frame: if skate_n > 0 { (1e3 * skate / skate_n as f64) as f32 } else { f32::NAN },
-        foot_slide_mm_per_frame: if slide_n > 0 { (1e3 * slide / slide_n as f64) as f32 } else { f32::NAN },
+        foot_skate_mm_per_frame: seen(if skate_n > 0 { (1e3 * skate / skate_n as f64) as f32 } else { f32::NAN }),
+        foot_slide_mm_per_frame: seen(if slide_n > 0 { (1e3 * slide / slide_n as f64) as f32 } else { f32::NAN }),
         max_seam_jump_ratio: if walk.seams.is_empty() { f32::NAN } else { seam_max / median },
         mean_path_error_m: path_error,
-        feet_below_floor_mm: 1e3 * below.max(0.0),
-        skin_below_floor_mm: if soles.iter().all(Option::is_none) {
+        feet_below_floor_mm: seen(1e3 * below.max(0.0)),
+        skin_below_floor_mm: seen(if soles.iter().all(Option::is_none) {
             f32::NAN
         } else {
             1e3 * (-soles.iter().flatten().flatten().map(|(h, _)| *h).fold(f32::INFINITY, f32::min)).max(0.0)
-        },
+        }),
+        not_measured,
     }
+}
+
+/// Why the feet's scores would not measure what is seen: a foot joint that does not travel with the hips, or one that
+/// carries none of the mesh of a character that has one.
+fn unseen_feet(walk: &Walk, character: &Character, soles: &[Option<Vec<(f32, f32)>>; 2]) -> Vec<String> {
+    let foot = |s: usize| format!("the {} foot '{}'", ["left", "right"][s], character.node_label(walk.legs[s][2]));
+    let mut out: Vec<String> = crate::walk::travel::idle_feet(walk, character)
+        .into_iter()
+        .map(|(s, foot_m, hips_m)| format!("{} travels {foot_m:.2} m while the hips travel {hips_m:.2} m", foot(s)))
+        .collect();
+    if !character.meshes.is_empty() {
+        out.extend((0..2).filter(|&s| soles[s].is_none()).map(|s| format!("{} carries none of the mesh", foot(s))));
+    }
+    out
 }
 
 /// What the feet's skin does, per frame and side: the foot's lowest vertex (of those carried at least half by the
@@ -165,7 +187,5 @@ fn soles(walk: &Walk, character: &Character) -> [Option<Vec<(f32, f32)>>; 2] {
 
 /// The hips (the legs' common parent) per frame.
 fn hips_track(walk: &Walk, character: &Character) -> Vec<Vec3> {
-    let l = walk.legs[0][0];
-    let hips = character.nodes[l].parent.unwrap_or(l);
-    node_track(walk, character, hips)
+    node_track(walk, character, crate::walk::travel::hips_node(walk, character))
 }

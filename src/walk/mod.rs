@@ -11,5 +11,6 @@ pub mod retarget;
 pub mod sample;
 pub mod stitch;
 mod toes;
+pub mod travel;
 
 pub use error::{Error, PlanMismatch};

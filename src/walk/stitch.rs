@@ -93,8 +93,31 @@ fn source_map(library: &Library, source: usize) -> BoneMap {
     BoneMap::find(&Joints { names: &s.names, parents: &s.parents })
 }
 
-/// Stitches `plan` (made from `library`) onto `character`, whose roles are `target_map` (node indices).
+/// Stitches `plan` (made from `library`) onto `character`, whose roles are `target_map` (node indices). Feet that are
+/// IK controls outside their legs' chains are hung on them for the stitch ([`crate::walk::retarget::Rechained`]);
+/// a walk whose feet do not go along with its hips is refused ([`crate::walk::travel`]).
 pub fn stitch(
+    library: &Library,
+    plan: &Plan,
+    character: &Character,
+    target_map: &BoneMap,
+    options: &StitchOptions,
+) -> Result<Walk, Error> {
+    crate::walk::retarget::check_target(character, target_map)?;
+    let feet = crate::walk::retarget::ik_feet(character, target_map)?;
+    let walk = if feet.iter().any(Option::is_some) {
+        let chained = crate::walk::retarget::Rechained::new(character, target_map, &feet);
+        let walk = stitch_chained(library, plan, &chained.character, &chained.map, options)?;
+        chained.walk_back(walk, character)
+    } else {
+        stitch_chained(library, plan, character, target_map, options)?
+    };
+    crate::walk::travel::check_feet_travel(&walk, character)?;
+    Ok(walk)
+}
+
+/// [`stitch`] onto a character whose feet are below their lower legs.
+fn stitch_chained(
     library: &Library,
     plan: &Plan,
     character: &Character,

@@ -107,10 +107,7 @@ pub(crate) fn foot_skin_points(
     toe: Option<usize>,
 ) -> Vec<(Vec3, f32)> {
     let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
-    let mut carried = vec![false; character.nodes.len()];
-    if let Some(c) = carried.get_mut(foot) {
-        *c = true;
-    }
+    let carried = character.node_and_its_parts(foot);
     let near_toe = toe.map_or(Vec::new(), |toe| toe_skin(walk, character, foot, toe).1);
     let foot_from_world = rest[foot].inverse();
     skin_carried_by(walk, character, &carried, 0.25)

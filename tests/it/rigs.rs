@@ -138,6 +138,19 @@ fn arms_out(g: &mut Glb, nodes: &[usize; 19], below: f32) {
     });
 }
 
+/// The feet made IK controls beside the body, with pole targets (see [`Glb::ik_feet`]).
+fn ik_feet(g: &mut Glb, n: &[usize; 19]) {
+    let forward = left(g, n).cross(Vec3::Y);
+    let legs = [(n[role("l_low")], n[role("l_foot")], "L"), (n[role("r_low")], n[role("r_foot")], "R")];
+    g.ik_feet(n[role("hips")], legs, forward);
+}
+
+/// The names of a robot's own animations.
+const OWN_ANIMATIONS: [&str; 14] = [
+    "Dance", "Death", "Idle", "Jump", "No", "Punch", "Running", "Sitting", "Standing", "ThumbsUp", "Walking",
+    "WalkJump", "Wave", "Yes",
+];
+
 /// One variant: a name and how it is made.
 struct Variant {
     name: &'static str,
@@ -294,6 +307,33 @@ fn variants() -> Vec<Variant> {
             g.keep_mesh(|g| ["l_foot", "r_foot"].iter().for_each(|f| g.raise(n[role(f)], -0.04)));
             (g, n)
         }),
+        v("rigid-pieces", || {
+            // CesiumMan cut into a rigid piece per joint, each a child node of its joint: no skin at all.
+            let (mut g, n) = cesium();
+            g.rigid_pieces();
+            (g, n)
+        }),
+        v("ik-feet", || {
+            // The feet children of a root bone beside the body, the shins' chains ending in LowerLegL_end, pole
+            // targets beside: a rig for animating by hand.
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "footl");
+            ik_feet(&mut g, &n);
+            (g, n)
+        }),
+        v("robot-like", || {
+            // Both, under a ×100 armature turned −90° about X, with morph targets on three pieces and 14 animations
+            // of its own that animate them: the robot of the issue, made from CesiumMan.
+            let (mut g, n) = cesium();
+            rename(&mut g, &n, "footl");
+            let a = armature(&g, &n);
+            ik_feet(&mut g, &n);
+            g.rigid_pieces();
+            g.scale_armature(a, 100.0, Quat::from_rotation_x(-FRAC_PI_2));
+            let morphed: Vec<usize> = ["Head.piece", "Neck.piece", "Chest.piece"].map(|p| g.node(p)).to_vec();
+            g.own_animations(&morphed, n[role("head")], &OWN_ANIMATIONS);
+            (g, n)
+        }),
         v("ankles-uneven", || {
             let (mut g, n) = figure();
             rename(&mut g, &n, "mixamo");
@@ -321,6 +361,11 @@ struct Measured {
     planted_fraction: [f32; 2],
     /// Mean ground distance of the hips to the path at the same time, m.
     path_error_m: f32,
+    /// Lowest vertex of the whole figure over the walk minus the rest pose's lowest, mm: skinned and rigid meshes posed
+    /// by this test's arithmetic from the variant's own mesh data.
+    lowest_vertex_mm: f32,
+    /// Per side, how far the foot travels on the ground over how far the hips do.
+    foot_travel_of_hips: [f32; 2],
     metrics: WalkMetrics,
     /// Role problems: a leg role the map gave to another joint than the variant's.
     wrong_roles: Vec<String>,
@@ -346,7 +391,7 @@ fn walk_variant(v: &Variant) -> Walked {
     let (lib, plan) = planned();
     let map = character_map(&c, None).unwrap_or_else(|e| panic!("{}: {e}", v.name));
     // Every skinned part is loaded, however many skins carry them.
-    let parts = (0..g.node_count()).filter(|&i| g.json["nodes"][i].get("skin").is_some()).count();
+    let parts = (0..g.node_count()).filter(|&i| g.json["nodes"][i].get("mesh").is_some()).count();
     assert_eq!(c.meshes.len(), parts, "{}: meshes loaded", v.name);
     let walk = stitch(lib, plan, &c, &map, &StitchOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", v.name));
     let path = PathFile::builtin("spiral").expect("spiral");
@@ -411,8 +456,33 @@ fn walk_variant(v: &Variant) -> Walked {
         .map(|(k, h)| glam::Vec2::new(h.x, h.z).distance(path.at(walk.start_s + k as f32 / walk.fps).position))
         .sum::<f32>()
         / hips.len() as f32;
+    let ground_travel = |track: &[Vec3]| -> f32 {
+        track.windows(2).map(|w| glam::Vec2::new(w[1].x - w[0].x, w[1].z - w[0].z).length()).sum()
+    };
+    let foot_travel_of_hips = ["l_foot", "r_foot"].map(|k| ground_travel(&track(k)) / ground_travel(&hips));
+    // The lower legs' and feet's vertices (under 0.3 m at rest): a walk puts nothing else near the floor, and
+    // posing the whole figure on every frame tripled the corpus's time.
+    let meshes = g.posed_meshes_below(g.rest_floor() + 0.3);
+    let lowest_vertex_mm = walk
+        .poses
+        .iter()
+        .map(|pose| {
+            let ours = c.world_from_nodes(pose, walk.world_from_model);
+            let mut world = vec![Mat4::IDENTITY; g.node_count()];
+            for (k, &file) in c.gltf_order.iter().enumerate() {
+                world[file] = ours[k];
+            }
+            Glb::posed_vertices(&meshes, &world).iter().map(|p| p.y).fold(f32::INFINITY, f32::min)
+        })
+        .fold(f32::INFINITY, f32::min)
+        * 1e3;
+    // footfall stands the rest pose on the ground, y = 0: its lift is this test's rest floor.
+    let floor_m = walk.world_from_model.w_axis.y + g.rest_floor();
+    assert!(floor_m.abs() < 1e-4, "{}: rest floor at {floor_m} m in the walk's world", v.name);
     let m = Measured {
         name: v.name,
+        lowest_vertex_mm,
+        foot_travel_of_hips,
         lowest_ankle_mm: lowest(["l_foot", "r_foot"]),
         lowest_toe_mm: lowest(["l_toe", "r_toe"]),
         planted_max_mm: most,
@@ -437,24 +507,30 @@ fn results() -> &'static HashMap<&'static str, Walked> {
         });
         if std::env::var_os("FOOTFALL_RIG_TABLE").is_some() {
             println!(
-                "| variant | lowest ankle vs rest (mm) | lowest toe vs rest (mm) | planted ankle max / mean (mm/frame) \
-                 | planted L / R | path error (m) | feet_below_floor_mm | foot_skate_mm_per_frame |"
+                "| variant | lowest ankle vs rest (mm) | lowest toe vs rest (mm) | lowest vertex (mm) \
+                 | planted ankle max / mean (mm/frame) | planted L / R | foot travel / hips L / R | path error (m) \
+                 | feet_below_floor_mm | skin_below_floor_mm | foot_skate_mm_per_frame |"
             );
-            println!("|---|---|---|---|---|---|---|---|");
+            println!("|---|---|---|---|---|---|---|---|---|---|---|");
             // -0.0 prints as 0.0: the sign of a rounding error says nothing.
             let z = |v: f32| if v.abs() < 0.05 { 0.0 } else { v };
             for (m, ..) in &all {
                 println!(
-                    "| {} | {:.1} | {:.1} | {:.3} / {:.3} | {:.0}% / {:.0}% | {:.3} | {:.1} | {:.3} |",
+                    "| {} | {:.1} | {:.1} | {:.1} | {:.3} / {:.3} | {:.0}% / {:.0}% | {:.2} / {:.2} | {:.3} | {:.1} | {:.1} \
+                     | {:.3} |",
                     m.name,
                     z(m.lowest_ankle_mm),
                     z(m.lowest_toe_mm),
+                    z(m.lowest_vertex_mm),
                     m.planted_max_mm,
                     m.planted_mean_mm,
                     100.0 * m.planted_fraction[0],
                     100.0 * m.planted_fraction[1],
+                    m.foot_travel_of_hips[0],
+                    m.foot_travel_of_hips[1],
                     m.path_error_m,
                     z(m.metrics.feet_below_floor_mm),
+                    z(m.metrics.skin_below_floor_mm),
                     m.metrics.foot_skate_mm_per_frame
                 );
             }
@@ -488,6 +564,18 @@ fn every_rig_convention_maps_its_legs_and_walks_the_spiral() {
         }
         if m.metrics.feet_below_floor_mm.is_nan() || m.metrics.feet_below_floor_mm >= 10.0 {
             fail(format!("feet_below_floor_mm {}", m.metrics.feet_below_floor_mm));
+        }
+        // By the mesh: no vertex of the figure, skinned or rigid, more than 3 mm under the floor.
+        if m.lowest_vertex_mm.is_nan() || m.lowest_vertex_mm < -3.0 {
+            fail(format!("the mesh goes {:.1} mm under the floor", -m.lowest_vertex_mm));
+        }
+        // Feet that walk: each goes at least a tenth as far as the hips (a foot standing still while the body
+        // travels once scored a perfect 0 on every measure).
+        if m.foot_travel_of_hips.iter().any(|&r| r.is_nan() || r < 0.1) {
+            fail(format!("feet travel {:?} of the hips' distance", m.foot_travel_of_hips));
+        }
+        if !m.metrics.not_measured.is_empty() {
+            fail(format!("not measured: {:?}", m.metrics.not_measured));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

@@ -7,6 +7,8 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::animation::{Animation, Channel, Interpolation, Property};
 use super::mesh::{MeshData, TextureData};
+use super::rigid;
+use super::warnings::Warnings;
 use super::{Character, CharacterError, Node, Transform};
 
 fn fail(path: &Path, message: impl Into<String>) -> CharacterError {
@@ -242,13 +244,7 @@ impl Character {
         buffers: &[gltf::buffer::Data],
         images: &[gltf::image::Data],
     ) -> Result<Self, CharacterError> {
-        let mut warnings = Vec::new();
-        if doc.skins().next().is_none() {
-            return Err(fail(
-                path,
-                "has no skin: footfall needs a rigged character (a skinned mesh with JOINTS_0 and WEIGHTS_0)",
-            ));
-        }
+        let mut warnings = Warnings::default();
         // Parents, then a parents-first order (glTF lists nodes in any order).
         let count = doc.nodes().count();
         let mut parent = vec![None; count];
@@ -297,10 +293,12 @@ impl Character {
         // and the first may be the smallest. Their joint lists are concatenated (a joint in two skins appears twice,
         // with each skin's inverse bind), each mesh's joint indices shifted to its skin's place in the list.
         let (mut joints, mut inverse_bind, mut meshes) = (Vec::new(), Vec::new(), Vec::new());
+        let mut reader =
+            MeshReader { path, buffers, images, textures: vec![None; images.len()], warnings: &mut warnings };
         for skin in doc.skins() {
             let these: Vec<usize> = skin.joints().map(|j| new_index[j.index()]).collect();
-            let reader = skin.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-            let binds: Vec<Mat4> = match reader.read_inverse_bind_matrices() {
+            let skin_data = skin.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+            let binds: Vec<Mat4> = match skin_data.read_inverse_bind_matrices() {
                 Some(m) => m.map(|c| Mat4::from_cols_array_2d(&c)).collect(),
                 None => vec![Mat4::IDENTITY; these.len()],
             };
@@ -316,9 +314,18 @@ impl Character {
                 ));
             }
             let offset = joints.len() as u32;
-            meshes.extend(load_meshes(path, &doc, buffers, images, &skin, offset, &mut warnings)?);
+            meshes.extend(load_meshes(&mut reader, &doc, &skin, offset)?);
             joints.extend(these);
             inverse_bind.extend(binds);
+        }
+        let skin_joint_count = joints.len();
+        // Meshes hung rigidly on the skeleton's nodes, each as a skin of one joint: its node.
+        let skin_nodes: Vec<usize> = joints.iter().map(|&j| order[j]).collect();
+        for (node, mesh) in rigid::parts(path, &doc, &parent, &skin_nodes, reader.warnings)? {
+            let joint = joints.len() as u32;
+            joints.push(new_index[node]);
+            inverse_bind.push(Mat4::IDENTITY);
+            meshes.extend(reader.read_mesh(&mesh, Skinning::Rigid { joint })?);
         }
         if meshes.is_empty() {
             return Err(fail(path, "no mesh uses its skin with JOINTS_0 and WEIGHTS_0; expected a skinned mesh"));
@@ -333,10 +340,11 @@ impl Character {
             path: path.into(),
             nodes,
             joints,
+            skin_joint_count,
             inverse_bind,
             meshes,
             animations,
-            warnings,
+            warnings: warnings.lines(),
             gltf_order: order,
             source_bytes: None,
         })
@@ -358,29 +366,59 @@ fn missing_files(path: &Path) -> Vec<String> {
     buffers.chain(images).filter(|u| !u.starts_with("data:") && !dir.join(u).exists()).collect()
 }
 
+/// Where a primitive's vertices take their joints from.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Skinning {
+    /// Its own JOINTS_0/WEIGHTS_0, indexing a skin of `joint_count` joints that starts at `offset` in the
+    /// character's joint list.
+    Skin { joint_count: usize, offset: u32 },
+    /// None: the whole primitive moves with the character's joint `joint` (a mesh hung rigidly on a node).
+    Rigid { joint: u32 },
+}
+
+/// What reading meshes shares: the file, its data, decoded textures (each image converted once) and the warnings.
+pub(super) struct MeshReader<'a> {
+    pub path: &'a Path,
+    pub buffers: &'a [gltf::buffer::Data],
+    pub images: &'a [gltf::image::Data],
+    pub textures: Vec<Option<Arc<TextureData>>>,
+    pub warnings: &'a mut Warnings,
+}
+
 fn load_meshes(
-    path: &Path,
+    reader: &mut MeshReader,
     doc: &gltf::Document,
-    buffers: &[gltf::buffer::Data],
-    images: &[gltf::image::Data],
     skin: &gltf::Skin,
     joint_offset: u32,
-    warnings: &mut Vec<String>,
 ) -> Result<Vec<Arc<MeshData>>, CharacterError> {
-    let joint_count = skin.joints().count();
+    let skinning = Skinning::Skin { joint_count: skin.joints().count(), offset: joint_offset };
     let skin = skin.index();
-    let mut textures: Vec<Option<Arc<TextureData>>> = vec![None; images.len()];
     let mut out = Vec::new();
     for node in doc.nodes().filter(|n| n.skin().is_some_and(|s| s.index() == skin)) {
         let Some(mesh) = node.mesh() else { continue };
+        out.extend(reader.read_mesh(&mesh, skinning)?);
+    }
+    Ok(out)
+}
+
+impl MeshReader<'_> {
+    /// Every triangle primitive of `mesh`, its vertices skinned as `skinning` says.
+    pub(super) fn read_mesh(
+        &mut self,
+        mesh: &gltf::Mesh,
+        skinning: Skinning,
+    ) -> Result<Vec<Arc<MeshData>>, CharacterError> {
+        let path = self.path;
+        let buffers = self.buffers;
+        let mut out = Vec::new();
         for (k, prim) in mesh.primitives().enumerate() {
             let what = format!("mesh '{}' primitive {k}", mesh.name().unwrap_or(""));
             if prim.mode() != gltf::mesh::Mode::Triangles {
-                warnings.push(format!("{what}: {:?} primitives are not drawn (triangles only)", prim.mode()));
+                self.warnings.not_drawn(&format!("{:?}", prim.mode()));
                 continue;
             }
             if prim.morph_targets().next().is_some() {
-                warnings.push(format!("{what}: morph targets are ignored"));
+                self.warnings.morph_targets(mesh.index());
             }
             let r = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
             let attribute = |semantic: gltf::Semantic| prim.get(&semantic);
@@ -390,21 +428,33 @@ fn load_meshes(
                 .flatten()
                 .ok_or_else(|| fail(path, format!("{what} has no POSITION")))?;
             let n = positions.len();
-            let (Some(joints), Some(weights)) = (r.read_joints(0), r.read_weights(0)) else {
-                return Err(fail(path, format!("{what} has no JOINTS_0/WEIGHTS_0; expected skinning attributes")));
+            let (joints, weights) = match skinning {
+                Skinning::Rigid { joint } => (vec![[joint, 0, 0, 0]; n], vec![[1.0, 0.0, 0.0, 0.0]; n]),
+                Skinning::Skin { joint_count, offset } => {
+                    let (Some(joints), Some(weights)) = (r.read_joints(0), r.read_weights(0)) else {
+                        return Err(fail(
+                            path,
+                            format!("{what} has no JOINTS_0/WEIGHTS_0; expected skinning attributes"),
+                        ));
+                    };
+                    let joints: Vec<[u32; 4]> = joints.into_u16().map(|j| j.map(u32::from)).collect();
+                    if let Some(bad) = joints.iter().flatten().find(|&&j| j as usize >= joint_count) {
+                        return Err(fail(
+                            path,
+                            format!("{what} refers to joint {bad}, but the skin has {joint_count}"),
+                        ));
+                    }
+                    let joints: Vec<[u32; 4]> = joints.into_iter().map(|j| j.map(|i| i + offset)).collect();
+                    let weights: Vec<[f32; 4]> = weights
+                        .into_f32()
+                        .map(|w| {
+                            let sum: f32 = w.iter().sum();
+                            if sum > 1e-6 { w.map(|x| x / sum) } else { [1.0, 0.0, 0.0, 0.0] }
+                        })
+                        .collect();
+                    (joints, weights)
+                }
             };
-            let joints: Vec<[u32; 4]> = joints.into_u16().map(|j| j.map(u32::from)).collect();
-            if let Some(bad) = joints.iter().flatten().find(|&&j| j as usize >= joint_count) {
-                return Err(fail(path, format!("{what} refers to joint {bad}, but the skin has {joint_count}")));
-            }
-            let joints: Vec<[u32; 4]> = joints.into_iter().map(|j| j.map(|i| i + joint_offset)).collect();
-            let weights: Vec<[f32; 4]> = weights
-                .into_f32()
-                .map(|w| {
-                    let sum: f32 = w.iter().sum();
-                    if sum > 1e-6 { w.map(|x| x / sum) } else { [1.0, 0.0, 0.0, 0.0] }
-                })
-                .collect();
             let normals = attribute(gltf::Semantic::Normals)
                 .map(|a| read_floats::<3>(path, &format!("{what} NORMAL"), a, buffers))
                 .transpose()?
@@ -413,7 +463,7 @@ fn load_meshes(
                 // Quantized normals are unit length only to within their precision.
                 Some(v) => v.into_iter().map(|v| Vec3::from(v).normalize_or(Vec3::Y).to_array()).collect(),
                 None => {
-                    warnings.push(format!("{what}: no normals; lit as flat"));
+                    self.warnings.no_normals();
                     vec![[0.0, 1.0, 0.0]; n]
                 }
             };
@@ -440,10 +490,10 @@ fn load_meshes(
             }
             let texture = base_texture.and_then(|info| {
                 let image = info.texture().source().index();
-                if textures.get(image).is_some_and(|t| t.is_none()) {
-                    textures[image] = images.get(image).and_then(rgba8).map(Arc::new);
+                if self.textures.get(image).is_some_and(|t| t.is_none()) {
+                    self.textures[image] = self.images.get(image).and_then(rgba8).map(Arc::new);
                 }
-                textures.get(image).cloned().flatten()
+                self.textures.get(image).cloned().flatten()
             });
             out.push(Arc::new(MeshData {
                 id: MeshData::next_id(),
@@ -460,8 +510,8 @@ fn load_meshes(
                 texture,
             }));
         }
+        Ok(out)
     }
-    Ok(out)
 }
 
 /// Some exporters write one clip as many animations, one per node (RiggedFigure has 19): when no two animate the
@@ -486,7 +536,7 @@ fn load_animation(
     k: usize,
     buffers: &[gltf::buffer::Data],
     new_index: &[usize],
-    warnings: &mut Vec<String>,
+    warnings: &mut Warnings,
 ) -> Animation {
     use gltf::animation::util::ReadOutputs;
     let name = a.name().map_or_else(|| format!("animation {k}"), str::to_string);
@@ -501,7 +551,7 @@ fn load_animation(
             Some(ReadOutputs::Rotations(v)) => (Property::Rotation, v.into_f32().map(Vec4::from).collect()),
             Some(ReadOutputs::Scales(v)) => (Property::Scale, v.map(|x| Vec3::from(x).extend(0.0)).collect()),
             Some(ReadOutputs::MorphTargetWeights(_)) => {
-                warnings.push(format!("{name}: morph target weights are not animated"));
+                warnings.morph_weights(a.index());
                 continue;
             }
             None => continue,
@@ -513,7 +563,7 @@ fn load_animation(
         };
         let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
         if values.len() != times.len() * per_key || times.windows(2).any(|w| w[1] < w[0]) {
-            warnings.push(format!("{name}: a channel with mismatched or unordered keys is skipped"));
+            warnings.bad_keys(a.index());
             continue;
         }
         channels.push(Channel { node: new_index[c.target().node().index()], property, interpolation, times, values });

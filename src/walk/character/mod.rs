@@ -3,6 +3,8 @@
 mod animation;
 mod load;
 pub mod mesh;
+mod rigid;
+mod warnings;
 
 pub use animation::{Animation, Channel, Interpolation, Property};
 
@@ -62,8 +64,11 @@ pub struct Character {
     pub path: PathBuf,
     /// Every node, parents before children.
     pub nodes: Vec<Node>,
-    /// Nodes that are the skin's joints, in the order the mesh's joint indices use.
+    /// Nodes that are the skins' joints, then the nodes that carry a rigid mesh (a mesh on a node without a skin,
+    /// loaded as a skin of that one joint), in the order the meshes' joint indices use.
     pub joints: Vec<usize>,
+    /// How many of `joints`, from the first, are skins' joints; the rest carry rigid meshes.
+    pub skin_joint_count: usize,
     /// Per joint, `joint_from_bind`: from the bind-pose mesh space into the joint's space.
     pub inverse_bind: Vec<Mat4>,
     /// The skinned meshes (one per primitive).
@@ -95,6 +100,7 @@ impl Character {
             path: PathBuf::from(label),
             nodes,
             joints: (0..n).collect(),
+            skin_joint_count: n,
             inverse_bind: vec![Mat4::IDENTITY; n],
             meshes: Vec::new(),
             animations: Vec::new(),
@@ -122,14 +128,64 @@ impl Character {
         }
     }
 
-    /// Per node, whether it is a skin's joint or above one: the nodes that carry some of the mesh when they turn.
+    /// Per node, whether it is a skin's joint, a rigid mesh's node, or above one: the nodes that carry some of the
+    /// mesh when they turn.
     pub fn joints_and_above(&self) -> Vec<bool> {
+        self.and_above(self.joints.iter().copied())
+    }
+
+    /// Per node, whether it is a bone ([`Character::bone_nodes`]) or above one: the skeleton without the rigid
+    /// meshes' nodes.
+    pub fn bones_and_above(&self) -> Vec<bool> {
+        let bones = self.bone_nodes();
+        self.and_above((0..self.nodes.len()).filter(|&n| bones[n]))
+    }
+
+    fn and_above(&self, nodes: impl Iterator<Item = usize>) -> Vec<bool> {
         let mut marked = vec![false; self.nodes.len()];
-        for &j in &self.joints {
+        for j in nodes {
             let mut at = Some(j);
             while let Some(n) = at.filter(|&n| !marked[n]) {
                 marked[n] = true;
                 at = self.nodes[n].parent;
+            }
+        }
+        marked
+    }
+
+    /// Per node, whether it is a bone of the skeleton: a skin's joint, or a node that rigid meshes hang below (in a
+    /// file without skins, the nodes above its rigid meshes). The nodes carrying rigid meshes are not bones unless
+    /// they are one of these too: a mesh node named `FootL.001` is a foot's part, not a foot.
+    pub fn bone_nodes(&self) -> Vec<bool> {
+        let mut bone = vec![false; self.nodes.len()];
+        for &j in &self.joints[..self.skin_joint_count.min(self.joints.len())] {
+            bone[j] = true;
+        }
+        for &part in &self.joints[self.skin_joint_count.min(self.joints.len())..] {
+            let mut at = self.nodes[part].parent;
+            while let Some(n) = at.filter(|&n| !bone[n]) {
+                bone[n] = true;
+                at = self.nodes[n].parent;
+            }
+        }
+        bone
+    }
+
+    /// Per node, whether it is `node` or the node of a rigid mesh hung on it (the nearest bone above it is `node`):
+    /// what carries the mesh `node` carries by itself.
+    pub fn node_and_its_parts(&self, node: usize) -> Vec<bool> {
+        let mut marked = vec![false; self.nodes.len()];
+        if let Some(m) = marked.get_mut(node) {
+            *m = true;
+        }
+        let bones = self.bone_nodes();
+        for &part in &self.joints[self.skin_joint_count.min(self.joints.len())..] {
+            let mut at = Some(part);
+            while let Some(n) = at.filter(|&n| n != node && !bones[n]) {
+                at = self.nodes[n].parent;
+            }
+            if at == Some(node) {
+                marked[part] = true;
             }
         }
         marked
@@ -204,14 +260,11 @@ impl Character {
     /// Bones as `(parent joint position, joint position)` segments in `pose`, for drawing the skeleton.
     pub fn bones(&self, pose: &[Transform], world_from_model: Mat4) -> Vec<(Vec3, Vec3)> {
         let world = self.world_from_nodes(pose, world_from_model);
-        let is_joint: Vec<bool> = (0..self.nodes.len()).map(|i| self.joints.contains(&i)).collect();
-        // A joint shared by several skins is listed once per skin; its bone is drawn once.
-        let mut drawn = vec![false; self.nodes.len()];
-        self.joints
-            .iter()
-            .filter(|&&j| !std::mem::replace(&mut drawn[j], true))
-            .filter_map(|&j| {
-                let p = self.nodes[j].parent.filter(|&p| is_joint[p])?;
+        let is_bone = self.bone_nodes();
+        (0..self.nodes.len())
+            .filter(|&j| is_bone[j])
+            .filter_map(|j| {
+                let p = self.nodes[j].parent.filter(|&p| is_bone[p])?;
                 Some((world[p].w_axis.truncate(), world[j].w_axis.truncate()))
             })
             .collect()
@@ -222,7 +275,8 @@ impl Character {
     pub fn rest_facing_yaw(&self) -> f32 {
         let world = self.world_from_nodes(&self.rest_pose(), Mat4::IDENTITY);
         let mut sums = [(Vec3::ZERO, 0usize); 2];
-        for &j in &self.joints {
+        let is_bone = self.bone_nodes();
+        for j in (0..self.nodes.len()).filter(|&j| is_bone[j]) {
             if let Some(side) = crate::motion::feet::side_of_name(&self.nodes[j].name) {
                 sums[side.index()].0 += world[j].w_axis.truncate();
                 sums[side.index()].1 += 1;

@@ -181,13 +181,13 @@ pub fn bvh_on_most_used_skeleton(
     stitch_onto_skeleton(library, plan, &target, Some(&library.sources[source].skeleton.end_sites), options)
 }
 
-/// A character's walk as a BVH walk on its joints (the skin's joints and every node above them, or every node of a
-/// skeleton-as-character). Written from world transforms with scale taken out, so an armature scaled ×100 or a
+/// A character's walk as a BVH walk on its joints (the skeleton's bones and every node above them, not the nodes of
+/// its rigid meshes, or every node of a skeleton-as-character). Written from world transforms with scale taken out, so an armature scaled ×100 or a
 /// parent node turned −90° still gives joint positions in metres; a joint gets position channels where its local
 /// offset changes over the walk by more than 0.01 mm.
 pub fn skeleton_walk(character: &Character, walk: &Walk, end_sites: Option<&[Option<Vec3>]>) -> SkeletonWalk {
     let count = character.nodes.len();
-    let keep = if character.joints.is_empty() { vec![true; count] } else { character.joints_and_above() };
+    let keep = if character.joints.is_empty() { vec![true; count] } else { character.bones_and_above() };
     let kept: Vec<usize> = (0..count).filter(|&i| keep[i]).collect();
     let index_of = |node: usize| kept.iter().position(|&k| k == node);
     let parents: Vec<Option<usize>> = kept

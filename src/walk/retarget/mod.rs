@@ -14,8 +14,10 @@
 //! character whose required roles move none of its mesh is refused with the joints named.
 
 mod bonemap;
+mod ik_feet;
 
 pub use bonemap::{BoneMap, BoneMapError, BoneMapFile, Joints, Role};
+pub use ik_feet::{IkFoot, Rechained, describe_feet, ik_feet};
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 
@@ -51,6 +53,19 @@ pub enum RetargetError {
         what: String,
         /// Each such role with its node's name.
         idle: Vec<(Role, String)>,
+    },
+    /// A foot that is not below its lower leg (an IK control) cannot be hung on that leg's chain.
+    #[error(
+        "{what}: its {side} foot cannot be driven: {reason}; give a bone map with --bone-map whose feet are in the \
+         legs' chains"
+    )]
+    FootOffChain {
+        /// Which file.
+        what: String,
+        /// Which side.
+        side: &'static str,
+        /// Which joints, and why (kept in one string: the error stays small).
+        reason: String,
     },
     /// The legs, in the rest pose and in the world, are no person's length: a file in other units.
     #[error(
@@ -539,10 +554,11 @@ pub fn character_map(
     // Roles are found among the skins' joints only: a mesh node called FootL (a shoe), an IK target or a helper
     // shares a limb's name but moves nothing, and sits higher in the tree than the real joint, so it would win.
     // Structure still runs through every node (an armature above the hips).
-    let is_joint: Vec<bool> = (0..names.len()).map(|i| character.joints.contains(&i)).collect();
+    // Rigid meshes' nodes are parts, not bones; the bones they hang from count (a file without skins has only those).
+    let is_bone = character.bone_nodes();
     let joint_names: Vec<String> = names
         .iter()
-        .zip(&is_joint)
+        .zip(&is_bone)
         .map(|(n, &j)| if j || character.joints.is_empty() { n.clone() } else { String::new() })
         .collect();
     let found = BoneMap::find(&Joints { names: &joint_names, parents: &parents });

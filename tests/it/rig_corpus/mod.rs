@@ -8,9 +8,11 @@
 
 #![allow(dead_code)]
 
+mod parts;
+
 use std::path::Path;
 
-use glam::{Mat4, Quat, Vec3, Vec4};
+use glam::{Mat4, Quat, Vec3};
 use serde_json::{Value, json};
 
 /// The roles a variant names, in this order in every naming table.
@@ -158,7 +160,7 @@ fn components(kind: &str) -> usize {
     }
 }
 
-fn u(v: &Value) -> usize {
+pub(crate) fn u(v: &Value) -> usize {
     v.as_u64().map_or(0, |x| x as usize)
 }
 
@@ -494,7 +496,10 @@ impl Glb {
             while let Some((n, direct)) = stack.pop() {
                 let l = g.local(n);
                 let turned = if direct { Mat4::from_quat(turn.inverse()) * l } else { l };
-                g.set_local(n, unscale * turned * scale);
+                // A rigid mesh's node keeps its vertices' size: its parent's world now carries the scale.
+                let rigid = g.json["nodes"][n].get("mesh").is_some() && g.json["nodes"][n].get("skin").is_none();
+                assert!(!rigid || g.children(n).is_empty(), "a rigid mesh's node with children");
+                g.set_local(n, if rigid { unscale * turned } else { unscale * turned * scale });
                 stack.extend(g.children(n).into_iter().map(|c| (c, false)));
             }
         });
@@ -604,31 +609,8 @@ impl Glb {
         o.remove("skin");
     }
 
-    /// Lowest skinned vertex at rest, m (world).
+    /// Lowest vertex at rest, skinned or rigid, m (world).
     pub fn rest_floor(&self) -> f32 {
-        let w = self.world();
-        let mut low = f32::INFINITY;
-        for i in 0..self.node_count() {
-            let n = &self.json["nodes"][i];
-            let (Some(mesh), Some(skin)) = (n["mesh"].as_u64(), n["skin"].as_u64()) else { continue };
-            let m: Vec<Mat4> = self
-                .skin_joints(skin as usize)
-                .iter()
-                .zip(self.inverse_binds(skin as usize))
-                .map(|(&j, b)| w[j] * b)
-                .collect();
-            for p in self.json["meshes"][mesh as usize]["primitives"].as_array().expect("prims") {
-                let pos = self.read_floats(u(&p["attributes"]["POSITION"]));
-                let js = self.read_floats(u(&p["attributes"]["JOINTS_0"]));
-                let ws = self.read_floats(u(&p["attributes"]["WEIGHTS_0"]));
-                for v in 0..pos.len() / 3 {
-                    let p = Vec3::from_slice(&pos[3 * v..3 * v + 3]).extend(1.0);
-                    let sum: f32 = ws[4 * v..4 * v + 4].iter().sum::<f32>().max(1e-6);
-                    let q: Vec4 = (0..4).map(|k| m[js[4 * v + k] as usize] * p * (ws[4 * v + k] / sum)).sum();
-                    low = low.min(q.y);
-                }
-            }
-        }
-        low
+        Glb::posed_vertices(&self.posed_meshes(), &self.world()).iter().map(|p| p.y).fold(f32::INFINITY, f32::min)
     }
 }
