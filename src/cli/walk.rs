@@ -120,6 +120,9 @@ impl fmt::Display for WalkReport<'_> {
             m.feet_below_floor_mm,
             shown(m.skin_below_floor_mm, 1)
         )?;
+        if !m.not_measured.is_empty() {
+            writeln!(f, "  the feet's scores not measured: {}", m.not_measured.join("; "))?;
+        }
         if !self.missing.is_empty() {
             writeln!(f, "  unmapped roles (keep their bind pose): {:?}", self.missing)?;
         }
@@ -145,7 +148,12 @@ pub fn run(args: WalkArgs) -> anyhow::Result<()> {
     let (character, map) = (&rig.character, &rig.map);
     if args.print_bone_map {
         let labels: Vec<String> = (0..character.nodes.len()).map(|i| character.node_label(i)).collect();
-        let text = format!("bone map of {}:\n{}", character.path.display(), map.describe(&labels));
+        let text = format!(
+            "bone map of {}:\n{}{}",
+            character.path.display(),
+            map.describe(&labels),
+            footfall::walk::retarget::describe_feet(character, map)
+        );
         // Beside --json the map goes to stderr, so stdout stays one JSON document.
         if args.json {
             eprint!("{text}")

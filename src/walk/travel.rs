@@ -58,3 +58,64 @@ pub fn check_feet_travel(walk: &Walk, character: &Character) -> Result<(), Error
         ),
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::walk::metrics::measure_walk;
+    use glam::Mat4;
+
+    /// Hips walking 5 m along x over 5 s; the left foot a child of the root that never moves (an IK control driven
+    /// as if it were in the leg), the right one below its knee.
+    fn standing_left_foot() -> (Character, Walk) {
+        let names = ["Root", "FootL", "Hips", "UpperLegL", "LowerLegL", "UpperLegR", "LowerLegR", "FootR"];
+        let parents = [None, Some(0), Some(0), Some(2), Some(3), Some(2), Some(5), Some(6)];
+        let t = [
+            Vec3::ZERO,
+            Vec3::new(0.1, 0.05, 0.0),
+            Vec3::new(0.0, 0.9, 0.0),
+            Vec3::new(0.1, 0.0, 0.0),
+            Vec3::new(0.0, -0.45, 0.0),
+            Vec3::new(-0.1, 0.0, 0.0),
+            Vec3::new(0.0, -0.45, 0.0),
+            Vec3::new(0.0, -0.4, 0.0),
+        ];
+        let c = Character::from_joints(&names, &parents, &t, "standing.glb");
+        let poses = (0..=300)
+            .map(|k| {
+                let mut pose = c.rest_pose();
+                pose[2].translation.x = k as f32 / 60.0;
+                pose
+            })
+            .collect();
+        let walk = Walk {
+            fps: 60.0,
+            poses,
+            world_from_model: Mat4::IDENTITY,
+            seams: Vec::new(),
+            planted: [vec![crate::motion::contact::Span { start: 0, end: 301 }], Vec::new()],
+            legs: [[3, 4, 1], [5, 6, 7]],
+            toes: [None, None],
+            ankle_height_m: [0.05; 2],
+            start_s: 0.0,
+        };
+        (c, walk)
+    }
+
+    #[test]
+    fn a_foot_that_stays_while_the_hips_travel_is_refused_and_not_measured() {
+        let (c, walk) = standing_left_foot();
+        let ([left, right], hips) = feet_and_hips_travel_m(&walk, &c);
+        assert!(left < 1e-6 && (right - 5.0).abs() < 1e-3 && (hips - 5.0).abs() < 1e-3, "{left} {right} {hips}");
+        let err = check_feet_travel(&walk, &c).expect_err("the left foot never moves").to_string();
+        assert!(err.contains("'FootL' travels 0.00 m while the hips travel 5.00 m"), "{err}");
+        assert!(err.contains("standing.glb") && err.contains("--print-bone-map"), "{err}");
+        let path = crate::planning::path::PathFile::builtin("line").expect("line");
+        let m = measure_walk(&walk, &c, &path);
+        // Skating on the planted left ankle would read exactly 0: the foot is not what is seen, so it is not a score.
+        assert!(m.foot_skate_mm_per_frame.is_nan() && m.feet_below_floor_mm.is_nan(), "{m:?}");
+        assert_eq!(m.not_measured.len(), 1, "{:?}", m.not_measured);
+        assert!(m.not_measured[0].contains("the left foot 'FootL' travels 0.00 m"), "{:?}", m.not_measured);
+        assert!(serde_json::to_string(&m).expect("json").contains("\"foot_skate_mm_per_frame\":null"));
+    }
+}

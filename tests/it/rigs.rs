@@ -4,11 +4,14 @@
 //!
 //! - the bone map picks the joints the variant named for the legs and hips;
 //! - no ankle goes more than 10 mm below its rest height above the floor, on any frame;
-//! - a planted ankle moves at most 1 mm per frame on the ground;
+//! - no vertex of the figure, skinned or rigid, goes more than 3 mm under the floor (posed by this test);
+//! - a planted ankle moves at most 1 mm per frame on the ground, and each foot travels at least a tenth as far as
+//!   the hips;
 //! - the hips follow the path as well as CesiumMan's do (within 5 cm of its mean error).
 //!
-//! `FOOTFALL_RIG_TABLE=1` prints the table of every variant. Every variant is drawn headless against a golden in
-//! `tests/snapshots/rig_*.png` (`UPDATE_SNAPSHOTS=1` rewrites them: look at them first).
+//! `FOOTFALL_RIG_TABLE=1` prints the table of every variant, `FOOTFALL_RIG_DUMP=DIR` writes their GLBs. Every variant
+//! is drawn headless against a golden in `tests/snapshots/rig_*.png` (`UPDATE_SNAPSHOTS=1` rewrites them: look at
+//! them first).
 
 use crate::rig_corpus;
 
@@ -310,7 +313,7 @@ fn variants() -> Vec<Variant> {
         v("rigid-pieces", || {
             // CesiumMan cut into a rigid piece per joint, each a child node of its joint: no skin at all.
             let (mut g, n) = cesium();
-            g.rigid_pieces();
+            g.rigid_pieces(&[]);
             (g, n)
         }),
         v("ik-feet", || {
@@ -323,12 +326,14 @@ fn variants() -> Vec<Variant> {
         }),
         v("robot-like", || {
             // Both, under a ×100 armature turned −90° about X, with morph targets on three pieces and 14 animations
-            // of its own that animate them: the robot of the issue, made from CesiumMan.
+            // of its own that animate them: the robot of the issue, made from CesiumMan. Its hands stay skinned, in
+            // two skins.
             let (mut g, n) = cesium();
             rename(&mut g, &n, "footl");
             let a = armature(&g, &n);
             ik_feet(&mut g, &n);
-            g.rigid_pieces();
+            g.rigid_pieces(&[n[role("l_hand")], n[role("r_hand")]]);
+            g.split_skins(&["HandMeshL", "HandMeshR"]);
             g.scale_armature(a, 100.0, Quat::from_rotation_x(-FRAC_PI_2));
             let morphed: Vec<usize> = ["Head.piece", "Neck.piece", "Chest.piece"].map(|p| g.node(p)).to_vec();
             g.own_animations(&morphed, n[role("head")], &OWN_ANIMATIONS);
@@ -387,6 +392,10 @@ fn load(name: &str, g: &Glb) -> (tempfile::TempDir, Character) {
 
 fn walk_variant(v: &Variant) -> Walked {
     let (g, nodes) = (v.make)();
+    // `FOOTFALL_RIG_DUMP=DIR` keeps each variant's file, to try with the command line or another program.
+    if let Some(dump) = std::env::var_os("FOOTFALL_RIG_DUMP") {
+        g.write(&Path::new(&dump).join(format!("{}.glb", v.name)));
+    }
     let (dir, c) = load(v.name, &g);
     let (lib, plan) = planned();
     let map = character_map(&c, None).unwrap_or_else(|e| panic!("{}: {e}", v.name));
@@ -648,7 +657,8 @@ fn the_corpus_is_what_it_says() {
     let (scale, _, _) = g.local(a).to_scale_rotation_translation();
     assert!((scale.x - 100.0).abs() < 1e-3, "{scale}");
     let (c, base) = (load("x100", &g).1, load("base", &cesium().0).1);
-    assert!((c.rest_floor_m() - base.rest_floor_m()).abs() < 1e-4, "same figure, same floor");
+    let base_floor = base.rest_floor_m();
+    assert!((c.rest_floor_m() - base_floor).abs() < 1e-4, "same figure, same floor");
     // Facing: CesiumMan faces +Z (yaw −90°); turned half round it faces −Z.
     let c = load("minus-z", &make("facing-minus-z").0).1;
     let yaw = c.rest_facing_yaw().rem_euclid(2.0 * PI);
@@ -666,6 +676,37 @@ fn the_corpus_is_what_it_says() {
     let (g, _) = make("four-skins-footl-x100");
     assert_eq!(g.json["skins"].as_array().map(Vec::len), Some(4));
     assert_ne!(g.skin_joints(0), g.skin_joints(1));
+    // Rigid pieces: no skin, a mesh per joint that carries triangles, each on a child of its joint; the figure
+    // stands where CesiumMan stands.
+    let (g, n) = make("rigid-pieces");
+    assert!(g.json.get("skins").is_none());
+    let pieces: Vec<usize> = (0..g.node_count()).filter(|&i| g.json["nodes"][i].get("mesh").is_some()).collect();
+    assert!(pieces.len() >= 15, "{} pieces", pieces.len());
+    let parents = g.parents();
+    assert!(pieces.iter().all(|&p| parents[p].is_some_and(|j| g.json["nodes"][j].get("mesh").is_none())));
+    assert!(pieces.iter().any(|&p| parents[p] == Some(n[role("l_foot")])), "a piece on the left foot");
+    assert!((g.rest_floor() - cesium().0.rest_floor()).abs() < 1e-5);
+    let (_dir, c) = load("pieces", &g);
+    assert_eq!(c.skin_joint_count, 0);
+    assert_eq!(c.meshes.len(), pieces.len(), "every piece loads, as a one-joint skin of its node");
+    assert!((c.rest_floor_m() - base_floor).abs() < 1e-4, "footfall stands the pieces on CesiumMan's floor");
+    // IK feet: each foot a child of the root beside the hips, out of its leg's chain, with the chain's end joint and
+    // a pole target beside it.
+    let (g, n) = make("ik-feet");
+    let root = g.node("Root");
+    let parents = g.parents();
+    assert_eq!(parents[n[role("l_foot")]], Some(root));
+    assert_eq!(parents[n[role("hips")]], Some(root));
+    assert_eq!(parents[g.node("LowerLegL_end")], Some(n[role("l_low")]));
+    assert_eq!(parents[g.node("PoleTargetL")], Some(root));
+    assert!(g.skin_joints(0).contains(&g.node("PoleTargetR")), "every bone is a joint, as Blender writes them");
+    // The robot: both, under the ×100 armature, with morph targets and 14 animations of its own, said in one line.
+    let (g, _) = make("robot-like");
+    assert_eq!(g.json["animations"].as_array().map(Vec::len), Some(14));
+    let (_dir, c) = load("robot", &g);
+    assert_eq!(c.warnings.len(), 1, "{:?}", c.warnings);
+    assert!(c.warnings[0].starts_with("14 of its own animations animate morph target weights"), "{:?}", c.warnings);
+    assert!((c.rest_floor_m() - base_floor).abs() < 1e-4);
 }
 
 #[test]
@@ -689,17 +730,39 @@ fn a_rig_that_cannot_be_mapped_is_refused_naming_the_missing_roles() {
     assert_eq!(ROLES.len(), 19);
 }
 
+/// The error of stitching variant `name`, loaded as `label`.glb, with the bone map `map_json`.
+fn refused_with_map(name: &str, label: &str, map_json: &str) -> String {
+    let v = variants().into_iter().find(|v| v.name == name).expect("variant");
+    let (g, _) = (v.make)();
+    let (dir, c) = load(label, &g);
+    let map_file = dir.path().join(format!("{label}.json"));
+    std::fs::write(&map_file, map_json).expect("write");
+    let map = character_map(&c, Some(&map_file)).expect("the names exist");
+    let (lib, plan) = planned();
+    match stitch(lib, plan, &c, &map, &StitchOptions::default()) {
+        Ok(_) => panic!("{name} with {map_json} walked"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn a_foot_off_its_leg_far_from_where_the_leg_ends_is_refused_naming_the_joints() {
+    // A bone map that gives the feet to the pole targets (half a metre before the knees): no leg ends there.
+    let err =
+        refused_with_map("ik-feet", "poles", r#"{"names": {"left_foot": "PoleTargetL", "right_foot": "PoleTargetR"}}"#);
+    for name in ["poles.glb", "'PoleTargetL'", "'LowerLegL'", "'LowerLegL_end'", "--bone-map"] {
+        assert!(err.contains(name), "{name} missing from: {err}");
+    }
+}
+
 #[test]
 fn a_rig_whose_legs_move_no_mesh_is_refused_with_its_reason() {
     // The shoes' mesh nodes are called FootL and FootR; a bone map that points the feet at them drives nothing.
-    let v = variants().into_iter().find(|v| v.name == "shoe-meshes-named-footl").expect("variant");
-    let (g, _) = (v.make)();
-    let (dir, c) = load("shoes", &g);
-    let map_file = dir.path().join("feet.json");
-    std::fs::write(&map_file, r#"{"names": {"left_foot": "FootL", "right_foot": "FootR"}}"#).expect("write");
-    let map = character_map(&c, Some(&map_file)).expect("the names exist");
-    let (lib, plan) = planned();
-    let err = stitch(lib, plan, &c, &map, &StitchOptions::default()).expect_err("feet that move nothing").to_string();
+    let err = refused_with_map(
+        "shoe-meshes-named-footl",
+        "shoes",
+        r#"{"names": {"left_foot": "FootL", "right_foot": "FootR"}}"#,
+    );
     assert!(err.contains("cannot be driven") && err.contains("'FootL'") && err.contains("shoes.glb"), "{err}");
 }
 
@@ -715,25 +778,51 @@ fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader(
         std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
     assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with pygltflib)", python.display());
     let dir = tempfile::tempdir().expect("temp dir");
-    let names = ["four-skins-footl-x100", "mixamo-cm-armature", "extra-rotated-parent", "rigify"];
+    let names = [
+        "four-skins-footl-x100",
+        "mixamo-cm-armature",
+        "extra-rotated-parent",
+        "rigify",
+        "rigid-pieces",
+        "ik-feet",
+        "robot-like",
+    ];
     let mut requests = Vec::new();
     let mut expected = Vec::new();
     for name in names {
         let (m, c, walk, _) = &results()[name];
         let file = dir.path().join(format!("{name}.glb"));
         footfall::walk::export::write_glb(c, walk, &file).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // Khronos' validator finds nothing wrong with the variant as made, nor with its walk as written.
+        if std::env::var_os("FOOTFALL_SKIP_NODE_TESTS").is_none_or(|v| v != "1") {
+            for f in [&c.path, &file] {
+                let (errors, _, report) = crate::roundtrip_glb::validate(f);
+                assert_eq!(errors, 0, "{}: {report}", f.display());
+            }
+        }
         let frames: Vec<usize> = (0..walk.poses.len()).step_by(37).collect();
         let times: Vec<f64> = frames.iter().map(|&k| k as f64 / walk.fps as f64).collect();
-        requests.push(serde_json::json!({"file": file, "times": times}));
-        let ankles = [walk.legs[0][2], walk.legs[1][2]];
-        let positions: Vec<[Vec3; 2]> = frames
+        // Ankles, toes and hips, skin joints or not (the rigid pieces' file has no skin).
+        let nodes: Vec<usize> = [walk.legs[0][2], walk.legs[1][2], walk.legs[0][0]]
+            .into_iter()
+            .chain(walk.toes.iter().flatten().copied())
+            .collect();
+        let gltf_nodes: Vec<usize> = nodes.iter().map(|&n| c.gltf_order[n]).collect();
+        // The lowest vertex at every fourth of those times: glb_fk.py skins every vertex in Python.
+        let every = 4;
+        requests.push(serde_json::json!(
+            {"file": file, "times": times, "nodes": gltf_nodes, "lowest_vertex": true, "lowest_every": every}
+        ));
+        let (positions, lowest): (Vec<Vec<Vec3>>, Vec<f32>) = frames
             .iter()
             .map(|&k| {
                 let world = c.world_from_nodes(&walk.poses[k], walk.world_from_model);
-                ankles.map(|a| world[a].w_axis.truncate())
+                let drawn = c.instances(&walk.poses[k], walk.world_from_model);
+                let low = drawn.iter().flat_map(|i| i.skinned_positions().map(|p| p.y).collect::<Vec<_>>());
+                (nodes.iter().map(|&n| world[n].w_axis.truncate()).collect(), low.fold(f32::INFINITY, f32::min))
             })
-            .collect();
-        expected.push((m.name, ankles.map(|a| c.gltf_order[a]), positions, walk.ankle_height_m));
+            .unzip();
+        expected.push((m.name, positions, lowest, walk.ankle_height_m));
     }
     let request_file = dir.path().join("requests.json");
     std::fs::write(&request_file, serde_json::to_vec(&requests).expect("json")).expect("write");
@@ -744,18 +833,53 @@ fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader(
         .expect("python runs");
     assert!(out.status.success(), "glb_fk.py failed: {}", String::from_utf8_lossy(&out.stderr));
     let answers: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).expect("glb_fk.py prints JSON");
-    for (answer, (name, nodes, positions, rest)) in answers.iter().zip(expected) {
-        let joints: Vec<usize> = serde_json::from_value(answer["joints"].clone()).expect("joints");
-        let theirs: Vec<Vec<[f64; 3]>> = serde_json::from_value(answer["positions"].clone()).expect("positions");
-        for (at_time, ours) in theirs.iter().zip(&positions) {
-            for s in 0..2 {
-                let k = joints.iter().position(|&j| j == nodes[s]).expect("the ankle is a skin joint");
+    let mut failures = Vec::new();
+    for (answer, (name, positions, lowest, rest)) in answers.iter().zip(expected) {
+        let theirs: Vec<Vec<[f64; 3]>> = serde_json::from_value(answer["nodes"].clone()).expect("nodes");
+        let their_lowest: Vec<Option<f64>> = serde_json::from_value(answer["lowest_vertex"].clone()).expect("lowest");
+        let (mut node_mm, mut vertex_mm, mut floor_mm) = (0.0f32, 0.0f32, f32::INFINITY);
+        for ((at_time, ours), (low, their_low)) in theirs.iter().zip(&positions).zip(lowest.iter().zip(&their_lowest)) {
+            for (k, ours) in ours.iter().enumerate() {
                 let p = Vec3::new(at_time[k][0] as f32, at_time[k][1] as f32, at_time[k][2] as f32);
-                assert!(p.distance(ours[s]) < 1e-3, "{name}: ankle at {p} in pygltflib, {} in footfall", ours[s]);
-                assert!(p.y > rest[s] - 0.01, "{name}: ankle {:.3} m, rest height {:.3} m", p.y, rest[s]);
+                node_mm = node_mm.max(p.distance(*ours) * 1e3);
+                if k < 2 && p.y < rest[k] - 0.01 {
+                    failures.push(format!("{name}: ankle {:.3} m, rest height {:.3} m", p.y, rest[k]));
+                }
+            }
+            if let Some(their_low) = their_low {
+                vertex_mm = vertex_mm.max((*their_low as f32 - low).abs() * 1e3);
+                floor_mm = floor_mm.min(*their_low as f32 * 1e3);
             }
         }
+        println!(
+            "{name}: export read by pygltflib: joints within {node_mm:.3} mm of the walk, lowest vertex within \
+             {vertex_mm:.3} mm, at {floor_mm:.1} mm"
+        );
+        if node_mm > 1.0 || vertex_mm > 1.0 || floor_mm < -3.0 {
+            failures.push(format!(
+                "{name}: joints {node_mm:.3} mm and lowest vertex {vertex_mm:.3} mm off the walk, {floor_mm:.1} mm \
+                 from the floor"
+            ));
+        }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `walk --print-bone-map` (Bandai, greedy, `line`, and `extra` arguments) on `g` written as `name`.
+#[cfg(feature = "render")]
+fn walk_with_bone_map(g: &Glb, name: &str, extra: &[&str]) -> std::process::Output {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join(name);
+    g.write(&file);
+    std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["walk", "--library"])
+        .arg(root().join("assets/mocap/bandai"))
+        .args(["--path", "line", "--method", "greedy", "--print-bone-map"])
+        .args(extra)
+        .arg("--character")
+        .arg(&file)
+        .output()
+        .expect("runs")
 }
 
 // `walk` is built with the renderer (it can draw a GIF).
@@ -764,22 +888,39 @@ fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader(
 fn walk_prints_the_bone_map_it_used() {
     let (mut g, n) = cesium();
     rename(&mut g, &n, "mixamo");
-    let dir = tempfile::tempdir().expect("temp dir");
-    let file = dir.path().join("mixamo.glb");
-    g.write(&file);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
-        .args(["walk", "--library"])
-        .arg(root().join("assets/mocap/bandai"))
-        .args(["--path", "line", "--method", "greedy", "--print-bone-map", "--character"])
-        .arg(&file)
-        .output()
-        .expect("runs");
+    let out = walk_with_bone_map(&g, "mixamo.glb", &[]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
     for line in ["left_foot", "mixamorig:LeftFoot", "hips", "mixamorig:Hips", "right_toe", "mixamorig:RightToeBase"] {
         assert!(text.contains(line), "{line} missing from:\n{text}");
     }
     assert!(text.contains("unmapped") && text.contains("left_shoulder"), "{text}");
+}
+
+// `walk` is built with the renderer (it can draw a GIF).
+#[cfg(feature = "render")]
+#[test]
+fn walk_on_the_robot_says_how_it_drives_its_feet_and_warns_once() {
+    let v = variants().into_iter().find(|v| v.name == "robot-like").expect("variant");
+    let (g, _) = (v.make)();
+    let out = walk_with_bone_map(&g, "ROBOT.glb", &["--json"]);
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{stdout}{stderr}");
+    println!("{stderr}");
+    for line in [
+        "left_foot is an IK control: 'FootL' is not below 'LowerLegL'",
+        "solved to 'LowerLegL_end'",
+        "right_foot is an IK control: 'FootR' is not below 'LowerLegR'",
+    ] {
+        assert!(stderr.contains(line), "{line} missing from:\n{stderr}");
+    }
+    let warnings: Vec<&str> = stderr.lines().filter(|l| l.starts_with("warning")).collect();
+    assert_eq!(warnings.len(), 1, "{warnings:#?}");
+    assert!(warnings[0].contains("ROBOT.glb: 14 of its own animations animate morph target weights"), "{warnings:?}");
+    let metrics: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
+    assert!(metrics["skin_below_floor_mm"].as_f64().is_some_and(|mm| mm < 3.0), "{metrics}");
+    assert!(metrics["foot_skate_mm_per_frame"].as_f64().is_some(), "{metrics}");
+    assert_eq!(metrics["not_measured"], serde_json::json!([]), "{metrics}");
 }
 
 #[cfg(feature = "render")]

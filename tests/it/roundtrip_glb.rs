@@ -83,7 +83,7 @@ fn python() -> PathBuf {
 }
 
 /// Khronos' glTF-Validator on `file`: (errors, warnings, its report).
-fn validate(file: &Path) -> (u64, u64, String) {
+pub(crate) fn validate(file: &Path) -> (u64, u64, String) {
     let dir = std::env::var_os("FOOTFALL_GLTF_VALIDATOR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root().join("target/gltf-validator"));

@@ -4,9 +4,16 @@ Ground truth for footfall's GLB export (tests/it/roundtrip_glb.rs): nothing here
 animation's channels are sampled (STEP, LINEAR with slerp for rotations, CUBICSPLINE) and node TRS (or matrices)
 are composed from the scene roots down.
 
+A request may also name "nodes" (node indices, skin joints or not: a file of rigid meshes has no skin) and ask for
+the "lowest_vertex": the lowest vertex of every mesh on a node, skinned by linear blend (inverse bind matrices) or
+moved with its node (a mesh on a node without a skin), morph targets left at rest; "lowest_every": k computes it at
+every k-th time only (it skins every vertex in Python), null at the others.
+
 Usage: python glb_fk.py REQUESTS.json > ANSWERS.json
-REQUESTS.json: [{"file": "walk.glb", "times": [0.0, 0.5, ...]}, ...]
-ANSWERS.json:  [{"joints": [node index, ...], "positions": [[[x, y, z] per joint] per time]}, ...]
+REQUESTS.json: [{"file": "walk.glb", "times": [0.0, 0.5, ...], "nodes": [3, 7], "lowest_vertex": true,
+                 "lowest_every": 4}, ...]
+ANSWERS.json:  [{"joints": [node index, ...], "positions": [[[x, y, z] per joint] per time],
+                 "nodes": [[[x, y, z] per node] per time], "lowest_vertex": [y or null per time]}, ...]
 """
 
 import base64
@@ -123,8 +130,57 @@ def trs_matrix(t, r, s):
     return [[rot[i][0] * s[0], rot[i][1] * s[1], rot[i][2] * s[2], t[i]] for i in range(3)] + [[0, 0, 0, 1]]
 
 
-def joint_positions(gltf, times):
+def transform(m, p):
+    """A 4x4 row-major matrix applied to a point."""
+    return [sum(m[r][c] * p[c] for c in range(3)) + m[r][3] for r in range(3)]
+
+
+def meshes_of(gltf):
+    """Per mesh node: (node, skin or None, [(positions, joints, weights) per primitive])."""
+    out = []
+    for i, n in enumerate(gltf.nodes):
+        if n.mesh is None:
+            continue
+        prims = []
+        for p in gltf.meshes[n.mesh].primitives:
+            a = p.attributes
+            positions = read_accessor(gltf, a.POSITION)
+            skinned = n.skin is not None
+            joints = read_accessor(gltf, a.JOINTS_0) if skinned else None
+            weights = read_accessor(gltf, a.WEIGHTS_0) if skinned else None
+            prims.append((positions, joints, weights))
+        out.append((i, n.skin, prims))
+    return out
+
+
+def lowest_vertex(gltf, meshes, world_of):
+    lowest = math.inf
+    for node, skin, prims in meshes:
+        if skin is None:
+            m = world_of(node)
+            matrices = None
+        else:
+            s = gltf.skins[skin]
+            binds = read_accessor(gltf, s.inverseBindMatrices) if s.inverseBindMatrices is not None else None
+            matrices = []
+            for k, j in enumerate(s.joints):
+                b = binds[k] if binds else (1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1)
+                bind = [[b[4 * c + r] for c in range(4)] for r in range(4)]  # column-major to rows
+                matrices.append(mat_mul(world_of(j), bind))
+        for positions, joints, weights in prims:
+            for v, p in enumerate(positions):
+                if matrices is None:
+                    y = transform(m, p)[1]
+                else:
+                    total = sum(weights[v]) or 1.0
+                    y = sum(w / total * transform(matrices[int(j)], p)[1] for j, w in zip(joints[v], weights[v]) if w)
+                lowest = min(lowest, y)
+    return lowest
+
+
+def joint_positions(gltf, times, nodes_asked=(), want_lowest=False, lowest_every=1):
     joints = sorted({j for skin in gltf.skins for j in skin.joints})
+    meshes = meshes_of(gltf) if want_lowest else []
     nodes = gltf.nodes
     channels = []
     if gltf.animations:
@@ -138,8 +194,8 @@ def joint_positions(gltf, times):
     for i, n in enumerate(nodes):
         for child in n.children or []:
             parent[child] = i
-    out = []
-    for t in times:
+    out, asked, lowest = [], [], []
+    for step, t in enumerate(times):
         trs = []
         for n in nodes:
             if n.matrix is not None:
@@ -165,7 +221,10 @@ def joint_positions(gltf, times):
             return world[i]
 
         out.append([[world_of(j)[r][3] for r in range(3)] for j in joints])
-    return {"joints": joints, "positions": out}
+        asked.append([[world_of(j)[r][3] for r in range(3)] for j in nodes_asked])
+        if want_lowest:
+            lowest.append(lowest_vertex(gltf, meshes, world_of) if step % lowest_every == 0 else None)
+    return {"joints": joints, "positions": out, "nodes": asked, "lowest_vertex": lowest}
 
 
 def main():
@@ -174,7 +233,8 @@ def main():
     answers = []
     for r in requests:
         gltf = pygltflib.GLTF2().load(r["file"])
-        answers.append(joint_positions(gltf, r["times"]))
+        asked = (r.get("nodes", []), r.get("lowest_vertex", False), r.get("lowest_every", 1))
+        answers.append(joint_positions(gltf, r["times"], *asked))
     json.dump(answers, sys.stdout)
 
 

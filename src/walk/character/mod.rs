@@ -109,6 +109,18 @@ impl Character {
             source_bytes: None,
         }
     }
+
+    /// A mesh-less character of named joints, each `rest[j]` from its parent: the small rigs unit tests build.
+    #[cfg(test)]
+    pub(crate) fn from_joints(names: &[&str], parents: &[Option<usize>], rest: &[glam::Vec3], label: &str) -> Self {
+        let skeleton = crate::motion::skeleton::Skeleton {
+            names: names.iter().map(|n| n.to_string()).collect(),
+            parents: parents.to_vec(),
+            rest_translations: rest.to_vec(),
+            end_sites: vec![None; names.len()],
+        };
+        Self::from_skeleton(&skeleton, label)
+    }
 }
 
 impl Character {

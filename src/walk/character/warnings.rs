@@ -64,17 +64,29 @@ impl Warnings {
     /// The warnings, one line for what the walk leaves out and one for what is drawn otherwise; none when all is
     /// well.
     pub fn lines(&self) -> Vec<String> {
-        let mut unused = Vec::new();
-        let own = |n: usize| count(n, "of its own animations", "of its own animations");
+        let mut own = Vec::new();
         if !self.morph_weights.is_empty() {
-            unused.push(format!("{} animate morph target weights", own(self.morph_weights.len())));
+            own.push(format!(
+                "{} animate morph target weights",
+                count(self.morph_weights.len(), "of its own animations", "of its own animations")
+            ));
         }
         if !self.bad_keys.is_empty() {
-            unused.push(format!("{} have channels with mismatched or unordered keys", own(self.bad_keys.len())));
+            let n = self.bad_keys.len();
+            let which =
+                if own.is_empty() { count(n, "of its own animations", "of its own animations") } else { n.to_string() };
+            own.push(format!(
+                "{which} {} channels with mismatched or unordered keys",
+                if n == 1 { "has" } else { "have" }
+            ));
+        }
+        let mut unused = Vec::new();
+        if !own.is_empty() {
+            unused.push(format!("{}; footfall does not play them", own.join(" and ")));
         }
         if !self.morph_targets.is_empty() {
             unused.push(format!(
-                "{} morph targets (drawn in their base shape)",
+                "{} morph targets, drawn in their base shape",
                 count(self.morph_targets.len(), "mesh has", "meshes have")
             ));
         }
@@ -95,12 +107,7 @@ impl Warnings {
         }
         let mut lines = Vec::new();
         if !unused.is_empty() {
-            let plays = if self.morph_weights.is_empty() && self.bad_keys.is_empty() {
-                String::new()
-            } else {
-                "; footfall does not play them".to_string()
-            };
-            lines.push(format!("{}{plays}", unused.join("; ")));
+            lines.push(unused.join("; "));
         }
         if self.no_normals > 0 {
             lines.push(format!(
@@ -129,8 +136,13 @@ mod tests {
         }
         let lines = w.lines();
         assert_eq!(lines.len(), 1, "{lines:?}");
-        assert!(lines[0].starts_with("14 of its own animations animate morph target weights"), "{}", lines[0]);
-        assert!(lines[0].contains("3 meshes have morph targets") && lines[0].ends_with("does not play them"));
+        assert_eq!(
+            lines[0],
+            "14 of its own animations animate morph target weights; footfall does not play them; 3 meshes have morph \
+             targets, drawn in their base shape"
+        );
+        w.bad_keys(2);
+        assert!(w.lines()[0].starts_with("14 of its own animations animate morph target weights and 1 has channels"));
         assert!(Warnings::default().lines().is_empty());
     }
 

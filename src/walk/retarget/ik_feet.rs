@@ -191,7 +191,6 @@ impl Rechained {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::motion::skeleton::Skeleton;
     use glam::Vec3;
 
     /// The feet and a pole target children of a root, listed before the hips; per side thigh, shin and the shin's
@@ -224,13 +223,7 @@ mod tests {
             Vec3::new(0.0, -0.45, 0.0),
             Vec3::new(0.0, -0.4, 0.0),
         ];
-        let skeleton = Skeleton {
-            names: names.map(String::from).to_vec(),
-            parents: parents.to_vec(),
-            rest_translations: t.to_vec(),
-            end_sites: vec![None; names.len()],
-        };
-        let c = Character::from_skeleton(&skeleton, "ik.glb");
+        let c = Character::from_joints(&names, &parents, &t, "ik.glb");
         let map = crate::walk::retarget::character_map(&c, None).expect("maps");
         (c, map)
     }

@@ -409,7 +409,13 @@ impl Glb {
     }
 
     fn set_inverse_binds(&mut self, skin: usize, binds: &[Mat4]) {
-        let flat: Vec<f32> = binds.iter().flat_map(|m| m.to_cols_array()).collect();
+        // Affine exactly, as glTF requires (products of rest matrices leave 0.99999994 where a 1 belongs).
+        let affine = |m: &Mat4| {
+            let mut m = *m;
+            (m.x_axis.w, m.y_axis.w, m.z_axis.w, m.w_axis.w) = (0.0, 0.0, 0.0, 1.0);
+            m
+        };
+        let flat: Vec<f32> = binds.iter().flat_map(|m| affine(m).to_cols_array()).collect();
         let a = self.push_floats(&flat, "MAT4");
         self.json["skins"][skin]["inverseBindMatrices"] = json!(a);
     }

@@ -101,8 +101,9 @@ impl Glb {
 
     /// Cuts every skinned mesh into rigid pieces, as characters made of parts are built: each triangle goes to the
     /// joint that carries most of its three vertices' weight, each joint's triangles become a mesh in that joint's
-    /// rest space on a new child node of the joint, and the skins go. The figure stands where it stood.
-    pub fn rigid_pieces(&mut self) {
+    /// rest space on a new child node of the joint, and the skins go; the triangles of the joints in `skinned_on`
+    /// (nodes) stay skinned, as a robot's hands are. The figure stands where it stood.
+    pub fn rigid_pieces(&mut self, skinned_on: &[usize]) {
         let w = self.world();
         let skinned: Vec<(usize, usize, usize)> = (0..self.node_count())
             .filter_map(|i| {
@@ -115,7 +116,7 @@ impl Glb {
             let binds = self.inverse_binds(skin);
             let skinning: Vec<Mat4> = joints.iter().zip(&binds).map(|(&j, b)| w[j] * *b).collect();
             let prims = self.json["meshes"][mesh]["primitives"].as_array().expect("primitives").clone();
-            for prim in prims {
+            for (pi, prim) in prims.into_iter().enumerate() {
                 let attr = &prim["attributes"];
                 let pos = self.read_floats(u(&attr["POSITION"]));
                 let nrm = self.read_floats(u(&attr["NORMAL"]));
@@ -131,6 +132,7 @@ impl Glb {
                     (p, n)
                 };
                 let mut by_joint: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+                let mut kept: Vec<u16> = Vec::new();
                 for tri in indices.chunks_exact(3) {
                     let mut weight = vec![0.0f32; joints.len()];
                     for &v in tri {
@@ -139,7 +141,16 @@ impl Glb {
                         }
                     }
                     let most = (0..joints.len()).max_by(|&a, &b| weight[a].total_cmp(&weight[b])).expect("joints");
-                    by_joint.entry(most).or_default().extend_from_slice(tri);
+                    if skinned_on.contains(&joints[most]) {
+                        kept.extend(tri.iter().map(|&v| v as u16));
+                    } else {
+                        by_joint.entry(most).or_default().extend_from_slice(tri);
+                    }
+                }
+                let still_skinned = !kept.is_empty();
+                if still_skinned {
+                    let a = self.push_u16(&kept, "SCALAR");
+                    self.json["meshes"][mesh]["primitives"][pi]["indices"] = json!(a);
                 }
                 for (k, tris) in by_joint {
                     let joint = joints[k];
@@ -172,11 +183,13 @@ impl Glb {
                     self.json["nodes"][piece]["mesh"] = json!(mi);
                 }
             }
-            let o = self.json["nodes"][node].as_object_mut().expect("node");
-            o.remove("mesh");
-            o.remove("skin");
+            if skinned_on.is_empty() {
+                let o = self.json["nodes"][node].as_object_mut().expect("node");
+                o.remove("mesh");
+                o.remove("skin");
+            }
         }
-        if let Some(o) = self.json.as_object_mut() {
+        if let Some(o) = self.json.as_object_mut().filter(|_| skinned_on.is_empty()) {
             o.remove("skins");
         }
     }
@@ -211,6 +224,12 @@ impl Glb {
     pub fn ik_feet(&mut self, hips: usize, legs: [(usize, usize, &str); 2], forward: Vec3) -> usize {
         let root = self.insert_parent(hips, "Root", Mat4::IDENTITY, true);
         self.add_joint(root);
+        // The skins' common root is now the new root bone.
+        for skin in 0..self.skin_count() {
+            if self.json["skins"][skin]["skeleton"].as_u64() == Some(hips as u64) {
+                self.json["skins"][skin]["skeleton"] = json!(root);
+            }
+        }
         for (lower, foot, side) in legs {
             let w = self.world();
             let shin = self.json["nodes"][lower]["name"].as_str().expect("named").to_string();
