@@ -16,15 +16,15 @@ for d in assets/mocap/*/; do
   first=$(ls "$d"*.bvh | head -1)
   head -c 65536 "$first" > "$corpus/bvh/$(basename "$d").bvh"
 done
-cp assets/characters/CesiumMan.glb "$corpus/gltf/"
-cp tests/gltf_bad/* "$corpus/gltf/" 2>/dev/null || true
+# The gltf target decodes its bytes into a small glTF document (structure-aware, `arbitrary`): files are no seeds
+# for it, and libFuzzer starts it from nothing.
 cp assets/paths/*.json "$corpus/path_json/"
 cp tests/paths_bad/* "$corpus/path_json/" 2>/dev/null || true
 if [ ! -f "$corpus/library/bandai-one.fflib" ]; then
   cargo run --release --quiet -- extract assets/mocap/bandai/dataset-2_walk-turn-right_normal_001.bvh \
     --out "$corpus/library/bandai-one.fflib" >/dev/null
 fi
-declare -A max_len=([bvh]=65536 [gltf]=700000 [path_json]=8192 [library]=262144)
+declare -A max_len=([bvh]=65536 [gltf]=4096 [path_json]=8192 [library]=262144)
 for t in "${targets[@]}"; do
   echo "== $t for ${seconds}s"
   (cd fuzz && cargo +nightly fuzz run "$t" "../$corpus/$t" -- -max_total_time="$seconds" -max_len="${max_len[$t]}" \

@@ -32,7 +32,10 @@ mkdir -p "$out"
 # One job, niced: the build of each mutant already uses every core. cargo-mutants exits non-zero when any mutant
 # is missed, which is a result here, not a failure.
 status=0
-nice -n 19 cargo mutants --jobs 1 "${args[@]}" --output "$out" -- --lib || status=$?
+# Settings (no renderer, --lib) and equivalent mutants' exclusions are in .cargo/mutants.toml; MUTANTS_ARGS adds
+# options (e.g. --copy-target=true to start from this tree's build).
+read -r -a extra <<<"${MUTANTS_ARGS:-}"
+nice -n 19 cargo mutants --jobs 1 "${args[@]}" --output "$out" "${extra[@]}" || status=$?
 # 0: all caught, 2: some missed, 3: some timed out; anything else (1, 4: the baseline failed) is a failure.
 case "$status" in 0 | 2 | 3) ;; *) echo "cargo mutants failed (exit $status)" >&2; exit "$status" ;; esac
 results="$out/mutants.out"

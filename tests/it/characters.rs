@@ -1,5 +1,5 @@
 //! The bundled glTF rigs load with their skins, meshes and animations; skinning the rest pose gives a standing
-//! figure; broken files get clear errors naming the file.
+//! figure (broken files: tests/it/bad_characters.rs).
 
 use std::path::{Path, PathBuf};
 
@@ -60,6 +60,9 @@ fn rigged_figure_plays_its_split_clip_as_one() {
     let moved = c.world_from_nodes(&c.animated_pose(0, 0.6), Mat4::IDENTITY);
     let most = c.joints.iter().map(|&j| rest[j].w_axis.distance(moved[j].w_axis)).fold(0.0, f32::max);
     assert!(most > 0.05, "the clip moves its joints ({most} m)");
+    // 31 of its vertices have lost influences (weights summing to as little as 0.2): renormalised, said once.
+    assert_eq!(c.warnings.len(), 1, "{:?}", c.warnings);
+    assert!(c.warnings[0].contains("the skin weights of 31 of 370 vertices do not sum to 1"), "{:?}", c.warnings);
 }
 
 #[test]
@@ -67,17 +70,4 @@ fn rigged_simple_loads() {
     let c = Character::load(&asset("RiggedSimple/RiggedSimple.gltf")).expect("loads");
     assert_eq!(c.joints.len(), 2);
     assert_eq!(c.meshes[0].texture, None);
-}
-
-#[test]
-fn broken_files_say_what_is_wrong() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_bad");
-    let manifest = std::fs::read_to_string(dir.join("EXPECTED.tsv")).expect("manifest");
-    for line in manifest.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
-        let (file, expected) = line.split_once('\t').expect("file<TAB>text");
-        let err = Character::load(&dir.join(file)).expect_err(file).to_string();
-        assert!(err.contains(file) && err.contains(expected), "{file}: expected '{expected}', got {err}");
-    }
-    let err = Character::load(&dir.join("missing_buffer.gltf")).expect_err("missing").to_string();
-    assert!(err.contains("missing: missing.bin"), "{err}");
 }

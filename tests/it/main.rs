@@ -5,6 +5,7 @@ mod common;
 mod rig_corpus;
 
 mod audit;
+mod bad_characters;
 mod bad_input;
 mod characters;
 mod fit_cli;

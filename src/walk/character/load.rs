@@ -245,6 +245,7 @@ impl Character {
         images: &[gltf::image::Data],
     ) -> Result<Self, CharacterError> {
         let mut warnings = Warnings::default();
+        super::checks::check(path, &doc, buffers, &mut warnings)?;
         // Parents, then a parents-first order (glTF lists nodes in any order).
         let count = doc.nodes().count();
         let mut parent = vec![None; count];

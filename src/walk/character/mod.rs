@@ -1,6 +1,7 @@
 //! Rigged glTF characters: meshes, materials, skin, node hierarchy and their own animations, on the CPU.
 
 mod animation;
+mod checks;
 mod load;
 pub mod mesh;
 mod rigid;

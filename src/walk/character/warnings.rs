@@ -14,6 +14,7 @@ pub(super) struct Warnings {
     off_skeleton: Vec<String>,
     not_drawn: Vec<String>,
     no_normals: usize,
+    repaired: Vec<String>,
 }
 
 /// `n thing` or `n things`.
@@ -59,6 +60,11 @@ impl Warnings {
     /// A primitive without normals.
     pub fn no_normals(&mut self) {
         self.no_normals += 1;
+    }
+
+    /// Numbers the loader repaired, said in one line each (the checks count what they concern themselves).
+    pub fn repaired(&mut self, line: String) {
+        self.repaired.push(line);
     }
 
     /// The warnings, one line for what the walk leaves out and one for what is drawn otherwise; none when all is
@@ -115,6 +121,7 @@ impl Warnings {
                 count(self.no_normals, "primitive has", "primitives have")
             ));
         }
+        lines.extend(self.repaired.iter().cloned());
         lines
     }
 }
