@@ -28,6 +28,7 @@ if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends nodejs npm
   fi
+  echo "installing gltf-validator (npm) into target/gltf-validator, once: it checks the exported GLB"
   mkdir -p target/gltf-validator
   npm install --silent --no-audit --no-fund --prefix target/gltf-validator gltf-validator >/dev/null
 fi
@@ -35,6 +36,7 @@ export FOOTFALL_GLTF_VALIDATOR="$PWD/target/gltf-validator"
 
 # Independent readers: PyPI bvhio reads the exported BVH (tests/it/walk.rs), pygltflib the GLB (tests/it/roundtrip_glb.rs).
 if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio, pygltflib" >/dev/null 2>&1; then
+  echo "installing bvhio and pygltflib (PyPI) into target/py, once: they read the exported BVH and GLB"
   python3 -m venv target/py
   target/py/bin/pip install --quiet --disable-pip-version-check bvhio pygltflib
 fi

@@ -1,5 +1,6 @@
 // Footprints: foot-shaped marks on the ground from a signed distance field (heel, ball, outer midfoot and toes),
-// oriented by yaw, mirrored for the right foot, anti-aliased, the current step highlighted with a rim.
+// oriented by yaw, mirrored for the right foot, anti-aliased; the current step's drawn solid, ringed dark outside
+// and light inside, so it reads on the ground, on the path and on the other prints.
 // Loaded after common.wgsl, which declares `camera`.
 
 struct Footprint {
@@ -18,11 +19,16 @@ struct VsOut {
     @location(2) @interpolate(flat) highlight: f32,
 };
 
-// The quad covering the print, in foot coordinates (m).
-const HEEL_X: f32 = -0.09;
-const TOE_X: f32 = 0.2;
-const HALF_W: f32 = 0.065;
+// The quad covering the print and a highlight's outline, in foot coordinates (m).
+const HEEL_X: f32 = -0.105;
+const TOE_X: f32 = 0.215;
+const HALF_W: f32 = 0.08;
 const LIFT_M: f32 = 0.004;
+// A highlighted print's dark outline outside it and light rim inside it (m), and their colours (linear).
+const OUTLINE_M: f32 = 0.014;
+const RIM_M: f32 = 0.009;
+const OUTLINE_COLOR: vec3<f32> = vec3<f32>(0.008, 0.008, 0.012);
+const RIM_COLOR: vec3<f32> = vec3<f32>(1.0, 0.85, 0.2);
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, fp: Footprint) -> VsOut {
@@ -71,15 +77,18 @@ fn foot(p: vec2<f32>) -> f32 {
 fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let d = foot(in.local);
     let aa = max(fwidth(d), 1e-5);
-    let coverage = clamp(0.5 - d / aa, 0.0, 1.0);
+    let inside = clamp(0.5 - d / aa, 0.0, 1.0);
+    if (in.highlight <= 0.5) {
+        if (inside <= 0.0) {
+            discard;
+        }
+        return vec4<f32>(in.color.rgb, in.color.a * inside);
+    }
+    let coverage = clamp(0.5 - (d - OUTLINE_M) / aa, 0.0, 1.0);
     if (coverage <= 0.0) {
         discard;
     }
-    var color = in.color.rgb;
-    if (in.highlight > 0.5) {
-        // A light rim 6 mm wide inside the outline.
-        let rim = clamp(0.5 - (-d - 0.006) / aa, 0.0, 1.0);
-        color = mix(color, vec3<f32>(1.0, 0.85, 0.2), rim);
-    }
-    return vec4<f32>(color, in.color.a * coverage);
+    let rim = clamp(0.5 - (-d - RIM_M) / aa, 0.0, 1.0);
+    let print = mix(in.color.rgb, RIM_COLOR, rim);
+    return vec4<f32>(mix(OUTLINE_COLOR, print, inside), coverage);
 }

@@ -215,9 +215,14 @@ pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, MotionError>
                     .into_iter()
                     .map(|(_, folder)| folder.display().to_string())
                     .collect();
+                let names: Vec<&str> = sets.iter().filter_map(|s| Path::new(s).file_name()?.to_str()).collect();
+                let typed = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                let guess = crate::files::closest_name(&typed, &names).map_or_else(String::new, |n| {
+                    format!("did you mean {}? ", Path::new(BUILT_IN).join("mocap").join(n).display())
+                });
                 return Err(MotionError::input(
                     path,
-                    format!("no such built-in capture; the built-in data sets are {}", sets.join(", ")),
+                    format!("no such built-in capture; {guess}the built-in data sets are {}", sets.join(", ")),
                 ));
             }
             Some(found) => out.extend(found.into_iter().map(|(p, _)| p)),

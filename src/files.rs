@@ -80,7 +80,8 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
 /// does not write some and then fail on another.
 pub fn check_writable(path: &Path) -> Result<(), FileError> {
     if path.is_dir() {
-        return Err(FileError::output(path, "is a folder, not a file"));
+        // The user named a folder where a file goes: their input, not the system, is at fault.
+        return Err(FileError::input(path, "is a folder: give a file name in it (e.g. out/walk.png)"));
     }
     let mut dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     while !dir.exists() {
@@ -102,9 +103,65 @@ pub fn check_writable(path: &Path) -> Result<(), FileError> {
     Ok(())
 }
 
-/// "line L, column C: problem", without serde's own trailing position.
+/// "line L, column C: problem", without serde's own trailing position; an empty file said so, not as "line 1,
+/// column 0".
 pub fn json_problem(e: &serde_json::Error) -> String {
+    if e.is_eof() && e.line() == 1 && e.column() == 0 {
+        return "the file is empty (a JSON object was expected)".into();
+    }
     let message = e.to_string();
     let problem = message.rsplit_once(" at line ").map_or(message.as_str(), |(head, _)| head);
     format!("line {}, column {}: {problem}", e.line(), e.column())
+}
+
+/// The one of `names` nearest to a mistyped `word`, for a "did you mean": within two edits (a letter added, dropped,
+/// changed or two swapped), fewer than a third of the word's letters, and nearer than any other.
+pub fn closest_name<'a>(word: &str, names: &[&'a str]) -> Option<&'a str> {
+    let word: Vec<char> = word.to_lowercase().chars().collect();
+    let limit = (word.len() / 3).clamp(1, 2);
+    let mut scored: Vec<(usize, &str)> =
+        names.iter().map(|n| (edits(&word, &n.to_lowercase().chars().collect::<Vec<_>>()), *n)).collect();
+    scored.sort();
+    match scored.as_slice() {
+        [(d, n), rest @ ..] if *d <= limit && rest.first().is_none_or(|(e, _)| e > d) => Some(n),
+        _ => None,
+    }
+}
+
+/// Edits from `a` to `b`: insertions, deletions, substitutions and swaps of neighbours (optimal string alignment).
+fn edits(a: &[char], b: &[char]) -> usize {
+    let (n, m) = (a.len(), b.len());
+    let mut d = vec![vec![0usize; m + 1]; n + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=n {
+        for j in 1..=m {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    d[n][m]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_typo_finds_its_name_and_a_stranger_none() {
+        let names = ["line", "spiral", "long", "zigzag", "stopgo", "uturn", "door", "curb", "stones"];
+        assert_eq!(closest_name("spirl", &names), Some("spiral"));
+        assert_eq!(closest_name("Zigzga", &names), Some("zigzag"));
+        assert_eq!(closest_name("stone", &names), Some("stones"));
+        assert_eq!(closest_name("circle", &names), None);
+        // Equally near to two: no guess.
+        assert_eq!(closest_name("lone", &names), None);
+    }
 }

@@ -17,7 +17,7 @@ use super::{LibraryArgs, ReadArgs, path_help, print_note, resolve_path};
 pub struct FitArgs {
     #[command(flatten)]
     pub library: LibraryArgs,
-    #[arg(long, help = path_help())]
+    #[arg(long, default_value = "line", help = path_help())]
     pub path: String,
     /// Planner.
     #[arg(long, default_value = "best")]
@@ -96,6 +96,8 @@ impl fmt::Display for PlanReport<'_> {
 
 /// Runs `footfall fit`.
 pub fn run(args: FitArgs) -> anyhow::Result<()> {
+    super::check_outputs(&[("--out", args.out.as_deref()), ("--plot", args.plot.as_deref())])?;
+    super::check_format("--plot", args.plot.as_deref(), "PNG", "png")?;
     // The path first: a typo in it is reported before any capture is read.
     let path = resolve_path(&args.path)?;
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);

@@ -53,6 +53,34 @@ pub enum Usage {
         /// The file.
         file: PathBuf,
     },
+    /// An output whose name ends in another format's extension than the one written (a PNG under `.jpg`).
+    #[error("{}: {option} writes {format}: give a file ending in .{extension}", file.display())]
+    Extension {
+        /// The option, as typed.
+        option: &'static str,
+        /// The file.
+        file: PathBuf,
+        /// The format written, as people name it (PNG).
+        format: &'static str,
+        /// Its extension, lower case (png).
+        extension: &'static str,
+    },
+}
+
+/// Refuses an output named for another format than the one `option` writes (a PNG written under a `.jpg` name would
+/// not open as what its name says); any case of the extension is taken.
+pub fn check_format(
+    option: &'static str,
+    file: Option<&Path>,
+    format: &'static str,
+    extension: &'static str,
+) -> anyhow::Result<()> {
+    let Some(file) = file else { return Ok(()) };
+    let ext = file.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if ext.as_deref() != Some(extension) {
+        anyhow::bail!(Usage::Extension { option, file: file.to_path_buf(), format, extension });
+    }
+    Ok(())
 }
 
 /// Refuses, before any work, outputs (option name, file) that name one file twice or cannot be written: a command

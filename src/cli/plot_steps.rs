@@ -24,6 +24,8 @@ pub struct PlotStepsArgs {
 
 /// Runs `footfall plot-steps`.
 pub fn run(args: PlotStepsArgs) -> anyhow::Result<()> {
+    super::check_outputs(&[("--out", Some(&args.out))])?;
+    super::check_format("--out", Some(&args.out), "PNG", "png")?;
     let (library, _) = load_library(&LibrarySource::of(&args.inputs)?, &args.read)?;
     footfall::plot::plot_steps(&library, args.title.as_deref(), &args.out)?;
     println!("{} steps drawn to {}", library.steps.len(), args.out.display());

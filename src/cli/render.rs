@@ -8,17 +8,16 @@ use anyhow::{Context, bail};
 use clap::Args;
 use footfall::files::write_atomically;
 use footfall::planning::Method;
-use footfall::planning::footprint::FootOutline;
 use footfall::planning::path::Path;
 use footfall::planning::plan::Plan;
-use footfall::render::{Frame, Headless};
-use footfall::scene::Scene;
+use footfall::render::{Frame, Headless, animation};
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
-use footfall::scene::camera::{FollowTrack, OrbitCamera};
+use footfall::scene::camera::OrbitCamera;
+use footfall::scene::shot::{Camerawork, WalkShot};
 use footfall::session::{Session, prepare};
-use footfall::walk::character::{Character, Transform};
+use footfall::walk::character::Character;
 use footfall::walk::retarget::{BoneMap, Role};
-use footfall::walk::stitch::{StitchOptions, Walk, node_track};
+use footfall::walk::stitch::{StitchOptions, Walk};
 
 use super::{CharacterArgs, LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
 
@@ -157,6 +156,11 @@ pub struct Drawing {
 }
 
 impl Drawing {
+    /// Frames of the GIF: --frames, else the whole walk of `duration_s`.
+    pub fn gif_frames(&self, duration_s: f32) -> u32 {
+        self.frames.unwrap_or((duration_s * self.fps).ceil() as u32).max(1)
+    }
+
     /// `walk --gif`: the whole walk, everything framed, at 480x270 and 15 fps.
     pub fn gif(file: PathBuf) -> Self {
         Self {
@@ -195,6 +199,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         bail!(Usage::NothingToWrite);
     }
     super::check_outputs(&[("--out", args.out.as_deref()), ("--gif", args.gif.as_deref())])?;
+    super::check_format("--out", args.out.as_deref(), "PNG", "png")?;
+    super::check_format("--gif", args.gif.as_deref(), "GIF", "gif")?;
     let path = args.path.resolve()?;
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
@@ -234,80 +240,83 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
     let Shot { path, plan, character, map, walk } = *shot;
     let Size(width, height) = drawing.size;
     let aspect = width as f32 / height as f32;
-    let scene_at = |t: f32, camera: OrbitCamera| -> Scene {
+    let scene_at = |t: f32, camera: OrbitCamera| {
         let pose = walk.poses[walk.frame_at(t)].clone();
         let posed = PosedCharacter { character, pose, world_from_model: walk.world_from_model };
         let moment = Moment { path: Some(path), plan: Some(plan), character: Some(posed), time_s: t };
         build_scene(&moment, &drawing.layers, camera)
     };
-    // Framed on the walk (or with --follow, the character) at --time.
-    let mut camera = OrbitCamera::default();
-    let first = scene_at(drawing.time_s, camera);
-    if drawing.follow {
-        camera.frame_all(
-            &character_points(character, &walk.poses[walk.frame_at(drawing.time_s)], walk.world_from_model),
-            aspect,
-        );
-    } else {
-        // The mesh, not just its joints (the top of the head is 0.2 m above CesiumMan's head joint), and whole
-        // footprints, not their ankles: on a short path, framing on joints and ankles cut off the head and the last
-        // foot.
-        let pose = &walk.poses[walk.frame_at(drawing.time_s)];
-        let mut points = first.points();
-        points.extend(character_points(character, pose, walk.world_from_model));
-        let outlines = first.footprints.iter().flat_map(|f| FootOutline::of(f.position, f.yaw).corners);
-        points.extend(outlines.map(|p| glam::Vec3::new(p.x, 0.0, p.y)));
-        camera.frame_all(&points, aspect);
-    }
-    if let Some(CameraArg(yaw, pitch, dist)) = drawing.camera {
-        camera = OrbitCamera::new(camera.target, yaw.to_radians(), pitch.to_radians(), dist);
-    }
-    // --follow over a sequence or GIF: the camera rides a smoothed ground track of the hips, so the character stays
-    // framed while the gait's sway and bob do not shake the picture.
-    let follow = match (drawing.follow, map.get(Role::Hips)) {
-        (true, Some(hips)) => Some(FollowTrack::new(&node_track(walk, character, hips), walk.fps, walk.start_s)),
-        _ => None,
+    let view = WalkShot { character, walk, plan };
+    let first = scene_at(drawing.time_s, OrbitCamera::default());
+    let (time_s, fps) = (drawing.time_s, drawing.fps);
+    let at = |n: u32| -> Vec<f32> { (0..n).map(|k| time_s + k as f32 / fps).collect() };
+    // Each output is framed for what it shows: a single frame for its moment (the character as large as the walk
+    // allows), a sequence or GIF for all its frames (the character readable in every one).
+    let mut framing_ms = 0.0;
+    let mut camerawork = |times: &[f32]| {
+        let start = Instant::now();
+        let mut work = view.camerawork(&first, times, drawing.follow, map.get(Role::Hips), aspect);
+        if let Some(CameraArg(yaw, pitch, dist)) = drawing.camera {
+            work.fixed(OrbitCamera::new(work.camera.target, yaw.to_radians(), pitch.to_radians(), dist));
+        }
+        framing_ms += start.elapsed().as_secs_f64() * 1e3;
+        work
     };
-    let camera_at = |t: f32| follow.as_ref().map_or(camera, |f| f.carry(&camera, drawing.time_s, t));
     let setup = Instant::now();
     let mut gpu = Headless::new()?;
     let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
     println!("rendering on {}", gpu.ctx.describe());
     let mut frame_ms = Vec::new();
-    let mut render = |t: f32| -> anyhow::Result<Frame> {
-        let scene = scene_at(t, camera_at(t));
+    let mut render = |t: f32, work: &Camerawork| -> anyhow::Result<Frame> {
+        let scene = work.scene(t, |camera| scene_at(t, camera));
         let start = Instant::now();
         let frame = gpu.render(&scene, width, height)?;
         frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
         Ok(frame)
     };
-    let (time_s, fps) = (drawing.time_s, drawing.fps);
     if let Some(out) = &drawing.out {
-        write_frame(&render(time_s)?, out)?;
-        println!("frame at {time_s:.2} s ({width}x{height}) written to {}", out.display());
+        let work = camerawork(&[time_s]);
+        write_frame(&render(time_s, &work)?, out)?;
+        println!(
+            "frame at {time_s:.2} s ({width}x{height}) written to {}: the character {:.0}% of its height",
+            out.display(),
+            100.0 * work.framing.body_share
+        );
     }
     if let Some(dir) = &drawing.out_dir {
-        let n = drawing.frames.unwrap_or(1);
+        let times = at(drawing.frames.unwrap_or(1));
+        let work = camerawork(&times);
         std::fs::create_dir_all(dir).map_err(|e| footfall::Error::write(dir, &e))?;
-        for k in 0..n {
-            let frame = render(time_s + k as f32 / fps)?;
-            write_frame(&frame, &dir.join(format!("frame_{k:04}.png")))?;
+        for (k, &t) in times.iter().enumerate() {
+            write_frame(&render(t, &work)?, &dir.join(format!("frame_{k:04}.png")))?;
         }
-        println!("{n} frames at {fps} fps written to {}", dir.display());
+        println!("{} frames at {fps} fps written to {}", times.len(), dir.display());
     }
     if let Some(gif) = &drawing.gif {
-        let duration = plan.duration_s().max(path.duration_s());
-        let n = drawing.frames.unwrap_or((duration * fps).ceil() as u32).max(1);
-        let frames: Vec<Frame> = (0..n).map(|k| render(time_s + k as f32 / fps)).collect::<anyhow::Result<_>>()?;
-        write_gif(&frames, fps, gif)?;
-        println!("{n} frames ({:.1} s at {fps} fps) written to {}", n as f32 / fps, gif.display());
+        let walk_s = plan.duration_s().max(path.duration_s());
+        let times = at(drawing.gif_frames(walk_s));
+        let work = camerawork(&times);
+        let frames: Vec<Frame> = times.iter().map(|&t| render(t, &work)).collect::<anyhow::Result<_>>()?;
+        let encoding = Instant::now();
+        let bytes = animation::encode_gif(&frames, fps).context("writing the GIF")?;
+        let encode_s = encoding.elapsed().as_secs_f64();
+        write_atomically(gif, &bytes)?;
+        let played_s = animation::delays_cs(frames.len(), fps).iter().map(|&d| f32::from(d)).sum::<f32>() / 100.0;
+        println!(
+            "{} frames at {fps} fps written to {} ({:.1} MB, encoded in {encode_s:.1} s): it plays {played_s:.2} s, \
+             the walk lasts {walk_s:.2} s",
+            frames.len(),
+            gif.display(),
+            bytes.len() as f64 / 1e6
+        );
     }
     if drawing.timings {
         let mut sorted = frame_ms.clone();
         sorted.sort_by(f64::total_cmp);
         let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
         println!(
-            "set-up {setup_ms:.0} ms; {} frames at {width}x{height}: first {:.1} ms, median {median:.1} ms",
+            "framing {framing_ms:.0} ms; set-up {setup_ms:.0} ms; {} frames at {width}x{height}: first {:.1} ms, \
+             median {median:.1} ms",
             frame_ms.len(),
             frame_ms.first().copied().unwrap_or(0.0)
         );
@@ -315,38 +324,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// What --follow frames: the character's skin in `pose`, its vertices skinned on the CPU (its joints alone would
-/// leave the head out: CesiumMan's top joint is 0.4 m below the top of its head), else its joints; drawn or not.
-fn character_points(character: &Character, pose: &[Transform], world_from_model: glam::Mat4) -> Vec<glam::Vec3> {
-    let mut points: Vec<glam::Vec3> = character
-        .instances(pose, world_from_model)
-        .iter()
-        .flat_map(|m| m.skinned_positions().collect::<Vec<_>>())
-        .collect();
-    if points.is_empty() {
-        let world = character.world_from_nodes(pose, world_from_model);
-        points = character.joints.iter().map(|&j| world[j].w_axis.truncate()).collect();
-    }
-    points
-}
-
 fn write_frame(frame: &Frame, file: &FsPath) -> Result<(), footfall::Error> {
     let rgb: Vec<u8> = frame.rgba8.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
     footfall::plot::write_png(file, &rgb, frame.width, frame.height)
-}
-
-fn write_gif(frames: &[Frame], fps: f32, file: &FsPath) -> anyhow::Result<()> {
-    use image::codecs::gif::{GifEncoder, Repeat};
-    let mut bytes = Vec::new();
-    {
-        let mut encoder = GifEncoder::new_with_speed(&mut bytes, 10);
-        encoder.set_repeat(Repeat::Infinite).context("GIF encoder")?;
-        let delay = image::Delay::from_numer_denom_ms((1000.0 / fps).round() as u32, 1);
-        for f in frames {
-            let img = image::RgbaImage::from_raw(f.width, f.height, f.rgba8.clone()).context("frame buffer size")?;
-            encoder.encode_frame(image::Frame::from_parts(img, 0, 0, delay)).context("encoding a GIF frame")?;
-        }
-    }
-    write_atomically(file, &bytes)?;
-    Ok(())
 }

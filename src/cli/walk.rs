@@ -111,7 +111,7 @@ impl fmt::Display for WalkReport<'_> {
             |v: f32, digits: usize| if v.is_nan() { "not measured".to_string() } else { format!("{v:.digits$}") };
         writeln!(
             f,
-            "  foot skate {} mm/frame (height-weighted sliding {}), largest seam jump {}x the median frame motion, \
+            "  foot skate {} mm/frame (height-weighted sliding {} mm/frame), largest seam jump {}x the median frame motion, \
              path error {:.3} m, feet below floor {:.1} mm (their skin {} mm)",
             shown(m.foot_skate_mm_per_frame, 2),
             shown(m.foot_slide_mm_per_frame, 2),
@@ -121,7 +121,8 @@ impl fmt::Display for WalkReport<'_> {
             shown(m.skin_below_floor_mm, 1)
         )?;
         if !self.missing.is_empty() {
-            writeln!(f, "  unmapped roles (keep their bind pose): {:?}", self.missing)?;
+            let names: Vec<String> = self.missing.iter().map(|r| r.name()).collect();
+            writeln!(f, "  unmapped roles (keep their bind pose): {}", names.join(", "))?;
         }
         Ok(())
     }
@@ -137,6 +138,7 @@ pub fn run(args: WalkArgs) -> anyhow::Result<()> {
     #[cfg(not(feature = "render"))]
     let gif = None;
     super::check_outputs(&[("--out", args.out.as_deref()), ("--bvh", args.bvh.as_deref()), ("--gif", gif)])?;
+    super::check_format("--gif", gif, "GIF", "gif")?;
     let path = args.path.resolve()?;
     let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);

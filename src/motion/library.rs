@@ -101,10 +101,26 @@ pub fn collect_bvh_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
         .collect())
 }
 
+/// A capture or folder that cannot be read, with the nearest name beside it where it was mistyped
+/// (`assets/mocap/bandia`: did you mean `assets/mocap/bandai`?).
+fn missing_input(path: &Path, e: &std::io::Error) -> Error {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let (Some(name), Ok(entries)) = (path.file_name(), std::fs::read_dir(parent)) else { return Error::read(path, e) };
+    let names: Vec<String> =
+        entries.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    match crate::files::closest_name(&name.to_string_lossy(), &refs) {
+        Some(near) if e.kind() == std::io::ErrorKind::NotFound => {
+            Error::input(path, format!("cannot read: {e}; did you mean {}?", parent.join(near).display()))
+        }
+        _ => Error::read(path, e),
+    }
+}
+
 fn collect_listed(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut out = Vec::new();
     for path in paths {
-        let meta = std::fs::metadata(path).map_err(|e| Error::read(path, &e))?;
+        let meta = std::fs::metadata(path).map_err(|e| missing_input(path, &e))?;
         if meta.is_file() {
             out.push(path.clone());
             continue;

@@ -1,5 +1,6 @@
 //! The GPU renderer (wgpu, WGSL in `shaders/`): one draw path for the window and for headless PNG frames.
 
+pub mod animation;
 pub mod context;
 pub mod gpu_data;
 pub mod headless;

@@ -34,6 +34,32 @@ impl Default for Layers {
     }
 }
 
+/// Colour of a side's footprints: left blue, right orange.
+pub fn footprint_color(side: Side) -> Rgba {
+    match side {
+        Side::Left => srgb(40, 90, 205, 0.92),
+        Side::Right => srgb(230, 115, 35, 0.92),
+    }
+}
+
+/// The drawn path and its control points: near black, under the footprints (opaque, so its dots are not taken
+/// for a stone's slate rim).
+pub fn path_color() -> Rgba {
+    srgb(25, 25, 30, 1.0)
+}
+
+/// The plan's root (pelvis) track: white, so it is told from the path and from the left foot's blue.
+pub fn root_color() -> Rgba {
+    srgb(255, 255, 255, 0.85)
+}
+
+/// Width of the path's line, px.
+pub const PATH_WIDTH_PX: f32 = 2.5;
+/// Width of the root track's line, px.
+pub const ROOT_WIDTH_PX: f32 = 2.0;
+/// Diameter of a control point's dot, px: small, so it marks the point without hiding the footprints round it.
+pub const POINT_DIAMETER_PX: f32 = 6.0;
+
 /// Fill of keep-out ground: red, translucent so the grid and any footprint wrongly on it show through.
 pub fn keep_out_fill() -> Rgba {
     srgb(225, 45, 35, 0.35)
@@ -205,17 +231,17 @@ pub fn build_scene(moment: &Moment, layers: &Layers, camera: crate::scene::camer
     if let (Some(path), true) = (moment.path, layers.path) {
         let n = ((path.duration_s() / 0.05).ceil() as usize).max(1);
         let points = (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
-        scene.lines.push(Polyline { points, color: srgb(25, 25, 30, 1.0), width_px: 2.5 });
+        scene.lines.push(Polyline { points, color: path_color(), width_px: PATH_WIDTH_PX });
         scene.dots.extend(path.points().iter().map(|p| Dot {
             position: lift(p.position, 0.0),
-            color: srgb(220, 30, 30, 1.0),
-            diameter_px: 8.0,
+            color: path_color(),
+            diameter_px: POINT_DIAMETER_PX,
         }));
     }
     if let Some(plan) = moment.plan {
         if layers.root_path {
             let points = plan.root_track().map(|r| lift(r.position, 0.0)).collect();
-            scene.lines.push(Polyline { points, color: srgb(35, 85, 215, 0.9), width_px: 2.0 });
+            scene.lines.push(Polyline { points, color: root_color(), width_px: ROOT_WIDTH_PX });
         }
         if layers.footprints {
             let current = step_at(plan, moment.time_s);

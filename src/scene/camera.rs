@@ -117,6 +117,12 @@ impl OrbitCamera {
     /// Keeps yaw and pitch and moves target and distance so every point is in view: the target goes to the centre
     /// of their bounds, and the distance is the least at which every point projects inside 92% of the viewport.
     pub fn frame_all(&mut self, points: &[Vec3], aspect: f32) {
+        self.frame_within(points, aspect, Vec2::splat(0.92));
+    }
+
+    /// As [`OrbitCamera::frame_all`], every point within `half_extent` of the viewport's centre (in normalised
+    /// device coordinates: 1 is the edge), each axis its own.
+    pub fn frame_within(&mut self, points: &[Vec3], aspect: f32, half_extent: Vec2) {
         let finite: Vec<Vec3> = points.iter().copied().filter(|p| p.is_finite()).collect();
         let Some(&first) = finite.first() else { return };
         let (lo, hi) = finite.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
@@ -125,7 +131,10 @@ impl OrbitCamera {
             let m = c.clip_from_world(aspect);
             finite.iter().all(|p| {
                 let clip = m * p.extend(1.0);
-                clip.w > 0.0 && clip.z >= 0.0 && (clip.x / clip.w).abs() <= 0.92 && (clip.y / clip.w).abs() <= 0.92
+                clip.w > 0.0
+                    && clip.z >= 0.0
+                    && (clip.x / clip.w).abs() <= half_extent.x
+                    && (clip.y / clip.w).abs() <= half_extent.y
             })
         };
         // Fitting is monotone in distance for points around the target, so bisect on a log scale. Perspective makes

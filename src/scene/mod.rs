@@ -4,6 +4,8 @@
 
 pub mod build;
 pub mod camera;
+pub mod framing;
+pub mod shot;
 
 use glam::{Vec2, Vec3};
 
@@ -136,6 +138,37 @@ pub struct Dot {
     pub diameter_px: f32,
 }
 
+/// The ground round the character where a walk is too long to be seen whole: marks on the ground (lines, dots,
+/// footprints, fills) are drawn as usual within `inner_m` of `centre` and fade out to nothing at `outer_m`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroundFade {
+    /// Centre `(x, z)`, m.
+    pub centre: Vec2,
+    /// Radius within which nothing fades, m.
+    pub inner_m: f32,
+    /// Radius at which marks have faded out, m.
+    pub outer_m: f32,
+}
+
+impl GroundFade {
+    /// How much of a mark at ground point `p` is drawn, 0..1.
+    pub fn opacity_at(&self, p: Vec2) -> f32 {
+        let d = p.distance(self.centre);
+        let width = (self.outer_m - self.inner_m).max(1e-6);
+        let t = ((d - self.inner_m) / width).clamp(0.0, 1.0);
+        // Smoothstep, so the fade has no visible edge where it starts or ends.
+        1.0 - t * t * (3.0 - 2.0 * t)
+    }
+
+    /// `color` with its alpha scaled for a mark at ground point `p`.
+    pub fn apply(fade: Option<&GroundFade>, color: Rgba, p: Vec2) -> Rgba {
+        match fade {
+            Some(f) => [color[0], color[1], color[2], color[3] * f.opacity_at(p)],
+            None => color,
+        }
+    }
+}
+
 /// Everything one frame shows.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
@@ -157,6 +190,8 @@ pub struct Scene {
     pub dots: Vec<Dot>,
     /// Skinned meshes.
     pub meshes: Vec<SkinnedInstance>,
+    /// Marks on the ground fade out beyond this window, if any.
+    pub fade: Option<GroundFade>,
 }
 
 impl Default for Scene {
@@ -171,6 +206,7 @@ impl Default for Scene {
             lines: Vec::new(),
             dots: Vec::new(),
             meshes: Vec::new(),
+            fade: None,
         }
     }
 }

@@ -48,6 +48,21 @@ fn unknown_path_names_and_libraries_without_steps_exit_2() {
     assert!(stderr_of(&out).contains("the step library is empty"), "{}", stderr_of(&out));
     let out = footfall(&["fit", "--path", "line", "--method", "magic"]);
     assert_eq!(out.status.code(), Some(2), "usage errors exit 2");
+    // A mistyped data set is named back as the folder meant.
+    let out = footfall(&["fit", "--library", "assets/mocap/cmu-3"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr_of(&out));
+    assert!(stderr_of(&out).contains("did you mean assets/mocap/cmu-03?"), "{}", stderr_of(&out));
+    // An image under another format's name.
+    let out = footfall(&["fit", "--library", "assets/mocap/cmu-03", "--plot", "fit.jpg"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr_of(&out));
+    assert!(stderr_of(&out).contains("--plot writes PNG"), "{}", stderr_of(&out));
+}
+
+#[test]
+fn fit_walks_the_line_by_default_like_render_and_walk() {
+    let out = footfall(&["fit", "--library", "assets/mocap/cmu-03"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("line"), "{}", String::from_utf8_lossy(&out.stdout));
 }
 
 #[test]

@@ -11,6 +11,7 @@ mod fit_cli;
 mod fit_real;
 mod fit_synthetic;
 mod follow;
+mod framing;
 mod fuzz_regressions;
 mod installed;
 mod mirror;

@@ -294,7 +294,8 @@ fn the_comparison_catches_a_missing_footprint_but_not_a_rerender() {
     }
     let full = render(&overlay_scene(), 256, 160);
     let mut scene = overlay_scene();
-    scene.footprints.remove(1);
+    // The first print: orange, clear of the lines (the second is a blue print on the blue line).
+    scene.footprints.remove(0);
     let less = render(&scene, 256, 160);
     let (w, h) = (full.width as usize, full.height as usize);
     let de = delta_e(&full.rgba8, &less.rgba8, w, h);
@@ -330,7 +331,8 @@ fn the_viewers_full_interface_over_the_scene() {
     let mut shooter = UiShooter::new(&gpu.ctx);
     let frame = shooter.render(&mut gpu, &mut viewer, 640, 360).expect("renders");
     drop(gpu);
-    // The panel is light grey with dark text (about 4 600 pixels); the scene beside it has the blue root path.
+    // The panel is light grey with dark text (about 4 600 pixels); the scene beside it has the white root path and
+    // the left foot's blue prints.
     let at = |x: usize, y: usize| &frame.rgba8[(y * 640 + x) * 4..(y * 640 + x) * 4 + 3];
     let dark_in_panel =
         (0..360).flat_map(|y| (0..260).map(move |x| (x, y))).filter(|&(x, y)| at(x, y)[0] < 150).count();
@@ -338,6 +340,13 @@ fn the_viewers_full_interface_over_the_scene() {
         .flat_map(|y| (280..640).map(move |x| (x, y)))
         .filter(|&(x, y)| at(x, y)[2] > 150 && at(x, y)[0] < 120)
         .count();
-    assert!(dark_in_panel > 2000 && blue_in_scene > 300, "text {dark_in_panel}, blue {blue_in_scene}, {steps} steps");
+    let white_in_scene = (0..360)
+        .flat_map(|y| (280..640).map(move |x| (x, y)))
+        .filter(|&(x, y)| at(x, y).iter().all(|&c| c > 240))
+        .count();
+    assert!(
+        dark_in_panel > 2000 && blue_in_scene > 60 && white_in_scene > 150,
+        "text {dark_in_panel}, blue {blue_in_scene}, white {white_in_scene}, {steps} steps"
+    );
     assert_snapshot_within("viewer_interface", &frame, (640, 360));
 }

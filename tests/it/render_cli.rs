@@ -78,7 +78,15 @@ fn writes_a_frame_a_sequence_and_a_gif() {
 fn bad_requests_exit_2_with_one_line() {
     let dir = tempfile::tempdir().expect("temp dir");
     let png = dir.path().join("frame.png");
+    let jpg = dir.path().join("frame.jpg");
+    let empty = dir.path().join("empty.json");
+    std::fs::write(&empty, "").expect("written");
     for (args, expected) in [
+        (vec!["render", "--out", arg(dir.path())], "is a folder: give a file name in it"),
+        (vec!["render", "--out", arg(&jpg)], "--out writes PNG: give a file ending in .png"),
+        (vec!["render", "--gif", arg(&png)], "--gif writes GIF: give a file ending in .gif"),
+        (vec!["render", "--path", "spirl", "--out", arg(&png)], "did you mean spiral?"),
+        (vec!["render", "--path", arg(&empty), "--out", arg(&png)], "the file is empty"),
         (vec!["render", "--size", "0x10", "--out", arg(&png)], "width and height must be whole numbers"),
         (vec!["render", "--camera", "1,2", "--out", arg(&png)], "YAW_DEG,PITCH_DEG,DISTANCE_M"),
         (vec!["render", "--camera", "0,90,0", "--out", arg(&png)], "the distance, 0, must be more than 0 m"),
@@ -94,7 +102,7 @@ fn bad_requests_exit_2_with_one_line() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(expected), "{args:?}: expected '{expected}' in {err}");
-        assert!(!png.exists(), "{args:?} left a file behind");
+        assert!(!png.exists() && !jpg.exists(), "{args:?} left a file behind");
     }
 }
 

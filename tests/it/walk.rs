@@ -372,7 +372,7 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
     // A folder where the BVH should go: nothing is written, not even the GLB before it.
     std::fs::create_dir(dir.path().join("taken.bvh")).expect("a folder");
     let (code, stderr) = run(&["--out", "new/w.glb", "--bvh", "taken.bvh"]);
-    assert_ne!(code, Some(0), "{stderr}");
+    assert_eq!(code, Some(2), "a folder given for a file is bad input: {stderr}");
     assert!(stderr.contains("taken.bvh") && stderr.contains("is a folder"), "{stderr}");
     // No scratch file is left behind by the checks, nor the folder the GLB would have gone in.
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();

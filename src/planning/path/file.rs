@@ -387,9 +387,11 @@ impl PathFile {
         }
         let file = FsPath::new(name_or_file);
         if !file.exists() && !name_or_file.ends_with(".json") {
+            let guess = crate::files::closest_name(name_or_file, &BUILTIN_NAMES)
+                .map_or_else(String::new, |n| format!("did you mean {n}? "));
             return Err(Error::input(
                 file,
-                format!("no such path file, and not a built-in path (built-ins: {})", BUILTIN_NAMES.join(", ")),
+                format!("no such path file, and not a built-in path ({guess}built-ins: {})", BUILTIN_NAMES.join(", ")),
             ));
         }
         Self::load(file)

@@ -3,15 +3,8 @@
 use super::{Overlay, Pass, Registered, Targets};
 use crate::motion::feet::Side;
 use crate::render::gpu_data::FootprintInstance;
-use crate::scene::{Rgba, Scene, srgb};
-
-/// Colour of a side's prints.
-pub fn footprint_color(side: Side) -> Rgba {
-    match side {
-        Side::Left => srgb(40, 90, 205, 0.92),
-        Side::Right => srgb(230, 115, 35, 0.92),
-    }
-}
+use crate::scene::build::footprint_color;
+use crate::scene::{GroundFade, Scene};
 
 /// The footprints' entry in [`super::PASSES`].
 pub const PASS: Registered =
@@ -27,7 +20,11 @@ pub fn footprint_instances(scene: &Scene) -> Vec<FootprintInstance> {
         .iter()
         .map(|f| FootprintInstance {
             place: [f.position.x, f.position.y, f.yaw, if f.side == Side::Left { 1.0 } else { -1.0 }],
-            color: f.color.unwrap_or_else(|| footprint_color(f.side)),
+            color: GroundFade::apply(
+                scene.fade.as_ref(),
+                f.color.unwrap_or_else(|| footprint_color(f.side)),
+                f.position,
+            ),
             flags: [if f.highlight { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         })
         .collect()

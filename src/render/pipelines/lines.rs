@@ -2,7 +2,7 @@
 
 use super::{Overlay, Pass, Registered, Targets};
 use crate::render::gpu_data::SegmentInstance;
-use crate::scene::Scene;
+use crate::scene::{GroundFade, Scene};
 
 /// Height added to every line so ones drawn on the ground are not lost in it, m.
 const LIFT_M: f32 = 0.006;
@@ -19,19 +19,28 @@ pub fn segments(scene: &Scene) -> Vec<SegmentInstance> {
     let mut out = Vec::new();
     for line in &scene.lines {
         for pair in line.points.windows(2) {
+            let middle = 0.5 * (pair[0] + pair[1]);
+            let color = GroundFade::apply(scene.fade.as_ref(), line.color, glam::Vec2::new(middle.x, middle.z));
+            if color[3] <= 0.0 {
+                continue;
+            }
             out.push(SegmentInstance {
                 start_width: [pair[0].x, pair[0].y + LIFT_M, pair[0].z, line.width_px],
                 end: [pair[1].x, pair[1].y + LIFT_M, pair[1].z, 0.0],
-                color: line.color,
+                color,
             });
         }
     }
     for d in &scene.dots {
         let p = [d.position.x, d.position.y + LIFT_M, d.position.z];
+        let color = GroundFade::apply(scene.fade.as_ref(), d.color, glam::Vec2::new(p[0], p[2]));
+        if color[3] <= 0.0 {
+            continue;
+        }
         out.push(SegmentInstance {
             start_width: [p[0], p[1], p[2], d.diameter_px],
             end: [p[0], p[1], p[2], 0.0],
-            color: d.color,
+            color,
         });
     }
     out

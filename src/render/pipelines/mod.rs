@@ -21,8 +21,9 @@ pub mod regions;
 pub mod skinned;
 
 /// Every pass, in draw order: opaque first (ground, characters), then what is blended over their depth: filled
-/// ground shapes, footprints over them, then lines and dots.
-pub const PASSES: &[Registered] = &[ground::PASS, skinned::PASS, regions::PASS, footprints::PASS, lines::PASS];
+/// ground shapes, lines and dots, and the footprints over them all (overlays test depth but do not write it, so a
+/// footprint is hidden by the character in front of it, never by the path drawn across it).
+pub const PASSES: &[Registered] = &[ground::PASS, skinned::PASS, regions::PASS, lines::PASS, footprints::PASS];
 
 /// A pass as the registry knows it: enough to build it and to check its shader without a GPU.
 pub struct Registered {

@@ -3,7 +3,7 @@
 
 use super::{GrowingBuffer, Pass, Registered, Targets, pipeline, shader};
 use crate::render::gpu_data::RegionVertex;
-use crate::scene::{FillShape, Scene};
+use crate::scene::{FillShape, GroundFade, Scene};
 
 /// Height of the fills above the ground, m: under the footprints (4 mm) and the lines (6 mm).
 const LIFT_M: f32 = 0.003;
@@ -28,7 +28,10 @@ pub fn fill_triangles(scene: &Scene) -> Vec<RegionVertex> {
     for fill in &scene.fills {
         let mut ring = fill.shape.ring(DISC_SEGMENTS);
         ring.pop();
-        let corner = |p: glam::Vec2| RegionVertex { position: [p.x, LIFT_M, p.y, 1.0], color: fill.color };
+        let corner = |p: glam::Vec2| RegionVertex {
+            position: [p.x, LIFT_M, p.y, 1.0],
+            color: GroundFade::apply(scene.fade.as_ref(), fill.color, p),
+        };
         let n = ring.len();
         if let FillShape::Disc { centre, .. } = fill.shape {
             // Wedges from the centre: the same triangles whichever chord the ring starts at.
