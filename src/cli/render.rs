@@ -298,7 +298,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let work = camerawork(&times);
         let frames: Vec<Frame> = times.iter().map(|&t| render(t, &work)).collect::<anyhow::Result<_>>()?;
         let encoding = Instant::now();
-        let bytes = animation::encode_gif(&frames, fps).context("writing the GIF")?;
+        let bytes = animation::encode_gif(&frames, fps, work.track.is_some()).context("writing the GIF")?;
         let encode_s = encoding.elapsed().as_secs_f64();
         write_atomically(gif, &bytes)?;
         let played_s = animation::delays_cs(frames.len(), fps).iter().map(|&d| f32::from(d)).sum::<f32>() / 100.0;

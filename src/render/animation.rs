@@ -3,6 +3,8 @@
 //! the unchanged pixels inside it transparent, LZW-coded in parallel; delays in whole hundredths of a second that
 //! add up to the frames' own length (7, 7, 6, … at 15 fps) instead of each rounded alike.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use rayon::prelude::*;
 
 use super::Frame;
@@ -16,11 +18,11 @@ const TRANSPARENT: u8 = 255;
 const PALETTE_FRAMES: usize = 8;
 /// NeuQuant's sampling factor (1 looks at every pixel, 30 at one in thirty): 10 is its own recommended trade.
 const PALETTE_SAMPLING: i32 = 10;
-/// Bits per channel of the colour-to-index table: 2^18 entries, built in a few tens of milliseconds.
-const TABLE_BITS: u32 = 6;
-/// Most a channel of a pixel may differ from what the canvas shows there and be left as it is, of 255: under the
-/// palette's own error, so it is not seen, and it never adds up (each frame is compared with what is shown).
-const TOLERANCE: u8 = 8;
+/// Most a channel of a pixel may differ from what the canvas shows there and be left as it is, of 255, for a
+/// camera that travels ([`encode_gif`]'s `travelling`): about the palette's own error, and it never adds up (each
+/// frame is compared with what is shown). A still camera keeps every change: there the floor does not slide, and a
+/// tolerance would only leave faint rings where the shadow passed.
+pub const TRAVELLING_TOLERANCE: u8 = 10;
 /// Shortest delay written, hundredths of a second: browsers play 0 and 1 as 10.
 const MIN_DELAY_CS: u16 = 2;
 
@@ -58,11 +60,17 @@ pub fn delays_cs(frames: usize, fps: f32) -> Vec<u16> {
     (0..frames).map(|k| ((at(k + 1) - at(k)).clamp(0.0, u16::MAX as f64) as u16).max(MIN_DELAY_CS)).collect()
 }
 
-/// A palette of [`COLOURS`] learnt from a few of `frames`, as `r, g, b` bytes, and a table from colours (their top
-/// [`TABLE_BITS`] bits a channel) to the nearest of them.
+/// A palette of [`COLOURS`] learnt from a few of `frames`, as `r, g, b` bytes, and a table from every colour the
+/// frames show (all 24 bits, so two shades of the floor a palette colour apart never fall in one bin) to the nearest
+/// of them.
 struct Palette {
     rgb: Vec<u8>,
     table: Vec<u8>,
+}
+
+/// Pixel `p`'s colour as a 24-bit key.
+fn key(p: &[u8]) -> usize {
+    (usize::from(p[0]) << 16) | (usize::from(p[1]) << 8) | usize::from(p[2])
 }
 
 impl Palette {
@@ -72,36 +80,40 @@ impl Palette {
         let quant = color_quant::NeuQuant::new(PALETTE_SAMPLING, COLOURS, &sample);
         let rgb = quant.color_map_rgb();
         let colours: Vec<[i32; 3]> = rgb.chunks_exact(3).map(|c| [c[0], c[1], c[2]].map(i32::from)).collect();
-        let bins = 1usize << TABLE_BITS;
-        let shift = 8 - TABLE_BITS;
-        // Each bin's centre, to the nearest palette colour.
-        let centre = |v: usize| ((v << shift) as i32) + (1 << shift) / 2;
-        let table = (0..bins * bins * bins)
-            .into_par_iter()
-            .map(|bin| {
-                let c = [
-                    centre(bin >> (2 * TABLE_BITS)),
-                    centre((bin >> TABLE_BITS) & (bins - 1)),
-                    centre(bin & (bins - 1)),
-                ];
-                let distance = |p: &[i32; 3]| (0..3).map(|i| (p[i] - c[i]).pow(2)).sum::<i32>();
-                let nearest = colours.iter().enumerate().min_by_key(|(_, p)| distance(p)).map_or(0, |(i, _)| i);
-                nearest as u8
+        // The colours the frames show, then the nearest palette colour of each: a walk shows a few hundred
+        // thousand of the 16.7 million.
+        let seen: Vec<AtomicU64> = (0..(1 << 24) / 64).map(|_| AtomicU64::new(0)).collect();
+        frames.par_iter().for_each(|f| {
+            for p in f.rgba8.chunks_exact(4) {
+                let key = key(p);
+                seen[key / 64].fetch_or(1 << (key % 64), Ordering::Relaxed);
+            }
+        });
+        let keys: Vec<usize> = seen
+            .iter()
+            .enumerate()
+            .flat_map(|(w, bits)| {
+                let bits = bits.load(Ordering::Relaxed);
+                (0..64).filter(move |b| bits & (1 << b) != 0).map(move |b| w * 64 + b)
             })
             .collect();
+        let nearest: Vec<u8> = keys
+            .par_iter()
+            .map(|&key| {
+                let c = [(key >> 16) as i32, ((key >> 8) & 255) as i32, (key & 255) as i32];
+                let distance = |p: &[i32; 3]| (0..3).map(|i| (p[i] - c[i]).pow(2)).sum::<i32>();
+                colours.iter().enumerate().min_by_key(|(_, p)| distance(p)).map_or(0, |(i, _)| i as u8)
+            })
+            .collect();
+        let mut table = vec![0u8; 1 << 24];
+        for (key, index) in keys.into_iter().zip(nearest) {
+            table[key] = index;
+        }
         Self { rgb, table }
     }
 
     fn index(&self, rgba: &[u8]) -> Vec<u8> {
-        let shift = 8 - TABLE_BITS;
-        rgba.chunks_exact(4)
-            .map(|p| {
-                let bin = ((p[0] as usize >> shift) << (2 * TABLE_BITS))
-                    | ((p[1] as usize >> shift) << TABLE_BITS)
-                    | (p[2] as usize >> shift);
-                self.table[bin]
-            })
-            .collect()
+        rgba.chunks_exact(4).map(|p| self.table[key(p)]).collect()
     }
 
     /// The palette as a GIF's global colour table: 256 entries, the transparent one black.
@@ -115,12 +127,19 @@ impl Palette {
 /// Frame `current` (its palette indices and its own colours `rgba`, `width` wide) as what it changes on `canvas`
 /// (what the frames before it show, updated to what this one shows): the rectangle round the pixels that differ,
 /// unchanged pixels inside it transparent; a single transparent pixel where nothing changed. A pixel whose colour is
-/// within [`TOLERANCE`] of what the canvas shows there is left as it is: the faint edges of a grid sliding under a
+/// within `tolerance` of what the canvas shows there is left as it is: the faint edges of a grid sliding under a
 /// travelling camera would otherwise rewrite most of every frame.
-fn changes(canvas: &mut [u8], current: &[u8], rgba: &[u8], palette: &[u8], width: usize) -> gif::Frame<'static> {
+fn changes(
+    canvas: &mut [u8],
+    current: &[u8],
+    rgba: &[u8],
+    palette: &[u8],
+    width: usize,
+    tolerance: u8,
+) -> gif::Frame<'static> {
     let near = |shown: u8, p: &[u8]| {
         let c = &palette[3 * shown as usize..3 * shown as usize + 3];
-        (0..3).all(|i| c[i].abs_diff(p[i]) <= TOLERANCE)
+        (0..3).all(|i| c[i].abs_diff(p[i]) <= tolerance)
     };
     // Which pixels are written, row by row, and the rectangle round them.
     let mut written = vec![false; current.len()];
@@ -148,8 +167,10 @@ fn changes(canvas: &mut [u8], current: &[u8], rgba: &[u8], palette: &[u8], width
     frame
 }
 
-/// `frames` (all one size) as a looping GIF at `fps`.
-pub fn encode_gif(frames: &[Frame], fps: f32) -> Result<Vec<u8>, GifError> {
+/// `frames` (all one size) as a looping GIF at `fps`; `travelling` where the camera moves from frame to frame (see
+/// [`TRAVELLING_TOLERANCE`]).
+pub fn encode_gif(frames: &[Frame], fps: f32, travelling: bool) -> Result<Vec<u8>, GifError> {
+    let tolerance = if travelling { TRAVELLING_TOLERANCE } else { 0 };
     let first = frames.first().ok_or(GifError::NoFrames)?;
     let (width, height) = (first.width, first.height);
     for (index, f) in frames.iter().enumerate() {
@@ -168,7 +189,7 @@ pub fn encode_gif(frames: &[Frame], fps: f32) -> Result<Vec<u8>, GifError> {
     let mut canvas = indexed[0].clone();
     let mut coded = vec![gif::Frame::from_indexed_pixels(width as u16, height as u16, indexed[0].clone(), None)];
     for (current, frame) in indexed.iter().zip(frames).skip(1) {
-        coded.push(changes(&mut canvas, current, &frame.rgba8, &palette.rgb, width as usize));
+        coded.push(changes(&mut canvas, current, &frame.rgba8, &palette.rgb, width as usize, tolerance));
     }
     coded.par_iter_mut().zip(&delays).for_each(|(frame, &delay)| {
         frame.delay = delay;
@@ -220,7 +241,7 @@ mod tests {
                 })
             })
             .collect();
-        let bytes = encode_gif(&frames, 15.0).expect("encodes");
+        let bytes = encode_gif(&frames, 15.0, false).expect("encodes");
         let mut options = gif::DecodeOptions::new();
         options.set_color_output(gif::ColorOutput::RGBA);
         let mut decoder = options.read_info(bytes.as_slice()).expect("a GIF");
@@ -246,7 +267,7 @@ mod tests {
     fn mismatched_frames_are_errors() {
         let a = frame(4, 4, |_, _| [0, 0, 0, 255]);
         let b = frame(5, 4, |_, _| [0, 0, 0, 255]);
-        assert!(matches!(encode_gif(&[a, b], 15.0), Err(GifError::Size { index: 1, .. })));
-        assert!(matches!(encode_gif(&[], 15.0), Err(GifError::NoFrames)));
+        assert!(matches!(encode_gif(&[a, b], 15.0, false), Err(GifError::Size { index: 1, .. })));
+        assert!(matches!(encode_gif(&[], 15.0, false), Err(GifError::NoFrames)));
     }
 }
