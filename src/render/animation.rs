@@ -24,7 +24,7 @@ const PALETTE_SAMPLING: i32 = 10;
 /// tolerance would only leave faint rings where the shadow passed.
 pub const TRAVELLING_TOLERANCE: u8 = 10;
 /// Shortest delay written, hundredths of a second: browsers play 0 and 1 as 10.
-const MIN_DELAY_CS: u16 = 2;
+pub const MIN_DELAY_CS: u16 = 2;
 
 /// Why frames could not be made into a GIF.
 #[derive(Debug, thiserror::Error)]

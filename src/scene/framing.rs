@@ -48,7 +48,7 @@ const FOLLOW_QUARTER_DEG: f32 = 40.0;
 const FOLLOW_PITCH_DEG: f32 = 20.0;
 const FOLLOW_LENS_DEG: f32 = 40.0;
 /// Points a body is thinned to for framing (its extremes along each axis always kept).
-const BODY_POINTS: usize = 160;
+pub const BODY_POINTS: usize = 160;
 
 /// What a picture, or every picture of a sequence, has to show.
 #[derive(Clone, Debug, Default)]

@@ -1,4 +1,4 @@
-//! A stitched walk as [`framing`](super::framing) sees it: the character's skinned points at the moments shown,
+//! A stitched walk as [`framing`] sees it: the character's skinned points at the moments shown,
 //! where it faces, and the marks on the ground to keep in view. The render command and the tests that measure its
 //! pictures build their subjects here, so both frame the same way.
 
