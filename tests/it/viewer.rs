@@ -42,11 +42,11 @@ fn the_window_opens_draws_takes_input_and_exits() {
     let (stderr, img) = view_empty("add 0,0; add 1.2,0; add 2.4,0.6; frame; play; wait 20");
     assert!(stderr.contains("first frame after"), "{stderr}");
     assert_eq!(img.dimensions(), (1280, 720));
-    // The three points became a path: red control-point dots (partly under the plan's blue root line and the
-    // character, so only some of their ~190 pixels show) and blue footprints and root path are in the picture.
-    let red = img.pixels().filter(|p| p[0] > 180 && p[1] < 80 && p[2] < 80).count();
+    // The three points became a path: near-black path and control-point dots (partly under the plan's white root
+    // line and the character) and the left foot's blue footprints are in the picture.
+    let dark = img.pixels().filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 70).count();
     let blue = img.pixels().filter(|p| p[2] > 150 && p[0] < 120 && p[1] < 150).count();
-    assert!(red > 15 && blue > 500, "red {red}, blue {blue}");
+    assert!(dark > 15 && blue > 500, "dark {dark}, blue {blue}");
     // The screenshot has the interface too: the light panel fills most of the left 260 columns.
     let panel =
         (0..720).flat_map(|y| (0..260).map(move |x| (x, y))).filter(|&(x, y)| img.get_pixel(x, y)[0] > 235).count();
@@ -372,7 +372,7 @@ fn a_character_dropped_onto_the_window_walks_the_first_path_framed() {
     let (_, img) = view_empty(
         "drop assets/characters/RiggedFigure/RiggedFigure.gltf; add 0,0; add 1.5,0.3; drop Cargo.toml; wait 5",
     );
-    // Framed beside the panel: the footprints' and root path's blue is all in the scene, none under the panel.
+    // Framed beside the panel: the left footprints' blue is all in the scene, none under the panel.
     let blue = |x: u32, y: u32| {
         let p = img.get_pixel(x, y);
         p[2] > 150 && p[0] < 120 && p[1] < 150
@@ -381,7 +381,7 @@ fn a_character_dropped_onto_the_window_walks_the_first_path_framed() {
     let pixels: Vec<(u32, u32)> =
         (0..720).flat_map(|y| (280..1280).map(move |x| (x, y))).filter(|&(x, y)| blue(x, y)).collect();
     let in_scene = pixels.len();
-    assert!(in_scene > 150, "blue in the scene {in_scene}");
+    assert!(in_scene > 60, "blue in the scene {in_scene}");
     // Centred in the space beside the panel (about x 780, y 360), not left where the camera opened.
     let (cx, cy) = pixels.iter().fold((0.0, 0.0), |(x, y), p| (x + p.0 as f64, y + p.1 as f64));
     let (cx, cy) = (cx / in_scene as f64, cy / in_scene as f64);
