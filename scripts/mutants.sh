@@ -35,7 +35,10 @@ status=0
 # Settings (no renderer, --lib) and equivalent mutants' exclusions are in .cargo/mutants.toml; MUTANTS_ARGS adds
 # options (e.g. --copy-target=true to start from this tree's build).
 read -r -a extra <<<"${MUTANTS_ARGS:-}"
-nice -n 19 cargo mutants --jobs 1 "${args[@]}" --output "$out" "${extra[@]}" || status=$?
+# --in-place (mutate this tree and reuse its build: minutes instead of a fresh build) refuses --jobs.
+jobs=(--jobs 1)
+[[ " ${extra[*]} " == *" --in-place "* ]] && jobs=()
+nice -n 19 cargo mutants "${jobs[@]}" "${args[@]}" --output "$out" "${extra[@]}" || status=$?
 # 0: all caught, 2: some missed, 3: some timed out; anything else (1, 4: the baseline failed) is a failure.
 case "$status" in 0 | 2 | 3) ;; *) echo "cargo mutants failed (exit $status)" >&2; exit "$status" ;; esac
 results="$out/mutants.out"
