@@ -255,16 +255,15 @@ struct Visited {
     /// One bit per position in the tree's order.
     done: Vec<u64>,
     estimates: Vec<(u32, f32)>,
-    count: usize,
 }
 
 impl Visited {
     fn new(positions: usize) -> Self {
-        Self { done: vec![0; positions.div_ceil(64)], estimates: Vec::new(), count: 0 }
+        Self { done: vec![0; positions.div_ceil(64)], estimates: Vec::new() }
     }
 
     fn len(&self) -> usize {
-        self.count
+        self.estimates.len()
     }
 
     fn estimate(&self, at: u32) -> Option<f32> {
@@ -276,7 +275,6 @@ impl Visited {
     fn insert(&mut self, at: u32, estimate: f32) {
         self.done[at as usize / 64] |= 1 << (at % 64);
         self.estimates.push((at, estimate));
-        self.count += 1;
     }
 }
 
