@@ -13,6 +13,7 @@ use crate::motion::library::{BuildOptions, Library};
 use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
+use crate::planning::replan::replan;
 use crate::planning::{Method, estimated_runtime_s, fit, prepare_library};
 use crate::walk::character::Character;
 use crate::walk::metrics::{WalkMetrics, measure_walk};
@@ -219,6 +220,21 @@ impl<'a> Session<'a> {
     /// Plans the path, timing the planner, and scores the plan (lag warnings filled in). A note before planning
     /// says when it will take more than a second.
     pub fn plan(&self, notes: &mut dyn FnMut(Note)) -> Result<Planned, Error> {
+        self.plan_by(notes, |s| fit(s.library, s.path, s.method))
+    }
+
+    /// As [`Session::plan`], keeping the steps of `previous` (planned with this library and method on `before`)
+    /// that end before the path changed, and planning on from there ([`replan`]): what the viewer does after an
+    /// edit.
+    pub fn replan(&self, previous: &Plan, before: &Path, notes: &mut dyn FnMut(Note)) -> Result<Planned, Error> {
+        self.plan_by(notes, |s| replan(s.library, s.path, s.method, previous, before).map(|r| r.plan))
+    }
+
+    fn plan_by(
+        &self,
+        notes: &mut dyn FnMut(Note),
+        planner: impl FnOnce(&Self) -> Result<Plan, crate::planning::PlanError>,
+    ) -> Result<Planned, Error> {
         let expected_s = estimated_runtime_s(self.library, self.path, self.method);
         if expected_s > 1.0 {
             notes(Note::SlowPlanning {
@@ -229,7 +245,7 @@ impl<'a> Session<'a> {
             });
         }
         let started = Instant::now();
-        let plan = fit(self.library, self.path, self.method)?;
+        let plan = planner(self)?;
         let mut metrics = measure(&plan, self.path, started.elapsed().as_secs_f64() * 1e3);
         if let Some(first) = plan.steps.first()
             && first.start_s < self.path.start_s() - 1e-3

@@ -96,6 +96,8 @@ pub struct Fitted {
     pub path: Path,
     /// The character it was stitched onto (the walk's poses are this rig's).
     pub character: Arc<Character>,
+    /// The library it was planned with: the next refit keeps what it can of the plan while this is the library.
+    pub library: Arc<Library>,
 }
 
 /// What a scripted action asks of the window.
@@ -268,16 +270,27 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
     a.target == b.target && a.yaw == b.yaw && a.pitch == b.pitch && a.distance_m == b.distance_m
 }
 
-/// Plans and stitches the drawn path on a worker thread. The session's only note here, that planning will be slow,
-/// is not shown: the status line already says `fitting…` until the walk lands.
-fn refit(library: Arc<Library>, rig: Rig, state: &AppState, method: Method) -> Job<Result<Fitted, JobError>> {
+/// Plans and stitches the drawn path on a worker thread, planning on from the steps of `previous` (the last walk's
+/// plan and path, with this library and method) that end before the path changed. The session's only note here,
+/// that planning will be slow, is not shown: the status line already says `fitting…` until the walk lands.
+fn refit(
+    library: Arc<Library>,
+    rig: Rig,
+    state: &AppState,
+    method: Method,
+    previous: Option<(Plan, Path)>,
+) -> Job<Result<Fitted, JobError>> {
     let path = state.path();
     Job::spawn(move || {
         let path = path?;
         let session = Session::new(&library, &path, method);
-        let (Planned { plan, metrics: plan_metrics }, Stitched { walk, metrics: walk_metrics, .. }) =
-            session.walk(&rig.character, &rig.map, &StitchOptions::default(), &mut |_| {})?;
-        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character })
+        let Planned { plan, metrics: plan_metrics } = match &previous {
+            Some((plan, before)) => session.replan(plan, before, &mut |_| {})?,
+            None => session.plan(&mut |_| {})?,
+        };
+        let Stitched { walk, metrics: walk_metrics, .. } =
+            session.stitch(&plan, &rig.character, &rig.map, &StitchOptions::default())?;
+        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character, library })
     })
 }
 
@@ -435,7 +448,12 @@ impl Viewer {
                 None => Rig { character: self.character.clone(), map: self.map.clone() },
             };
             self.refit_is_trial = self.trial_character.is_some();
-            self.refit_job = Some(refit(self.library.clone(), rig, &self.state, self.method));
+            let previous = self
+                .fitted
+                .as_ref()
+                .filter(|f| Arc::ptr_eq(&f.library, &self.library) && f.plan.method == self.method.name())
+                .map(|f| (f.plan.clone(), f.path.clone()));
+            self.refit_job = Some(refit(self.library.clone(), rig, &self.state, self.method, previous));
         }
         if let Some(done) = take_done(&mut self.refit_job) {
             match done.and_then(|r| r) {

@@ -27,8 +27,28 @@ pub fn dir_of(yaw: f32) -> Vec2 {
 
 /// Rotates a ground vector by `yaw`, as `Quat::from_rotation_y(yaw)` rotates it in 3D.
 pub fn rotate(v: Vec2, yaw: f32) -> Vec2 {
-    let (s, c) = yaw.sin_cos();
-    Vec2::new(c * v.x + s * v.y, -s * v.x + c * v.y)
+    Rotation::new(yaw).apply(v)
+}
+
+/// A yaw's sine and cosine, taken once to turn several vectors by it exactly as [`rotate`] does.
+#[derive(Clone, Copy, Debug)]
+pub struct Rotation {
+    sin: f32,
+    cos: f32,
+}
+
+impl Rotation {
+    /// The rotation by `yaw`.
+    pub fn new(yaw: f32) -> Self {
+        let (sin, cos) = yaw.sin_cos();
+        Self { sin, cos }
+    }
+
+    /// `v` turned by it.
+    pub fn apply(&self, v: Vec2) -> Vec2 {
+        let (s, c) = (self.sin, self.cos);
+        Vec2::new(c * v.x + s * v.y, -s * v.x + c * v.y)
+    }
 }
 
 /// The rotation about +Y for a yaw.
@@ -38,8 +58,12 @@ pub fn yaw_rotation(yaw: f32) -> Quat {
 
 /// Wraps an angle to (−π, π].
 pub fn wrap_angle(a: f32) -> f32 {
-    let w = (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
-    if w <= -std::f32::consts::PI { w + std::f32::consts::TAU } else { w }
+    use std::f32::consts::{PI, TAU};
+    // Most angles are already within a turn: `rem_euclid` of a value in [0, 2π) is that value, so skipping its
+    // division there gives the same bits, in the planner's hottest loop (`fmodf` took 3.5 % of its time).
+    let shifted = a + PI;
+    let w = if (0.0..TAU).contains(&shifted) { shifted } else { shifted.rem_euclid(TAU) } - PI;
+    if w <= -PI { w + TAU } else { w }
 }
 
 /// A rigid motion of the ground: rotate by `yaw`, then translate.

@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod path;
 pub mod plan;
 mod planner;
+pub mod replan;
 pub mod settle;
 pub mod turn_about;
 

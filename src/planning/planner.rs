@@ -34,6 +34,13 @@ pub trait Planner {
     fn name(&self) -> &'static str;
     /// Plans a walk along `path` from its start to its end.
     fn plan(&self, path: &Path) -> Result<Plan, PlanError>;
+    /// Plans a walk along `path` whose first steps are `kept` (the start of an earlier plan of a path that is the
+    /// same as `path` until they end), planning on from the last of them; planners that cannot resume plan the whole
+    /// path (see [`super::replan`]).
+    fn plan_after(&self, path: &Path, kept: &[crate::planning::plan::PlannedStep]) -> Result<Plan, PlanError> {
+        let _ = kept;
+        self.plan(path)
+    }
 }
 
 /// One registered planner: what the command line, the viewer and the reports know of it, and how to build it.

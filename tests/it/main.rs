@@ -22,6 +22,7 @@ mod properties;
 mod real_data;
 mod render;
 mod render_cli;
+mod replan;
 mod resynth;
 mod rigs;
 mod roundtrip_bvh;

@@ -52,6 +52,7 @@
 
 mod index;
 mod place;
+mod resume;
 mod search;
 mod targets;
 
@@ -250,30 +251,33 @@ impl<'a> BeamFit<'a> {
     /// Plans a walk along `path` from its start to its end, naming `method` in the plan.
     pub fn fit(&self, path: &Path, method: &str) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
-        let asks = Asks {
-            targets: targets::of_path(path),
-            keep_out: path.constraints().keep_out.iter().map(Fence::new).collect(),
-            end_s: path.end_s(),
-        };
+        let asks = Asks::of(path);
         // The first steps do not depend on the width: placed once, for both searches.
         let first = self.first_steps(path, &table, &asks);
+        let chain = self.best_chain(path, &table, &asks, &first);
+        let mut steps: Vec<PlannedStep> = chain.iter().map(|n| self.planned(n)).collect();
+        record_lifted(&mut steps, self.library, path);
+        // Standing on the goal stance, the walk squares up to it in place (see `settle`).
+        let settle = Settle::onto_stance(&steps, path);
+        Plan { method: method.into(), path: path.name().into(), steps, settle }
+    }
+
+    /// The cheaper of the two searches' plans from the `first` steps (see [`BeamOptions::wider`]).
+    fn best_chain(&self, path: &Path, table: &SampledPath, asks: &Asks, first: &[Node]) -> Vec<Node> {
         let (width, wider) = (self.options.width, self.options.wider);
-        let search = |w: usize| self.search(path, &table, &asks, &first, w);
-        let chain = if wider != 0 && wider != width {
+        let search = |w: usize| self.search(path, table, asks, first, w);
+        if wider != 0 && wider != width {
             // Side by side: the narrow search alone leaves a core idle between its few partial plans.
             let ((score, chain), (wide_score, wide_chain)) = rayon::join(|| search(width), || search(wider));
             if wide_score < score { wide_chain } else { chain }
         } else {
             search(width).1
-        };
-        let mut steps: Vec<PlannedStep> = chain
-            .iter()
-            .map(|n| PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt))
-            .collect();
-        record_lifted(&mut steps, self.library, path);
-        // Standing on the goal stance, the walk squares up to it in place (see `settle`).
-        let settle = Settle::onto_stance(&steps, path);
-        Plan { method: method.into(), path: path.name().into(), steps, settle }
+        }
+    }
+
+    /// A search's node as a step of the plan.
+    fn planned(&self, n: &Node) -> PlannedStep {
+        PlannedStep::place_adapted(self.library, n.step as usize, n.frame, n.start_s, n.cost, n.adapt)
     }
 }
 
@@ -284,6 +288,10 @@ impl Planner for BeamFit<'_> {
 
     fn plan(&self, path: &Path) -> Result<Plan, PlanError> {
         Ok(self.fit(path, self.name))
+    }
+
+    fn plan_after(&self, path: &Path, kept: &[PlannedStep]) -> Result<Plan, PlanError> {
+        Ok(self.fit_after(path, kept, self.name))
     }
 }
 
@@ -402,4 +410,14 @@ struct Asks<'p> {
     keep_out: Vec<Fence<'p>>,
     /// When the path ends, s.
     end_s: f32,
+}
+
+impl<'p> Asks<'p> {
+    fn of(path: &'p Path) -> Self {
+        Self {
+            targets: targets::of_path(path),
+            keep_out: path.constraints().keep_out.iter().map(Fence::new).collect(),
+            end_s: path.end_s(),
+        }
+    }
 }

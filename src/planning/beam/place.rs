@@ -6,8 +6,8 @@ use glam::Vec2;
 use super::index::{SeamBound, polar};
 use super::targets::{TARGET_NEAR_M, keep_out_cost};
 use super::{Aim, Asks, BeamFit, Node, Placed, Seam};
-use crate::motion::ground::{GroundFrame, rotate, wrap_angle, yaw_of};
-use crate::planning::adapt::Adaptation;
+use crate::motion::ground::{GroundFrame, Rotation, rotate, wrap_angle, yaw_of};
+use crate::planning::adapt::{AdaptLimits, Adaptation};
 use crate::planning::path::SampledPath;
 use crate::planning::plan::CostTerms;
 use crate::planning::turn_about::{EASED_PIVOT_SHARE, WRONG_WAY_S, WRONG_WAY_TOLERANCE_RAD, the_way_round};
@@ -28,10 +28,48 @@ fn swing_foot_at(step: &crate::motion::steps::Step, k: usize) -> Vec2 {
     step.swing_start.position.lerp(step.swing_end.position, eased)
 }
 
+/// What placing any step on one seam at one time shares, worked out once for the hundreds of steps placed there:
+/// taken per step, its sines and cosines, path lookups and keep-out test were a fifth of the planner's instructions.
+#[derive(Clone, Copy)]
+pub(super) struct Stand {
+    seam: Seam,
+    /// When the step begins (see [`BeamFit::place`]), s.
+    t: f32,
+    /// Where the path is then.
+    here: Vec2,
+    limits: AdaptLimits,
+    max_pivot: f32,
+    /// Into the frame of the footprint stood on.
+    to_local: Rotation,
+    /// True if a keep-out region is near enough the footprint for its steps to touch it.
+    fenced: bool,
+}
+
 impl BeamFit<'_> {
+    /// What every step placed on `seam` at `t` shares.
+    pub(super) fn stand(&self, seam: Seam, t: f32, path: &SampledPath, asks: &Asks) -> Stand {
+        let (limits, max_pivot) = self.limits_on(&seam);
+        Stand {
+            seam,
+            t,
+            here: path.position(t),
+            limits,
+            max_pivot,
+            to_local: Rotation::new(-seam.yaw),
+            fenced: asks.keep_out.iter().any(|f| f.centre.distance(seam.origin) < f.radius_m + TARGET_NEAR_M),
+        }
+    }
+
     /// Places and adapts step `i` on `seam` at `t`, with its O(1) cost estimate. `t` is when the step begins, or
     /// for a seam that joins it part-way ([`Seam::phase`]) when that frame is.
+    #[cfg(test)]
     pub(super) fn place(&self, i: usize, seam: Seam, t: f32, path: &SampledPath, asks: &Asks) -> Placed {
+        self.place_on(i, &self.stand(seam, t, path, asks), path, asks)
+    }
+
+    /// [`Self::place`] on a seam already [stood on](Self::stand).
+    pub(super) fn place_on(&self, i: usize, stand: &Stand, path: &SampledPath, asks: &Asks) -> Placed {
+        let (seam, t) = (stand.seam, stand.t);
         let w = &self.options.weights;
         let f = &self.features[i];
         let step = &self.library.steps[i];
@@ -44,13 +82,13 @@ impl BeamFit<'_> {
         } else {
             (step.root[from_frame], step.root[from_frame].distance(f.root_end) / d)
         };
-        let chord = path.position(t + d).distance(path.position(t)) / d;
-        let (limits, max_pivot) = self.limits_on(&seam);
+        let chord = path.position(t + d).distance(stand.here) / d;
+        let (limits, max_pivot) = (stand.limits, stand.max_pivot);
         let time_scale = if chord > 1e-3 { speed / chord } else { limits.time_scale.1 };
         let time_scale = time_scale.clamp(limits.time_scale.0, limits.time_scale.1);
         let end_s = t + (f.last_root_s - skipped_s) * time_scale;
         let target = path.position(end_s);
-        let local = rotate(target - seam.origin, -seam.yaw);
+        let local = stand.to_local.apply(target - seam.origin);
         let (stride, pivot, bend) = if seam.previous.is_none() {
             // The first step has no footprint to stand on: it stays where the report puts it, only its time warped.
             (1.0, 0.0, 0.0)
@@ -58,7 +96,7 @@ impl BeamFit<'_> {
             // The support foot pivots so the step travels the way the path does, and the bend puts its end on the
             // path. Turning by the bend alone is unstable: the bend turns the landing foot too, the next step
             // inherits that yaw and must bend back further, and the feet zigzag; the pivot resets the yaw each step.
-            let mut along = wrap_angle(yaw_of(target - path.position(t)) - seam.yaw - f.travel_yaw);
+            let mut along = wrap_angle(yaw_of(target - stand.here) - seam.yaw - f.travel_yaw);
             let mut onto = wrap_angle(yaw_of(local) - f.root_end_yaw);
             if let Some(sense) = seam.turn_about {
                 (along, onto) = (the_way_round(along, sense), the_way_round(onto, sense));
@@ -93,7 +131,7 @@ impl BeamFit<'_> {
         }
         let start_s = t - skipped_s * adapt.time_scale;
         let frame = GroundFrame { origin: seam.origin, yaw: seam.yaw + pivot_rad };
-        if asks.keep_out.iter().any(|f| f.centre.distance(seam.origin) < f.radius_m + TARGET_NEAR_M) {
+        if stand.fenced {
             let landing = frame.to_parent(adapt.ground(step.swing_end.position, 1.0));
             let landing_yaw = frame.yaw + step.swing_end.yaw + adapt.bend_rad;
             asked += keep_out_cost(&asks.keep_out, landing, landing_yaw, w);
@@ -102,7 +140,8 @@ impl BeamFit<'_> {
                 asked += keep_out_cost(&asks.keep_out, frame.origin, frame.yaw, w);
             }
         }
-        let end = frame.to_parent(adapt.ground(f.root_end, 1.0));
+        let turned = Rotation::new(frame.yaw);
+        let end = frame.origin + turned.apply(adapt.ground(f.root_end, 1.0));
         let heading_end = frame.yaw + adapt.bend_rad + f.heading_end;
         // In a turn-about, turning the other way round from the path's is facing ever further off until the walker
         // has turned all the way: priced as the turn held for a turn-about's time.
@@ -128,7 +167,9 @@ impl BeamFit<'_> {
         if let Some((root, velocity, trailing)) = seam.previous {
             // Where part of the pivot is eased in, the step starts turned back by what is still to come of it.
             let w0 = Adaptation::weight(step, from_frame as f32);
-            let frame = GroundFrame { yaw: frame.yaw + adapt.at(w0).1 - adapt.bend_rad * w0, ..frame };
+            let yaw = frame.yaw + adapt.at(w0).1 - adapt.bend_rad * w0;
+            // Most steps are joined at their first frame with nothing eased in: the frame's own turn, bit for bit.
+            let turned = if yaw.to_bits() == frame.yaw.to_bits() { turned } else { Rotation::new(yaw) };
             let (velocity_from, trailing_from) = if from_frame == 0 {
                 (f.velocity_start, step.swing_start.position)
             } else {
@@ -136,9 +177,9 @@ impl BeamFit<'_> {
                 ((next - root_from) / step.frame_time_s.max(1e-4), swing_foot_at(step, from_frame))
             };
             let foot_weight = if seam.standing { w.seam_foot_m * STANDING_FOOT_FACTOR } else { w.seam_foot_m };
-            fixed += w.seam_root_m * frame.to_parent(root_from).distance(root)
-                + w.seam_velocity * (rotate(velocity_from, frame.yaw) / adapt.time_scale).distance(velocity)
-                + foot_weight * frame.to_parent(trailing_from).distance(trailing);
+            fixed += w.seam_root_m * (frame.origin + turned.apply(root_from)).distance(root)
+                + w.seam_velocity * (turned.apply(velocity_from) / adapt.time_scale).distance(velocity)
+                + foot_weight * (frame.origin + turned.apply(trailing_from)).distance(trailing);
         }
         let end_s = start_s + f.last_root_s * adapt.time_scale;
         let target = path.position(end_s);

@@ -118,7 +118,7 @@ impl BeamFit<'_> {
                         standing: start.is_some() && !under_way,
                         turn_about,
                     };
-                    self.place(i, seam, t, table, asks)
+                    self.place_on(i, &self.stand(seam, t, table, asks), table, asks)
                 },
                 None,
                 table,
@@ -192,7 +192,8 @@ impl BeamFit<'_> {
                         turn_about: self.turns_about(table, node.end_s),
                     };
                     let facing = table.asks_facing(node.end_s);
-                    let place = |c| self.place(c, seam, node.end_s, table, asks);
+                    let stand = self.stand(seam, node.end_s, table, asks);
+                    let place = |c| self.place_on(c, &stand, table, asks);
                     // The last few steps, onto the goal stance, decide how the walk ends: score more of them frame
                     // by frame (stones need no more: each is one step on from the one before).
                     let keep = self.options.candidates * if near_target(&node) { NEAR_TARGET_FACTOR } else { 1 };

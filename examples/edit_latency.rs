@@ -1,0 +1,109 @@
+//! Edit-to-walk latency in the viewer's terms: drags of one control point of a built-in path near its start, middle
+//! and end, each drag a run of small moves, replanned after each move as the viewer's refit job does (planning on
+//! from the last walk's plan, [`Session::replan`]) and, for comparison, planned whole; then stitched onto CesiumMan.
+//! `cargo run --release --example edit_latency -- [--library LIB.fflib] [--moves 8] [PATH]` (default `long`, the
+//! bundled captures). Prints p50 / p95 of planning and of planning + stitching, and how far the replanned walks are
+//! from the path against the whole plans'.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::{ControlPoint, Path, PathFile};
+use footfall::planning::{Method, prepare_library};
+use footfall::session::{Rig, Session};
+use footfall::walk::stitch::StitchOptions;
+use glam::Vec2;
+
+fn percentile(values: &[f64], p: f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+/// `path` with control point `i` moved by `by`.
+fn moved(path: &Path, i: usize, by: Vec2) -> anyhow::Result<Path> {
+    let mut points: Vec<ControlPoint> = path.points().to_vec();
+    points[i].position += by;
+    Ok(Path::new(path.name(), points)?.with_constraints(path.constraints().clone())?)
+}
+
+fn main() -> anyhow::Result<()> {
+    let mut args = std::env::args().skip(1);
+    let (mut library_file, mut moves, mut name) = (None::<PathBuf>, 8usize, "long".to_string());
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--library" => library_file = Some(args.next().context("--library FILE")?.into()),
+            "--moves" => moves = args.next().context("--moves N")?.parse()?,
+            s if s.starts_with("--") => bail!("unknown option {s}"),
+            s => name = s.to_string(),
+        }
+    }
+    let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let captured = match library_file {
+        Some(f) => Library::load(&f)?,
+        None => Library::build(&[assets.join("mocap")], &BuildOptions::default(), &|_| {})?.0,
+    };
+    let method = Method::BEST;
+    let (library, _) = prepare_library(captured, method);
+    let rig = Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})?;
+    let path = PathFile::builtin(&name).with_context(|| format!("no built-in path {name}"))?;
+    let n = path.points().len();
+    println!(
+        "{name} ({} control points, {:.0} s) with {} steps, {moves} moves a drag",
+        n,
+        path.duration_s(),
+        library.steps.len()
+    );
+    println!(
+        "{:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12}",
+        "drag", "kept", "replan p50", "p95", "whole p50", "p95", "+stitch p50", "p95"
+    );
+    let stitch_options = StitchOptions::default();
+    for (label, i) in [("start", 1), ("middle", n / 2), ("end", n - 2)] {
+        let (mut replan_ms, mut whole_ms, mut with_stitch_ms) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut kept, mut error_replan, mut error_whole) = (0usize, 0.0f32, 0.0f32);
+        let mut before = path.clone();
+        let mut previous = Session::new(&library, &before, method).plan(&mut |_| {})?.plan;
+        for k in 1..=moves {
+            // A drag sideways, 5 cm a move.
+            let after = moved(&path, i, Vec2::new(0.0, 0.05 * k as f32))?;
+            let session = Session::new(&library, &after, method);
+            let started = Instant::now();
+            let replanned = session.replan(&previous, &before, &mut |_| {})?;
+            let planned_ms = started.elapsed().as_secs_f64() * 1e3;
+            session.stitch(&replanned.plan, &rig.character, &rig.map, &stitch_options)?;
+            with_stitch_ms.push(started.elapsed().as_secs_f64() * 1e3);
+            replan_ms.push(planned_ms);
+            let started = Instant::now();
+            let whole = session.plan(&mut |_| {})?;
+            whole_ms.push(started.elapsed().as_secs_f64() * 1e3);
+            kept += replanned
+                .plan
+                .steps
+                .iter()
+                .zip(&previous.steps)
+                .take_while(|(a, b)| a.start_s == b.start_s && a.library_step == b.library_step)
+                .count();
+            error_replan += replanned.metrics.mean_path_error_m;
+            error_whole += whole.metrics.mean_path_error_m;
+            previous = replanned.plan;
+            before = after;
+        }
+        let m = moves as f32;
+        println!(
+            "{label:>7} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>12.1} {:>12.1}   path mean {:.4} m replanned, {:.4} m whole",
+            kept as f32 / m,
+            percentile(&replan_ms, 0.5),
+            percentile(&replan_ms, 0.95),
+            percentile(&whole_ms, 0.5),
+            percentile(&whole_ms, 0.95),
+            percentile(&with_stitch_ms, 0.5),
+            percentile(&with_stitch_ms, 0.95),
+            error_replan / m,
+            error_whole / m,
+        );
+    }
+    Ok(())
+}
