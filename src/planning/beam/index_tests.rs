@@ -46,7 +46,8 @@ fn seams(path: &SampledPath) -> Vec<(f32, Seam)> {
 /// Calls `check` with a planner over the Bandai captures (mirrored) at each of [`seams`] along `spiral`.
 fn on_the_spiral(mut check: impl FnMut(&BeamFit, &SampledPath, &Asks, f32, Seam)) -> Outcome {
     let library = bandai()?;
-    let fit = BeamFit::new(&library, BeamOptions::default());
+    // A shortlist of one, so that the trees are built over this library's pools, which the default places whole.
+    let fit = BeamFit::new(&library, BeamOptions { shortlist: 1, ..BeamOptions::default() });
     let path = PathFile::builtin("spiral").ok_or("no built-in spiral")?;
     let table = path.sampled(PATH_TABLE_HZ);
     let asks = Asks { targets: Vec::new(), keep_out: Vec::new(), end_s: path.end_s() };

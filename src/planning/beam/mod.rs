@@ -205,9 +205,14 @@ impl<'a> BeamFit<'a> {
                 forward.clone_from(all);
             }
         }
-        // Without a shortlist no tree is searched, nor built.
+        // A tree is built only where it may be searched: not without a shortlist, nor over a pool that is placed
+        // whole even at the smallest budget (the bundled library's; building its four trees was 8 % of planning
+        // `line`).
+        let searched = |pool: &Vec<usize>| {
+            options.shortlist > 0 && options.candidates * options.shortlist * search::WHOLE_POOL_SHARE < pool.len()
+        };
         let tree = |pool: &Vec<usize>| {
-            let pool = if options.shortlist > 0 { pool.as_slice() } else { &[] };
+            let pool = if searched(pool) { pool.as_slice() } else { &[] };
             index::StepTree::new(&library.steps, &features, pool)
         };
         let trees = [tree(&by_support[0]), tree(&by_support[1])];

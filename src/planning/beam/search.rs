@@ -30,7 +30,7 @@ fn departure_s(table: &SampledPath, t0: f32, end_s: f32) -> f32 {
 /// for a large share of a small pool saves little and may miss the best candidates, while placing every step keeps
 /// exactly the best. So the bundled library (about 350 steps a side) is planned exactly as before the tree, and a
 /// capture database of thousands of steps through it.
-const WHOLE_POOL_SHARE: usize = 4;
+pub(super) const WHOLE_POOL_SHARE: usize = 4;
 
 /// The most steps a choice places with the default options, both sides together: each side's pool whole up to
 /// [`WHOLE_POOL_SHARE`] times the tree's budget, and about the budget beyond.
