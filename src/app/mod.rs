@@ -3,6 +3,8 @@
 
 pub mod jobs;
 #[cfg(feature = "render")]
+pub mod legend;
+#[cfg(feature = "render")]
 pub mod panel;
 pub mod script;
 #[cfg(feature = "render")]

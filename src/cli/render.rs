@@ -6,11 +6,12 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use clap::Args;
+use footfall::app::legend::{Legend, LegendOverlay};
 use footfall::files::write_atomically;
 use footfall::planning::Method;
 use footfall::planning::path::Path;
 use footfall::planning::plan::Plan;
-use footfall::render::{Frame, Headless, animation};
+use footfall::render::{Frame, Headless, animation, render_offscreen_with};
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
 use footfall::scene::camera::OrbitCamera;
 use footfall::scene::shot::{Camerawork, WalkShot};
@@ -125,6 +126,10 @@ pub struct RenderArgs {
     /// Print GPU set-up and per-frame times.
     #[arg(long)]
     pub timings: bool,
+    /// Say in a corner of every picture what its colours and shapes are (footprints, path, pelvis track, and what
+    /// the path asks).
+    #[arg(long)]
+    pub legend: bool,
     #[command(flatten)]
     pub read: ReadArgs,
 }
@@ -153,6 +158,8 @@ pub struct Drawing {
     pub gif: Option<PathBuf>,
     /// Print GPU set-up and per-frame times.
     pub timings: bool,
+    /// Draw the legend in a corner.
+    pub legend: bool,
 }
 
 impl Drawing {
@@ -175,6 +182,7 @@ impl Drawing {
             out_dir: None,
             gif: Some(file),
             timings: false,
+            legend: false,
         }
     }
 }
@@ -231,6 +239,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         out_dir: args.out_dir,
         gif: args.gif,
         timings: args.timings,
+        legend: args.legend,
     };
     draw(&shot, &drawing)
 }
@@ -267,16 +276,29 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
     let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
     println!("rendering on {}", gpu.ctx.describe());
     let mut frame_ms = Vec::new();
-    let mut render = |t: f32, work: &Camerawork| -> anyhow::Result<Frame> {
+    let legend_of = |gpu: &Headless, work: &Camerawork, times: &[f32]| {
+        // The corner it hides least in: judged on a few of the pictures it goes on.
+        let every = times.len().div_ceil(8).max(1);
+        let scenes: Vec<_> =
+            times.iter().step_by(every).map(|&t| work.scene(t, |camera| scene_at(t, camera))).collect();
+        LegendOverlay::new(&gpu.ctx, &Legend::of(path.constraints(), &drawing.layers), &scenes, width, height)
+    };
+    let mut render = |gpu: &mut Headless, t: f32, work: &Camerawork, legend: &mut Option<LegendOverlay>| {
         let scene = work.scene(t, |camera| scene_at(t, camera));
         let start = Instant::now();
-        let frame = gpu.render(&scene, width, height)?;
+        let Headless { ctx, renderer, .. } = gpu;
+        let (frame, _) = render_offscreen_with(ctx, renderer, &scene, width, height, |view| {
+            if let Some(legend) = legend {
+                legend.paint(ctx, view, (width, height));
+            }
+        })?;
         frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
-        Ok(frame)
+        anyhow::Ok(frame)
     };
     if let Some(out) = &drawing.out {
         let work = camerawork(&[time_s]);
-        write_frame(&render(time_s, &work)?, out)?;
+        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &[time_s]));
+        write_frame(&render(&mut gpu, time_s, &work, &mut legend)?, out)?;
         println!(
             "frame at {time_s:.2} s ({width}x{height}) written to {}: the character {:.0}% of its height",
             out.display(),
@@ -286,9 +308,10 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
     if let Some(dir) = &drawing.out_dir {
         let times = at(drawing.frames.unwrap_or(1));
         let work = camerawork(&times);
+        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
         std::fs::create_dir_all(dir).map_err(|e| footfall::Error::write(dir, &e))?;
         for (k, &t) in times.iter().enumerate() {
-            write_frame(&render(t, &work)?, &dir.join(format!("frame_{k:04}.png")))?;
+            write_frame(&render(&mut gpu, t, &work, &mut legend)?, &dir.join(format!("frame_{k:04}.png")))?;
         }
         println!("{} frames at {fps} fps written to {}", times.len(), dir.display());
     }
@@ -296,7 +319,9 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let walk_s = plan.duration_s().max(path.duration_s());
         let times = at(drawing.gif_frames(walk_s));
         let work = camerawork(&times);
-        let frames: Vec<Frame> = times.iter().map(|&t| render(t, &work)).collect::<anyhow::Result<_>>()?;
+        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
+        let frames: Vec<Frame> =
+            times.iter().map(|&t| render(&mut gpu, t, &work, &mut legend)).collect::<anyhow::Result<_>>()?;
         let encoding = Instant::now();
         let bytes = animation::encode_gif(&frames, fps, work.track.is_some()).context("writing the GIF")?;
         let encode_s = encoding.elapsed().as_secs_f64();

@@ -134,3 +134,38 @@ fn a_short_walk_is_framed_whole_head_and_feet() {
     assert!(inside > 500, "the walk is drawn: {inside} marked pixels");
     assert_eq!(touching, 0, "{touching} marked pixels on the picture's edge");
 }
+
+#[test]
+fn the_legend_takes_a_clear_corner_and_leaves_the_rest_of_the_picture_alone() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (plain, legend) = (dir.path().join("plain.png"), dir.path().join("legend.png"));
+    let args = |out: &Path| {
+        ["render", "--library", "assets/mocap/bandai", "--path", "door", "--size", "960x540", "--out"]
+            .into_iter()
+            .map(String::from)
+            .chain([arg(out).to_string()])
+            .collect::<Vec<String>>()
+    };
+    ok(&footfall(&args(&plain).iter().map(String::as_str).collect::<Vec<_>>()));
+    let mut with = args(&legend);
+    with.push("--legend".into());
+    ok(&footfall(&with.iter().map(String::as_str).collect::<Vec<_>>()));
+    let (plain, legend) = (image::open(&plain).expect("PNG").to_rgb8(), image::open(&legend).expect("PNG").to_rgb8());
+    // The legend's box is near white; the ground and everything on it is darker.
+    let whiteish = |img: &image::RgbImage, x0: u32, y0: u32| {
+        let (w, h) = (200, 160);
+        let white = (x0..x0 + w)
+            .flat_map(|x| (y0..y0 + h).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0.iter().all(|&c| c > 240))
+            .count();
+        white as f32 / (w * h) as f32
+    };
+    // On `door` the character stands in the lower right at the start: the legend goes to the upper right.
+    let (top_right, bottom_right) = (whiteish(&legend, 750, 10), whiteish(&legend, 750, 370));
+    assert!(top_right > 0.5, "the legend's box fills {top_right} of the upper right corner");
+    assert!(bottom_right < 0.05 && whiteish(&plain, 750, 10) < 0.05, "no box where there is no legend");
+    // Outside its corner the picture is the same pixel for pixel.
+    let changed_elsewhere =
+        plain.enumerate_pixels().filter(|&(x, y, p)| !(x >= 600 && y < 300) && legend.get_pixel(x, y) != p).count();
+    assert_eq!(changed_elsewhere, 0, "the legend changed pixels outside its corner");
+}
