@@ -15,13 +15,47 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The files of the test modules `file` declares out of line (`#[cfg(test)]`, perhaps `#[path = "…"]`, `mod name;`):
+/// test code from their first line.
+fn test_modules(file: &Path) -> Vec<PathBuf> {
+    let text = std::fs::read_to_string(file).expect("source is UTF-8");
+    let lines: Vec<&str> = text.lines().map(str::trim).collect();
+    // A module's own folder: beside a mod.rs, else the folder named after the file.
+    let dir = match file.file_name().and_then(|n| n.to_str()) {
+        Some("mod.rs" | "lib.rs" | "main.rs") => file.parent().map(Path::to_path_buf),
+        _ => file.parent().map(|p| p.join(file.file_stem().unwrap_or_default())),
+    };
+    let Some(dir) = dir else { return Vec::new() };
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        if *line != "#[cfg(test)]" {
+            continue;
+        }
+        let (path, next) = match lines.get(i + 1).and_then(|l| l.strip_prefix("#[path = \"")) {
+            Some(rest) => (rest.split('"').next().map(String::from), i + 2),
+            None => (None, i + 1),
+        };
+        let Some(name) = lines.get(next).and_then(|l| l.strip_prefix("mod ")).and_then(|l| l.strip_suffix(';')) else {
+            continue;
+        };
+        // `#[path]` is relative to the declaring file's folder.
+        out.push(match path {
+            Some(p) => file.parent().unwrap_or(Path::new("")).join(p),
+            None => dir.join(format!("{name}.rs")),
+        });
+    }
+    out
+}
+
 #[test]
 fn no_unwrap_or_expect_outside_tests() {
     let mut files = Vec::new();
     rust_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src"), &mut files);
     assert!(files.len() > 50, "found {} source files", files.len());
+    let test_files: Vec<PathBuf> = files.iter().flat_map(|f| test_modules(f)).collect();
+    assert!(test_files.iter().any(|f| f.ends_with("app/state/tests.rs")), "test files seen: {test_files:?}");
     let mut found = Vec::new();
-    for file in &files {
+    for file in files.iter().filter(|f| !test_files.contains(f)) {
         let text = std::fs::read_to_string(file).expect("source is UTF-8");
         // Test modules come last in every file here; everything after the first `#[cfg(test)]` is test code.
         let program = text.split("#[cfg(test)]").next().unwrap_or_default();

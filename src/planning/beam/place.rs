@@ -33,7 +33,7 @@ fn swing_foot_at(step: &crate::motion::steps::Step, k: usize) -> Vec2 {
 #[derive(Clone, Copy)]
 pub(super) struct Stand {
     seam: Seam,
-    /// When the step begins (see [`BeamFit::place`]), s.
+    /// When the step begins (or, for a seam that joins it part-way, when that frame is), s.
     t: f32,
     /// Where the path is then.
     here: Vec2,
@@ -67,7 +67,7 @@ impl BeamFit<'_> {
         self.place_on(i, &self.stand(seam, t, path, asks), path, asks)
     }
 
-    /// [`Self::place`] on a seam already [stood on](Self::stand).
+    /// Places and adapts step `i` on a seam already [stood on](Self::stand), with its O(1) cost estimate.
     pub(super) fn place_on(&self, i: usize, stand: &Stand, path: &SampledPath, asks: &Asks) -> Placed {
         let (seam, t) = (stand.seam, stand.t);
         let w = &self.options.weights;
@@ -204,7 +204,7 @@ impl BeamFit<'_> {
         }
     }
 
-    /// What bounds [`Self::place`]'s estimate on `seam` at `t` from below, term by term (see [`super::index`]): the
+    /// What bounds [`Self::place_on`]'s estimate on `seam` at `t` from below, term by term (see [`super::index`]): the
     /// seam's three terms, the end of the step unless a target may re-adapt it, and the duration reward. Only for a
     /// seam that follows a step and joins the next at its first frame.
     pub(super) fn seam_bound<'p>(&'p self, seam: &Seam, t: f32, path: &'p SampledPath, asks: &Asks) -> SeamBound<'p> {
