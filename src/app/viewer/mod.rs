@@ -1,0 +1,476 @@
+//! The viewer without its window: what it shows, the work it runs in the background and the scripted actions.
+//! The window (`window.rs`) feeds it input and draws it; the headless path (`shot.rs`) draws it the same way.
+
+use std::collections::VecDeque;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use glam::{Vec2, Vec3};
+
+use super::jobs::{Job, JobError, take_done};
+use super::script::{Pick, ScriptCommand};
+use super::sources::{BuiltLibrary, LibrarySetup, load_character};
+use super::state::{AppState, End, Item, Tool, stance_centre, stance_handle};
+use crate::Error;
+use crate::motion::library::Library;
+use crate::planning::Method;
+use crate::planning::metrics::PlanMetrics;
+use crate::planning::path::{Constraints, Path, PathFile, Region};
+use crate::planning::plan::Plan;
+use crate::scene::build::{
+    Layers, Moment, PosedCharacter, arrow, build_scene, draw_constraints, outline, region_shape,
+};
+use crate::scene::camera::OrbitCamera;
+use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
+use crate::session::{Planned, Rig, Session, Stitched};
+use crate::walk::character::Character;
+use crate::walk::metrics::WalkMetrics;
+use crate::walk::retarget::BoneMap;
+use crate::walk::stitch::{StitchOptions, Walk};
+
+/// What the viewer starts with.
+pub struct ViewerInputs {
+    /// The step library, ready to plan with (mirrored steps appended).
+    pub library: Arc<Library>,
+    /// Where it came from, for the library panel's re-extraction.
+    pub setup: LibrarySetup,
+    /// The character.
+    pub character: Arc<Character>,
+    /// The file it was loaded from.
+    pub character_file: PathBuf,
+    /// Its bone map.
+    pub map: BoneMap,
+    /// The bundled characters offered in the panel.
+    pub bundled_characters: Vec<PathBuf>,
+    /// Initial control points.
+    pub points: Vec<Vec2>,
+    /// Their times, s (one second apart where empty).
+    pub times_s: Vec<f32>,
+    /// What the path asks besides its points (facings, a goal stance, keep-out ground, stones).
+    pub constraints: Constraints,
+    /// The planner it starts with (the panel switches it).
+    pub method: Method,
+    /// Scripted actions, one per frame once background work is done (for tests and screenshots).
+    pub script: Vec<ScriptCommand>,
+}
+
+impl ViewerInputs {
+    /// The bundled data sets named in `datasets` (subfolders of `assets/mocap`) and CesiumMan, over `points` one
+    /// second apart: the viewer as tests and scripted pictures start it.
+    pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, JobError> {
+        let assets = crate::assets::Assets::locate(Some(assets), None)?;
+        let mocap = assets.mocap()?;
+        let chosen: Vec<PathBuf> = datasets.iter().map(|d| mocap.join(d)).collect();
+        let setup = LibrarySetup::discover(&mocap, &chosen, Default::default());
+        let built = setup.build()?;
+        let character_file = assets.character()?;
+        let rig = load_character(&character_file)?;
+        Ok(Self {
+            library: built.library,
+            setup,
+            character: rig.character,
+            character_file,
+            map: rig.map,
+            bundled_characters: super::sources::bundled_characters(&assets.characters()),
+            points,
+            times_s: Vec::new(),
+            constraints: Constraints::default(),
+            method: Method::default(),
+            script: Vec::new(),
+        })
+    }
+}
+
+/// A finished refit.
+pub struct Fitted {
+    /// The plan.
+    pub plan: Plan,
+    /// Its stitched walk on the character.
+    pub walk: Walk,
+    /// How well it follows the path.
+    pub plan_metrics: PlanMetrics,
+    /// How clean the walk is.
+    pub walk_metrics: WalkMetrics,
+    /// The path it was planned on.
+    pub path: Path,
+    /// The character it was stitched onto (the walk's poses are this rig's).
+    pub character: Arc<Character>,
+    /// The library it was planned with: the next refit keeps what it can of the plan while this is the library.
+    pub library: Arc<Library>,
+}
+
+/// What a scripted action asks of the window.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ScriptAction {
+    /// Write a screenshot to this file.
+    Screenshot(PathBuf),
+    /// Close the window.
+    Quit,
+}
+
+/// Time after the last change of an extraction parameter before the library is rebuilt, s.
+pub const REBUILD_DEBOUNCE_S: f64 = 0.3;
+
+/// The viewer's state, background work and results; everything but the window and the GPU.
+pub struct Viewer {
+    /// The library planned with.
+    pub library: Arc<Library>,
+    /// Where it comes from; edited by the library panel.
+    pub setup: LibrarySetup,
+    /// What the library holds, in one line.
+    pub library_summary: String,
+    /// Warnings from the last library build (files skipped, skeletons not mirrored).
+    pub library_notes: Vec<String>,
+    /// The character.
+    pub character: Arc<Character>,
+    /// Its file.
+    pub character_file: PathBuf,
+    /// Its bone map.
+    pub map: BoneMap,
+    /// Bundled characters offered.
+    pub bundled_characters: Vec<PathBuf>,
+    /// Path editing, playback and layers.
+    pub state: AppState,
+    /// The camera.
+    pub camera: OrbitCamera,
+    /// Viewport size, px ([`Viewer::set_viewport`] changes it).
+    pub(super) size_px: Vec2,
+    /// Width of the side panel over the scene's left edge, px (framing keeps things beside it); the panel sets it.
+    pub(super) panel_px: f32,
+    /// The last refit's result.
+    pub fitted: Option<Fitted>,
+    /// The last thing done, for the status line.
+    pub status: String,
+    /// The last error, shown in red until the next success.
+    pub error: Option<String>,
+    /// The planner.
+    pub method: Method,
+    /// Follow the character with the camera.
+    pub follow: bool,
+    /// Write numbers beside the footprints.
+    pub step_numbers: bool,
+    /// Frame everything when the next refit lands.
+    pub refocus: bool,
+    /// Footprint under the cursor, or the last one clicked (an index into `Plan::footprints`).
+    pub hovered: Option<usize>,
+    /// The path file field.
+    pub path_file: String,
+    /// The BVH file-or-folder field of the library panel.
+    pub bvh_field: String,
+    /// The glTF field of the character panel.
+    pub character_field: String,
+    /// Open only this panel section on the next frame (a scripted `only NAME`), for pictures of one section.
+    pub only_section: Option<String>,
+    /// A screenshot the panel asked for.
+    pub screenshot_wanted: Option<PathBuf>,
+    /// The output section's file fields: the screenshot, the GLB and the BVH export (the save dialogs' fallback).
+    pub save_fields: [String; 3],
+    /// An existing file a save would replace, waiting for a second press that confirms it.
+    pub overwrite_asked: Option<(SaveKind, PathBuf)>,
+    /// Files the user chose in a save dialog (which asks before replacing) or that this session wrote: saving to
+    /// them again replaces them without asking.
+    may_overwrite: Vec<PathBuf>,
+    /// The camera as it was when the path last had fewer than two points, while the first walk is still to be
+    /// framed: it is framed only if the camera is still so, so a view the user has since set up is kept.
+    frame_first: Option<OrbitCamera>,
+    /// When an extraction parameter last changed without a rebuild since (app clock, s).
+    pub rebuild_since: Option<f64>,
+    script: VecDeque<ScriptCommand>,
+    /// Frames a scripted `wait` still holds the script for.
+    script_wait: usize,
+    clock: Instant,
+    refit_job: Option<Job<Result<Fitted, JobError>>>,
+    rebuild_job: Option<Job<Result<BuiltLibrary, JobError>>>,
+    character_job: Option<Job<Result<(PathBuf, Rig), JobError>>>,
+    /// A loaded character on trial: it becomes the character once a walk is stitched onto it.
+    trial_character: Option<(PathBuf, Rig)>,
+    /// The refit in flight is the trial character's.
+    refit_is_trial: bool,
+    dialog_job: Option<Job<Dialog>>,
+    last_click: Option<(f64, Vec2)>,
+}
+
+/// The same viewpoint: the lens shift follows the panel's width, so it does not count as a move.
+fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
+    a.target == b.target && a.yaw == b.yaw && a.pitch == b.pitch && a.distance_m == b.distance_m
+}
+
+/// Plans and stitches the drawn path on a worker thread, planning on from the steps of `previous` (the last walk's
+/// plan and path, with this library and method) that end before the path changed. The session's only note here,
+/// that planning will be slow, is not shown: the status line already says `fitting…` until the walk lands.
+fn refit(
+    library: Arc<Library>,
+    rig: Rig,
+    state: &AppState,
+    method: Method,
+    previous: Option<(Plan, Path)>,
+) -> Job<Result<Fitted, JobError>> {
+    let path = state.path();
+    Job::spawn(move || {
+        let path = path?;
+        let session = Session::new(&library, &path, method);
+        let Planned { plan, metrics: plan_metrics } = match &previous {
+            Some((plan, before)) => session.replan(plan, before, &mut |_| {})?,
+            None => session.plan(&mut |_| {})?,
+        };
+        let Stitched { walk, metrics: walk_metrics, .. } =
+            session.stitch(&plan, &rig.character, &rig.map, &StitchOptions::default())?;
+        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character, library })
+    })
+}
+
+impl Viewer {
+    /// A viewer over `inputs`; the first refit starts with the first [`Viewer::update`].
+    pub fn new(inputs: ViewerInputs) -> Self {
+        let summary = super::sources::summary(&inputs.library);
+        let mut viewer = Self {
+            library: inputs.library,
+            setup: inputs.setup,
+            library_summary: summary,
+            library_notes: Vec::new(),
+            character: inputs.character,
+            character_file: inputs.character_file,
+            map: inputs.map,
+            bundled_characters: inputs.bundled_characters,
+            state: if inputs.times_s.len() == inputs.points.len() {
+                AppState::timed(inputs.points, &inputs.times_s)
+            } else {
+                AppState::new(inputs.points)
+            }
+            .with_constraints(inputs.constraints),
+            camera: OrbitCamera::default(),
+            size_px: Vec2::new(1280.0, 720.0),
+            panel_px: super::panel::PANEL_WIDTH_PX,
+            fitted: None,
+            status: "fitting…".into(),
+            error: None,
+            method: inputs.method,
+            follow: false,
+            step_numbers: false,
+            refocus: false,
+            hovered: None,
+            path_file: "out/path.json".into(),
+            bvh_field: String::new(),
+            character_field: String::new(),
+            only_section: None,
+            screenshot_wanted: None,
+            save_fields: SaveKind::ALL.map(|k| k.default_file().to_string()),
+            overwrite_asked: None,
+            may_overwrite: Vec::new(),
+            frame_first: Some(OrbitCamera::default()),
+            rebuild_since: None,
+            script: inputs.script.into(),
+            script_wait: 0,
+            clock: Instant::now(),
+            refit_job: None,
+            rebuild_job: None,
+            character_job: None,
+            trial_character: None,
+            refit_is_trial: false,
+            dialog_job: None,
+            last_click: None,
+        };
+        viewer.fit_lens();
+        viewer.frame_first = Some(viewer.camera);
+        viewer
+    }
+
+    /// Seconds since the viewer started.
+    pub fn now(&self) -> f64 {
+        self.clock.elapsed().as_secs_f64()
+    }
+
+    /// True while any background work runs or is due.
+    pub fn busy(&self) -> bool {
+        self.refit_job.is_some()
+            || self.rebuild_job.is_some()
+            || self.character_job.is_some()
+            || self.state.dirty_since.is_some()
+            || self.rebuild_since.is_some()
+    }
+
+    /// True while the picture changes by itself: playing, following, background work, a script or a file dialog.
+    pub fn needs_frames(&self) -> bool {
+        (self.state.playing && self.fitted.is_some())
+            || self.follow
+            || self.busy()
+            || !self.script.is_empty()
+            || self.script_wait > 0
+            || self.dialog_job.is_some()
+    }
+
+    /// True while a refit runs.
+    pub fn refitting(&self) -> bool {
+        self.refit_job.is_some()
+    }
+
+    /// True while the library is being rebuilt.
+    pub fn rebuilding(&self) -> bool {
+        self.rebuild_job.is_some()
+    }
+
+    /// Records that an extraction parameter or the choice of captures changed.
+    pub fn library_changed(&mut self) {
+        self.rebuild_since = Some(self.now());
+    }
+
+    /// Starts work that is due and takes in finished work; then advances playback by `dt_s`.
+    pub fn update(&mut self, dt_s: f32) {
+        let now = self.now();
+        if self.state.points.len() < 2
+            && let Some(before) = &mut self.frame_first
+        {
+            // Looking around an empty scene before drawing is not a view to keep: the first walk is still framed.
+            *before = self.camera;
+        }
+        if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && self.rebuild_job.is_none() {
+            self.rebuild_since = None;
+            let setup = self.setup.clone();
+            self.status = "extracting steps…".into();
+            self.rebuild_job = Some(Job::spawn(move || setup.build()));
+        }
+        if let Some(done) = take_done(&mut self.rebuild_job) {
+            match done.and_then(|r| r) {
+                Ok(built) => {
+                    self.library = built.library;
+                    self.library_summary = format!("{}, built in {:.0} ms", built.summary, built.build_ms);
+                    self.library_notes = built.notes;
+                    self.error = None;
+                    self.state.mark_dirty(now);
+                }
+                Err(e) => self.error = Some(format!("library unchanged: {e}")),
+            }
+        }
+        if let Some(done) = take_done(&mut self.character_job) {
+            match done.and_then(|r| r) {
+                Ok((file, loaded)) => {
+                    // Only a walk stitched onto it proves a rig usable (its legs must map), so it is tried first.
+                    if self.state.points.len() < 2 {
+                        self.adopt_character(file, loaded);
+                    } else {
+                        self.trial_character = Some((file, loaded));
+                        self.state.mark_dirty(now);
+                    }
+                }
+                Err(e) => self.error = Some(format!("character unchanged: {e}")),
+            }
+        }
+        match take_done(&mut self.dialog_job) {
+            Some(Ok(dialog)) => self.dialog_chosen(dialog),
+            Some(Err(e)) => self.error = Some(format!("the file dialog failed: {e}; type the path in the field")),
+            None => {}
+        }
+        if self.state.refit_due(now) && self.state.points.len() < 2 {
+            // Nothing to plan yet: the panel says to add points; an error would only repeat it.
+            self.state.start_refit();
+            self.fitted = None;
+        }
+        // A rebuild in flight would make this refit stale at once, so it waits for the new library.
+        if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
+            self.state.start_refit();
+            let rig = match &self.trial_character {
+                Some((_, rig)) => rig.clone(),
+                None => Rig { character: self.character.clone(), map: self.map.clone() },
+            };
+            self.refit_is_trial = self.trial_character.is_some();
+            let previous = self
+                .fitted
+                .as_ref()
+                .filter(|f| Arc::ptr_eq(&f.library, &self.library) && f.plan.method == self.method.name())
+                .map(|f| (f.plan.clone(), f.path.clone()));
+            self.refit_job = Some(refit(self.library.clone(), rig, &self.state, self.method, previous));
+        }
+        if let Some(done) = take_done(&mut self.refit_job) {
+            match done.and_then(|r| r) {
+                Ok(f) => {
+                    if let Some((file, loaded)) = self.trial_character.take_if(|_| self.refit_is_trial) {
+                        self.adopt_character(file, loaded);
+                    }
+                    // The first walk is framed once, as `F` would, unless the user has moved the camera since the path
+                    // got its second point; later walks keep the camera where the user put it.
+                    let first = self.frame_first.take().is_some_and(|c| same_view(&c, &self.camera));
+                    let refocus = std::mem::take(&mut self.refocus);
+                    self.status = format!("{} steps, {:.1} s walk", f.plan.steps.len(), f.walk.duration_s());
+                    self.error = None;
+                    self.hovered = self.hovered.filter(|&k| k <= f.plan.steps.len());
+                    self.fitted = Some(f);
+                    if first || refocus {
+                        self.frame_all();
+                    }
+                    if first && !refocus {
+                        // A first walk is often a metre or two, which `F` fills the picture with, the character in
+                        // the foreground: it is centred, but the camera comes no closer than the view opened at.
+                        let opened = OrbitCamera::default().distance_m;
+                        self.camera.distance_m = self.camera.distance_m.max(opened);
+                    }
+                }
+                Err(e) if self.refit_is_trial => {
+                    self.trial_character = None;
+                    self.error = Some(format!("character unchanged: {e}"));
+                }
+                Err(e) => self.error = Some(e.to_string()),
+            }
+        }
+        let duration = self.duration_s();
+        self.state.advance(dt_s, duration);
+        self.state.time_s = self.state.time_s.clamp(0.0, duration.max(0.0));
+        if self.follow
+            && let Some(f) = &self.fitted
+        {
+            let world = f
+                .character
+                .world_from_nodes(&f.walk.poses[f.walk.frame_at(self.state.time_s)], f.walk.world_from_model);
+            if let Some(hips) = f.walk.legs[0].first().and_then(|&j| world.get(j)) {
+                let hips = hips.w_axis.truncate();
+                self.camera.target = self.camera.target.lerp(Vec3::new(hips.x, 0.9, hips.z), 0.2);
+            }
+        }
+    }
+
+    /// Blocks until no background work is running or due (headless frames and tests), at most `timeout_s`.
+    pub fn settle(&mut self, timeout_s: f64) -> bool {
+        let until = self.now() + timeout_s;
+        while self.busy() {
+            if self.now() > until {
+                return false;
+            }
+            self.update(0.0);
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        true
+    }
+
+    /// The walk's length, s (0 before the first refit).
+    pub fn duration_s(&self) -> f32 {
+        self.fitted.as_ref().map_or(0.0, |f| f.walk.duration_s())
+    }
+
+    fn adopt_character(&mut self, file: PathBuf, rig: Rig) {
+        self.character = rig.character;
+        self.map = rig.map;
+        self.status = format!("character {}", file.display());
+        self.character_file = file;
+        self.error = None;
+    }
+
+    /// Loads another character in the background; the current one stays until a walk is stitched onto the new one.
+    pub fn choose_character(&mut self, file: PathBuf) {
+        self.status = format!("loading {}…", file.display());
+        self.character_job =
+            Some(Job::spawn(move || load_character(&file).map(|rig| (file, rig)).map_err(JobError::from)));
+    }
+
+    /// Replaces the drawn path with `path`, keeping its times and what it asks.
+    pub fn replace_path(&mut self, path: &Path, now: f64) {
+        self.state.load_path(path, now);
+        self.refocus = true;
+        self.error = None;
+    }
+}
+
+mod files;
+mod picture;
+mod scripted;
+
+pub use files::{Dialog, DialogKind, SaveKind};
