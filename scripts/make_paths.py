@@ -88,9 +88,33 @@ def long():
     return turtle(program)
 
 
+def jog():
+    # A straight jog: 10 s at 2.5 m/s, past the 2 m/s where people break into a run (issue 31).
+    return turtle([(10, 2.5, 0.0)])
+
+
+def run():
+    # A run round a corner: 3 s straight, a 90-degree left curve over 4 s (radius 8.9 m), 3 s straight, at 3.5 m/s.
+    return turtle([(3, 3.5, 0.0), (4, 3.5, 22.5), (3, 3.5, 0.0)])
+
+
+def walk_run_walk():
+    # Changes of pace on a straight line: 4 s walking at 1.3 m/s, 6 s running at 3.5 m/s, 4 s walking again.
+    return turtle([(4, 1.3, 0.0), (6, 3.5, 0.0), (4, 1.3, 0.0)])
+
+
+def sprint():
+    # A straight sprint: 8 s at 4.5 m/s, faster than the bundled runs go (their fastest steps make about 4 m/s).
+    return turtle([(8, 4.5, 0.0)])
+
+
 OUT.mkdir(parents=True, exist_ok=True)
 write("line", "The report's straight line: 10 s at 1 m/s.", line())
 write("spiral", "The report's slow spiral: 20 s at 0.5 m/s, radius tightening from 2.2 m to 0.8 m.", spiral())
 write("long", "A winding 60 s walk at 0.6-1.2 m/s with gentle bends, two sharp corners and an S-bend.", long())
 write("zigzag", "Sharp turns: 24 s at 0.9 m/s with 90-degree corners taken within a second, left and right.", zigzag())
 write("stopgo", "Speed changes: 24 s alternating 1.1-1.3 m/s and 0.35-0.6 m/s on a gently bending course.", stopgo())
+write("jog", "A straight jog: 10 s at 2.5 m/s.", jog())
+write("run", "A run round a corner: 10 s at 3.5 m/s, turning 90 degrees left over the middle 4 s.", run())
+write("walk-run-walk", "Changes of pace on a straight line: 4 s at 1.3 m/s, 6 s at 3.5 m/s, 4 s at 1.3 m/s.", walk_run_walk())
+write("sprint", "A straight sprint: 8 s at 4.5 m/s.", sprint())

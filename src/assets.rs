@@ -29,7 +29,10 @@ pub const BUILT_IN: &str = "<built-in>";
 
 macro_rules! captures {
     ($($set:literal / $file:literal),* $(,)?) => {
-        &[$(($set, $file, include_bytes!(concat!("../assets/mocap/", $set, "/", $file)))),*]
+        captures!("mocap": $($set / $file),*)
+    };
+    ($root:literal: $($set:literal / $file:literal),* $(,)?) => {
+        &[$(($set, $file, include_bytes!(concat!("../assets/", $root, "/", $set, "/", $file)))),*]
     };
 }
 
@@ -88,6 +91,37 @@ static CAPTURES: &[(&str, &str, &[u8])] = captures![
     "cmu-07" / "007_12.bvh",
     "cmu-131" / "131_01.bvh",
     "cmu-131" / "131_02.bvh",
+];
+
+/// The bundled running captures (data set, file, contents), sorted; a test checks that this is exactly what
+/// `assets/running` holds. They are kept apart from `assets/mocap`, the walking library every walking path is planned
+/// with, and join it only for a path fast enough to run ([`needs_running`]), so walks plan exactly as before.
+static RUNNING: &[(&str, &str, &[u8])] = captures!["running":
+    "bandai-run" / "dataset-1_dash_angry_001.bvh",
+    "bandai-run" / "dataset-1_dash_chimpira_001.bvh",
+    "bandai-run" / "dataset-1_dash_musical_001.bvh",
+    "bandai-run" / "dataset-2_run_active_002.bvh",
+    "bandai-run" / "dataset-2_run_active_005.bvh",
+    "bandai-run" / "dataset-2_run_active_007.bvh",
+    "bandai-run" / "dataset-2_run_active_015.bvh",
+    "bandai-run" / "dataset-2_run_active_017.bvh",
+    "bandai-run" / "dataset-2_run_active_030.bvh",
+    "bandai-run" / "dataset-2_run_active_033.bvh",
+    "bandai-run" / "dataset-2_run_active_038.bvh",
+    "bandai-run" / "dataset-2_run_active_045.bvh",
+    "bandai-run" / "dataset-2_run_normal_001.bvh",
+    "bandai-run" / "dataset-2_run_normal_002.bvh",
+    "bandai-run" / "dataset-2_run_normal_003.bvh",
+    "bandai-run" / "dataset-2_run_normal_004.bvh",
+    "bandai-run" / "dataset-2_run_normal_012.bvh",
+    "bandai-run" / "dataset-2_run_normal_013.bvh",
+    "bandai-run" / "dataset-2_run_normal_018.bvh",
+    "bandai-run" / "dataset-2_run_normal_022.bvh",
+    "bandai-run" / "dataset-2_run_normal_025.bvh",
+    "bandai-run" / "dataset-2_run_normal_028.bvh",
+    "bandai-run" / "dataset-2_run_normal_030.bvh",
+    "bandai-run" / "dataset-2_run_normal_033.bvh",
+    "bandai-run" / "dataset-2_run_normal_044.bvh",
 ];
 
 /// Where the default character sits under an assets folder.
@@ -155,6 +189,12 @@ impl Assets {
         )
     }
 
+    /// The folder of bundled running captures (one subfolder per data set): the named folder's `running`, else
+    /// `./assets/running`, else the built-in ones.
+    pub fn running(&self) -> Result<PathBuf, Error> {
+        self.find("running", Path::is_dir, "no running captures here: expected a folder of data sets of BVH files")
+    }
+
     /// The default character: the named folder's `characters/CesiumMan.glb`, else `./assets`'s, else the built-in
     /// copy.
     pub fn character(&self) -> Result<PathBuf, Error> {
@@ -181,6 +221,22 @@ impl Assets {
     }
 }
 
+/// True where `path` is fast enough somewhere for the planner to run ([`crate::planning::gait`]): the default
+/// library then takes in the bundled running captures beside the walking ones.
+pub fn needs_running(path: &crate::planning::path::Path) -> bool {
+    use crate::planning::gait::{RUN_FROM_MPS, pace_mps};
+    let table = path.sampled(crate::planning::PATH_TABLE_HZ);
+    let (start, end) = (path.start_s(), path.end_s());
+    let mut t = start;
+    while t < end {
+        if pace_mps(&table, t, end) >= RUN_FROM_MPS {
+            return true;
+        }
+        t += 0.1;
+    }
+    false
+}
+
 /// True for the paths the built-in copies are known by.
 pub fn is_built_in(path: &Path) -> bool {
     path.starts_with(BUILT_IN)
@@ -190,10 +246,14 @@ pub fn is_built_in(path: &Path) -> bool {
 /// where `path` is not a built-in path.
 fn built_in_captures(path: &Path) -> Option<Vec<(PathBuf, &'static [u8])>> {
     let rel = path.strip_prefix(BUILT_IN).ok()?;
+    let under = |root: &'static str| {
+        move |(set, file, bytes): &(&str, &str, &'static [u8])| (Path::new(root).join(set).join(file), *bytes)
+    };
     Some(
         CAPTURES
             .iter()
-            .map(|(set, file, bytes)| (Path::new("mocap").join(set).join(file), *bytes))
+            .map(under("mocap"))
+            .chain(RUNNING.iter().map(under("running")))
             .filter(|(p, _)| p.starts_with(rel))
             .map(|(p, bytes)| (Path::new(BUILT_IN).join(p), bytes))
             .collect(),
@@ -308,19 +368,24 @@ mod tests {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
     }
 
-    #[test]
-    fn the_built_in_captures_are_exactly_the_assets_folder() {
-        let on_disk = library::collect_bvh_files(&[repo_assets().join("mocap")]).expect("assets/mocap");
+    /// Checks that `list` is exactly the BVH files under `assets/<root>`, sorted, with their contents.
+    fn built_in_list_is_the_folder(root: &str, list: &[(&str, &str, &[u8])]) {
+        let on_disk = library::collect_bvh_files(&[repo_assets().join(root)]).expect("assets folder");
         let rel: Vec<String> = on_disk
             .iter()
             .map(|p| p.strip_prefix(repo_assets()).expect("under assets").to_string_lossy().replace('\\', "/"))
             .collect();
-        let built_in: Vec<String> = CAPTURES.iter().map(|(s, f, _)| format!("mocap/{s}/{f}")).collect();
-        assert_eq!(built_in, rel, "src/assets.rs must list every BVH file in assets/mocap, sorted");
-        for (s, f, bytes) in CAPTURES {
-            let disk = std::fs::read(repo_assets().join("mocap").join(s).join(f)).expect("readable");
+        let built_in: Vec<String> = list.iter().map(|(s, f, _)| format!("{root}/{s}/{f}")).collect();
+        assert_eq!(built_in, rel, "src/assets.rs must list every BVH file in assets/{root}, sorted");
+        for (s, f, bytes) in list {
+            let disk = std::fs::read(repo_assets().join(root).join(s).join(f)).expect("readable");
             assert!(disk == *bytes, "{s}/{f} differs from its built-in copy");
         }
+    }
+
+    #[test]
+    fn the_built_in_captures_are_exactly_the_assets_folder() {
+        built_in_list_is_the_folder("mocap", CAPTURES);
         let glb = std::fs::read(repo_assets().join(CHARACTER)).expect("CesiumMan.glb");
         assert!(glb == CESIUM_MAN);
         // Code that goes back to a character's or capture's file finds the built-in ones by their paths.
@@ -330,6 +395,13 @@ mod tests {
         assert_eq!(built_in_file(&capture).map(<[u8]>::len), bytes);
         assert!(built_in_file(&Path::new(BUILT_IN).join("mocap/cmu-03")).is_none());
         assert!(built_in_file(&repo_assets().join(CHARACTER)).is_none(), "files on disk are read from disk");
+    }
+
+    #[test]
+    fn the_built_in_running_captures_are_exactly_the_running_folder() {
+        built_in_list_is_the_folder("running", RUNNING);
+        let listed = collect_bvh_files(&[Path::new(BUILT_IN).join("running")]).expect("built-in running");
+        assert_eq!(listed.len(), RUNNING.len());
     }
 
     #[test]

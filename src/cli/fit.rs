@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
+use footfall::motion::steps::Gait;
 use footfall::planning::Method;
+use footfall::planning::gait::gait_changes;
 use footfall::planning::metrics::PlanMetrics;
 use footfall::planning::path::Path;
 use footfall::session::{Planned, Session, prepare};
@@ -100,7 +102,7 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     super::check_format("--plot", args.plot.as_deref(), "PNG", "png")?;
     // The path first: a typo in it is reported before any capture is read.
     let path = resolve_path(&args.path)?;
-    let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
+    let library = prepare(args.library.load_for(&args.read, &path)?, args.method, &mut print_note);
     let Planned { plan, metrics } = Session::new(&library, &path, args.method).plan(&mut print_note)?;
     if let Some(out) = &args.out {
         plan.save(out)?;
@@ -115,10 +117,32 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
         );
         footfall::plot::plot_fit(&path, &plan, &caption, plot)?;
     }
+    // Where the library runs as well as walks, how the plan mixes the two (issue 31); a walking library's report is
+    // as before.
+    let runs = library.steps.iter().any(|s| s.gait == Gait::Run);
+    let gaits = runs.then(|| {
+        let count = |g: Gait| plan.steps.iter().filter(|s| library.steps[s.library_step].gait == g).count();
+        (count(Gait::Walk), count(Gait::Run), gait_changes(&plan, &library))
+    });
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&metrics).context("encoding the metrics")?);
+        let mut json = serde_json::to_string_pretty(&metrics).context("encoding the metrics")?;
+        // Appended after the metrics' own keys, which keep their order and number formatting.
+        if let Some((walk, run, changes)) = gaits
+            && json.ends_with('}')
+        {
+            json.pop();
+            let json_end = json.trim_end().len();
+            json.truncate(json_end);
+            json.push_str(&format!(
+                ",\n  \"walk_steps\": {walk},\n  \"run_steps\": {run},\n  \"gait_changes\": {changes}\n}}"
+            ));
+        }
+        println!("{json}");
     } else {
         print!("{}", PlanReport { metrics: &metrics, path: &path, library_steps: library.steps.len() });
+        if let Some((walk, run, changes)) = gaits {
+            println!("gaits: {walk} walking and {run} running steps, {changes} change(s) of gait");
+        }
         for w in &metrics.warnings {
             eprintln!("warning: {w}");
         }

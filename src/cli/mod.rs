@@ -134,7 +134,20 @@ pub struct LibraryArgs {
 impl LibraryArgs {
     /// The library the inputs name, captures read as `read` says.
     pub fn load(&self, read: &ReadArgs) -> Result<Library, Error> {
-        let source = LibrarySource::of(&self.library)?;
+        self.load_from(LibrarySource::of(&self.library)?, read)
+    }
+
+    /// The library to plan `path` with: the inputs', or by default the bundled walking captures, and the bundled
+    /// running ones beside them where the path is fast enough to run ([`footfall::assets::needs_running`]).
+    pub fn load_for(&self, read: &ReadArgs, path: &footfall::planning::path::Path) -> Result<Library, Error> {
+        if !self.library.is_empty() || !footfall::assets::needs_running(path) {
+            return self.load(read);
+        }
+        let assets = footfall::assets::current();
+        self.load_from(LibrarySource::captures(&[assets.mocap()?, assets.running()?])?, read)
+    }
+
+    fn load_from(&self, source: LibrarySource, read: &ReadArgs) -> Result<Library, Error> {
         let (library, skipped) = load_library(&source, read)?;
         // The user's own captures say what went wrong reading them (a wrong --units, a file --skip-bad passed
         // over), as `extract` does; otherwise the only sign is a plan that cannot keep up. The bundled ones are

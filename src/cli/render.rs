@@ -202,7 +202,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     super::check_format("--out", args.out.as_deref(), "PNG", "png")?;
     super::check_format("--gif", args.gif.as_deref(), "GIF", "gif")?;
     let path = args.path.resolve()?;
-    let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
+    let library = prepare(args.library.load_for(&args.read, &path)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
     let planned = session.plan(&mut print_note)?;
     let rig = args.character.load()?;

@@ -143,7 +143,7 @@ pub fn run(args: WalkArgs) -> anyhow::Result<()> {
     super::check_outputs(&[("--out", args.out.as_deref()), ("--bvh", args.bvh.as_deref()), ("--gif", gif)])?;
     super::check_format("--gif", gif, "GIF", "gif")?;
     let path = args.path.resolve()?;
-    let library = prepare(args.library.load(&args.read)?, args.method, &mut print_note);
+    let library = prepare(args.library.load_for(&args.read, &path)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
     let Planned { plan, .. } = session.plan(&mut print_note)?;
     let rig = args.character.load()?;

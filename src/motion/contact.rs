@@ -3,6 +3,11 @@
 //! The report's rule (section 3.1): a foot whose speed, averaged over a few frames, is under a threshold is on the
 //! ground, and a short fast blip between two slow spans is noise, so the spans merge. Added here: a height gate
 //! against the local floor, and ankle and toe read together so a heel-off with the toe still planted stays contact.
+//!
+//! At a run the speed threshold scales with the body's: a running foot is down for about 0.2 s, a few frames, and
+//! the speed averaged over them takes in the fast approach and departure, so a fixed walking threshold misses
+//! footfalls as the pace rises (issue 31). Below [`ContactParams::pace_from_mps`] the threshold is the walking one,
+//! so walks read exactly as before.
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -46,12 +51,24 @@ pub struct ContactParams {
     pub min_contact_s: f32,
     /// A slow joint higher than this above its local floor is not on the ground, m.
     pub height_tolerance_m: f32,
+    /// The body's ground speed (the pelvis's, averaged over [`Self::pace_window_s`]) above which the speed threshold
+    /// grows in proportion to it, m/s: the threshold is `speed_threshold_mps × max(1, body / pace_from_mps)`.
+    pub pace_from_mps: f32,
+    /// Width of the centred moving average of the body's ground speed that sets the pace, s.
+    pub pace_window_s: f32,
 }
 
 impl Default for ContactParams {
     /// Defaults checked on every bundled skeleton and rate (30, 60 and 120 fps): a walking foot's swing averages well
     /// over 1 m/s and a planted one under 0.1 m/s, so 0.35 m/s separates them with margin for mocap jitter; 0.1 s
     /// of averaging is 3 frames at 30 fps; gaps under 0.1 s are shorter than any real swing (about 0.35–0.45 s).
+    ///
+    /// Pace: no bundled walk's pelvis passes 2.4 m/s averaged over half a second (a stride; CMU 07's brisk 007_12
+    /// reaches 2.37 m/s), so from 2.5 m/s the walks keep the 0.35 m/s threshold and their contacts exactly; at a
+    /// 3.5 m/s run it is 0.49 m/s, at a 4.5 m/s dash 0.63 m/s, against a running foot's swing at about twice the
+    /// body's speed. Against an independent height-and-speed reference (`scripts/contacts_reference.py`) on all 298
+    /// clips of the Bandai running set, every one of its 2,353 contacts is found and none added, as with the fixed
+    /// threshold (2,349 found), but each contact ends a frame later, nearer the reference (docs/running.md).
     fn default() -> Self {
         Self {
             speed_threshold_mps: 0.35,
@@ -59,6 +76,8 @@ impl Default for ContactParams {
             merge_gap_s: 0.1,
             min_contact_s: 0.05,
             height_tolerance_m: 0.05,
+            pace_from_mps: 2.5,
+            pace_window_s: 0.5,
         }
     }
 }
@@ -135,9 +154,26 @@ fn frames(seconds: f32, dt: f32) -> usize {
 
 /// Frames where one joint is on the ground.
 pub fn joint_contact_mask(track: &[Vec3], dt: f32, params: &ContactParams) -> Vec<bool> {
+    joint_contact_mask_paced(track, &[], dt, params)
+}
+
+/// The speed threshold per frame for a body moving at `body` m/s (averaged; empty: walking pace throughout).
+fn thresholds(body: &[f32], frames: usize, params: &ContactParams) -> Vec<f32> {
+    (0..frames)
+        .map(|f| {
+            let pace = body.get(f).map_or(1.0, |&v| (v / params.pace_from_mps.max(1e-3)).max(1.0));
+            params.speed_threshold_mps * pace
+        })
+        .collect()
+}
+
+/// Frames where one joint is on the ground, its speed threshold scaled by the body's pace at each frame (`body`:
+/// the pelvis's averaged ground speed per frame, m/s; empty for the walking threshold throughout).
+pub fn joint_contact_mask_paced(track: &[Vec3], body: &[f32], dt: f32, params: &ContactParams) -> Vec<bool> {
     let width = frames(params.speed_window_s, dt).max(1);
     let speed = moving_average(&speeds(track, dt), width);
-    let mut mask: Vec<bool> = speed.iter().map(|&v| v < params.speed_threshold_mps).collect();
+    let limit = thresholds(body, speed.len(), params);
+    let mut mask: Vec<bool> = speed.iter().zip(&limit).map(|(&v, &l)| v < l).collect();
     merge_gaps(&mut mask, frames(params.merge_gap_s, dt));
     // Height gate against the local floor: the lowest point this joint reaches during the slow span. A box top is
     // floor for a foot resting on it; a foot slowing down as it lands, or still slow as it lifts, is not yet on it.
@@ -152,9 +188,27 @@ pub fn joint_contact_mask(track: &[Vec3], dt: f32, params: &ContactParams) -> Ve
 
 /// Contact spans of a foot: ankle or toe on the ground, gaps merged, short contacts dropped.
 pub fn foot_contacts(ankle: &[Vec3], toe: Option<&[Vec3]>, dt: f32, params: &ContactParams) -> Vec<Span> {
-    let mut mask = joint_contact_mask(ankle, dt, params);
+    foot_contacts_paced(ankle, toe, &[], dt, params)
+}
+
+/// The body's pace per frame for [`foot_contacts_paced`]: the pelvis's ground speed, averaged over
+/// [`ContactParams::pace_window_s`].
+pub fn body_pace(pelvis: &[Vec3], dt: f32, params: &ContactParams) -> Vec<f32> {
+    let ground: Vec<Vec3> = pelvis.iter().map(|p| Vec3::new(p.x, 0.0, p.z)).collect();
+    moving_average(&speeds(&ground, dt), frames(params.pace_window_s, dt).max(1))
+}
+
+/// Like [`foot_contacts`], the speed threshold scaled by the body's pace (`body`, from [`body_pace`]).
+pub fn foot_contacts_paced(
+    ankle: &[Vec3],
+    toe: Option<&[Vec3]>,
+    body: &[f32],
+    dt: f32,
+    params: &ContactParams,
+) -> Vec<Span> {
+    let mut mask = joint_contact_mask_paced(ankle, body, dt, params);
     if let Some(toe) = toe {
-        for (m, t) in mask.iter_mut().zip(joint_contact_mask(toe, dt, params)) {
+        for (m, t) in mask.iter_mut().zip(joint_contact_mask_paced(toe, body, dt, params)) {
             *m |= t;
         }
     }
@@ -201,6 +255,45 @@ mod tests {
             assert!((0.5..0.65).contains(&liftoff), "{fps}: liftoff {liftoff}");
             assert!((0.75..0.95).contains(&touchdown), "{fps}: touchdown {touchdown}");
         }
+    }
+
+    /// Bandai's dash_musical (assets/running, 3.7 m/s, 30 fps): the contacts the independent reference
+    /// (`scripts/contacts_reference.py`: heel or toe within 3 cm of its floor, moving under 1 m/s) finds, per foot,
+    /// those cut by the clip's ends left out.
+    const DASH_REFERENCE: [&[(usize, usize)]; 2] =
+        [&[(6, 13), (24, 30), (40, 46), (57, 62)], &[(15, 21), (32, 38), (48, 53)]];
+
+    fn dash(params: ContactParams) -> crate::motion::take::Take {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets/running/bandai-run/dataset-1_dash_musical_001.bvh");
+        let options = crate::motion::take::LoadOptions { contact: params, ..Default::default() };
+        crate::motion::take::Take::load(&file, &options).expect("bundled dash loads")
+    }
+
+    #[test]
+    fn a_dash_s_short_contacts_are_each_found_once_at_its_pace() {
+        let take = dash(ContactParams::default());
+        for (side, reference) in DASH_REFERENCE.iter().enumerate() {
+            for &(start, end) in reference.iter() {
+                let hits: Vec<&Span> = take.contacts[side].iter().filter(|c| c.start < end && start < c.end).collect();
+                assert_eq!(hits.len(), 1, "foot {side}, reference {start}..{end}: {:?}", take.contacts[side]);
+                // Within a frame or two of the reference, inside it: the speed rule trims the landing and lift-off.
+                let (ds, de) = (hits[0].start as i64 - start as i64, end as i64 - hits[0].end as i64);
+                assert!((0..=2).contains(&ds) && (0..=3).contains(&de), "foot {side}: {hits:?} against {start}..{end}");
+            }
+        }
+        // With the walking threshold at every pace, the right foot's footfall at frames 48-53 goes unseen.
+        let fixed = dash(ContactParams { pace_from_mps: f32::INFINITY, ..ContactParams::default() });
+        assert!(!fixed.contacts[1].iter().any(|c| c.start < 53 && 48 < c.end), "{:?}", fixed.contacts[1]);
+    }
+
+    #[test]
+    fn the_threshold_grows_with_the_pace_only_past_its_start() {
+        let params = ContactParams::default();
+        let t = thresholds(&[0.0, 2.5, 3.5, 5.0], 5, &params);
+        assert_eq!(t[..2], [0.35, 0.35], "a walk keeps the walking threshold exactly");
+        assert!((t[2] - 0.49).abs() < 1e-6 && (t[3] - 0.7).abs() < 1e-6, "{t:?}");
+        assert_eq!(t[4], 0.35, "no pace known: walking");
     }
 
     #[test]
@@ -304,6 +397,7 @@ mod tests {
             merge_gap_s: 0.0,
             min_contact_s: 0.0,
             height_tolerance_m,
+            ..ContactParams::default()
         }
     }
 

@@ -10,15 +10,15 @@ use crate::motion::Error;
 use crate::motion::contact::Span;
 use crate::motion::feet::{Feet, Side};
 use crate::motion::skeleton::Skeleton;
-use crate::motion::steps::{Extraction, Step, StepParams, extract_steps};
+use crate::motion::steps::{Extraction, Gait, Step, StepParams, extract_steps};
 use crate::motion::take::{LoadOptions, Take};
 use crate::motion::units::Units;
 
 /// First bytes of a saved library.
 pub const MAGIC: &[u8; 8] = b"FOOTFALL";
 /// Version of the saved layout; bumped whenever [`Library`] changes shape (3: steps say whether they start or end at
-/// rest).
-pub const FORMAT_VERSION: u32 = 3;
+/// rest; 4: steps carry their gait, walk or run).
+pub const FORMAT_VERSION: u32 = 4;
 /// File extension for saved libraries.
 pub const EXTENSION: &str = "fflib";
 
@@ -257,8 +257,9 @@ impl Library {
         let mut out = Vec::with_capacity(16 + self.steps.iter().map(|s| s.pose_rotations.len() * 16).sum::<usize>());
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        // Serialising plain data into a Vec cannot fail.
-        out = postcard::to_extend(self, out).unwrap_or_default();
+        // Serialising plain data into a Vec cannot fail. The steps' gaits follow the steps, in their order.
+        let gaits: Vec<Gait> = self.steps.iter().map(|s| s.gait).collect();
+        out = postcard::to_extend(&(&self.sources, &self.steps, gaits), out).unwrap_or_default();
         out
     }
 
@@ -279,9 +280,20 @@ impl Library {
                 ),
             ));
         }
-        let library: Library = postcard::from_bytes(&bytes[12..]).map_err(|e| {
-            Error::input(path, format!("corrupt library ({e}); rebuild it with `footfall extract --out`"))
-        })?;
+        let (sources, mut steps, gaits): (Vec<Source>, Vec<Step>, Vec<Gait>) = postcard::from_bytes(&bytes[12..])
+            .map_err(|e| {
+                Error::input(path, format!("corrupt library ({e}); rebuild it with `footfall extract --out`"))
+            })?;
+        if gaits.len() != steps.len() {
+            return Err(Error::input(
+                path,
+                format!("inconsistent library: {} gaits for {} steps", gaits.len(), steps.len()),
+            ));
+        }
+        for (step, gait) in steps.iter_mut().zip(gaits) {
+            step.gait = gait;
+        }
+        let library = Library { sources, steps };
         library.validate(path)?;
         Ok(library)
     }

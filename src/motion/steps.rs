@@ -6,6 +6,11 @@
 //! Midpoints also absorb the few frames that contact detection trims off each contact, where a strict "support
 //! covers the swing" rule would throw brisk walks away. At a start or a stop the stance margin is capped.
 //!
+//! A running step has no double support: the support foot lands after the swing foot lifts (a flight) and lifts
+//! before it lands (another). Such a step runs from the support foot's touchdown to the swing foot's, flight phase
+//! kept, so consecutive running steps tile time exactly too and each holds one contact and one flight; its
+//! [`Step::gait`] says so. A walk's steps are cut as before, so the walking library is unchanged.
+//!
 //! Steps that leave or come to a standstill are marked ([`Step::starts_from_rest`], [`Step::ends_at_rest`]) from the
 //! pelvis's ground speed, so a planner can begin and end a walk standing. Nothing here assumes the body faces the way
 //! it travels: the frame is the support foot's, so a backward step lands its swing foot at −X and a sideways one
@@ -30,6 +35,34 @@ pub struct Footprint {
     pub yaw: f32,
 }
 
+/// How a step moves: walking (a foot always down) or running (both feet off the ground for a while).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Gait {
+    /// One foot or both always on the ground.
+    #[default]
+    Walk,
+    /// A flight phase: neither foot down.
+    Run,
+}
+
+impl Gait {
+    /// Both gaits, walk first.
+    pub const ALL: [Gait; 2] = [Gait::Walk, Gait::Run];
+
+    /// Lower-case name, as printed.
+    pub fn name(self) -> &'static str {
+        match self {
+            Gait::Walk => "walk",
+            Gait::Run => "run",
+        }
+    }
+
+    /// 0 for a walk, 1 for a run.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// Parameters for cutting steps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepParams {
@@ -42,6 +75,16 @@ pub struct StepParams {
     pub rest_speed_mps: f32,
     /// Width of the centred moving average of the pelvis's ground speed, s.
     pub rest_window_s: f32,
+    /// Least fraction of the swing the support foot must be down for in a running step (a swing that the walking
+    /// rule, [`Self::min_support_fraction`], refuses, whose support foot lands after the swing foot lifts).
+    pub min_run_support_fraction: f32,
+    /// Longest contact of a running step's support foot, s: a running foot is down for 0.1–0.25 s, a walking one
+    /// for over half a second, so a brisk walk's brief flights (CMU 07's 007_12 at 2.4 m/s, Bandai's skipping
+    /// "happy" backward walk) stay walking swings.
+    pub max_run_contact_s: f32,
+    /// Shortest flight on each side of a running step's support contact, s: a frame of both feet up is detection
+    /// trimming a skip's contacts (Bandai's "happy" backward walk), a run's flights last 0.07–0.3 s.
+    pub min_run_flight_s: f32,
 }
 
 impl Default for StepParams {
@@ -53,8 +96,20 @@ impl Default for StepParams {
     /// after its walks; Bandai's walk_normal_001 before it sets off), and the walks of CMU 07 and 03 and both Bandai
     /// sets, however slow (Bandai's "proud" backward walk, CMU 03 over boxes), never pass a step boundary under
     /// 0.56 m/s. 0.2 m/s sits well between; 0.1 s of averaging (3 frames at 30 fps) takes out mocap jitter, as for contacts.
+    ///
+    /// A running foot is down for about 0.2 s of a 0.5–0.7 s swing of the other, a third of it, and a dashing one
+    /// for 0.1 s of 0.8 s (Bandai's dash_active: 3 frames of 25); a tenth refuses a contact of a frame or two in a
+    /// long swing, which is a scuff, not a footfall.
     fn default() -> Self {
-        Self { max_double_support_s: 0.3, min_support_fraction: 0.6, rest_speed_mps: 0.2, rest_window_s: 0.1 }
+        Self {
+            max_double_support_s: 0.3,
+            min_support_fraction: 0.6,
+            rest_speed_mps: 0.2,
+            rest_window_s: 0.1,
+            min_run_support_fraction: 0.1,
+            max_run_contact_s: 0.3,
+            min_run_flight_s: 0.05,
+        }
     }
 }
 
@@ -102,6 +157,10 @@ pub struct Step {
     pub pose_translations: Vec<Vec3>,
     /// True for a left-right mirror image of a captured step (see [`crate::motion::mirror`]).
     pub mirrored: bool,
+    /// Walk or run: whether both feet are off the ground during the step. Saved libraries keep it beside the steps
+    /// ([`crate::motion::library::Library::to_bytes`]), so a step encodes as it did before gaits.
+    #[serde(skip)]
+    pub gait: Gait,
 }
 
 impl Step {
@@ -129,6 +188,16 @@ impl Step {
     pub fn turn(&self) -> f32 {
         wrap_angle(self.swing_end.yaw - self.swing_start.yaw)
     }
+
+    /// The pelvis's mean speed over the ground, first frame to last, m/s.
+    pub fn speed_mps(&self) -> f32 {
+        match (self.root.first(), self.root.last()) {
+            (Some(a), Some(b)) if self.root.len() > 1 => {
+                a.distance(*b) / ((self.root.len() - 1) as f32 * self.frame_time_s).max(1e-6)
+            }
+            _ => 0.0,
+        }
+    }
 }
 
 /// Steps found in a take, and why others were not kept.
@@ -138,7 +207,7 @@ pub struct Extraction {
     pub steps: Vec<Step>,
     /// Swings cut off by the start or end of a piece of motion.
     pub cut_off: usize,
-    /// Swings with the other foot off the ground for much of them (a hop or a run).
+    /// Swings with the other foot off the ground for much of them (a hop, or a run's scuff).
     pub no_support: usize,
 }
 
@@ -192,6 +261,7 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
     let mut candidates = Vec::new();
     let dt = take.clip.frame_time_s;
     let cap = (params.max_double_support_s / dt).round() as usize;
+    let flight = (params.min_run_flight_s / dt).round() as usize;
     for swing in [Side::Left, Side::Right] {
         let support = swing.other();
         for pair in take.contacts[swing.index()].windows(2) {
@@ -205,15 +275,31 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
             let overlap = |c: &Span| c.end.min(touchdown).saturating_sub(c.start.max(liftoff));
             let held =
                 take.contacts[support.index()].iter().filter(|c| segment.contains(c.start)).max_by_key(|c| overlap(c));
-            let Some(&held) =
-                held.filter(|c| overlap(c) as f32 >= params.min_support_fraction * (touchdown - liftoff) as f32)
-            else {
-                out.no_support += 1;
-                continue;
+            let swing_frames = (touchdown - liftoff) as f32;
+            let (held, gait) = match held {
+                Some(&c) if overlap(&c) as f32 >= params.min_support_fraction * swing_frames => (c, Gait::Walk),
+                // Running: the support foot lands after the swing foot lifts and lifts before it lands, a flight
+                // on either side of its contact.
+                Some(&c)
+                    if c.start >= liftoff + flight
+                        && c.end + flight <= touchdown
+                        && overlap(&c) as f32 >= params.min_run_support_fraction * swing_frames
+                        && c.len() as f32 * dt <= params.max_run_contact_s =>
+                {
+                    (c, Gait::Run)
+                }
+                _ => {
+                    out.no_support += 1;
+                    continue;
+                }
             };
             // The support foot landed at held.start and lifts at held.end; the step spans the middles of the
-            // double supports around the swing, capped where the support foot stands long.
-            let first = (held.start + liftoff).div_ceil(2).max(liftoff.saturating_sub(cap)).max(segment.start);
+            // double supports around the swing, capped where the support foot stands long. A running step starts
+            // at the support foot's touchdown instead: the flight before it belongs to the step before.
+            let first = match gait {
+                Gait::Walk => (held.start + liftoff).div_ceil(2).max(liftoff.saturating_sub(cap)).max(segment.start),
+                Gait::Run => held.start,
+            };
             // A step ends once its swing foot is down, even where detection lifts the support foot a few frames
             // before that.
             let end = if held.end < segment.end {
@@ -224,7 +310,7 @@ pub fn extract_steps(take: &Take, source: usize, params: &StepParams) -> Extract
                 out.cut_off += 1;
                 continue;
             };
-            candidates.push(Candidate { swing, first, touchdown, end, held, before, after, segment: *segment });
+            candidates.push(Candidate { swing, first, touchdown, end, held, before, after, segment: *segment, gait });
         }
     }
     // Steps whose stance margins overlap (a foot that taps twice while the other stays down, or a short double
@@ -297,10 +383,11 @@ struct Candidate {
     after: Span,
     /// The piece of motion it lies in.
     segment: Span,
+    gait: Gait,
 }
 
 fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
-    let Candidate { swing, first, touchdown, end, held, before, after, .. } = *c;
+    let Candidate { swing, first, touchdown, end, held, before, after, gait, .. } = *c;
     let support_print = footprint(take, swing.other(), held);
     let frame = GroundFrame { origin: support_print.position, yaw: support_print.yaw };
     let local = |p: Footprint| Footprint { position: frame.to_local(p.position), yaw: wrap_angle(p.yaw - frame.yaw) };
@@ -331,6 +418,7 @@ fn normalise(take: &Take, source: usize, c: &Candidate) -> Step {
         pose_rotations: Vec::with_capacity((end - first) * joints),
         pose_translations: Vec::with_capacity((end - first) * take.translating_joints.len()),
         mirrored: false,
+        gait,
     };
     for f in first..end {
         let pelvis = take.poses.position(f, take.feet.pelvis);
@@ -491,6 +579,29 @@ mod tests {
             );
         }
         x.steps
+    }
+
+    #[test]
+    fn a_run_is_cut_contact_to_contact_with_its_flights_kept() {
+        // Bandai's dash_musical (assets/running): 3.7 m/s, contacts of 3-4 frames between flights of 4-5.
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets/running/bandai-run/dataset-1_dash_musical_001.bvh");
+        let take = Take::load(&file, &crate::motion::take::LoadOptions::default()).expect("bundled dash loads");
+        let x = extract_steps(&take, 0, &StepParams::default());
+        assert_eq!((x.steps.len(), x.no_support), (6, 0), "{:?}", take.contacts);
+        for (k, s) in x.steps.iter().enumerate() {
+            assert_eq!(s.gait, Gait::Run, "step {k}");
+            // From the support foot's touchdown to the swing foot's: the support contact, then a flight.
+            let support = take.contacts[s.support().index()].iter().find(|c| c.start == s.first_frame);
+            let support = support.unwrap_or_else(|| panic!("step {k} starts at frame {}", s.first_frame));
+            assert!(support.end < s.touchdown_frame && s.touchdown_frame == s.end_frame, "step {k}: {s:?}");
+            assert!((3.0..4.5).contains(&s.speed_mps()), "step {k}: {} m/s", s.speed_mps());
+            assert!((0.8..1.6).contains(&s.length_m()), "step {k}: {} m", s.length_m());
+        }
+        for pair in x.steps.windows(2) {
+            assert_eq!(pair[0].end_frame, pair[1].first_frame, "running steps tile time");
+            assert_ne!(pair[0].swing, pair[1].swing);
+        }
     }
 
     #[test]

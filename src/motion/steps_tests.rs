@@ -15,7 +15,13 @@ use crate::motion::units::{Units, UpAxis};
 const DT: f32 = 0.125;
 
 fn params() -> StepParams {
-    StepParams { max_double_support_s: 3.0 * DT, min_support_fraction: 0.5, rest_speed_mps: 0.25, rest_window_s: DT }
+    StepParams {
+        max_double_support_s: 3.0 * DT,
+        min_support_fraction: 0.5,
+        rest_speed_mps: 0.25,
+        rest_window_s: DT,
+        ..StepParams::default()
+    }
 }
 
 /// Every joint is a root but the spine, a child of the hips at this offset.

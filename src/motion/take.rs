@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::motion::Error;
 use crate::motion::bvh::Bvh;
 use crate::motion::clip::{Clip, clip_from_bvh, file_skeleton};
-use crate::motion::contact::{ContactParams, Span, foot_contacts};
+use crate::motion::contact::{ContactParams, Span, body_pace, foot_contacts_paced};
 use crate::motion::feet::{Feet, FeetOverride, Side, find_feet};
 use crate::motion::kinematics::{Poses, forward_kinematics};
 use crate::motion::units::{HUMAN_LEG_LENGTH_M, TYPICAL_LEG_LENGTH_M, Units, UpAxis};
@@ -198,7 +198,8 @@ impl Take {
                 .iter()
                 .flat_map(|s| {
                     let toe = toe.as_ref().map(|t| &t[s.start..s.end]);
-                    foot_contacts(&ankle[s.start..s.end], toe, clip.frame_time_s, &options.contact)
+                    let pace = body_pace(&root[s.start..s.end], clip.frame_time_s, &options.contact);
+                    foot_contacts_paced(&ankle[s.start..s.end], toe, &pace, clip.frame_time_s, &options.contact)
                         .into_iter()
                         .map(move |c| Span { start: c.start + s.start, end: c.end + s.start })
                 })

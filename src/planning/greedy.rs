@@ -8,6 +8,9 @@
 //!
 //! The report does not say how the first step is placed, as there is no previous landing: here every step of either
 //! side is tried with its first root on the path's start and its body facing along the path's tangent.
+//!
+//! Beyond the report: where the library holds both walking and running steps, each step is drawn from the gait the
+//! path's pace asks ([`super::gait`]), as in the beam planner.
 
 use glam::Vec2;
 
@@ -15,7 +18,8 @@ use super::{PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, rotate, yaw_of};
 use crate::motion::library::Library;
-use crate::motion::steps::Step;
+use crate::motion::steps::{Gait, Step};
+use crate::planning::gait::{choose, pace_mps};
 use crate::planning::path::{Path, SampledPath};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep, record_lifted};
 
@@ -24,8 +28,8 @@ pub struct GreedyFit<'a> {
     library: &'a Library,
     /// Per step: yaw of the vector from the support foot to the first root, in the step's frame.
     root_angle: Vec<f32>,
-    /// Step indices by swing side.
-    by_swing: [Vec<usize>; 2],
+    /// Step indices by gait, then swing side.
+    by_swing: [[Vec<usize>; 2]; 2],
 }
 
 /// The report's greedy fit (section 3.1).
@@ -76,9 +80,9 @@ impl<'a> GreedyFit<'a> {
     /// Prepares the planner; `library` must have steps of both sides (see [`super::check_library`]).
     pub fn new(library: &'a Library) -> Self {
         let root_angle = library.steps.iter().map(|s| yaw_of(s.root.first().copied().unwrap_or(Vec2::X))).collect();
-        let mut by_swing = [Vec::new(), Vec::new()];
+        let mut by_swing: [[Vec<usize>; 2]; 2] = Default::default();
         for (i, s) in library.steps.iter().enumerate() {
-            by_swing[s.swing.index()].push(i);
+            by_swing[s.gait.index()][s.swing.index()].push(i);
         }
         Self { library, root_angle, by_swing }
     }
@@ -102,13 +106,23 @@ impl<'a> GreedyFit<'a> {
         best
     }
 
+    /// The steps swinging `side` of the gait the pace asks, else of the other gait where the library has none.
+    fn pool(&self, wanted: Gait, side: Side) -> &[usize] {
+        let g = wanted.index();
+        let g = if self.by_swing[g][side.index()].is_empty() { 1 - g } else { g };
+        &self.by_swing[g][side.index()]
+    }
+
     /// Chains steps along `path` from its start to its end.
     pub fn fit(&self, path: &Path) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
         let mut plan = Plan { method: SPEC.name.into(), path: path.name().into(), steps: Vec::new(), settle: None };
         let mut t = path.start_s();
+        let gait = choose(None, pace_mps(&table, t, path.end_s()));
+        let mut first_pool = [Side::Left, Side::Right].map(|side| self.pool(gait, side)).concat();
+        first_pool.sort_unstable();
         let first =
-            self.best(0..self.library.steps.len(), |i| place_first_step(&self.library.steps[i], &table, t), t, &table);
+            self.best(first_pool.into_iter(), |i| place_first_step(&self.library.steps[i], &table, t), t, &table);
         let Some((index, frame, cost)) = first else { return plan };
         plan.steps.push(PlannedStep::place(self.library, index, frame, t, cost));
         // Every step lasts at least a frame, but bound the loop anyway against a library of zero-length steps.
@@ -121,8 +135,10 @@ impl<'a> GreedyFit<'a> {
             let (landing, swing): (Vec2, Side) = (previous.landing.position, previous.swing);
             let towards = table.position(t) - landing;
             let target = if towards.length() > 1e-4 { yaw_of(towards) } else { yaw_of(table.tangent(t)) };
+            let previous_gait = self.library.steps[previous.library_step].gait;
+            let gait = choose(Some(previous_gait), pace_mps(&table, t, path.end_s()));
             let chosen = self.best(
-                self.by_swing[swing.other().index()].iter().copied(),
+                self.pool(gait, swing.other()).iter().copied(),
                 |i| GroundFrame { origin: landing, yaw: target - self.root_angle[i] },
                 t,
                 &table,
@@ -166,6 +182,7 @@ mod tests {
             pose_rotations: Vec::new(),
             pose_translations: Vec::new(),
             mirrored: false,
+            gait: crate::motion::steps::Gait::Walk,
         }
     }
 

@@ -402,6 +402,7 @@ fn path_crossing(path: &Path, region: &Region) -> Option<(f32, f32)> {
 /// per constraint of the path it does not meet ([`constraint_warnings`]).
 pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
     let mut out = stretch_warnings(plan, path, library);
+    out.extend(super::gait::gait_warnings(plan, path, library));
     out.extend(constraint_warnings(plan, path, library));
     out
 }

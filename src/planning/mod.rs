@@ -7,6 +7,7 @@ mod cost;
 mod error;
 mod features;
 pub mod footprint;
+pub mod gait;
 mod greedy;
 pub mod metrics;
 pub mod path;

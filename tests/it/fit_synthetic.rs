@@ -42,6 +42,7 @@ fn step(swing: Side, speed_mps: f32, veer: f32) -> Step {
         pose_rotations: vec![Quat::IDENTITY; 0],
         pose_translations: vec![Vec3::ZERO; 0],
         mirrored: false,
+        gait: footfall::motion::steps::Gait::Walk,
     }
 }
 

@@ -14,6 +14,7 @@ mod fit_synthetic;
 mod follow;
 mod framing;
 mod fuzz_regressions;
+mod gaits;
 mod installed;
 mod mirror;
 mod no_panic;

@@ -61,7 +61,7 @@ fn the_bound_of_a_node_is_never_above_an_estimate_of_its_steps() -> Outcome {
     let (mut checked, mut above_least) = (0, 0);
     on_the_spiral(|fit, table, asks, t, seam| {
         let bound = fit.seam_bound(&seam, t, table, asks);
-        for tree in &fit.trees {
+        for tree in fit.trees.iter().flatten().filter(|t| !t.order.is_empty()) {
             let estimates: Vec<f32> =
                 tree.order.iter().map(|&i| fit.place(i as usize, seam, t, table, asks).estimate).collect();
             let least = estimates.iter().copied().fold(f32::INFINITY, f32::min);
@@ -87,7 +87,7 @@ fn a_budget_of_the_whole_pool_keeps_exactly_the_best_and_a_small_one_most_of_the
     let (mut kept, mut of, mut most_placed) = (0, 0, 0);
     on_the_spiral(|fit, table, asks, t, seam| {
         let bound = fit.seam_bound(&seam, t, table, asks);
-        for tree in &fit.trees {
+        for tree in fit.trees.iter().flatten().filter(|t| !t.order.is_empty()) {
             let place = |i: usize| fit.place(i, seam, t, table, asks);
             let mut exact: Vec<(f32, usize)> =
                 tree.order.iter().map(|&i| (place(i as usize).estimate, i as usize)).collect();

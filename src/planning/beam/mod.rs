@@ -39,6 +39,10 @@
 //! turning the other way round from the path's pays for it; a path that never doubles back is planned as if the
 //! wider turn did not exist.
 //!
+//! Pace chooses the gait ([`super::gait`]): each seam draws its candidates from the walking or the running steps,
+//! by the path's pace ahead of it and the gait of the step before (a walk turns into a run past 2.1 m/s, a run
+//! back into a walk under 1.9 m/s). A library with steps of one gait draws from them everywhere, as before gaits.
+//!
 //! Where a side's pool of steps is more than four times the places a choice may make (`candidates` ×
 //! `shortlist`, 128), the candidates are found through a tree over the steps ([`index`]): a capture database of
 //! thousands of steps is planned in about the time of the bundled library's few hundred, approximately. Smaller
@@ -64,6 +68,7 @@ use super::{PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
 use crate::motion::feet::Side;
 use crate::motion::ground::GroundFrame;
 use crate::motion::library::Library;
+use crate::motion::steps::Gait;
 use crate::planning::path::{Path, Region, SampledPath};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep, record_lifted};
 use crate::planning::settle::Settle;
@@ -178,28 +183,28 @@ pub struct BeamFit<'a> {
     options: BeamOptions,
     name: &'static str,
     features: Vec<StepFeatures>,
-    /// Step indices by support side: every step, for where the path asks a facing.
-    by_support: [Vec<usize>; 2],
+    /// Step indices by gait, then support side: every step, for where the path asks a facing.
+    by_support: [[Vec<usize>; 2]; 2],
     /// The same, forward steps only, for where it asks none; every step where a side has no forward one.
-    forward_by_support: [Vec<usize>; 2],
+    forward_by_support: [[Vec<usize>; 2]; 2],
     /// Trees over `by_support` and `forward_by_support`, for finding candidates ([`index`]).
-    trees: [index::StepTree; 2],
-    forward_trees: [index::StepTree; 2],
+    trees: [[index::StepTree; 2]; 2],
+    forward_trees: [[index::StepTree; 2]; 2],
 }
 
 impl<'a> BeamFit<'a> {
     /// Prepares the planner; `library` must have steps of both sides (see [`super::check_library`]).
     pub fn new(library: &'a Library, options: BeamOptions) -> Self {
         let features: Vec<StepFeatures> = library.steps.iter().map(StepFeatures::of).collect();
-        let mut by_support = [Vec::new(), Vec::new()];
-        let mut forward_by_support = [Vec::new(), Vec::new()];
+        let mut by_support: [[Vec<usize>; 2]; 2] = Default::default();
+        let mut forward_by_support: [[Vec<usize>; 2]; 2] = Default::default();
         for (i, s) in library.steps.iter().enumerate() {
-            by_support[s.support().index()].push(i);
+            by_support[s.gait.index()][s.support().index()].push(i);
             if walks_forwards(s, &features[i]) {
-                forward_by_support[s.support().index()].push(i);
+                forward_by_support[s.gait.index()][s.support().index()].push(i);
             }
         }
-        for (all, forward) in by_support.iter().zip(forward_by_support.iter_mut()) {
+        for (all, forward) in by_support.iter().flatten().zip(forward_by_support.iter_mut().flatten()) {
             if forward.is_empty() {
                 forward.clone_from(all);
             }
@@ -209,8 +214,8 @@ impl<'a> BeamFit<'a> {
             let pool = if options.shortlist > 0 { pool.as_slice() } else { &[] };
             index::StepTree::new(&library.steps, &features, pool)
         };
-        let trees = [tree(&by_support[0]), tree(&by_support[1])];
-        let forward_trees = [tree(&forward_by_support[0]), tree(&forward_by_support[1])];
+        let trees = by_support.each_ref().map(|g| g.each_ref().map(tree));
+        let forward_trees = forward_by_support.each_ref().map(|g| g.each_ref().map(tree));
         Self { library, options, features, by_support, forward_by_support, trees, forward_trees, name: BEAM.name }
     }
 
@@ -219,9 +224,16 @@ impl<'a> BeamFit<'a> {
     pub fn table_bytes(&self) -> usize {
         let features: usize =
             self.features.iter().map(|f| std::mem::size_of_val(f) + f.samples.len() * 8).sum::<usize>();
-        let pools: usize = self.by_support.iter().chain(&self.forward_by_support).map(|p| p.len() * 8).sum();
-        let trees: usize = self.trees.iter().chain(&self.forward_trees).map(index::StepTree::bytes).sum();
+        let pools: usize = self.by_support.iter().chain(&self.forward_by_support).flatten().map(|p| p.len() * 8).sum();
+        let trees: usize = self.trees.iter().chain(&self.forward_trees).flatten().map(index::StepTree::bytes).sum();
         features + pools + trees
+    }
+
+    /// The gait whose pools a seam supported by `side` draws from where the pace asks `wanted`: that one, else
+    /// (the library has no such step on that side) the other.
+    fn pool_gait(&self, wanted: Gait, side: usize) -> usize {
+        let g = wanted.index();
+        if self.by_support[g][side].is_empty() { 1 - g } else { g }
     }
 
     /// The same planner reporting itself as `name` (a preset of the beam search).

@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::{Asks, BeamFit, Node, Seam};
+use crate::planning::gait::{choose, pace_mps};
 use crate::planning::greedy::place_first_step;
 use crate::planning::path::{Path, SampledPath};
 
@@ -46,13 +47,12 @@ impl BeamFit<'_> {
     /// Every first step the path's start allows, each with the best `candidates` of its openings scored.
     pub(super) fn first_steps(&self, path: &Path, table: &SampledPath, asks: &Asks) -> Vec<Node> {
         let t0 = path.start_s();
-        let first_pool: Vec<usize> = if table.asks_facing(t0) {
-            (0..self.library.steps.len()).collect()
-        } else {
-            let mut both = [self.forward_by_support[0].as_slice(), self.forward_by_support[1].as_slice()].concat();
-            both.sort_unstable();
-            both
-        };
+        // The first step's gait by the pace the path sets off at (each side falling back on the other gait where
+        // the library has none of it).
+        let gait = choose(None, pace_mps(table, t0, path.end_s()));
+        let pools = if table.asks_facing(t0) { &self.by_support } else { &self.forward_by_support };
+        let mut first_pool = [0, 1].map(|side| pools[self.pool_gait(gait, side)][side].as_slice()).concat();
+        first_pool.sort_unstable();
         let start = path.constraints().start;
         let under_way = start.is_some() && path.constraints().under_way;
         // Standing in a start stance, the walker waits for the path to leave: the first step may start at any of
@@ -197,10 +197,12 @@ impl BeamFit<'_> {
                     // by frame (stones need no more: each is one step on from the one before).
                     let keep = self.options.candidates * if near_target(&node) { NEAR_TARGET_FACTOR } else { 1 };
                     let side = node.swing.index();
-                    let pool = if facing { &self.by_support[side] } else { &self.forward_by_support[side] };
+                    let previous = self.library.steps[node.step as usize].gait;
+                    let g = self.pool_gait(choose(Some(previous), pace_mps(table, node.end_s, path.end_s())), side);
+                    let pool = if facing { &self.by_support[g][side] } else { &self.forward_by_support[g][side] };
                     let budget = keep * self.options.shortlist;
                     if budget > 0 && budget * WHOLE_POOL_SHARE < pool.len() {
-                        let tree = if facing { &self.trees[side] } else { &self.forward_trees[side] };
+                        let tree = if facing { &self.trees[g][side] } else { &self.forward_trees[g][side] };
                         let bound = self.seam_bound(&seam, node.end_s, table, asks);
                         let placed = tree.best(keep, budget, &bound, place);
                         placed.iter().map(|p| self.score(p, Some((i, &node)), table)).collect()

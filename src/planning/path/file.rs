@@ -28,9 +28,29 @@ pub const WALKING_NAMES: [&str; 6] = ["line", "spiral", "long", "zigzag", "stopg
 /// The test courses for where the feet go: facing, a goal stance, keep-out ground and stepping stones.
 pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sidestep", "backup"];
 
-/// Names accepted by [`PathFile::builtin`]: the walking paths, then the courses.
-pub const BUILTIN_NAMES: [&str; 12] =
-    ["line", "spiral", "long", "zigzag", "stopgo", "uturn", "door", "curb", "puddles", "stones", "sidestep", "backup"];
+/// The paths at a run's pace (issue 31): a jog, a run round a corner, a walk that breaks into a run and back, a
+/// sprint. The planner takes running steps on them where the library has some (assets/running).
+pub const PACE_NAMES: [&str; 4] = ["jog", "run", "walk-run-walk", "sprint"];
+
+/// Names accepted by [`PathFile::builtin`]: the walking paths, then the courses, then the paces.
+pub const BUILTIN_NAMES: [&str; 16] = [
+    "line",
+    "spiral",
+    "long",
+    "zigzag",
+    "stopgo",
+    "uturn",
+    "door",
+    "curb",
+    "puddles",
+    "stones",
+    "sidestep",
+    "backup",
+    "jog",
+    "run",
+    "walk-run-walk",
+    "sprint",
+];
 
 /// A ground point as written in a file, m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -373,6 +393,10 @@ impl PathFile {
             "stones" => include_str!("../../../assets/paths/stones.json"),
             "sidestep" => include_str!("../../../assets/paths/sidestep.json"),
             "backup" => include_str!("../../../assets/paths/backup.json"),
+            "jog" => include_str!("../../../assets/paths/jog.json"),
+            "run" => include_str!("../../../assets/paths/run.json"),
+            "walk-run-walk" => include_str!("../../../assets/paths/walk-run-walk.json"),
+            "sprint" => include_str!("../../../assets/paths/sprint.json"),
             _ => return None,
         };
         let origin = FsPath::new("assets/paths").join(format!("{name}.json"));
@@ -433,8 +457,8 @@ mod tests {
             let path = PathFile::builtin(name).unwrap_or_else(|| panic!("{name} does not load"));
             assert_eq!(path.name(), name);
         }
-        assert_eq!(BUILTIN_NAMES.len(), WALKING_NAMES.len() + COURSE_NAMES.len());
-        assert!(WALKING_NAMES.iter().chain(&COURSE_NAMES).all(|n| BUILTIN_NAMES.contains(n)));
+        assert_eq!(BUILTIN_NAMES.len(), WALKING_NAMES.len() + COURSE_NAMES.len() + PACE_NAMES.len());
+        assert!(WALKING_NAMES.iter().chain(&COURSE_NAMES).chain(&PACE_NAMES).all(|n| BUILTIN_NAMES.contains(n)));
         for name in WALKING_NAMES {
             assert!(PathFile::builtin(name).expect("loads").constraints().is_empty(), "{name} asks nothing");
         }

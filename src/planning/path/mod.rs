@@ -13,8 +13,8 @@ pub mod spline;
 
 pub use constraints::{Constraints, MIN_STANCE_WIDTH_M, Region, Stance, Stone};
 pub use file::{
-    BUILTIN_NAMES, COURSE_NAMES, FileCircle, FilePoint, FileRegion, FileSide, FileStance, FileStone, FileXZ, PathFile,
-    WALKING_NAMES,
+    BUILTIN_NAMES, COURSE_NAMES, FileCircle, FilePoint, FileRegion, FileSide, FileStance, FileStone, FileXZ,
+    PACE_NAMES, PathFile, WALKING_NAMES,
 };
 pub use sampled::{PAST_END_S, SampledPath};
 
