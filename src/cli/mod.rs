@@ -24,7 +24,7 @@ use footfall::motion::feet::FeetOverride;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::motion::take::LoadOptions;
 use footfall::motion::units::{Units, UpAxis};
-use footfall::planning::path::{BUILTIN_NAMES, PathFile};
+use footfall::planning::path::{PathFile, all_builtin_names};
 use footfall::session::{LibrarySource, Note, Rig};
 
 /// A request the command line cannot act on, though every argument parsed.
@@ -192,7 +192,7 @@ impl CharacterArgs {
 
 /// `--path`'s help: the built-ins by name.
 pub fn path_help() -> String {
-    format!("A built-in path ({}) or a path JSON file", BUILTIN_NAMES.join(", "))
+    format!("A built-in path ({}) or a path JSON file", all_builtin_names().collect::<Vec<_>>().join(", "))
 }
 
 /// The path to walk, for the commands that start from the line.

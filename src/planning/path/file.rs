@@ -29,28 +29,19 @@ pub const WALKING_NAMES: [&str; 6] = ["line", "spiral", "long", "zigzag", "stopg
 pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sidestep", "backup"];
 
 /// The paths at a run's pace (issue 31): a jog, a run round a corner, a walk that breaks into a run and back, a
-/// sprint. The planner takes running steps on them where the library has some (assets/running).
+/// sprint. The planner takes running steps on them where the library has some (assets/running). [`PathFile::builtin`]
+/// accepts them beside [`BUILTIN_NAMES`]; the viewer, whose library is the walking one, does not offer them.
 pub const PACE_NAMES: [&str; 4] = ["jog", "run", "walk-run-walk", "sprint"];
 
-/// Names accepted by [`PathFile::builtin`]: the walking paths, then the courses, then the paces.
-pub const BUILTIN_NAMES: [&str; 16] = [
-    "line",
-    "spiral",
-    "long",
-    "zigzag",
-    "stopgo",
-    "uturn",
-    "door",
-    "curb",
-    "puddles",
-    "stones",
-    "sidestep",
-    "backup",
-    "jog",
-    "run",
-    "walk-run-walk",
-    "sprint",
-];
+/// The walking paths, then the courses: the built-in paths the viewer offers. [`PathFile::builtin`] accepts these
+/// and the [`PACE_NAMES`].
+pub const BUILTIN_NAMES: [&str; 12] =
+    ["line", "spiral", "long", "zigzag", "stopgo", "uturn", "door", "curb", "puddles", "stones", "sidestep", "backup"];
+
+/// Every name [`PathFile::builtin`] accepts: [`BUILTIN_NAMES`], then [`PACE_NAMES`].
+pub fn all_builtin_names() -> impl Iterator<Item = &'static str> {
+    BUILTIN_NAMES.into_iter().chain(PACE_NAMES)
+}
 
 /// A ground point as written in a file, m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -378,7 +369,7 @@ impl PathFile {
         Ok(write_atomically(file, text.as_bytes())?)
     }
 
-    /// A built-in path by name (see [`BUILTIN_NAMES`]).
+    /// A built-in path by name (see [`all_builtin_names`]).
     pub fn builtin(name: &str) -> Option<Path> {
         let text = match name {
             "line" => include_str!("../../../assets/paths/line.json"),
@@ -411,11 +402,12 @@ impl PathFile {
         }
         let file = FsPath::new(name_or_file);
         if !file.exists() && !name_or_file.ends_with(".json") {
-            let guess = crate::files::closest_name(name_or_file, &BUILTIN_NAMES)
+            let names: Vec<&str> = all_builtin_names().collect();
+            let guess = crate::files::closest_name(name_or_file, &names)
                 .map_or_else(String::new, |n| format!("did you mean {n}? "));
             return Err(Error::input(
                 file,
-                format!("no such path file, and not a built-in path ({guess}built-ins: {})", BUILTIN_NAMES.join(", ")),
+                format!("no such path file, and not a built-in path ({guess}built-ins: {})", names.join(", ")),
             ));
         }
         Self::load(file)
@@ -453,12 +445,12 @@ mod tests {
 
     #[test]
     fn every_builtin_loads() {
-        for name in BUILTIN_NAMES {
+        for name in all_builtin_names() {
             let path = PathFile::builtin(name).unwrap_or_else(|| panic!("{name} does not load"));
             assert_eq!(path.name(), name);
         }
-        assert_eq!(BUILTIN_NAMES.len(), WALKING_NAMES.len() + COURSE_NAMES.len() + PACE_NAMES.len());
-        assert!(WALKING_NAMES.iter().chain(&COURSE_NAMES).chain(&PACE_NAMES).all(|n| BUILTIN_NAMES.contains(n)));
+        assert_eq!(BUILTIN_NAMES.len(), WALKING_NAMES.len() + COURSE_NAMES.len());
+        assert!(WALKING_NAMES.iter().chain(&COURSE_NAMES).all(|n| BUILTIN_NAMES.contains(n)));
         for name in WALKING_NAMES {
             assert!(PathFile::builtin(name).expect("loads").constraints().is_empty(), "{name} asks nothing");
         }

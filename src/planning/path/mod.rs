@@ -14,7 +14,7 @@ pub mod spline;
 pub use constraints::{Constraints, MIN_STANCE_WIDTH_M, Region, Stance, Stone};
 pub use file::{
     BUILTIN_NAMES, COURSE_NAMES, FileCircle, FilePoint, FileRegion, FileSide, FileStance, FileStone, FileXZ,
-    PACE_NAMES, PathFile, WALKING_NAMES,
+    PACE_NAMES, PathFile, WALKING_NAMES, all_builtin_names,
 };
 pub use sampled::{PAST_END_S, SampledPath};
 
