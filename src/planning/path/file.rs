@@ -28,9 +28,20 @@ pub const WALKING_NAMES: [&str; 6] = ["line", "spiral", "long", "zigzag", "stopg
 /// The test courses for where the feet go: facing, a goal stance, keep-out ground and stepping stones.
 pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sidestep", "backup"];
 
-/// Names accepted by [`PathFile::builtin`]: the walking paths, then the courses.
+/// The paths at a run's pace (issue 31): a jog, a run round a corner, a walk that breaks into a run and back, a
+/// sprint. The planner takes running steps on them where the library has some (assets/running). [`PathFile::builtin`]
+/// accepts them beside [`BUILTIN_NAMES`]; the viewer, whose library is the walking one, does not offer them.
+pub const PACE_NAMES: [&str; 4] = ["jog", "run", "walk-run-walk", "sprint"];
+
+/// The walking paths, then the courses: the built-in paths the viewer offers. [`PathFile::builtin`] accepts these
+/// and the [`PACE_NAMES`].
 pub const BUILTIN_NAMES: [&str; 12] =
     ["line", "spiral", "long", "zigzag", "stopgo", "uturn", "door", "curb", "puddles", "stones", "sidestep", "backup"];
+
+/// Every name [`PathFile::builtin`] accepts: [`BUILTIN_NAMES`], then [`PACE_NAMES`].
+pub fn all_builtin_names() -> impl Iterator<Item = &'static str> {
+    BUILTIN_NAMES.into_iter().chain(PACE_NAMES)
+}
 
 /// A ground point as written in a file, m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -358,7 +369,7 @@ impl PathFile {
         Ok(write_atomically(file, text.as_bytes())?)
     }
 
-    /// A built-in path by name (see [`BUILTIN_NAMES`]).
+    /// A built-in path by name (see [`all_builtin_names`]).
     pub fn builtin(name: &str) -> Option<Path> {
         let text = match name {
             "line" => include_str!("../../../assets/paths/line.json"),
@@ -373,6 +384,10 @@ impl PathFile {
             "stones" => include_str!("../../../assets/paths/stones.json"),
             "sidestep" => include_str!("../../../assets/paths/sidestep.json"),
             "backup" => include_str!("../../../assets/paths/backup.json"),
+            "jog" => include_str!("../../../assets/paths/jog.json"),
+            "run" => include_str!("../../../assets/paths/run.json"),
+            "walk-run-walk" => include_str!("../../../assets/paths/walk-run-walk.json"),
+            "sprint" => include_str!("../../../assets/paths/sprint.json"),
             _ => return None,
         };
         let origin = FsPath::new("assets/paths").join(format!("{name}.json"));
@@ -387,11 +402,12 @@ impl PathFile {
         }
         let file = FsPath::new(name_or_file);
         if !file.exists() && !name_or_file.ends_with(".json") {
-            let guess = crate::files::closest_name(name_or_file, &BUILTIN_NAMES)
+            let names: Vec<&str> = all_builtin_names().collect();
+            let guess = crate::files::closest_name(name_or_file, &names)
                 .map_or_else(String::new, |n| format!("did you mean {n}? "));
             return Err(Error::input(
                 file,
-                format!("no such path file, and not a built-in path ({guess}built-ins: {})", BUILTIN_NAMES.join(", ")),
+                format!("no such path file, and not a built-in path ({guess}built-ins: {})", names.join(", ")),
             ));
         }
         Self::load(file)
@@ -429,7 +445,7 @@ mod tests {
 
     #[test]
     fn every_builtin_loads() {
-        for name in BUILTIN_NAMES {
+        for name in all_builtin_names() {
             let path = PathFile::builtin(name).unwrap_or_else(|| panic!("{name} does not load"));
             assert_eq!(path.name(), name);
         }
