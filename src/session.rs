@@ -14,10 +14,11 @@ use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
 use crate::planning::{Method, estimated_runtime_s, fit, prepare_library};
+use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::{WalkMetrics, measure_walk};
 use crate::walk::retarget::{BoneMap, character_map};
-use crate::walk::stitch::{StitchOptions, Walk, stitch};
+use crate::walk::stitch::{StitchOptions, stitch};
 
 /// Something worth telling the user that does not stop the run.
 #[derive(Clone, Debug, PartialEq)]

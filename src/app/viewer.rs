@@ -24,10 +24,11 @@ use crate::scene::build::{
 use crate::scene::camera::OrbitCamera;
 use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
 use crate::session::{Planned, Rig, Session, Stitched};
+use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::{StitchOptions, Walk};
+use crate::walk::stitch::StitchOptions;
 
 /// What the viewer starts with.
 pub struct ViewerInputs {

@@ -15,9 +15,10 @@ use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
 use footfall::scene::camera::OrbitCamera;
 use footfall::scene::shot::{Camerawork, WalkShot};
 use footfall::session::{Session, prepare};
+use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::retarget::{BoneMap, Role};
-use footfall::walk::stitch::{StitchOptions, Walk};
+use footfall::walk::stitch::StitchOptions;
 
 use super::{CharacterArgs, LibraryArgs, PathArgs, ReadArgs, Usage, print_note};
 

@@ -283,6 +283,33 @@ impl Plan {
 }
 
 #[cfg(test)]
+impl PlannedStep {
+    /// Step `k` of a test walk along +x: 0.5 s (five 0.1 s frames) and 0.5 m each, the `swing` foot landing 0.5 m
+    /// ahead of the support foot 0.4 s in; the unit tests of the layers above plan with these.
+    pub(crate) fn along_x(k: usize, swing: Side) -> Self {
+        let print = |side, x: f32, t| WorldFootprint { side, position: Vec2::new(x, 0.0), yaw: 0.0, time_s: t };
+        let (x, t) = (0.5 * k as f32, 0.5 * k as f32);
+        PlannedStep {
+            library_step: 0,
+            source_file: Default::default(),
+            first_frame: 0,
+            end_frame: 5,
+            swing,
+            start_s: t,
+            frame_time_s: 0.1,
+            world_from_step: GroundFrame { origin: Vec2::new(x, 0.0), yaw: 0.0 },
+            support: print(swing.other(), x, t),
+            landing: print(swing, x + 0.5, t + 0.4),
+            cost: CostTerms::default(),
+            adapt: Default::default(),
+            root: vec![Vec2::new(x, 0.0); 5],
+            root_heading: vec![0.0; 5],
+            lifted: None,
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

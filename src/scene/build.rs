@@ -294,30 +294,12 @@ fn shadows(joints: &[Vec3]) -> Vec<BlobShadow> {
 mod tests {
     use super::*;
     use crate::motion::feet::Side;
-    use crate::motion::ground::GroundFrame;
-    use crate::planning::plan::{CostTerms, PlannedStep, WorldFootprint};
+    use crate::planning::plan::PlannedStep;
     use crate::scene::camera::OrbitCamera;
     use glam::Vec2;
 
     fn plan() -> Plan {
-        let print = |side, x: f32, t| WorldFootprint { side, position: Vec2::new(x, 0.0), yaw: 0.0, time_s: t };
-        let step = |k: usize, swing| PlannedStep {
-            library_step: 0,
-            source_file: Default::default(),
-            first_frame: 0,
-            end_frame: 5,
-            swing,
-            start_s: 0.5 * k as f32,
-            frame_time_s: 0.1,
-            world_from_step: GroundFrame { origin: Vec2::new(0.5 * k as f32, 0.0), yaw: 0.0 },
-            support: print(Side::other(swing), 0.5 * k as f32, 0.5 * k as f32),
-            landing: print(swing, 0.5 * (k + 1) as f32, 0.5 * k as f32 + 0.4),
-            cost: CostTerms::default(),
-            adapt: Default::default(),
-            root: vec![Vec2::new(0.5 * k as f32, 0.0); 5],
-            root_heading: vec![0.0; 5],
-            lifted: None,
-        };
+        let step = PlannedStep::along_x;
         Plan {
             method: "test".into(),
             path: "test".into(),

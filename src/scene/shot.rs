@@ -11,7 +11,7 @@ use crate::motion::ground::dir_of;
 use crate::planning::footprint::FootOutline;
 use crate::planning::plan::{Plan, RootSample, root_at};
 use crate::walk::character::{Character, Transform};
-use crate::walk::stitch::{Walk, node_track};
+use crate::walk::{Walk, node_track};
 
 /// Most bodies a sequence's subject samples: enough to follow a walk's course, few enough to frame in milliseconds.
 pub const MAX_BODIES: usize = 24;

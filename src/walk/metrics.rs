@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::planning::path::Path;
 use crate::walk::character::Character;
-use crate::walk::stitch::{Walk, node_track};
+use crate::walk::{Walk, node_track};
 
 /// Height above its rest height under which a foot counts as touching, for the height-weighted sliding measure, m.
 const SLIDE_HEIGHT_M: f32 = 0.025;

@@ -6,8 +6,8 @@
 
 use glam::{Mat4, Quat, Vec3};
 
-use crate::walk::character::Character;
-use crate::walk::stitch::{Walk, to_transform};
+use crate::walk::Walk;
+use crate::walk::character::{Character, Transform};
 
 /// Most a toe bends up at its joint, rad: about what a walking foot's toes do at toe-off.
 const MOST_TOE_BEND_RAD: f32 = 1.05;
@@ -54,7 +54,7 @@ pub(crate) fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, t
         let turn = Quat::from_axis_angle(across, now - wanted);
         let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
         let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
-        walk.poses[k][foot] = to_transform(parent.inverse() * about * world[foot]);
+        walk.poses[k][foot] = Transform::from_matrix(parent.inverse() * about * world[foot]);
     }
 }
 
@@ -178,6 +178,6 @@ pub(crate) fn bend_toe(walk: &mut Walk, character: &Character, foot: usize, toe:
             * Mat4::from_quat(Quat::from_axis_angle(across, -bend))
             * Mat4::from_translation(-joint);
         let parent = character.nodes[toe].parent.map_or(walk.world_from_model, |p| world[p]);
-        walk.poses[k][toe] = to_transform(parent.inverse() * about * m);
+        walk.poses[k][toe] = Transform::from_matrix(parent.inverse() * about * m);
     }
 }

@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use crate::walk::Error;
 use crate::walk::character::Character;
-use crate::walk::stitch::{Walk, node_track};
+use crate::walk::{Walk, node_track};
 
 /// Under this part of the distance the hips travel, a foot is not walking: on a walk each foot goes as far as the
 /// hips do.

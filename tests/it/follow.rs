@@ -10,8 +10,9 @@ use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::scene::camera::{FollowTrack, OrbitCamera};
 use footfall::walk::character::Character;
+use footfall::walk::node_track;
 use footfall::walk::retarget::{Role, character_map};
-use footfall::walk::stitch::{StitchOptions, node_track, stitch};
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::Vec3;
 
 fn repo(rel: &str) -> PathBuf {

@@ -17,9 +17,10 @@ use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
 use footfall::scene::camera::OrbitCamera;
 use footfall::scene::framing::{FOLLOW_MARGIN, MIN_BODY_SHARE};
 use footfall::scene::shot::{Camerawork, WalkShot};
+use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::retarget::{BoneMap, Role, character_map};
-use footfall::walk::stitch::{StitchOptions, Walk, stitch};
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Vec2, Vec3};
 
 fn repo(rel: &str) -> PathBuf {

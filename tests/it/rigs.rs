@@ -24,10 +24,11 @@ use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::PathFile;
 use footfall::planning::plan::Plan;
 use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::metrics::{WalkMetrics, measure_walk};
 use footfall::walk::retarget::{Role, character_map};
-use footfall::walk::stitch::{StitchOptions, Walk, stitch};
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Mat4, Quat, Vec3};
 use rig_corpus::{Glb, ROLES, names, role};
 
@@ -432,7 +433,7 @@ fn walk_variant(v: &Variant) -> Walked {
     let rest = g.world();
     let floor = g.rest_floor();
     let height = |key: &str| rest[nodes[role(key)]].w_axis.y - floor;
-    let track = |key: &str| footfall::walk::stitch::node_track(&walk, &c, ours(nodes[role(key)]));
+    let track = |key: &str| footfall::walk::node_track(&walk, &c, ours(nodes[role(key)]));
     let lowest = |keys: [&str; 2]| {
         keys.iter()
             .map(|k| {

@@ -13,13 +13,14 @@ use footfall::motion::library::{BuildOptions, Library};
 use footfall::motion::take::{LoadOptions, Take};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::export::{
     BvhUnits, SkeletonWalk, euler_near, most_used_source, skeleton_walk, standing_source, standing_take,
     stitch_onto_skeleton, write_bvh,
 };
 use footfall::walk::retarget::{Role, character_map};
-use footfall::walk::stitch::{StitchOptions, Walk, stitch};
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{EulerRot, Vec3};
 
 fn root() -> &'static Path {

@@ -7,11 +7,12 @@ use std::sync::OnceLock;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
+use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::export::write_glb;
 use footfall::walk::metrics::{WalkMetrics, measure_walk};
 use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role, character_map};
-use footfall::walk::stitch::{StitchOptions, Walk, stitch};
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Mat4, Vec3};
 
 fn root() -> &'static Path {
@@ -97,7 +98,7 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
     // A planted foot's ankle is within 1 mm of where it was planted on the ground throughout each contact, and the
     // foot's skin touches the floor: its lowest vertex within 5 mm above it and 0.5 mm under. The ankle itself rises a
     // little where the foot is pitched (heel strike, heel-off), as the heel or the ball stays on the floor.
-    let ankle = footfall::walk::stitch::node_track(&walk, &c, walk.legs[0][2]);
+    let ankle = footfall::walk::node_track(&walk, &c, walk.legs[0][2]);
     let ground = |v: Vec3| glam::Vec2::new(v.x, v.z);
     for span in &walk.planted[0] {
         let first = ground(ankle[span.start]);

@@ -211,12 +211,12 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
     );
     let yaw_deg = |a: f32| wrap_angle(a - facing).to_degrees();
     let ground = |v: Vec3| Vec2::new(v.x, v.z);
-    let at = |walk: &footfall::walk::stitch::Walk, k: usize, node: usize| {
+    let at = |walk: &footfall::walk::Walk, k: usize, node: usize| {
         let k = k.min(walk.poses.len() - 1);
         character.world_from_nodes(&walk.poses[k], walk.world_from_model)[node].w_axis.truncate()
     };
     let [lu, ru] = [settled.legs[0][0], settled.legs[1][0]];
-    let hips_deg = |walk: &footfall::walk::stitch::Walk| {
+    let hips_deg = |walk: &footfall::walk::Walk| {
         let k = walk.poses.len() - 1;
         yaw_deg(heading_from_hips(at(walk, k, lu), at(walk, k, ru)))
     };
@@ -224,7 +224,7 @@ fn the_character_squares_up_to_the_door_with_its_ankles_still() {
     let end = settled.poses.len() - 1;
     for side in [Side::Left, Side::Right] {
         let (ankle, toe) = (settled.legs[side.index()][2], settled.toes[side.index()].expect("CesiumMan has toes"));
-        let foot_deg = |walk: &footfall::walk::stitch::Walk| {
+        let foot_deg = |walk: &footfall::walk::Walk| {
             let k = walk.poses.len() - 1;
             yaw_deg(yaw_of(ground(at(walk, k, toe) - at(walk, k, ankle))))
         };

@@ -9,7 +9,7 @@ use crate::planning::path::Path;
 use crate::planning::plan::{Plan, RootSample, WorldFootprint, root_at};
 use crate::walk::character::Character;
 use crate::walk::metrics::measure_walk;
-use crate::walk::stitch::{Walk, node_track};
+use crate::walk::{Walk, node_track};
 
 /// Leaving a footprint unpaired costs as much as pairing it this far off, m: about a stride, so footprints are paired
 /// even where the plan steps half a stride out of phase with the capture (subject 07's steps are 0.9 m long), and

@@ -34,9 +34,10 @@ use crate::planning::path::{Constraints, ControlPoint, Path, PathError, Stance};
 use crate::planning::plan::{CostTerms, Plan, PlannedStep, WorldFootprint};
 use crate::planning::{BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, Method, fit, prepare_library, track_off_heading};
 use crate::walk::PlanMismatch;
+use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::{StitchOptions, Walk, stitch};
+use crate::walk::stitch::{StitchOptions, stitch};
 
 /// Where the path's control points are put on the capture's pelvis track.
 #[derive(Clone, Copy, Debug, PartialEq)]

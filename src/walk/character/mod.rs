@@ -45,6 +45,13 @@ impl Transform {
     pub fn matrix(&self) -> Mat4 {
         Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
     }
+
+    /// From a matrix `parent_from_node` without shear (what the walk's IK and turns compose); the rotation
+    /// renormalised, as matrix products drift off unit length.
+    pub fn from_matrix(m: Mat4) -> Self {
+        let (scale, rotation, translation) = m.to_scale_rotation_translation();
+        Self { translation, rotation: rotation.normalize(), scale }
+    }
 }
 
 /// One node of the character's hierarchy.

@@ -20,9 +20,10 @@ use crate::motion::library::Library;
 use crate::motion::skeleton::Skeleton;
 use crate::motion::take::Take;
 use crate::planning::plan::Plan;
+use crate::walk::Walk;
 use crate::walk::character::{Character, Transform};
 use crate::walk::retarget::{BoneMap, Joints};
-use crate::walk::stitch::{StitchOptions, Walk, stitch};
+use crate::walk::stitch::{StitchOptions, stitch};
 use crate::walk::{Error, PlanMismatch};
 
 /// A walk on a BVH skeleton: per frame every joint's local rotation and the translating joints' local translations.

@@ -11,8 +11,8 @@ use serde_json::{Value, json};
 
 use crate::files::write_atomically;
 use crate::walk::Error;
+use crate::walk::Walk;
 use crate::walk::character::{Character, Transform};
-use crate::walk::stitch::Walk;
 
 fn fail(path: &Path, message: impl Into<String>) -> Error {
     Error::input(path, message)

@@ -13,9 +13,10 @@
 use glam::Mat4;
 
 use crate::motion::feet::Side;
+use crate::walk::Walk;
 use crate::walk::character::{Character, Transform};
-use crate::walk::retarget::{BoneMap, RetargetError, Role};
-use crate::walk::stitch::{Walk, to_transform};
+use crate::walk::retarget::bonemap::{BoneMap, Role};
+use crate::walk::retarget::error::RetargetError;
 
 /// Farther from the end of its leg's chain than this part of the shin (knee to chain end), a foot is not where that
 /// leg ends.
@@ -125,7 +126,7 @@ impl Rechained {
         let mut rest = character.rest_pose();
         for f in feet.iter().flatten() {
             parent[f.foot] = Some(f.end);
-            rest[f.foot] = to_transform(rest_world[f.end].inverse() * rest_world[f.foot]);
+            rest[f.foot] = Transform::from_matrix(rest_world[f.end].inverse() * rest_world[f.foot]);
         }
         // Parents first again: a foot listed before its new parent goes after it, with what hangs below it.
         let mut children = vec![Vec::new(); count];
@@ -178,7 +179,7 @@ impl Rechained {
                             return pose[k];
                         }
                         let parent = real.nodes[r].parent.map_or(walk.world_from_model, |p| world[self.to_chained[p]]);
-                        to_transform(parent.inverse() * world[k])
+                        Transform::from_matrix(parent.inverse() * world[k])
                     })
                     .collect::<Vec<Transform>>()
             })
