@@ -3,6 +3,7 @@
 //! the toes are kept above the floor ([`crate::walk::toes`]).
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::motion::contact::Span;
 use crate::motion::feet::Side;
@@ -10,7 +11,7 @@ use crate::planning::plan::Plan;
 use crate::walk::blend::fade_weight;
 use crate::walk::character::Character;
 use crate::walk::ik::{set_leg, two_bone_ik};
-use crate::walk::toes::{ankle_height_for, bend_toe, foot_skin_points, keep_toe_up};
+use crate::walk::toes::{ToeGuard, ankle_height_for, foot_skin_points};
 use crate::walk::{Walk, node_track};
 
 /// Per side, where the plan puts each of its footprints and from when to when, s: a step's support foot over the
@@ -82,22 +83,26 @@ pub fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints
             }
         }
         let heel = foot_skin_points(walk, character, f, walk.toes[s]);
-        for (k, target) in targets.iter_mut().enumerate() {
-            let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
+        let guard = walk.toes[s].map(|toe| ToeGuard::new(walk, character, f, toe));
+        let leg_and_below = character.node_and_below(u);
+        let (world_from_model, legs) = (walk.world_from_model, walk.legs);
+        // Frame by frame, in parallel (each frame's lock and toes depend on that frame alone): the leg solved, then
+        // its toe kept above the floor, on one set of world matrices kept up to date below what turned.
+        walk.poses.par_iter_mut().zip(&mut targets).zip(&ankle).for_each(|((pose, target), ankle)| {
+            let mut world = character.world_from_nodes(pose, world_from_model);
             // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.
             target.y = target.y.max(floor).max(ankle_height_for(world[f], &heel));
-            if target.distance(ankle[k]) < 1e-5 {
-                continue;
+            if target.distance(*ankle) >= 1e-5 {
+                let right = world[legs[1][0]].w_axis.truncate() - world[legs[0][0]].w_axis.truncate();
+                let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
+                let parent = character.nodes[u].parent.map_or(world_from_model, |p| world[p]);
+                set_leg(character, pose, parent, [u, l, f], solved);
+                character.update_world_below(&mut world, pose, world_from_model, &leg_and_below);
             }
-            let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
-            let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
-            let parent = character.nodes[u].parent.map_or(walk.world_from_model, |p| world[p]);
-            set_leg(character, &mut walk.poses[k], parent, [u, l, f], solved);
-        }
-        if let Some(toe) = walk.toes[s] {
-            keep_toe_up(walk, character, f, toe);
-            bend_toe(walk, character, f, toe);
-        }
+            if let Some(guard) = &guard {
+                guard.guard(character, pose, &mut world);
+            }
+        });
     }
 }
 

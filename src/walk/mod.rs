@@ -21,6 +21,7 @@ pub mod turn;
 pub use error::{Error, PlanMismatch};
 
 use glam::{Mat4, Vec3};
+use rayon::prelude::*;
 
 use crate::motion::contact::Span;
 use crate::walk::character::{Character, Transform};
@@ -63,7 +64,22 @@ impl Walk {
 
 /// World positions of `node` in every frame.
 pub fn node_track(walk: &Walk, character: &Character, node: usize) -> Vec<Vec3> {
-    walk.poses.iter().map(|p| character.world_from_nodes(p, walk.world_from_model)[node].w_axis.truncate()).collect()
+    let [track] = node_tracks(walk, character, [node]);
+    track
+}
+
+/// World positions of each of `nodes` in every frame, from one pass over each frame's hierarchy, the frames in
+/// parallel.
+pub fn node_tracks<const N: usize>(walk: &Walk, character: &Character, nodes: [usize; N]) -> [Vec<Vec3>; N] {
+    let per_frame: Vec<[Vec3; N]> = walk
+        .poses
+        .par_iter()
+        .map(|pose| {
+            let world = character.world_from_nodes(pose, walk.world_from_model);
+            nodes.map(|node| world[node].w_axis.truncate())
+        })
+        .collect();
+    std::array::from_fn(|i| per_frame.iter().map(|p| p[i]).collect())
 }
 
 #[cfg(test)]

@@ -3,15 +3,19 @@
 
 use crate::motion::contact::{ContactParams, Span, foot_contacts};
 use crate::walk::character::Character;
-use crate::walk::{Walk, node_track};
+use crate::walk::{Walk, node_tracks};
 
 /// Per side, the frames its foot is planted in `walk`.
 pub fn find_planted(walk: &Walk, character: &Character) -> [Vec<Span>; 2] {
     let dt = 1.0 / walk.fps;
+    // One pass over the frames for both ankles and toes (a toe-less foot tracks its ankle twice, unused).
+    let [l, r] = walk.legs.map(|leg| leg[2]);
+    let [lt, rt] = [0, 1].map(|s| walk.toes[s].unwrap_or(walk.legs[s][2]));
+    let [l, r, lt, rt] = node_tracks(walk, character, [l, r, lt, rt]);
+    let (ankles, toes) = ([l, r], [lt, rt]);
     [0, 1].map(|s| {
-        let ankle = node_track(walk, character, walk.legs[s][2]);
-        let toe = walk.toes[s].map(|t| node_track(walk, character, t));
-        foot_contacts(&ankle, toe.as_deref(), dt, &ContactParams::default())
+        let toe = walk.toes[s].map(|_| toes[s].as_slice());
+        foot_contacts(&ankles[s], toe, dt, &ContactParams::default())
     })
 }
 

@@ -41,6 +41,14 @@ impl<'a> PlanSampler<'a> {
     /// The plan at time `t_s`. The step playing is searched for from the last one found, so times must not go back
     /// from one call to the next. Before the first step it holds that step's first frame, after the last its last.
     pub fn at(&mut self, t_s: f32) -> Result<PlanSample<'a>, Error> {
+        let (step_index, step, source) = self.locate(t_s)?;
+        let world_positions = world_positions(source, step, &self.plan.steps[step_index], t_s);
+        Ok(PlanSample { step_index, step, source, world_positions })
+    }
+
+    /// Which step plays at `t_s` (as [`Self::at`] finds it), that step in the library and its capture, without
+    /// posing it: the stitch finds every frame's step in order, then poses the frames in parallel.
+    pub fn locate(&mut self, t_s: f32) -> Result<(usize, &'a Step, &'a Source), Error> {
         let steps = &self.plan.steps;
         while self.step_index + 1 < steps.len() && t_s >= steps[self.step_index].end_s() {
             self.step_index += 1;
@@ -57,8 +65,7 @@ impl<'a> PlanSampler<'a> {
             .sources
             .get(step.source)
             .ok_or(PlanMismatch::SourcePastLibrary { index: step.source, sources: self.library.sources.len() })?;
-        let world_positions = world_positions(source, step, planned, t_s);
-        Ok(PlanSample { step_index, step, source, world_positions })
+        Ok((step_index, step, source))
     }
 }
 

@@ -16,6 +16,7 @@
 use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
+use rayon::prelude::*;
 
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
@@ -26,7 +27,7 @@ use crate::walk::character::{Character, Transform};
 use crate::walk::lock::{footprint_times, lock_feet};
 use crate::walk::planted::find_planted;
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
-use crate::walk::sample::{PlanSample, PlanSampler};
+use crate::walk::sample::{PlanSampler, world_positions};
 use crate::walk::turn::turn_in_place;
 use crate::walk::{Error, PlanMismatch, Walk};
 
@@ -95,42 +96,72 @@ fn stitch_chained(
     // The character's own faults are named on its file, before any capture is read.
     crate::walk::retarget::check_target(character, target_map)?;
     let floor = character.rest_floor_m();
-    let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
-    let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
     let mut frames = ((last.end_s() - first.start_s) * fps).round().max(1.0) as usize;
     if let Some(settle) = plan.settle {
         // Up to the first frame at or past the settle's end: the walk ends turned all the way.
         frames = frames.max(((settle.end_s() - first.start_s) * fps).ceil() as usize + 1);
     }
-    let mut raw: Vec<Vec<Transform>> = Vec::with_capacity(frames);
-    let mut step_of_frame = Vec::with_capacity(frames);
-    let mut world_from_model = Mat4::IDENTITY;
+    // Each frame's step, in order; then each capture's retargeter, the captures in parallel; then the frames are
+    // posed in parallel, each from its own step alone. Faults are named as when frames were posed one after another:
+    // at the first frame that plays a step or capture missing from the library, or a capture that cannot be
+    // retargeted.
+    let mut located = Vec::with_capacity(frames);
+    let mut first_sources: Vec<(usize, &crate::motion::library::Source)> = Vec::new();
     let mut sampler = PlanSampler::new(library, plan);
+    let mut missing = None;
     for k in 0..frames {
         let t = first.start_s + k as f32 / fps;
-        let PlanSample { step_index, step, source, world_positions: world_pos } = sampler.at(t)?;
-        if let std::collections::hash_map::Entry::Vacant(slot) = retargeters.entry(step.source) {
-            let map = source_map(library, step.source);
+        let (step_index, step, source) = match sampler.locate(t) {
+            Ok(found) => found,
+            Err(e) => {
+                missing = Some(e);
+                break;
+            }
+        };
+        if !first_sources.iter().any(|(s, _)| *s == step.source) {
+            first_sources.push((step.source, source));
+        }
+        located.push((t, step_index, step, source));
+    }
+    let set_up: Vec<Result<(Retargeter, BoneMap), Error>> = first_sources
+        .par_iter()
+        .map(|&(index, source)| {
+            let map = source_map(library, index);
             let mut r = Retargeter::new(&source.skeleton, &map, character, target_map, floor)
                 .map_err(|e| Error::CaptureRetarget { path: source.path.clone(), source: e })?;
-            r.match_foot_pitch(flat_foot_pitch(library, step.source, &map));
-            slot.insert(r);
-            source_maps.insert(step.source, map);
-        }
-        let retargeter = &retargeters[&step.source];
-        world_from_model = retargeter.world_from_model;
-        // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
-        let scale = retargeter.target_leg_m / leg_length(&world_pos, &source_maps[&step.source]).max(1e-3);
-        // Root translation scaled by the legs' ratio about the planted (support) ankle: the hips keep the source's
-        // place relative to that foot in proportion to the character, so the planted foot stays on its footprint
-        // whatever the proportions, and the ankle sits at the character's own ankle height.
-        let support_ankle = world_pos[source_maps[&step.source].get(Role::leg(step.support())[2]).unwrap_or(0)];
-        let offset = (world_pos[retargeter.source_hips()] - support_ankle) * scale;
-        let ankle_rest = retargeter.ankle_height_m[step.support().index()];
-        let hips = Vec3::new(support_ankle.x + offset.x, ankle_rest + offset.y, support_ankle.z + offset.z);
-        raw.push(retargeter.pose(character, &world_pos, hips));
-        step_of_frame.push(step_index);
+            r.match_foot_pitch(flat_foot_pitch(library, index, &map));
+            Ok((r, map))
+        })
+        .collect();
+    let mut retargeters: HashMap<usize, Retargeter> = HashMap::new();
+    let mut source_maps: HashMap<usize, BoneMap> = HashMap::new();
+    for (&(index, _), made) in first_sources.iter().zip(set_up) {
+        let (r, map) = made?;
+        retargeters.insert(index, r);
+        source_maps.insert(index, map);
     }
+    if let Some(e) = missing {
+        return Err(e);
+    }
+    let world_from_model = located.last().map_or(Mat4::IDENTITY, |l| retargeters[&l.2.source].world_from_model);
+    let raw: Vec<Vec<Transform>> = located
+        .par_iter()
+        .map(|&(t, step_index, step, source)| {
+            let world_pos = world_positions(source, step, &plan.steps[step_index], t);
+            let retargeter = &retargeters[&step.source];
+            // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
+            let scale = retargeter.target_leg_m / leg_length(&world_pos, &source_maps[&step.source]).max(1e-3);
+            // Root translation scaled by the legs' ratio about the planted (support) ankle: the hips keep the
+            // source's place relative to that foot in proportion to the character, so the planted foot stays on its
+            // footprint whatever the proportions, and the ankle sits at the character's own ankle height.
+            let support_ankle = world_pos[source_maps[&step.source].get(Role::leg(step.support())[2]).unwrap_or(0)];
+            let offset = (world_pos[retargeter.source_hips()] - support_ankle) * scale;
+            let ankle_rest = retargeter.ankle_height_m[step.support().index()];
+            let hips = Vec3::new(support_ankle.x + offset.x, ankle_rest + offset.y, support_ankle.z + offset.z);
+            retargeter.pose(character, &world_pos, hips)
+        })
+        .collect();
+    let step_of_frame: Vec<usize> = located.iter().map(|l| l.1).collect();
     let seams: Vec<usize> = (1..frames).filter(|&k| step_of_frame[k] != step_of_frame[k - 1]).collect();
     let poses = blend_seams(raw, &seams, (options.blend_s * fps).round() as usize);
     let any = retargeters.values().next().ok_or(PlanMismatch::NoSteps("stitch"))?;

@@ -2,7 +2,8 @@
 //! a foot pitched heel-up at toe-off takes everything beyond the ankle down with it: the toe joint (turned back up by
 //! turning the foot about the ankle, `keep_toe_up`) and the toe segment's skin, which on CesiumMan reaches 15 cm
 //! ahead of its toe joint and went 6 cm through the floor on `spiral` while every joint stood above it. So the toe
-//! then bends up at its joint, as a foot's toes do at toe-off (`bend_toe`).
+//! then bends up at its joint, as a foot's toes do at toe-off (`bend_toe`). Both run frame by frame as the feet are
+//! locked ([`ToeGuard::guard`]).
 
 use glam::{Mat4, Quat, Vec3};
 
@@ -12,50 +13,97 @@ use crate::walk::character::{Character, Transform};
 /// Most a toe bends up at its joint, rad: about what a walking foot's toes do at toe-off.
 const MOST_TOE_BEND_RAD: f32 = 1.05;
 
+/// What the toe guards of one foot need, found once for a walk: the rest pose's world matrices, the joints from the
+/// toe down, the toe segment's skin points and their centroid, and which nodes hang below the foot and the toe (whose
+/// world matrices change when those turn).
+pub(crate) struct ToeGuard {
+    foot: usize,
+    toe: usize,
+    /// The upper legs, left and right (the body's right is from one to the other).
+    hips_joints: [usize; 2],
+    world_from_model: Mat4,
+    rest: Vec<Mat4>,
+    tips: Vec<usize>,
+    points: Vec<(Vec3, f32)>,
+    centroid: Vec3,
+    below_foot: Vec<bool>,
+    below_toe: Vec<bool>,
+}
+
+impl ToeGuard {
+    /// The guard of the foot `foot` and its toe `toe` of `walk`'s character.
+    pub(crate) fn new(walk: &Walk, character: &Character, foot: usize, toe: usize) -> Self {
+        let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
+        let below_toe = character.node_and_below(toe);
+        let tips: Vec<usize> = (0..character.nodes.len()).filter(|&j| below_toe[j]).collect();
+        let points = toe_points(walk, character, foot, toe);
+        let centroid = points.iter().map(|p| p.0).sum::<Vec3>() / points.len().max(1) as f32;
+        Self {
+            foot,
+            toe,
+            hips_joints: [walk.legs[0][0], walk.legs[1][0]],
+            world_from_model: walk.world_from_model,
+            rest,
+            tips,
+            points,
+            centroid,
+            below_foot: character.node_and_below(foot),
+            below_toe,
+        }
+    }
+
+    /// [`keep_toe_up`] then [`bend_toe`] on one frame: `pose` and its world matrices `world` (as
+    /// [`Character::world_from_nodes`] gives them), both kept up to date.
+    pub(crate) fn guard(&self, character: &Character, pose: &mut [Transform], world: &mut [Mat4]) {
+        if keep_toe_up(self, character, pose, world) {
+            character.update_world_below(world, pose, self.world_from_model, &self.below_foot);
+        }
+        if bend_toe(self, character, pose, world) {
+            character.update_world_below(world, pose, self.world_from_model, &self.below_toe);
+        }
+    }
+}
+
 /// Where the toe would go below its bind-pose height (a foot pitched down at toe-off on a rig whose foot is longer
 /// than the capture's, or whose ankle sits lower), turns the foot about the ankle so the toe stays at that height.
 /// The joints below the toe count too (CC_Base's toe tips hang beyond its toe base, and went 3.5 cm under the floor).
-pub(crate) fn keep_toe_up(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
-    let rest = character.world_from_nodes(&character.rest_pose(), walk.world_from_model);
-    let below = character.node_and_below(toe);
-    let tips: Vec<usize> = (0..character.nodes.len()).filter(|&j| below[j]).collect();
-    for k in 0..walk.poses.len() {
-        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
-        let deepest =
-            tips.iter().map(|&j| (world[j].w_axis.y - rest[j].w_axis.y, j)).min_by(|a, b| a.0.total_cmp(&b.0));
-        let Some((dip, toe)) = deepest else { continue };
-        if dip >= -1e-5 {
-            continue;
-        }
-        let floor = rest[toe].w_axis.y;
-        let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
-        let v = tip - ankle;
-        let r = v.length();
-        let h = (floor - ankle.y).clamp(-r, r);
-        // The toe is put back ahead of the ankle along the foot's own direction on the ground; a foot pointing
-        // nearly straight down or back (toe-off) has none to trust, and its toe is put ahead along the body's
-        // forward instead, coming round smoothly: taken from the foot alone, that direction swung the foot 50° in a
-        // frame.
-        let right = world[walk.legs[1][0]].w_axis.truncate() - world[walk.legs[0][0]].w_axis.truncate();
-        let body = Vec3::Y.cross(right).normalize_or(Vec3::Z);
-        let level = Vec3::new(v.x, 0.0, v.z);
-        // Trusted while the foot points well off vertical and forwards (a toed-out foot included), never backwards.
-        let forwards = level.normalize_or(body).dot(body);
-        let own = crate::motion::ease::smoothstep((level.length() / r.max(1e-6) - 0.15) / 0.25)
-            * crate::motion::ease::smoothstep(forwards / 0.5);
-        let along = (level.normalize_or(body) * own + body * (1.0 - own)).normalize_or(body);
-        // Pitched about the level axis across `along`, and only pitched: the shortest arc onto the wanted direction
-        // also rolls the foot, by an amount that jumps as the foot passes straight down.
-        let across = Vec3::Y.cross(along).normalize_or(Vec3::X);
-        let in_plane = v - across * v.dot(across);
-        let rho = in_plane.length().max(1e-6);
-        let now = in_plane.dot(Vec3::Y).atan2(in_plane.dot(along));
-        let wanted = (h / rho).clamp(-1.0, 1.0).asin();
-        let turn = Quat::from_axis_angle(across, now - wanted);
-        let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
-        let parent = character.nodes[foot].parent.map_or(walk.world_from_model, |p| world[p]);
-        walk.poses[k][foot] = Transform::from_matrix(parent.inverse() * about * world[foot]);
+/// True where it turned the foot (`world` is then stale below it).
+fn keep_toe_up(g: &ToeGuard, character: &Character, pose: &mut [Transform], world: &[Mat4]) -> bool {
+    let (foot, rest) = (g.foot, &g.rest);
+    let deepest = g.tips.iter().map(|&j| (world[j].w_axis.y - rest[j].w_axis.y, j)).min_by(|a, b| a.0.total_cmp(&b.0));
+    let Some((dip, toe)) = deepest else { return false };
+    if dip >= -1e-5 {
+        return false;
     }
+    let floor = rest[toe].w_axis.y;
+    let (ankle, tip) = (world[foot].w_axis.truncate(), world[toe].w_axis.truncate());
+    let v = tip - ankle;
+    let r = v.length();
+    let h = (floor - ankle.y).clamp(-r, r);
+    // The toe is put back ahead of the ankle along the foot's own direction on the ground; a foot pointing
+    // nearly straight down or back (toe-off) has none to trust, and its toe is put ahead along the body's
+    // forward instead, coming round smoothly: taken from the foot alone, that direction swung the foot 50° in a
+    // frame.
+    let right = world[g.hips_joints[1]].w_axis.truncate() - world[g.hips_joints[0]].w_axis.truncate();
+    let body = Vec3::Y.cross(right).normalize_or(Vec3::Z);
+    let level = Vec3::new(v.x, 0.0, v.z);
+    // Trusted while the foot points well off vertical and forwards (a toed-out foot included), never backwards.
+    let forwards = level.normalize_or(body).dot(body);
+    let own = crate::motion::ease::smoothstep((level.length() / r.max(1e-6) - 0.15) / 0.25)
+        * crate::motion::ease::smoothstep(forwards / 0.5);
+    let along = (level.normalize_or(body) * own + body * (1.0 - own)).normalize_or(body);
+    // Pitched about the level axis across `along`, and only pitched: the shortest arc onto the wanted direction
+    // also rolls the foot, by an amount that jumps as the foot passes straight down.
+    let across = Vec3::Y.cross(along).normalize_or(Vec3::X);
+    let in_plane = v - across * v.dot(across);
+    let rho = in_plane.length().max(1e-6);
+    let now = in_plane.dot(Vec3::Y).atan2(in_plane.dot(along));
+    let wanted = (h / rho).clamp(-1.0, 1.0).asin();
+    let turn = Quat::from_axis_angle(across, now - wanted);
+    let about = Mat4::from_translation(ankle) * Mat4::from_quat(turn) * Mat4::from_translation(-ankle);
+    let parent = character.nodes[foot].parent.map_or(g.world_from_model, |p| world[p]);
+    pose[foot] = Transform::from_matrix(parent.inverse() * about * world[foot]);
+    true
 }
 
 /// The rest pose's skin vertices (in the walk's world, standing on the floor) carried at least `least` (of a weight
@@ -128,56 +176,53 @@ pub(crate) fn ankle_height_for(world_from_foot: Mat4, points: &[(Vec3, f32)]) ->
         .fold(f32::NEG_INFINITY, f32::max)
 }
 
-/// Bends each frame's toe up at its joint, by the least angle that keeps every point of its segment ahead of the
+/// Bends the frame's toe up at its joint, by the least angle that keeps every point of its segment ahead of the
 /// joint at or above its standing height, and never more than [`MOST_TOE_BEND_RAD`]. The least angle is a maximum of
 /// terms continuous in the pose (a point that cannot reach its floor left out), so the bend comes and goes with the pose,
-/// and a frame whose toe stays clear is untouched.
-pub(crate) fn bend_toe(walk: &mut Walk, character: &Character, foot: usize, toe: usize) {
-    let points = toe_points(walk, character, foot, toe);
+/// and a frame whose toe stays clear is untouched. True where it bent the toe (`world` is then stale below it).
+fn bend_toe(g: &ToeGuard, character: &Character, pose: &mut [Transform], world: &[Mat4]) -> bool {
+    let (foot, toe, points, centroid) = (g.foot, g.toe, &g.points, g.centroid);
     if points.is_empty() {
-        return;
+        return false;
     }
-    let centroid = points.iter().map(|p| p.0).sum::<Vec3>() / points.len() as f32;
-    for k in 0..walk.poses.len() {
-        let world = character.world_from_nodes(&walk.poses[k], walk.world_from_model);
-        let m = world[toe];
-        let joint = m.w_axis.truncate();
-        let lowest = points.iter().map(|(p, floor)| m.transform_point3(*p).y - floor).fold(f32::INFINITY, f32::min);
-        if lowest >= -1e-4 {
+    let m = world[toe];
+    let joint = m.w_axis.truncate();
+    let lowest = points.iter().map(|(p, floor)| m.transform_point3(*p).y - floor).fold(f32::INFINITY, f32::min);
+    if lowest >= -1e-4 {
+        return false;
+    }
+    // Bent in the vertical plane the segment points along (the foot's, where the segment points straight down).
+    let level = |v: Vec3| Vec3::new(v.x, 0.0, v.z);
+    let along = level(m.transform_point3(centroid) - joint)
+        .try_normalize()
+        .or_else(|| level(joint - world[foot].w_axis.truncate()).try_normalize());
+    let Some(along) = along else { return false };
+    let across = Vec3::Y.cross(along);
+    let mut bend = 0.0f32;
+    for (p, floor) in points {
+        let v = m.transform_point3(*p) - joint;
+        let in_plane = v - across * v.dot(across);
+        let rho = in_plane.length();
+        if rho < 1e-4 {
             continue;
         }
-        // Bent in the vertical plane the segment points along (the foot's, where the segment points straight down).
-        let level = |v: Vec3| Vec3::new(v.x, 0.0, v.z);
-        let along = level(m.transform_point3(centroid) - joint)
-            .try_normalize()
-            .or_else(|| level(joint - world[foot].w_axis.truncate()).try_normalize());
-        let Some(along) = along else { continue };
-        let across = Vec3::Y.cross(along);
-        let mut bend = 0.0f32;
-        for (p, floor) in &points {
-            let v = m.transform_point3(*p) - joint;
-            let in_plane = v - across * v.dot(across);
-            let rho = in_plane.length();
-            if rho < 1e-4 {
-                continue;
-            }
-            let now = in_plane.y.atan2(in_plane.dot(along));
-            // A point that cannot rise to its floor on this circle is left to the ankle and the foot's turn.
-            let sine = (floor - joint.y) / rho;
-            if sine > 1.0 {
-                continue;
-            }
-            bend = bend.max(sine.max(-1.0).asin() - now);
-        }
-        let bend = bend.min(MOST_TOE_BEND_RAD);
-        if bend <= 0.0 {
+        let now = in_plane.y.atan2(in_plane.dot(along));
+        // A point that cannot rise to its floor on this circle is left to the ankle and the foot's turn.
+        let sine = (floor - joint.y) / rho;
+        if sine > 1.0 {
             continue;
         }
-        // Rotating about `across` by a negative angle raises what lies along `along`.
-        let about = Mat4::from_translation(joint)
-            * Mat4::from_quat(Quat::from_axis_angle(across, -bend))
-            * Mat4::from_translation(-joint);
-        let parent = character.nodes[toe].parent.map_or(walk.world_from_model, |p| world[p]);
-        walk.poses[k][toe] = Transform::from_matrix(parent.inverse() * about * m);
+        bend = bend.max(sine.max(-1.0).asin() - now);
     }
+    let bend = bend.min(MOST_TOE_BEND_RAD);
+    if bend <= 0.0 {
+        return false;
+    }
+    // Rotating about `across` by a negative angle raises what lies along `along`.
+    let about = Mat4::from_translation(joint)
+        * Mat4::from_quat(Quat::from_axis_angle(across, -bend))
+        * Mat4::from_translation(-joint);
+    let parent = character.nodes[toe].parent.map_or(g.world_from_model, |p| world[p]);
+    pose[toe] = Transform::from_matrix(parent.inverse() * about * m);
+    true
 }

@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use crate::walk::Error;
 use crate::walk::character::Character;
-use crate::walk::{Walk, node_track};
+use crate::walk::{Walk, node_tracks};
 
 /// Under this part of the distance the hips travel, a foot is not walking: on a walk each foot goes as far as the
 /// hips do.
@@ -28,8 +28,8 @@ pub fn hips_node(walk: &Walk, character: &Character) -> usize {
 
 /// Per side, how far its foot travels on the ground, and how far the hips do, m.
 pub fn feet_and_hips_travel_m(walk: &Walk, character: &Character) -> ([f32; 2], f32) {
-    let feet = [0, 1].map(|s| ground_travel_m(&node_track(walk, character, walk.legs[s][2])));
-    (feet, ground_travel_m(&node_track(walk, character, hips_node(walk, character))))
+    let [l, r, hips] = node_tracks(walk, character, [walk.legs[0][2], walk.legs[1][2], hips_node(walk, character)]);
+    ([ground_travel_m(&l), ground_travel_m(&r)], ground_travel_m(&hips))
 }
 
 /// The sides whose foot travels less than [`LEAST_FOOT_TRAVEL_OF_HIPS`] of the hips, with both distances, m.

@@ -261,6 +261,18 @@ impl Character {
         out
     }
 
+    /// Brings `world` (from [`Self::world_from_nodes`] of `pose`) up to date after the local transforms of the nodes
+    /// marked in `below` changed, those nodes being a whole subtree ([`Self::node_and_below`]): the same products in
+    /// the same order, so the matrices are exactly the ones a new `world_from_nodes` would give.
+    pub fn update_world_below(&self, world: &mut [Mat4], pose: &[Transform], world_from_model: Mat4, below: &[bool]) {
+        for (i, node) in self.nodes.iter().enumerate() {
+            if below[i] {
+                let parent = node.parent.map_or(world_from_model, |p| world[p]);
+                world[i] = parent * pose[i].matrix();
+            }
+        }
+    }
+
     /// The meshes drawn in `pose`, placed by `world_from_model`.
     pub fn instances(&self, pose: &[Transform], world_from_model: Mat4) -> Vec<SkinnedInstance> {
         let world = self.world_from_nodes(pose, world_from_model);

@@ -85,6 +85,8 @@ pub struct Retargeter {
     follow: Vec<Option<Follow>>,
     /// Target bind pose (local) and world rotations under `world_from_model`.
     rest: Vec<Transform>,
+    /// `rest` as matrices, made once: every frame starts from them.
+    rest_matrices: Vec<Mat4>,
     rest_world_rotation: Vec<Quat>,
     rest_positions: Vec<Vec3>,
     /// Where the character's model space sits: lifted so its bind pose stands on the floor.
@@ -118,6 +120,14 @@ fn pitch_axis(direction: Vec3, across: Vec3) -> Vec3 {
     let trust =
         crate::motion::ease::smoothstep((h - 0.15) / 0.2) * crate::motion::ease::smoothstep((side.abs() - 0.2) / 0.3);
     (own * trust + across * (1.0 - trust)).normalize_or(across)
+}
+
+/// The scale and translation of `m`, as [`Mat4::to_scale_rotation_translation`] gives them (the same operations),
+/// without the rotation a frame of the solver has no use for.
+fn scale_translation(m: &Mat4) -> (Vec3, Vec3) {
+    let r = glam::Mat3A::from_mat4(*m);
+    let det = r.determinant();
+    (Vec3::new(r.x_axis.length() * det.signum(), r.y_axis.length(), r.z_axis.length()), m.w_axis.truncate())
 }
 
 /// How far `v` points below the horizontal, rad.
@@ -304,6 +314,7 @@ impl Retargeter {
         let ankle_height_m = [rest_positions[legs[0][2]].y, rest_positions[legs[1][2]].y];
         Ok(Self {
             follow,
+            rest_matrices: rest.iter().map(Transform::matrix).collect(),
             rest,
             rest_world_rotation,
             target_leg_m: leg_length(&rest_positions, target_map),
@@ -325,7 +336,7 @@ impl Retargeter {
         let tp = &self.rest_positions;
         for (i, node) in target.nodes.iter().enumerate() {
             let parent = node.parent.map_or(self.world_from_model, |p| world[p]);
-            let rest_world = parent * self.rest[i].matrix();
+            let rest_world = parent * self.rest_matrices[i];
             let Some(f) = self.follow[i] else {
                 if i == self.carrier && i != self.hips.0 {
                     // Placed so the hips below it land at `hips_world`; the nodes between stay at rest.
@@ -354,7 +365,7 @@ impl Retargeter {
             }
             let align = frame_alignment(tp[tt] - tp[tf], ts.vector(tp), direction, across);
             let rotation = (align * self.rest_world_rotation[i]).normalize();
-            let (scale, _, rest_pos) = rest_world.to_scale_rotation_translation();
+            let (scale, rest_pos) = scale_translation(&rest_world);
             let position = if i == self.hips.0 { hips_world } else { rest_pos };
             let desired = Mat4::from_scale_rotation_translation(scale, rotation, position);
             let (ls, lr, lt) = (parent.inverse() * desired).to_scale_rotation_translation();
@@ -386,6 +397,16 @@ impl Retargeter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scale_translation_is_bit_for_bit_what_the_full_decomposition_gives() {
+        let q = Quat::from_euler(glam::EulerRot::YXZ, 0.7, -0.3, 0.2);
+        for scale in [Vec3::ONE, Vec3::new(0.01, 0.01, 0.01), Vec3::new(-1.0, 2.0, 0.5)] {
+            let m = Mat4::from_scale_rotation_translation(scale, q, Vec3::new(0.3, -1.2, 4.0));
+            let (s, _, t) = m.to_scale_rotation_translation();
+            assert_eq!(scale_translation(&m), (s, t));
+        }
+    }
 
     #[test]
     fn a_frame_alignment_takes_one_frame_onto_the_other() {
