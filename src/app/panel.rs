@@ -6,13 +6,11 @@ use glam::Vec3;
 
 use super::sources::short_name;
 use super::state::{AppState, End, Item, Timing, Tool};
-use super::viewer::{DialogKind, SaveKind, Viewer};
+use super::viewer::{DialogKind, PANEL_WIDTH_PX, SaveKind, Viewer};
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
 use crate::planning::Method;
 
-/// Width of the side panel when the viewer opens, px (points, before HiDPI scaling).
-pub const PANEL_WIDTH_PX: f32 = 270.0;
 /// How narrow and how wide the side panel may be dragged, points.
 const PANEL_RANGE_PX: std::ops::RangeInclusive<f32> = 220.0..=560.0;
 const HELP: &[&str] = &[

@@ -108,6 +108,10 @@ pub enum ScriptAction {
     Quit,
 }
 
+/// Width of the side panel when the viewer opens, px (points, before HiDPI scaling); here, not in panel.rs, which
+/// draws it: the viewer sizes its 3D view around the panel, and panel.rs is the viewer's own drawing.
+pub const PANEL_WIDTH_PX: f32 = 270.0;
+
 /// Time after the last change of an extraction parameter before the library is rebuilt, s.
 pub const REBUILD_DEBOUNCE_S: f64 = 0.3;
 
@@ -303,7 +307,7 @@ impl Viewer {
             .with_constraints(inputs.constraints),
             camera: OrbitCamera::default(),
             size_px: Vec2::new(1280.0, 720.0),
-            panel_px: super::panel::PANEL_WIDTH_PX,
+            panel_px: PANEL_WIDTH_PX,
             fitted: None,
             status: "fitting…".into(),
             error: None,

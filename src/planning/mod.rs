@@ -3,6 +3,7 @@
 
 mod adapt;
 mod beam;
+pub mod convex;
 mod cost;
 mod error;
 mod features;

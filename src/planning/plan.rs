@@ -6,12 +6,12 @@ use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
 use crate::files::{FileError, write_atomically};
+use crate::motion::ease::smoothstep;
 use crate::motion::feet::Side;
-use crate::motion::ground::{GroundFrame, wrap_angle};
+use crate::motion::ground::{GroundFrame, rotate, wrap_angle};
 use crate::motion::library::Library;
 use crate::planning::Adaptation;
 use crate::planning::Error;
-use crate::planning::settle::{Settle, last_feet};
 
 /// A foot planted in the world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -183,6 +183,62 @@ pub struct Plan {
     /// The turn in place after the last step onto a goal stance, where it needs one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<Settle>,
+}
+
+/// A turn in place after the last step (found by [`crate::planning::settle`]: `Settle::onto_stance`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settle {
+    /// When it starts (the last step's touchdown: from then both feet are down), s.
+    pub start_s: f32,
+    /// How long it takes, s.
+    pub duration_s: f32,
+    /// Where the body turns about: the middle of the two ankles, `(x, z)`, m.
+    pub pivot: Vec2,
+    /// The body's turn about `pivot`, rad (counter-clockwise from above, as yaw).
+    pub body_turn_rad: f32,
+    /// Each foot's turn about its ankle, rad, by `Side::index`.
+    pub foot_turn_rad: [f32; 2],
+}
+
+impl Settle {
+    /// When it ends, s.
+    pub fn end_s(&self) -> f32 {
+        self.start_s + self.duration_s
+    }
+
+    /// How far it has turned at `t_s`: 0 before it starts, 1 once it ends.
+    pub fn weight(&self, t_s: f32) -> f32 {
+        smoothstep((t_s - self.start_s) / self.duration_s.max(1e-4))
+    }
+
+    /// `sample`, a root of the last step (or held after it), as the settle has turned it by then.
+    pub fn root_at(&self, sample: RootSample) -> RootSample {
+        let w = self.weight(sample.time_s);
+        if w <= 0.0 {
+            return sample;
+        }
+        let turn = self.body_turn_rad * w;
+        RootSample {
+            position: self.pivot + rotate(sample.position - self.pivot, turn),
+            heading: wrap_angle(sample.heading + turn),
+            ..sample
+        }
+    }
+
+    /// `foot` once the settle has turned it.
+    pub fn turned(&self, foot: WorldFootprint) -> WorldFootprint {
+        WorldFootprint { yaw: wrap_angle(foot.yaw + self.foot_turn_rad[foot.side.index()]), ..foot }
+    }
+}
+
+/// Where each foot last stood in `steps`, by `Side::index`.
+pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
+    let mut feet = [None, None];
+    for s in steps {
+        feet[s.support.side.index()] = Some(s.support);
+        feet[s.landing.side.index()] = Some(s.landing);
+    }
+    feet
 }
 
 /// One frame of a plan's root.

@@ -9,15 +9,12 @@
 //! walk lasts until it ends. It never moves an ankle, so the footprints stay where the steps put
 //! them; a foot turns only as far as its outline stays clear of keep-out ground all the way round.
 
-use glam::Vec2;
-use serde::{Deserialize, Serialize};
-
-use crate::motion::ease::smoothstep;
 use crate::motion::feet::Side;
-use crate::motion::ground::{rotate, wrap_angle};
+use crate::motion::ground::wrap_angle;
 use crate::planning::footprint::FootOutline;
 use crate::planning::path::{Path, Stance};
-use crate::planning::plan::{PlannedStep, RootSample, WorldFootprint};
+use crate::planning::plan::{PlannedStep, WorldFootprint};
+pub use crate::planning::plan::{Settle, last_feet};
 
 /// Largest turn of the body or a foot in place, rad. 30°: what hips and feet turn standing (a quarter turn takes
 /// steps, which the planner chooses); a stance further off than this is left to the planner's own cost.
@@ -39,21 +36,6 @@ const SETTLE_LEAST_RAD: f32 = std::f32::consts::PI / 180.0;
 /// Angles a foot's turn is checked at against keep-out ground, from the first eighth to the whole: the toes sweep
 /// an arc, and a turn that would cross a region stops short of it.
 const SWEEP_CHECKS: usize = 8;
-
-/// A turn in place after the last step.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Settle {
-    /// When it starts (the last step's touchdown: from then both feet are down), s.
-    pub start_s: f32,
-    /// How long it takes, s.
-    pub duration_s: f32,
-    /// Where the body turns about: the middle of the two ankles, `(x, z)`, m.
-    pub pivot: Vec2,
-    /// The body's turn about `pivot`, rad (counter-clockwise from above, as yaw).
-    pub body_turn_rad: f32,
-    /// Each foot's turn about its ankle, rad, by `Side::index`.
-    pub foot_turn_rad: [f32; 2],
-}
 
 impl Settle {
     /// The settle that squares `steps` (a plan's, in order) up to `path`'s goal stance: `None` where the path asks
@@ -90,35 +72,6 @@ impl Settle {
             body_turn_rad,
             foot_turn_rad,
         })
-    }
-
-    /// When it ends, s.
-    pub fn end_s(&self) -> f32 {
-        self.start_s + self.duration_s
-    }
-
-    /// How far it has turned at `t_s`: 0 before it starts, 1 once it ends.
-    pub fn weight(&self, t_s: f32) -> f32 {
-        smoothstep((t_s - self.start_s) / self.duration_s.max(1e-4))
-    }
-
-    /// `sample`, a root of the last step (or held after it), as the settle has turned it by then.
-    pub fn root_at(&self, sample: RootSample) -> RootSample {
-        let w = self.weight(sample.time_s);
-        if w <= 0.0 {
-            return sample;
-        }
-        let turn = self.body_turn_rad * w;
-        RootSample {
-            position: self.pivot + rotate(sample.position - self.pivot, turn),
-            heading: wrap_angle(sample.heading + turn),
-            ..sample
-        }
-    }
-
-    /// `foot` once the settle has turned it.
-    pub fn turned(&self, foot: WorldFootprint) -> WorldFootprint {
-        WorldFootprint { yaw: wrap_angle(foot.yaw + self.foot_turn_rad[foot.side.index()]), ..foot }
     }
 }
 
@@ -169,22 +122,13 @@ pub fn settle_warnings(stance: &Stance, steps: &[PlannedStep], settle: Option<&S
     out
 }
 
-/// Where each foot last stood in `steps`, by `Side::index`.
-pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
-    let mut feet = [None, None];
-    for s in steps {
-        feet[s.support.side.index()] = Some(s.support);
-        feet[s.landing.side.index()] = Some(s.landing);
-    }
-    feet
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::motion::ground::GroundFrame;
     use crate::planning::path::{Constraints, ControlPoint, Region};
     use crate::planning::plan::CostTerms;
+    use glam::Vec2;
 
     /// One step that lands the right foot beside the left, turned 0.5 rad, the body 0.3 rad off +X.
     fn closing_step() -> PlannedStep {

@@ -136,3 +136,278 @@ fn the_layer_check_sees_an_upward_use() {
     let found = upward_uses(dir.path());
     assert_eq!(found, ["motion/bvh.rs:2: motion uses scene, which comes after it"]);
 }
+
+/// A source file's module path under `src` (`walk/retarget/mod.rs` → `["walk", "retarget"]`; lib.rs and main.rs are
+/// the crates' roots, one tree here since the binary's modules are all under cli/).
+fn module_of(rel: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = rel.iter().map(|p| p.to_string_lossy().into_owned()).collect();
+    let last = parts.pop().unwrap_or_default();
+    let stem = last.strip_suffix(".rs").unwrap_or(&last);
+    if !matches!(stem, "mod" | "lib" | "main") {
+        parts.push(stem.to_string());
+    }
+    parts
+}
+
+/// The program's code of a file: comments dropped (doc links name modules without using them) and everything from
+/// the first `#[cfg(test)]` on left out (test modules come last, and their `super::*` is no dependency).
+fn program_code(text: &str) -> String {
+    let program = text.split("#[cfg(test)]").next().unwrap_or_default();
+    program.lines().map(|l| l.split("//").next().unwrap_or_default()).collect::<Vec<_>>().join("\n")
+}
+
+/// Every path a `use` item's tree names, in full (`a::{b, c::{d, e}}` → `a::b`, `a::c::d`, `a::c::e`), with
+/// whether the item is a re-export (`pub use`).
+fn use_paths(code: &str) -> Vec<(bool, String)> {
+    fn expand(prefix: &str, tree: &str, out: &mut Vec<String>) {
+        let tree = tree.trim();
+        let Some(open) = tree.find('{') else {
+            let path = tree.split(" as ").next().unwrap_or_default().trim();
+            if !path.is_empty() {
+                out.push(format!("{prefix}{path}"));
+            }
+            return;
+        };
+        let head = &tree[..open];
+        let inner = &tree[open + 1..tree.rfind('}').unwrap_or(tree.len())];
+        let (mut depth, mut start) = (0, 0);
+        let mut parts = Vec::new();
+        for (i, c) in inner.char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => depth -= 1,
+                ',' if depth == 0 => {
+                    parts.push(&inner[start..i]);
+                    start = i + 1;
+                }
+                _ => {}
+            }
+        }
+        parts.push(&inner[start..]);
+        for part in parts {
+            expand(&format!("{prefix}{head}"), part, out);
+        }
+    }
+    let mut out = Vec::new();
+    for item in code.split(';') {
+        let item = item.trim();
+        let Some(at) =
+            item.rfind("use ").filter(|&at| item[..at].trim().is_empty() || item[..at].trim().starts_with("pub"))
+        else {
+            continue;
+        };
+        let public = item[..at].trim().starts_with("pub");
+        let mut paths = Vec::new();
+        expand("", &item[at + 4..], &mut paths);
+        out.extend(paths.into_iter().map(|p| (public, p.replace([' ', '\n'], ""))));
+    }
+    out
+}
+
+/// Every `crate::…`, `footfall::…` or `super::…` path written in code outside `use` items.
+fn inline_paths(code: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for item in code.split(';') {
+        let body =
+            if item.trim_start().starts_with("use ") || item.trim_start().starts_with("pub use ") { "" } else { item };
+        for root in ["crate::", "footfall::", "super::"] {
+            for (at, _) in body.match_indices(root) {
+                if body[..at].chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
+                    continue;
+                }
+                let path: String =
+                    body[at..].chars().take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':').collect();
+                out.push(path.trim_end_matches(':').to_string());
+            }
+        }
+    }
+    out
+}
+
+/// The file-level graph of `src`: for each file, the files whose items it names, a name re-exported by a module
+/// (`pub use child::Item` in a mod.rs) followed to the file that defines it. Module declarations and re-exports are
+/// not uses, nor is test code.
+fn file_graph(src: &Path) -> std::collections::BTreeMap<String, std::collections::BTreeSet<String>> {
+    use std::collections::{BTreeMap, BTreeSet};
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    // Test files a module includes from its test part (`#[cfg(test)] #[path = "steps_tests.rs"] mod tests;`).
+    let mut test_files = BTreeSet::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).expect("UTF-8");
+        let tests = text.split_once("#[cfg(test)]").map_or("", |(_, t)| t);
+        for (at, _) in tests.match_indices("#[path = \"") {
+            let name = tests[at + 10..].split('"').next().unwrap_or_default();
+            test_files.insert(file.with_file_name(name));
+        }
+    }
+    let mut by_module: BTreeMap<Vec<String>, String> = BTreeMap::new();
+    let mut codes = BTreeMap::new();
+    for file in files.iter().filter(|f| !test_files.contains(*f)) {
+        let rel = file.strip_prefix(src).expect("under src");
+        let name = rel.display().to_string();
+        if name != "main.rs" {
+            by_module.insert(module_of(rel), name.clone());
+        }
+        codes.insert(name, (module_of(rel), program_code(&std::fs::read_to_string(file).expect("UTF-8"))));
+    }
+    // A path written in module `here` → absolute segments; empty for another crate's (glam, std, …).
+    let absolute = |here: &[String], path: &str| -> Vec<String> {
+        let mut segs: Vec<String> = path.split("::").filter(|s| !s.is_empty()).map(str::to_string).collect();
+        let mut base: Vec<String> = here.to_vec();
+        match segs.first().map(String::as_str) {
+            Some("crate" | "footfall") => {
+                segs.remove(0);
+                base.clear();
+            }
+            Some("super" | "self") => {
+                while let Some(first) = segs.first().cloned() {
+                    match first.as_str() {
+                        "super" => {
+                            base.pop();
+                        }
+                        "self" => {}
+                        _ => break,
+                    }
+                    segs.remove(0);
+                }
+            }
+            Some(first) => {
+                // A bare path in a `use` names a child module of this one, or another crate.
+                let mut child = here.to_vec();
+                child.push(first.to_string());
+                if !by_module.contains_key(&child) {
+                    return Vec::new();
+                }
+            }
+            None => return Vec::new(),
+        }
+        base.extend(segs);
+        base
+    };
+    // Re-exports: (module, name) → the absolute path it stands for.
+    let mut reexports: BTreeMap<(Vec<String>, String), Vec<String>> = BTreeMap::new();
+    for (here, code) in codes.values() {
+        for (public, path) in use_paths(code) {
+            let abs = absolute(here, &path);
+            if public && !abs.is_empty() {
+                let name = path.rsplit("::").next().unwrap_or_default().to_string();
+                reexports.insert((here.clone(), name), abs);
+            }
+        }
+    }
+    // The file defining what `abs` names: its longest module prefix, through re-exports.
+    let defining = |abs: &[String]| -> Option<String> {
+        let mut abs = abs.to_vec();
+        for _ in 0..8 {
+            let at = (0..=abs.len()).rev().find(|&n| by_module.contains_key(&abs[..n]))?;
+            let module = abs[..at].to_vec();
+            match abs.get(at).and_then(|name| reexports.get(&(module.clone(), name.clone()))) {
+                Some(target) if target.as_slice() != abs.as_slice() => {
+                    let mut next = target.clone();
+                    next.extend_from_slice(&abs[at + 1..]);
+                    abs = next;
+                }
+                _ => return by_module.get(&module).cloned(),
+            }
+        }
+        None
+    };
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (name, (here, code)) in &codes {
+        let paths = use_paths(code).into_iter().filter(|(public, _)| !public).map(|(_, p)| p);
+        let edges = graph.entry(name.clone()).or_default();
+        for path in paths.chain(inline_paths(code)) {
+            let abs = absolute(here, &path);
+            if abs.is_empty() {
+                continue;
+            }
+            if let Some(file) = defining(&abs).filter(|f| f != name) {
+                edges.insert(file);
+            }
+        }
+    }
+    graph
+}
+
+/// The file-level cycles of `graph`: each strongly connected set of more than one file, as one cycle through it
+/// (`a.rs → b.rs → a.rs`) and the whole set.
+fn file_cycles(graph: &std::collections::BTreeMap<String, std::collections::BTreeSet<String>>) -> Vec<String> {
+    use std::collections::BTreeSet;
+    let reach = |from: &str| {
+        let mut seen = BTreeSet::new();
+        let mut todo = vec![from.to_string()];
+        while let Some(f) = todo.pop() {
+            for next in graph.get(&f).into_iter().flatten() {
+                if seen.insert(next.clone()) {
+                    todo.push(next.clone());
+                }
+            }
+        }
+        seen
+    };
+    let mut done = BTreeSet::new();
+    let mut found = Vec::new();
+    for file in graph.keys() {
+        let from_file = reach(file);
+        if done.contains(file) || !from_file.contains(file) {
+            continue;
+        }
+        let set: BTreeSet<String> = graph
+            .keys()
+            .filter(|g| *g == file || (from_file.contains(*g) && reach(g).contains(file)))
+            .cloned()
+            .collect();
+        // One cycle through the set: onwards inside it to a file not yet on the way, until back at the first.
+        let mut path = vec![file.clone()];
+        let mut at = file.clone();
+        loop {
+            let inside = graph[&at].iter().filter(|n| set.contains(*n));
+            let Some(next) = inside.clone().find(|n| *n == file).or_else(|| inside.clone().find(|n| !path.contains(n)))
+            else {
+                break;
+            };
+            path.push(next.clone());
+            if next == file {
+                break;
+            }
+            at = next.clone();
+        }
+        found.push(format!("{} (all of: {})", path.join(" → "), set.iter().cloned().collect::<Vec<_>>().join(", ")));
+        done.extend(set);
+    }
+    found
+}
+
+#[test]
+fn no_file_level_import_cycles() {
+    let graph = file_graph(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src"));
+    let cycles = file_cycles(&graph);
+    assert!(cycles.is_empty(), "{} file-level import cycles:\n{}", cycles.len(), cycles.join("\n"));
+}
+
+#[test]
+fn the_cycle_check_sees_a_cycle_through_a_reexport_and_names_its_files() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let write = |rel: &str, text: &str| {
+        let path = dir.path().join(rel);
+        std::fs::create_dir_all(path.parent().expect("a folder")).expect("folder");
+        std::fs::write(path, text).expect("write");
+    };
+    write("lib.rs", "pub mod walk;\n");
+    write("walk/mod.rs", "mod stitch;\nmod toes;\npub use stitch::Walk;\n// crate::walk::toes in a comment\n");
+    write("walk/stitch.rs", "use crate::walk::toes::bend;\npub struct Walk;\n");
+    write("walk/toes.rs", "use crate::walk::{Walk, other::X};\npub fn bend(w: &Walk) {}\n");
+    write("walk/other.rs", "pub fn f() {}\n#[cfg(test)]\n#[path = \"other_tests.rs\"]\nmod t;\n");
+    write("walk/other_tests.rs", "use crate::walk::toes::bend;\n");
+    write("walk/inline.rs", "pub fn g() { let _ = crate::walk::stitch::Walk; super::toes::bend(); }\n");
+    let graph = file_graph(dir.path());
+    assert_eq!(graph["walk/toes.rs"].iter().collect::<Vec<_>>(), ["walk/other.rs", "walk/stitch.rs"], "{graph:?}");
+    assert!(graph["walk/mod.rs"].is_empty(), "re-exports and declarations are no uses: {graph:?}");
+    assert!(graph["walk/other.rs"].is_empty(), "test modules are left out: {graph:?}");
+    assert!(!graph.contains_key("walk/other_tests.rs"), "and the test files they include: {graph:?}");
+    assert_eq!(graph["walk/inline.rs"].iter().collect::<Vec<_>>(), ["walk/stitch.rs", "walk/toes.rs"], "{graph:?}");
+    let cycles = file_cycles(&graph);
+    assert_eq!(cycles.len(), 1, "{cycles:?}");
+    assert!(cycles[0].starts_with("walk/stitch.rs → walk/toes.rs → walk/stitch.rs"), "{cycles:?}");
+}

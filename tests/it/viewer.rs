@@ -139,7 +139,7 @@ fn dragging_the_panel_edge_widens_it_and_keeps_the_picture_beside_it() {
     frame(&mut viewer, vec![]);
     frame(&mut viewer, vec![]);
     let (edge, shift) = (viewer.panel_px(), viewer.camera.shift_ndc_x);
-    assert!((edge - footfall::app::panel::PANEL_WIDTH_PX).abs() < 16.0, "opens at its default width: {edge}");
+    assert!((edge - footfall::app::viewer::PANEL_WIDTH_PX).abs() < 16.0, "opens at its default width: {edge}");
     let button = |x: f32, pressed: bool| egui::Event::PointerButton {
         pos: egui::pos2(x, 360.0),
         button: egui::PointerButton::Primary,

@@ -74,7 +74,7 @@ impl Region {
     pub fn signed_distance(&self, p: Vec2) -> f32 {
         match self {
             Region::Circle { centre, radius_m } => p.distance(*centre) - radius_m,
-            Region::Polygon(points) => crate::planning::footprint::signed_distance_to_convex(points, p),
+            Region::Polygon(points) => crate::planning::convex::signed_distance_to_convex(points, p),
         }
     }
 
