@@ -21,7 +21,7 @@ pub struct EvaluateArgs {
     #[arg(long, default_value = "docs/evaluation")]
     pub out_dir: PathBuf,
     /// Planners to compare.
-    #[arg(long, num_args = 1.., default_values = ["greedy", "beam", "best"])]
+    #[arg(long, num_args = 1.., default_values = ["greedy", "beam", "best"], value_parser = super::methods())]
     pub methods: Vec<Method>,
     /// The character the walks are stitched onto; default: the bundled CesiumMan.
     #[arg(long)]

@@ -23,7 +23,7 @@ pub struct ExperimentArgs {
     #[arg(long, default_value = "docs/experiment")]
     pub out_dir: PathBuf,
     /// Planner.
-    #[arg(long, default_value = "greedy")]
+    #[arg(long, default_value = "greedy", value_parser = super::methods())]
     pub method: Method,
     #[command(flatten)]
     pub read: ReadArgs,

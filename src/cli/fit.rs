@@ -20,7 +20,7 @@ pub struct FitArgs {
     #[arg(long, default_value = "line", help = path_help())]
     pub path: String,
     /// Planner.
-    #[arg(long, default_value = "best")]
+    #[arg(long, default_value = "best", value_parser = super::methods())]
     pub method: Method,
     /// Save the plan as JSON.
     #[arg(long)]

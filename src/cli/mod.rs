@@ -18,12 +18,14 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use footfall::Error;
 use footfall::motion::contact::ContactParams;
 use footfall::motion::feet::FeetOverride;
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::motion::take::LoadOptions;
 use footfall::motion::units::{Units, UpAxis};
+use footfall::planning::Method;
 use footfall::planning::path::{BUILTIN_NAMES, PathFile};
 use footfall::session::{LibrarySource, Note, Rig};
 
@@ -201,14 +203,36 @@ pub fn resolve_path(name_or_file: &str) -> Result<footfall::planning::path::Path
     Ok(PathFile::resolve(name_or_file)?)
 }
 
+/// A parser for a value named from `names` (each with its help line, as `--help` lists them), read with the type's
+/// own `FromStr`: the core names its choices and parses them, and only the command line knows clap.
+pub fn named<T>(names: impl IntoIterator<Item = (&'static str, &'static str)>) -> impl TypedValueParser<Value = T>
+where
+    T: std::str::FromStr<Err = String> + Clone + Send + Sync + 'static,
+{
+    let names: Vec<(&str, &str)> = names.into_iter().collect();
+    let canonical = names.iter().map(|(n, _)| *n).collect::<Vec<_>>();
+    PossibleValuesParser::new(names.into_iter().map(|(n, help)| PossibleValue::new(n).help(help))).try_map(
+        move |given: String| {
+            // Matched ignoring case where the flag allows it; parsed as the name it matched.
+            let name = canonical.iter().find(|n| n.eq_ignore_ascii_case(&given)).copied().unwrap_or(given.as_str());
+            name.parse::<T>()
+        },
+    )
+}
+
+/// Every planner's name and what it does, for `--method`.
+pub fn methods() -> impl TypedValueParser<Value = Method> {
+    named(Method::all().iter().map(|m| (m.name(), m.spec().about)))
+}
+
 /// How captures are read.
 #[derive(Args, Clone)]
 pub struct ReadArgs {
     /// Length unit of the files; inferred from the skeleton by default.
-    #[arg(long, ignore_case = true)]
+    #[arg(long, ignore_case = true, value_parser = named::<Units>(Units::ALL.map(|u| (u.name(), u.about()))))]
     pub units: Option<Units>,
     /// Up axis of the files; inferred from where the legs point by default.
-    #[arg(long, ignore_case = true)]
+    #[arg(long, ignore_case = true, value_parser = named::<UpAxis>(UpAxis::ALL.map(|a| (a.name(), a.about()))))]
     pub up: Option<UpAxis>,
     /// Left ankle joint name, where the automatic search fails.
     #[arg(long)]

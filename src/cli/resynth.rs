@@ -21,7 +21,7 @@ pub struct ResynthArgs {
     #[arg(long, default_value = "docs/evaluation")]
     pub out_dir: PathBuf,
     /// Planner.
-    #[arg(long, default_value = "best")]
+    #[arg(long, default_value = "best", value_parser = super::methods())]
     pub method: Method,
     /// Control points on the capture's pelvis track: every so many seconds, or `footfalls`.
     #[arg(long, default_value = "0.5")]

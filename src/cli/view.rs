@@ -18,7 +18,7 @@ pub struct ViewArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// The planner it starts with (the panel switches between them).
-    #[arg(long, default_value = "best")]
+    #[arg(long, default_value = "best", value_parser = super::methods())]
     pub method: Method,
     #[command(flatten)]
     pub character: CharacterArgs,

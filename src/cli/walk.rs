@@ -26,7 +26,7 @@ pub struct WalkArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// Planner.
-    #[arg(long, default_value = "best")]
+    #[arg(long, default_value = "best", value_parser = super::methods())]
     pub method: Method,
     #[command(flatten)]
     pub character: CharacterArgs,

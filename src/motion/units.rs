@@ -5,8 +5,8 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-/// A length unit a capture may be written in (`--help` lists them through [`clap::ValueEnum`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+/// A length unit a capture may be written in (`--help` lists them with [`Units::about`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Units {
     /// Metres.
     M,
@@ -49,6 +49,17 @@ impl Units {
         }
     }
 
+    /// What it is, in a few words (the command line's help for it).
+    pub fn about(self) -> &'static str {
+        match self {
+            Units::M => "Metres",
+            Units::Cm => "Centimetres",
+            Units::Mm => "Millimetres",
+            Units::In => "Inches",
+            Units::Cmu => "The CMU database's unit: 1/0.45 inch (about 5.64 cm)",
+        }
+    }
+
     /// The unit that makes `leg_length` (in file units) closest to a human leg, on a log scale so that a factor of
     /// two too long and too short weigh the same. `None` for a length that is not positive.
     pub fn infer_from_leg(leg_length: f32) -> Option<Units> {
@@ -82,7 +93,7 @@ impl FromStr for Units {
 pub const HUMAN_LEG_LENGTH_M: (f32, f32) = (0.5, 1.5);
 
 /// Which axis points up in the file.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum UpAxis {
     /// Y up (BVH's usual convention and footfall's own).
     #[default]
@@ -114,6 +125,19 @@ impl UpAxis {
             UpAxis::Z => "z",
         }
     }
+
+    /// What it is, in a few words (the command line's help for it).
+    pub fn about(self) -> &'static str {
+        match self {
+            UpAxis::Y => "Y up (BVH's usual convention and footfall's own)",
+            UpAxis::Z => "Z up (some exporters); rotated to Y up on load",
+        }
+    }
+}
+
+impl UpAxis {
+    /// Both, Y first.
+    pub const ALL: [UpAxis; 2] = [UpAxis::Y, UpAxis::Z];
 }
 
 /// How far down a leg must point, as the cosine of its angle from straight down: within 60°. A walking leg swings
@@ -167,18 +191,16 @@ mod tests {
     }
 
     #[test]
-    fn the_command_line_offers_the_names_parsing_takes() {
-        use clap::ValueEnum;
+    fn every_unit_and_axis_parses_from_its_name_in_either_case() {
         for u in Units::ALL {
-            let offered = u.to_possible_value().map(|v| v.get_name().to_string());
-            assert_eq!(offered.as_deref(), Some(u.name()));
-            assert_eq!(<Units as ValueEnum>::from_str(u.name(), false), Ok(u));
+            assert_eq!(u.name().parse(), Ok(u));
+            assert_eq!(u.name().to_uppercase().parse(), Ok(u));
+            assert!(!u.about().is_empty());
         }
-        let axes: Vec<String> = UpAxis::value_variants()
-            .iter()
-            .filter_map(|a| a.to_possible_value())
-            .map(|v| v.get_name().into())
-            .collect();
-        assert_eq!(axes, ["y", "z"]);
+        for a in UpAxis::ALL {
+            assert_eq!(a.name().parse(), Ok(a));
+            assert_eq!(a.name().to_uppercase().parse(), Ok(a));
+        }
+        assert!("x".parse::<UpAxis>().is_err() && "km".parse::<Units>().is_err());
     }
 }

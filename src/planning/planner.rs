@@ -111,16 +111,6 @@ impl Default for Method {
     }
 }
 
-impl clap::ValueEnum for Method {
-    fn value_variants<'a>() -> &'a [Self] {
-        REGISTRY
-    }
-
-    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(self.name()).help(self.0.about))
-    }
-}
-
 /// The library `method` plans from: `library` itself, or with its mirrored steps appended for methods that use them
 /// (captured steps keep their indices, so plans of every method index it alike). Stitch with the same library.
 pub fn prepare_library(library: Library, method: Method) -> (Library, Vec<String>) {

@@ -411,3 +411,18 @@ fn the_cycle_check_sees_a_cycle_through_a_reexport_and_names_its_files() {
     assert_eq!(cycles.len(), 1, "{cycles:?}");
     assert!(cycles[0].starts_with("walk/stitch.rs → walk/toes.rs → walk/stitch.rs"), "{cycles:?}");
 }
+
+#[test]
+fn clap_is_named_only_by_the_command_line() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let found: Vec<String> = files
+        .iter()
+        .filter_map(|f| f.strip_prefix(&src).ok().map(|rel| (f, rel)))
+        .filter(|(_, rel)| layer_of_file(rel) != Some("cli"))
+        .filter(|(f, _)| program_code(&std::fs::read_to_string(f).expect("UTF-8")).contains("clap"))
+        .map(|(_, rel)| rel.display().to_string())
+        .collect();
+    assert!(found.is_empty(), "clap outside src/cli (the core gives FromStr and lists of names): {found:?}");
+}
