@@ -426,3 +426,61 @@ fn clap_is_named_only_by_the_command_line() {
         .collect();
     assert!(found.is_empty(), "clap outside src/cli (the core gives FromStr and lists of names): {found:?}");
 }
+
+/// The figures README.md and ARCHITECTURE.md give that the tree itself can tell, checked against it: the layer
+/// table's rows, the malformed corpus's size, the bundled captures' count and size, `walk --json`'s keys.
+#[test]
+fn docs_figures_are_the_trees() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let read = |rel: &str| std::fs::read_to_string(root.join(rel)).expect("a doc");
+    let architecture = read("ARCHITECTURE.md");
+    let mut rows: Vec<&str> = architecture
+        .lines()
+        .filter(|l| l.starts_with("| `src/"))
+        .flat_map(|l| l.split(" | ").next().unwrap_or_default().split(", "))
+        .filter_map(|cell| cell.trim_start_matches("| ").trim_matches('`').strip_prefix("src/"))
+        .map(|name| name.trim_end_matches('/').trim_end_matches(".rs"))
+        .map(|name| if name == "main" { "cli" } else { name })
+        .collect();
+    rows.sort_unstable();
+    rows.dedup();
+    let mut layers: Vec<&str> = LAYERS.iter().flat_map(|l| l.iter().copied()).collect();
+    layers.sort_unstable();
+    assert_eq!(rows, layers, "ARCHITECTURE.md's layer table against the audit's LAYERS");
+
+    let readme = read("README.md");
+    let count = |dir: &Path| {
+        let mut files = Vec::new();
+        let mut todo = vec![dir.to_path_buf()];
+        while let Some(d) = todo.pop() {
+            for entry in std::fs::read_dir(&d).expect("a folder").flatten() {
+                let p = entry.path();
+                if p.is_dir() {
+                    todo.push(p);
+                } else if p.extension().is_some_and(|e| e == "bvh") {
+                    files.push(std::fs::metadata(&p).expect("metadata").len());
+                }
+            }
+        }
+        (files.len(), files.iter().sum::<u64>() as f64 / 1e6)
+    };
+    let (bad, _) = count(&root.join("tests/bvh_bad"));
+    let corpus = format!("a corpus of {bad} malformed files in `tests/bvh_bad/`");
+    assert!(readme.contains(&corpus), "README.md should say {corpus:?}");
+    let (captures, mb) = count(&root.join("assets/mocap"));
+    for said in [format!("the {captures} captures ({mb:.1} MB)"), format!("({captures} files, {mb:.1} MB)")] {
+        assert!(readme.contains(&said), "README.md should say {said:?} of assets/mocap");
+    }
+
+    let metrics = read("src/walk/metrics.rs");
+    let fields: Vec<String> = metrics
+        .split("pub struct WalkMetrics {")
+        .nth(1)
+        .and_then(|rest| rest.split("\n}").next())
+        .unwrap_or_default()
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub ")?.split(':').next().map(|f| format!("\"{f}\"")))
+        .collect();
+    let keys = format!("{{{}}}", fields.join(","));
+    assert!(readme.replace('\n', "").contains(&keys), "README.md's walk --json keys should be {keys}");
+}
