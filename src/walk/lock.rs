@@ -1,6 +1,6 @@
 //! Foot locking: wherever a foot is planted it is held on the plan's footprint at its standing height by two-bone leg
 //! IK, the hold faded in and out over a few frames at touchdown and lift-off, and no ankle goes below that height; then
-//! the toes are kept above the floor ([`crate::walk::toes`]).
+//! the toes are kept above the floor (`walk::toes`).
 
 use glam::Vec3;
 use rayon::prelude::*;

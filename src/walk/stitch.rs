@@ -10,7 +10,7 @@
 //! the knee kept in its plane and the foot keeping its orientation, with the lock faded in and out over `release_s`
 //! at touchdown and lift-off. No ankle goes below its bind-pose height, and a toe that would (a foot longer or an
 //! ankle lower than the capture's, pitched down at toe-off) turns the foot about the ankle instead, and the toe bends
-//! up where its skin would go through the floor ([`crate::walk::toes`]). A walk whose feet are never planted is refused: its
+//! up where its skin would go through the floor (`walk::toes`). A walk whose feet are never planted is refused: its
 //! metrics would read 0 for a rig that is not being driven.
 
 use std::collections::HashMap;
