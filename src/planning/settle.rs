@@ -164,6 +164,19 @@ mod tests {
     }
 
     #[test]
+    fn an_asked_turn_goes_the_short_way_and_no_further_than_a_turn_in_place() {
+        let stance = Stance { left: Vec2::new(0.0, -0.1), right: Vec2::new(0.0, 0.1), facing_rad: 0.0 };
+        assert!((asked_turn_rad(&stance, 0.2) + 0.2).abs() < 1e-6);
+        assert_eq!(asked_turn_rad(&stance, -1.0), MAX_SETTLE_TURN_RAD);
+        // From just past a half turn, the short way round is the other way, and clamped.
+        assert_eq!(asked_turn_rad(&stance, 3.0), -MAX_SETTLE_TURN_RAD);
+        let print = |side, y: f32| WorldFootprint { side, position: Vec2::new(0.03, y), yaw: 0.0, time_s: 0.0 };
+        let feet = [Some(print(Side::Left, -0.1)), Some(print(Side::Right, 0.14))];
+        assert!((off_stance_m(&feet, &stance) - 0.05).abs() < 1e-6, "the worse foot's distance");
+        assert_eq!(off_stance_m(&[feet[0], None], &stance), f32::INFINITY, "a foot that never stood");
+    }
+
+    #[test]
     fn turns_feet_and_body_onto_the_stance_from_touchdown() {
         let s = Settle::onto_stance(&[closing_step()], &stance_path(Vec::new())).expect("a settle");
         assert_eq!(s.start_s, 0.8, "from the landing's touchdown");

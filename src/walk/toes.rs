@@ -226,3 +226,40 @@ fn bend_toe(g: &ToeGuard, character: &Character, pose: &mut [Transform], world: 
     pose[toe] = Transform::from_matrix(parent.inverse() * about * m);
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::walk::test_rig::walk_of;
+
+    /// The test rig with a left toe 15 cm ahead of and 5 cm below its ankle.
+    fn toed() -> Character {
+        let mut c = crate::walk::test_rig::legged();
+        let rest = Transform { translation: Vec3::new(0.0, -0.05, 0.15), ..Transform::IDENTITY };
+        c.nodes.push(crate::walk::character::Node { name: "ToeL".into(), parent: Some(3), rest });
+        c
+    }
+
+    #[test]
+    fn a_toe_pitched_under_its_rest_height_is_turned_back_up_about_the_ankle() {
+        let c = toed();
+        // The foot pitched 0.4 rad toe-down: the toe dips under its standing height of 5 cm.
+        let walk = walk_of(&c, 1, |_, p| p[3].rotation = Quat::from_rotation_x(0.4), [Vec::new(), Vec::new()]);
+        let guard = ToeGuard::new(&walk, &c, 3, 7);
+        let mut pose = walk.poses[0].clone();
+        let mut world = c.world_from_nodes(&pose, walk.world_from_model);
+        let (ankle, toe_before) = (world[3].w_axis.truncate(), world[7].w_axis.y);
+        assert!(toe_before < 0.05 - 0.01, "{toe_before}");
+        guard.guard(&c, &mut pose, &mut world);
+        assert!((world[7].w_axis.y - 0.05).abs() < 1e-4, "toe at {}", world[7].w_axis.y);
+        assert!(world[3].w_axis.truncate().distance(ankle) < 1e-5, "the ankle stays");
+        // The world matrices kept up to date are the ones the pose gives.
+        let fresh = c.world_from_nodes(&pose, walk.world_from_model);
+        assert!(fresh.iter().zip(&world).all(|(a, b)| a == b));
+        // A toe above its height is left as it is.
+        let level = walk_of(&c, 1, |_, _| {}, [Vec::new(), Vec::new()]);
+        let (mut pose, mut world) = (level.poses[0].clone(), c.world_from_nodes(&level.poses[0], Mat4::IDENTITY));
+        guard.guard(&c, &mut pose, &mut world);
+        assert_eq!(pose, level.poses[0]);
+    }
+}
