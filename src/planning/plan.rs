@@ -6,12 +6,12 @@ use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
 use crate::files::{FileError, write_atomically};
+use crate::motion::ease::smoothstep;
 use crate::motion::feet::Side;
-use crate::motion::ground::{GroundFrame, wrap_angle};
+use crate::motion::ground::{GroundFrame, rotate, wrap_angle};
 use crate::motion::library::Library;
 use crate::planning::Adaptation;
 use crate::planning::Error;
-use crate::planning::settle::{Settle, last_feet};
 
 /// A foot planted in the world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -185,6 +185,62 @@ pub struct Plan {
     pub settle: Option<Settle>,
 }
 
+/// A turn in place after the last step (found by [`crate::planning::settle`]: `Settle::onto_stance`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settle {
+    /// When it starts (the last step's touchdown: from then both feet are down), s.
+    pub start_s: f32,
+    /// How long it takes, s.
+    pub duration_s: f32,
+    /// Where the body turns about: the middle of the two ankles, `(x, z)`, m.
+    pub pivot: Vec2,
+    /// The body's turn about `pivot`, rad (counter-clockwise from above, as yaw).
+    pub body_turn_rad: f32,
+    /// Each foot's turn about its ankle, rad, by `Side::index`.
+    pub foot_turn_rad: [f32; 2],
+}
+
+impl Settle {
+    /// When it ends, s.
+    pub fn end_s(&self) -> f32 {
+        self.start_s + self.duration_s
+    }
+
+    /// How far it has turned at `t_s`: 0 before it starts, 1 once it ends.
+    pub fn weight(&self, t_s: f32) -> f32 {
+        smoothstep((t_s - self.start_s) / self.duration_s.max(1e-4))
+    }
+
+    /// `sample`, a root of the last step (or held after it), as the settle has turned it by then.
+    pub fn root_at(&self, sample: RootSample) -> RootSample {
+        let w = self.weight(sample.time_s);
+        if w <= 0.0 {
+            return sample;
+        }
+        let turn = self.body_turn_rad * w;
+        RootSample {
+            position: self.pivot + rotate(sample.position - self.pivot, turn),
+            heading: wrap_angle(sample.heading + turn),
+            ..sample
+        }
+    }
+
+    /// `foot` once the settle has turned it.
+    pub fn turned(&self, foot: WorldFootprint) -> WorldFootprint {
+        WorldFootprint { yaw: wrap_angle(foot.yaw + self.foot_turn_rad[foot.side.index()]), ..foot }
+    }
+}
+
+/// Where each foot last stood in `steps`, by `Side::index`.
+pub fn last_feet(steps: &[PlannedStep]) -> [Option<WorldFootprint>; 2] {
+    let mut feet = [None, None];
+    for s in steps {
+        feet[s.support.side.index()] = Some(s.support);
+        feet[s.landing.side.index()] = Some(s.landing);
+    }
+    feet
+}
+
 /// One frame of a plan's root.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RootSample {
@@ -279,6 +335,33 @@ impl Plan {
         let text = std::fs::read_to_string(file).map_err(|e| Error::read(file, &e))?;
         serde_json::from_str(&text)
             .map_err(|e| Error::input(file, format!("{}; expected a footfall plan", crate::files::json_problem(&e))))
+    }
+}
+
+#[cfg(test)]
+impl PlannedStep {
+    /// Step `k` of a test walk along +x: 0.5 s (five 0.1 s frames) and 0.5 m each, the `swing` foot landing 0.5 m
+    /// ahead of the support foot 0.4 s in; the unit tests of the layers above plan with these.
+    pub(crate) fn along_x(k: usize, swing: Side) -> Self {
+        let print = |side, x: f32, t| WorldFootprint { side, position: Vec2::new(x, 0.0), yaw: 0.0, time_s: t };
+        let (x, t) = (0.5 * k as f32, 0.5 * k as f32);
+        PlannedStep {
+            library_step: 0,
+            source_file: Default::default(),
+            first_frame: 0,
+            end_frame: 5,
+            swing,
+            start_s: t,
+            frame_time_s: 0.1,
+            world_from_step: GroundFrame { origin: Vec2::new(x, 0.0), yaw: 0.0 },
+            support: print(swing.other(), x, t),
+            landing: print(swing, x + 0.5, t + 0.4),
+            cost: CostTerms::default(),
+            adapt: Default::default(),
+            root: vec![Vec2::new(x, 0.0); 5],
+            root_heading: vec![0.0; 5],
+            lifted: None,
+        }
     }
 }
 

@@ -24,10 +24,11 @@ use crate::scene::build::{
 use crate::scene::camera::OrbitCamera;
 use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
 use crate::session::{Planned, Rig, Session, Stitched};
+use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::{StitchOptions, Walk};
+use crate::walk::stitch::StitchOptions;
 
 /// What the viewer starts with.
 pub struct ViewerInputs {
@@ -108,6 +109,10 @@ pub enum ScriptAction {
     /// Close the window.
     Quit,
 }
+
+/// Width of the side panel when the viewer opens, px (points, before HiDPI scaling); here, not in panel.rs, which
+/// draws it: the viewer sizes its 3D view around the panel, and panel.rs is the viewer's own drawing.
+pub const PANEL_WIDTH_PX: f32 = 270.0;
 
 /// Time after the last change of an extraction parameter before the library is rebuilt, s.
 pub const REBUILD_DEBOUNCE_S: f64 = 0.3;
@@ -241,7 +246,7 @@ impl Viewer {
             .with_constraints(inputs.constraints),
             camera: OrbitCamera::default(),
             size_px: Vec2::new(1280.0, 720.0),
-            panel_px: super::panel::PANEL_WIDTH_PX,
+            panel_px: PANEL_WIDTH_PX,
             fitted: None,
             status: "fitting…".into(),
             error: None,

@@ -1,6 +1,7 @@
 //! What can be wrong in a BVH file, with the file and line it was found on.
 
-use super::*;
+use std::fmt;
+use std::path::{Path, PathBuf};
 
 /// A BVH file could not be read; names the file and line.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,6 +1,8 @@
 //! The motion section: frame lines into one flat list of numbers, each line checked against the header.
 
-use super::*;
+use std::path::Path;
+
+use super::error::{BvhError, BvhErrorKind};
 
 /// Frame lines into numbers, one line at a time, checking each against the header.
 pub(super) struct FrameReader {

@@ -1,6 +1,12 @@
 //! The hierarchy section, parsed with an explicit stack of open blocks.
 
-use super::*;
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::error::{BvhError, BvhErrorKind};
+use super::joint::{BvhJoint, Channel};
+use super::lexer::Lexer;
 
 /// A `{` still waiting for its `}`: a joint, or an End Site of a joint.
 pub(super) struct OpenBlock {

@@ -1,7 +1,11 @@
 //! The BVH tokenizer: tokens and lines of the text with their line numbers, and the labelled numbers and vectors the
 //! hierarchy is made of.
 
-use super::*;
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::error::{BvhError, BvhErrorKind};
 
 /// Walks `text` token by token, counting lines, without allocating.
 pub(super) struct Lexer<'a> {
@@ -131,7 +135,7 @@ impl<'a> Lexer<'a> {
     }
 }
 
-pub(super) fn parse_number(tok: &str) -> Result<f64, BvhErrorKind> {
+fn parse_number(tok: &str) -> Result<f64, BvhErrorKind> {
     match tok.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(BvhErrorKind::NotFinite(tok.into())),

@@ -4,67 +4,7 @@
 //! stack) and the motion section line by line into one flat `Vec<f32>` (no per-token allocation, so a large file
 //! costs about 4 bytes per number it holds).
 
-use std::fmt;
-use std::path::{Path, PathBuf};
-
-use glam::Vec3;
-
-/// One animation channel of a joint, as written after `CHANNELS`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Channel {
-    /// Translation along X.
-    Xposition,
-    /// Translation along Y.
-    Yposition,
-    /// Translation along Z.
-    Zposition,
-    /// Rotation about X, degrees in the file.
-    Xrotation,
-    /// Rotation about Y, degrees in the file.
-    Yrotation,
-    /// Rotation about Z, degrees in the file.
-    Zrotation,
-}
-
-impl Channel {
-    fn parse(token: &str) -> Option<Self> {
-        // Exporters disagree on case ("Xrotation", "XROTATION", "xRotation"); the meaning does not.
-        let lower = token.to_ascii_lowercase();
-        Some(match lower.as_str() {
-            "xposition" => Self::Xposition,
-            "yposition" => Self::Yposition,
-            "zposition" => Self::Zposition,
-            "xrotation" => Self::Xrotation,
-            "yrotation" => Self::Yrotation,
-            "zrotation" => Self::Zrotation,
-            _ => return None,
-        })
-    }
-
-    /// True for the three translation channels.
-    pub fn is_position(self) -> bool {
-        matches!(self, Self::Xposition | Self::Yposition | Self::Zposition)
-    }
-}
-
-/// A joint of the hierarchy, in file order (a parent always comes before its children).
-#[derive(Clone, Debug, PartialEq)]
-pub struct BvhJoint {
-    /// Name as written after `ROOT`/`JOINT` (the rest of that line, so names with spaces survive).
-    pub name: String,
-    /// Index of the parent joint; `None` for a root.
-    pub parent: Option<usize>,
-    /// `OFFSET` from the parent, in file units.
-    pub offset: Vec3,
-    /// Channels in the file's order for this joint.
-    pub channels: Vec<Channel>,
-    /// Index of this joint's first channel within a frame's values.
-    pub first_channel: usize,
-    /// Offset of an `End Site` below this joint, if any.
-    pub end_site: Option<Vec3>,
-    /// Line where the joint is declared.
-    pub line: usize,
-}
+use std::path::Path;
 
 /// A parsed BVH file: hierarchy plus every frame's channel values.
 #[derive(Clone, Debug, PartialEq)]
@@ -234,15 +174,19 @@ fn parse_header<'a>(text: &'a str, path: &Path) -> Result<Header<'a>, BvhError> 
 mod error;
 mod frames;
 mod hierarchy;
+mod joint;
 mod lexer;
 
 pub use error::{BvhError, BvhErrorKind};
 use frames::FrameReader;
 use hierarchy::parse_hierarchy;
+pub use joint::{BvhJoint, Channel};
 use lexer::Lexer;
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec3;
+
     use super::*;
 
     const TINY: &str = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n JOINT Left Leg\n {\n  OFFSET 1 -2 0\n  CHANNELS 3 Xrotation Zrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -3 0\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.5\n1 2 3 4 5 6 7 8 9\n-1 -2 -3 -4 -5 -6 -7 -8 -9\n";

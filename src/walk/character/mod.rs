@@ -45,6 +45,13 @@ impl Transform {
     pub fn matrix(&self) -> Mat4 {
         Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
     }
+
+    /// From a matrix `parent_from_node` without shear (what the walk's IK and turns compose); the rotation
+    /// renormalised, as matrix products drift off unit length.
+    pub fn from_matrix(m: Mat4) -> Self {
+        let (scale, rotation, translation) = m.to_scale_rotation_translation();
+        Self { translation, rotation: rotation.normalize(), scale }
+    }
 }
 
 /// One node of the character's hierarchy.
@@ -252,6 +259,18 @@ impl Character {
             out.push(parent * pose[i].matrix());
         }
         out
+    }
+
+    /// Brings `world` (from [`Self::world_from_nodes`] of `pose`) up to date after the local transforms of the nodes
+    /// marked in `below` changed, those nodes being a whole subtree ([`Self::node_and_below`]): the same products in
+    /// the same order, so the matrices are exactly the ones a new `world_from_nodes` would give.
+    pub fn update_world_below(&self, world: &mut [Mat4], pose: &[Transform], world_from_model: Mat4, below: &[bool]) {
+        for (i, node) in self.nodes.iter().enumerate() {
+            if below[i] {
+                let parent = node.parent.map_or(world_from_model, |p| world[p]);
+                world[i] = parent * pose[i].matrix();
+            }
+        }
     }
 
     /// The meshes drawn in `pose`, placed by `world_from_model`.
