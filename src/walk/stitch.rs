@@ -20,6 +20,7 @@ use rayon::prelude::*;
 
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
+use crate::motion::steps::Gait;
 use crate::planning::plan::Plan;
 use crate::planning::settle::last_feet;
 use crate::walk::blend::blend_seams;
@@ -184,6 +185,23 @@ fn stitch_chained(
         && let Some(side) = [Side::Left, Side::Right].into_iter().find(|s| walk.planted[s.index()].is_empty())
     {
         let ankle = &character.nodes[walk.legs[side.index()][2]].name;
+        let running =
+            plan.steps.iter().filter(|s| library.steps.get(s.library_step).is_some_and(|s| s.gait == Gait::Run));
+        let running = running.count();
+        if running > 0 {
+            // A running step's contacts are a few frames at its seams, where blending moves the feet: not found on
+            // the blended motion, so this rig is not at fault (docs/running.md).
+            return Err(Error::input(
+                &character.path,
+                format!(
+                    "cannot stitch this walk yet: {running} of its {} steps are running steps, and running contacts \
+                     are too short to find on the blended motion (its {} foot is never planted); the plan itself \
+                     is sound: footfall fit --path NAME --json plans and scores it (docs/running.md)",
+                    plan.steps.len(),
+                    side.name()
+                ),
+            ));
+        }
         return Err(Error::input(
             &character.path,
             format!(

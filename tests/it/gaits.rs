@@ -72,3 +72,21 @@ fn a_run_walked_for_want_of_running_steps_is_warned_about() {
     let run = fit(both, &path, Method::BEST).expect("plans");
     assert!(!lag_warnings(&run, &path, both).iter().any(|w| w.contains("past the 2.2 m/s")));
 }
+
+#[test]
+fn a_run_that_cannot_be_stitched_yet_says_so_and_a_walk_still_stitches() {
+    let (_, both) = libraries();
+    let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let rig = footfall::session::Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})
+        .expect("CesiumMan loads");
+    let options = footfall::walk::stitch::StitchOptions::default();
+    let run = fit(both, &line(&[3.5; 4]), Method::BEST).expect("plans");
+    let e = footfall::walk::stitch::stitch(both, &run, &rig.character, &rig.map, &options)
+        .map(|_| ())
+        .expect_err("running steps are not stitched yet");
+    // Not blamed on the rig: the bone-map advice is for walks whose feet never plant.
+    let said = e.to_string();
+    assert!(said.contains("running steps") && !said.contains("--bone-map"), "{said}");
+    let walk = fit(both, &line(&[1.2; 4]), Method::BEST).expect("plans");
+    assert!(footfall::walk::stitch::stitch(both, &walk, &rig.character, &rig.map, &options).is_ok());
+}
