@@ -482,7 +482,13 @@ fn docs_figures_are_the_trees() {
     layers.sort_unstable();
     assert_eq!(rows, layers, "ARCHITECTURE.md's layer table against the audit's LAYERS");
 
-    let readme = read("README.md");
+    // The README and the pages it links to, where the figures now live.
+    let mut readme = read("README.md");
+    for entry in std::fs::read_dir(root.join("docs")).expect("docs/").flatten() {
+        if entry.path().extension().is_some_and(|e| e == "md") {
+            readme.push_str(&std::fs::read_to_string(entry.path()).expect("a doc"));
+        }
+    }
     let count = |dir: &Path| {
         let mut files = Vec::new();
         let mut todo = vec![dir.to_path_buf()];
@@ -500,10 +506,10 @@ fn docs_figures_are_the_trees() {
     };
     let (bad, _) = count(&root.join("tests/bvh_bad"));
     let corpus = format!("a corpus of {bad} malformed files in `tests/bvh_bad/`");
-    assert!(readme.contains(&corpus), "README.md should say {corpus:?}");
+    assert!(readme.contains(&corpus), "README.md or docs/ should say {corpus:?}");
     let (captures, mb) = count(&root.join("assets/mocap"));
     for said in [format!("the {captures} captures ({mb:.1} MB)"), format!("({captures} files, {mb:.1} MB)")] {
-        assert!(readme.contains(&said), "README.md should say {said:?} of assets/mocap");
+        assert!(readme.contains(&said), "README.md or docs/ should say {said:?} of assets/mocap");
     }
 
     let metrics = read("src/walk/metrics.rs");
@@ -516,5 +522,5 @@ fn docs_figures_are_the_trees() {
         .filter_map(|l| l.trim().strip_prefix("pub ")?.split(':').next().map(|f| format!("\"{f}\"")))
         .collect();
     let keys = format!("{{{}}}", fields.join(","));
-    assert!(readme.replace('\n', "").contains(&keys), "README.md's walk --json keys should be {keys}");
+    assert!(readme.replace('\n', "").contains(&keys), "the docs' walk --json keys should be {keys}");
 }
