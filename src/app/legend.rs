@@ -8,11 +8,11 @@ use glam::Vec3;
 use super::ui_paint::{UiFrame, UiPainter};
 use crate::motion::feet::Side;
 use crate::motion::ground::lift;
-use crate::planning::path::Constraints;
+use crate::planning::path::Path;
 use crate::render::{GpuContext, HEADLESS_FORMAT};
 use crate::scene::build::{
-    Layers, facing_color, footprint_color, keep_out_edge, keep_out_fill, path_color, root_color, stance_color,
-    stone_edge, stone_fill,
+    Layers, facing_color, footprint_color, keep_out_edge, keep_out_fill, path_color, root_color, running_path_color,
+    running_stretches, stance_color, stone_edge, stone_fill,
 };
 use crate::scene::{Ground, Rgba, Scene};
 
@@ -38,8 +38,9 @@ pub struct Legend {
 }
 
 impl Legend {
-    /// The legend of a picture drawn with `layers` of a path asking `constraints`.
-    pub fn of(constraints: &Constraints, layers: &Layers) -> Self {
+    /// The legend of a picture of `path` drawn with `layers`.
+    pub fn of(path: &Path, layers: &Layers) -> Self {
+        let constraints = path.constraints();
         let mut entries = Vec::new();
         if layers.footprints {
             entries.push((Mark::Foot(footprint_color(Side::Left), false), "left foot"));
@@ -48,6 +49,12 @@ impl Legend {
         }
         if layers.path {
             entries.push((Mark::Line(path_color(), 2.5), "path"));
+            let n = ((path.duration_s() / 0.05).ceil() as usize).max(1);
+            let points: Vec<Vec3> =
+                (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
+            if !running_stretches(&points, 0.05).is_empty() {
+                entries.push((Mark::Line(running_path_color(), 2.5), "path at a run's pace"));
+            }
             entries.push((Mark::Dot(path_color()), "control point (1 s apart)"));
         }
         if layers.root_path {
@@ -239,19 +246,22 @@ mod tests {
     #[test]
     fn a_legend_lists_what_the_picture_holds_and_nothing_else() {
         let line = PathFile::builtin("line").expect("built in");
-        let plain = Legend::of(line.constraints(), &Layers::default());
+        let plain = Legend::of(&line, &Layers::default());
         assert_eq!(
             plain.labels(),
             ["left foot", "right foot", "step under way", "path", "control point (1 s apart)", "pelvis track"]
         );
         let door = PathFile::builtin("door").expect("built in");
-        let asks = Legend::of(door.constraints(), &Layers::default()).labels();
+        let asks = Legend::of(&door, &Layers::default()).labels();
         assert!(asks.contains(&"keep out") && asks.contains(&"goal stance"), "{asks:?}");
         assert!(!asks.contains(&"stepping stone"), "door has no stones: {asks:?}");
         let stones = PathFile::builtin("stones").expect("built in");
-        assert!(Legend::of(stones.constraints(), &Layers::default()).labels().contains(&"stepping stone"));
+        assert!(Legend::of(&stones, &Layers::default()).labels().contains(&"stepping stone"));
+        let paces = PathFile::builtin("walk-run-walk").expect("built in");
+        assert!(Legend::of(&paces, &Layers::default()).labels().contains(&"path at a run's pace"));
+        assert!(!plain.labels().contains(&"path at a run's pace"), "line is walked");
         let bare = Layers { footprints: false, root_path: false, constraints: false, ..Layers::default() };
-        assert_eq!(Legend::of(door.constraints(), &bare).labels(), ["path", "control point (1 s apart)"]);
+        assert_eq!(Legend::of(&door, &bare).labels(), ["path", "control point (1 s apart)"]);
     }
 
     #[test]

@@ -5,6 +5,7 @@ use glam::{Mat4, Quat, Vec2, Vec3};
 
 use crate::motion::feet::Side;
 use crate::motion::ground::{dir_of, lift};
+use crate::planning::gait::RUN_FROM_MPS;
 use crate::planning::metrics::STONE_WARNING_M;
 use crate::planning::path::{Constraints, Path, Region};
 use crate::planning::plan::Plan;
@@ -46,6 +47,28 @@ pub fn footprint_color(side: Side) -> Rgba {
 /// for a stone's slate rim).
 pub fn path_color() -> Rgba {
     srgb(25, 25, 30, 1.0)
+}
+
+/// The drawn path where it goes at a run's pace: crimson, told from the walking path's near black and from both feet.
+pub fn running_path_color() -> Rgba {
+    srgb(205, 25, 85, 1.0)
+}
+
+/// The runs of `points` (sampled `dt_s` apart) where the path goes at least [`RUN_FROM_MPS`]: where the planner
+/// takes running steps.
+pub fn running_stretches(points: &[Vec3], dt_s: f32) -> Vec<Vec<Vec3>> {
+    let mut out: Vec<Vec<Vec3>> = Vec::new();
+    let mut open = false;
+    for pair in points.windows(2) {
+        let fast = pair[0].distance(pair[1]) / dt_s >= RUN_FROM_MPS;
+        match (fast, open) {
+            (true, true) => out.last_mut().into_iter().for_each(|run| run.push(pair[1])),
+            (true, false) => out.push(vec![pair[0], pair[1]]),
+            _ => {}
+        }
+        open = fast;
+    }
+    out
 }
 
 /// The plan's root (pelvis) track: white, so it is told from the path and from the left foot's blue.
@@ -230,8 +253,16 @@ pub fn build_scene(moment: &Moment, layers: &Layers, camera: crate::scene::camer
     }
     if let (Some(path), true) = (moment.path, layers.path) {
         let n = ((path.duration_s() / 0.05).ceil() as usize).max(1);
-        let points = (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
+        let points: Vec<Vec3> =
+            (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
+        let running = running_stretches(&points, 0.05);
         scene.lines.push(Polyline { points, color: path_color(), width_px: PATH_WIDTH_PX });
+        // Over it, where the path asks a run's pace: the planner runs there (`planning::gait`).
+        scene.lines.extend(running.into_iter().map(|points| Polyline {
+            points,
+            color: running_path_color(),
+            width_px: PATH_WIDTH_PX,
+        }));
         scene.dots.extend(path.points().iter().map(|p| Dot {
             position: lift(p.position, 0.0),
             color: path_color(),
@@ -306,6 +337,21 @@ mod tests {
             steps: vec![step(0, Side::Left), step(1, Side::Right)],
             settle: None,
         }
+    }
+
+    #[test]
+    fn a_path_is_crimson_where_it_asks_a_run_and_only_there() {
+        let at = |x: f32| Vec3::new(x, 0.0, 0.0);
+        // 0.05 s apart: 1.3 m/s, then 3.5 m/s, then 1.3 m/s again.
+        let mut xs = vec![0.0f32];
+        for v in [1.3, 1.3, 3.5, 3.5, 3.5, 1.3] {
+            let last = xs.last().copied().unwrap_or(0.0);
+            xs.push(last + v * 0.05);
+        }
+        let points: Vec<Vec3> = xs.iter().map(|&x| at(x)).collect();
+        let runs = running_stretches(&points, 0.05);
+        assert_eq!(runs, vec![points[2..6].to_vec()], "one stretch, from where the run starts to where it ends");
+        assert!(running_stretches(&points[..3], 0.05).is_empty(), "a walk has none");
     }
 
     #[test]
