@@ -11,8 +11,8 @@ use crate::motion::ground::lift;
 use crate::planning::path::Path;
 use crate::render::{GpuContext, HEADLESS_FORMAT};
 use crate::scene::build::{
-    Layers, facing_color, footprint_color, keep_out_edge, keep_out_fill, path_color, root_color, running_path_color,
-    running_stretches, stance_color, stone_edge, stone_fill,
+    Layers, PATH_LINE_S, facing_color, footprint_color, keep_out_edge, keep_out_fill, path_color, path_line,
+    root_color, running_path_color, running_stretches, stance_color, stone_edge, stone_fill,
 };
 use crate::scene::{Ground, Rgba, Scene};
 
@@ -49,10 +49,7 @@ impl Legend {
         }
         if layers.path {
             entries.push((Mark::Line(path_color(), 2.5), "path"));
-            let n = ((path.duration_s() / 0.05).ceil() as usize).max(1);
-            let points: Vec<Vec3> =
-                (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
-            if !running_stretches(&points, 0.05).is_empty() {
+            if !running_stretches(&path_line(path), PATH_LINE_S).is_empty() {
                 entries.push((Mark::Line(running_path_color(), 2.5), "path at a run's pace"));
             }
             entries.push((Mark::Dot(path_color()), "control point (1 s apart)"));

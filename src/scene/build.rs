@@ -54,6 +54,15 @@ pub fn running_path_color() -> Rgba {
     srgb(205, 25, 85, 1.0)
 }
 
+/// Time between the points of the path's drawn line, s.
+pub const PATH_LINE_S: f32 = 0.05;
+
+/// The path's drawn line: where it is every [`PATH_LINE_S`], on the ground.
+pub fn path_line(path: &Path) -> Vec<Vec3> {
+    let n = ((path.duration_s() / PATH_LINE_S).ceil() as usize).max(1);
+    (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * PATH_LINE_S).position, 0.0)).collect()
+}
+
 /// The runs of `points` (sampled `dt_s` apart) where the path goes at least [`RUN_FROM_MPS`]: where the planner
 /// takes running steps.
 pub fn running_stretches(points: &[Vec3], dt_s: f32) -> Vec<Vec<Vec3>> {
@@ -252,10 +261,8 @@ pub fn build_scene(moment: &Moment, layers: &Layers, camera: crate::scene::camer
         draw_constraints(&mut scene, path.constraints(), &points, moment.plan);
     }
     if let (Some(path), true) = (moment.path, layers.path) {
-        let n = ((path.duration_s() / 0.05).ceil() as usize).max(1);
-        let points: Vec<Vec3> =
-            (0..=n).map(|i| lift(path.at(path.start_s() + i as f32 * 0.05).position, 0.0)).collect();
-        let running = running_stretches(&points, 0.05);
+        let points = path_line(path);
+        let running = running_stretches(&points, PATH_LINE_S);
         scene.lines.push(Polyline { points, color: path_color(), width_px: PATH_WIDTH_PX });
         // Over it, where the path asks a run's pace: the planner runs there (`planning::gait`).
         scene.lines.extend(running.into_iter().map(|points| Polyline {
