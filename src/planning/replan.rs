@@ -78,7 +78,9 @@ pub fn replan(
         Some(change_s) => keepable(previous, change_s),
     };
     let plan = planner.plan_after(path, &previous.steps[..kept])?;
-    let kept = if plan.steps.len() >= kept { kept } else { 0 };
+    // What was kept, counted rather than assumed: a planner that cannot resume plans the whole path, which may or
+    // may not begin with the same steps.
+    let kept = plan.steps.iter().zip(&previous.steps[..kept]).take_while(|(a, b)| a == b).count();
     Ok(Replanned { plan, kept })
 }
 
