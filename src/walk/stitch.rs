@@ -6,7 +6,8 @@
 //! difference between the last pose and the new step's first pose, per joint rotation and for the hips, is added to
 //! the new step and decays to nothing over `blend_s` with a smoothstep, so nothing jumps while the new step's own
 //! motion plays from its first frame. Then the feet are locked: wherever a foot is planted (contact spans found on
-//! the blended motion, the same rule as for the captures) it is held at its mean planted position by two-bone leg IK,
+//! the blended motion, the same rule as for the captures; in running steps, the support's contact in its own capture,
+//! [`crate::walk::planted::planted_with_runs`]) it is held at its mean planted position by two-bone leg IK,
 //! the knee kept in its plane and the foot keeping its orientation, with the lock faded in and out over `release_s`
 //! at touchdown and lift-off. No ankle goes below its bind-pose height, and a toe that would (a foot longer or an
 //! ankle lower than the capture's, pitched down at toe-off) turns the foot about the ankle instead, and the toe bends
@@ -20,13 +21,12 @@ use rayon::prelude::*;
 
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
-use crate::motion::steps::Gait;
 use crate::planning::plan::Plan;
 use crate::planning::settle::last_feet;
 use crate::walk::blend::blend_seams;
 use crate::walk::character::{Character, Transform};
 use crate::walk::lock::{footprint_times, lock_feet};
-use crate::walk::planted::find_planted;
+use crate::walk::planted::planted_with_runs;
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
 use crate::walk::sample::{PlanSampler, world_positions};
 use crate::walk::turn::turn_in_place;
@@ -178,30 +178,13 @@ fn stitch_chained(
         ankle_height_m,
         start_s: first.start_s,
     };
-    walk.planted = find_planted(&walk, character);
+    walk.planted = planted_with_runs(&walk, character, library, plan, &step_of_frame);
     // A foot never planted in a walk of several steps is not following the captures (its leg is not the one the
     // mesh hangs from, or it moves in other units); measuring it would report 0 skate for a broken walk.
     if plan.steps.len() > 1
         && let Some(side) = [Side::Left, Side::Right].into_iter().find(|s| walk.planted[s.index()].is_empty())
     {
         let ankle = &character.nodes[walk.legs[side.index()][2]].name;
-        let running =
-            plan.steps.iter().filter(|s| library.steps.get(s.library_step).is_some_and(|s| s.gait == Gait::Run));
-        let running = running.count();
-        if running > 0 {
-            // A running step's contacts are a few frames at its seams, where blending moves the feet: not found on
-            // the blended motion, so this rig is not at fault (docs/running.md).
-            return Err(Error::input(
-                &character.path,
-                format!(
-                    "cannot stitch this walk yet: {running} of its {} steps are running steps, and running contacts \
-                     are too short to find on the blended motion (its {} foot is never planted); the plan itself \
-                     is sound: footfall fit --path NAME --json plans and scores it (docs/running.md)",
-                    plan.steps.len(),
-                    side.name()
-                ),
-            ));
-        }
         return Err(Error::input(
             &character.path,
             format!(

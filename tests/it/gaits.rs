@@ -74,19 +74,31 @@ fn a_run_walked_for_want_of_running_steps_is_warned_about() {
 }
 
 #[test]
-fn a_run_that_cannot_be_stitched_yet_says_so_and_a_walk_still_stitches() {
+fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_in_flight() {
     let (_, both) = libraries();
     let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
     let rig = footfall::session::Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})
         .expect("CesiumMan loads");
     let options = footfall::walk::stitch::StitchOptions::default();
     let run = fit(both, &line(&[3.5; 4]), Method::BEST).expect("plans");
-    let e = footfall::walk::stitch::stitch(both, &run, &rig.character, &rig.map, &options)
-        .map(|_| ())
-        .expect_err("running steps are not stitched yet");
-    // Not blamed on the rig: the bone-map advice is for walks whose feet never plant.
-    let said = e.to_string();
-    assert!(said.contains("running steps") && !said.contains("--bone-map"), "{said}");
+    assert!(gaits(both, &run).iter().all(|&g| g == Gait::Run), "{:?}", gaits(both, &run));
+    let walk = footfall::walk::stitch::stitch(both, &run, &rig.character, &rig.map, &options).expect("a run stitches");
+    let planted = |side: usize, k: usize| walk.planted[side].iter().any(|s| (s.start..s.end).contains(&k));
+    let frame = |t: f32| ((t - walk.start_s) * walk.fps).round() as usize;
+    for (i, step) in run.steps.iter().enumerate().skip(1) {
+        let (first, end) = (frame(step.start_s), frame(step.end_s()));
+        let support = step.support.side.index();
+        // Down as the step begins, the other foot up: a run has no double support.
+        assert!(planted(support, first + 1) && !planted(1 - support, first + 1), "step {i} at frame {first}");
+        // A run's contact is about a fifth of a second, under half its step; then both feet are in the air.
+        let down = (first..end).filter(|&k| planted(support, k)).count();
+        assert!(down > 0 && 2 * down < end - first, "step {i}: {down} of {} frames down", end - first);
+        assert!(!planted(0, end - 3) && !planted(1, end - 3), "step {i}: a foot planted in flight at {}", end - 3);
+    }
+    // Locked where planted: each contact's ankle stays on its footprint.
+    let m = footfall::walk::metrics::measure_walk(&walk, &rig.character, &line(&[3.5; 4]));
+    assert!(m.foot_skate_mm_per_frame < 0.1, "{m:?}");
+    // Walking steps are planted as before, by what the blended motion does.
     let walk = fit(both, &line(&[1.2; 4]), Method::BEST).expect("plans");
     assert!(footfall::walk::stitch::stitch(both, &walk, &rig.character, &rig.map, &options).is_ok());
 }
