@@ -53,6 +53,14 @@ pub struct Scores {
     pub accel_p99_worst_joint_ratio: f32,
     /// Largest change of the hips' velocity between frames at a seam, over the capture's own at its seams.
     pub seam_velocity_jump_ratio: f32,
+    /// Contacts per second of the stitched walk against the capture's own stitched ([`Cadence`]), % off (for a
+    /// group: the mean of its captures' absolute differences).
+    pub cadence_error_pct: f32,
+    /// Mean time a foot is down per contact, stitched walk minus the capture's own, s (a group: mean absolute).
+    pub contact_time_error_s: f32,
+    /// Time with neither foot down per contact (a run's flight; about 0 walking), stitched walk minus the capture's
+    /// own, s (a group: mean absolute).
+    pub flight_time_error_s: f32,
 }
 
 /// Scores `plan` against `truth`; the motion ratios need the synthesized and the capture's own stitched walks.
@@ -103,6 +111,9 @@ pub fn score(
         accel_p99_ratio: f32::NAN,
         accel_p99_worst_joint_ratio: f32::NAN,
         seam_velocity_jump_ratio: f32::NAN,
+        cadence_error_pct: f32::NAN,
+        contact_time_error_s: f32::NAN,
+        flight_time_error_s: f32::NAN,
     };
     if let Some((synth, own)) = walks {
         let slide = |w: &Walk| measure_walk(w, character, path).foot_slide_mm_per_frame;
@@ -112,8 +123,45 @@ pub fn score(
         scores.accel_p99_worst_joint_ratio = worst;
         scores.seam_velocity_jump_ratio =
             ratio(seam_velocity_jump(synth, character), seam_velocity_jump(own, character));
+        let (a, b) = (Cadence::of(synth), Cadence::of(own));
+        scores.cadence_error_pct = 100.0 * (ratio(a.contacts_per_s, b.contacts_per_s) - 1.0);
+        scores.contact_time_error_s = a.contact_s - b.contact_s;
+        scores.flight_time_error_s = a.flight_s - b.flight_s;
     }
     scores
+}
+
+/// How a stitched walk's feet take turns, from where they are planted ([`Walk::planted`]): both walks of a
+/// resynthesis go through the same stitching, so a capture's own contacts are found as the synthesized walk's are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cadence {
+    /// Contacts of either foot per second of the walk.
+    pub contacts_per_s: f32,
+    /// Mean length of a contact, s.
+    pub contact_s: f32,
+    /// Time with neither foot planted over the number of contacts, s: a run's flight per step, 0 for a walk.
+    pub flight_s: f32,
+}
+
+impl Cadence {
+    /// The cadence of `walk`; NaN where no foot is ever planted or the walk has no frames.
+    pub fn of(walk: &Walk) -> Self {
+        let frames = walk.poses.len();
+        let spans = walk.planted.iter().flatten();
+        let contacts = spans.clone().count();
+        let down_frames: usize = spans.map(|s| s.len()).sum();
+        let planted = |k: usize| walk.planted.iter().flatten().any(|s| (s.start..s.end).contains(&k));
+        let airborne = (0..frames).filter(|&k| !planted(k)).count();
+        let per_contact = |frames: usize| {
+            if contacts > 0 { frames as f32 / walk.fps / contacts as f32 } else { f32::NAN }
+        };
+        let duration_s = frames as f32 / walk.fps;
+        Self {
+            contacts_per_s: if contacts > 0 && duration_s > 0.0 { contacts as f32 / duration_s } else { f32::NAN },
+            contact_s: per_contact(down_frames),
+            flight_s: per_contact(airborne),
+        }
+    }
 }
 
 /// Feet landing while the capture runs, planned and captured: the steps both took in its time, counted alike
@@ -384,6 +432,26 @@ mod tests {
             pairs.iter().filter(|&&(i, j)| planned[i].position.distance(captured[j].position) > 1e-6).count();
         assert_eq!(misplaced, 0, "{pairs:?}");
         assert_eq!(pairs.len(), 6);
+    }
+
+    #[test]
+    fn a_run_s_cadence_counts_its_contacts_and_the_flights_between() {
+        use crate::motion::contact::Span;
+        use crate::walk::test_rig::{legged, walk_of};
+        let span = |start, end| Span { start, end };
+        // A second at 60 fps: left down 12 frames, then 18 with both up, right down 12, both up 18 (a run: two
+        // contacts a second, each 0.2 s, 0.3 s of flight after each).
+        let walk = walk_of(&legged(), 60, |_, _| {}, [vec![span(0, 12)], vec![span(30, 42)]]);
+        let c = Cadence::of(&walk);
+        assert!((c.contacts_per_s - 2.0).abs() < 1e-6, "{c:?}");
+        assert!((c.contact_s - 0.2).abs() < 1e-6 && (c.flight_s - 0.3).abs() < 1e-6, "{c:?}");
+        // A walk's contacts overlap: no flight, however long they are.
+        let walk = walk_of(&legged(), 60, |_, _| {}, [vec![span(0, 40)], vec![span(30, 60)]]);
+        let c = Cadence::of(&walk);
+        assert_eq!(c.flight_s, 0.0);
+        assert!((c.contact_s - 35.0 / 60.0).abs() < 1e-6, "{c:?}");
+        // Never planted: not measured, not 0.
+        assert!(Cadence::of(&walk_of(&legged(), 60, |_, _| {}, [Vec::new(), Vec::new()])).contacts_per_s.is_nan());
     }
 
     #[test]

@@ -12,7 +12,8 @@ mod plot;
 mod report;
 
 pub use metrics::{
-    Phase, PhaseErrors, SLOW_FRACTION, Scores, TURNING_DEG_PER_S, align_footprints, errors_by_phase, footfalls, phases,
+    Cadence, Phase, PhaseErrors, SLOW_FRACTION, Scores, TURNING_DEG_PER_S, align_footprints, errors_by_phase,
+    footfalls, phases,
 };
 pub use plot::plot_case;
 pub use report::{Group, document, figure_cases, summarise, table};

@@ -44,6 +44,9 @@ fn group(name: &str, rows: &[&CaptureResult]) -> Group {
         accel_p99_ratio: m(|s| s.accel_p99_ratio),
         accel_p99_worst_joint_ratio: m(|s| s.accel_p99_worst_joint_ratio),
         seam_velocity_jump_ratio: m(|s| s.seam_velocity_jump_ratio),
+        cadence_error_pct: m(|s| s.cadence_error_pct.abs()),
+        contact_time_error_s: m(|s| s.contact_time_error_s.abs()),
+        flight_time_error_s: m(|s| s.flight_time_error_s.abs()),
     };
     Group { name: name.into(), captures: rows.len(), scores }
 }
@@ -76,7 +79,7 @@ fn cell(v: f32, digits: usize) -> String {
 fn row(out: &mut String, name: &str, captures: &str, s: &Scores) {
     let _ = writeln!(
         out,
-        "| {name} | {captures} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        "| {name} | {captures} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
         cell(s.root_mean_error_m, 3),
         cell(s.root_max_error_m, 3),
         cell(s.footprint_error_m, 3),
@@ -89,13 +92,16 @@ fn row(out: &mut String, name: &str, captures: &str, s: &Scores) {
         cell(s.accel_p99_ratio, 2),
         cell(s.accel_p99_worst_joint_ratio, 2),
         cell(s.seam_velocity_jump_ratio, 2),
+        cell(s.cadence_error_pct, 1),
+        cell(s.contact_time_error_s, 3),
+        cell(s.flight_time_error_s, 3),
     );
 }
 
 const HEADER: &str = "| root mean (m) | root max (m) | footprint (m) | footprint yaw (deg) | footprint time (s) | \
                       steps Δ | heading (deg) | stride heading (deg) | foot slide ratio | accel p99 ratio | worst \
-                      joint accel ratio | seam velocity jump ratio |\n";
-const RULE: &str = "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+                      joint accel ratio | seam velocity jump ratio | cadence Δ (%) | contact Δ (s) | flight Δ (s) |\n";
+const RULE: &str = "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 
 /// The per-data-set table (with "all" last) and the per-capture table.
 pub fn table(results: &[CaptureResult]) -> (String, String) {
@@ -144,7 +150,11 @@ pub fn document(results: &[CaptureResult], settings: &str, figures: &[(String, S
          through the same pipeline. Foot slide: the height-weighted measure of `walk_metrics`. Accel p99: per \
          character joint the 99th percentile of its acceleration over frames, the median over joints of the ratio \
          (joints under 0.5 m/s² in the capture left out); worst joint: the largest of those ratios. Seam velocity \
-         jump: the largest frame-to-frame change of the hips' velocity at a seam.\n\n\
+         jump: the largest frame-to-frame change of the hips' velocity at a seam.\n\
+         - **cadence, contact, flight**, the stitched walk against the capture's own stitched, from where each \
+         plants its feet: contacts of either foot per second (% off), the mean time a foot is down per contact, and \
+         the time with neither foot down per contact (a run's flight; about 0 in a walk), synthesized minus the \
+         capture's own (per data set: the mean absolute difference).\n\n\
          A score that could not be measured is \"–\" (`null` in `--json`), never 0.\n\n",
     );
     let _ = writeln!(
