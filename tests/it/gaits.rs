@@ -102,3 +102,15 @@ fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_
     let walk = fit(both, &line(&[1.2; 4]), Method::BEST).expect("plans");
     assert!(footfall::walk::stitch::stitch(both, &walk, &rig.character, &rig.map, &options).is_ok());
 }
+
+#[test]
+fn a_run_resynthesized_from_its_flight_first_swings_the_foot_that_lands_first() {
+    let (_, both) = libraries();
+    let source =
+        both.sources.iter().position(|s| s.path.ends_with("dataset-2_run_normal_002.bvh")).expect("in the library");
+    let load = footfall::motion::take::LoadOptions::default();
+    let truth = footfall::studies::resynth::ground_truth(both, source, &load, false).expect("reads");
+    // Its first frame is in a flight, both feet up: the right lands at frame 7, the left at 18. Left to choose, the
+    // planner started it half a stride out of step (footprints 0.94 m off; in step, 0.16 m).
+    assert_eq!(truth.swinging, Some(footfall::motion::feet::Side::Right));
+}

@@ -278,7 +278,12 @@ pub fn ground_truth(library: &Library, source: usize, load: &LoadOptions, trim: 
             _ => Some(piece.start),
         }
     };
+    // Both feet in the air on the first frame of a run (its flight): the one that lands first is the one swinging.
+    // Walking, both are up there only where detection leaves a gap in a double support, which says neither.
+    let runs = own().min_by_key(|s| s.first_frame).is_some_and(|s| s.gait == crate::motion::steps::Gait::Run);
+    let lands_first = contacts.first().map(|(side, _)| *side).filter(|_| runs);
     let swinging = match (lifts(Side::Left), lifts(Side::Right)) {
+        (Some(l), Some(r)) if l == piece.start && r == piece.start => lands_first,
         (Some(l), Some(r)) if l != r => Some(if l < r { Side::Left } else { Side::Right }),
         (Some(_), None) => Some(Side::Left),
         (None, Some(_)) => Some(Side::Right),
