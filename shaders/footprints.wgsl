@@ -1,13 +1,14 @@
 // Footprints: foot-shaped marks on the ground from a signed distance field (heel, ball, outer midfoot and toes),
 // oriented by yaw, mirrored for the right foot, anti-aliased; the current step's drawn solid, ringed dark outside
-// and light inside, so it reads on the ground, on the path and on the other prints.
+// and light inside, so it reads on the ground, on the path and on the other prints. A running step's print is the
+// forefoot alone (ball and toes), as a runner lands, so a run reads apart from a walk on the ground.
 // Loaded after common.wgsl, which declares `camera`.
 
 struct Footprint {
     // x, z: ankle on the ground (m), z: yaw (rad), w: +1 left foot, -1 right foot
     @location(0) place: vec4<f32>,
     @location(1) color: vec4<f32>,
-    // x: 1 when highlighted
+    // x: 1 when highlighted, y: 1 for a running step's print
     @location(2) flags: vec4<f32>,
 };
 
@@ -17,6 +18,7 @@ struct VsOut {
     @location(0) local: vec2<f32>,
     @location(1) @interpolate(flat) color: vec4<f32>,
     @location(2) @interpolate(flat) highlight: f32,
+    @location(3) @interpolate(flat) running: f32,
 };
 
 // The quad covering the print and a highlight's outline, in foot coordinates (m).
@@ -45,6 +47,7 @@ fn vs_main(@builtin(vertex_index) index: u32, fp: Footprint) -> VsOut {
     out.local = local;
     out.color = fp.color;
     out.highlight = fp.flags.x;
+    out.running = fp.flags.y;
     return out;
 }
 
@@ -59,11 +62,15 @@ fn capsule(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>, r: f32) -> f32 {
     return distance(p, a + ab * t) - r;
 }
 
-fn foot(p: vec2<f32>) -> f32 {
+fn foot(p: vec2<f32>, running: bool) -> f32 {
     let heel = ellipse(p, vec2<f32>(-0.035, 0.004), vec2<f32>(0.05, 0.034));
     let ball = ellipse(p, vec2<f32>(0.1, -0.004), vec2<f32>(0.05, 0.045));
     let midfoot = capsule(p, vec2<f32>(-0.02, 0.012), vec2<f32>(0.09, 0.012), 0.026);
     var d = min(min(heel, ball), midfoot);
+    if (running) {
+        // The ball, and the outer midfoot only up to it: no heel.
+        d = min(ball, capsule(p, vec2<f32>(0.055, 0.012), vec2<f32>(0.09, 0.012), 0.026));
+    }
     // Toes, big toe on the inner side (negative y).
     d = min(d, ellipse(p, vec2<f32>(0.17, -0.03), vec2<f32>(0.024, 0.018)));
     d = min(d, length(p - vec2<f32>(0.162, 0.0)) - 0.012);
@@ -75,7 +82,7 @@ fn foot(p: vec2<f32>) -> f32 {
 
 @fragment
 fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
-    let d = foot(in.local);
+    let d = foot(in.local, in.running > 0.5);
     let aa = max(fwidth(d), 1e-5);
     let inside = clamp(0.5 - d / aa, 0.0, 1.0);
     if (in.highlight <= 0.5) {

@@ -8,7 +8,9 @@ use glam::Vec3;
 use super::ui_paint::{UiFrame, UiPainter};
 use crate::motion::feet::Side;
 use crate::motion::ground::lift;
+use crate::motion::steps::Gait;
 use crate::planning::path::Path;
+use crate::planning::plan::Plan;
 use crate::render::{GpuContext, HEADLESS_FORMAT};
 use crate::scene::build::{
     Layers, PATH_LINE_S, facing_color, footprint_color, keep_out_edge, keep_out_fill, path_color, path_line,
@@ -21,6 +23,8 @@ use crate::scene::{Ground, Rgba, Scene};
 enum Mark {
     /// A footprint of this colour; outlined for the step under way.
     Foot(Rgba, bool),
+    /// A running step's print: the forefoot alone.
+    Forefoot(Rgba),
     /// A line of this colour and width, px.
     Line(Rgba, f32),
     /// A control point's dot.
@@ -38,14 +42,17 @@ pub struct Legend {
 }
 
 impl Legend {
-    /// The legend of a picture of `path` drawn with `layers`.
-    pub fn of(path: &Path, layers: &Layers) -> Self {
+    /// The legend of a picture of `path` and the `plan` along it drawn with `layers`.
+    pub fn of(path: &Path, plan: Option<&Plan>, layers: &Layers) -> Self {
         let constraints = path.constraints();
         let mut entries = Vec::new();
         if layers.footprints {
             entries.push((Mark::Foot(footprint_color(Side::Left), false), "left foot"));
             entries.push((Mark::Foot(footprint_color(Side::Right), false), "right foot"));
             entries.push((Mark::Foot(footprint_color(Side::Right), true), "step under way"));
+            if plan.is_some_and(|p| p.steps.iter().any(|s| s.gait == Gait::Run)) {
+                entries.push((Mark::Forefoot(footprint_color(Side::Left)), "running step (forefoot)"));
+            }
         }
         if layers.path {
             entries.push((Mark::Line(path_color(), 2.5), "path"));
@@ -171,6 +178,14 @@ fn paint(painter: &egui::Painter, rect: Rect, mark: Mark) {
             }
             painter.rect_filled(sole, 3.5, color(fill));
         }
+        Mark::Forefoot(fill) => {
+            // The front half of the sole above, as the shader draws a runner's print.
+            painter.rect_filled(
+                Rect::from_center_size(c + UiVec2::new(4.5, 0.0), UiVec2::new(9.0, 7.0)),
+                3.5,
+                color(fill),
+            );
+        }
         Mark::Line(stroke, width) => across(width, stroke),
         Mark::Dot(fill) => {
             across(1.0, fill);
@@ -243,22 +258,28 @@ mod tests {
     #[test]
     fn a_legend_lists_what_the_picture_holds_and_nothing_else() {
         let line = PathFile::builtin("line").expect("built in");
-        let plain = Legend::of(&line, &Layers::default());
+        let plain = Legend::of(&line, None, &Layers::default());
         assert_eq!(
             plain.labels(),
             ["left foot", "right foot", "step under way", "path", "control point (1 s apart)", "pelvis track"]
         );
         let door = PathFile::builtin("door").expect("built in");
-        let asks = Legend::of(&door, &Layers::default()).labels();
+        let asks = Legend::of(&door, None, &Layers::default()).labels();
         assert!(asks.contains(&"keep out") && asks.contains(&"goal stance"), "{asks:?}");
         assert!(!asks.contains(&"stepping stone"), "door has no stones: {asks:?}");
         let stones = PathFile::builtin("stones").expect("built in");
-        assert!(Legend::of(&stones, &Layers::default()).labels().contains(&"stepping stone"));
+        assert!(Legend::of(&stones, None, &Layers::default()).labels().contains(&"stepping stone"));
         let paces = PathFile::builtin("walk-run-walk").expect("built in");
-        assert!(Legend::of(&paces, &Layers::default()).labels().contains(&"path at a run's pace"));
+        assert!(Legend::of(&paces, None, &Layers::default()).labels().contains(&"path at a run's pace"));
         assert!(!plain.labels().contains(&"path at a run's pace"), "line is walked");
+        let mut run = crate::planning::plan::PlannedStep::along_x(0, Side::Right);
+        let walked = Plan { method: "test".into(), path: "line".into(), steps: vec![run.clone()], settle: None };
+        run.gait = Gait::Run;
+        let ran = Plan { steps: vec![run], ..walked.clone() };
+        assert!(Legend::of(&line, Some(&ran), &Layers::default()).labels().contains(&"running step (forefoot)"));
+        assert!(!Legend::of(&line, Some(&walked), &Layers::default()).labels().contains(&"running step (forefoot)"));
         let bare = Layers { footprints: false, root_path: false, constraints: false, ..Layers::default() };
-        assert_eq!(Legend::of(&door, &bare).labels(), ["path", "control point (1 s apart)"]);
+        assert_eq!(Legend::of(&door, None, &bare).labels(), ["path", "control point (1 s apart)"]);
     }
 
     #[test]

@@ -282,7 +282,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let every = times.len().div_ceil(8).max(1);
         let scenes: Vec<_> =
             times.iter().step_by(every).map(|&t| work.scene(t, |camera| scene_at(t, camera))).collect();
-        LegendOverlay::new(&gpu.ctx, &Legend::of(path, &drawing.layers), &scenes, width, height)
+        LegendOverlay::new(&gpu.ctx, &Legend::of(path, Some(plan), &drawing.layers), &scenes, width, height)
     };
     let mut render = |gpu: &mut Headless, t: f32, work: &Camerawork, legend: &mut Option<LegendOverlay>| {
         let scene = work.scene(t, |camera| scene_at(t, camera));

@@ -61,6 +61,11 @@ impl Gait {
     pub fn index(self) -> usize {
         self as usize
     }
+
+    /// True for a walk (what a plan file leaves unsaid).
+    pub fn is_walk(&self) -> bool {
+        *self == Gait::Walk
+    }
 }
 
 /// Parameters for cutting steps.

@@ -10,6 +10,7 @@ use crate::motion::ease::smoothstep;
 use crate::motion::feet::Side;
 use crate::motion::ground::{GroundFrame, rotate, wrap_angle};
 use crate::motion::library::Library;
+use crate::motion::steps::Gait;
 use crate::planning::Adaptation;
 use crate::planning::Error;
 
@@ -52,6 +53,9 @@ pub struct PlannedStep {
     pub end_frame: usize,
     /// Foot in the air.
     pub swing: Side,
+    /// Walk or run, as captured (absent in a plan file: a walk, as plans were before running steps).
+    #[serde(default, skip_serializing_if = "Gait::is_walk")]
+    pub gait: Gait,
     /// When it starts on the path's clock, s.
     pub start_s: f32,
     /// Seconds between its frames.
@@ -114,6 +118,7 @@ impl PlannedStep {
             first_frame: step.first_frame,
             end_frame: step.end_frame,
             swing: step.swing,
+            gait: step.gait,
             start_s,
             frame_time_s: dt,
             world_from_step,
@@ -351,6 +356,7 @@ impl PlannedStep {
             first_frame: 0,
             end_frame: 5,
             swing,
+            gait: Gait::Walk,
             start_s: t,
             frame_time_s: 0.1,
             world_from_step: GroundFrame { origin: Vec2::new(x, 0.0), yaw: 0.0 },

@@ -140,6 +140,7 @@ mod tests {
             first_frame: 0,
             end_frame: 5,
             swing: Side::Right,
+            gait: crate::motion::steps::Gait::Walk,
             start_s: 0.5,
             frame_time_s: 0.1,
             world_from_step: GroundFrame { origin: Vec2::new(0.0, -0.1), yaw: 0.0 },

@@ -68,7 +68,7 @@ pub struct FootprintInstance {
     pub place: [f32; 4],
     /// Colour (linear RGBA).
     pub color: [f32; 4],
-    /// x: 1 when highlighted.
+    /// x: 1 when highlighted, y: 1 for a running step's print (the forefoot).
     pub flags: [f32; 4],
 }
 

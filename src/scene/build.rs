@@ -5,6 +5,7 @@ use glam::{Mat4, Quat, Vec2, Vec3};
 
 use crate::motion::feet::Side;
 use crate::motion::ground::{dir_of, lift};
+use crate::motion::steps::Gait;
 use crate::planning::gait::RUN_FROM_MPS;
 use crate::planning::metrics::STONE_WARNING_M;
 use crate::planning::path::{Constraints, Path, Region};
@@ -203,7 +204,14 @@ pub fn draw_constraints(scene: &mut Scene, constraints: &Constraints, points: &[
     for stance in constraints.start.iter().chain(&constraints.stance) {
         for (side, position) in [(Side::Left, stance.left), (Side::Right, stance.right)] {
             let color = Some(stance_color());
-            scene.footprints.push(FootprintMark { position, yaw: stance.facing_rad, side, highlight: false, color });
+            scene.footprints.push(FootprintMark {
+                position,
+                yaw: stance.facing_rad,
+                side,
+                highlight: false,
+                running: false,
+                color,
+            });
         }
         let centre = 0.5 * (stance.left + stance.right);
         let solid = [stance_color()[0], stance_color()[1], stance_color()[2], 1.0];
@@ -289,6 +297,8 @@ pub fn build_scene(moment: &Moment, layers: &Layers, camera: crate::scene::camer
                 side: f.side,
                 // Footprint k is step k's support and step k-1's landing.
                 highlight: current.is_some_and(|c| k == c || k == c + 1),
+                // Of the step it carries, or for the last, the one it ends.
+                running: plan.steps.get(k).or(plan.steps.last()).is_some_and(|s| s.gait == Gait::Run),
                 color: None,
             }));
         }
@@ -371,6 +381,17 @@ mod tests {
         let lit: Vec<bool> = scene.footprints.iter().map(|f| f.highlight).collect();
         assert_eq!(lit, vec![false, true, true], "step 1's support and landing");
         assert_eq!(scene.lines.len(), 1, "the root path");
+    }
+
+    #[test]
+    fn a_running_step_s_footprints_are_marked_and_a_walking_one_s_not() {
+        let mut plan = plan();
+        plan.steps[1].gait = Gait::Run;
+        let scene =
+            build_scene(&Moment { plan: Some(&plan), ..Moment::default() }, &Layers::default(), Default::default());
+        let running: Vec<bool> = scene.footprints.iter().map(|f| f.running).collect();
+        // Footprint k carries step k: step 1's support runs; the last, step 1's landing, ends a run.
+        assert_eq!(running, vec![false, true, true]);
     }
 
     #[test]

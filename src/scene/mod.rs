@@ -70,6 +70,8 @@ pub struct FootprintMark {
     pub side: Side,
     /// Drawn highlighted (the current step during playback).
     pub highlight: bool,
+    /// A running step's print: the forefoot alone, as a runner lands, so the pace reads on the ground.
+    pub running: bool,
     /// A colour of its own (a goal stance's ghost feet); `None` is the side's.
     pub color: Option<Rgba>,
 }

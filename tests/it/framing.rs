@@ -256,6 +256,7 @@ fn footprints_are_drawn_over_the_path_and_root_lines() {
         yaw: 0.0,
         side: Side::Left,
         highlight: false,
+        running: false,
         color: None,
     });
     for (color, z) in [(path_color(), -0.01), (root_color(), 0.01)] {

@@ -79,6 +79,7 @@ fn overlay_scene() -> Scene {
             yaw: 0.1 * k as f32 - 0.1,
             side,
             highlight: k == 2,
+            running: false,
             color: None,
         });
     }

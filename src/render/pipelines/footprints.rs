@@ -25,7 +25,7 @@ pub fn footprint_instances(scene: &Scene) -> Vec<FootprintInstance> {
                 f.color.unwrap_or_else(|| footprint_color(f.side)),
                 f.position,
             ),
-            flags: [if f.highlight { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+            flags: [f32::from(u8::from(f.highlight)), f32::from(u8::from(f.running)), 0.0, 0.0],
         })
         .collect()
 }
