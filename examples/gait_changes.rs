@@ -1,0 +1,125 @@
+//! What happens where a walk changes gait (issue 31): `walk-run-walk` (or another path) planned with the walking and
+//! running captures, stitched onto CesiumMan, and measured within ±0.3 s of each walk → run and run → walk change
+//! against the steady stretches of each gait away from them: the hips' peak acceleration (over a tenth of a second),
+//! their largest change of velocity from one frame to the next (what a pop is), how far planted feet move, and at
+//! each change the seam's root jump in the plan (last frame of one step to the first of the next), which the
+//! stitcher's blend spreads out.
+//!
+//! `cargo run --release --example gait_changes -- [PATH]` (default: `walk-run-walk`).
+
+use std::path::Path;
+
+use anyhow::Context;
+use footfall::motion::library::{BuildOptions, Library};
+use footfall::planning::path::PathFile;
+use footfall::planning::{Method, fit, prepare_library};
+use footfall::walk::character::Character;
+use footfall::walk::node_track;
+use footfall::walk::retarget::{Role, character_map};
+use footfall::walk::stitch::{StitchOptions, stitch};
+use glam::Vec3;
+
+/// How far either side of a change counts as at it, s.
+const NEAR_S: f32 = 0.3;
+
+fn main() -> anyhow::Result<()> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let name = std::env::args().nth(1).unwrap_or_else(|| "walk-run-walk".into());
+    let inputs = [root.join("assets/mocap"), root.join("assets/running")];
+    let (library, _) = Library::build(&inputs, &BuildOptions::default(), &|_| {})?;
+    let (library, _) = prepare_library(library, Method::BEST);
+    let path = PathFile::builtin(&name).with_context(|| format!("no built-in path {name}"))?;
+    let plan = fit(&library, &path, Method::BEST)?;
+    let character = Character::load(&root.join("assets/characters/CesiumMan.glb"))?;
+    let map = character_map(&character, None)?;
+    let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default())?;
+    let hips = map.get(Role::Hips).context("CesiumMan has hips")?;
+    let dt = 1.0 / walk.fps;
+    let track = node_track(&walk, &character, hips);
+    // Second differences over a tenth of a second: frame-to-frame ones at 60 fps are the blend's and the
+    // resampling's steps, not the body's.
+    let h = ((0.1 / dt).round() as usize).max(1);
+    let accel: Vec<f32> = (h..track.len().saturating_sub(h))
+        .map(|k| ((track[k + h] - 2.0 * track[k] + track[k - h]) / (h as f32 * dt).powi(2)).length())
+        .collect();
+    let accel_at = |k: usize| if k >= h { accel.get(k - h).copied() } else { None };
+    let frame_of = |t: f32| ((t - walk.start_s) / dt).round().max(0.0) as usize;
+    let changes: Vec<(usize, f32)> = (1..plan.steps.len())
+        .filter(|&i| plan.steps[i].gait != plan.steps[i - 1].gait)
+        .map(|i| (i, plan.steps[i].start_s))
+        .collect();
+    let near_change = |k: usize| changes.iter().any(|&(_, t)| frame_of(t).abs_diff(k) as f32 * dt <= NEAR_S);
+    let gait_at = |k: usize| {
+        let t = walk.start_s + k as f32 * dt;
+        plan.steps.iter().rev().find(|s| s.start_s <= t).map(|s| s.gait)
+    };
+    // Planted feet: ankle motion over the ground per planted frame, after locking.
+    let ankles = [0, 1].map(|s| node_track(&walk, &character, walk.legs[s][2]));
+    let skate = |k: usize| -> Option<f32> {
+        let moved: Vec<f32> = (0..2)
+            .filter(|&s| k > 0 && walk.planted[s].iter().any(|p| p.start < k && k < p.end))
+            .map(|s| {
+                let d = ankles[s][k] - ankles[s][k - 1];
+                Vec3::new(d.x, 0.0, d.z).length() * 1e3
+            })
+            .collect();
+        (!moved.is_empty()).then(|| moved.iter().sum::<f32>() / moved.len() as f32)
+    };
+    let peak = |frames: &mut dyn Iterator<Item = usize>| frames.filter_map(accel_at).fold(0.0f32, f32::max);
+    let p99 = |frames: &mut dyn Iterator<Item = usize>| {
+        let mut v: Vec<f32> = frames.filter_map(accel_at).collect();
+        v.sort_by(f32::total_cmp);
+        v.get((v.len() as f32 * 0.99) as usize).copied().unwrap_or(f32::NAN)
+    };
+    let mean_skate = |frames: &mut dyn Iterator<Item = usize>| {
+        let v: Vec<f32> = frames.filter_map(skate).collect();
+        if v.is_empty() { f32::NAN } else { v.iter().sum::<f32>() / v.len() as f32 }
+    };
+    let frames = walk.poses.len();
+    let velocity_jump = |k: usize| -> Option<f32> {
+        (k >= 2 && k < frames).then(|| ((track[k] - 2.0 * track[k - 1] + track[k - 2]) / dt).length())
+    };
+    let jump = |frames: &mut dyn Iterator<Item = usize>| frames.filter_map(velocity_jump).fold(0.0f32, f32::max);
+    println!(
+        "{name}: {} steps, {} gait changes, {} frames at {} fps",
+        plan.steps.len(),
+        changes.len(),
+        frames,
+        walk.fps
+    );
+    println!(
+        "| stretch | hips accel peak (m/s²) | p99 | largest velocity change in a frame (m/s) | planted feet move (mm/frame) | plan root jump (m) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|");
+    for gait in [footfall::motion::steps::Gait::Walk, footfall::motion::steps::Gait::Run] {
+        let steady = || (0..frames).filter(move |&k| !near_change(k) && gait_at(k) == Some(gait));
+        println!(
+            "| steady {} | {:.1} | {:.1} | {:.3} | {:.3} | |",
+            gait.name(),
+            peak(&mut steady()),
+            p99(&mut steady()),
+            jump(&mut steady()),
+            mean_skate(&mut steady())
+        );
+    }
+    for &(i, t) in &changes {
+        let c = frame_of(t);
+        let span = (NEAR_S / dt) as usize;
+        let around = || c.saturating_sub(span)..(c + span).min(frames);
+        let (before, after) = (&plan.steps[i - 1], &plan.steps[i]);
+        let plan_jump = match (before.root.last(), after.root.first()) {
+            (Some(a), Some(b)) => a.distance(*b),
+            _ => f32::NAN,
+        };
+        println!(
+            "| {} → {} at {t:.2} s | {:.1} | {:.1} | {:.3} | {:.3} | {plan_jump:.3} |",
+            before.gait.name(),
+            after.gait.name(),
+            peak(&mut around()),
+            p99(&mut around()),
+            jump(&mut around()),
+            mean_skate(&mut around()),
+        );
+    }
+    Ok(())
+}
