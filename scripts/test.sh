@@ -34,11 +34,12 @@ if [ ! -d target/gltf-validator/node_modules/gltf-validator ]; then
 fi
 export FOOTFALL_GLTF_VALIDATOR="$PWD/target/gltf-validator"
 
-# Independent readers: PyPI bvhio reads the exported BVH (tests/it/walk.rs), pygltflib the GLB (tests/it/roundtrip_glb.rs).
-if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio, pygltflib" >/dev/null 2>&1; then
-  echo "installing bvhio and pygltflib (PyPI) into target/py, once: they read the exported BVH and GLB"
+# Independent readers: PyPI bvhio reads the exported BVH (tests/it/walk.rs), pygltflib the GLB (tests/it/roundtrip_glb.rs),
+# Pillow the animated PNG (tests/it/render_cli.rs).
+if [ ! -x target/py/bin/python ] || ! target/py/bin/python -c "import bvhio, pygltflib, PIL" >/dev/null 2>&1; then
+  echo "installing bvhio, pygltflib and pillow (PyPI) into target/py, once: they read the exported BVH, GLB and APNG"
   python3 -m venv target/py
-  target/py/bin/pip install --quiet --disable-pip-version-check bvhio pygltflib
+  target/py/bin/pip install --quiet --disable-pip-version-check bvhio pygltflib pillow
 fi
 export FOOTFALL_PYTHON="$PWD/target/py/bin/python"
 

@@ -40,7 +40,7 @@ pub enum Usage {
     },
     /// `render` with nowhere to write.
     #[cfg(feature = "render")]
-    #[error("nothing to write: give --out FRAME.png, --out-dir DIR (with --frames) or --gif FILE")]
+    #[error("nothing to write: give --out FRAME.png, --out-dir DIR (with --frames), --gif FILE or --apng FILE")]
     NothingToWrite,
     /// `extract --out` where no capture gave a step.
     #[error("{}: not saved: no capture gave any steps (each file's warnings above say why; check --contact-speed)", .0.display())]

@@ -124,6 +124,10 @@ pub struct RenderArgs {
     /// Write the whole walk (or --frames frames) as an animated GIF.
     #[arg(long)]
     pub gif: Option<PathBuf>,
+    /// Write the whole walk (or --frames frames) as an animated PNG (.apng or .png): every colour kept, where a
+    /// GIF has 255; larger, and played by browsers and GitHub as a GIF is.
+    #[arg(long)]
+    pub apng: Option<PathBuf>,
     /// Print GPU set-up and per-frame times.
     #[arg(long)]
     pub timings: bool,
@@ -157,6 +161,8 @@ pub struct Drawing {
     pub out_dir: Option<PathBuf>,
     /// An animated GIF.
     pub gif: Option<PathBuf>,
+    /// An animated PNG.
+    pub apng: Option<PathBuf>,
     /// Print GPU set-up and per-frame times.
     pub timings: bool,
     /// Draw the legend in a corner.
@@ -182,6 +188,7 @@ impl Drawing {
             out: None,
             out_dir: None,
             gif: Some(file),
+            apng: None,
             timings: false,
             legend: false,
         }
@@ -204,12 +211,19 @@ pub struct Shot<'a> {
 
 /// Runs `footfall render`.
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
-    if args.out.is_none() && args.gif.is_none() && args.out_dir.is_none() {
+    if args.out.is_none() && args.gif.is_none() && args.apng.is_none() && args.out_dir.is_none() {
         bail!(Usage::NothingToWrite);
     }
-    super::check_outputs(&[("--out", args.out.as_deref()), ("--gif", args.gif.as_deref())])?;
+    super::check_outputs(&[
+        ("--out", args.out.as_deref()),
+        ("--gif", args.gif.as_deref()),
+        ("--apng", args.apng.as_deref()),
+    ])?;
     super::check_format("--out", args.out.as_deref(), "PNG", "png")?;
     super::check_format("--gif", args.gif.as_deref(), "GIF", "gif")?;
+    if super::check_format("--apng", args.apng.as_deref(), "APNG", "apng").is_err() {
+        super::check_format("--apng", args.apng.as_deref(), "APNG", "png")?;
+    }
     let path = args.path.resolve()?;
     let library = prepare(args.library.load_for(&args.read, &path)?, args.method, &mut print_note);
     let session = Session::new(&library, &path, args.method);
@@ -239,6 +253,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         out: args.out,
         out_dir: args.out_dir,
         gif: args.gif,
+        apng: args.apng,
         timings: args.timings,
         legend: args.legend,
     };
@@ -316,25 +331,37 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         }
         println!("{} frames at {fps} fps written to {}", times.len(), dir.display());
     }
-    if let Some(gif) = &drawing.gif {
+    if drawing.gif.is_some() || drawing.apng.is_some() {
         let walk_s = plan.duration_s().max(path.duration_s());
         let times = at(drawing.gif_frames(walk_s));
         let work = camerawork(&times);
         let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
         let frames: Vec<Frame> =
             times.iter().map(|&t| render(&mut gpu, t, &work, &mut legend)).collect::<anyhow::Result<_>>()?;
-        let encoding = Instant::now();
-        let bytes = animation::encode_gif(&frames, fps, work.track.is_some()).context("writing the GIF")?;
-        let encode_s = encoding.elapsed().as_secs_f64();
-        write_atomically(gif, &bytes)?;
         let played_s = animation::delays_cs(frames.len(), fps).iter().map(|&d| f32::from(d)).sum::<f32>() / 100.0;
-        println!(
-            "{} frames at {fps} fps written to {} ({:.1} MB, encoded in {encode_s:.1} s): it plays {played_s:.2} s, \
-             the walk lasts {walk_s:.2} s",
-            frames.len(),
-            gif.display(),
-            bytes.len() as f64 / 1e6
-        );
+        let said = |file: &std::path::Path, bytes: &[u8], encode_s: f64| {
+            println!(
+                "{} frames at {fps} fps written to {} ({:.1} MB, encoded in {encode_s:.1} s): it plays {played_s:.2} \
+                 s, the walk lasts {walk_s:.2} s",
+                frames.len(),
+                file.display(),
+                bytes.len() as f64 / 1e6
+            );
+        };
+        if let Some(gif) = &drawing.gif {
+            let encoding = Instant::now();
+            let bytes = animation::encode_gif(&frames, fps, work.track.is_some()).context("writing the GIF")?;
+            let encode_s = encoding.elapsed().as_secs_f64();
+            write_atomically(gif, &bytes)?;
+            said(gif, &bytes, encode_s);
+        }
+        if let Some(file) = &drawing.apng {
+            let encoding = Instant::now();
+            let bytes = footfall::render::apng::encode_apng(&frames, fps).context("writing the animated PNG")?;
+            let encode_s = encoding.elapsed().as_secs_f64();
+            write_atomically(file, &bytes)?;
+            said(file, &bytes, encode_s);
+        }
     }
     if drawing.timings {
         let mut sorted = frame_ms.clone();

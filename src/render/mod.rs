@@ -1,6 +1,7 @@
 //! The GPU renderer (wgpu, WGSL in `shaders/`): one draw path for the window and for headless PNG frames.
 
 pub mod animation;
+pub mod apng;
 pub mod context;
 pub mod gpu_data;
 pub mod headless;

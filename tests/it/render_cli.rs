@@ -74,6 +74,62 @@ fn writes_a_frame_a_sequence_and_a_gif() {
     assert_eq!(frames[0].buffer().dimensions(), (96, 64));
 }
 
+/// The venv `scripts/test.sh` makes, with Pillow: a PNG reader that shares no code with footfall's encoder.
+fn python() -> std::path::PathBuf {
+    let python = std::env::var_os("FOOTFALL_PYTHON")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/py/bin/python"));
+    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with Pillow)", python.display());
+    python
+}
+
+#[test]
+fn an_animated_png_plays_the_sequence_s_frames_exactly_in_pillow() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (seq, apng) = (dir.path().join("seq"), dir.path().join("walk.apng"));
+    let out = footfall(&[
+        "render",
+        "--library",
+        "assets/mocap/bandai",
+        "--size",
+        "96x64",
+        "--frames",
+        "4",
+        "--out-dir",
+        arg(&seq),
+        "--apng",
+        arg(&apng),
+    ]);
+    ok(&out);
+    // Each frame as Pillow composes it (APNG's sub-rectangles blended over the frame before) against the same
+    // frame written alone; and each frame's duration.
+    let script = r#"
+import sys
+from PIL import Image, ImageChops
+im = Image.open(sys.argv[1])
+print(im.n_frames)
+for k in range(im.n_frames):
+    im.seek(k)
+    alone = Image.open(f"{sys.argv[2]}/frame_{k:04}.png").convert("RGB")
+    diff = ImageChops.difference(im.convert("RGB"), alone)
+    print(max(hi for lo, hi in diff.getextrema()), im.info["duration"])
+"#;
+    let read = Command::new(python()).args(["-c", script, arg(&apng), arg(&seq)]).output().expect("python runs");
+    assert!(read.status.success(), "{}", String::from_utf8_lossy(&read.stderr));
+    let said = String::from_utf8_lossy(&read.stdout);
+    let lines: Vec<&str> = said.lines().collect();
+    assert_eq!(lines.first(), Some(&"4"), "{said}");
+    // Exact colours, and 15 fps as hundredths that add up: 7, 7, 6, 7.
+    let frames: Vec<(u32, f32)> = lines[1..]
+        .iter()
+        .map(|l| {
+            let mut w = l.split_whitespace();
+            (w.next().and_then(|d| d.parse().ok()).unwrap_or(999), w.next().and_then(|d| d.parse().ok()).unwrap_or(0.0))
+        })
+        .collect();
+    assert_eq!(frames, [(0, 70.0), (0, 70.0), (0, 60.0), (0, 70.0)], "{said}");
+}
+
 #[test]
 fn bad_requests_exit_2_with_one_line() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -85,6 +141,7 @@ fn bad_requests_exit_2_with_one_line() {
         (vec!["render", "--out", arg(dir.path())], "is a folder: give a file name in it"),
         (vec!["render", "--out", arg(&jpg)], "--out writes PNG: give a file ending in .png"),
         (vec!["render", "--gif", arg(&png)], "--gif writes GIF: give a file ending in .gif"),
+        (vec!["render", "--apng", arg(&jpg)], "--apng writes APNG: give a file ending in .png"),
         (vec!["render", "--path", "spirl", "--out", arg(&png)], "did you mean spiral?"),
         (vec!["render", "--path", arg(&empty), "--out", arg(&png)], "the file is empty"),
         (vec!["render", "--size", "0x10", "--out", arg(&png)], "width and height must be whole numbers"),
