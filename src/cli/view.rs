@@ -46,8 +46,9 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     // Read first: a typo in the script is an error before any loading or a window.
     let script = footfall::app::script::parse(args.script.as_deref().unwrap_or_default())?;
     let path = args.path.resolve()?;
-    // Mirrored steps are appended, so the library serves every planner the viewer offers.
-    let library = prepare(args.library.load(&args.read)?, Method::BEST, &mut print_note);
+    // Mirrored steps are appended, so the library serves every planner the viewer offers; the bundled running
+    // captures join the walks where the path starts fast enough to run (`view --path jog`), as for fit and render.
+    let library = prepare(args.library.load_for(&args.read, &path)?, Method::BEST, &mut print_note);
     let assets = footfall::assets::current();
     let chosen = &args.library.library;
     // The data-set panel lists the bundled sets even when --library names others; none where there are none.
