@@ -7,6 +7,7 @@ mod rig_corpus;
 mod audit;
 mod bad_characters;
 mod bad_input;
+mod builtin_paths;
 mod characters;
 mod fit_cli;
 mod fit_real;
