@@ -55,8 +55,11 @@ fn turtle(program: &[(u32, f64, f64)]) -> Vec<(f64, f64)> {
     points
 }
 
-/// Every generated built-in path: name, description, control points one second apart.
-fn paths() -> Vec<(&'static str, &'static str, Vec<(f64, f64)>)> {
+/// A generated built-in path: name, description, control points one second apart.
+type Generated = (&'static str, &'static str, Vec<(f64, f64)>);
+
+/// Every generated built-in path.
+fn paths() -> Vec<Generated> {
     let zigzag = [
         (3, 0.9, 0.0),
         (1, 0.9, 90.0),
