@@ -102,6 +102,32 @@ fn main() -> anyhow::Result<()> {
             mean_skate(&mut steady())
         );
     }
+    // Each flight (frames with neither foot planted, at least 0.05 s) as a parabola fitted to the hips' height:
+    // a body in the air falls at g whatever its legs do.
+    let airborne: Vec<bool> =
+        (0..frames).map(|k| !walk.planted.iter().flatten().any(|p| (p.start..p.end).contains(&k))).collect();
+    let mut falls = Vec::new();
+    let mut k = 0;
+    while k < frames {
+        let start = k;
+        while k < frames && airborne[k] {
+            k += 1;
+        }
+        if k - start >= ((0.05 / dt).ceil() as usize).max(3) {
+            falls.push(fall_mps2(&track[start..k], dt));
+        }
+        k += 1;
+    }
+    falls.sort_by(f32::total_cmp);
+    if !falls.is_empty() {
+        println!(
+            "{} flights: the hips fall at {:.1} m/s² (median; {:.1} to {:.1}), g being 9.8",
+            falls.len(),
+            falls[falls.len() / 2],
+            falls[0],
+            falls[falls.len() - 1]
+        );
+    }
     for &(i, t) in &changes {
         let c = frame_of(t);
         let span = (NEAR_S / dt) as usize;
@@ -122,4 +148,33 @@ fn main() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The downward acceleration of a parabola fitted (least squares) to the heights of `points`, `dt` apart, m/s².
+fn fall_mps2(points: &[Vec3], dt: f32) -> f32 {
+    // Normal equations of y = a t² + b t + c, t centred for conditioning.
+    let n = points.len() as f64;
+    let mid = (n - 1.0) / 2.0;
+    let (mut s, mut sy) = ([0.0f64; 5], [0.0f64; 3]);
+    for (k, p) in points.iter().enumerate() {
+        let t = (k as f64 - mid) * f64::from(dt);
+        let y = f64::from(p.y);
+        for (e, v) in s.iter_mut().enumerate() {
+            *v += t.powi(e as i32);
+        }
+        for (e, v) in sy.iter_mut().enumerate() {
+            *v += y * t.powi(e as i32);
+        }
+    }
+    // Solve [[s4 s3 s2] [s3 s2 s1] [s2 s1 s0]] [a b c] = [sy2 sy1 sy0] by Cramer's rule.
+    let m = [[s[4], s[3], s[2]], [s[3], s[2], s[1]], [s[2], s[1], s[0]]];
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let mut ma = m;
+    for (row, v) in ma.iter_mut().zip([sy[2], sy[1], sy[0]]) {
+        row[0] = v;
+    }
+    (-2.0 * det(ma) / det(m)) as f32
 }
