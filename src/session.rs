@@ -43,7 +43,7 @@ pub enum Note {
         /// The character's file.
         file: PathBuf,
         /// What is odd.
-        warning: String,
+        warning: crate::walk::character::Warning,
     },
     /// The walk joins its first step part-way ([`crate::planning::path::Constraints::under_way`]): its frames begin
     /// this long before the path does, so an exported clip's frame 0 is that much before the handover.
@@ -292,6 +292,7 @@ impl<'a> Session<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::walk::character::Warning as CharacterWarning;
 
     fn assets() -> PathBuf {
         FsPath::new(env!("CARGO_MANIFEST_DIR")).join("assets")
@@ -326,8 +327,8 @@ mod tests {
         let slow = Note::SlowPlanning { path_s: 60.0, steps: 590, method: Method::BEAM, expected_s: 3.4 };
         assert_eq!(slow.to_string(), "planning 60 s of path with 590 steps (beam) takes about 3 s");
         assert_eq!(slow.level(), "note");
-        let odd = Note::Character { file: "a.glb".into(), warning: "two skins".into() };
-        assert_eq!(format!("{}: {odd}", odd.level()), "warning: a.glb: two skins");
+        let odd = Note::Character { file: "a.glb".into(), warning: CharacterWarning::NoNormals { primitives: 2 } };
+        assert_eq!(format!("{}: {odd}", odd.level()), "warning: a.glb: 2 primitives have no normals: lit as flat");
         let joined = Note::JoinedUnderWay { lead_s: 0.36 };
         assert_eq!(joined.level(), "note");
         assert!(joined.to_string().contains("began 0.36 s before the path's start"), "{joined}");

@@ -13,12 +13,13 @@ use crate::motion::skeleton::Skeleton;
 use crate::motion::steps::{Extraction, Gait, Step, StepParams, extract_steps};
 use crate::motion::take::{LoadOptions, Take};
 use crate::motion::units::Units;
+use crate::motion::warning::Warning;
 
 /// First bytes of a saved library.
 pub const MAGIC: &[u8; 8] = b"FOOTFALL";
 /// Version of the saved layout; bumped whenever [`Library`] changes shape (3: steps say whether they start or end at
-/// rest; 4: steps carry their gait, walk or run).
-pub const FORMAT_VERSION: u32 = 4;
+/// rest; 4: steps carry their gait, walk or run; 5: sources' warnings are data, not sentences).
+pub const FORMAT_VERSION: u32 = 5;
 /// File extension for saved libraries.
 pub const EXTENSION: &str = "fflib";
 
@@ -50,7 +51,7 @@ pub struct Source {
     /// Swings not kept because the other foot was also off the ground.
     pub unsupported_swings: usize,
     /// Warnings raised while reading it.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 /// Steps from many captures.
@@ -150,19 +151,15 @@ fn collect_listed(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
 
 /// Why a file that was read gave no step, where nothing has said so yet: a capture standing still or shuffling in
 /// place reads as nothing at all otherwise.
-fn no_steps_warning(extraction: &Extraction, segments: &[Span], contacts: &[Vec<Span>; 2]) -> Option<String> {
+fn no_steps_warning(extraction: &Extraction, segments: &[Span], contacts: &[Vec<Span>; 2]) -> Option<Warning> {
     if !extraction.steps.is_empty() || segments.is_empty() {
         return None;
     }
     let lifts = contacts.iter().map(|c| c.len().saturating_sub(1)).sum::<usize>();
     Some(if lifts == 0 {
-        "no steps: neither foot lifts off (both stay slower than --contact-speed throughout)".to_string()
+        Warning::NoLiftOff
     } else {
-        format!(
-            "no steps: of its {lifts} lift-offs none is a step ({} cut off by the start or end, {} with the other foot off \
-             the ground too)",
-            extraction.cut_off, extraction.no_support
-        )
+        Warning::NoStep { lifts, cut_off: extraction.cut_off, unsupported: extraction.no_support }
     })
 }
 

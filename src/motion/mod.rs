@@ -17,5 +17,7 @@ pub mod skeleton;
 pub mod steps;
 pub mod take;
 pub mod units;
+pub mod warning;
 
 pub use error::Error;
+pub use warning::Warning;

@@ -5,6 +5,7 @@ use serde::Serialize;
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
 use crate::motion::steps::Step;
+use crate::motion::warning::Warning;
 
 /// Statistics of one capture file.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -33,8 +34,9 @@ pub struct FileReport {
     pub mean_step_length_m: f32,
     /// Mean step duration, s.
     pub mean_step_duration_s: f32,
-    /// Warnings raised while reading.
-    pub warnings: Vec<String>,
+    /// Warnings raised while reading, as their words in JSON.
+    #[serde(serialize_with = "crate::motion::warning::serialize_as_words")]
+    pub warnings: Vec<Warning>,
 }
 
 /// Totals of one data set.

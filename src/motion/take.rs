@@ -11,6 +11,7 @@ use crate::motion::contact::{ContactParams, Span, body_pace, foot_contacts_paced
 use crate::motion::feet::{Feet, FeetOverride, Side, find_feet};
 use crate::motion::kinematics::{Poses, forward_kinematics};
 use crate::motion::units::{HUMAN_LEG_LENGTH_M, TYPICAL_LEG_LENGTH_M, Units, UpAxis};
+use crate::motion::warning::Warning;
 
 /// How to read a capture.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -70,7 +71,7 @@ pub struct Take {
     /// file (Bandai's `Hips` carries the travel below a static `joint_Root`). Steps store these per frame.
     pub translating_joints: Vec<usize>,
     /// Things the user should know (dropped frames, missing toes).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 impl Take {
@@ -116,19 +117,17 @@ impl Take {
         // A unit that makes no human leg reads every step at the wrong scale; the steps alone would not say why.
         let leg_m = leg * units.metres();
         if !(HUMAN_LEG_LENGTH_M.0..=HUMAN_LEG_LENGTH_M.1).contains(&leg_m) {
-            let how = if units_inferred { "inferred" } else { "given" };
-            let other = inferred
-                .filter(|&u| u != units)
-                .map(|u| format!("; --units {u} makes them {:.2} m", leg * u.metres()))
-                .unwrap_or_default();
-            warnings.push(format!(
-                "with the {how} unit {units} the legs are {leg_m:.2} m long, where a person's are about \
-                 {TYPICAL_LEG_LENGTH_M} m{other}: is the unit right?"
-            ));
+            warnings.push(Warning::UnlikelyLegs {
+                units,
+                inferred: units_inferred,
+                leg_m,
+                typical_m: TYPICAL_LEG_LENGTH_M,
+                other: inferred.filter(|&u| u != units).map(|u| (u, leg * u.metres())),
+            });
         }
         for side in [Side::Left, Side::Right] {
             if feet.foot(side).toe.is_none() {
-                warnings.push(format!("no {} toe joint found; contacts use the ankle alone", side.name()));
+                warnings.push(Warning::NoToe(side));
             }
         }
         let read = |up: UpAxis| {
@@ -141,14 +140,7 @@ impl Take {
         let up = match options.up {
             Some(up) => {
                 if legs.normalize_or_zero().y > -0.5 {
-                    warnings.push(format!(
-                        "read with --up {} the legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not down: is \
-                         the up axis right?",
-                        up.name(),
-                        legs.x,
-                        legs.y,
-                        legs.z
-                    ));
+                    warnings.push(Warning::LegsNotDown { up, legs });
                 }
                 up
             }
@@ -157,17 +149,13 @@ impl Take {
                 Some(UpAxis::Y) => UpAxis::Y,
                 Some(UpAxis::Z) => {
                     (clip, poses) = read(UpAxis::Z);
-                    warnings.push("read as Z up: its legs point along -Z (--up y reads it as Y up)".into());
+                    warnings.push(Warning::ReadAsZUp);
                     UpAxis::Z
                 }
                 None => {
                     // Lying down or sitting: read as Y up, as most files are, and said. Refused, one such capture
                     // would stop a whole library build.
-                    warnings.push(format!(
-                        "read as Y up, though its legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not clearly \
-                         down Y or Z: pass --up y or --up z to say which",
-                        legs.x, legs.y, legs.z
-                    ));
+                    warnings.push(Warning::UpUnclear { legs });
                     UpAxis::Y
                 }
             },
@@ -178,17 +166,12 @@ impl Take {
             root.windows(2).filter(|w| w[1].distance(w[0]) > options.cleaning.max_root_speed_mps * clip.frame_time_s);
         if !dropped_frames.is_empty() && jumps.count() == 0 {
             // Nothing jumps: the whole file is one piece, too short to keep.
-            warnings.push(format!(
-                "the file is {:.2} s long, shorter than the {} s a piece of motion needs: no steps come from it",
-                clip.frame_count() as f32 * clip.frame_time_s,
-                options.cleaning.min_segment_s
-            ));
+            warnings.push(Warning::TooShort {
+                duration_s: clip.frame_count() as f32 * clip.frame_time_s,
+                min_s: options.cleaning.min_segment_s,
+            });
         } else if !dropped_frames.is_empty() {
-            warnings.push(format!(
-                "dropped {} frame(s) where the pelvis jumps (first: frame {})",
-                dropped_frames.len(),
-                dropped_frames[0]
-            ));
+            warnings.push(Warning::DroppedFrames { count: dropped_frames.len(), first: dropped_frames[0] });
         }
         let contacts = [Side::Left, Side::Right].map(|side| {
             let foot = feet.foot(side);

@@ -12,6 +12,7 @@ use crate::motion::library::Library;
 use crate::motion::steps::Gait;
 use crate::planning::path::{Path, SampledPath};
 use crate::planning::plan::Plan;
+use crate::planning::warning::Warning;
 
 /// A walk becomes a run where the path passes this, m/s.
 pub const RUN_FROM_MPS: f32 = 2.1;
@@ -48,24 +49,24 @@ pub fn choose(previous: Option<Gait>, pace: f32) -> Gait {
     if pace >= run_from { Gait::Run } else { Gait::Walk }
 }
 
-/// One line per stretch of `plan` that walks where the path runs past [`WALK_LIMIT_MPS`], or where its walking steps
-/// were adapted past it, saying why (the library has no running steps, or none was taken there).
-pub fn gait_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
+/// One warning per stretch of `plan` that walks where the path runs past [`WALK_LIMIT_MPS`], or where its walking
+/// steps were adapted past it, saying why (the library has no running steps, or none was taken there).
+pub fn gait_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning> {
     let table = path.sampled(crate::planning::PATH_TABLE_HZ);
-    let why = if library.steps.iter().any(|s| s.gait == Gait::Run) {
-        "no running step was taken there"
-    } else {
-        "the library has no running steps (the bundled ones are in assets/running)"
-    };
+    let library_runs = library.steps.iter().any(|s| s.gait == Gait::Run);
     let mut out = Vec::new();
     // (from, to, the path's fastest pace, the fastest walking step) of the stretch under way.
     let mut stretch: Option<(f32, f32, f32, f32)> = None;
     let mut flush = |stretch: &mut Option<(f32, f32, f32, f32)>| {
-        if let Some((from, to, pace, walked)) = stretch.take() {
-            out.push(format!(
-                "{from:.1}-{to:.1} s: walking where the path moves at up to {pace:.2} m/s (steps walked at up to \
-                 {walked:.2} m/s), past the {WALK_LIMIT_MPS} m/s anyone walks: {why}"
-            ));
+        if let Some((from_s, to_s, pace_mps, walked_mps)) = stretch.take() {
+            out.push(Warning::WalksWhereItRuns {
+                from_s,
+                to_s,
+                pace_mps,
+                walked_mps,
+                limit_mps: WALK_LIMIT_MPS,
+                library_runs,
+            });
         }
     };
     for step in &plan.steps {

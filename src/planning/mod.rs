@@ -17,6 +17,7 @@ mod planner;
 pub mod replan;
 pub mod settle;
 pub mod turn_about;
+pub mod warning;
 
 pub use adapt::{AdaptLimits, Adaptation};
 pub use beam::{
@@ -29,3 +30,4 @@ pub use greedy::{GreedyFit, place_first_step};
 pub use planner::*;
 
 pub use error::Error;
+pub use warning::Warning;

@@ -15,6 +15,7 @@ use crate::planning::footprint::FootOutline;
 use crate::planning::path::{Path, Stance};
 use crate::planning::plan::{PlannedStep, WorldFootprint};
 pub use crate::planning::plan::{Settle, last_feet};
+use crate::planning::warning::Warning;
 
 /// Largest turn of the body or a foot in place, rad. 30°: what hips and feet turn standing (a quarter turn takes
 /// steps, which the planner chooses); a stance further off than this is left to the planner's own cost.
@@ -91,32 +92,22 @@ pub fn off_stance_m(feet: &[Option<WorldFootprint>; 2], stance: &Stance) -> f32 
 
 /// Why a walk that asks a goal stance does not square up to it in place, or not all the way: its feet ended too far
 /// from their marks for a turn in place to end the walk there, or keep-out ground stopped a foot's turn.
-pub fn settle_warnings(stance: &Stance, steps: &[PlannedStep], settle: Option<&Settle>, path: &Path) -> Vec<String> {
+pub fn settle_warnings(stance: &Stance, steps: &[PlannedStep], settle: Option<&Settle>, path: &Path) -> Vec<Warning> {
     let feet = last_feet(steps);
     let Some(settle) = settle else {
-        let off = off_stance_m(&feet, stance);
-        if steps.is_empty() || off <= SETTLE_REACH_M {
+        let off_m = off_stance_m(&feet, stance);
+        if steps.is_empty() || off_m <= SETTLE_REACH_M {
             return Vec::new();
         }
-        let off = if off.is_finite() { format!("{off:.2} m from its mark") } else { "never on its mark".into() };
-        return vec![format!(
-            "goal stance: the walk does not square up to it in place: a foot ends {off}, and a turn in place ends a \
-             walk only with both feet within {SETTLE_REACH_M} m of theirs"
-        )];
+        return vec![Warning::NoSquareUp { off_m, reach_m: SETTLE_REACH_M }];
     };
     let mut out = Vec::new();
     for (foot, side) in feet.iter().zip([Side::Left, Side::Right]) {
         let Some(foot) = foot else { continue };
-        let (wanted, turned) = (asked_turn_rad(stance, foot.yaw), settle.foot_turn_rad[side.index()]);
+        let (wanted_rad, turned_rad) = (asked_turn_rad(stance, foot.yaw), settle.foot_turn_rad[side.index()]);
         // Only keep-out ground stops a foot short of the asked turn.
-        if (wanted - turned).abs() > 1f32.to_radians() && !path.constraints().keep_out.is_empty() {
-            out.push(format!(
-                "goal stance: the {} foot turns {:.0} of the {:.0} deg onto the stance's facing: turned further, it \
-                 would touch keep-out ground",
-                side.name(),
-                turned.abs().to_degrees(),
-                wanted.abs().to_degrees()
-            ));
+        if (wanted_rad - turned_rad).abs() > 1f32.to_radians() && !path.constraints().keep_out.is_empty() {
+            out.push(Warning::FootTurnBlocked { side, turned_rad, wanted_rad });
         }
     }
     out
@@ -210,13 +201,20 @@ mod tests {
         assert!(Settle::onto_stance(std::slice::from_ref(&step), &path).is_none(), "the right foot is 0.2 m off");
         let stance = path.constraints().stance.expect("a stance");
         let why = settle_warnings(&stance, &[step], None, &path);
-        assert!(why.len() == 1 && why[0].contains("ends 0.20 m from its mark"), "{why:?}");
+        assert!(
+            matches!(why[..], [Warning::NoSquareUp { off_m, reach_m: SETTLE_REACH_M }] if (off_m - 0.2).abs() < 1e-5),
+            "{why:?}"
+        );
         // Stopped short by keep-out, the warning names the turn; turned all the way, there is none.
         let disc = Region::Circle { centre: Vec2::new(0.21, 0.15), radius_m: 0.03 };
         let blocked = stance_path(vec![disc]);
         let s = Settle::onto_stance(&[closing_step()], &blocked).expect("a settle");
         let why = settle_warnings(&stance, &[closing_step()], Some(&s), &blocked);
-        assert!(why.len() == 1 && why[0].contains("right foot turns") && why[0].contains("of the 29 deg"), "{why:?}");
+        assert!(
+            matches!(why[..], [Warning::FootTurnBlocked { side: Side::Right, turned_rad, wanted_rad }]
+                if turned_rad.abs() < wanted_rad.abs() && (wanted_rad.abs().to_degrees() - 28.65).abs() < 0.1),
+            "{why:?}"
+        );
         let open = stance_path(Vec::new());
         let s = Settle::onto_stance(&[closing_step()], &open).expect("a settle");
         assert!(settle_warnings(&stance, &[closing_step()], Some(&s), &open).is_empty());

@@ -62,7 +62,7 @@ fn each_broken_character_is_refused_or_repaired_as_its_manifest_says() {
                 assert!(!e.contains('\n'), "{}: one line: {e}", case.file);
             }
             (0, Ok(c)) => {
-                let matching = c.warnings.iter().filter(|w| w.contains(&case.text)).count();
+                let matching = c.warnings.iter().filter(|w| w.to_string().contains(&case.text)).count();
                 assert_eq!(matching, 1, "{}: one warning '{}' in {:?}", case.file, case.text, c.warnings);
             }
             (exit, loaded) => panic!("{}: expected exit {exit}, loaded {:?}", case.file, loaded.map(|c| c.warnings)),

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use footfall::walk::character::Character;
+use footfall::walk::character::{Character, Warning};
 use glam::{Mat4, Vec3};
 
 fn asset(rel: &str) -> PathBuf {
@@ -62,7 +62,11 @@ fn rigged_figure_plays_its_split_clip_as_one() {
     assert!(most > 0.05, "the clip moves its joints ({most} m)");
     // 31 of its vertices have lost influences (weights summing to as little as 0.2): renormalised, said once.
     assert_eq!(c.warnings.len(), 1, "{:?}", c.warnings);
-    assert!(c.warnings[0].contains("the skin weights of 31 of 370 vertices do not sum to 1"), "{:?}", c.warnings);
+    assert!(
+        matches!(&c.warnings[..], [Warning::WeightsRenormalised { off: 31, vertices: 370, .. }]),
+        "{:?}",
+        c.warnings
+    );
 }
 
 #[test]

@@ -6,6 +6,8 @@ use std::sync::OnceLock;
 
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::motion::steps::Gait;
+use footfall::planning::Warning;
+use footfall::planning::gait::WALK_LIMIT_MPS;
 use footfall::planning::gait::gait_changes;
 use footfall::planning::metrics::lag_warnings;
 use footfall::planning::path::{ControlPoint, Path};
@@ -68,9 +70,13 @@ fn a_run_walked_for_want_of_running_steps_is_warned_about() {
     let path = line(&[3.5; 4]);
     let walked = fit(walks, &path, Method::BEST).expect("plans");
     let warnings = lag_warnings(&walked, &path, walks);
-    assert!(warnings.iter().any(|w| w.contains("past the 2.2 m/s") && w.contains("no running steps")), "{warnings:?}");
+    let walked_a_run = |w: &Warning| matches!(w, Warning::WalksWhereItRuns { limit_mps: WALK_LIMIT_MPS, .. });
+    assert!(
+        warnings.iter().any(|w| matches!(w, Warning::WalksWhereItRuns { library_runs: false, .. })),
+        "{warnings:?}"
+    );
     let run = fit(both, &path, Method::BEST).expect("plans");
-    assert!(!lag_warnings(&run, &path, both).iter().any(|w| w.contains("past the 2.2 m/s")));
+    assert!(!lag_warnings(&run, &path, both).iter().any(walked_a_run));
 }
 
 #[test]

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+use footfall::motion::Warning;
 use footfall::motion::feet::Side;
 use footfall::motion::ground::{ground, yaw_of};
 use footfall::motion::library::{BuildOptions, Library};
@@ -305,19 +306,26 @@ fn a_z_up_capture_is_read_as_z_up_without_being_told() {
         };
         let (up, warnings, original) = steps(&bvh, None);
         assert_eq!(up, UpAxis::Y, "{file}");
-        assert!(!warnings.iter().any(|w| w.contains("up")), "{file}: {warnings:?}");
+        let about_up =
+            |w: &Warning| matches!(w, Warning::ReadAsZUp | Warning::LegsNotDown { .. } | Warning::UpUnclear { .. });
+        assert!(!warnings.iter().any(about_up), "{file}: {warnings:?}");
         assert!(original.len() >= 2, "{file}: {} steps", original.len());
         let z_up = z_up_variant(&bvh);
         let (up, warnings, lengths) = steps(&z_up, None);
         assert_eq!(up, UpAxis::Z, "{file}");
-        assert!(warnings.iter().any(|w| w.contains("read as Z up")), "{file}: {warnings:?}");
+        assert!(warnings.contains(&Warning::ReadAsZUp), "{file}: {warnings:?}");
         assert_eq!(lengths.len(), original.len(), "{file}");
         for (a, b) in lengths.iter().zip(&original) {
             assert!((a - b).abs() < 1e-3, "{file}: step {a} m, as captured {b} m");
         }
         // Told Y up, the same file walks on its side: steps a fraction of their length, and a warning that says so.
         let (_, warnings, wrong) = steps(&z_up, Some(UpAxis::Y));
-        assert!(warnings.iter().any(|w| w.contains("is the up axis right?")), "{file}: {warnings:?}");
+        assert!(
+            warnings
+                .iter()
+                .any(|w| matches!(w, Warning::LegsNotDown { up: UpAxis::Y, legs } if legs.y > -0.5 * legs.length())),
+            "{file}: {warnings:?}"
+        );
         let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len().max(1) as f32;
         assert!(mean(&wrong) < 0.5 * mean(&original), "{file}: {} against {}", mean(&wrong), mean(&original));
     }
@@ -329,11 +337,15 @@ fn a_unit_that_makes_no_person_is_named() {
     use footfall::motion::take::{LoadOptions, Take};
     let path = assets().join("bandai/dataset-2_walk_normal_001.bvh");
     let take = |units| Take::load(&path, &LoadOptions { units, ..LoadOptions::default() }).unwrap().warnings;
-    assert!(!take(None).iter().any(|w| w.contains("unit")), "{:?}", take(None));
+    let about_unit = |w: &Warning| matches!(w, Warning::UnlikelyLegs { .. });
+    assert!(!take(None).iter().any(about_unit), "{:?}", take(None));
     for wrong in [Units::M, Units::Mm] {
         let warnings = take(Some(wrong));
         assert!(
-            warnings.iter().any(|w| w.contains("is the unit right?") && w.contains("--units cm makes them 0.87 m")),
+            warnings
+                .iter()
+                .any(|w| matches!(w, Warning::UnlikelyLegs { inferred: false, other: Some((Units::Cm, m)), .. }
+                if (m - 0.87).abs() < 0.005)),
             "{wrong}: {warnings:?}"
         );
     }

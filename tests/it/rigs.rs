@@ -706,7 +706,11 @@ fn the_corpus_is_what_it_says() {
     assert_eq!(g.json["animations"].as_array().map(Vec::len), Some(14));
     let (_dir, c) = load("robot", &g);
     assert_eq!(c.warnings.len(), 1, "{:?}", c.warnings);
-    assert!(c.warnings[0].starts_with("14 of its own animations animate morph target weights"), "{:?}", c.warnings);
+    assert!(
+        matches!(&c.warnings[..], [footfall::walk::character::Warning::Unused(u)] if u.morph_weights == 14),
+        "{:?}",
+        c.warnings
+    );
     assert!((c.rest_floor_m() - base_floor).abs() < 1e-4);
 }
 

@@ -16,6 +16,7 @@ use footfall::planning::footprint::FootOutline;
 use footfall::planning::metrics::{PlanMetrics, final_feet, lag_warnings, measure, stance_errors, stone_errors};
 use footfall::planning::path::{COURSE_NAMES, Path, PathFile, Region};
 use footfall::planning::plan::Plan;
+use footfall::planning::warning::{FacingCause, LagCause, StoneCause, Warning};
 use footfall::planning::{Method, StepFeatures, fit, prepare_library, walks_forwards};
 use footfall::walk::character::Character;
 use footfall::walk::retarget::character_map;
@@ -43,7 +44,7 @@ struct Row {
     plan: Plan,
     metrics: PlanMetrics,
     stones_m: Vec<f32>,
-    warnings: Vec<String>,
+    warnings: Vec<Warning>,
 }
 
 fn plan_course(name: &'static str) -> Row {
@@ -184,8 +185,10 @@ fn a_stance_the_walk_cannot_reach_is_not_squared_up_to_and_says_why() {
     let plan = fit(library(), &path, Method::BEST).expect("a best attempt");
     assert!(plan.settle.is_none(), "{:?}", plan.settle);
     let warnings = lag_warnings(&plan, &path, library());
-    let why = warnings.iter().find(|w| w.contains("does not square up")).expect("says why");
-    assert!(why.contains("within 0.1 m"), "{why}");
+    assert!(
+        warnings.iter().any(|w| matches!(w, Warning::NoSquareUp { off_m, reach_m } if off_m > reach_m)),
+        "says why: {warnings:?}"
+    );
 }
 
 #[test]
@@ -392,7 +395,8 @@ fn side_stepping_faces_as_far_round_as_the_library_goes() {
     // over the whole course. Facing along the travel instead would be 90 deg off for the 8 s of side-stepping.
     assert!(mean <= 30.0, "mean facing error {mean:.1} deg");
     if mean > 10.0 {
-        assert!(r.warnings.iter().any(|w| w.contains("the library's nearest step walks")), "{:?}", r.warnings);
+        let no_step = |w: &Warning| matches!(w, Warning::MeanFacing { cause: FacingCause::NoStepWalksSo { .. }, .. });
+        assert!(r.warnings.iter().any(no_step), "{:?}", r.warnings);
     }
 }
 
@@ -451,9 +455,17 @@ fn ground_too_wide_to_step_over_is_named_as_why_the_walk_falls_behind() {
     assert_eq!(m.keep_out_violations, Some(0), "the region is kept, the path is not");
     assert!(m.reached_fraction < 0.6, "{m:?}");
     let warnings = lag_warnings(&plan, &path, library());
-    let why = warnings.iter().find(|w| w.contains("keep-out region 0")).expect("the region named");
-    assert!(why.contains("no step fits over or beside it") && why.contains("falls behind"), "{why}");
-    assert!(!warnings.iter().any(|w| w.contains("drifted off")), "{warnings:?}");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| matches!(w, Warning::Lag { cause: LagCause::KeepOut { index: 0, crossing, stride, .. }, .. }
+                if crossing.across_m > stride.stretched_m())),
+        "the region named as why: {warnings:?}"
+    );
+    assert!(
+        !warnings.iter().any(|w| matches!(w, Warning::Lag { cause: LagCause::Drifted { .. }, .. })),
+        "{warnings:?}"
+    );
 }
 
 #[test]
@@ -472,8 +484,13 @@ fn an_impossible_course_says_which_constraint_and_why() {
     }
     assert!(m.max_stone_error_m.expect("stones") > 0.25, "{m:?}");
     assert!(m.reached_fraction > 0.9, "the walk still goes on along the path");
-    let leap = warnings.iter().find(|w| w.contains("m from stone 0: longer")).expect("a warning about the gap");
-    assert!(leap.contains("longer than the library's longest step"), "{leap}");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| matches!(w, Warning::Stone { index: 1, cause: StoneCause::TooFar { gap_m, stride }, .. }
+            if gap_m > &stride.stretched_m())),
+        "a warning about the gap after stone 0: {warnings:?}"
+    );
     // The CLI prints the same lines.
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("leaps.json");
@@ -485,7 +502,9 @@ fn an_impossible_course_says_which_constraint_and_why() {
         .expect("runs");
     assert_eq!(out.status.code(), Some(0));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("warning: stone 1 at (4.00, 0.10)"), "{stderr}");
+    for w in &warnings {
+        assert!(stderr.lines().any(|l| l == format!("warning: {w}")), "{w} in {stderr}");
+    }
     assert!(String::from_utf8_lossy(&out.stdout).contains("stones missed by up to"));
 }
 

@@ -199,7 +199,7 @@ impl Viewer {
         ui.label(format!("heading error {:.0}°, reached {:.0}%", p.mean_heading_error_deg, 100.0 * p.reached_fraction));
         ui.label(format!("foot skate {:.2} mm/frame", w.foot_skate_mm_per_frame));
         for warning in &p.warnings {
-            ui.colored_label(WARN, warning);
+            ui.colored_label(WARN, warning.to_string());
         }
         if let Some(k) = self.hovered {
             ui.separator();

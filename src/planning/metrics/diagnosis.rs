@@ -1,4 +1,4 @@
-//! Diagnosis: the warnings a plan earns, one line each, saying where it falls short of its path and why.
+//! Diagnosis: the warnings a plan earns ([`Warning`]), each saying where it falls short of its path and why.
 
 use crate::motion::feet::Side;
 use crate::motion::ground::{wrap_angle, yaw_of};
@@ -7,29 +7,27 @@ use crate::planning::AdaptLimits;
 use crate::planning::path::{Path, Region, Stance};
 use crate::planning::plan::Plan;
 use crate::planning::settle::settle_warnings;
+use crate::planning::warning::{Crossing, FacingCause, GoalCause, LagCause, StartCause, StoneCause, Stride, Warning};
 
 use super::scoring::*;
 
 /// A warning where either foot of the walk's first step is more than [`STONE_WARNING_M`] from the start stance.
-fn start_warning(stance: &Stance, plan: &Plan) -> Option<String> {
+fn start_warning(stance: &Stance, plan: &Plan) -> Option<Warning> {
     let first = plan.steps.first()?;
-    let (side, error) = start_errors(plan, stance)?;
-    if error <= STONE_WARNING_M {
+    let (side, error_m) = start_errors(plan, stance)?;
+    if error_m <= STONE_WARNING_M {
         return None;
     }
-    let why = if first.support.position.distance(stance.foot(first.support.side)) > STONE_WARNING_M {
-        format!("the {} planner does not start from a start stance (use best or beam)", plan.method)
+    let cause = if first.support.position.distance(stance.foot(first.support.side)) > STONE_WARNING_M {
+        StartCause::Planner(plan.method.clone())
     } else {
-        "the steps that start the walk begin with their feet as they were captured, and none of those that fit \
-         the path begins with its feet as this stance has them; a stance as wide as the walker's own (about 0.2 m), \
-         or a path that starts slowly, lets a start step fit"
-            .to_string()
+        StartCause::NoStartStep
     };
-    Some(format!("start stance: the {} foot starts {error:.2} m from where the stance puts it: {why}", side.name()))
+    Some(Warning::StartStance { side, error_m, cause })
 }
 
-/// First and last time the path itself runs over `region`, s (sampled every 20 ms); `None` where it never does.
-fn path_crossing(path: &Path, region: &Region) -> Option<(f32, f32)> {
+/// Where the path itself runs over `region` (sampled every 20 ms); `None` where it never does.
+fn path_crossing(path: &Path, region: &Region) -> Option<Crossing> {
     let (mut from, mut to) = (f32::INFINITY, f32::NEG_INFINITY);
     let n = (path.duration_s() / 0.02).ceil() as usize;
     for i in 0..=n {
@@ -39,68 +37,49 @@ fn path_crossing(path: &Path, region: &Region) -> Option<(f32, f32)> {
             to = to.max(t);
         }
     }
-    (from <= to).then_some((from, to))
+    (from <= to).then(|| Crossing {
+        from_s: from,
+        to_s: to,
+        across_m: path.at(to).arc_length_m - path.at(from).arc_length_m,
+    })
 }
 
-/// Every warning about `plan`: one line per lagging stretch, naming the time span and the likely reason, then one
-/// per constraint of the path it does not meet ([`constraint_warnings`]).
-pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
+/// Every warning about `plan`: one per lagging stretch, naming the time span and the likely reason, one per stretch
+/// walked where the path runs, then one per constraint of the path it does not meet ([`constraint_warnings`]).
+pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning> {
     let mut out = stretch_warnings(plan, path, library);
     out.extend(crate::planning::gait::gait_warnings(plan, path, library));
     out.extend(constraint_warnings(plan, path, library));
     out
 }
 
-/// One line per lagging stretch, naming the time span and the likely reason.
-fn stretch_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
+/// One warning per lagging stretch, naming the time span and the likely reason.
+fn stretch_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning> {
     let reach = LibraryReach::of(library);
-    let crossings: Vec<(usize, (f32, f32))> = path
+    let crossings: Vec<(usize, Crossing)> = path
         .constraints()
         .keep_out
         .iter()
         .enumerate()
         .filter_map(|(i, r)| path_crossing(path, r).map(|c| (i, c)))
         .collect();
-    let span = StepSpan::of(library);
-    let stretch = AdaptLimits::default().stride_scale.1;
+    let stride = StepSpan::of(library).stride();
     lag_stretches(plan, path)
         .iter()
         .map(|s| {
             // A walk held up by ground it may not step on falls behind from where the path reaches that ground: the
             // region is the reason, not the steps.
-            let blocking = crossings.iter().find(|(_, (from, to))| s.from_s <= to + LAG_MERGE_GAP_S && s.to_s >= *from);
-            let reason = if let Some(&(index, (from, to))) = blocking {
-                let region = &path.constraints().keep_out[index];
-                let across = path.at(to).arc_length_m - path.at(from).arc_length_m;
-                format!(
-                    "keep-out region {index} ({}) covers the path from {from:.1} s to {to:.1} s ({across:.2} m along it), \
-                     and no step fits over or beside it (the library's longest step is {:.2} m, {:.2} m \
-                     stretched by {:.0}%): the walk keeps off it and falls behind",
-                    region.describe(),
-                    span.longest_m,
-                    span.longest_m * stretch,
-                    100.0 * (stretch - 1.0)
-                )
+            let blocking = crossings.iter().find(|(_, c)| s.from_s <= c.to_s + LAG_MERGE_GAP_S && s.to_s >= c.from_s);
+            let cause = if let Some(&(index, crossing)) = blocking {
+                LagCause::KeepOut { index, region: path.constraints().keep_out[index].clone(), crossing, stride }
             } else if s.path_speed_mps > reach.speed_mps {
-                format!(
-                    "the path moves at {:.2} m/s there but the library's fastest step makes {:.2} m/s",
-                    s.path_speed_mps, reach.speed_mps
-                )
+                LagCause::TooFast { path_mps: s.path_speed_mps, library_mps: reach.speed_mps }
             } else if s.path_turn_rate > reach.turn_rate {
-                format!(
-                    "the path turns {:.0} deg/s there but the library's sharpest step turns {:.0} deg/s",
-                    s.path_turn_rate.to_degrees(),
-                    reach.turn_rate.to_degrees()
-                )
+                LagCause::TooSharp { path_rad_s: s.path_turn_rate, library_rad_s: reach.turn_rate }
             } else {
-                format!(
-                    "the library has the speed ({:.2} m/s) and turn ({:.0} deg/s) for it, but the chosen steps drifted \
-                     off",
-                    reach.speed_mps,
-                    reach.turn_rate.to_degrees()
-                )
+                LagCause::Drifted { library_mps: reach.speed_mps, library_rad_s: reach.turn_rate }
             };
-            format!("{:.1}-{:.1} s: up to {:.2} m off the path: {reason}", s.from_s, s.to_s, s.worst_m)
+            Warning::Lag { from_s: s.from_s, to_s: s.to_s, worst_m: s.worst_m, cause }
         })
         .collect()
 }
@@ -134,22 +113,28 @@ impl StepSpan {
         Self { longest_m, shortest_m, directions, resting_m }
     }
 
+    /// The longest step and how far adapting stretches it.
+    fn stride(&self) -> Stride {
+        Stride { longest_m: self.longest_m, stretch: AdaptLimits::default().stride_scale.1 }
+    }
+
     /// The library's step whose direction is nearest `wanted`, as the angle between them, rad.
     fn nearest_direction(&self, wanted: f32) -> f32 {
         self.directions.iter().map(|&d| wrap_angle(d - wanted).abs()).fold(std::f32::consts::PI, f32::min)
     }
 }
 
-/// One line per constraint `plan` does not meet, naming it and, where it can tell, why: a region the path runs
+/// One warning per constraint `plan` does not meet, naming it and, where it can tell, why: a region the path runs
 /// through with no step fitting beside it, stones further apart than the library's longest step, a stance or a
 /// facing no step walks into.
-pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<String> {
+pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning> {
     let c = path.constraints();
     if c.is_empty() {
         return Vec::new();
     }
     let span = StepSpan::of(library);
-    let stretch = AdaptLimits::default().stride_scale;
+    let stride = span.stride();
+    let shrink = AdaptLimits::default().stride_scale.0;
     let mut out = Vec::new();
     let prints = plan.footprints();
     let touches = keep_out_touches(plan, path);
@@ -158,80 +143,42 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
         if here.is_empty() {
             continue;
         }
-        let times: Vec<String> = here.iter().map(|t| format!("{:.1} s", prints[t.footprint].time_s)).collect();
-        let deepest = here.iter().map(|t| t.depth_m).fold(0.0, f32::max);
-        let why = if let Some((from, to)) = path_crossing(path, region) {
-            let across = path.at(to).arc_length_m - path.at(from).arc_length_m;
-            format!(
-                "it covers the path from {from:.1} s to {to:.1} s ({across:.2} m along it) and no step fitted beside \
-                 or over it (the library's longest step is {:.2} m, {:.2} m stretched by {:.0}%)",
-                span.longest_m,
-                span.longest_m * stretch.1,
-                100.0 * (stretch.1 - 1.0)
-            )
-        } else {
-            "it is off the path, but the steps chosen to follow the path land on it".to_string()
-        };
-        out.push(format!(
-            "keep-out region {index} ({}): {} footprint{} touch it (at {}; up to {:.3} m deep): {why}",
-            region.describe(),
-            here.len(),
-            if here.len() == 1 { "" } else { "s" },
-            times.join(", "),
-            deepest
-        ));
+        out.push(Warning::KeepOut {
+            index,
+            region: region.clone(),
+            times_s: here.iter().map(|t| prints[t.footprint].time_s).collect(),
+            deepest_m: here.iter().map(|t| t.depth_m).fold(0.0, f32::max),
+            crossing: path_crossing(path, region),
+            stride,
+        });
     }
     let errors = stone_errors(plan, path);
     for (index, (stone, &error)) in c.stones.iter().zip(&errors).enumerate() {
         if error <= STONE_WARNING_M {
             continue;
         }
-        let at = format!("stone {index} at ({:.2}, {:.2})", stone.position.x, stone.position.y);
         let gap = (index > 0).then(|| stone.position.distance(c.stones[index - 1].position));
-        let why = match gap {
-            Some(g) if g > span.longest_m * stretch.1 => format!(
-                "it is {g:.2} m from stone {}: longer than the library's longest step of {:.2} m ({:.2} m stretched \
-                 by {:.0}%)",
-                index - 1,
-                span.longest_m,
-                span.longest_m * stretch.1,
-                100.0 * (stretch.1 - 1.0)
-            ),
-            Some(g) if g < span.shortest_m * stretch.0 => format!(
-                "it is {g:.2} m from stone {}: shorter than the library's shortest step of {:.2} m",
-                index - 1,
-                span.shortest_m
-            ),
-            _ if error.is_infinite() => {
-                format!("the plan has no {} footprint at all", stone.side.map_or("", Side::name))
+        let cause = match gap {
+            Some(gap_m) if gap_m > stride.stretched_m() => StoneCause::TooFar { gap_m, stride },
+            Some(gap_m) if gap_m < span.shortest_m * shrink => {
+                StoneCause::TooNear { gap_m, shortest_m: span.shortest_m }
             }
-            _ => "the steps that fit the path around it could not be adapted onto it".to_string(),
+            _ if error.is_infinite() => StoneCause::NoFootprint(stone.side),
+            _ => StoneCause::NotAdapted,
         };
-        let miss = if error.is_finite() { format!("{error:.2} m") } else { "infinitely far".to_string() };
-        out.push(format!("{at}: the nearest footprint is {miss} from it: {why}"));
+        out.push(Warning::Stone { index, at: stone.position, miss_m: error, cause });
     }
     if let (Some(stance), Some(e)) = (c.stance, stance_errors(plan, path)) {
-        for (side, error) in [(Side::Left, e.left_m), (Side::Right, e.right_m)] {
-            if error > STONE_WARNING_M {
-                let goal = stance.foot(side);
-                let why = if plan.duration_s() + 1e-3 < path.duration_s() * 0.9 {
-                    "the plan ends before the path does".to_string()
+        for (side, error_m) in [(Side::Left, e.left_m), (Side::Right, e.right_m)] {
+            if error_m > STONE_WARNING_M {
+                let cause = if plan.duration_s() + 1e-3 < path.duration_s() * 0.9 {
+                    GoalCause::EndsEarly
                 } else {
-                    let width = stance.left.distance(stance.right);
-                    let fit = span.resting_m.iter().filter(|&&l| (l - width).abs() <= 0.2 * width).count();
-                    format!(
-                        "the stance is {width:.2} m wide and {fit} of the library's {} steps that come to rest land \
-                         the foot that far from the other (within 20%); the last steps could not be adapted onto it \
-                         closer",
-                        span.resting_m.len()
-                    )
+                    let width_m = stance.left.distance(stance.right);
+                    let fitting = span.resting_m.iter().filter(|&&l| (l - width_m).abs() <= 0.2 * width_m).count();
+                    GoalCause::Width { width_m, fitting, resting: span.resting_m.len() }
                 };
-                out.push(format!(
-                    "goal stance: the {} foot ends {error:.2} m from ({:.2}, {:.2}): {why}",
-                    side.name(),
-                    goal.x,
-                    goal.y
-                ));
+                out.push(Warning::GoalStance { side, error_m, goal: stance.foot(side), cause });
             }
         }
     }
@@ -242,13 +189,13 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
         out.extend(start_warning(&stance, plan));
     }
     let metrics = measure(plan, path, 0.0);
-    if let Some(f) = metrics.final_facing_error_deg
-        && f > FACING_WARNING_DEG
+    if let Some(off_deg) = metrics.final_facing_error_deg
+        && off_deg > FACING_WARNING_DEG
     {
-        out.push(format!("the body ends facing {f:.0} deg away from the facing asked at the end of the path"));
+        out.push(Warning::EndFacing { off_deg });
     }
-    if let Some(mean) = metrics.mean_facing_error_deg
-        && mean > FACING_WARNING_DEG
+    if let Some(mean_deg) = metrics.mean_facing_error_deg
+        && mean_deg > FACING_WARNING_DEG
     {
         // The way the path asks to walk relative to the body, where it asks most: forwards, sideways, backwards.
         let (mut worst, mut worst_t) = (0.0f32, path.start_s());
@@ -266,20 +213,12 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<S
             }
         }
         let nearest = span.nearest_direction(worst);
-        let why = if nearest > DIRECTION_MATCH_RAD {
-            format!(
-                "the path asks to walk {:.0} deg off the body's facing (at {worst_t:.1} s) and the library's nearest \
-                 step walks {:.0} deg from that",
-                worst.to_degrees(),
-                nearest.to_degrees()
-            )
+        let cause = if nearest > DIRECTION_MATCH_RAD {
+            FacingCause::NoStepWalksSo { asked_rad: worst, at_s: worst_t, nearest_rad: nearest }
         } else {
-            format!(
-                "the library has steps that walk {:.0} deg off the body's facing, but the plan did not keep to them",
-                worst.to_degrees()
-            )
+            FacingCause::NotKept { asked_rad: worst }
         };
-        out.push(format!("the body faces {mean:.0} deg on average from the facing the path asks: {why}"));
+        out.push(Warning::MeanFacing { mean_deg, cause });
     }
     out
 }

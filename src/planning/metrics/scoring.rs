@@ -11,6 +11,7 @@ use crate::planning::footprint::FootOutline;
 use crate::planning::path::{Path, Stance};
 use crate::planning::plan::{Plan, WorldFootprint, root_at};
 use crate::planning::settle::last_feet;
+use crate::planning::warning::Warning;
 
 /// Below this path speed the tangent says little about where the body should face, m/s.
 pub(super) const HEADING_MIN_SPEED_MPS: f32 = 0.1;
@@ -63,7 +64,7 @@ pub struct PlanMetrics {
     /// Time the planner took, ms.
     pub runtime_ms: f64,
     /// Where the plan falls behind, and why.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 /// A stretch of the path the plan does not keep up with.

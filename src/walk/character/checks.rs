@@ -14,7 +14,7 @@ use glam::{DMat3, Mat4};
 use gltf::accessor::{Accessor, DataType, Item, Iter};
 
 use super::CharacterError;
-use super::warnings::Warnings;
+use super::warnings::{Warning, Warnings};
 
 /// How far from 1 a vertex's weights may sum before the warning: exporters' float weights sum to 1 within 1e-6
 /// (CesiumMan, RiggedSimple), and 8-bit normalised ones within 4 × 0.5 / 255 = 0.008.
@@ -58,10 +58,7 @@ pub(super) fn check(
         }
     }
     if let Some((first, value)) = off.first {
-        warnings.repaired(format!(
-            "the skin weights of {} of {} vertices do not sum to 1 (first: {first}, {value:.4}); renormalised",
-            off.count, off.vertices
-        ));
+        warnings.repaired(Warning::WeightsRenormalised { off: off.count, vertices: off.vertices, first, sum: value });
     }
     Ok(())
 }

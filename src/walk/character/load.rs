@@ -345,7 +345,7 @@ impl Character {
             inverse_bind,
             meshes,
             animations,
-            warnings: warnings.lines(),
+            warnings: warnings.list(),
             gltf_order: order,
             source_bytes: None,
         })

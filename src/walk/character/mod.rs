@@ -8,6 +8,7 @@ mod rigid;
 mod warnings;
 
 pub use animation::{Animation, Channel, Interpolation, Property};
+pub use warnings::{Unused, Warning};
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -84,7 +85,7 @@ pub struct Character {
     /// Its own animations.
     pub animations: Vec<Animation>,
     /// Things loaded but not supported, reported once.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
     /// Per node here, its index in the glTF file (nodes here are reordered parents first).
     pub gltf_order: Vec<usize>,
     /// The file's bytes where it was read from memory (a character built into the binary), so an export that
