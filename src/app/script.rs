@@ -87,11 +87,11 @@ pub enum ScriptCommand {
 #[error("--script action {index} `{text}`: expected {expected}")]
 pub struct ScriptError {
     /// Its place in the script, from 1.
-    pub index: usize,
+    index: usize,
     /// The action as written.
-    pub text: String,
+    text: String,
     /// What was expected instead.
-    pub expected: &'static str,
+    expected: &'static str,
 }
 
 const ACTIONS: &str = "one of add X,Z | play | pause | frame | camera YAW,PITCH,DIST[,X,Z] | time SECONDS | \

@@ -13,28 +13,57 @@ use crate::session::{LibrarySource, Rig, prepare};
 #[derive(Clone, Debug)]
 pub struct LibrarySetup {
     /// Bundled data sets (subfolders of the mocap folder): name, folder, chosen.
-    pub datasets: Vec<(String, PathBuf, bool)>,
+    pub(super) datasets: Vec<(String, PathBuf, bool)>,
     /// Other BVH files or folders the user opened.
-    pub extra: Vec<PathBuf>,
+    pub(super) extra: Vec<PathBuf>,
     /// A saved library the session started from, used while nothing else is chosen.
-    pub saved: Option<PathBuf>,
+    pub(super) saved: Option<PathBuf>,
     /// Contact detection, cleaning and step cutting.
-    pub options: BuildOptions,
+    pub(super) options: BuildOptions,
 }
 
 /// A library ready to plan with (mirrored steps appended), and what it holds.
 pub struct BuiltLibrary {
     /// The steps.
-    pub library: Arc<Library>,
+    pub(super) library: Arc<Library>,
     /// One line on what it holds.
-    pub summary: String,
+    pub(super) summary: String,
     /// Files skipped or other notes.
-    pub notes: Vec<String>,
+    pub(super) notes: Vec<String>,
     /// Time the build took, ms.
-    pub build_ms: f64,
+    pub(super) build_ms: f64,
+}
+
+impl BuiltLibrary {
+    /// One line on what it holds.
+    pub fn summary(&self) -> &str {
+        &self.summary
+    }
 }
 
 impl LibrarySetup {
+    /// Bundled data sets (subfolders of the mocap folder): name, folder, chosen.
+    pub fn datasets(&self) -> &[(String, PathBuf, bool)] {
+        &self.datasets
+    }
+
+    /// Ticks data set `i` (in [`LibrarySetup::datasets`]' order), or unticks it.
+    pub fn set_chosen(&mut self, i: usize, on: bool) {
+        if let Some(d) = self.datasets.get_mut(i) {
+            d.2 = on;
+        }
+    }
+
+    /// Other BVH files or folders the user opened.
+    pub fn extra(&self) -> &[PathBuf] {
+        &self.extra
+    }
+
+    /// Contact detection, cleaning and step cutting, to change before the next build.
+    pub fn options_mut(&mut self) -> &mut BuildOptions {
+        &mut self.options
+    }
+
     /// The data sets under `mocap_root` (each subfolder with BVH files in it), the ones in `chosen` ticked; a chosen
     /// path that is not one of them is kept as an extra source.
     pub fn discover(mocap_root: &Path, chosen: &[PathBuf], options: BuildOptions) -> Self {

@@ -6,9 +6,9 @@ use crate::render::GpuContext;
 /// An egui frame, tessellated, ready to paint (possibly more than once, onto different targets).
 pub struct UiFrame {
     /// Triangles by clip rectangle.
-    pub jobs: Vec<egui::ClippedPrimitive>,
+    pub(super) jobs: Vec<egui::ClippedPrimitive>,
     /// Scale of points to pixels.
-    pub pixels_per_point: f32,
+    pub(super) pixels_per_point: f32,
 }
 
 /// egui's renderer for one target format.

@@ -54,20 +54,12 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     let mocap = if chosen.is_empty() { assets.mocap()? } else { assets.mocap().unwrap_or_default() };
     let setup = LibrarySetup::discover(&mocap, chosen, args.read.build_options());
     let rig = args.character.load()?;
-    let shown = if args.empty { &[][..] } else { path.points() };
-    let inputs = ViewerInputs {
-        library: Arc::new(library),
-        setup,
-        character_file: rig.character.path.clone(),
-        character: rig.character,
-        map: rig.map,
-        bundled_characters: bundled_characters(&assets.characters()),
-        points: shown.iter().map(|p| p.position).collect(),
-        times_s: shown.iter().map(|p| p.time_s - path.start_s()).collect(),
-        constraints: if args.empty { Default::default() } else { path.constraints().clone() },
-        method: args.method,
-        script,
-    };
+    let character_file = rig.character.path.clone();
+    let inputs =
+        ViewerInputs::new(Arc::new(library), setup, rig, character_file, bundled_characters(&assets.characters()))
+            .with_method(args.method)
+            .with_script(script);
+    let inputs = if args.empty { inputs } else { inputs.with_path(&path) };
     footfall::app::window::run(inputs)?;
     Ok(())
 }

@@ -96,17 +96,17 @@ fn a_named_assets_folder_that_is_not_there_says_where_it_looked() {
 fn the_viewers_data_sets_and_characters_work_from_the_built_in_copies() {
     let root = Path::new(BUILT_IN).join("mocap");
     let setup = LibrarySetup::discover(&root, &[], BuildOptions::default());
-    let names: Vec<&str> = setup.datasets.iter().map(|d| d.0.as_str()).collect();
+    let names: Vec<&str> = setup.datasets().iter().map(|d| d.0.as_str()).collect();
     assert_eq!(names, ["bandai", "bandai-1", "cmu-03", "cmu-07", "cmu-131"]);
-    assert!(setup.datasets.iter().all(|d| d.2), "all ticked by default");
+    assert!(setup.datasets().iter().all(|d| d.2), "all ticked by default");
     let built = setup.build().expect("builds");
-    assert!(built.summary.contains("from 52 file(s)"), "{}", built.summary);
+    assert!(built.summary().contains("from 52 file(s)"), "{}", built.summary());
     // Re-extraction with other parameters, one data set: as from a folder.
     let mut one = LibrarySetup::discover(&root, &[root.join("cmu-07")], BuildOptions::default());
     assert_eq!(one.chosen(), [root.join("cmu-07")]);
-    one.options.load.contact.speed_threshold_mps = 0.5;
+    one.options_mut().load.contact.speed_threshold_mps = 0.5;
     let rebuilt = one.build().expect("rebuilds");
-    assert!(rebuilt.summary.contains("from 12 file(s)"), "{}", rebuilt.summary);
+    assert!(rebuilt.summary().contains("from 12 file(s)"), "{}", rebuilt.summary());
     let characters = bundled_characters(&Path::new(BUILT_IN).join("characters"));
     assert_eq!(characters.len(), 1);
     assert!(load_character(&characters[0]).is_ok());

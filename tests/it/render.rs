@@ -319,14 +319,14 @@ fn the_viewers_full_interface_over_the_scene() {
     let mut viewer = Viewer::new(inputs);
     viewer.set_viewport(Vec2::new(640.0, 360.0));
     assert!(viewer.settle(120.0), "the first refit finishes");
-    let steps = viewer.fitted.as_ref().map(|f| f.plan.steps.len()).expect("fitted");
+    let steps = viewer.fitted().map(|f| f.plan().steps.len()).expect("fitted");
     // The planning time is the one figure that changes from run to run.
-    if let Some(f) = &mut viewer.fitted {
-        f.plan_metrics.runtime_ms = 10.0;
+    if let Some(f) = viewer.fitted_mut() {
+        f.plan_metrics_mut().runtime_ms = 10.0;
     }
-    viewer.state.time_s = 2.0;
-    viewer.hovered = Some(3);
-    viewer.step_numbers = true;
+    viewer.state_mut().seek(2.0);
+    viewer.set_hovered(Some(3));
+    viewer.set_step_numbers(true);
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
     let mut shooter = UiShooter::new(&gpu.ctx);
     let frame = shooter.render(&mut gpu, &mut viewer, 640, 360).expect("renders");

@@ -67,32 +67,32 @@ fn settled_viewer() -> footfall::app::viewer::Viewer {
 #[test]
 fn the_library_panel_re_extracts_and_bad_sources_leave_the_session_as_it_was() {
     let mut viewer = settled_viewer();
-    let before = viewer.library.steps.len();
-    let plan_before = viewer.fitted.as_ref().map(|f| f.plan.steps.clone()).expect("fitted");
+    let before = viewer.library().steps.len();
+    let plan_before = viewer.fitted().map(|f| f.plan().steps.clone()).expect("fitted");
     // A stricter contact threshold finds fewer planted feet, so fewer steps; the walk is replanned on them.
-    viewer.setup.options.load.contact.speed_threshold_mps = 0.15;
+    viewer.setup_mut().options_mut().load.contact.speed_threshold_mps = 0.15;
     viewer.library_changed();
     assert!(viewer.settle(120.0));
-    let after = viewer.library.steps.len();
+    let after = viewer.library().steps.len();
     assert!(after < before && after > 0, "{before} -> {after} steps");
-    assert!(viewer.library_summary.contains("mirrored"), "{}", viewer.library_summary);
-    let plan_after = viewer.fitted.as_ref().map(|f| f.plan.steps.clone()).expect("refitted");
+    assert!(viewer.library_summary().contains("mirrored"), "{}", viewer.library_summary());
+    let plan_after = viewer.fitted().map(|f| f.plan().steps.clone()).expect("refitted");
     assert_ne!(plan_before, plan_after, "the walk was replanned on the new library");
     // No data set ticked: an error, and the library and walk stay.
-    viewer.setup.datasets.iter_mut().for_each(|d| d.2 = false);
+    (0..viewer.setup().datasets().len()).for_each(|i| viewer.setup_mut().set_chosen(i, false));
     viewer.library_changed();
     assert!(viewer.settle(120.0));
-    assert_eq!(viewer.library.steps.len(), after);
-    assert!(viewer.error.as_deref().is_some_and(|e| e.starts_with("library unchanged")), "{:?}", viewer.error);
+    assert_eq!(viewer.library().steps.len(), after);
+    assert!(viewer.error().is_some_and(|e| e.starts_with("library unchanged")), "{:?}", viewer.error());
     // A malformed capture: the rebuild fails naming the file, and the library stays.
     let bad = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/bad_channel_count.bvh");
-    viewer.setup.datasets[0].2 = true;
+    viewer.setup_mut().set_chosen(0, true);
     viewer.add_capture(bad);
     assert!(viewer.settle(120.0));
-    assert_eq!(viewer.library.steps.len(), after);
-    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("bad_channel_count.bvh")), "{:?}", viewer.error);
+    assert_eq!(viewer.library().steps.len(), after);
+    assert!(viewer.error().is_some_and(|e| e.contains("bad_channel_count.bvh")), "{:?}", viewer.error());
     viewer.add_capture("no/such/folder".into());
-    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error);
+    assert!(viewer.error().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error());
 }
 
 #[test]
@@ -103,23 +103,23 @@ fn the_character_can_be_switched_and_a_broken_one_is_refused() {
     assert!(broken.exists(), "{}", broken.display());
     viewer.choose_character(broken);
     assert!(viewer.settle(60.0));
-    assert!(viewer.error.as_deref().is_some_and(|e| e.starts_with("character unchanged")), "{:?}", viewer.error);
-    assert!(viewer.character_file.ends_with("CesiumMan.glb"));
+    assert!(viewer.error().is_some_and(|e| e.starts_with("character unchanged")), "{:?}", viewer.error());
+    assert!(viewer.character_file().ends_with("CesiumMan.glb"));
     let figure = dir.join("assets/characters/RiggedFigure/RiggedFigure.gltf");
     viewer.choose_character(figure.clone());
     assert!(viewer.settle(60.0));
-    assert_eq!(viewer.character_file, figure);
-    assert!(viewer.error.is_none(), "{:?}", viewer.error);
-    let walk = &viewer.fitted.as_ref().expect("refitted").walk;
-    assert_eq!(walk.poses[0].len(), viewer.character.nodes.len(), "the walk was stitched onto the new rig");
+    assert_eq!(viewer.character_file(), figure);
+    assert!(viewer.error().is_none(), "{:?}", viewer.error());
+    let walk = viewer.fitted().expect("refitted").walk();
+    assert_eq!(walk.poses[0].len(), viewer.character().nodes.len(), "the walk was stitched onto the new rig");
     // RiggedSimple loads but has no legs to map: the trial stitch fails, and RiggedFigure and its walk stay.
     viewer.choose_character(dir.join("assets/characters/RiggedSimple/RiggedSimple.gltf"));
     assert!(viewer.settle(60.0));
-    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("no legs found")), "{:?}", viewer.error);
-    assert_eq!(viewer.character_file, figure);
-    let f = viewer.fitted.as_ref().expect("the old walk stays");
-    assert!(std::sync::Arc::ptr_eq(&f.character, &viewer.character));
-    assert_eq!(f.walk.poses[0].len(), viewer.character.nodes.len());
+    assert!(viewer.error().is_some_and(|e| e.contains("no legs found")), "{:?}", viewer.error());
+    assert_eq!(viewer.character_file(), figure);
+    let f = viewer.fitted().expect("the old walk stays");
+    assert!(std::sync::Arc::ptr_eq(f.character(), viewer.character()));
+    assert_eq!(f.walk().poses[0].len(), viewer.character().nodes.len());
 }
 
 #[test]
@@ -138,7 +138,7 @@ fn dragging_the_panel_edge_widens_it_and_keeps_the_picture_beside_it() {
     };
     frame(&mut viewer, vec![]);
     frame(&mut viewer, vec![]);
-    let (edge, shift) = (viewer.panel_px(), viewer.camera.shift_ndc_x);
+    let (edge, shift) = (viewer.panel_px(), viewer.camera().shift_ndc_x);
     assert!((edge - footfall::app::viewer::PANEL_WIDTH_PX).abs() < 16.0, "opens at its default width: {edge}");
     let button = |x: f32, pressed: bool| egui::Event::PointerButton {
         pos: egui::pos2(x, 360.0),
@@ -154,8 +154,12 @@ fn dragging_the_panel_edge_widens_it_and_keeps_the_picture_beside_it() {
     assert!(viewer.panel_px() > edge + 150.0, "dragged from {edge} to {}", viewer.panel_px());
     // The lens follows: the picture's centre is now in the middle of the narrower free space.
     let expected = viewer.panel_px() / 1280.0;
-    assert!((viewer.camera.shift_ndc_x - expected).abs() < 1e-3, "shift {} for {expected}", viewer.camera.shift_ndc_x);
-    assert!(viewer.camera.shift_ndc_x > shift + 0.1, "shift {shift} → {}", viewer.camera.shift_ndc_x);
+    assert!(
+        (viewer.camera().shift_ndc_x - expected).abs() < 1e-3,
+        "shift {} for {expected}",
+        viewer.camera().shift_ndc_x
+    );
+    assert!(viewer.camera().shift_ndc_x > shift + 0.1, "shift {shift} → {}", viewer.camera().shift_ndc_x);
     // Never past its widest.
     let wide = viewer.panel_px();
     frame(&mut viewer, vec![egui::Event::PointerMoved(egui::pos2(wide, 360.0))]);
@@ -198,28 +202,28 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
             std::fs::copy(&file, captures.join(file.file_name().expect("name"))).expect("copy");
         }
     }
-    let before = viewer.library.steps.len();
+    let before = viewer.library().steps.len();
     viewer.drop_file(captures.clone());
     assert!(viewer.settle(120.0));
-    assert!(viewer.error.is_none(), "{:?}", viewer.error);
-    assert!(viewer.library.steps.len() > before, "{before} -> {} steps", viewer.library.steps.len());
-    assert_eq!(viewer.setup.extra, [captures]);
+    assert!(viewer.error().is_none(), "{:?}", viewer.error());
+    assert!(viewer.library().steps.len() > before, "{before} -> {} steps", viewer.library().steps.len());
+    assert_eq!(viewer.setup().extra(), [captures]);
     // A bundled data set's folder ticks its box instead of adding its files twice.
     let cmu03 = manifest().join("assets/mocap/cmu-03");
     viewer.drop_file(cmu03.clone());
     assert!(viewer.settle(120.0));
-    assert!(viewer.setup.datasets.iter().any(|d| d.1 == cmu03 && d.2), "cmu-03 ticked");
-    assert_eq!(viewer.setup.extra.len(), 1);
+    assert!(viewer.setup().datasets().iter().any(|d| d.1 == cmu03 && d.2), "cmu-03 ticked");
+    assert_eq!(viewer.setup().extra().len(), 1);
     // A GLB character (the extension's case does not matter): tried, then switched to.
     let rig = dir.path().join("my rig.GLB");
     std::fs::copy(manifest().join("assets/characters/CesiumMan.glb"), &rig).expect("copy");
     viewer.drop_file(manifest().join("assets/characters/RiggedFigure/RiggedFigure.gltf"));
     assert!(viewer.settle(60.0));
-    assert!(viewer.character_file.ends_with("RiggedFigure.gltf"), "{}", viewer.character_file.display());
+    assert!(viewer.character_file().ends_with("RiggedFigure.gltf"), "{}", viewer.character_file().display());
     viewer.drop_file(rig.clone());
     assert!(viewer.settle(60.0));
-    assert_eq!(viewer.character_file, rig);
-    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    assert_eq!(viewer.character_file(), rig);
+    assert!(viewer.error().is_none(), "{:?}", viewer.error());
     // A path JSON: the path replaces the drawn one and is walked.
     let zigzag = footfall::planning::path::PathFile::builtin("zigzag").expect("zigzag");
     let file = dir.path().join("zigzag.json");
@@ -227,20 +231,20 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
     viewer.drop_file(file.clone());
     assert!(viewer.settle(120.0));
     let points: Vec<glam::Vec2> = zigzag.points().iter().map(|p| p.position).collect();
-    assert_eq!(viewer.state.points, points);
-    assert_eq!(viewer.path_file, file.display().to_string());
-    assert!(viewer.fitted.as_ref().is_some_and(|f| f.path.points().len() == points.len()));
+    assert_eq!(viewer.state().points(), points);
+    assert_eq!(viewer.path_file(), file.display().to_string());
+    assert!(viewer.fitted().is_some_and(|f| f.path().points().len() == points.len()));
     // Anything else says what the viewer opens, naming the file; a broken file of a known kind names its problem.
     viewer.drop_file(manifest().join("Cargo.toml"));
-    let e = viewer.error.clone().unwrap_or_default();
+    let e = viewer.error().unwrap_or_default().to_string();
     assert!(e.contains("Cargo.toml") && e.contains("drop BVH files or folders"), "{e}");
     let broken = dir.path().join("broken.json");
     std::fs::write(&broken, "{ not json").expect("write");
     viewer.drop_file(broken);
-    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("broken.json")), "{:?}", viewer.error);
-    assert_eq!(viewer.state.points, points, "the path stays");
+    assert!(viewer.error().is_some_and(|e| e.contains("broken.json")), "{:?}", viewer.error());
+    assert_eq!(viewer.state().points(), points, "the path stays");
     viewer.drop_file(dir.path().join("gone.bvh"));
-    assert!(viewer.error.as_deref().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error);
+    assert!(viewer.error().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error());
 }
 
 #[test]
@@ -249,12 +253,12 @@ fn saves_never_replace_a_file_the_user_did_not_choose() {
     let mut viewer = settled_viewer();
     let dir = tempfile::tempdir().expect("temp dir");
     let glb = dir.path().join("walk.glb");
-    viewer.save_fields[1] = glb.display().to_string();
+    viewer.set_save_field(SaveKind::Glb, glb.display().to_string());
     viewer.save(SaveKind::Glb);
-    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    assert!(viewer.error().is_none(), "{:?}", viewer.error());
     let bytes = std::fs::read(&glb).expect("written");
     assert_eq!(&bytes[..4], b"glTF");
-    assert!(viewer.status.contains("walk.glb"), "{}", viewer.status);
+    assert!(viewer.status().contains("walk.glb"), "{}", viewer.status());
     // Written by this session: saved again without asking.
     std::fs::write(&glb, "older").expect("write");
     viewer.save(SaveKind::Glb);
@@ -262,32 +266,32 @@ fn saves_never_replace_a_file_the_user_did_not_choose() {
     // Somebody else's file: the first press only asks, the second replaces it.
     let theirs = dir.path().join("theirs.bvh");
     std::fs::write(&theirs, "keep me").expect("write");
-    viewer.save_fields[2] = theirs.display().to_string();
+    viewer.set_save_field(SaveKind::Bvh, theirs.display().to_string());
     viewer.save(SaveKind::Bvh);
     assert_eq!(std::fs::read(&theirs).expect("read"), b"keep me");
-    assert_eq!(viewer.overwrite_asked, Some((SaveKind::Bvh, theirs.clone())));
+    assert_eq!(viewer.overwrite_asked(), Some(&(SaveKind::Bvh, theirs.clone())));
     viewer.save(SaveKind::Bvh);
-    assert!(viewer.error.is_none(), "{:?}", viewer.error);
+    assert!(viewer.error().is_none(), "{:?}", viewer.error());
     assert!(std::fs::read_to_string(&theirs).expect("read").starts_with("HIERARCHY"));
-    assert!(viewer.overwrite_asked.is_none());
+    assert!(viewer.overwrite_asked().is_none());
     // A file chosen in a save dialog (which asks before replacing) is written at once.
     let chosen = dir.path().join("chosen.glb");
     std::fs::write(&chosen, "old").expect("write");
     viewer.dialog_chosen(Dialog::Save(SaveKind::Glb, Some(chosen.clone())));
     assert_eq!(&std::fs::read(&chosen).expect("read")[..4], b"glTF");
-    assert_eq!(viewer.save_fields[1], chosen.display().to_string());
+    assert_eq!(viewer.save_field(SaveKind::Glb), chosen.display().to_string());
     // A name typed in the dialog without an extension gets one; a file of that name was not the one confirmed.
     let bare = dir.path().join("bare");
     std::fs::write(dir.path().join("bare.glb"), "old").expect("write");
     viewer.dialog_chosen(Dialog::Save(SaveKind::Glb, Some(bare)));
     assert_eq!(std::fs::read(dir.path().join("bare.glb")).expect("read"), b"old");
-    assert!(viewer.overwrite_asked.is_some());
+    assert!(viewer.overwrite_asked().is_some());
     // The screenshot goes to the window, which draws it at the end of the frame; no dialog answer, no file.
-    viewer.save_fields[0] = dir.path().join("view.png").display().to_string();
+    viewer.set_save_field(SaveKind::Screenshot, dir.path().join("view.png").display().to_string());
     viewer.save(SaveKind::Screenshot);
-    assert_eq!(viewer.screenshot_wanted, Some(dir.path().join("view.png")));
+    assert_eq!(viewer.screenshot_wanted(), Some(dir.path().join("view.png").as_path()));
     viewer.dialog_chosen(Dialog::Save(SaveKind::Screenshot, None));
-    assert!(viewer.status.starts_with("no file chosen"), "{}", viewer.status);
+    assert!(viewer.status().starts_with("no file chosen"), "{}", viewer.status());
 }
 
 #[test]
@@ -298,48 +302,53 @@ fn the_first_walk_in_an_empty_scene_is_framed_once() {
     viewer.set_viewport(glam::Vec2::new(1280.0, 720.0));
     assert!(viewer.settle(60.0));
     // Looking around before drawing does not count as a view to keep.
-    viewer.camera.orbit(0.3, 0.1);
-    viewer.camera.zoom(0.5);
-    let before = viewer.camera;
+    viewer.camera_mut().orbit(0.3, 0.1);
+    viewer.camera_mut().zoom(0.5);
+    let before = *viewer.camera();
     for p in [glam::Vec2::ZERO, glam::Vec2::new(1.5, 0.3), glam::Vec2::new(4.0, 2.8)] {
         viewer.update(0.0);
         let now = viewer.now();
-        viewer.state.add_point(p, now);
+        viewer.state_mut().add_point(p, now);
     }
     assert!(viewer.settle(120.0));
-    let f = viewer.fitted.as_ref().expect("walked");
-    assert_ne!(viewer.camera, before, "framed");
+    let f = viewer.fitted().expect("walked");
+    assert_ne!(*viewer.camera(), before, "framed");
     // Every footprint in the picture beside the panel.
     let prints: Vec<glam::Vec3> =
-        f.plan.footprints().iter().map(|p| glam::Vec3::new(p.position.x, 0.0, p.position.y)).collect();
+        f.plan().footprints().iter().map(|p| glam::Vec3::new(p.position.x, 0.0, p.position.y)).collect();
     for p in &prints {
         let at = viewer.screen_of(*p).expect("in front");
         assert!(at.x > viewer.panel_px() && at.x < 1280.0 && at.y > 0.0 && at.y < 720.0, "{p} at {at}");
     }
     // As `F` frames it (the same centre and view direction), but no closer than the view the window opened with.
-    let framed = viewer.camera;
+    let framed = *viewer.camera();
     viewer.frame_all();
-    assert!((framed.target - viewer.camera.target).length() < 1e-4, "{} vs {}", framed.target, viewer.camera.target);
-    assert_eq!((framed.yaw, framed.pitch), (viewer.camera.yaw, viewer.camera.pitch));
+    assert!(
+        (framed.target - viewer.camera().target).length() < 1e-4,
+        "{} vs {}",
+        framed.target,
+        viewer.camera().target
+    );
+    assert_eq!((framed.yaw, framed.pitch), (viewer.camera().yaw, viewer.camera().pitch));
     let opened = footfall::scene::camera::OrbitCamera::default().distance_m;
-    assert!(framed.distance_m >= viewer.camera.distance_m && framed.distance_m >= opened, "{}", framed.distance_m);
-    viewer.camera = framed;
+    assert!(framed.distance_m >= viewer.camera().distance_m && framed.distance_m >= opened, "{}", framed.distance_m);
+    *viewer.camera_mut() = framed;
     // Once: later walks, even after the path went down to one point and back, keep the camera the user set.
-    viewer.camera.orbit(-0.5, 0.2);
-    let moved = viewer.camera;
+    viewer.camera_mut().orbit(-0.5, 0.2);
+    let moved = *viewer.camera();
     let now = viewer.now();
-    viewer.state.add_point(glam::Vec2::new(5.0, 5.0), now);
+    viewer.state_mut().add_point(glam::Vec2::new(5.0, 5.0), now);
     assert!(viewer.settle(120.0));
     for _ in 0..3 {
         let now = viewer.now();
-        viewer.state.delete_point(0, now);
+        viewer.state_mut().delete_point(0, now);
     }
     assert!(viewer.settle(60.0));
     let now = viewer.now();
-    viewer.state.add_point(glam::Vec2::new(-2.0, 0.0), now);
+    viewer.state_mut().add_point(glam::Vec2::new(-2.0, 0.0), now);
     assert!(viewer.settle(120.0));
-    assert!(viewer.fitted.is_some());
-    assert_eq!(viewer.camera, moved);
+    assert!(viewer.fitted().is_some());
+    assert_eq!(*viewer.camera(), moved);
 }
 
 #[test]
@@ -351,15 +360,15 @@ fn a_camera_moved_before_the_first_walk_lands_is_left_alone() {
     for p in [glam::Vec2::ZERO, glam::Vec2::new(2.0, 0.0)] {
         viewer.update(0.0);
         let now = viewer.now();
-        viewer.state.add_point(p, now);
+        viewer.state_mut().add_point(p, now);
     }
     // The user zooms out while the first refit is still to come.
     viewer.update(0.0);
-    viewer.camera.zoom(2.0);
-    let moved = viewer.camera;
+    viewer.camera_mut().zoom(2.0);
+    let moved = *viewer.camera();
     assert!(viewer.settle(120.0));
-    assert!(viewer.fitted.is_some());
-    assert_eq!(viewer.camera, moved);
+    assert!(viewer.fitted().is_some());
+    assert_eq!(*viewer.camera(), moved);
 }
 
 #[test]
@@ -402,12 +411,11 @@ fn the_walk_is_refitted_on_what_the_path_asks_as_it_is_edited() {
     use glam::Vec2;
     let door = PathFile::builtin("door").expect("door");
     let points = door.points().iter().map(|p| p.position).collect();
-    let mut inputs = ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], points).expect("inputs");
-    inputs.times_s = door.points().iter().map(|p| p.time_s).collect();
-    inputs.constraints = door.constraints().clone();
+    let inputs =
+        ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], points).expect("inputs").with_path(&door);
     let mut viewer = Viewer::new(inputs);
     assert!(viewer.settle(120.0), "first refit");
-    let asked = |v: &Viewer| v.fitted.as_ref().expect("fitted").path.constraints().clone();
+    let asked = |v: &Viewer| v.fitted().expect("fitted").path().constraints().clone();
     assert!(asked(&viewer).stance.is_some() && asked(&viewer).keep_out.len() == 1, "the door's stance and sweep");
     // Drawn from the edited state: the sweep filled, the stance's two ghost feet among the footprints.
     let scene = viewer.scene();
@@ -416,41 +424,41 @@ fn the_walk_is_refitted_on_what_the_path_asks_as_it_is_edited() {
     assert_eq!(scene.footprints.iter().filter(|f| f.color == ghost).count(), 2);
     // A disc drawn with the circle tool is in the next walk's path; undone, it is gone again.
     let now = viewer.now();
-    viewer.state.set_tool(Tool::Circle);
-    let mut grab = viewer.state.press(Vec2::new(3.0, 0.8), 0.1, now).expect("a new disc");
-    viewer.state.drag(&mut grab, Vec2::new(3.0, 1.1), now);
+    viewer.state_mut().set_tool(Tool::Circle);
+    let mut grab = viewer.state_mut().press(Vec2::new(3.0, 0.8), 0.1, now).expect("a new disc");
+    viewer.state_mut().drag(&mut grab, Vec2::new(3.0, 1.1), now);
     assert_eq!(viewer.scene().fills.len(), 2, "shown at once, before the refit");
     assert!(viewer.settle(120.0));
     assert_eq!(asked(&viewer).keep_out[1], Region::Circle { centre: Vec2::new(3.0, 0.8), radius_m: 0.3 });
     // Turning the stance with its handle refits too, and the walk's last footprints face its new way.
-    viewer.state.set_tool(Tool::Stance);
-    let stance = viewer.state.constraints.stance.expect("stance");
+    viewer.state_mut().set_tool(Tool::Stance);
+    let stance = viewer.state().constraints().stance.expect("stance");
     let handle = footfall::app::state::stance_handle(&stance);
     let now = viewer.now();
-    let mut grab = viewer.state.press(handle, 0.1, now).expect("the stance's handle");
-    viewer.state.drag(&mut grab, handle + Vec2::new(-0.55, -0.55), now);
-    assert_eq!(viewer.state.item, Some(Item::Stance));
+    let mut grab = viewer.state_mut().press(handle, 0.1, now).expect("the stance's handle");
+    viewer.state_mut().drag(&mut grab, handle + Vec2::new(-0.55, -0.55), now);
+    assert_eq!(viewer.state().item(), Some(Item::Stance));
     assert!(viewer.settle(120.0));
     let turned = asked(&viewer).stance.expect("stance").facing_rad;
     assert!((turned.to_degrees() - 90.0).abs() < 1.0, "faces −Z now: {}°", turned.to_degrees());
     let now = viewer.now();
-    assert!(viewer.state.undo(now) && viewer.state.undo(now));
+    assert!(viewer.state_mut().undo(now) && viewer.state_mut().undo(now));
     assert!(viewer.settle(120.0));
     let back = asked(&viewer);
     assert_eq!((back.keep_out.len(), back.stance.map(|s| s.facing_rad)), (1, Some(0.0)));
     // Saved, it comes back with what it asks when the file is dropped onto the window.
     let now = viewer.now();
-    viewer.state.add_stone(Vec2::new(2.0, 0.15), Some(footfall::motion::feet::Side::Right), now);
+    viewer.state_mut().add_stone(Vec2::new(2.0, 0.15), Some(footfall::motion::feet::Side::Right), now);
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("door edited.json");
-    viewer.path_file = file.display().to_string();
+    viewer.set_path_file(file.display().to_string());
     viewer.save_path_file();
-    assert!(viewer.error.is_none(), "{:?}", viewer.error);
-    let edited = viewer.state.constraints.clone();
+    assert!(viewer.error().is_none(), "{:?}", viewer.error());
+    let edited = viewer.state().constraints().clone();
     viewer.replace_path(&PathFile::builtin("line").expect("line"), viewer.now());
-    assert!(viewer.state.constraints.is_empty());
+    assert!(viewer.state().constraints().is_empty());
     viewer.drop_file(file);
-    assert_eq!(viewer.state.constraints, edited);
+    assert_eq!(viewer.state().constraints(), &edited);
     // The built-in course buttons load what a course asks, not just its points.
     viewer.replace_path(&PathFile::builtin("stones").expect("stones"), viewer.now());
     assert!(viewer.settle(120.0));

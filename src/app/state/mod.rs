@@ -70,34 +70,34 @@ pub const MIN_GAP_S: f32 = 0.05;
 #[derive(Clone, Debug)]
 pub struct AppState {
     /// Control points on the ground.
-    pub points: Vec<Vec2>,
+    pub(super) points: Vec<Vec2>,
     /// Their timing.
-    pub timing: Timing,
+    pub(super) timing: Timing,
     /// Time from the point before to each point, s (the first is 0), used by [`Timing::PerPoint`] and kept in step
     /// with every edit so switching to it keeps the walk's timing.
-    pub gaps_s: Vec<f32>,
+    pub(super) gaps_s: Vec<f32>,
     /// Index of the selected point.
-    pub selected: Option<usize>,
+    pub(super) selected: Option<usize>,
     /// What the path asks besides its points; `facing_rad` has one entry per point, kept in step with every edit.
-    pub constraints: Constraints,
+    pub(super) constraints: Constraints,
     /// What a click on the ground makes.
-    pub tool: Tool,
+    pub(super) tool: Tool,
     /// The selected region, stone or stance (a selected point is [`AppState::selected`]).
-    pub item: Option<Item>,
+    pub(super) item: Option<Item>,
     /// Playback time, s.
-    pub time_s: f32,
+    pub(super) time_s: f32,
     /// Playing.
-    pub playing: bool,
+    pub(super) playing: bool,
     /// Playback rate (1 = real time).
-    pub playback_speed: f32,
+    pub(super) playback_speed: f32,
     /// Start again at the end.
-    pub looping: bool,
+    pub(super) looping: bool,
     /// What is drawn.
-    pub layers: Layers,
+    pub(super) layers: Layers,
     /// When the path last changed without a refit since (app clock, s).
-    pub dirty_since: Option<f64>,
+    pub(super) dirty_since: Option<f64>,
     /// When the first edit not yet refitted was made (a drag's start), s.
-    pub dirty_first: Option<f64>,
+    pub(super) dirty_first: Option<f64>,
     undo: Vec<Snapshot>,
     redo: Vec<Snapshot>,
     last_key: Option<(EditKey, f64)>,
@@ -133,6 +133,31 @@ impl AppState {
             redo: Vec::new(),
             last_key: None,
         }
+    }
+
+    /// Control points on the ground.
+    pub fn points(&self) -> &[Vec2] {
+        &self.points
+    }
+
+    /// What the path asks besides its points.
+    pub fn constraints(&self) -> &Constraints {
+        &self.constraints
+    }
+
+    /// The selected region, stone or stance.
+    pub fn item(&self) -> Option<Item> {
+        self.item
+    }
+
+    /// Playback time, s.
+    pub fn time_s(&self) -> f32 {
+        self.time_s
+    }
+
+    /// Moves playback to `time_s` (the viewer keeps it within the walk).
+    pub fn seek(&mut self, time_s: f32) {
+        self.time_s = time_s;
     }
 
     /// A state with `points` at `times_s` (from a path file), with no undo history.

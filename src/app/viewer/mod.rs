@@ -33,30 +33,75 @@ use crate::walk::stitch::StitchOptions;
 /// What the viewer starts with.
 pub struct ViewerInputs {
     /// The step library, ready to plan with (mirrored steps appended).
-    pub library: Arc<Library>,
+    library: Arc<Library>,
     /// Where it came from, for the library panel's re-extraction.
-    pub setup: LibrarySetup,
+    setup: LibrarySetup,
     /// The character.
-    pub character: Arc<Character>,
+    character: Arc<Character>,
     /// The file it was loaded from.
-    pub character_file: PathBuf,
+    character_file: PathBuf,
     /// Its bone map.
-    pub map: BoneMap,
+    map: BoneMap,
     /// The bundled characters offered in the panel.
-    pub bundled_characters: Vec<PathBuf>,
+    bundled_characters: Vec<PathBuf>,
     /// Initial control points.
-    pub points: Vec<Vec2>,
+    points: Vec<Vec2>,
     /// Their times, s (one second apart where empty).
-    pub times_s: Vec<f32>,
+    times_s: Vec<f32>,
     /// What the path asks besides its points (facings, a goal stance, keep-out ground, stones).
-    pub constraints: Constraints,
+    constraints: Constraints,
     /// The planner it starts with (the panel switches it).
-    pub method: Method,
+    method: Method,
     /// Scripted actions, one per frame once background work is done (for tests and screenshots).
-    pub script: Vec<ScriptCommand>,
+    script: Vec<ScriptCommand>,
 }
 
 impl ViewerInputs {
+    /// A viewer of `library` (ready to plan with: mirrored steps appended), which `setup` says how to rebuild, and of
+    /// `rig` loaded from `character_file`, with `bundled_characters` offered; no path drawn yet, the default planner
+    /// and no script.
+    pub fn new(
+        library: Arc<Library>,
+        setup: LibrarySetup,
+        rig: Rig,
+        character_file: PathBuf,
+        bundled_characters: Vec<PathBuf>,
+    ) -> Self {
+        Self {
+            library,
+            setup,
+            character: rig.character,
+            character_file,
+            map: rig.map,
+            bundled_characters,
+            points: Vec::new(),
+            times_s: Vec::new(),
+            constraints: Constraints::default(),
+            method: Method::default(),
+            script: Vec::new(),
+        }
+    }
+
+    /// The same, starting with `path` drawn: its points at their times (from its start) and what it asks.
+    pub fn with_path(mut self, path: &Path) -> Self {
+        self.points = path.points().iter().map(|p| p.position).collect();
+        self.times_s = path.points().iter().map(|p| p.time_s - path.start_s()).collect();
+        self.constraints = path.constraints().clone();
+        self
+    }
+
+    /// The same, planning with `method`.
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// The same, running `script` (one action per frame once background work is done).
+    pub fn with_script(mut self, script: Vec<ScriptCommand>) -> Self {
+        self.script = script;
+        self
+    }
+
     /// The bundled data sets named in `datasets` (subfolders of `assets/mocap`) and CesiumMan, over `points` one
     /// second apart: the viewer as tests and scripted pictures start it.
     pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, JobError> {
@@ -67,38 +112,59 @@ impl ViewerInputs {
         let built = setup.build()?;
         let character_file = assets.character()?;
         let rig = load_character(&character_file)?;
-        Ok(Self {
-            library: built.library,
-            setup,
-            character: rig.character,
-            character_file,
-            map: rig.map,
-            bundled_characters: super::sources::bundled_characters(&assets.characters()),
-            points,
-            times_s: Vec::new(),
-            constraints: Constraints::default(),
-            method: Method::default(),
-            script: Vec::new(),
-        })
+        let bundled = super::sources::bundled_characters(&assets.characters());
+        Ok(Self { points, ..Self::new(built.library, setup, rig, character_file, bundled) })
     }
 }
 
 /// A finished refit.
 pub struct Fitted {
     /// The plan.
-    pub plan: Plan,
+    pub(super) plan: Plan,
     /// Its stitched walk on the character.
-    pub walk: Walk,
+    pub(super) walk: Walk,
     /// How well it follows the path.
-    pub plan_metrics: PlanMetrics,
+    pub(super) plan_metrics: PlanMetrics,
     /// How clean the walk is.
-    pub walk_metrics: WalkMetrics,
+    pub(super) walk_metrics: WalkMetrics,
     /// The path it was planned on.
-    pub path: Path,
+    pub(super) path: Path,
     /// The character it was stitched onto (the walk's poses are this rig's).
-    pub character: Arc<Character>,
+    pub(super) character: Arc<Character>,
     /// The library it was planned with: the next refit keeps what it can of the plan while this is the library.
-    pub library: Arc<Library>,
+    pub(super) library: Arc<Library>,
+}
+
+impl Fitted {
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Its stitched walk.
+    pub fn walk(&self) -> &Walk {
+        &self.walk
+    }
+
+    /// How well it follows the path.
+    pub fn plan_metrics(&self) -> &PlanMetrics {
+        &self.plan_metrics
+    }
+
+    /// The same, to pin the planning time (the one figure that changes from run to run) for a picture.
+    pub fn plan_metrics_mut(&mut self) -> &mut PlanMetrics {
+        &mut self.plan_metrics
+    }
+
+    /// The path it was planned on.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The character it was stitched onto.
+    pub fn character(&self) -> &Arc<Character> {
+        &self.character
+    }
 }
 
 /// What a scripted action asks of the window.
@@ -120,59 +186,59 @@ pub const REBUILD_DEBOUNCE_S: f64 = 0.3;
 /// The viewer's state, background work and results; everything but the window and the GPU.
 pub struct Viewer {
     /// The library planned with.
-    pub library: Arc<Library>,
+    pub(super) library: Arc<Library>,
     /// Where it comes from; edited by the library panel.
-    pub setup: LibrarySetup,
+    pub(super) setup: LibrarySetup,
     /// What the library holds, in one line.
-    pub library_summary: String,
+    pub(super) library_summary: String,
     /// Warnings from the last library build (files skipped, skeletons not mirrored).
-    pub library_notes: Vec<String>,
+    pub(super) library_notes: Vec<String>,
     /// The character.
-    pub character: Arc<Character>,
+    pub(super) character: Arc<Character>,
     /// Its file.
-    pub character_file: PathBuf,
+    pub(super) character_file: PathBuf,
     /// Its bone map.
-    pub map: BoneMap,
+    pub(super) map: BoneMap,
     /// Bundled characters offered.
-    pub bundled_characters: Vec<PathBuf>,
+    pub(super) bundled_characters: Vec<PathBuf>,
     /// Path editing, playback and layers.
-    pub state: AppState,
+    pub(super) state: AppState,
     /// The camera.
-    pub camera: OrbitCamera,
+    pub(super) camera: OrbitCamera,
     /// Viewport size, px ([`Viewer::set_viewport`] changes it).
     pub(super) size_px: Vec2,
     /// Width of the side panel over the scene's left edge, px (framing keeps things beside it); the panel sets it.
     pub(super) panel_px: f32,
     /// The last refit's result.
-    pub fitted: Option<Fitted>,
+    pub(super) fitted: Option<Fitted>,
     /// The last thing done, for the status line.
-    pub status: String,
+    pub(super) status: String,
     /// The last error, shown in red until the next success.
-    pub error: Option<String>,
+    pub(super) error: Option<String>,
     /// The planner.
-    pub method: Method,
+    pub(super) method: Method,
     /// Follow the character with the camera.
-    pub follow: bool,
+    pub(super) follow: bool,
     /// Write numbers beside the footprints.
-    pub step_numbers: bool,
+    pub(super) step_numbers: bool,
     /// Frame everything when the next refit lands.
-    pub refocus: bool,
+    refocus: bool,
     /// Footprint under the cursor, or the last one clicked (an index into `Plan::footprints`).
-    pub hovered: Option<usize>,
+    pub(super) hovered: Option<usize>,
     /// The path file field.
-    pub path_file: String,
+    pub(super) path_file: String,
     /// The BVH file-or-folder field of the library panel.
-    pub bvh_field: String,
+    pub(super) bvh_field: String,
     /// The glTF field of the character panel.
-    pub character_field: String,
+    pub(super) character_field: String,
     /// Open only this panel section on the next frame (a scripted `only NAME`), for pictures of one section.
-    pub only_section: Option<String>,
+    pub(super) only_section: Option<String>,
     /// A screenshot the panel asked for.
-    pub screenshot_wanted: Option<PathBuf>,
+    pub(super) screenshot_wanted: Option<PathBuf>,
     /// The output section's file fields: the screenshot, the GLB and the BVH export (the save dialogs' fallback).
-    pub save_fields: [String; 3],
+    pub(super) save_fields: [String; 3],
     /// An existing file a save would replace, waiting for a second press that confirms it.
-    pub overwrite_asked: Option<(SaveKind, PathBuf)>,
+    pub(super) overwrite_asked: Option<(SaveKind, PathBuf)>,
     /// Files the user chose in a save dialog (which asks before replacing) or that this session wrote: saving to
     /// them again replaces them without asking.
     may_overwrite: Vec<PathBuf>,
@@ -180,7 +246,7 @@ pub struct Viewer {
     /// framed: it is framed only if the camera is still so, so a view the user has since set up is kept.
     frame_first: Option<OrbitCamera>,
     /// When an extraction parameter last changed without a rebuild since (app clock, s).
-    pub rebuild_since: Option<f64>,
+    pub(super) rebuild_since: Option<f64>,
     script: VecDeque<ScriptCommand>,
     /// Frames a scripted `wait` still holds the script for.
     script_wait: usize,
@@ -474,6 +540,7 @@ impl Viewer {
     }
 }
 
+mod access;
 mod files;
 mod picture;
 mod scripted;
