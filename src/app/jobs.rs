@@ -65,15 +65,21 @@ impl<T: Send + 'static> Job<T> {
             Err(TryRecvError::Disconnected) => Poll::Lost,
         }
     }
+
+    /// `Some(Ok)` with its answer once it has one, `Some(Err)` once it was lost, `None` while it runs. A job answers
+    /// once: the holder drops it after an answer.
+    pub fn ended(&self) -> Option<Result<T, JobError>> {
+        match self.poll() {
+            Poll::Running => None,
+            Poll::Done(v) => Some(Ok(v)),
+            Poll::Lost => Some(Err(JobError::Lost)),
+        }
+    }
 }
 
 /// Polls the job in `slot`, emptying it when it has ended: `Some(Ok)` with its answer, `Some(Err)` when it was lost.
 pub fn take_done<T: Send + 'static>(slot: &mut Option<Job<T>>) -> Option<Result<T, JobError>> {
-    let result = match slot.as_ref()?.poll() {
-        Poll::Running => return None,
-        Poll::Done(v) => Ok(v),
-        Poll::Lost => Err(JobError::Lost),
-    };
+    let result = slot.as_ref()?.ended()?;
     *slot = None;
     Some(result)
 }

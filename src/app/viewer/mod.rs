@@ -8,9 +8,9 @@ use std::time::Instant;
 
 use glam::{Vec2, Vec3};
 
-use super::jobs::{Job, JobError, take_done};
+use super::jobs::{Job, JobError};
 use super::script::{Pick, ScriptCommand};
-use super::sources::{BuiltLibrary, LibrarySetup, load_character};
+use super::sources::{LibrarySetup, load_character};
 use super::state::{AppState, End, Item, Tool, stance_centre, stance_handle};
 use crate::Error;
 use crate::motion::library::Library;
@@ -29,6 +29,7 @@ use crate::walk::character::Character;
 use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
 use crate::walk::stitch::StitchOptions;
+use background::Background;
 
 /// What the viewer starts with.
 pub struct ViewerInputs {
@@ -251,14 +252,8 @@ pub struct Viewer {
     /// Frames a scripted `wait` still holds the script for.
     script_wait: usize,
     clock: Instant,
-    refit_job: Option<Job<Result<Fitted, JobError>>>,
-    rebuild_job: Option<Job<Result<BuiltLibrary, JobError>>>,
-    character_job: Option<Job<Result<(PathBuf, Rig), JobError>>>,
-    /// A loaded character on trial: it becomes the character once a walk is stitched onto it.
-    trial_character: Option<(PathBuf, Rig)>,
-    /// The refit in flight is the trial character's.
-    refit_is_trial: bool,
-    dialog_job: Option<Job<Dialog>>,
+    /// Refit, rebuild, character load and file dialog in flight, and a character on trial.
+    jobs: Background,
     last_click: Option<(f64, Vec2)>,
 }
 
@@ -334,12 +329,7 @@ impl Viewer {
             script: inputs.script.into(),
             script_wait: 0,
             clock: Instant::now(),
-            refit_job: None,
-            rebuild_job: None,
-            character_job: None,
-            trial_character: None,
-            refit_is_trial: false,
-            dialog_job: None,
+            jobs: Background::new(),
             last_click: None,
         };
         viewer.fit_lens();
@@ -354,11 +344,7 @@ impl Viewer {
 
     /// True while any background work runs or is due.
     pub fn busy(&self) -> bool {
-        self.refit_job.is_some()
-            || self.rebuild_job.is_some()
-            || self.character_job.is_some()
-            || self.state.dirty_since.is_some()
-            || self.rebuild_since.is_some()
+        self.jobs.busy() || self.state.dirty_since.is_some() || self.rebuild_since.is_some()
     }
 
     /// True while the picture changes by itself: playing, following, background work, a script or a file dialog.
@@ -368,17 +354,17 @@ impl Viewer {
             || self.busy()
             || !self.script.is_empty()
             || self.script_wait > 0
-            || self.dialog_job.is_some()
+            || self.jobs.dialog_open()
     }
 
     /// True while a refit runs.
     pub fn refitting(&self) -> bool {
-        self.refit_job.is_some()
+        self.jobs.refitting()
     }
 
     /// True while the library is being rebuilt.
     pub fn rebuilding(&self) -> bool {
-        self.rebuild_job.is_some()
+        self.jobs.rebuilding()
     }
 
     /// Records that an extraction parameter or the choice of captures changed.
@@ -395,14 +381,14 @@ impl Viewer {
             // Looking around an empty scene before drawing is not a view to keep: the first walk is still framed.
             *before = self.camera;
         }
-        if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && self.rebuild_job.is_none() {
+        if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && !self.jobs.rebuilding() {
             self.rebuild_since = None;
             let setup = self.setup.clone();
             self.status = "extracting steps…".into();
-            self.rebuild_job = Some(Job::spawn(move || setup.build()));
+            self.jobs.start_rebuild(Job::spawn(move || setup.build()));
         }
-        if let Some(done) = take_done(&mut self.rebuild_job) {
-            match done.and_then(|r| r) {
+        if let Some(done) = self.jobs.take_rebuilt() {
+            match done {
                 Ok(built) => {
                     self.library = built.library;
                     self.library_summary = format!("{}, built in {:.0} ms", built.summary, built.build_ms);
@@ -413,21 +399,21 @@ impl Viewer {
                 Err(e) => self.error = Some(format!("library unchanged: {e}")),
             }
         }
-        if let Some(done) = take_done(&mut self.character_job) {
-            match done.and_then(|r| r) {
+        if let Some(done) = self.jobs.take_loaded() {
+            match done {
                 Ok((file, loaded)) => {
                     // Only a walk stitched onto it proves a rig usable (its legs must map), so it is tried first.
                     if self.state.points.len() < 2 {
                         self.adopt_character(file, loaded);
                     } else {
-                        self.trial_character = Some((file, loaded));
+                        self.jobs.try_out((file, loaded));
                         self.state.mark_dirty(now);
                     }
                 }
                 Err(e) => self.error = Some(format!("character unchanged: {e}")),
             }
         }
-        match take_done(&mut self.dialog_job) {
+        match self.jobs.take_dialog() {
             Some(Ok(dialog)) => self.dialog_chosen(dialog),
             Some(Err(e)) => self.error = Some(format!("the file dialog failed: {e}; type the path in the field")),
             None => {}
@@ -438,24 +424,22 @@ impl Viewer {
             self.fitted = None;
         }
         // A rebuild in flight would make this refit stale at once, so it waits for the new library.
-        if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
+        if self.state.refit_due(now) && !self.jobs.refitting() && !self.jobs.rebuilding() {
             self.state.start_refit();
-            let rig = match &self.trial_character {
-                Some((_, rig)) => rig.clone(),
-                None => Rig { character: self.character.clone(), map: self.map.clone() },
-            };
-            self.refit_is_trial = self.trial_character.is_some();
             let previous = self
                 .fitted
                 .as_ref()
                 .filter(|f| Arc::ptr_eq(&f.library, &self.library) && f.plan.method == self.method.name())
                 .map(|f| (f.plan.clone(), f.path.clone()));
-            self.refit_job = Some(refit(self.library.clone(), rig, &self.state, self.method, previous));
+            let current = || Rig { character: self.character.clone(), map: self.map.clone() };
+            let (library, state, method) = (self.library.clone(), &self.state, self.method);
+            self.jobs.start_refit(current, |rig| refit(library, rig, state, method, previous));
         }
-        if let Some(done) = take_done(&mut self.refit_job) {
-            match done.and_then(|r| r) {
+        if let Some((done, trial)) = self.jobs.take_refitted() {
+            let on_trial = trial.is_some();
+            match done {
                 Ok(f) => {
-                    if let Some((file, loaded)) = self.trial_character.take_if(|_| self.refit_is_trial) {
+                    if let Some((file, loaded)) = trial {
                         self.adopt_character(file, loaded);
                     }
                     // The first walk is framed once, as `F` would, unless the user has moved the camera since the path
@@ -476,10 +460,7 @@ impl Viewer {
                         self.camera.distance_m = self.camera.distance_m.max(opened);
                     }
                 }
-                Err(e) if self.refit_is_trial => {
-                    self.trial_character = None;
-                    self.error = Some(format!("character unchanged: {e}"));
-                }
+                Err(e) if on_trial => self.error = Some(format!("character unchanged: {e}")),
                 Err(e) => self.error = Some(e.to_string()),
             }
         }
@@ -528,8 +509,8 @@ impl Viewer {
     /// Loads another character in the background; the current one stays until a walk is stitched onto the new one.
     pub fn choose_character(&mut self, file: PathBuf) {
         self.status = format!("loading {}…", file.display());
-        self.character_job =
-            Some(Job::spawn(move || load_character(&file).map(|rig| (file, rig)).map_err(JobError::from)));
+        self.jobs
+            .load_character(Job::spawn(move || load_character(&file).map(|rig| (file, rig)).map_err(JobError::from)));
     }
 
     /// Replaces the drawn path with `path`, keeping its times and what it asks.
@@ -541,6 +522,7 @@ impl Viewer {
 }
 
 mod access;
+mod background;
 mod files;
 mod picture;
 mod scripted;
