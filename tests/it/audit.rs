@@ -50,7 +50,7 @@ fn test_modules(file: &Path) -> Vec<PathBuf> {
 #[test]
 fn no_unwrap_or_expect_outside_tests() {
     let mut files = Vec::new();
-    rust_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src"), &mut files);
+    rust_files(&crate::common::root().join("src"), &mut files);
     assert!(files.len() > 50, "found {} source files", files.len());
     let test_files: Vec<PathBuf> = files.iter().flat_map(|f| test_modules(f)).collect();
     assert!(test_files.iter().any(|f| f.ends_with("app/state/tests.rs")), "test files seen: {test_files:?}");
@@ -143,7 +143,7 @@ fn upward_uses(src: &Path) -> Vec<String> {
 
 #[test]
 fn no_layer_uses_a_layer_after_it() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let src = crate::common::root().join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     let unplaced: Vec<String> = files
@@ -415,7 +415,7 @@ fn file_cycles(graph: &std::collections::BTreeMap<String, std::collections::BTre
 
 #[test]
 fn no_file_level_import_cycles() {
-    let graph = file_graph(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src"));
+    let graph = file_graph(&crate::common::root().join("src"));
     let cycles = file_cycles(&graph);
     assert!(cycles.is_empty(), "{} file-level import cycles:\n{}", cycles.len(), cycles.join("\n"));
 }
@@ -448,7 +448,7 @@ fn the_cycle_check_sees_a_cycle_through_a_reexport_and_names_its_files() {
 
 #[test]
 fn clap_is_named_only_by_the_command_line() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let src = crate::common::root().join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     let found: Vec<String> = files
@@ -465,7 +465,7 @@ fn clap_is_named_only_by_the_command_line() {
 /// table's rows, the malformed corpus's size, the bundled captures' count and size, `walk --json`'s keys.
 #[test]
 fn docs_figures_are_the_trees() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::common::root();
     let read = |rel: &str| std::fs::read_to_string(root.join(rel)).expect("a doc");
     let architecture = read("ARCHITECTURE.md");
     let mut rows: Vec<&str> = architecture

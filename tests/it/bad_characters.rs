@@ -3,7 +3,7 @@
 //! accessor, joint or node with its first bad element, exit code 2; weights that do not sum to 1 load with one
 //! warning, renormalised.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 use footfall::walk::character::Character;
@@ -15,7 +15,7 @@ struct Case {
 }
 
 fn dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_bad")
+    crate::common::root().join("tests/gltf_bad")
 }
 
 /// The manifest's cases; every file in the folder is one.
@@ -90,7 +90,7 @@ fn the_cli_exits_with_the_manifest_s_code_and_one_line() {
         let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
             .args(["walk", "--library", capture, "--method", "greedy", "--path", "line", "--print-bone-map"])
             .args(["--character", &character])
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .current_dir(crate::common::root())
             .output()
             .expect("runs");
         let err = String::from_utf8_lossy(&out.stderr);

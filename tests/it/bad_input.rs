@@ -1,7 +1,7 @@
 //! A corpus of malformed BVH files (tests/bvh_bad): each gives its own error, naming its line, and the CLI exits 2
 //! with that error on one line of stderr.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 use footfall::motion::take::{LoadOptions, Take};
@@ -13,7 +13,7 @@ struct Case {
 }
 
 fn corpus() -> Vec<Case> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad");
+    let dir = crate::common::root().join("tests/bvh_bad");
     let manifest = std::fs::read_to_string(dir.join("EXPECTED.tsv")).unwrap();
     let cases: Vec<Case> = manifest
         .lines()
@@ -66,7 +66,7 @@ fn the_cli_exits_2_with_one_line() {
 
 #[test]
 fn feet_not_found_lists_candidates() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/no_feet.bvh");
+    let path = crate::common::root().join("tests/bvh_bad/no_feet.bvh");
     let e = Take::load(&path, &LoadOptions::default()).unwrap_err().to_string();
     assert!(e.contains("LeftPaw") && e.contains("LeftUpLeg") && e.contains("--left-foot"), "{e}");
     // Naming the joints makes the same file load.
@@ -93,7 +93,7 @@ fn usage_errors_and_missing_files_exit_2() {
 #[test]
 fn a_failed_save_leaves_no_file_behind() {
     let dir = tempfile::tempdir().unwrap();
-    let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_good_tiny.bvh");
+    let good = crate::common::root().join("tests/bvh_good_tiny.bvh");
     // The output's folder cannot be made (a file stands in its place): exit 1 (not the input's fault), and nothing
     // else is written anywhere.
     std::fs::write(dir.path().join("blocker"), b"").unwrap();
@@ -110,7 +110,7 @@ fn a_failed_save_leaves_no_file_behind() {
     // A bad input never replaces an existing output.
     let existing = dir.path().join("lib.fflib");
     std::fs::write(&existing, b"keep me").unwrap();
-    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/truncated.bvh");
+    let bad = crate::common::root().join("tests/bvh_bad/truncated.bvh");
     let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
         .arg("extract")
         .arg(&bad)
@@ -125,7 +125,7 @@ fn a_failed_save_leaves_no_file_behind() {
 #[test]
 fn streamed_and_whole_file_reads_agree_on_every_file() {
     // `Bvh::from_path` streams the frames; `parse_bytes` parses the text at once. Same clip, or the same error.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::common::root();
     let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(root.join("tests/bvh_bad"))
         .expect("corpus")
         .flatten()
@@ -148,7 +148,7 @@ fn streamed_and_whole_file_reads_agree_on_every_file() {
 #[test]
 fn odd_inputs_say_what_they_are() {
     let bin = env!("CARGO_BIN_EXE_footfall");
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::common::root();
     let walk = root.join("assets/mocap/bandai/dataset-2_walk_normal_001.bvh");
     let json = |args: &[&std::ffi::OsStr]| {
         let out = Command::new(bin).arg("extract").arg("--json").args(args).output().unwrap();

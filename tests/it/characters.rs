@@ -1,13 +1,13 @@
 //! The bundled glTF rigs load with their skins, meshes and animations; skinning the rest pose gives a standing
 //! figure (broken files: tests/it/bad_characters.rs).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use footfall::walk::character::{Character, Warning};
 use glam::{Mat4, Vec3};
 
 fn asset(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/characters").join(rel)
+    crate::common::character_file(rel)
 }
 
 /// Height range of the skinned mesh in `pose`, m.

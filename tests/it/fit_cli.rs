@@ -1,11 +1,9 @@
 //! `footfall fit` end to end: bad paths and libraries exit 2 with one clear line; good runs print the metrics.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 fn footfall(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_footfall")).args(args).current_dir(root()).output().expect("runs")

@@ -1,21 +1,16 @@
 //! The greedy fit on the bundled captures: invariants every plan keeps, and bounds from the experiment's figures.
 
-use std::path::PathBuf;
-use std::sync::OnceLock;
-
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::metrics::measure;
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
 
 fn library(dataset: &str) -> Library {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);
-    Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("bundled data builds").0
+    crate::common::captured(dataset).clone()
 }
 
 fn all() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| library(""))
+    crate::common::captured("")
 }
 
 #[test]

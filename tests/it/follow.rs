@@ -3,21 +3,14 @@
 //! The cameras are worked out on the CPU the way the render command does; the command itself is then run on the GPU
 //! and the drawn skeleton is found in the middle of every frame it writes.
 
-use std::path::{Path, PathBuf};
-
-use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::PathFile;
-use footfall::planning::{Method, fit, prepare_library};
+use footfall::planning::{Method, fit};
 use footfall::scene::camera::{FollowTrack, OrbitCamera};
 use footfall::walk::character::Character;
 use footfall::walk::node_track;
 use footfall::walk::retarget::{Role, character_map};
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::Vec3;
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 /// Frames of the spiral (a turning walk, where a camera framed once loses the character) seen by a follow camera.
 struct Followed {
@@ -28,14 +21,12 @@ struct Followed {
 }
 
 fn follow_the_spiral(fps: f32, seconds: f32) -> Followed {
-    let (library, _) =
-        Library::build(&[repo("assets/mocap/bandai")], &BuildOptions::default(), &|_| {}).expect("builds");
-    let (library, _) = prepare_library(library, Method::BEST);
+    let library = crate::common::prepared("bandai");
     let path = PathFile::resolve("spiral").expect("built in");
-    let plan = fit(&library, &path, Method::BEST).expect("plans");
-    let character = Character::load(&repo("assets/characters/CesiumMan.glb")).expect("loads");
+    let plan = fit(library, &path, Method::BEST).expect("plans");
+    let character = Character::load(&crate::common::root().join("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("maps");
-    let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    let walk = stitch(library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
     let aspect = 16.0 / 9.0;
     // As `render --follow`, framed at the first frame and carried along; framed tighter, on the skin's joints alone
     // (the command frames the skinned mesh, head included).
@@ -99,7 +90,7 @@ fn a_followed_sequence_and_gif_keep_the_character_in_the_middle() {
         .arg(dir.path())
         .arg("--gif")
         .arg(dir.path().join("follow.gif"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(crate::common::root())
         .env("WGPU_BACKEND", "vulkan")
         .output()
         .expect("runs");

@@ -3,14 +3,13 @@
 //! the footprints are drawn over the path's lines. The cameras come from `scene::shot`, as `render` frames them.
 #![cfg(feature = "render")]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 
-use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::footprint::FootOutline;
 use footfall::planning::path::{Path as WalkPath, PathFile};
 use footfall::planning::plan::Plan;
-use footfall::planning::{Method, fit, prepare_library};
+use footfall::planning::{Method, fit};
 use footfall::render::{Frame, GpuContext, Headless};
 use footfall::scene::Scene;
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
@@ -22,10 +21,6 @@ use footfall::walk::character::Character;
 use footfall::walk::retarget::{BoneMap, Role, character_map};
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Vec2, Vec3};
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 fn gpu() -> &'static Mutex<Headless> {
     static GPU: OnceLock<Mutex<Headless>> = OnceLock::new();
@@ -46,14 +41,12 @@ struct Walked {
 }
 
 fn walked(name: &str) -> Walked {
-    let (library, _) =
-        Library::build(&[repo("assets/mocap/bandai")], &BuildOptions::default(), &|_| {}).expect("builds");
-    let (library, _) = prepare_library(library, Method::BEST);
+    let library = crate::common::prepared("bandai");
     let path = PathFile::resolve(name).expect("built in");
-    let plan = fit(&library, &path, Method::BEST).expect("plans");
-    let character = Character::load(&repo("assets/characters/CesiumMan.glb")).expect("loads");
+    let plan = fit(library, &path, Method::BEST).expect("plans");
+    let character = Character::load(&crate::common::root().join("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("maps");
-    let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    let walk = stitch(library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
     Walked { path, plan, character, map, walk }
 }
 

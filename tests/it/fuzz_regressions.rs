@@ -1,7 +1,5 @@
 //! Inputs the fuzzers (fuzz/, scripts/fuzz.sh) found that crashed footfall, each now a clear error.
 
-use std::path::Path;
-
 use footfall::motion::library::Library;
 use footfall::planning::{Method, fit};
 
@@ -9,8 +7,7 @@ use footfall::planning::{Method, fit};
 fn a_library_whose_touchdown_precedes_its_step_is_refused() {
     // libFuzzer, `library` target: a step with its touchdown frame before its first frame loaded, and planning with
     // it underflowed the landing time.
-    let file =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_regressions/library-touchdown-before-start.fflib");
+    let file = crate::common::root().join("tests/fuzz_regressions/library-touchdown-before-start.fflib");
     let bytes = std::fs::read(&file).expect("regression file");
     match Library::from_bytes(&bytes, &file) {
         Err(e) => assert!(e.to_string().contains("inconsistent"), "{e}"),

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::motion::steps::Gait;
 use footfall::planning::Warning;
 use footfall::planning::gait::WALK_LIMIT_MPS;
@@ -16,7 +16,7 @@ use glam::Vec2;
 
 /// Two straight Bandai walks and three straight Bandai runs, small enough to plan with in a debug build.
 fn library(with_runs: bool) -> Library {
-    let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let assets = crate::common::root().join("assets");
     let mut files: Vec<PathBuf> = ["dataset-2_walk_normal_001.bvh", "dataset-2_walk_normal_002.bvh"]
         .map(|f| assets.join("mocap/bandai").join(f))
         .into();
@@ -26,7 +26,7 @@ fn library(with_runs: bool) -> Library {
                 .map(|f| assets.join("running/bandai-run").join(f)),
         );
     }
-    let built = Library::build(&files, &BuildOptions::default(), &|_| {}).expect("bundled captures build").0;
+    let built = crate::common::build(&files);
     prepare_library(built, Method::BEST).0
 }
 
@@ -82,7 +82,7 @@ fn a_run_walked_for_want_of_running_steps_is_warned_about() {
 #[test]
 fn a_run_that_cannot_be_stitched_yet_says_so_and_a_walk_still_stitches() {
     let (_, both) = libraries();
-    let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let assets = crate::common::root().join("assets");
     let rig = footfall::session::Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})
         .expect("CesiumMan loads");
     let options = footfall::walk::stitch::StitchOptions::default();

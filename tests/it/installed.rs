@@ -42,8 +42,7 @@ fn the_main_command_works_from_an_empty_folder() {
     assert!(!empty.path().join("assets").exists());
     // The same picture as from a checkout's ./assets: the built-in copies are those files.
     let checkout = tempfile::tempdir().expect("temp dir");
-    std::os::unix::fs::symlink(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"), checkout.path().join("assets"))
-        .expect("link");
+    std::os::unix::fs::symlink(crate::common::root().join("assets"), checkout.path().join("assets")).expect("link");
     let here = run(checkout.path());
     let differing = alone.pixels().zip(here.pixels()).filter(|(a, b)| a != b).count();
     assert_eq!(differing, 0, "{differing} pixels differ from the render with ./assets");
@@ -87,7 +86,7 @@ fn a_named_assets_folder_that_is_not_there_says_where_it_looked() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains(&empty.path().join("mocap").display().to_string()) && err.contains("--assets"), "{err}");
     // Given explicitly, a library needs no assets folder.
-    let bandai = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap/bandai");
+    let bandai = crate::common::root().join("assets/mocap/bandai");
     let bandai = bandai.to_str().expect("utf-8");
     ok(&footfall_in(empty.path(), &["fit", "--path", "line", "--library", bandai, "--assets", dir]));
 }

@@ -1,16 +1,13 @@
 //! Mirrored steps on every bundled skeleton: the reflection of the captured pose, with the sides swapped.
 
-use std::path::PathBuf;
-
 use footfall::motion::feet::Side;
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::motion::mirror::{SkeletonMirror, mirror_step, with_mirrored};
 use footfall::walk::retarget::{BoneMap, Joints, Role};
 use glam::{Vec2, Vec3};
 
 fn library(dataset: &str) -> Library {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);
-    Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("bundled data loads").0
+    crate::common::captured(dataset).clone()
 }
 
 #[test]

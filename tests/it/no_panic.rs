@@ -1,8 +1,6 @@
 //! Mutated captures never panic the reader or the step pipeline: each gives steps or an error.
 //! (A quick deterministic stand-in for fuzzing; the hardening issue adds cargo-fuzz targets.)
 
-use std::path::Path;
-
 use footfall::motion::library::{FileResult, Library};
 use footfall::motion::steps::{StepParams, extract_steps};
 use footfall::motion::take::{LoadOptions, Take};
@@ -69,7 +67,7 @@ fn mutate(rng: &mut Rng, original: &[u8]) -> Vec<u8> {
 
 #[test]
 fn mutated_files_give_steps_or_errors() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::common::root();
     let seeds = [
         root.join("tests/bvh_good_tiny.bvh"),
         root.join("assets/mocap/bandai/dataset-2_walk-turn-left_normal_001.bvh"),

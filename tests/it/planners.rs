@@ -1,11 +1,8 @@
 //! The beam planner against the report's greedy fit on the bundled captures: the targets of the planning issue, and
 //! the invariants every plan keeps.
 
-use std::path::PathBuf;
-use std::sync::OnceLock;
-
 use footfall::motion::ground::wrap_angle;
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::metrics::measure;
 use footfall::planning::path::PathFile;
 use footfall::planning::path::{Constraints, ControlPoint, Path};
@@ -13,8 +10,7 @@ use footfall::planning::{AdaptLimits, BeamFit, BeamOptions, Method, fit, prepare
 use glam::Vec2;
 
 fn library(dataset: &str) -> Library {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap").join(dataset);
-    Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("bundled data builds").0
+    crate::common::captured(dataset).clone()
 }
 
 fn mean_error(dataset: &str, path: &str, method: Method) -> f32 {
@@ -40,8 +36,7 @@ fn best_keeps_subject_07_on_the_line_within_5_cm() {
 }
 
 fn all() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| prepare_library(library(""), Method::BEST).0)
+    crate::common::prepared("")
 }
 
 #[test]

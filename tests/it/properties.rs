@@ -2,10 +2,10 @@
 //! plan's feet alternate, each step starts where the previous one landed and time only moves forward; retargeting a
 //! skeleton onto itself is the identity; a library saved and loaded is the same library.
 
-use std::path::{Path as FsPath, PathBuf};
+use std::path::Path as FsPath;
 use std::sync::OnceLock;
 
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::path::{Constraints, ControlPoint, Path};
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::walk::character::Character;
@@ -18,9 +18,8 @@ use proptest::prelude::*;
 fn library() -> &'static Library {
     static LIB: OnceLock<Library> = OnceLock::new();
     LIB.get_or_init(|| {
-        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap");
-        let sets = [root.join("bandai"), root.join("bandai-1"), root.join("cmu-131")];
-        let (lib, _) = Library::build(&sets, &BuildOptions::default(), &|_| {}).expect("bundled data builds");
+        let sets = ["bandai", "bandai-1", "cmu-131"].map(crate::common::mocap);
+        let lib = crate::common::build(&sets);
         prepare_library(lib, Method::BEST).0
     })
 }

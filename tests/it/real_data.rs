@@ -1,21 +1,19 @@
 //! The motion core on the bundled real captures (assets/mocap): every data set, skeleton, unit and frame rate.
 
 use std::path::PathBuf;
-use std::sync::OnceLock;
 
 use footfall::motion::Warning;
 use footfall::motion::feet::Side;
 use footfall::motion::ground::{ground, yaw_of};
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::motion::units::Units;
 
 fn assets() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap")
+    crate::common::mocap("")
 }
 
 fn library() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| Library::build(&[assets()], &BuildOptions::default(), &|_| {}).expect("bundled data builds").0)
+    crate::common::captured("")
 }
 
 fn steps_in(dataset: &str) -> Vec<&'static footfall::motion::steps::Step> {

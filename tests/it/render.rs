@@ -6,11 +6,9 @@
 //! `FOOTFALL_SKIP_GPU_TESTS=1` skips them, and says so.
 #![cfg(feature = "render")]
 
-use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 
 use footfall::motion::feet::Side;
-use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
 use footfall::render::{Frame, GpuContext, Headless};
@@ -25,9 +23,7 @@ use glam::{Vec2, Vec3};
 use crate::common::snapshot;
 use snapshot::{MAX_P995_DELTA_E, assert_snapshot, assert_snapshot_within, check_snapshot, delta_e};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 /// The bundled data: `FOOTFALL_ASSETS` where it is set (to tell a change of data from a change of drawing), else
 /// the repository's `assets/`.
@@ -160,7 +156,7 @@ fn the_walk_scene_from_real_data() {
         return;
     }
     let mocap = assets().join("mocap");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = crate::common::build(&[mocap]);
     let path = PathFile::builtin("line").expect("line");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
@@ -209,7 +205,7 @@ fn each_course_from_above_with_what_it_asks() {
         return;
     }
     let mocap = assets().join("mocap");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = crate::common::build(&[mocap]);
     let library = footfall::session::prepare(library, Method::BEST, &mut |_| {});
     let mut failures = Vec::new();
     for name in COURSE_NAMES {
@@ -247,7 +243,7 @@ fn cesium_man_walks_the_plan_mid_walk() {
         return;
     }
     let mocap = assets().join("mocap");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = crate::common::build(&[mocap]);
     let path = PathFile::builtin("spiral").expect("spiral");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();

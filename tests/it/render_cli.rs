@@ -8,7 +8,7 @@ use std::process::{Command, Output};
 fn footfall(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(crate::common::root())
         .env("WGPU_BACKEND", "vulkan")
         .output()
         .expect("runs")

@@ -4,17 +4,13 @@
 //! CesiumMan): each is the capture's measured figure there with a margin, noted beside it, so a change that makes
 //! real walks worse fails here even where the built-in paths do not notice.
 
-use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::motion::library::{BuildOptions, Library};
 use footfall::studies::resynth::{CaptureResult, ResynthOptions, run, summarise};
 use footfall::walk::character::Character;
 use footfall::walk::retarget::character_map;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 /// Upper bounds on one capture's scores.
 struct Bounds {
@@ -97,9 +93,7 @@ fn results() -> &'static [CaptureResult] {
 }
 
 fn compute() -> Vec<CaptureResult> {
-    let library = Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {})
-        .expect("bundled data builds")
-        .0;
+    let library = crate::common::captured("");
     let named = |name: &str| library.sources.iter().position(|s| s.path.file_name().is_some_and(|n| n == name));
     // The guarded captures first, in order, then the rest of Bandai for the data set's means.
     let mut only: Vec<usize> =
@@ -109,7 +103,7 @@ fn compute() -> Vec<CaptureResult> {
     only.extend(rest);
     let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("map");
-    run(&library, Some(&only), &ResynthOptions::default(), &character, &map).expect("resynthesizes")
+    run(library, Some(&only), &ResynthOptions::default(), &character, &map).expect("resynthesizes")
 }
 
 /// Bandai's row of the table: all 24 of its walks and turns, each left out in turn.
@@ -208,7 +202,7 @@ fn leaving_a_capture_out_leaves_its_copies_out_too() {
     std::fs::copy(walks.join("007_02.bvh"), dir.path().join("007_02.bvh")).expect("copies");
     std::fs::create_dir(dir.path().join("again")).expect("folder");
     std::fs::copy(walks.join("007_01.bvh"), dir.path().join("again/first_walk.bvh")).expect("copies");
-    let library = Library::build(&[dir.path().to_path_buf()], &BuildOptions::default(), &|_| {}).expect("builds").0;
+    let library = crate::common::build(&[dir.path().to_path_buf()]);
     let named = |name: &str| library.sources.iter().position(|s| s.path.ends_with(name)).expect("read");
     let (original, copy, other) = (named("007_01.bvh"), named("first_walk.bvh"), named("007_02.bvh"));
     let left = footfall::studies::resynth::leave_out(&library, original);

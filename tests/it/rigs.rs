@@ -20,10 +20,10 @@ use std::f32::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::path::PathFile;
 use footfall::planning::plan::Plan;
-use footfall::planning::{Method, fit, prepare_library};
+use footfall::planning::{Method, fit};
 use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::metrics::{WalkMetrics, measure_walk};
@@ -32,18 +32,13 @@ use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Mat4, Quat, Vec3};
 use rig_corpus::{Glb, ROLES, names, role};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 /// Bandai's steps (the bulk of the bundled library) planned on `spiral` with the default planner.
 fn planned() -> &'static (Library, Plan) {
     static PLAN: OnceLock<(Library, Plan)> = OnceLock::new();
     PLAN.get_or_init(|| {
-        let lib = Library::build(&[root().join("assets/mocap/bandai")], &BuildOptions::default(), &|_| {})
-            .expect("library")
-            .0;
-        let (lib, _) = prepare_library(lib, Method::BEST);
+        let lib = crate::common::prepared("bandai").clone();
         let path = PathFile::builtin("spiral").expect("spiral");
         let plan = fit(&lib, &path, Method::BEST).expect("plan");
         (lib, plan)

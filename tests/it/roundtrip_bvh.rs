@@ -6,13 +6,12 @@
 //! not under their standing height.
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 use footfall::motion::bvh::Bvh;
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::motion::take::{LoadOptions, Take};
 use footfall::planning::path::PathFile;
-use footfall::planning::{Method, fit, prepare_library};
+use footfall::planning::{Method, fit};
 use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::export::{
@@ -23,9 +22,7 @@ use footfall::walk::retarget::{Role, character_map};
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{EulerRot, Vec3};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 fn python() -> PathBuf {
     let python =
@@ -35,11 +32,7 @@ fn python() -> PathBuf {
 }
 
 fn whole_library() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| {
-        let built = Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {}).expect("builds");
-        prepare_library(built.0, Method::BEST).0
-    })
+    crate::common::prepared("")
 }
 
 /// One export to check: the walk as footfall poses it, and what was written.
@@ -336,12 +329,9 @@ fn every_data_set_on_every_path_reads_back_in_bvhio_within_a_millimetre() {
     let dir = tempfile::tempdir().expect("temp dir");
     let mut cases = Vec::new();
     for dataset in ["bandai", "cmu-07", "cmu-131", "cmu-03"] {
-        let (library, _) =
-            Library::build(&[root().join("assets/mocap").join(dataset)], &BuildOptions::default(), &|_| {})
-                .expect("builds");
-        let library = prepare_library(library, Method::BEST).0;
+        let library = crate::common::prepared(dataset);
         for path in ["line", "spiral", "zigzag"] {
-            cases.push(on_source_skeleton(&library, dataset, path, dir.path(), BvhUnits::M));
+            cases.push(on_source_skeleton(library, dataset, path, dir.path(), BvhUnits::M));
         }
     }
     // Bandai's root is a reference joint with 6-channel joints below it: the layout whose export was broken.

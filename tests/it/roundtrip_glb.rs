@@ -8,11 +8,10 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
 
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::path::PathFile;
-use footfall::planning::{Method, fit, prepare_library};
+use footfall::planning::{Method, fit};
 use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::export::write_glb;
@@ -27,9 +26,8 @@ const PATHS: [&str; 3] = ["line", "spiral", "zigzag"];
 /// Frames compared per walk, spread evenly from the first to the last.
 const SAMPLES: usize = 20;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
+use crate::rig_corpus::Glb;
 
 fn cesium_man_file() -> PathBuf {
     root().join("assets/characters/CesiumMan.glb")
@@ -37,13 +35,7 @@ fn cesium_man_file() -> PathBuf {
 
 /// One data set's library, as `walk --library assets/mocap/SET` uses it (mirrored steps for `best`).
 fn library(dataset: &str) -> &'static Library {
-    static LIBS: [OnceLock<Library>; 4] = [const { OnceLock::new() }; 4];
-    let k = DATASETS.iter().position(|d| *d == dataset).expect("a bundled data set");
-    LIBS[k].get_or_init(|| {
-        let dir = root().join("assets/mocap").join(dataset);
-        let (lib, _) = Library::build(&[dir], &BuildOptions::default(), &|_| {}).expect("builds");
-        prepare_library(lib, Method::BEST).0
-    })
+    crate::common::prepared(dataset)
 }
 
 fn walk_on(character: &Character, dataset: &str, path: &str, method: Method) -> Result<Walk, String> {
@@ -245,25 +237,15 @@ fn exported_glb_gives_the_walks_joints_in_an_independent_reader_and_validates() 
 
 // ---- Variants of CesiumMan: what users' pipelines write. ----
 
-/// A GLB's JSON and binary chunk.
+/// A GLB's JSON and binary chunk, read by the rig corpus' GLB editor.
 fn read_glb(bytes: &[u8]) -> (Value, Vec<u8>) {
-    assert_eq!(&bytes[..4], b"glTF");
-    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().expect("4 bytes")) as usize;
-    let json_len = u32_at(12);
-    let json = serde_json::from_slice(&bytes[20..20 + json_len]).expect("JSON chunk");
-    let bin_at = 20 + json_len;
-    let bin = if bin_at < bytes.len() { bytes[bin_at + 8..bin_at + 8 + u32_at(bin_at)].to_vec() } else { Vec::new() };
+    let Glb { json, bin } = Glb::read_glb(bytes);
     (json, bin)
 }
 
+/// `json` and `bin` as GLB bytes, `buffers[0]` sized to the (padded) binary chunk.
 fn glb_bytes(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut bin = bin.to_vec();
-    while !bin.len().is_multiple_of(4) {
-        bin.push(0);
-    }
-    let mut json = json.clone();
-    json["buffers"] = json!([{"byteLength": bin.len()}]);
-    footfall::walk::export::glb_container(serde_json::to_vec(&json).expect("json"), bin)
+    Glb { json: json.clone(), bin: bin.to_vec() }.to_glb()
 }
 
 /// CesiumMan's JSON and binary chunk, with `buffers[0]` its only buffer.

@@ -3,8 +3,6 @@
 //! out with.
 #![cfg(feature = "render")]
 
-use std::path::Path;
-
 use footfall::render::pipelines::PASSES;
 
 fn validate(name: &str, source: &str) -> (naga::Module, naga::valid::ModuleInfo) {
@@ -30,7 +28,7 @@ fn every_registered_shader_parses_and_validates_with_both_entry_points() {
 
 #[test]
 fn every_wgsl_file_is_common_or_a_registered_pass() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let dir = crate::common::root().join("shaders");
     let mut files: Vec<String> = std::fs::read_dir(&dir)
         .expect("shaders/")
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -24,7 +24,7 @@ fn view_with(args: &[&str], script: &str) -> (String, image::RgbImage) {
         .arg("view")
         .args(args)
         .args(["--library", "assets/mocap/bandai", "--script", &script])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(crate::common::root())
         .env("WGPU_BACKEND", "vulkan")
         .output()
         .expect("runs");
@@ -58,7 +58,7 @@ fn settled_viewer() -> footfall::app::viewer::Viewer {
     use footfall::app::viewer::{Viewer, ViewerInputs};
     let line = footfall::planning::path::PathFile::builtin("line").expect("line");
     let points = line.points().iter().map(|p| p.position).collect();
-    let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let assets = crate::common::root().join("assets");
     let mut viewer = Viewer::new(ViewerInputs::bundled(&assets, &["bandai"], points).expect("inputs"));
     assert!(viewer.settle(120.0), "first refit");
     viewer
@@ -85,7 +85,7 @@ fn the_library_panel_re_extracts_and_bad_sources_leave_the_session_as_it_was() {
     assert_eq!(viewer.library().steps.len(), after);
     assert!(viewer.error().is_some_and(|e| e.starts_with("library unchanged")), "{:?}", viewer.error());
     // A malformed capture: the rebuild fails naming the file, and the library stays.
-    let bad = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh_bad/bad_channel_count.bvh");
+    let bad = crate::common::root().join("tests/bvh_bad/bad_channel_count.bvh");
     viewer.setup_mut().set_chosen(0, true);
     viewer.add_capture(bad);
     assert!(viewer.settle(120.0));
@@ -98,7 +98,7 @@ fn the_library_panel_re_extracts_and_bad_sources_leave_the_session_as_it_was() {
 #[test]
 fn the_character_can_be_switched_and_a_broken_one_is_refused() {
     let mut viewer = settled_viewer();
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = crate::common::root();
     let broken = dir.join("tests/gltf_bad/no_skin.gltf");
     assert!(broken.exists(), "{}", broken.display());
     viewer.choose_character(broken);
@@ -175,7 +175,7 @@ fn a_script_typo_is_an_error_before_any_window() {
     // No display is needed: the script is read before the library, the character or a window.
     let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(["view", "--script", "add 0,0; wait 5; paly; quit"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(crate::common::root())
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
         .output()
@@ -185,10 +185,6 @@ fn a_script_typo_is_an_error_before_any_window() {
     assert!(stderr.contains("--script action 3 `paly`: expected one of add X,Z"), "{stderr}");
 }
 
-fn manifest() -> &'static std::path::Path {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 #[test]
 fn dropped_files_open_with_the_loaders_of_their_fields() {
     let mut viewer = settled_viewer();
@@ -196,7 +192,7 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
     // A user's folder of captures (not a bundled one): its steps join the library.
     let captures = dir.path().join("my captures");
     std::fs::create_dir(&captures).expect("folder");
-    for entry in std::fs::read_dir(manifest().join("assets/mocap/cmu-07")).expect("cmu-07") {
+    for entry in std::fs::read_dir(crate::common::root().join("assets/mocap/cmu-07")).expect("cmu-07") {
         let file = entry.expect("entry").path();
         if file.extension().is_some_and(|e| e == "bvh") {
             std::fs::copy(&file, captures.join(file.file_name().expect("name"))).expect("copy");
@@ -209,15 +205,15 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
     assert!(viewer.library().steps.len() > before, "{before} -> {} steps", viewer.library().steps.len());
     assert_eq!(viewer.setup().extra(), [captures]);
     // A bundled data set's folder ticks its box instead of adding its files twice.
-    let cmu03 = manifest().join("assets/mocap/cmu-03");
+    let cmu03 = crate::common::root().join("assets/mocap/cmu-03");
     viewer.drop_file(cmu03.clone());
     assert!(viewer.settle(120.0));
     assert!(viewer.setup().datasets().iter().any(|d| d.1 == cmu03 && d.2), "cmu-03 ticked");
     assert_eq!(viewer.setup().extra().len(), 1);
     // A GLB character (the extension's case does not matter): tried, then switched to.
     let rig = dir.path().join("my rig.GLB");
-    std::fs::copy(manifest().join("assets/characters/CesiumMan.glb"), &rig).expect("copy");
-    viewer.drop_file(manifest().join("assets/characters/RiggedFigure/RiggedFigure.gltf"));
+    std::fs::copy(crate::common::root().join("assets/characters/CesiumMan.glb"), &rig).expect("copy");
+    viewer.drop_file(crate::common::root().join("assets/characters/RiggedFigure/RiggedFigure.gltf"));
     assert!(viewer.settle(60.0));
     assert!(viewer.character_file().ends_with("RiggedFigure.gltf"), "{}", viewer.character_file().display());
     viewer.drop_file(rig.clone());
@@ -235,7 +231,7 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
     assert_eq!(viewer.path_file(), file.display().to_string());
     assert!(viewer.fitted().is_some_and(|f| f.path().points().len() == points.len()));
     // Anything else says what the viewer opens, naming the file; a broken file of a known kind names its problem.
-    viewer.drop_file(manifest().join("Cargo.toml"));
+    viewer.drop_file(crate::common::root().join("Cargo.toml"));
     let e = viewer.error().unwrap_or_default().to_string();
     assert!(e.contains("Cargo.toml") && e.contains("drop BVH files or folders"), "{e}");
     let broken = dir.path().join("broken.json");
@@ -297,7 +293,7 @@ fn saves_never_replace_a_file_the_user_did_not_choose() {
 #[test]
 fn the_first_walk_in_an_empty_scene_is_framed_once() {
     use footfall::app::viewer::{Viewer, ViewerInputs};
-    let inputs = ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], vec![]).expect("inputs");
+    let inputs = ViewerInputs::bundled(&crate::common::root().join("assets"), &["bandai"], vec![]).expect("inputs");
     let mut viewer = Viewer::new(inputs);
     viewer.set_viewport(glam::Vec2::new(1280.0, 720.0));
     assert!(viewer.settle(60.0));
@@ -354,7 +350,7 @@ fn the_first_walk_in_an_empty_scene_is_framed_once() {
 #[test]
 fn a_camera_moved_before_the_first_walk_lands_is_left_alone() {
     use footfall::app::viewer::{Viewer, ViewerInputs};
-    let inputs = ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], vec![]).expect("inputs");
+    let inputs = ViewerInputs::bundled(&crate::common::root().join("assets"), &["bandai"], vec![]).expect("inputs");
     let mut viewer = Viewer::new(inputs);
     assert!(viewer.settle(60.0));
     for p in [glam::Vec2::ZERO, glam::Vec2::new(2.0, 0.0)] {
@@ -411,8 +407,9 @@ fn the_walk_is_refitted_on_what_the_path_asks_as_it_is_edited() {
     use glam::Vec2;
     let door = PathFile::builtin("door").expect("door");
     let points = door.points().iter().map(|p| p.position).collect();
-    let inputs =
-        ViewerInputs::bundled(&manifest().join("assets"), &["bandai"], points).expect("inputs").with_path(&door);
+    let inputs = ViewerInputs::bundled(&crate::common::root().join("assets"), &["bandai"], points)
+        .expect("inputs")
+        .with_path(&door);
     let mut viewer = Viewer::new(inputs);
     assert!(viewer.settle(120.0), "first refit");
     let asked = |v: &Viewer| v.fitted().expect("fitted").path().constraints().clone();

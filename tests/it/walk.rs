@@ -1,10 +1,9 @@
 //! Stitching and retargeting on the bundled data: a skeleton retargeted onto itself, locked feet, smooth seams,
 //! export to GLB (checked by Khronos' glTF-Validator) and clear errors for rigs that cannot walk.
 
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::PathBuf;
 
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
 use footfall::walk::Walk;
@@ -15,15 +14,10 @@ use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role, character_map}
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Mat4, Vec3};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 fn library() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| {
-        Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {}).expect("builds").0
-    })
+    crate::common::captured("")
 }
 
 fn cesium_man() -> Character {
@@ -146,12 +140,11 @@ fn a_standing_foot_points_where_its_footprint_does_on_every_rig() {
     // that pitch by turning the foot about the body's left (as first built) turned the feet on the ground too: 16°
     // from their footprints on average on CesiumMan, 22° at most. Measured now: 0.3° on average, 0.8° at most, on
     // both rigs.
-    let lib =
-        Library::build(&[root().join("assets/mocap/cmu-07")], &BuildOptions::default(), &|_| {}).expect("builds").0;
+    let lib = crate::common::captured("cmu-07");
     let path = PathFile::builtin("line").expect("built-in");
-    let plan = fit(&lib, &path, Method::GREEDY).expect("plan");
+    let plan = fit(lib, &path, Method::GREEDY).expect("plan");
     for file in RIGS {
-        let (character, walk) = stitched_onto(file, &lib, &plan);
+        let (character, walk) = stitched_onto(file, lib, &plan);
         let mut errors = Vec::new();
         for step in &plan.steps {
             // Halfway through the step its support foot stands flat on its footprint.
@@ -281,11 +274,10 @@ fn skeleton_fk(walk: &footfall::walk::export::SkeletonWalk, frame: usize) -> Vec
 fn exported_bvh_reads_back_in_footfall() {
     // bvhio's reading of every data set's export is tests/it/roundtrip_bvh.rs; this is footfall's own reader.
     use footfall::walk::export::{BvhUnits, bvh_on_most_used_skeleton, write_bvh};
-    let mocap = root().join("assets/mocap/cmu-131");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("builds");
+    let library = crate::common::captured("cmu-131");
     let path = PathFile::builtin("spiral").expect("spiral");
-    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
-    let (walk, _) = bvh_on_most_used_skeleton(&library, &plan, &StitchOptions::default()).expect("one skeleton");
+    let plan = fit(library, &path, Method::GREEDY).expect("plan");
+    let (walk, _) = bvh_on_most_used_skeleton(library, &plan, &StitchOptions::default()).expect("one skeleton");
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("walk.bvh");
     write_bvh(&walk, BvhUnits::Cm, &file).expect("writes");
@@ -305,13 +297,12 @@ fn exported_bvh_reads_back_in_footfall() {
 fn the_hips_turn_with_a_cmu_walk() {
     // CMU's LHipJoint and RHipJoint sit exactly on the pelvis (zero offsets), so an across axis taken from them is
     // no direction at all: the character's hips kept one orientation for the whole walk while the path turned.
-    let (library, _) =
-        Library::build(&[root().join("assets/mocap/cmu-131")], &BuildOptions::default(), &|_| {}).expect("builds");
+    let library = crate::common::captured("cmu-131");
     let path = PathFile::builtin("spiral").expect("spiral");
-    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
+    let plan = fit(library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
     let map = character_map(&c, None).expect("map");
-    let walk = stitch(&library, &plan, &c, &map, &StitchOptions::default()).expect("stitches");
+    let walk = stitch(library, &plan, &c, &map, &StitchOptions::default()).expect("stitches");
     let hips = map.get(Role::Hips).expect("hips");
     let yaw: Vec<f32> = walk
         .poses
@@ -332,11 +323,10 @@ fn the_hips_turn_with_a_cmu_walk() {
 fn a_plan_from_another_library_is_refused_naming_the_step() {
     // Planned with the whole library, stitched with CMU 03's five steps: a plan file saved with another library.
     let plan = fit(library(), &PathFile::builtin("line").expect("built-in"), Method::GREEDY).expect("plan");
-    let small =
-        Library::build(&[root().join("assets/mocap/cmu-03")], &BuildOptions::default(), &|_| {}).expect("builds").0;
+    let small = crate::common::captured("cmu-03");
     let character = cesium_man();
     let map = character_map(&character, None).expect("map");
-    let err = stitch(&small, &plan, &character, &map, &StitchOptions::default()).expect_err("refused");
+    let err = stitch(small, &plan, &character, &map, &StitchOptions::default()).expect_err("refused");
     let (planned, step) =
         plan.steps.iter().enumerate().find(|(_, p)| p.library_step >= small.steps.len()).expect("a step past it");
     let text = err.to_string();
@@ -428,13 +418,11 @@ fn feet_do_not_snap_at_toe_off() {
 /// an upper arm or forearm turns more than 30° in a frame, 56 before (174° at most), none now (8.5° at most).
 #[test]
 fn arms_do_not_spin_about_themselves() {
-    let (library, _) =
-        Library::build(&[root().join("assets/mocap/cmu-131")], &BuildOptions::default(), &|_| {}).expect("builds");
-    let library = footfall::planning::prepare_library(library, Method::BEST).0;
-    let plan = fit(&library, &PathFile::builtin("line").expect("line"), Method::BEST).expect("plan");
+    let library = crate::common::prepared("cmu-131");
+    let plan = fit(library, &PathFile::builtin("line").expect("line"), Method::BEST).expect("plan");
     let character = Character::load(&root().join("assets/characters/CesiumMan.glb")).expect("loads");
     let map = character_map(&character, None).expect("map");
-    let walk = stitch(&library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
+    let walk = stitch(library, &plan, &character, &map, &StitchOptions::default()).expect("stitches");
     let arms = [Role::LeftUpperArm, Role::LeftLowerArm, Role::RightUpperArm, Role::RightLowerArm];
     let (spins, worst) = fast_turns(&character, &walk, &arms.map(|r| map.get(r).expect("CesiumMan has arms")), 30.0);
     println!("{spins} frames with an arm bone turning more than 30°, {worst:.1}° at most");

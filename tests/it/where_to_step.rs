@@ -11,30 +11,24 @@ use std::time::Instant;
 use footfall::motion::feet::Side;
 use footfall::motion::ground::{wrap_angle, yaw_of};
 use footfall::motion::kinematics::heading_from_hips;
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::planning::footprint::FootOutline;
 use footfall::planning::metrics::{PlanMetrics, final_feet, lag_warnings, measure, stance_errors, stone_errors};
 use footfall::planning::path::{COURSE_NAMES, Path, PathFile, Region};
 use footfall::planning::plan::Plan;
 use footfall::planning::warning::{FacingCause, LagCause, StoneCause, Warning};
-use footfall::planning::{Method, StepFeatures, fit, prepare_library, walks_forwards};
+use footfall::planning::{Method, StepFeatures, fit, walks_forwards};
 use footfall::walk::character::Character;
 use footfall::walk::retarget::character_map;
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Vec2, Vec3};
 use serde_json::Value;
 
-fn root() -> &'static FsPath {
-    FsPath::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 /// The default library, mirrored as `best` plans with it.
 fn library() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
-    LIB.get_or_init(|| {
-        let built = Library::build(&[root().join("assets/mocap")], &BuildOptions::default(), &|_| {});
-        prepare_library(built.expect("bundled data builds").0, Method::BEST).0
-    })
+    crate::common::prepared("")
 }
 
 /// One course planned and measured.

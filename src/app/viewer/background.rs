@@ -1,11 +1,12 @@
-//! The viewer's work on other threads, one slot per kind, and where a change of character stands. A character is
+//! The viewer's work on other threads (a refit, a rebuild of the library, loading a character), one slot per kind,
+//! and where a change of character stands. A character is
 //! proven usable only by a walk stitched onto it (its legs must map), so choosing one goes through named states:
 //! loading, on trial until a refit walks it, then adopted by the refit that walked it (or refused when that refit
 //! fails). The refit carries the rig it tries, so a character loaded while it runs waits for the next refit.
 
 use std::path::PathBuf;
 
-use super::{Dialog, Fitted};
+use super::fitted::Fitted;
 use crate::app::jobs::{Job, JobError, take_done};
 use crate::app::sources::BuiltLibrary;
 use crate::session::Rig;
@@ -15,7 +16,6 @@ pub(super) struct Background {
     refit: Option<Refit>,
     rebuild: Option<Job<Result<BuiltLibrary, JobError>>>,
     character: CharacterSwitch,
-    dialog: Option<Job<Dialog>>,
 }
 
 /// A refit in flight, with the character on trial it walks (none: the current character).
@@ -43,10 +43,10 @@ pub(super) type Refitted = (Result<Fitted, JobError>, Option<Trial>);
 impl Background {
     /// Nothing running.
     pub(super) fn new() -> Self {
-        Self { refit: None, rebuild: None, character: CharacterSwitch::Idle, dialog: None }
+        Self { refit: None, rebuild: None, character: CharacterSwitch::Idle }
     }
 
-    /// True while a refit, a rebuild or a character load runs (a file dialog waits on the user, not on work).
+    /// True while a refit, a rebuild or a character load runs.
     pub(super) fn busy(&self) -> bool {
         self.refit.is_some() || self.rebuild.is_some() || matches!(self.character, CharacterSwitch::Loading(_))
     }
@@ -59,11 +59,6 @@ impl Background {
     /// True while the library is being rebuilt.
     pub(super) fn rebuilding(&self) -> bool {
         self.rebuild.is_some()
-    }
-
-    /// True while a file dialog is open.
-    pub(super) fn dialog_open(&self) -> bool {
-        self.dialog.is_some()
     }
 
     /// Starts rebuilding the library.
@@ -118,14 +113,85 @@ impl Background {
         let trial = self.refit.take().and_then(|r| r.trial);
         Some((done.and_then(|r| r), trial))
     }
+}
 
-    /// Opens a file dialog, unless one is open.
-    pub(super) fn start_dialog(&mut self, job: Job<Dialog>) {
-        self.dialog.get_or_insert(job);
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use glam::Vec3;
+
+    use super::*;
+    use crate::motion::skeleton::Skeleton;
+    use crate::walk::character::Character;
+
+    /// A one-joint rig labelled `name`: enough to tell rigs apart.
+    fn rig(name: &str) -> Rig {
+        let skeleton = Skeleton {
+            names: vec!["Hips".into()],
+            parents: vec![None],
+            rest_translations: vec![Vec3::ZERO],
+            end_sites: vec![None],
+        };
+        Rig { character: Arc::new(Character::from_skeleton(&skeleton, name)), map: Default::default() }
     }
 
-    /// What the user chose in the dialog, once it has closed.
-    pub(super) fn take_dialog(&mut self) -> Option<Result<Dialog, JobError>> {
-        take_done(&mut self.dialog)
+    /// Starts a refit that fails; the rig it walks, by its label.
+    fn failing_refit(jobs: &mut Background) -> PathBuf {
+        let mut walked = PathBuf::new();
+        jobs.start_refit(
+            || rig("current"),
+            |r| {
+                walked = r.character.path.clone();
+                Job::spawn(|| Err(JobError::NothingToExport))
+            },
+        );
+        walked
+    }
+
+    /// Polls until `take` answers.
+    fn wait<T>(mut take: impl FnMut() -> Option<T>) -> T {
+        loop {
+            if let Some(answer) = take() {
+                break answer;
+            }
+            std::thread::yield_now();
+        }
+    }
+
+    #[test]
+    fn a_refit_walks_the_character_on_trial_and_hands_it_back_for_adoption() {
+        let mut jobs = Background::new();
+        assert!(!jobs.busy() && jobs.take_loaded().is_none() && jobs.take_refitted().is_none());
+        jobs.load_character(Job::spawn(|| Ok((PathBuf::from("new.glb"), rig("new")))));
+        assert!(jobs.busy(), "loading counts as work");
+        let (file, loaded) = wait(|| jobs.take_loaded()).expect("loads");
+        assert!(!jobs.busy() && jobs.take_loaded().is_none(), "answered once");
+        jobs.try_out((file, loaded));
+        // The refit walks the trial rig, not the current one; the walk fails here, so the rig comes back refused.
+        assert_eq!(failing_refit(&mut jobs), PathBuf::from("new"));
+        assert!(jobs.refitting() && jobs.busy());
+        let (done, trial) = wait(|| jobs.take_refitted());
+        assert!(done.is_err());
+        assert_eq!(trial.map(|(f, _)| f), Some(PathBuf::from("new.glb")), "the trial it walked");
+        // With nothing on trial, a refit walks the current character and hands nothing back.
+        assert_eq!(failing_refit(&mut jobs), PathBuf::from("current"));
+        assert!(wait(|| jobs.take_refitted()).1.is_none());
+    }
+
+    #[test]
+    fn a_character_loaded_during_a_trial_waits_for_the_next_refit() {
+        let mut jobs = Background::new();
+        jobs.try_out((PathBuf::from("first.glb"), rig("first")));
+        let (tx, rx) = std::sync::mpsc::channel::<()>();
+        jobs.start_refit(
+            || rig("current"),
+            |_| Job::spawn(move || rx.recv().map_err(|_| JobError::Lost).and(Err(JobError::NothingToExport))),
+        );
+        jobs.try_out((PathBuf::from("second.glb"), rig("second")));
+        tx.send(()).expect("the refit listens");
+        let (_, trial) = wait(|| jobs.take_refitted());
+        assert_eq!(trial.map(|(f, _)| f), Some(PathBuf::from("first.glb")), "the refit hands back the rig it walked");
+        assert_eq!(failing_refit(&mut jobs), PathBuf::from("second"), "the second is tried next");
     }
 }

@@ -80,7 +80,7 @@ pub enum Dialog {
 impl Viewer {
     /// Opens a native file dialog on a worker thread (where the desktop offers none, the fields still work).
     pub fn open_dialog(&mut self, what: DialogKind) {
-        if self.jobs.dialog_open() {
+        if self.dialog_job.is_some() {
             return;
         }
         self.status = "waiting for the file dialog… (if none opens, type the path in the field)".into();
@@ -88,7 +88,7 @@ impl Viewer {
             DialogKind::Save(kind) => Some(save_dialog_start(&self.save_fields[kind.index()], kind)),
             _ => None,
         };
-        self.jobs.start_dialog(Job::spawn(move || match what {
+        self.dialog_job = Some(Job::spawn(move || match what {
             DialogKind::Captures => Dialog::Captures(
                 rfd::FileDialog::new().add_filter("BVH", &["bvh", "BVH"]).pick_files().unwrap_or_default(),
             ),

@@ -8,14 +8,13 @@ use std::time::Instant;
 
 use glam::{Vec2, Vec3};
 
-use super::jobs::{Job, JobError};
+use super::jobs::{Job, JobError, take_done};
 use super::script::{Pick, ScriptCommand};
 use super::sources::{LibrarySetup, load_character};
 use super::state::{AppState, End, Item, Tool, stance_centre, stance_handle};
 use crate::Error;
 use crate::motion::library::Library;
 use crate::planning::Method;
-use crate::planning::metrics::PlanMetrics;
 use crate::planning::path::{Constraints, Path, PathFile, Region};
 use crate::planning::plan::Plan;
 use crate::scene::build::{
@@ -24,9 +23,7 @@ use crate::scene::build::{
 use crate::scene::camera::OrbitCamera;
 use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
 use crate::session::{Planned, Rig, Session, Stitched};
-use crate::walk::Walk;
 use crate::walk::character::Character;
-use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
 use crate::walk::stitch::StitchOptions;
 use background::Background;
@@ -118,56 +115,6 @@ impl ViewerInputs {
     }
 }
 
-/// A finished refit.
-pub struct Fitted {
-    /// The plan.
-    pub(super) plan: Plan,
-    /// Its stitched walk on the character.
-    pub(super) walk: Walk,
-    /// How well it follows the path.
-    pub(super) plan_metrics: PlanMetrics,
-    /// How clean the walk is.
-    pub(super) walk_metrics: WalkMetrics,
-    /// The path it was planned on.
-    pub(super) path: Path,
-    /// The character it was stitched onto (the walk's poses are this rig's).
-    pub(super) character: Arc<Character>,
-    /// The library it was planned with: the next refit keeps what it can of the plan while this is the library.
-    pub(super) library: Arc<Library>,
-}
-
-impl Fitted {
-    /// The plan.
-    pub fn plan(&self) -> &Plan {
-        &self.plan
-    }
-
-    /// Its stitched walk.
-    pub fn walk(&self) -> &Walk {
-        &self.walk
-    }
-
-    /// How well it follows the path.
-    pub fn plan_metrics(&self) -> &PlanMetrics {
-        &self.plan_metrics
-    }
-
-    /// The same, to pin the planning time (the one figure that changes from run to run) for a picture.
-    pub fn plan_metrics_mut(&mut self) -> &mut PlanMetrics {
-        &mut self.plan_metrics
-    }
-
-    /// The path it was planned on.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// The character it was stitched onto.
-    pub fn character(&self) -> &Arc<Character> {
-        &self.character
-    }
-}
-
 /// What a scripted action asks of the window.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ScriptAction {
@@ -252,8 +199,10 @@ pub struct Viewer {
     /// Frames a scripted `wait` still holds the script for.
     script_wait: usize,
     clock: Instant,
-    /// Refit, rebuild, character load and file dialog in flight, and a character on trial.
+    /// Refit, rebuild and character load in flight, and a character on trial.
     jobs: Background,
+    /// A file dialog open on a worker thread.
+    dialog_job: Option<Job<Dialog>>,
     last_click: Option<(f64, Vec2)>,
 }
 
@@ -330,6 +279,7 @@ impl Viewer {
             script_wait: 0,
             clock: Instant::now(),
             jobs: Background::new(),
+            dialog_job: None,
             last_click: None,
         };
         viewer.fit_lens();
@@ -354,7 +304,7 @@ impl Viewer {
             || self.busy()
             || !self.script.is_empty()
             || self.script_wait > 0
-            || self.jobs.dialog_open()
+            || self.dialog_job.is_some()
     }
 
     /// True while a refit runs.
@@ -413,7 +363,7 @@ impl Viewer {
                 Err(e) => self.error = Some(format!("character unchanged: {e}")),
             }
         }
-        match self.jobs.take_dialog() {
+        match take_done(&mut self.dialog_job) {
             Some(Ok(dialog)) => self.dialog_chosen(dialog),
             Some(Err(e)) => self.error = Some(format!("the file dialog failed: {e}; type the path in the field")),
             None => {}
@@ -524,7 +474,9 @@ impl Viewer {
 mod access;
 mod background;
 mod files;
+mod fitted;
 mod picture;
 mod scripted;
 
 pub use files::{Dialog, DialogKind, SaveKind};
+pub use fitted::Fitted;

@@ -7,9 +7,7 @@ use std::path::Path;
 
 use footfall::render::Frame;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use super::root;
 
 pub fn save(frame: &Frame, file: &Path) {
     let img = image::RgbaImage::from_raw(frame.width, frame.height, frame.rgba8.clone()).expect("size");
