@@ -11,7 +11,7 @@ use std::sync::{Mutex, OnceLock};
 use footfall::motion::feet::Side;
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
-use footfall::render::{Frame, GpuContext, Headless};
+use footfall::render::{Frame, GpuContext, Headless, RenderError};
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene, place_model};
 use footfall::scene::camera::OrbitCamera;
 use footfall::scene::{Dot, FootprintMark, Polyline, Scene, srgb};
@@ -280,7 +280,7 @@ fn impossible_sizes_are_errors_not_panics() {
     }
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
     let err = gpu.render(&Scene::default(), 0, 10).expect_err("zero width");
-    assert!(err.to_string().contains("0x10"), "{err}");
+    assert!(matches!(err, RenderError::Size { width: 0, height: 10, .. }), "{err}");
 }
 
 #[test]

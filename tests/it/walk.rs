@@ -6,11 +6,12 @@ use std::path::PathBuf;
 use footfall::motion::library::Library;
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
+use footfall::walk::Error as WalkError;
 use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::export::write_glb;
 use footfall::walk::metrics::{WalkMetrics, measure_walk};
-use footfall::walk::retarget::{BoneMap, Joints, Retargeter, Role, character_map};
+use footfall::walk::retarget::{BoneMap, BoneMapError, Joints, RetargetError, Retargeter, Role, character_map};
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Mat4, Vec3};
 
@@ -183,12 +184,14 @@ fn rigs_that_cannot_walk_say_why() {
     let plan = fit(library(), &path, Method::GREEDY).expect("plan");
     let map = character_map(&simple, None).expect("a map, even if empty");
     let err = stitch(library(), &plan, &simple, &map, &StitchOptions::default()).expect_err("no legs");
-    assert!(err.to_string().contains("no legs found"), "{err}");
+    assert!(matches!(err, WalkError::Retarget(RetargetError::NoLegs { .. })), "{err}");
     let dir = tempfile::tempdir().expect("temp dir");
     let bad = dir.path().join("bad.json");
     std::fs::write(&bad, r#"{"names": {"left_foot": "NoSuchJoint"}}"#).expect("write");
-    let err = character_map(&cesium_man(), Some(&bad)).expect_err("unknown joint").to_string();
-    assert!(err.contains("no joint named 'NoSuchJoint' for left_foot"), "{err}");
+    let err = character_map(&cesium_man(), Some(&bad)).expect_err("unknown joint");
+    let unknown = |e: &WalkError| matches!(e, WalkError::BoneMap(BoneMapError::NoSuchJoint { role: Role::LeftFoot, name, .. }) if name == "NoSuchJoint");
+    assert!(unknown(&err), "{err}");
+    let err = err.to_string();
     assert_eq!(err.matches("bad.json").count(), 1, "the file named once: {err}");
     std::fs::write(&bad, r#"{"indices": {"hips": 99}}"#).expect("write");
     let err = character_map(&cesium_man(), Some(&bad)).expect_err("index past the skin").to_string();
@@ -208,8 +211,9 @@ fn rigs_that_cannot_walk_say_why() {
             Ok(_) => assert!(walks, "×{scale} walked"),
             Err(e) => {
                 assert!(!walks, "×{scale}: {e}");
-                let e = e.to_string();
-                assert!(e.contains("its legs are") && e.contains("scaled_"), "×{scale}: {e}");
+                let named = format!("scaled_{scale}.glb");
+                let oversized = |e: &WalkError| matches!(e, WalkError::Retarget(RetargetError::NotPersonSized { what, .. }) if what.ends_with(&named));
+                assert!(oversized(&e), "×{scale}: {e}");
             }
         }
     }
