@@ -23,7 +23,7 @@ pub enum Timing {
     Spacing(f32),
     /// One speed for the whole path, m/s: times follow the distance between points.
     Speed(f32),
-    /// Each point's own time after the one before it ([`AppState::gaps_s`]).
+    /// Each point's own time after the one before it (the state keeps these gaps beside its points).
     PerPoint,
 }
 

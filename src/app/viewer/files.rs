@@ -15,7 +15,7 @@ pub enum SaveKind {
 }
 
 impl SaveKind {
-    /// All of them, in the order of [`Viewer::save_fields`].
+    /// All of them, in the order of the output section's file fields.
     pub const ALL: [SaveKind; 3] = [SaveKind::Screenshot, SaveKind::Glb, SaveKind::Bvh];
 
     /// What it is, for the panel.
@@ -44,7 +44,7 @@ impl SaveKind {
         }
     }
 
-    /// Its place in [`Viewer::save_fields`].
+    /// Its place among the output section's file fields.
     pub fn index(self) -> usize {
         self as usize
     }
