@@ -23,6 +23,8 @@ pub struct LibrarySetup {
 }
 
 /// A library ready to plan with (mirrored steps appended), and what it holds.
+// The viewer, built with the renderer only, is what reads the fields.
+#[cfg_attr(not(feature = "render"), allow(dead_code))]
 pub struct BuiltLibrary {
     /// The steps.
     pub(super) library: Arc<Library>,

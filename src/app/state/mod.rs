@@ -93,6 +93,8 @@ pub struct AppState {
     /// Start again at the end.
     pub(super) looping: bool,
     /// What is drawn.
+    // The viewer, built with the renderer only, is what reads it.
+    #[cfg_attr(not(feature = "render"), allow(dead_code))]
     pub(super) layers: Layers,
     /// When the path last changed without a refit since (app clock, s).
     pub(super) dirty_since: Option<f64>,
