@@ -4,8 +4,10 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use footfall::motion::library::{BuildOptions, Library};
+use footfall::motion::library::Library;
 use footfall::motion::steps::Gait;
+use footfall::planning::Warning;
+use footfall::planning::gait::WALK_LIMIT_MPS;
 use footfall::planning::gait::gait_changes;
 use footfall::planning::metrics::lag_warnings;
 use footfall::planning::path::{ControlPoint, Path};
@@ -14,7 +16,7 @@ use glam::Vec2;
 
 /// Two straight Bandai walks and three straight Bandai runs, small enough to plan with in a debug build.
 fn library(with_runs: bool) -> Library {
-    let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let assets = crate::common::root().join("assets");
     let mut files: Vec<PathBuf> = ["dataset-2_walk_normal_001.bvh", "dataset-2_walk_normal_002.bvh"]
         .map(|f| assets.join("mocap/bandai").join(f))
         .into();
@@ -24,7 +26,7 @@ fn library(with_runs: bool) -> Library {
                 .map(|f| assets.join("running/bandai-run").join(f)),
         );
     }
-    let built = Library::build(&files, &BuildOptions::default(), &|_| {}).expect("bundled captures build").0;
+    let built = crate::common::build(&files);
     prepare_library(built, Method::BEST).0
 }
 
@@ -68,15 +70,19 @@ fn a_run_walked_for_want_of_running_steps_is_warned_about() {
     let path = line(&[3.5; 4]);
     let walked = fit(walks, &path, Method::BEST).expect("plans");
     let warnings = lag_warnings(&walked, &path, walks);
-    assert!(warnings.iter().any(|w| w.contains("past the 2.2 m/s") && w.contains("no running steps")), "{warnings:?}");
+    let walked_a_run = |w: &Warning| matches!(w, Warning::WalksWhereItRuns { limit_mps: WALK_LIMIT_MPS, .. });
+    assert!(
+        warnings.iter().any(|w| matches!(w, Warning::WalksWhereItRuns { library_runs: false, .. })),
+        "{warnings:?}"
+    );
     let run = fit(both, &path, Method::BEST).expect("plans");
-    assert!(!lag_warnings(&run, &path, both).iter().any(|w| w.contains("past the 2.2 m/s")));
+    assert!(!lag_warnings(&run, &path, both).iter().any(walked_a_run));
 }
 
 #[test]
 fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_in_flight() {
     let (_, both) = libraries();
-    let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let assets = crate::common::root().join("assets");
     let rig = footfall::session::Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})
         .expect("CesiumMan loads");
     let options = footfall::walk::stitch::StitchOptions::default();

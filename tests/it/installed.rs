@@ -42,8 +42,7 @@ fn the_main_command_works_from_an_empty_folder() {
     assert!(!empty.path().join("assets").exists());
     // The same picture as from a checkout's ./assets: the built-in copies are those files.
     let checkout = tempfile::tempdir().expect("temp dir");
-    std::os::unix::fs::symlink(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"), checkout.path().join("assets"))
-        .expect("link");
+    std::os::unix::fs::symlink(crate::common::root().join("assets"), checkout.path().join("assets")).expect("link");
     let here = run(checkout.path());
     let differing = alone.pixels().zip(here.pixels()).filter(|(a, b)| a != b).count();
     assert_eq!(differing, 0, "{differing} pixels differ from the render with ./assets");
@@ -87,7 +86,7 @@ fn a_named_assets_folder_that_is_not_there_says_where_it_looked() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains(&empty.path().join("mocap").display().to_string()) && err.contains("--assets"), "{err}");
     // Given explicitly, a library needs no assets folder.
-    let bandai = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/mocap/bandai");
+    let bandai = crate::common::root().join("assets/mocap/bandai");
     let bandai = bandai.to_str().expect("utf-8");
     ok(&footfall_in(empty.path(), &["fit", "--path", "line", "--library", bandai, "--assets", dir]));
 }
@@ -96,17 +95,17 @@ fn a_named_assets_folder_that_is_not_there_says_where_it_looked() {
 fn the_viewers_data_sets_and_characters_work_from_the_built_in_copies() {
     let root = Path::new(BUILT_IN).join("mocap");
     let setup = LibrarySetup::discover(&root, &[], BuildOptions::default());
-    let names: Vec<&str> = setup.datasets.iter().map(|d| d.0.as_str()).collect();
+    let names: Vec<&str> = setup.datasets().iter().map(|d| d.0.as_str()).collect();
     assert_eq!(names, ["bandai", "bandai-1", "cmu-03", "cmu-07", "cmu-131"]);
-    assert!(setup.datasets.iter().all(|d| d.2), "all ticked by default");
+    assert!(setup.datasets().iter().all(|d| d.2), "all ticked by default");
     let built = setup.build().expect("builds");
-    assert!(built.summary.contains("from 52 file(s)"), "{}", built.summary);
+    assert!(built.summary().contains("from 52 file(s)"), "{}", built.summary());
     // Re-extraction with other parameters, one data set: as from a folder.
     let mut one = LibrarySetup::discover(&root, &[root.join("cmu-07")], BuildOptions::default());
     assert_eq!(one.chosen(), [root.join("cmu-07")]);
-    one.options.load.contact.speed_threshold_mps = 0.5;
+    one.options_mut().load.contact.speed_threshold_mps = 0.5;
     let rebuilt = one.build().expect("rebuilds");
-    assert!(rebuilt.summary.contains("from 12 file(s)"), "{}", rebuilt.summary);
+    assert!(rebuilt.summary().contains("from 12 file(s)"), "{}", rebuilt.summary());
     let characters = bundled_characters(&Path::new(BUILT_IN).join("characters"));
     assert_eq!(characters.len(), 1);
     assert!(load_character(&characters[0]).is_ok());

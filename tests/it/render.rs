@@ -6,14 +6,12 @@
 //! `FOOTFALL_SKIP_GPU_TESTS=1` skips them, and says so.
 #![cfg(feature = "render")]
 
-use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 
 use footfall::motion::feet::Side;
-use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit};
-use footfall::render::{Frame, GpuContext, Headless};
+use footfall::render::{Frame, GpuContext, Headless, RenderError};
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene, place_model};
 use footfall::scene::camera::OrbitCamera;
 use footfall::scene::{Dot, FootprintMark, Polyline, Scene, srgb};
@@ -25,9 +23,7 @@ use glam::{Vec2, Vec3};
 use crate::common::snapshot;
 use snapshot::{MAX_P995_DELTA_E, assert_snapshot, assert_snapshot_within, check_snapshot, delta_e};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::root;
 
 /// The bundled data: `FOOTFALL_ASSETS` where it is set (to tell a change of data from a change of drawing), else
 /// the repository's `assets/`.
@@ -161,7 +157,7 @@ fn the_walk_scene_from_real_data() {
         return;
     }
     let mocap = assets().join("mocap");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = crate::common::build(&[mocap]);
     let path = PathFile::builtin("line").expect("line");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
@@ -210,7 +206,7 @@ fn each_course_from_above_with_what_it_asks() {
         return;
     }
     let mocap = assets().join("mocap");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = crate::common::build(&[mocap]);
     let library = footfall::session::prepare(library, Method::BEST, &mut |_| {});
     let mut failures = Vec::new();
     for name in COURSE_NAMES {
@@ -248,7 +244,7 @@ fn cesium_man_walks_the_plan_mid_walk() {
         return;
     }
     let mocap = assets().join("mocap");
-    let (library, _) = Library::build(&[mocap], &BuildOptions::default(), &|_| {}).expect("library");
+    let library = crate::common::build(&[mocap]);
     let path = PathFile::builtin("spiral").expect("spiral");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
@@ -285,7 +281,7 @@ fn impossible_sizes_are_errors_not_panics() {
     }
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
     let err = gpu.render(&Scene::default(), 0, 10).expect_err("zero width");
-    assert!(err.to_string().contains("0x10"), "{err}");
+    assert!(matches!(err, RenderError::Size { width: 0, height: 10, .. }), "{err}");
 }
 
 #[test]
@@ -320,14 +316,14 @@ fn the_viewers_full_interface_over_the_scene() {
     let mut viewer = Viewer::new(inputs);
     viewer.set_viewport(Vec2::new(640.0, 360.0));
     assert!(viewer.settle(120.0), "the first refit finishes");
-    let steps = viewer.fitted.as_ref().map(|f| f.plan.steps.len()).expect("fitted");
+    let steps = viewer.fitted().map(|f| f.plan().steps.len()).expect("fitted");
     // The planning time is the one figure that changes from run to run.
-    if let Some(f) = &mut viewer.fitted {
-        f.plan_metrics.runtime_ms = 10.0;
+    if let Some(f) = viewer.fitted_mut() {
+        f.plan_metrics_mut().runtime_ms = 10.0;
     }
-    viewer.state.time_s = 2.0;
-    viewer.hovered = Some(3);
-    viewer.step_numbers = true;
+    viewer.state_mut().seek(2.0);
+    viewer.set_hovered(Some(3));
+    viewer.set_step_numbers(true);
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
     let mut shooter = UiShooter::new(&gpu.ctx);
     let frame = shooter.render(&mut gpu, &mut viewer, 640, 360).expect("renders");

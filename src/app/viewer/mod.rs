@@ -10,12 +10,11 @@ use glam::{Vec2, Vec3};
 
 use super::jobs::{Job, JobError, take_done};
 use super::script::{Pick, ScriptCommand};
-use super::sources::{BuiltLibrary, LibrarySetup, load_character};
+use super::sources::{LibrarySetup, load_character};
 use super::state::{AppState, End, Item, Tool, stance_centre, stance_handle};
 use crate::Error;
 use crate::motion::library::Library;
 use crate::planning::Method;
-use crate::planning::metrics::PlanMetrics;
 use crate::planning::path::{Constraints, Path, PathFile, Region};
 use crate::planning::plan::Plan;
 use crate::scene::build::{
@@ -24,39 +23,83 @@ use crate::scene::build::{
 use crate::scene::camera::OrbitCamera;
 use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
 use crate::session::{Planned, Rig, Session, Stitched};
-use crate::walk::Walk;
 use crate::walk::character::Character;
-use crate::walk::metrics::WalkMetrics;
 use crate::walk::retarget::BoneMap;
 use crate::walk::stitch::StitchOptions;
+use background::Background;
 
 /// What the viewer starts with.
 pub struct ViewerInputs {
     /// The step library, ready to plan with (mirrored steps appended).
-    pub library: Arc<Library>,
+    library: Arc<Library>,
     /// Where it came from, for the library panel's re-extraction.
-    pub setup: LibrarySetup,
+    setup: LibrarySetup,
     /// The character.
-    pub character: Arc<Character>,
+    character: Arc<Character>,
     /// The file it was loaded from.
-    pub character_file: PathBuf,
+    character_file: PathBuf,
     /// Its bone map.
-    pub map: BoneMap,
+    map: BoneMap,
     /// The bundled characters offered in the panel.
-    pub bundled_characters: Vec<PathBuf>,
+    bundled_characters: Vec<PathBuf>,
     /// Initial control points.
-    pub points: Vec<Vec2>,
+    points: Vec<Vec2>,
     /// Their times, s (one second apart where empty).
-    pub times_s: Vec<f32>,
+    times_s: Vec<f32>,
     /// What the path asks besides its points (facings, a goal stance, keep-out ground, stones).
-    pub constraints: Constraints,
+    constraints: Constraints,
     /// The planner it starts with (the panel switches it).
-    pub method: Method,
+    method: Method,
     /// Scripted actions, one per frame once background work is done (for tests and screenshots).
-    pub script: Vec<ScriptCommand>,
+    script: Vec<ScriptCommand>,
 }
 
 impl ViewerInputs {
+    /// A viewer of `library` (ready to plan with: mirrored steps appended), which `setup` says how to rebuild, and of
+    /// `rig` loaded from `character_file`, with `bundled_characters` offered; no path drawn yet, the default planner
+    /// and no script.
+    pub fn new(
+        library: Arc<Library>,
+        setup: LibrarySetup,
+        rig: Rig,
+        character_file: PathBuf,
+        bundled_characters: Vec<PathBuf>,
+    ) -> Self {
+        Self {
+            library,
+            setup,
+            character: rig.character,
+            character_file,
+            map: rig.map,
+            bundled_characters,
+            points: Vec::new(),
+            times_s: Vec::new(),
+            constraints: Constraints::default(),
+            method: Method::default(),
+            script: Vec::new(),
+        }
+    }
+
+    /// The same, starting with `path` drawn: its points at their times (from its start) and what it asks.
+    pub fn with_path(mut self, path: &Path) -> Self {
+        self.points = path.points().iter().map(|p| p.position).collect();
+        self.times_s = path.points().iter().map(|p| p.time_s - path.start_s()).collect();
+        self.constraints = path.constraints().clone();
+        self
+    }
+
+    /// The same, planning with `method`.
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// The same, running `script` (one action per frame once background work is done).
+    pub fn with_script(mut self, script: Vec<ScriptCommand>) -> Self {
+        self.script = script;
+        self
+    }
+
     /// The bundled data sets named in `datasets` (subfolders of `assets/mocap`) and CesiumMan, over `points` one
     /// second apart: the viewer as tests and scripted pictures start it.
     pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, JobError> {
@@ -67,38 +110,9 @@ impl ViewerInputs {
         let built = setup.build()?;
         let character_file = assets.character()?;
         let rig = load_character(&character_file)?;
-        Ok(Self {
-            library: built.library,
-            setup,
-            character: rig.character,
-            character_file,
-            map: rig.map,
-            bundled_characters: super::sources::bundled_characters(&assets.characters()),
-            points,
-            times_s: Vec::new(),
-            constraints: Constraints::default(),
-            method: Method::default(),
-            script: Vec::new(),
-        })
+        let bundled = super::sources::bundled_characters(&assets.characters());
+        Ok(Self { points, ..Self::new(built.library, setup, rig, character_file, bundled) })
     }
-}
-
-/// A finished refit.
-pub struct Fitted {
-    /// The plan.
-    pub plan: Plan,
-    /// Its stitched walk on the character.
-    pub walk: Walk,
-    /// How well it follows the path.
-    pub plan_metrics: PlanMetrics,
-    /// How clean the walk is.
-    pub walk_metrics: WalkMetrics,
-    /// The path it was planned on.
-    pub path: Path,
-    /// The character it was stitched onto (the walk's poses are this rig's).
-    pub character: Arc<Character>,
-    /// The library it was planned with: the next refit keeps what it can of the plan while this is the library.
-    pub library: Arc<Library>,
 }
 
 /// What a scripted action asks of the window.
@@ -120,59 +134,59 @@ pub const REBUILD_DEBOUNCE_S: f64 = 0.3;
 /// The viewer's state, background work and results; everything but the window and the GPU.
 pub struct Viewer {
     /// The library planned with.
-    pub library: Arc<Library>,
+    pub(super) library: Arc<Library>,
     /// Where it comes from; edited by the library panel.
-    pub setup: LibrarySetup,
+    pub(super) setup: LibrarySetup,
     /// What the library holds, in one line.
-    pub library_summary: String,
+    pub(super) library_summary: String,
     /// Warnings from the last library build (files skipped, skeletons not mirrored).
-    pub library_notes: Vec<String>,
+    pub(super) library_notes: Vec<String>,
     /// The character.
-    pub character: Arc<Character>,
+    pub(super) character: Arc<Character>,
     /// Its file.
-    pub character_file: PathBuf,
+    pub(super) character_file: PathBuf,
     /// Its bone map.
-    pub map: BoneMap,
+    pub(super) map: BoneMap,
     /// Bundled characters offered.
-    pub bundled_characters: Vec<PathBuf>,
+    pub(super) bundled_characters: Vec<PathBuf>,
     /// Path editing, playback and layers.
-    pub state: AppState,
+    pub(super) state: AppState,
     /// The camera.
-    pub camera: OrbitCamera,
+    pub(super) camera: OrbitCamera,
     /// Viewport size, px ([`Viewer::set_viewport`] changes it).
     pub(super) size_px: Vec2,
     /// Width of the side panel over the scene's left edge, px (framing keeps things beside it); the panel sets it.
     pub(super) panel_px: f32,
     /// The last refit's result.
-    pub fitted: Option<Fitted>,
+    pub(super) fitted: Option<Fitted>,
     /// The last thing done, for the status line.
-    pub status: String,
+    pub(super) status: String,
     /// The last error, shown in red until the next success.
-    pub error: Option<String>,
+    pub(super) error: Option<String>,
     /// The planner.
-    pub method: Method,
+    pub(super) method: Method,
     /// Follow the character with the camera.
-    pub follow: bool,
+    pub(super) follow: bool,
     /// Write numbers beside the footprints.
-    pub step_numbers: bool,
+    pub(super) step_numbers: bool,
     /// Frame everything when the next refit lands.
-    pub refocus: bool,
+    refocus: bool,
     /// Footprint under the cursor, or the last one clicked (an index into `Plan::footprints`).
-    pub hovered: Option<usize>,
+    pub(super) hovered: Option<usize>,
     /// The path file field.
-    pub path_file: String,
+    pub(super) path_file: String,
     /// The BVH file-or-folder field of the library panel.
-    pub bvh_field: String,
+    pub(super) bvh_field: String,
     /// The glTF field of the character panel.
-    pub character_field: String,
+    pub(super) character_field: String,
     /// Open only this panel section on the next frame (a scripted `only NAME`), for pictures of one section.
-    pub only_section: Option<String>,
+    pub(super) only_section: Option<String>,
     /// A screenshot the panel asked for.
-    pub screenshot_wanted: Option<PathBuf>,
+    pub(super) screenshot_wanted: Option<PathBuf>,
     /// The output section's file fields: the screenshot, the GLB and the BVH export (the save dialogs' fallback).
-    pub save_fields: [String; 3],
+    pub(super) save_fields: [String; 3],
     /// An existing file a save would replace, waiting for a second press that confirms it.
-    pub overwrite_asked: Option<(SaveKind, PathBuf)>,
+    pub(super) overwrite_asked: Option<(SaveKind, PathBuf)>,
     /// Files the user chose in a save dialog (which asks before replacing) or that this session wrote: saving to
     /// them again replaces them without asking.
     may_overwrite: Vec<PathBuf>,
@@ -180,18 +194,14 @@ pub struct Viewer {
     /// framed: it is framed only if the camera is still so, so a view the user has since set up is kept.
     frame_first: Option<OrbitCamera>,
     /// When an extraction parameter last changed without a rebuild since (app clock, s).
-    pub rebuild_since: Option<f64>,
+    pub(super) rebuild_since: Option<f64>,
     script: VecDeque<ScriptCommand>,
     /// Frames a scripted `wait` still holds the script for.
     script_wait: usize,
     clock: Instant,
-    refit_job: Option<Job<Result<Fitted, JobError>>>,
-    rebuild_job: Option<Job<Result<BuiltLibrary, JobError>>>,
-    character_job: Option<Job<Result<(PathBuf, Rig), JobError>>>,
-    /// A loaded character on trial: it becomes the character once a walk is stitched onto it.
-    trial_character: Option<(PathBuf, Rig)>,
-    /// The refit in flight is the trial character's.
-    refit_is_trial: bool,
+    /// Refit, rebuild and character load in flight, and a character on trial.
+    jobs: Background,
+    /// A file dialog open on a worker thread.
     dialog_job: Option<Job<Dialog>>,
     last_click: Option<(f64, Vec2)>,
 }
@@ -268,11 +278,7 @@ impl Viewer {
             script: inputs.script.into(),
             script_wait: 0,
             clock: Instant::now(),
-            refit_job: None,
-            rebuild_job: None,
-            character_job: None,
-            trial_character: None,
-            refit_is_trial: false,
+            jobs: Background::new(),
             dialog_job: None,
             last_click: None,
         };
@@ -288,11 +294,7 @@ impl Viewer {
 
     /// True while any background work runs or is due.
     pub fn busy(&self) -> bool {
-        self.refit_job.is_some()
-            || self.rebuild_job.is_some()
-            || self.character_job.is_some()
-            || self.state.dirty_since.is_some()
-            || self.rebuild_since.is_some()
+        self.jobs.busy() || self.state.dirty_since.is_some() || self.rebuild_since.is_some()
     }
 
     /// True while the picture changes by itself: playing, following, background work, a script or a file dialog.
@@ -307,12 +309,12 @@ impl Viewer {
 
     /// True while a refit runs.
     pub fn refitting(&self) -> bool {
-        self.refit_job.is_some()
+        self.jobs.refitting()
     }
 
     /// True while the library is being rebuilt.
     pub fn rebuilding(&self) -> bool {
-        self.rebuild_job.is_some()
+        self.jobs.rebuilding()
     }
 
     /// Records that an extraction parameter or the choice of captures changed.
@@ -329,14 +331,14 @@ impl Viewer {
             // Looking around an empty scene before drawing is not a view to keep: the first walk is still framed.
             *before = self.camera;
         }
-        if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && self.rebuild_job.is_none() {
+        if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && !self.jobs.rebuilding() {
             self.rebuild_since = None;
             let setup = self.setup.clone();
             self.status = "extracting steps…".into();
-            self.rebuild_job = Some(Job::spawn(move || setup.build()));
+            self.jobs.start_rebuild(Job::spawn(move || setup.build()));
         }
-        if let Some(done) = take_done(&mut self.rebuild_job) {
-            match done.and_then(|r| r) {
+        if let Some(done) = self.jobs.take_rebuilt() {
+            match done {
                 Ok(built) => {
                     self.library = built.library;
                     self.library_summary = format!("{}, built in {:.0} ms", built.summary, built.build_ms);
@@ -347,14 +349,14 @@ impl Viewer {
                 Err(e) => self.error = Some(format!("library unchanged: {e}")),
             }
         }
-        if let Some(done) = take_done(&mut self.character_job) {
-            match done.and_then(|r| r) {
+        if let Some(done) = self.jobs.take_loaded() {
+            match done {
                 Ok((file, loaded)) => {
                     // Only a walk stitched onto it proves a rig usable (its legs must map), so it is tried first.
                     if self.state.points.len() < 2 {
                         self.adopt_character(file, loaded);
                     } else {
-                        self.trial_character = Some((file, loaded));
+                        self.jobs.try_out((file, loaded));
                         self.state.mark_dirty(now);
                     }
                 }
@@ -372,24 +374,22 @@ impl Viewer {
             self.fitted = None;
         }
         // A rebuild in flight would make this refit stale at once, so it waits for the new library.
-        if self.state.refit_due(now) && self.refit_job.is_none() && self.rebuild_job.is_none() {
+        if self.state.refit_due(now) && !self.jobs.refitting() && !self.jobs.rebuilding() {
             self.state.start_refit();
-            let rig = match &self.trial_character {
-                Some((_, rig)) => rig.clone(),
-                None => Rig { character: self.character.clone(), map: self.map.clone() },
-            };
-            self.refit_is_trial = self.trial_character.is_some();
             let previous = self
                 .fitted
                 .as_ref()
                 .filter(|f| Arc::ptr_eq(&f.library, &self.library) && f.plan.method == self.method.name())
                 .map(|f| (f.plan.clone(), f.path.clone()));
-            self.refit_job = Some(refit(self.library.clone(), rig, &self.state, self.method, previous));
+            let current = || Rig { character: self.character.clone(), map: self.map.clone() };
+            let (library, state, method) = (self.library.clone(), &self.state, self.method);
+            self.jobs.start_refit(current, |rig| refit(library, rig, state, method, previous));
         }
-        if let Some(done) = take_done(&mut self.refit_job) {
-            match done.and_then(|r| r) {
+        if let Some((done, trial)) = self.jobs.take_refitted() {
+            let on_trial = trial.is_some();
+            match done {
                 Ok(f) => {
-                    if let Some((file, loaded)) = self.trial_character.take_if(|_| self.refit_is_trial) {
+                    if let Some((file, loaded)) = trial {
                         self.adopt_character(file, loaded);
                     }
                     // The first walk is framed once, as `F` would, unless the user has moved the camera since the path
@@ -410,10 +410,7 @@ impl Viewer {
                         self.camera.distance_m = self.camera.distance_m.max(opened);
                     }
                 }
-                Err(e) if self.refit_is_trial => {
-                    self.trial_character = None;
-                    self.error = Some(format!("character unchanged: {e}"));
-                }
+                Err(e) if on_trial => self.error = Some(format!("character unchanged: {e}")),
                 Err(e) => self.error = Some(e.to_string()),
             }
         }
@@ -462,8 +459,8 @@ impl Viewer {
     /// Loads another character in the background; the current one stays until a walk is stitched onto the new one.
     pub fn choose_character(&mut self, file: PathBuf) {
         self.status = format!("loading {}…", file.display());
-        self.character_job =
-            Some(Job::spawn(move || load_character(&file).map(|rig| (file, rig)).map_err(JobError::from)));
+        self.jobs
+            .load_character(Job::spawn(move || load_character(&file).map(|rig| (file, rig)).map_err(JobError::from)));
     }
 
     /// Replaces the drawn path with `path`, keeping its times and what it asks.
@@ -474,8 +471,12 @@ impl Viewer {
     }
 }
 
+mod access;
+mod background;
 mod files;
+mod fitted;
 mod picture;
 mod scripted;
 
 pub use files::{Dialog, DialogKind, SaveKind};
+pub use fitted::Fitted;

@@ -1,0 +1,197 @@
+//! The viewer's work on other threads (a refit, a rebuild of the library, loading a character), one slot per kind,
+//! and where a change of character stands. A character is
+//! proven usable only by a walk stitched onto it (its legs must map), so choosing one goes through named states:
+//! loading, on trial until a refit walks it, then adopted by the refit that walked it (or refused when that refit
+//! fails). The refit carries the rig it tries, so a character loaded while it runs waits for the next refit.
+
+use std::path::PathBuf;
+
+use super::fitted::Fitted;
+use crate::app::jobs::{Job, JobError, take_done};
+use crate::app::sources::BuiltLibrary;
+use crate::session::Rig;
+
+/// Background work in flight and a character waiting for its trial.
+pub(super) struct Background {
+    refit: Option<Refit>,
+    rebuild: Option<Job<Result<BuiltLibrary, JobError>>>,
+    character: CharacterSwitch,
+}
+
+/// A refit in flight, with the character on trial it walks (none: the current character).
+struct Refit {
+    job: Job<Result<Fitted, JobError>>,
+    trial: Option<Trial>,
+}
+
+/// A loaded character not yet adopted: its file and rig.
+pub(super) type Trial = (PathBuf, Rig);
+
+/// Where a change of character stands.
+enum CharacterSwitch {
+    /// None asked.
+    Idle,
+    /// Its file is being read and its bones mapped.
+    Loading(Job<Result<Trial, JobError>>),
+    /// Loaded; the next refit walks it.
+    OnTrial(Trial),
+}
+
+/// A finished refit and the trial character it walked, if any.
+pub(super) type Refitted = (Result<Fitted, JobError>, Option<Trial>);
+
+impl Background {
+    /// Nothing running.
+    pub(super) fn new() -> Self {
+        Self { refit: None, rebuild: None, character: CharacterSwitch::Idle }
+    }
+
+    /// True while a refit, a rebuild or a character load runs.
+    pub(super) fn busy(&self) -> bool {
+        self.refit.is_some() || self.rebuild.is_some() || matches!(self.character, CharacterSwitch::Loading(_))
+    }
+
+    /// True while a refit runs.
+    pub(super) fn refitting(&self) -> bool {
+        self.refit.is_some()
+    }
+
+    /// True while the library is being rebuilt.
+    pub(super) fn rebuilding(&self) -> bool {
+        self.rebuild.is_some()
+    }
+
+    /// Starts rebuilding the library.
+    pub(super) fn start_rebuild(&mut self, job: Job<Result<BuiltLibrary, JobError>>) {
+        self.rebuild = Some(job);
+    }
+
+    /// The rebuilt library, once the rebuild has ended.
+    pub(super) fn take_rebuilt(&mut self) -> Option<Result<BuiltLibrary, JobError>> {
+        take_done(&mut self.rebuild).map(|done| done.and_then(|r| r))
+    }
+
+    /// Starts loading a character; one on trial is dropped for it.
+    pub(super) fn load_character(&mut self, job: Job<Result<Trial, JobError>>) {
+        self.character = CharacterSwitch::Loading(job);
+    }
+
+    /// The loaded character, once loading has ended (the switch is idle again until [`Background::try_out`]).
+    pub(super) fn take_loaded(&mut self) -> Option<Result<Trial, JobError>> {
+        let CharacterSwitch::Loading(job) = &self.character else { return None };
+        let done = job.ended()?;
+        self.character = CharacterSwitch::Idle;
+        Some(done.and_then(|r| r))
+    }
+
+    /// Puts a loaded character on trial: the next refit walks it.
+    pub(super) fn try_out(&mut self, trial: Trial) {
+        self.character = CharacterSwitch::OnTrial(trial);
+    }
+
+    /// Starts a refit on the character on trial if there is one, else on `current`: `spawn` makes the job from the
+    /// rig to walk.
+    pub(super) fn start_refit(
+        &mut self,
+        current: impl FnOnce() -> Rig,
+        spawn: impl FnOnce(Rig) -> Job<Result<Fitted, JobError>>,
+    ) {
+        let trial = match std::mem::replace(&mut self.character, CharacterSwitch::Idle) {
+            CharacterSwitch::OnTrial(trial) => Some(trial),
+            other => {
+                self.character = other;
+                None
+            }
+        };
+        let rig = trial.as_ref().map_or_else(current, |(_, rig)| rig.clone());
+        self.refit = Some(Refit { job: spawn(rig), trial });
+    }
+
+    /// The refit's result and the trial character it walked, once it has ended.
+    pub(super) fn take_refitted(&mut self) -> Option<Refitted> {
+        let done = self.refit.as_ref()?.job.ended()?;
+        let trial = self.refit.take().and_then(|r| r.trial);
+        Some((done.and_then(|r| r), trial))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use glam::Vec3;
+
+    use super::*;
+    use crate::motion::skeleton::Skeleton;
+    use crate::walk::character::Character;
+
+    /// A one-joint rig labelled `name`: enough to tell rigs apart.
+    fn rig(name: &str) -> Rig {
+        let skeleton = Skeleton {
+            names: vec!["Hips".into()],
+            parents: vec![None],
+            rest_translations: vec![Vec3::ZERO],
+            end_sites: vec![None],
+        };
+        Rig { character: Arc::new(Character::from_skeleton(&skeleton, name)), map: Default::default() }
+    }
+
+    /// Starts a refit that fails; the rig it walks, by its label.
+    fn failing_refit(jobs: &mut Background) -> PathBuf {
+        let mut walked = PathBuf::new();
+        jobs.start_refit(
+            || rig("current"),
+            |r| {
+                walked = r.character.path.clone();
+                Job::spawn(|| Err(JobError::NothingToExport))
+            },
+        );
+        walked
+    }
+
+    /// Polls until `take` answers.
+    fn wait<T>(mut take: impl FnMut() -> Option<T>) -> T {
+        loop {
+            if let Some(answer) = take() {
+                break answer;
+            }
+            std::thread::yield_now();
+        }
+    }
+
+    #[test]
+    fn a_refit_walks_the_character_on_trial_and_hands_it_back_for_adoption() {
+        let mut jobs = Background::new();
+        assert!(!jobs.busy() && jobs.take_loaded().is_none() && jobs.take_refitted().is_none());
+        jobs.load_character(Job::spawn(|| Ok((PathBuf::from("new.glb"), rig("new")))));
+        assert!(jobs.busy(), "loading counts as work");
+        let (file, loaded) = wait(|| jobs.take_loaded()).expect("loads");
+        assert!(!jobs.busy() && jobs.take_loaded().is_none(), "answered once");
+        jobs.try_out((file, loaded));
+        // The refit walks the trial rig, not the current one; the walk fails here, so the rig comes back refused.
+        assert_eq!(failing_refit(&mut jobs), PathBuf::from("new"));
+        assert!(jobs.refitting() && jobs.busy());
+        let (done, trial) = wait(|| jobs.take_refitted());
+        assert!(done.is_err());
+        assert_eq!(trial.map(|(f, _)| f), Some(PathBuf::from("new.glb")), "the trial it walked");
+        // With nothing on trial, a refit walks the current character and hands nothing back.
+        assert_eq!(failing_refit(&mut jobs), PathBuf::from("current"));
+        assert!(wait(|| jobs.take_refitted()).1.is_none());
+    }
+
+    #[test]
+    fn a_character_loaded_during_a_trial_waits_for_the_next_refit() {
+        let mut jobs = Background::new();
+        jobs.try_out((PathBuf::from("first.glb"), rig("first")));
+        let (tx, rx) = std::sync::mpsc::channel::<()>();
+        jobs.start_refit(
+            || rig("current"),
+            |_| Job::spawn(move || rx.recv().map_err(|_| JobError::Lost).and(Err(JobError::NothingToExport))),
+        );
+        jobs.try_out((PathBuf::from("second.glb"), rig("second")));
+        tx.send(()).expect("the refit listens");
+        let (_, trial) = wait(|| jobs.take_refitted());
+        assert_eq!(trial.map(|(f, _)| f), Some(PathBuf::from("first.glb")), "the refit hands back the rig it walked");
+        assert_eq!(failing_refit(&mut jobs), PathBuf::from("second"), "the second is tried next");
+    }
+}
