@@ -440,3 +440,73 @@ fn a_foot_without_a_toe_points_the_way_the_hips_face() {
     assert!(close(p.yaw, 0.4) && p.position.distance(Vec2::new(0.0, 0.1)) < 1e-6, "{p:?}");
     assert!(close(heading(&take, 1), 0.4));
 }
+
+#[test]
+fn gaits_are_named_and_indexed_walk_first() {
+    // Libraries and plans index per-gait tables by `index` and print `name`.
+    assert_eq!(Gait::ALL.map(Gait::name), ["walk", "run"]);
+    assert_eq!(Gait::ALL.map(Gait::index), [0, 1]);
+    assert_eq!(Gait::default(), Gait::Walk);
+}
+
+#[test]
+fn speed_is_the_pelvis_s_first_to_last_distance_over_the_time_between() {
+    // (0, 0) to (0.6, 0.8) is 1 m in two frames of 1/8 s: 4 m/s, whatever the frame between. A step of one frame has
+    // gone nowhere, and one of none has no speed.
+    let (_, mut s) = normalised();
+    s.root = vec![Vec2::ZERO, Vec2::new(5.0, 5.0), Vec2::new(0.6, 0.8)];
+    assert!(close(s.speed_mps(), 4.0), "{}", s.speed_mps());
+    s.root.truncate(1);
+    assert_eq!(s.speed_mps(), 0.0);
+    s.root.clear();
+    assert_eq!(s.speed_mps(), 0.0);
+}
+
+/// Running thresholds on whole frames: flights of at least 2 frames on each side of a support contact of at most
+/// 2 frames, down for at least 15 % of the swing (1.5 frames of 10).
+fn run_params() -> StepParams {
+    StepParams { min_run_flight_s: 2.0 * DT, max_run_contact_s: 2.0 * DT, min_run_support_fraction: 0.15, ..params() }
+}
+
+/// The step cut from a left swing over frames 10..20 with the right down only over `right` (too briefly for a
+/// walking step, which needs 5 of the 10 frames), as (first, touchdown, end) frames and gait, and the swings refused
+/// for want of support.
+fn run_cut(right: (usize, usize)) -> (Vec<([usize; 3], Gait)>, usize) {
+    let contacts = [vec![span(0, 10), span(20, 30)], vec![span(right.0, right.1)]];
+    let x = extract_steps(&take_of(&standing(40), contacts, vec![span(0, 40)]), 0, &run_params());
+    assert_eq!(x.cut_off, 0);
+    (x.steps.iter().map(|s| ([s.first_frame, s.touchdown_frame, s.end_frame], s.gait)).collect(), x.no_support)
+}
+
+#[test]
+fn a_running_step_needs_its_flights_and_a_brief_contact_exactly_as_long_as_asked() {
+    // Flights of exactly 2 frames before (10..12) or after (18..20) the contact: running steps, from the support
+    // foot's touchdown to the swing foot's (the middle of 20 and 14 or 18 falls before the swing foot lands).
+    assert_eq!(run_cut((12, 14)), (vec![([12, 20, 20], Gait::Run)], 0));
+    assert_eq!(run_cut((16, 18)), (vec![([16, 20, 20], Gait::Run)], 0));
+    // A frame short of either flight: a scuff in a long swing, not a footfall.
+    assert_eq!(run_cut((11, 13)), (vec![], 1), "a 1-frame flight before");
+    assert_eq!(run_cut((17, 19)), (vec![], 1), "a 1-frame flight after");
+    // Flights long enough, but down for 1 frame of the 10 (under 1.5), or for 3 frames (0.375 s, over 0.25 s).
+    assert_eq!(run_cut((14, 15)), (vec![], 1), "too brief a support");
+    assert_eq!(run_cut((13, 16)), (vec![], 1), "too long a contact for a run");
+}
+
+#[test]
+fn steps_that_just_meet_are_not_split() {
+    // With no support asked for, the left taps at 20..24 while the right is down over 5..22 only. The first step
+    // (10→20) ends at the middle of 20 and 22, 21; the second (24→28) starts at the cap before its lift-off, 21,
+    // just where the first ends, so the two stand as cut: no split at the middle of the first touchdown and the
+    // second lift-off (22). The second ends at its touchdown (the middle of 28 and 22 is before it).
+    let no_support_needed = StepParams { min_support_fraction: 0.0, ..params() };
+    let (steps, cut_off, no_support) = cut(40, &[(0, 10), (20, 24), (28, 40)], &[(5, 22)], &no_support_needed);
+    assert_eq!((steps, cut_off, no_support), (vec![[8, 20, 21], [21, 28, 28]], 0, 0));
+}
+
+#[test]
+fn a_step_starts_from_rest_where_only_its_first_frame_is_at_rest() {
+    // Moving into frames 2..=6 and from 9: frames 4..=6 make 0.5, 0.5 and 0.25 m/s, frame 7 (the first step's
+    // first) 0 and frame 8 0.25 again. The look back (frames 4..=7) ends on the step's own first frame.
+    let flags = rest_flags(|f| (2..=6).contains(&f) || (9..=44).contains(&f));
+    assert_eq!(flags[0], (true, false));
+}

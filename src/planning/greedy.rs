@@ -317,4 +317,25 @@ mod tests {
         let plan = GreedyFit::new(&lib).fit(&path(&[(0.0, 0.0), (1.0, 0.0)]));
         assert_eq!(plan.steps.len(), 21);
     }
+
+    #[test]
+    fn each_step_is_of_the_gait_the_pace_asks_or_else_of_the_one_the_library_has() {
+        // The walking pair of `alternating` and the same two steps as running ones, listed after them: equal in cost,
+        // so a step of the wrong gait would be taken first. At 1 m/s every step walks, at 3 m/s (past 2.1 m/s) every
+        // step runs; a library of one gait plans with it at either pace, four half-second steps over the 2 s.
+        let walking = alternating().steps;
+        let running: Vec<Step> = walking.iter().cloned().map(|s| Step { gait: Gait::Run, ..s }).collect();
+        let slow = path(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)]);
+        let fast = path(&[(0.0, 0.0), (3.0, 0.0), (6.0, 0.0)]);
+        let gaits = |steps: &[Step], path: &Path| {
+            let lib = library(steps.to_vec());
+            let plan = GreedyFit::new(&lib).fit(path);
+            plan.steps.iter().map(|p| lib.steps[p.library_step].gait).collect::<Vec<_>>()
+        };
+        let both = [walking.clone(), running.clone()].concat();
+        assert_eq!(gaits(&both, &slow), [Gait::Walk; 4]);
+        assert_eq!(gaits(&both, &fast), [Gait::Run; 4]);
+        assert_eq!(gaits(&walking, &fast), [Gait::Walk; 4], "no running steps: walked");
+        assert_eq!(gaits(&running, &slow), [Gait::Run; 4], "no walking steps: run");
+    }
 }
