@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs each fuzz target (fuzz/fuzz_targets/) for SECONDS (default 300) with libFuzzer, seeded from the bundled
 # assets and the malformed corpora; crashes land in fuzz/artifacts/TARGET/. Needs a nightly toolchain and cargo-fuzz
-# (`cargo install cargo-fuzz`). Usage: scripts/fuzz.sh [SECONDS] [TARGET...]
+# (`cargo install cargo-fuzz`). Usage: [FUZZ_RUNS=N] [FUZZ_SANITIZER=none] scripts/fuzz.sh [SECONDS] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-300}"
@@ -25,8 +25,14 @@ if [ ! -f "$corpus/library/bandai-one.fflib" ]; then
     --out "$corpus/library/bandai-one.fflib" >/dev/null
 fi
 declare -A max_len=([bvh]=65536 [gltf]=4096 [path_json]=8192 [library]=262144)
+# FUZZ_RUNS=N runs each target N times instead of for SECONDS; FUZZ_SANITIZER=none builds without AddressSanitizer
+# (safe Rust: about 3 times the executions a second, for runs of 10^7).
+limit=(-max_total_time="$seconds")
+[ -n "${FUZZ_RUNS:-}" ] && limit=(-runs="$FUZZ_RUNS")
+sanitizer=()
+[ -n "${FUZZ_SANITIZER:-}" ] && sanitizer=(-s "$FUZZ_SANITIZER")
 for t in "${targets[@]}"; do
-  echo "== $t for ${seconds}s"
-  (cd fuzz && cargo +nightly fuzz run "$t" "../$corpus/$t" -- -max_total_time="$seconds" -max_len="${max_len[$t]}" \
-    -print_final_stats=1 2>&1 | tail -20) || echo "== $t: stopped on a finding, see fuzz/artifacts/$t/"
+  echo "== $t: ${limit[*]}"
+  (cd fuzz && cargo +nightly fuzz run "${sanitizer[@]}" "$t" "../$corpus/$t" -- "${limit[@]}" \
+    -max_len="${max_len[$t]}" -print_final_stats=1 2>&1 | tail -20) || echo "== $t: stopped on a finding, see fuzz/artifacts/$t/"
 done

@@ -385,4 +385,17 @@ mod tests {
         assert_eq!(root_at(&track, 3.0).map(|s| s.position), Some(Vec2::X));
         assert!(root_at(&[], 0.0).is_none());
     }
+
+    #[test]
+    fn a_plan_file_says_a_step_runs_and_leaves_a_walk_as_before() {
+        let walk = PlannedStep::along_x(0, Side::Right);
+        let text = serde_json::to_string(&walk).expect("serialises");
+        assert!(!text.contains("gait"), "a walking step's JSON is what it was before gaits: {text}");
+        let run = PlannedStep { gait: Gait::Run, ..walk.clone() };
+        let text = serde_json::to_string(&run).expect("serialises");
+        let back: PlannedStep = serde_json::from_str(&text).expect("reads back");
+        assert_eq!(back.gait, Gait::Run);
+        let old: PlannedStep = serde_json::from_str(&serde_json::to_string(&walk).expect("json")).expect("reads");
+        assert_eq!(old.gait, Gait::Walk, "a plan file from before gaits reads as walking");
+    }
 }
