@@ -181,7 +181,14 @@ def main():
     def no_joints(v):
         v.doc["skins"][0]["joints"] = []
 
+    def sparse_empty(v):
+        # A sparse patch on an accessor of no elements: the gltf crate's reader subtracts one from the count (fuzzing
+        # found it: an overflow panic with overflow checks on, a wrapped slice without).
+        v.patch(POSITION, {0: positions[0]})
+        v.doc["accessors"][POSITION]["count"] = 0
+
     variant("node_cycle.gltf", cycle)
+    variant("sparse_count_zero.gltf", sparse_empty)
     variant("ibm_count_short.gltf", short_ibm)
     variant("accessor_overrun.gltf", overrun)
     variant("skin_without_joints.gltf", no_joints)

@@ -89,6 +89,11 @@ fn buffer_data<'s>(buffers: &'s [gltf::buffer::Data]) -> impl Clone + Fn(gltf::B
 /// Where an accessor's elements reach past its buffer view (or the view past its buffer), what to say: the glTF
 /// reader then finds no data, which the loader took for a missing attribute (or, for indices, for none).
 fn overrun(accessor: &Accessor, buffers: &[gltf::buffer::Data]) -> Option<String> {
+    // glTF asks at least one element; the gltf crate's reader takes one from the count, sparse or not (fuzzing
+    // found it panicking on a sparse accessor of none, with overflow checks on).
+    if accessor.count() == 0 {
+        return Some("has no elements (a count of 0)".into());
+    }
     if accessor.sparse().is_some() {
         return None;
     }
