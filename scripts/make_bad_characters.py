@@ -187,7 +187,13 @@ def main():
         v.patch(POSITION, {0: positions[0]})
         v.doc["accessors"][POSITION]["count"] = 0
 
+    def sparse_patch_empty(v):
+        # A sparse patch of no elements on the inverse bind matrices: the reader takes one from its count too.
+        v.patch(IBM, {3: ibm[3]})
+        v.doc["accessors"][IBM]["sparse"]["count"] = 0
+
     variant("node_cycle.gltf", cycle)
+    variant("sparse_patch_empty.gltf", sparse_patch_empty)
     variant("sparse_count_zero.gltf", sparse_empty)
     variant("ibm_count_short.gltf", short_ibm)
     variant("accessor_overrun.gltf", overrun)

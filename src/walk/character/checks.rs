@@ -89,21 +89,48 @@ fn buffer_data<'s>(buffers: &'s [gltf::buffer::Data]) -> impl Clone + Fn(gltf::B
 /// Where an accessor's elements reach past its buffer view (or the view past its buffer), what to say: the glTF
 /// reader then finds no data, which the loader took for a missing attribute (or, for indices, for none).
 fn overrun(accessor: &Accessor, buffers: &[gltf::buffer::Data]) -> Option<String> {
-    // glTF asks at least one element; the gltf crate's reader takes one from the count, sparse or not (fuzzing
-    // found it panicking on a sparse accessor of none, with overflow checks on).
-    if accessor.count() == 0 {
+    // glTF asks at least one element, of an accessor and of a sparse patch; the gltf crate's reader takes one from
+    // each count and multiplies it by the stride unchecked (fuzzing found both panicking with overflow checks on).
+    let (count, size) = (accessor.count(), accessor.size());
+    if count == 0 {
         return Some("has no elements (a count of 0)".into());
     }
-    if accessor.sparse().is_some() {
-        return None;
+    if let Some(sparse) = accessor.sparse() {
+        let n = sparse.count();
+        if n == 0 || n > count {
+            return Some(format!("has a sparse patch of {n} elements, where a patch holds 1 to its {count}"));
+        }
+        let (indices, values) = (sparse.indices(), sparse.values());
+        let patch = reach(&indices.view(), indices.offset(), indices.index_type().size(), n, buffers)
+            .or_else(|| reach(&values.view(), values.offset(), size, n, buffers));
+        if let Some(problem) = patch {
+            return Some(format!("its sparse patch: {problem}"));
+        }
+        // Without a view of its own, the patch is over zeros.
+        return accessor.view().and_then(|view| reach(&view, accessor.offset(), size, count, buffers));
     }
     let Some(view) = accessor.view() else { return Some("has no buffer view".into()) };
-    let (size, count) = (accessor.size(), accessor.count());
+    reach(&view, accessor.offset(), size, count, buffers)
+}
+
+/// Where `count` elements of `size` bytes from `offset` in `view`, at its stride, reach past its end (or it past its
+/// buffer's), what to say.
+fn reach(
+    view: &gltf::buffer::View,
+    offset: usize,
+    size: usize,
+    count: usize,
+    buffers: &[gltf::buffer::Data],
+) -> Option<String> {
     let stride = view.stride().unwrap_or(size);
-    let end =
-        count.checked_sub(1).and_then(|c| c.checked_mul(stride)).and_then(|b| b.checked_add(accessor.offset() + size));
+    let end = count
+        .checked_sub(1)
+        .and_then(|c| c.checked_mul(stride))
+        .and_then(|b| b.checked_add(offset))
+        .and_then(|b| b.checked_add(size));
     let buffer = buffers.get(view.buffer().index()).map_or(0, |d| d.0.len());
-    if end.is_some_and(|e| e <= view.length()) && view.offset() + view.length() <= buffer {
+    if end.is_some_and(|e| e <= view.length()) && view.offset().checked_add(view.length()).is_some_and(|e| e <= buffer)
+    {
         return None;
     }
     Some(format!(
