@@ -208,10 +208,11 @@ pub fn encode_gif(frames: &[Frame], fps: f32, travelling: bool) -> Result<Vec<u8
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
-    fn frame(width: u32, height: u32, paint: impl Fn(u32, u32) -> [u8; 4]) -> Frame {
+    /// A frame of `width` × `height` painted pixel by pixel (also the animated PNG's tests' frames).
+    pub(in crate::render) fn frame(width: u32, height: u32, paint: impl Fn(u32, u32) -> [u8; 4]) -> Frame {
         let rgba8 = (0..height).flat_map(|y| (0..width).map(move |x| (x, y))).flat_map(|(x, y)| paint(x, y)).collect();
         Frame { width, height, rgba8 }
     }

@@ -115,11 +115,7 @@ pub fn encode_apng(frames: &[Frame], fps: f32) -> Result<Vec<u8>, ApngError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn frame(width: u32, height: u32, paint: impl Fn(u32, u32) -> [u8; 4]) -> Frame {
-        let rgba8 = (0..height).flat_map(|y| (0..width).map(move |x| (x, y))).flat_map(|(x, y)| paint(x, y)).collect();
-        Frame { width, height, rgba8 }
-    }
+    use crate::render::animation::tests::frame;
 
     /// Every frame of `bytes` as the decoder composes it: RGBA, width × height.
     fn played(bytes: &[u8]) -> Vec<Vec<u8>> {

@@ -3,12 +3,12 @@
 //! rewrites them (then look at a picture of each). The courses (door, curb, puddles, stones, sidestep, backup) are
 //! hand-written and stay as they are.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde_json::Value;
 
 fn file(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/paths").join(format!("{name}.json"))
+    crate::common::root().join("assets/paths").join(format!("{name}.json"))
 }
 
 fn line() -> Vec<(f64, f64)> {

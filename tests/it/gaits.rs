@@ -82,8 +82,7 @@ fn a_run_walked_for_want_of_running_steps_is_warned_about() {
 #[test]
 fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_in_flight() {
     let (_, both) = libraries();
-    let assets = crate::common::root().join("assets");
-    let rig = footfall::session::Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})
+    let rig = footfall::session::Rig::from_file(&crate::common::character_file("CesiumMan.glb"), None, &mut |_| {})
         .expect("CesiumMan loads");
     let options = footfall::walk::stitch::StitchOptions::default();
     let run = fit(both, &line(&[3.5; 4]), Method::BEST).expect("plans");

@@ -74,15 +74,6 @@ fn writes_a_frame_a_sequence_and_a_gif() {
     assert_eq!(frames[0].buffer().dimensions(), (96, 64));
 }
 
-/// The venv `scripts/test.sh` makes, with Pillow: a PNG reader that shares no code with footfall's encoder.
-fn python() -> std::path::PathBuf {
-    let python = std::env::var_os("FOOTFALL_PYTHON")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/py/bin/python"));
-    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with Pillow)", python.display());
-    python
-}
-
 #[test]
 fn an_animated_png_plays_the_sequence_s_frames_exactly_in_pillow() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -114,7 +105,10 @@ for k in range(im.n_frames):
     diff = ImageChops.difference(im.convert("RGB"), alone)
     print(max(hi for lo, hi in diff.getextrema()), im.info["duration"])
 "#;
-    let read = Command::new(python()).args(["-c", script, arg(&apng), arg(&seq)]).output().expect("python runs");
+    let read = Command::new(crate::common::python())
+        .args(["-c", script, arg(&apng), arg(&seq)])
+        .output()
+        .expect("python runs");
     assert!(read.status.success(), "{}", String::from_utf8_lossy(&read.stderr));
     let said = String::from_utf8_lossy(&read.stdout);
     let lines: Vec<&str> = said.lines().collect();

@@ -17,7 +17,7 @@ use crate::rig_corpus;
 
 use std::collections::HashMap;
 use std::f32::consts::{FRAC_PI_2, PI};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 use footfall::motion::library::Library;
@@ -774,9 +774,7 @@ fn exported_walks_of_converted_rigs_stand_on_the_floor_in_an_independent_reader(
         eprintln!("FOOTFALL_SKIP_PYTHON_TESTS=1: pygltflib check skipped on request");
         return;
     }
-    let python =
-        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
-    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with pygltflib)", python.display());
+    let python = crate::common::python();
     let dir = tempfile::tempdir().expect("temp dir");
     let names = [
         "four-skins-footl-x100",

@@ -24,13 +24,6 @@ use glam::{EulerRot, Vec3};
 
 use crate::common::root;
 
-fn python() -> PathBuf {
-    let python =
-        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
-    assert!(python.exists(), "{} missing: run ./scripts/test.sh (it makes a venv with bvhio)", python.display());
-    python
-}
-
 fn whole_library() -> &'static Library {
     crate::common::prepared("")
 }
@@ -58,7 +51,7 @@ fn truth(case: &Case) -> Vec<Vec<Vec3>> {
 
 /// Reads every case's file with bvhio and returns, per case, the worst joint error in metres and frames checked.
 fn read_back(cases: &[Case]) -> Vec<(f32, usize)> {
-    let out = std::process::Command::new(python())
+    let out = std::process::Command::new(crate::common::python())
         .arg(root().join("tests/tools/bvh_world.py"))
         .args(cases.iter().map(|c| &c.file))
         .output()

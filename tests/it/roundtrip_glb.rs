@@ -57,13 +57,7 @@ fn on_request(var: &str, what: &str) -> bool {
 
 /// The Python with pygltflib; panics with the fix when it is missing.
 fn python() -> PathBuf {
-    let python =
-        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
-    assert!(
-        python.exists(),
-        "{} missing: run ./scripts/test.sh (it makes a venv with bvhio and pygltflib)",
-        python.display()
-    );
+    let python = crate::common::python();
     let out = Command::new(&python).args(["-c", "import pygltflib"]).output().expect("python runs");
     assert!(
         out.status.success(),

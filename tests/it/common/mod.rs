@@ -17,6 +17,19 @@ pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The Python of the venv `scripts/test.sh` makes (`FOOTFALL_PYTHON`), with the independent readers the tests judge
+/// exports by (bvhio, pygltflib, Pillow); panics with the fix where it is missing: these tests never skip silently.
+pub fn python() -> PathBuf {
+    let python =
+        std::env::var_os("FOOTFALL_PYTHON").map(PathBuf::from).unwrap_or_else(|| root().join("target/py/bin/python"));
+    assert!(
+        python.exists(),
+        "{} missing: run ./scripts/test.sh (it makes a venv with bvhio, pygltflib and pillow)",
+        python.display()
+    );
+    python
+}
+
 /// A bundled data set's folder under `assets/mocap` (`""`: the folder of them all).
 pub fn mocap(dataset: &str) -> PathBuf {
     root().join("assets/mocap").join(dataset)
