@@ -1,17 +1,19 @@
 //! Edit-to-walk latency in the viewer's terms: drags of one control point of a built-in path near its start, middle
 //! and end, each drag a run of small moves, replanned after each move as the viewer's refit job does (planning on
-//! from the last walk's plan, [`Session::replan`]) and, for comparison, planned whole; then stitched onto CesiumMan.
+//! from the last walk's plan with the planner's tables kept from the last refit, [`Session::replan_with`] and
+//! [`PlannerCache`]) and, for comparison, planned whole from nothing; then stitched onto CesiumMan.
 //! `cargo run --release --example edit_latency -- [--library LIB.fflib] [--moves 8] [PATH]` (default `long`, the
 //! bundled captures). Prints p50 / p95 of planning and of planning + stitching, and how far the replanned walks are
 //! from the path against the whole plans'.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::{ControlPoint, Path, PathFile};
-use footfall::planning::{Method, prepare_library};
+use footfall::planning::{Method, PlannerCache, prepare_library};
 use footfall::session::{Rig, Session};
 use footfall::walk::stitch::StitchOptions;
 use glam::Vec2;
@@ -46,7 +48,8 @@ fn main() -> anyhow::Result<()> {
         None => Library::build(&[assets.join("mocap")], &BuildOptions::default(), &|_| {})?.0,
     };
     let method = Method::BEST;
-    let (library, _) = prepare_library(captured, method);
+    let library = Arc::new(prepare_library(captured, method).0);
+    let planners = PlannerCache::new();
     let rig = Rig::from_file(&assets.join("characters/CesiumMan.glb"), None, &mut |_| {})?;
     let path = PathFile::builtin(&name).with_context(|| format!("no built-in path {name}"))?;
     let n = path.points().len();
@@ -65,13 +68,17 @@ fn main() -> anyhow::Result<()> {
         let (mut replan_ms, mut whole_ms, mut with_stitch_ms) = (Vec::new(), Vec::new(), Vec::new());
         let (mut kept, mut error_replan, mut error_whole) = (0usize, 0.0f32, 0.0f32);
         let mut before = path.clone();
-        let mut previous = Session::new(&library, &before, method).plan(&mut |_| {})?.plan;
+        let mut previous = Session::new(&library, &before, method)
+            .replan_with(&*planners.planner(&library, method), None, &mut |_| {})?
+            .plan;
         for k in 1..=moves {
             // A drag sideways, 5 cm a move.
             let after = moved(&path, i, Vec2::new(0.0, 0.05 * k as f32))?;
             let session = Session::new(&library, &after, method);
             let started = Instant::now();
-            let replanned = session.replan(&previous, &before, &mut |_| {})?;
+            let planner = planners.planner(&library, method);
+            let replanned = session.replan_with(&*planner, Some((&previous, &before)), &mut |_| {})?;
+            drop(planner);
             let planned_ms = started.elapsed().as_secs_f64() * 1e3;
             session.stitch(&replanned.plan, &rig.character, &rig.map, &stitch_options)?;
             with_stitch_ms.push(started.elapsed().as_secs_f64() * 1e3);

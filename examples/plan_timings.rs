@@ -65,6 +65,20 @@ fn main() -> anyhow::Result<()> {
         std::fs::create_dir_all(dir)?;
     }
     println!("{} with {} steps, median of {repeats}", method.name(), library.steps.len());
+    {
+        // What every plan pays before it searches: the planner's tables (step features, pools, trees).
+        let options = if method == Method::BEST { BeamOptions::default() } else { BeamOptions::unadapted() };
+        let options = if shortlist != usize::MAX { BeamOptions { shortlist, ..options } } else { options };
+        let mut times_ms: Vec<f64> = (0..repeats.max(1))
+            .map(|_| {
+                let started = Instant::now();
+                std::hint::black_box(BeamFit::new(&library, options));
+                started.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times_ms.sort_by(f64::total_cmp);
+        println!("   tables: {:8.2} ms", times_ms[times_ms.len() / 2]);
+    }
     for name in &paths {
         let path = PathFile::builtin(name).with_context(|| format!("no built-in path {name}"))?;
         let mut times_ms = Vec::new();

@@ -13,8 +13,8 @@ use crate::motion::library::{BuildOptions, Library};
 use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
-use crate::planning::replan::replan;
-use crate::planning::{Method, estimated_runtime_s, fit, prepare_library};
+use crate::planning::replan::{replan, replan_with};
+use crate::planning::{Method, Planner, check_library, estimated_runtime_s, fit, prepare_library};
 use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::{WalkMetrics, measure_walk};
@@ -229,6 +229,24 @@ impl<'a> Session<'a> {
     /// edit.
     pub fn replan(&self, previous: &Plan, before: &Path, notes: &mut dyn FnMut(Note)) -> Result<Planned, Error> {
         self.plan_by(notes, |s| replan(s.library, s.path, s.method, previous, before).map(|r| r.plan))
+    }
+
+    /// As [`Session::replan`], with `planner` (made over this session's library for its method, as
+    /// [`crate::planning::PlannerCache`] keeps one between the viewer's refits); without a `previous` plan, the path
+    /// is planned whole.
+    pub fn replan_with(
+        &self,
+        planner: &dyn Planner,
+        previous: Option<(&Plan, &Path)>,
+        notes: &mut dyn FnMut(Note),
+    ) -> Result<Planned, Error> {
+        self.plan_by(notes, |s| {
+            check_library(s.library)?;
+            match previous {
+                Some((plan, before)) => replan_with(planner, s.path, s.method, plan, before).map(|r| r.plan),
+                None => planner.plan(s.path),
+            }
+        })
     }
 
     fn plan_by(

@@ -44,6 +44,11 @@ impl Rotation {
         Self { sin, cos }
     }
 
+    /// Its sine and cosine.
+    pub fn sin_cos(&self) -> (f32, f32) {
+        (self.sin, self.cos)
+    }
+
     /// `v` turned by it.
     pub fn apply(&self, v: Vec2) -> Vec2 {
         let (s, c) = (self.sin, self.cos);

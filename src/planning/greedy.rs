@@ -40,6 +40,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     cost_per_step_second_s: 2.5e-7,
     placed_at_most: usize::MAX,
     build: |library| Box::new(GreedyFit::new(library)),
+    beam_options: None,
 };
 
 impl Planner for GreedyFit<'_> {

@@ -3,6 +3,7 @@
 
 mod adapt;
 mod beam;
+mod cache;
 pub mod convex;
 mod cost;
 mod error;
@@ -21,9 +22,10 @@ pub mod warning;
 
 pub use adapt::{AdaptLimits, Adaptation};
 pub use beam::{
-    BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, SHORTLIST, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S, TURNING_RAD,
-    walks_forwards,
+    BeamFit, BeamOptions, BeamTables, FORWARD_TOLERANCE_RAD, SHORTLIST, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S,
+    TURNING_RAD, walks_forwards,
 };
+pub use cache::PlannerCache;
 pub use cost::{CostWeights, KEEP_OUT_CLEARANCE_M};
 pub use features::{REST_SPEED_MPS, StepFeatures, track_off_heading, travel_off_heading};
 pub use greedy::{GreedyFit, place_first_step};

@@ -58,6 +58,8 @@ pub struct PlannerSpec {
     pub placed_at_most: usize,
     /// Builds it over a library that has steps of both sides (see [`check_library`]).
     pub build: for<'a> fn(&'a Library) -> Box<dyn Planner + 'a>,
+    /// For a beam search, its options: a planner whose tables [`super::PlannerCache`] may keep between plans.
+    pub beam_options: Option<fn() -> super::BeamOptions>,
 }
 
 /// Every planner, in the order they are reported and offered. A new planner is a file with its [`PlannerSpec`] and

@@ -10,7 +10,7 @@
 use crate::motion::library::Library;
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
-use crate::planning::planner::{Method, PlanError, check_library};
+use crate::planning::planner::{Method, PlanError, Planner, check_library};
 
 /// How long before the first change of the path the kept steps must end, s: a step and a half.
 pub const LOOK_AHEAD_S: f32 = 1.0;
@@ -70,7 +70,17 @@ pub fn replan(
     before: &Path,
 ) -> Result<Replanned, PlanError> {
     check_library(library)?;
-    let planner = (method.spec().build)(library);
+    replan_with(&*(method.spec().build)(library), path, method, previous, before)
+}
+
+/// As [`replan`], with a planner already made over the library (one [`crate::planning::PlannerCache`] kept).
+pub fn replan_with(
+    planner: &dyn Planner,
+    path: &Path,
+    method: Method,
+    previous: &Plan,
+    before: &Path,
+) -> Result<Replanned, PlanError> {
     let asks_targets = !path.constraints().stones.is_empty() || path.constraints().stance.is_some();
     let kept = match first_change_s(before, path) {
         _ if asks_targets || previous.method != method.name() => 0,

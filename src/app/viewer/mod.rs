@@ -14,9 +14,9 @@ use super::sources::{LibrarySetup, load_character};
 use super::state::{AppState, End, Item, Tool, stance_centre, stance_handle};
 use crate::Error;
 use crate::motion::library::Library;
-use crate::planning::Method;
 use crate::planning::path::{Constraints, Path, PathFile, Region};
 use crate::planning::plan::Plan;
+use crate::planning::{Method, PlannerCache};
 use crate::scene::build::{
     Layers, Moment, PosedCharacter, arrow, build_scene, draw_constraints, outline, region_shape,
 };
@@ -201,6 +201,8 @@ pub struct Viewer {
     clock: Instant,
     /// Refit, rebuild and character load in flight, and a character on trial.
     jobs: Background,
+    /// The planner's tables, kept from one refit to the next.
+    planners: Arc<PlannerCache>,
     /// A file dialog open on a worker thread.
     dialog_job: Option<Job<Dialog>>,
     last_click: Option<(f64, Vec2)>,
@@ -216,6 +218,7 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
 /// that planning will be slow, is not shown: the status line already says `fitting…` until the walk lands.
 fn refit(
     library: Arc<Library>,
+    planners: Arc<PlannerCache>,
     rig: Rig,
     state: &AppState,
     method: Method,
@@ -225,10 +228,12 @@ fn refit(
     Job::spawn(move || {
         let path = path?;
         let session = Session::new(&library, &path, method);
-        let Planned { plan, metrics: plan_metrics } = match &previous {
-            Some((plan, before)) => session.replan(plan, before, &mut |_| {})?,
-            None => session.plan(&mut |_| {})?,
-        };
+        // The planner's tables are kept from the last refit of this library (for thousands of steps, as long as
+        // replanning after a drag).
+        let planner = planners.planner(&library, method);
+        let previous = previous.as_ref().map(|(plan, before)| (plan, before));
+        let Planned { plan, metrics: plan_metrics } = session.replan_with(&*planner, previous, &mut |_| {})?;
+        drop(planner);
         let Stitched { walk, metrics: walk_metrics, .. } =
             session.stitch(&plan, &rig.character, &rig.map, &StitchOptions::default())?;
         Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character, library })
@@ -279,6 +284,7 @@ impl Viewer {
             script_wait: 0,
             clock: Instant::now(),
             jobs: Background::new(),
+            planners: Arc::new(PlannerCache::new()),
             dialog_job: None,
             last_click: None,
         };
@@ -383,7 +389,8 @@ impl Viewer {
                 .map(|f| (f.plan.clone(), f.path.clone()));
             let current = || Rig { character: self.character.clone(), map: self.map.clone() };
             let (library, state, method) = (self.library.clone(), &self.state, self.method);
-            self.jobs.start_refit(current, |rig| refit(library, rig, state, method, previous));
+            let planners = Arc::clone(&self.planners);
+            self.jobs.start_refit(current, |rig| refit(library, planners, rig, state, method, previous));
         }
         if let Some((done, trial)) = self.jobs.take_refitted() {
             let on_trial = trial.is_some();

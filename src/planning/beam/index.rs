@@ -503,4 +503,4 @@ impl SeamBound<'_> {
 
 #[cfg(test)]
 #[path = "index_tests.rs"]
-mod tests;
+pub(super) mod tests;

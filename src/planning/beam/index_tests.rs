@@ -9,7 +9,7 @@ use crate::motion::library::{BuildOptions, Library};
 use crate::planning::path::{PathFile, SampledPath};
 use crate::planning::{Method, PATH_TABLE_HZ, prepare_library};
 
-type Outcome = Result<(), Box<dyn std::error::Error>>;
+pub(in crate::planning::beam) type Outcome = Result<(), Box<dyn std::error::Error>>;
 
 fn bandai() -> Result<Library, Box<dyn std::error::Error>> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/mocap/bandai");
@@ -44,7 +44,9 @@ fn seams(path: &SampledPath) -> Vec<(f32, Seam)> {
 }
 
 /// Calls `check` with a planner over the Bandai captures (mirrored) at each of [`seams`] along `spiral`.
-fn on_the_spiral(mut check: impl FnMut(&BeamFit, &SampledPath, &Asks, f32, Seam)) -> Outcome {
+pub(in crate::planning::beam) fn on_the_spiral(
+    mut check: impl FnMut(&BeamFit, &SampledPath, &Asks, f32, Seam),
+) -> Outcome {
     let library = bandai()?;
     // A shortlist of one, so that the trees are built over this library's pools, which the default places whole.
     let fit = BeamFit::new(&library, BeamOptions { shortlist: 1, ..BeamOptions::default() });
@@ -62,7 +64,7 @@ fn the_bound_of_a_node_is_never_above_an_estimate_of_its_steps() -> Outcome {
     let (mut checked, mut above_least) = (0, 0);
     on_the_spiral(|fit, table, asks, t, seam| {
         let bound = fit.seam_bound(&seam, t, table, asks);
-        for tree in fit.trees.iter().flatten().filter(|t| !t.order.is_empty()) {
+        for tree in fit.t.trees.iter().flatten().filter(|t| !t.order.is_empty()) {
             let estimates: Vec<f32> =
                 tree.order.iter().map(|&i| fit.place(i as usize, seam, t, table, asks).estimate).collect();
             let least = estimates.iter().copied().fold(f32::INFINITY, f32::min);
@@ -88,7 +90,7 @@ fn a_budget_of_the_whole_pool_keeps_exactly_the_best_and_a_small_one_most_of_the
     let (mut kept, mut of, mut most_placed) = (0, 0, 0);
     on_the_spiral(|fit, table, asks, t, seam| {
         let bound = fit.seam_bound(&seam, t, table, asks);
-        for tree in fit.trees.iter().flatten().filter(|t| !t.order.is_empty()) {
+        for tree in fit.t.trees.iter().flatten().filter(|t| !t.order.is_empty()) {
             let place = |i: usize| fit.place(i, seam, t, table, asks);
             let mut exact: Vec<(f32, usize)> =
                 tree.order.iter().map(|&i| (place(i as usize).estimate, i as usize)).collect();

@@ -56,11 +56,15 @@
 
 mod index;
 mod place;
+mod quick;
 mod resume;
 mod search;
 mod targets;
 
+use std::sync::Arc;
+
 use glam::Vec2;
+use rayon::prelude::*;
 
 use super::adapt::{AdaptLimits, Adaptation};
 use super::cost::CostWeights;
@@ -140,9 +144,10 @@ pub const BEAM: PlannerSpec = PlannerSpec {
     name: "beam",
     about: "beam search with the richer cost, steps used as captured",
     mirrors: false,
-    cost_per_step_second_s: 4.1e-6,
+    cost_per_step_second_s: 1.7e-6,
     placed_at_most: search::PLACED_AT_MOST,
     build: |library| Box::new(BeamFit::new(library, BeamOptions::unadapted()).named(BEAM.name)),
+    beam_options: Some(BeamOptions::unadapted),
 };
 
 /// The default: the beam search over the library and its mirror image, with adapted steps.
@@ -150,9 +155,10 @@ pub const BEST: PlannerSpec = PlannerSpec {
     name: "best",
     about: "the default: beam search over the library and its mirror image, with adapted steps",
     mirrors: true,
-    cost_per_step_second_s: 3.4e-6,
+    cost_per_step_second_s: 1.4e-6,
     placed_at_most: search::PLACED_AT_MOST,
     build: |library| Box::new(BeamFit::new(library, BeamOptions::default()).named(BEST.name)),
+    beam_options: Some(BeamOptions::default),
 };
 
 /// How far off the body's heading a step may travel and still count as walking forwards, rad. Every straight-walk
@@ -183,6 +189,17 @@ pub struct BeamFit<'a> {
     library: &'a Library,
     options: BeamOptions,
     name: &'static str,
+    t: Arc<BeamTables>,
+}
+
+/// What the beam planner works out once for a library, before any path: kept between plans of one library (the
+/// viewer's refits, [`super::PlannerCache`]), since for a capture database of thousands of steps it takes longer than
+/// replanning after a drag.
+pub struct BeamTables {
+    /// How many steps the library had, and the options the tables were made for: what they must match.
+    steps: usize,
+    shortlist: usize,
+    candidates: usize,
     features: Vec<StepFeatures>,
     /// Step indices by gait, then support side: every step, for where the path asks a facing.
     by_support: [[Vec<usize>; 2]; 2],
@@ -191,12 +208,17 @@ pub struct BeamFit<'a> {
     /// Trees over `by_support` and `forward_by_support`, for finding candidates ([`index`]).
     trees: [[index::StepTree; 2]; 2],
     forward_trees: [[index::StepTree; 2]; 2],
+    /// `by_support` and `forward_by_support` as the cheap first pass over a whole pool reads them ([`quick`]).
+    quick_pools: [[quick::QuickPool; 2]; 2],
+    quick_forward: [[quick::QuickPool; 2]; 2],
 }
 
-impl<'a> BeamFit<'a> {
-    /// Prepares the planner; `library` must have steps of both sides (see [`super::check_library`]).
-    pub fn new(library: &'a Library, options: BeamOptions) -> Self {
-        let features: Vec<StepFeatures> = library.steps.iter().map(StepFeatures::of).collect();
+impl BeamTables {
+    /// The tables of `library` for a planner with `options`.
+    pub fn new(library: &Library, options: &BeamOptions) -> Self {
+        // For a capture database the tables take as long as a plan (30,000 steps mirrored: 0.4 s), so they are
+        // made on every core; each part is made as on one.
+        let features: Vec<StepFeatures> = library.steps.par_iter().map(StepFeatures::of).collect();
         let mut by_support: [[Vec<usize>; 2]; 2] = Default::default();
         let mut forward_by_support: [[Vec<usize>; 2]; 2] = Default::default();
         for (i, s) in library.steps.iter().enumerate() {
@@ -220,26 +242,77 @@ impl<'a> BeamFit<'a> {
             let pool = if searched(pool) { pool.as_slice() } else { &[] };
             index::StepTree::new(&library.steps, &features, pool)
         };
-        let trees = by_support.each_ref().map(|g| g.each_ref().map(tree));
-        let forward_trees = forward_by_support.each_ref().map(|g| g.each_ref().map(tree));
-        Self { library, options, features, by_support, forward_by_support, trees, forward_trees, name: BEAM.name }
+        let pools: Vec<&Vec<usize>> = by_support.iter().chain(&forward_by_support).flatten().collect();
+        let mut built: Vec<index::StepTree> = pools.par_iter().map(|pool| tree(pool)).collect();
+        // In the order the pools were listed: gait, then side, every step's pools before the forward ones.
+        let mut next = || built.remove(0);
+        let trees = [[next(), next()], [next(), next()]];
+        let forward_trees = [[next(), next()], [next(), next()]];
+        let quick = |pool: &Vec<usize>| quick::QuickPool::new(&library.steps, &features, pool);
+        let quick_pools = by_support.each_ref().map(|g| g.each_ref().map(quick));
+        let quick_forward = forward_by_support.each_ref().map(|g| g.each_ref().map(quick));
+        Self {
+            steps: library.steps.len(),
+            shortlist: options.shortlist,
+            candidates: options.candidates,
+            features,
+            by_support,
+            forward_by_support,
+            trees,
+            forward_trees,
+            quick_pools,
+            quick_forward,
+        }
     }
 
-    /// What its tables (step features and trees) hold, bytes: the memory it needs beyond the library's and its
+    /// True if these are tables of a library of `library`'s size for `options`' search (the caller keeps them with
+    /// the library they were made of).
+    pub fn fit(&self, library: &Library, options: &BeamOptions) -> bool {
+        self.steps == library.steps.len()
+            && self.shortlist == options.shortlist
+            && self.candidates == options.candidates
+    }
+}
+
+impl<'a> BeamFit<'a> {
+    /// Prepares the planner; `library` must have steps of both sides (see [`super::check_library`]).
+    pub fn new(library: &'a Library, options: BeamOptions) -> Self {
+        let t = Arc::new(BeamTables::new(library, &options));
+        Self { library, options, t, name: BEAM.name }
+    }
+
+    /// The planner with tables already made of `library` for `options` ([`BeamTables::fit`]), else made anew.
+    pub fn with_tables(library: &'a Library, options: BeamOptions, tables: Arc<BeamTables>) -> Self {
+        if tables.fit(library, &options) {
+            Self { library, options, t: tables, name: BEAM.name }
+        } else {
+            Self::new(library, options)
+        }
+    }
+
+    /// Its tables, to keep for the next plan of the same library.
+    pub fn tables(&self) -> Arc<BeamTables> {
+        Arc::clone(&self.t)
+    }
+
+    /// What its tables (step features, pools and trees) hold, bytes: the memory it needs beyond the library's and its
     /// searches' partial plans.
     pub fn table_bytes(&self) -> usize {
         let features: usize =
-            self.features.iter().map(|f| std::mem::size_of_val(f) + f.samples.len() * 8).sum::<usize>();
-        let pools: usize = self.by_support.iter().chain(&self.forward_by_support).flatten().map(|p| p.len() * 8).sum();
-        let trees: usize = self.trees.iter().chain(&self.forward_trees).flatten().map(index::StepTree::bytes).sum();
-        features + pools + trees
+            self.t.features.iter().map(|f| std::mem::size_of_val(f) + f.samples.len() * 8).sum::<usize>();
+        let pools: usize =
+            self.t.by_support.iter().chain(&self.t.forward_by_support).flatten().map(|p| p.len() * 8).sum();
+        let trees: usize = self.t.trees.iter().chain(&self.t.forward_trees).flatten().map(index::StepTree::bytes).sum();
+        let quick: usize =
+            self.t.quick_pools.iter().chain(&self.t.quick_forward).flatten().map(quick::QuickPool::bytes).sum();
+        features + pools + trees + quick
     }
 
     /// The gait whose pools a seam supported by `side` draws from where the pace asks `wanted`: that one, else
     /// (the library has no such step on that side) the other.
     fn pool_gait(&self, wanted: Gait, side: usize) -> usize {
         let g = wanted.index();
-        if self.by_support[g][side].is_empty() { 1 - g } else { g }
+        if self.t.by_support[g][side].is_empty() { 1 - g } else { g }
     }
 
     /// The same planner reporting itself as `name` (a preset of the beam search).

@@ -17,7 +17,7 @@ use crate::planning::turn_about::{EASED_PIVOT_SHARE, WRONG_WAY_S, WRONG_WAY_TOLE
 /// feet side by side, ×1 took a walking step whose trailing foot was 0.44 m behind the stance; ×4 the same; ×10 a
 /// start step 0.10 m off (the library's nearest), at the cost of lagging a path that leaves at walking speed (path
 /// error 0.039 → 0.089 m).
-const STANDING_FOOT_FACTOR: f32 = 10.0;
+pub(super) const STANDING_FOOT_FACTOR: f32 = 10.0;
 
 /// Where the swing foot is on the ground at frame `k` of `step`, in the step's frame: its lift-off and landing
 /// blended by how far through the swing `k` is (eased, as a foot speeds up and slows down), for seams that join a
@@ -32,17 +32,17 @@ fn swing_foot_at(step: &crate::motion::steps::Step, k: usize) -> Vec2 {
 /// taken per step, its sines and cosines, path lookups and keep-out test were a fifth of the planner's instructions.
 #[derive(Clone, Copy)]
 pub(super) struct Stand {
-    seam: Seam,
+    pub(super) seam: Seam,
     /// When the step begins (or, for a seam that joins it part-way, when that frame is), s.
-    t: f32,
+    pub(super) t: f32,
     /// Where the path is then.
-    here: Vec2,
-    limits: AdaptLimits,
-    max_pivot: f32,
+    pub(super) here: Vec2,
+    pub(super) limits: AdaptLimits,
+    pub(super) max_pivot: f32,
     /// Into the frame of the footprint stood on.
-    to_local: Rotation,
+    pub(super) to_local: Rotation,
     /// True if a keep-out region is near enough the footprint for its steps to touch it.
-    fenced: bool,
+    pub(super) fenced: bool,
 }
 
 impl BeamFit<'_> {
@@ -71,7 +71,7 @@ impl BeamFit<'_> {
     pub(super) fn place_on(&self, i: usize, stand: &Stand, path: &SampledPath, asks: &Asks) -> Placed {
         let (seam, t) = (stand.seam, stand.t);
         let w = &self.options.weights;
-        let f = &self.features[i];
+        let f = &self.t.features[i];
         let step = &self.library.steps[i];
         let from_frame = seam.phase.min(step.root.len().saturating_sub(1));
         let skipped_s = from_frame as f32 * step.frame_time_s;
@@ -233,7 +233,7 @@ impl BeamFit<'_> {
     pub(super) fn score(&self, p: &Placed, parent: Option<(u32, &Node)>, path: &SampledPath) -> Node {
         let w = &self.options.weights;
         let step = &self.library.steps[p.step];
-        let f = &self.features[p.step];
+        let f = &self.t.features[p.step];
         let dt = step.frame_time_s * p.adapt.time_scale;
         let t = p.start_s;
         let (mut path_sum, mut heading_sum, mut facing_sum) = (0.0, 0.0, 0.0);

@@ -50,7 +50,7 @@ impl BeamFit<'_> {
         // The first step's gait by the pace the path sets off at (each side falling back on the other gait where
         // the library has none of it).
         let gait = choose(None, pace_mps(table, t0, path.end_s()));
-        let pools = if table.asks_facing(t0) { &self.by_support } else { &self.forward_by_support };
+        let pools = if table.asks_facing(t0) { &self.t.by_support } else { &self.t.forward_by_support };
         let mut first_pool = [0, 1].map(|side| pools[self.pool_gait(gait, side)][side].as_slice()).concat();
         first_pool.sort_unstable();
         let start = path.constraints().start;
@@ -200,15 +200,16 @@ impl BeamFit<'_> {
                     let side = node.swing.index();
                     let previous = self.library.steps[node.step as usize].gait;
                     let g = self.pool_gait(choose(Some(previous), pace_mps(table, node.end_s, path.end_s())), side);
-                    let pool = if facing { &self.by_support[g][side] } else { &self.forward_by_support[g][side] };
+                    let pool = if facing { &self.t.by_support[g][side] } else { &self.t.forward_by_support[g][side] };
                     let budget = keep * self.options.shortlist;
                     if budget > 0 && budget * WHOLE_POOL_SHARE < pool.len() {
-                        let tree = if facing { &self.trees[g][side] } else { &self.forward_trees[g][side] };
+                        let tree = if facing { &self.t.trees[g][side] } else { &self.t.forward_trees[g][side] };
                         let bound = self.seam_bound(&seam, node.end_s, table, asks);
                         let placed = tree.best(keep, budget, &bound, place);
                         placed.iter().map(|p| self.score(p, Some((i, &node)), table)).collect()
                     } else {
-                        self.expand(pool.iter().copied(), place, Some((i, &node)), table, keep)
+                        let quick = if facing { &self.t.quick_pools[g][side] } else { &self.t.quick_forward[g][side] };
+                        self.expand_on(quick, &stand, Some((i, &node)), table, asks, keep)
                     }
                 })
                 .collect();

@@ -127,7 +127,7 @@ impl BeamFit<'_> {
         mut pivot_rad: f32,
     ) -> Aim {
         let w = &self.options.weights;
-        let (f, step) = (&self.features[i], &self.library.steps[i]);
+        let (f, step) = (&self.t.features[i], &self.library.steps[i]);
         let (walking, max_pivot) = self.limits_on(&seam);
         let mut asked = 0.0;
         let mut next_target = seam.next_target;

@@ -1,6 +1,6 @@
 //! A path tabulated at a fixed rate, so a planner's millions of queries are a lookup and a lerp.
 
-use glam::Vec2;
+use glam::{Vec2, Vec4};
 
 use super::Path;
 use crate::motion::ground::{wrap_angle, yaw_of};
@@ -23,6 +23,9 @@ pub struct SampledPath {
     facings: Vec<f32>,
     /// The direction of each tangent, rad, so that facing along the path costs no arctangent per lookup.
     tangent_yaws: Vec<f32>,
+    /// The same directions unwrapped (each within half a turn of the one before), so that between samples they
+    /// are a plain lerp: for lookups that only compare directions, four at a time.
+    tangent_yaws_unwrapped: Vec<f32>,
     /// The greatest speed between samples over each run of [`SPEED_BLOCK`] samples, m/s.
     block_speeds_mps: Vec<f32>,
 }
@@ -54,14 +57,69 @@ impl SampledPath {
             .chunks(SPEED_BLOCK)
             .map(|c| c.iter().copied().fold(0.0, f32::max))
             .collect();
-        let tangent_yaws = tangents.iter().map(|&t| yaw_of(t)).collect();
-        Self { start_s: path.start_s(), rate_hz, positions, tangents, facings, tangent_yaws, block_speeds_mps }
+        let tangent_yaws: Vec<f32> = tangents.iter().map(|&t| yaw_of(t)).collect();
+        let mut tangent_yaws_unwrapped = tangent_yaws.clone();
+        for i in 1..tangent_yaws_unwrapped.len() {
+            tangent_yaws_unwrapped[i] =
+                tangent_yaws_unwrapped[i - 1] + wrap_angle(tangent_yaws[i] - tangent_yaws[i - 1]);
+        }
+        Self {
+            start_s: path.start_s(),
+            rate_hz,
+            positions,
+            tangents,
+            facings,
+            tangent_yaws,
+            tangent_yaws_unwrapped,
+            block_speeds_mps,
+        }
     }
 
     fn index(&self, t_s: f32) -> (usize, f32) {
         let x = ((t_s - self.start_s) * self.rate_hz).clamp(0.0, (self.positions.len() - 1) as f32);
         let i = (x as usize).min(self.positions.len().saturating_sub(2));
         (i, x - i as f32)
+    }
+
+    /// Samples and fractions at four times, for lookups four at a time; `None` for a table of one sample.
+    #[inline]
+    fn index4(&self, t_s: Vec4) -> Option<([usize; 4], Vec4)> {
+        if self.positions.len() < 2 {
+            return None;
+        }
+        let x = ((t_s - self.start_s) * self.rate_hz).clamp(Vec4::ZERO, Vec4::splat((self.positions.len() - 1) as f32));
+        let last = self.positions.len() - 2;
+        let i = x.to_array().map(|x| (x as usize).min(last));
+        Some((i, x - Vec4::new(i[0] as f32, i[1] as f32, i[2] as f32, i[3] as f32)))
+    }
+
+    /// [`Self::position`] at four times, as x and y lanes.
+    #[inline]
+    pub fn position4(&self, t_s: Vec4) -> [Vec4; 2] {
+        let Some((i, f)) = self.index4(t_s) else {
+            let p = self.positions[0];
+            return [Vec4::splat(p.x), Vec4::splat(p.y)];
+        };
+        let (a, b) = (i.map(|i| self.positions[i]), i.map(|i| self.positions[i + 1]));
+        let lane = |p: [Vec2; 4], y: bool| {
+            let c = |k: usize| if y { p[k].y } else { p[k].x };
+            Vec4::new(c(0), c(1), c(2), c(3))
+        };
+        let (ax, ay, bx, by) = (lane(a, false), lane(a, true), lane(b, false), lane(b, true));
+        [ax + (bx - ax) * f, ay + (by - ay) * f]
+    }
+
+    /// [`Self::facing`] at four times, to within a few float steps and not wrapped (where the path asks no facing,
+    /// the tangent's direction unwrapped along the path): for differences of directions that are wrapped after.
+    #[inline]
+    pub fn facing4(&self, t_s: Vec4) -> Vec4 {
+        if self.facings.len() >= 2 {
+            return Vec4::from_array(t_s.to_array().map(|t| self.facing(t)));
+        }
+        let Some((i, f)) = self.index4(t_s) else { return Vec4::splat(self.tangent_yaws[0]) };
+        let yaws = &self.tangent_yaws_unwrapped;
+        let (a, b) = (Vec4::from_array(i.map(|i| yaws[i])), Vec4::from_array(i.map(|i| yaws[i + 1])));
+        a + (b - a) * f
     }
 
     /// Where the walker should be at `t_s` (clamped to the time span tabulated).
@@ -125,6 +183,11 @@ impl SampledPath {
             (false, true) => a,
             (false, false) => wrap_angle(a + wrap_angle(b - a) * f),
         }
+    }
+
+    /// True when the path asks a facing anywhere.
+    pub fn asks_any_facing(&self) -> bool {
+        self.facings.len() >= 2
     }
 
     /// True when the path asks a facing at `t_s` (not merely along its tangent).
