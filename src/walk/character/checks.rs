@@ -305,3 +305,7 @@ fn check_primitive(
     }
     Ok(())
 }
+
+#[cfg(test)]
+#[path = "checks_tests.rs"]
+mod tests;
