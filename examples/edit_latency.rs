@@ -1,6 +1,6 @@
 //! Edit-to-walk latency in the viewer's terms: drags of one control point of a built-in path near its start, middle
 //! and end, each drag a run of small moves, replanned after each move as the viewer's refit job does (planning on
-//! from the last walk's plan with the planner's tables kept from the last refit, [`Session::replan_with`] and
+//! from the last walk's plan with the planner's tables kept from the last refit, [`Session::replan_cached`] and
 //! [`PlannerCache`]) and, for comparison, planned whole from nothing; then stitched onto CesiumMan.
 //! `cargo run --release --example edit_latency -- [--library LIB.fflib] [--moves 8] [PATH]` (default `long`, the
 //! bundled captures). Prints p50 / p95 of planning and of planning + stitching, and how far the replanned walks are
@@ -68,17 +68,14 @@ fn main() -> anyhow::Result<()> {
         let (mut replan_ms, mut whole_ms, mut with_stitch_ms) = (Vec::new(), Vec::new(), Vec::new());
         let (mut kept, mut error_replan, mut error_whole) = (0usize, 0.0f32, 0.0f32);
         let mut before = path.clone();
-        let mut previous = Session::new(&library, &before, method)
-            .replan_with(&*planners.planner(&library, method), None, &mut |_| {})?
-            .plan;
+        let mut previous =
+            Session::new(&library, &before, method).replan_cached(&planners, &library, None, &mut |_| {})?.plan;
         for k in 1..=moves {
             // A drag sideways, 5 cm a move.
             let after = moved(&path, i, Vec2::new(0.0, 0.05 * k as f32))?;
             let session = Session::new(&library, &after, method);
             let started = Instant::now();
-            let planner = planners.planner(&library, method);
-            let replanned = session.replan_with(&*planner, Some((&previous, &before)), &mut |_| {})?;
-            drop(planner);
+            let replanned = session.replan_cached(&planners, &library, Some((&previous, &before)), &mut |_| {})?;
             let planned_ms = started.elapsed().as_secs_f64() * 1e3;
             session.stitch(&replanned.plan, &rig.character, &rig.map, &stitch_options)?;
             with_stitch_ms.push(started.elapsed().as_secs_f64() * 1e3);

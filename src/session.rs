@@ -14,7 +14,7 @@ use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
 use crate::planning::replan::{replan, replan_with};
-use crate::planning::{Method, Planner, check_library, estimated_runtime_s, fit, prepare_library};
+use crate::planning::{Method, PlannerCache, check_library, estimated_runtime_s, fit, prepare_library};
 use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::{WalkMetrics, measure_walk};
@@ -231,19 +231,26 @@ impl<'a> Session<'a> {
         self.plan_by(notes, |s| replan(s.library, s.path, s.method, previous, before).map(|r| r.plan))
     }
 
-    /// As [`Session::replan`], with `planner` (made over this session's library for its method, as
-    /// [`crate::planning::PlannerCache`] keeps one between the viewer's refits); without a `previous` plan, the path
-    /// is planned whole.
-    pub fn replan_with(
+    /// As [`Session::replan`], with the planner's tables kept in `planners` from the last plan of `shared` (this
+    /// session's library, as the viewer holds it) and this method: what the viewer's refit does. Without a
+    /// `previous` plan the path is planned whole. The tables are made, where they must be, inside the planning time.
+    pub fn replan_cached(
         &self,
-        planner: &dyn Planner,
+        planners: &PlannerCache,
+        shared: &Arc<Library>,
         previous: Option<(&Plan, &Path)>,
         notes: &mut dyn FnMut(Note),
     ) -> Result<Planned, Error> {
         self.plan_by(notes, |s| {
             check_library(s.library)?;
+            // Kept tables are only ever taken for the library they were made of.
+            let planner = if std::ptr::eq(Arc::as_ptr(shared), s.library) {
+                planners.planner(shared, s.method)
+            } else {
+                (s.method.spec().build)(s.library)
+            };
             match previous {
-                Some((plan, before)) => replan_with(planner, s.path, s.method, plan, before).map(|r| r.plan),
+                Some((plan, before)) => replan_with(&*planner, s.path, s.method, plan, before).map(|r| r.plan),
                 None => planner.plan(s.path),
             }
         })

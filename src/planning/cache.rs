@@ -35,16 +35,26 @@ impl PlannerCache {
     pub fn planner<'a>(&self, library: &'a Arc<Library>, method: Method) -> Box<dyn Planner + 'a> {
         let Some(options) = method.spec().beam_options else { return (method.spec().build)(library) };
         let options = options();
-        // A thread that panicked while holding the lock left at worst tables of another library, which are not
-        // taken: the cache is only ever a shortcut.
-        let mut kept = self.kept.lock().unwrap_or_else(PoisonError::into_inner);
-        let fit = match kept.as_ref() {
-            Some(k) if Arc::ptr_eq(&k.library, library) && k.method == method => {
-                BeamFit::with_tables(library, options, Arc::clone(&k.tables))
+        // The lock is held only to look and to store: tables are made outside it (on every core, which a caller on
+        // a rayon thread could otherwise wait on while holding it), and tables of another library are let go first
+        // rather than kept beside the new ones. A thread that panicked holding it left at worst tables of another
+        // library, which are not taken: the cache is only ever a shortcut.
+        let lock = || self.kept.lock().unwrap_or_else(PoisonError::into_inner);
+        let found = {
+            let mut kept = lock();
+            match kept.as_ref() {
+                Some(k) if Arc::ptr_eq(&k.library, library) && k.method == method => Some(Arc::clone(&k.tables)),
+                _ => {
+                    *kept = None;
+                    None
+                }
             }
-            _ => BeamFit::new(library, options),
         };
-        *kept = Some(Kept { library: Arc::clone(library), method, tables: fit.tables() });
+        let fit = match found {
+            Some(tables) => BeamFit::with_tables(library, options, tables),
+            None => BeamFit::new(library, options),
+        };
+        *lock() = Some(Kept { library: Arc::clone(library), method, tables: fit.tables() });
         Box::new(fit.named(method.name()))
     }
 }

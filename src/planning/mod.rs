@@ -22,8 +22,8 @@ pub mod warning;
 
 pub use adapt::{AdaptLimits, Adaptation};
 pub use beam::{
-    BeamFit, BeamOptions, BeamTables, FORWARD_TOLERANCE_RAD, SHORTLIST, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S,
-    TURNING_RAD, walks_forwards,
+    BeamFit, BeamOptions, FORWARD_TOLERANCE_RAD, SHORTLIST, SHUFFLE_M, STONE_REACH_M, STONE_SLACK_S, TURNING_RAD,
+    walks_forwards,
 };
 pub use cache::PlannerCache;
 pub use cost::{CostWeights, KEEP_OUT_CLEARANCE_M};

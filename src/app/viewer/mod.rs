@@ -230,10 +230,9 @@ fn refit(
         let session = Session::new(&library, &path, method);
         // The planner's tables are kept from the last refit of this library (for thousands of steps, as long as
         // replanning after a drag).
-        let planner = planners.planner(&library, method);
         let previous = previous.as_ref().map(|(plan, before)| (plan, before));
-        let Planned { plan, metrics: plan_metrics } = session.replan_with(&*planner, previous, &mut |_| {})?;
-        drop(planner);
+        let Planned { plan, metrics: plan_metrics } =
+            session.replan_cached(&planners, &library, previous, &mut |_| {})?;
         let Stitched { walk, metrics: walk_metrics, .. } =
             session.stitch(&plan, &rig.character, &rig.map, &StitchOptions::default())?;
         Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character, library })

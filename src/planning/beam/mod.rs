@@ -195,7 +195,7 @@ pub struct BeamFit<'a> {
 /// What the beam planner works out once for a library, before any path: kept between plans of one library (the
 /// viewer's refits, [`super::PlannerCache`]), since for a capture database of thousands of steps it takes longer than
 /// replanning after a drag.
-pub struct BeamTables {
+pub(crate) struct BeamTables {
     /// How many steps the library had, and the options the tables were made for: what they must match.
     steps: usize,
     shortlist: usize,
@@ -215,7 +215,7 @@ pub struct BeamTables {
 
 impl BeamTables {
     /// The tables of `library` for a planner with `options`.
-    pub fn new(library: &Library, options: &BeamOptions) -> Self {
+    pub(crate) fn new(library: &Library, options: &BeamOptions) -> Self {
         // For a capture database the tables take as long as a plan (30,000 steps mirrored: 0.4 s), so they are
         // made on every core; each part is made as on one.
         let features: Vec<StepFeatures> = library.steps.par_iter().map(StepFeatures::of).collect();
@@ -265,9 +265,10 @@ impl BeamTables {
         }
     }
 
-    /// True if these are tables of a library of `library`'s size for `options`' search (the caller keeps them with
-    /// the library they were made of).
-    pub fn fit(&self, library: &Library, options: &BeamOptions) -> bool {
+    /// True if these are tables of a library of `library`'s size for `options`' search. Only the size can be
+    /// checked here: the caller keeps the tables with the very library they were made of ([`super::PlannerCache`]
+    /// holds its `Arc`), since another library of as many steps would be planned with the wrong features.
+    pub(crate) fn fit(&self, library: &Library, options: &BeamOptions) -> bool {
         self.steps == library.steps.len()
             && self.shortlist == options.shortlist
             && self.candidates == options.candidates
@@ -282,7 +283,7 @@ impl<'a> BeamFit<'a> {
     }
 
     /// The planner with tables already made of `library` for `options` ([`BeamTables::fit`]), else made anew.
-    pub fn with_tables(library: &'a Library, options: BeamOptions, tables: Arc<BeamTables>) -> Self {
+    pub(crate) fn with_tables(library: &'a Library, options: BeamOptions, tables: Arc<BeamTables>) -> Self {
         if tables.fit(library, &options) {
             Self { library, options, t: tables, name: BEAM.name }
         } else {
@@ -291,7 +292,7 @@ impl<'a> BeamFit<'a> {
     }
 
     /// Its tables, to keep for the next plan of the same library.
-    pub fn tables(&self) -> Arc<BeamTables> {
+    pub(crate) fn tables(&self) -> Arc<BeamTables> {
         Arc::clone(&self.t)
     }
 

@@ -102,7 +102,9 @@ fn atan2_4(y: Vec4, x: Vec4) -> Vec4 {
     Vec4::select(y.cmplt(Vec4::ZERO), -r, r)
 }
 
-/// [`crate::motion::ground::wrap_angle`] in four lanes (to [−π, π): the edge does not matter to an estimate).
+/// [`crate::motion::ground::wrap_angle`] in four lanes, to [−π, π) where it wraps to (−π, π]: at ±π (a step
+/// headed straight away from the path) a pivot's clamp may take the other sign than the exact placement's, an
+/// estimate off for a step that cannot be among the best, and the best 2 × `keep` are placed exactly anyway.
 fn wrap_4(a: Vec4) -> Vec4 {
     a - TAU * ((a + PI) / TAU).floor()
 }

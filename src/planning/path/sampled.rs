@@ -23,9 +23,10 @@ pub struct SampledPath {
     facings: Vec<f32>,
     /// The direction of each tangent, rad, so that facing along the path costs no arctangent per lookup.
     tangent_yaws: Vec<f32>,
-    /// The same directions unwrapped (each within half a turn of the one before), so that between samples they
-    /// are a plain lerp: for lookups that only compare directions, four at a time.
-    tangent_yaws_unwrapped: Vec<f32>,
+    /// How far each direction turns to the next sample's on the shorter arc, rad, so that between samples a
+    /// direction is a plain lerp: for lookups that only compare directions, four at a time. (Directions unwrapped
+    /// along the whole path instead drifted with f32 rounding, 0.14 rad over an hour's loops.)
+    tangent_turns: Vec<f32>,
     /// The greatest speed between samples over each run of [`SPEED_BLOCK`] samples, m/s.
     block_speeds_mps: Vec<f32>,
 }
@@ -58,11 +59,7 @@ impl SampledPath {
             .map(|c| c.iter().copied().fold(0.0, f32::max))
             .collect();
         let tangent_yaws: Vec<f32> = tangents.iter().map(|&t| yaw_of(t)).collect();
-        let mut tangent_yaws_unwrapped = tangent_yaws.clone();
-        for i in 1..tangent_yaws_unwrapped.len() {
-            tangent_yaws_unwrapped[i] =
-                tangent_yaws_unwrapped[i - 1] + wrap_angle(tangent_yaws[i] - tangent_yaws[i - 1]);
-        }
+        let tangent_turns = tangent_yaws.windows(2).map(|y| wrap_angle(y[1] - y[0])).chain([0.0]).collect();
         Self {
             start_s: path.start_s(),
             rate_hz,
@@ -70,7 +67,7 @@ impl SampledPath {
             tangents,
             facings,
             tangent_yaws,
-            tangent_yaws_unwrapped,
+            tangent_turns,
             block_speeds_mps,
         }
     }
@@ -110,16 +107,16 @@ impl SampledPath {
     }
 
     /// [`Self::facing`] at four times, to within a few float steps and not wrapped (where the path asks no facing,
-    /// the tangent's direction unwrapped along the path): for differences of directions that are wrapped after.
+    /// a sample's direction turned towards the next's, within a little more than half a turn of 0): for differences
+    /// of directions that are wrapped after.
     #[inline]
     pub fn facing4(&self, t_s: Vec4) -> Vec4 {
         if self.facings.len() >= 2 {
             return Vec4::from_array(t_s.to_array().map(|t| self.facing(t)));
         }
         let Some((i, f)) = self.index4(t_s) else { return Vec4::splat(self.tangent_yaws[0]) };
-        let yaws = &self.tangent_yaws_unwrapped;
-        let (a, b) = (Vec4::from_array(i.map(|i| yaws[i])), Vec4::from_array(i.map(|i| yaws[i + 1])));
-        a + (b - a) * f
+        let (yaws, turns) = (&self.tangent_yaws, &self.tangent_turns);
+        Vec4::from_array(i.map(|i| yaws[i])) + Vec4::from_array(i.map(|i| turns[i])) * f
     }
 
     /// Where the walker should be at `t_s` (clamped to the time span tabulated).
@@ -202,7 +199,7 @@ impl SampledPath {
 
 #[cfg(test)]
 mod tests {
-    use glam::Vec2;
+    use glam::{Vec2, Vec4};
 
     use crate::motion::ground::{wrap_angle, yaw_of};
     use crate::planning::path::{Constraints, Path, Stance};
@@ -227,6 +224,33 @@ mod tests {
             assert!(off < 1e-5, "at {t} s the facing is {off} rad off the tangent");
             assert!(!table.asks_facing(t));
             assert_eq!(path.requested_facing(t), None);
+        }
+    }
+
+    #[test]
+    fn four_facings_at_once_are_the_facing_to_a_few_float_steps_even_after_an_hour_of_loops() {
+        // A circle of 3 m radius walked once every 20 s for an hour: 180 turns, where directions unwrapped along the
+        // path drifted by 0.1 rad or more.
+        let positions: Vec<Vec2> = (0..=3600)
+            .map(|i| {
+                let a = i as f32 * std::f32::consts::TAU / 20.0;
+                Vec2::new(3.0 * a.cos(), 3.0 * a.sin())
+            })
+            .collect();
+        let path = Path::one_second_apart("loops", &positions).expect("valid");
+        let table = path.sampled(240.0);
+        let mut worst = 0.0f32;
+        for k in 0..4000 {
+            let t = Vec4::new(0.0, 0.3, 0.6, 0.9) + k as f32 * 0.9;
+            let four = table.facing4(t).to_array();
+            for (lane, &t) in t.to_array().iter().enumerate() {
+                worst = worst.max(wrap_angle(four[lane] - table.facing(t)).abs());
+            }
+        }
+        assert!(worst < 1e-5, "{worst} rad off");
+        let at = Vec4::new(0.0, 1.0, 2.5, 3599.0);
+        for (lane, p) in table.position4(at)[0].to_array().iter().zip(at.to_array()) {
+            assert_eq!(*lane, table.position(p).x);
         }
     }
 

@@ -125,9 +125,11 @@ fn a_node_with_a_number_that_is_not_finite_or_a_rotation_of_no_length_is_named()
     doc.json["nodes"][1]["rotation"] = json!([0.0, 0.0, 0.0, 0.0]);
     let message = doc.refused();
     assert!(message.starts_with("node 1 'leg': its rotation has zero length"), "{message}");
-    // Just above the least length a rotation may have.
+    // Either side of the least length a rotation may have (1e-6).
     doc.json["nodes"][1]["rotation"] = json!([0.0, 0.0, 0.0, 2e-6]);
     assert_eq!(doc.check(), Ok(Vec::new()));
+    doc.json["nodes"][1]["rotation"] = json!([0.0, 0.0, 0.0, 5e-7]);
+    assert!(doc.refused().starts_with("node 1 'leg': its rotation has zero length"));
     // JSON has no NaN, but a matrix of finite numbers can decompose into an infinite scale.
     let mut doc = Doc::new();
     remove(&mut doc.json["nodes"][1], "translation");
@@ -181,7 +183,7 @@ fn an_inverse_bind_matrix_that_flattens_space_is_not_invertible_and_a_small_scal
         doc.set_f32(3, 5, y);
         assert_eq!(doc.check().is_ok(), invertible, "y = {y}: {:?}", doc.check());
     }
-    // All zero: no lengths to divide by.
+    // All zero: refused by the determinant already (so the check's `lengths > 0.0` never decides alone).
     let mut doc = Doc::new();
     for k in 0..16 {
         doc.set_f32(3, 16 + k, 0.0);
@@ -243,9 +245,17 @@ fn a_sparse_patch_holds_one_element_to_the_accessor_s_count_within_its_views() {
             "{message}"
         );
     }
-    // Three patched elements where the views hold two.
+    // Three patched elements where the views hold two: the indices' view is found short first, then the values'.
     let message = patch(3).refused();
     assert!(message.contains("its sparse patch: its 3 elements reach past the end of buffer view 5"), "{message}");
+    let mut doc = patch(2);
+    doc.json["bufferViews"][6]["byteLength"] = json!(12);
+    let message = doc.refused();
+    assert!(message.contains("its sparse patch: its 2 elements reach past the end of buffer view 6"), "{message}");
+    // A patch over zeros, the accessor without a view of its own: only the patch's views are read.
+    let mut doc = patch(2);
+    remove(&mut doc.json["accessors"][0], "bufferView");
+    assert_eq!(doc.check(), Ok(Vec::new()));
 }
 
 #[test]
@@ -297,6 +307,11 @@ fn weights_are_finite_not_negative_and_not_all_zero_and_off_sums_are_warned_once
     assert!(refused(1, f32::NAN).contains("vertex 0 has a weight that is not finite"));
     assert!(refused(5, -0.001).contains("WEIGHTS_0 (accessor 2): vertex 1 has a negative weight"));
     assert!(refused(4, 0.0).contains("vertex 1 has no weight on any joint"));
+    // A vertex with weights summing to 1e-6 has none; to twice that, some, renormalised with the warning.
+    assert!(refused(4, 1e-6).contains("vertex 1 has no weight on any joint"));
+    let mut doc = Doc::new();
+    doc.set_f32(2, 4, 2e-6);
+    assert!(matches!(doc.check().as_deref(), Ok([Warning::WeightsRenormalised { off: 1, .. }])), "{:?}", doc.check());
     // Off by the tolerance (0.01) exactly: within it. By more: renormalised, with one warning naming the first.
     let mut doc = Doc::new();
     doc.set_f32(2, 4, 0.99);
