@@ -130,6 +130,9 @@ fn a_node_with_a_number_that_is_not_finite_or_a_rotation_of_no_length_is_named()
     assert_eq!(doc.check(), Ok(Vec::new()));
     doc.json["nodes"][1]["rotation"] = json!([0.0, 0.0, 0.0, 5e-7]);
     assert!(doc.refused().starts_with("node 1 'leg': its rotation has zero length"));
+    // At exactly the least length (its square's root is the same f32) it is still too short.
+    doc.json["nodes"][1]["rotation"] = json!([0.0, 0.0, 0.0, 1e-6f32]);
+    assert!(doc.refused().starts_with("node 1 'leg': its rotation has zero length"));
     // JSON has no NaN, but a matrix of finite numbers can decompose into an infinite scale.
     let mut doc = Doc::new();
     remove(&mut doc.json["nodes"][1], "translation");
@@ -275,6 +278,13 @@ fn a_position_normal_or_texture_coordinate_that_is_not_finite_is_named_by_vertex
     doc.accessor(&f32s(&[0.0, 0.0, f32::NAN, 1.0, 1.0, 1.0]), 5126, "VEC2", 3);
     doc.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = json!(5);
     assert!(doc.refused().starts_with("mesh 'body' primitive 0 TEXCOORD_1 (accessor 5): vertex 1 is [NaN, 1.0]"));
+    // Texture coordinates stored as normalised integers are finite whatever their bits, and are not read as floats
+    // (these bits, read as an f32, are a NaN).
+    let mut doc = Doc::new();
+    doc.accessor(&u16s(&[0xFFFF; 6]), 5123, "VEC2", 3);
+    doc.json["accessors"][5]["normalized"] = json!(true);
+    doc.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = json!(5);
+    assert_eq!(doc.check(), Ok(Vec::new()));
     // Colours are not read: a NaN there is not the walk's business.
     let mut doc = Doc::new();
     doc.accessor(&f32s(&[f32::NAN; 9]), 5126, "VEC3", 3);
