@@ -186,12 +186,22 @@ fn an_inverse_bind_matrix_that_flattens_space_is_not_invertible_and_a_small_scal
         doc.set_f32(3, 5, y);
         assert_eq!(doc.check().is_ok(), invertible, "y = {y}: {:?}", doc.check());
     }
-    // All zero: refused by the determinant already (so the check's `lengths > 0.0` never decides alone).
+    // All zero: no axis has a length.
     let mut doc = Doc::new();
     for k in 0..16 {
         doc.set_f32(3, 16 + k, 0.0);
     }
     assert!(doc.refused().contains("inverse bind matrix 1"), "{}", doc.refused());
+}
+
+#[test]
+fn inverse_bind_matrices_of_another_type_are_left_to_the_loader_to_refuse() {
+    // Eight float VEC4s where two MAT4s belong, one of them NaN: not read as matrices here.
+    let mut doc = Doc::new();
+    doc.json["accessors"][3]["type"] = json!("VEC4");
+    doc.json["accessors"][3]["count"] = json!(8);
+    doc.set_f32(3, 0, f32::NAN);
+    assert_eq!(doc.check(), Ok(Vec::new()));
 }
 
 #[test]
