@@ -128,6 +128,11 @@ mod tests {
         assert_eq!(m[0], 2.0);
         assert_eq!(m[2], 0.5);
         assert!((m[1] - 6.0 / 7.0).abs() < 1e-6, "{m:?}");
+        // Widths 0.5 and 3 from x = 1, where a width is no sum of its knots, twice a width no 2 over it, and twice the
+        // second no 2 plus it: secants 2 and 1/3, weights 2·3 + 0.5 = 6.5 and 3 + 2·0.5 = 4, so
+        // 10.5/(6.5/2 + 4·3) = 42/61.
+        let m = monotone_slopes(&[1.0, 1.5, 4.5], &[0.0, 1.0, 2.0]);
+        assert!((m[1] - 42.0 / 61.0).abs() < 1e-6, "{m:?}");
         // A fall after a rise is a turning point: slope 0.
         assert_eq!(monotone_slopes(&[0.0, 1.0, 2.0], &[0.0, 1.0, 0.5])[1], 0.0);
     }
