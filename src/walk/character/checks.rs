@@ -194,8 +194,10 @@ fn check_skin(path: &Path, skin: &gltf::Skin, buffers: &[gltf::buffer::Data]) ->
         let axes = [m.x_axis, m.y_axis, m.z_axis].map(|a| a.truncate().as_dvec3());
         let determinant = DMat3::from_cols(axes[0], axes[1], axes[2]).determinant();
         let lengths: f64 = axes.iter().map(|a| a.length()).product();
-        // |det| never exceeds the product of the column lengths (Hadamard), so axes of no length fail this too.
-        if !(determinant.abs() > MIN_RELATIVE_DETERMINANT * lengths) {
+        // |det| never exceeds the product of the column lengths (Hadamard), so axes of no length fail this too, as
+        // does a NaN.
+        let invertible = determinant.abs() > MIN_RELATIVE_DETERMINANT * lengths;
+        if !invertible {
             return Err(fail(
                 path,
                 format!(
