@@ -20,10 +20,10 @@ done
 # for it, and libFuzzer starts it from nothing.
 cp assets/paths/*.json "$corpus/path_json/"
 cp tests/paths_bad/* "$corpus/path_json/" 2>/dev/null || true
-if [ ! -f "$corpus/library/bandai-one.fflib" ]; then
-  cargo run --release --quiet -- extract assets/mocap/bandai/dataset-2_walk-turn-right_normal_001.bvh \
-    --out "$corpus/library/bandai-one.fflib" >/dev/null
-fi
+# Written afresh each time, so the seed is in the library format of the build being fuzzed (one of an older format
+# is refused at its version, and fuzzing from it tests little else).
+cargo run --release --quiet -- extract assets/mocap/bandai/dataset-2_walk-turn-right_normal_001.bvh \
+  --out "$corpus/library/bandai-one.fflib" >/dev/null
 declare -A max_len=([bvh]=65536 [gltf]=4096 [path_json]=8192 [library]=262144)
 # FUZZ_RUNS=N runs each target N times instead of for SECONDS; FUZZ_SANITIZER=none builds without AddressSanitizer
 # (safe Rust: about 3 times the executions a second, for runs of 10^7).
