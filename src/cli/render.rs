@@ -291,7 +291,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
     let mut gpu = Headless::new()?;
     let setup_ms = setup.elapsed().as_secs_f64() * 1e3;
     println!("rendering on {}", gpu.ctx.describe());
-    let mut frame_ms = Vec::new();
+    let (mut frame_ms, mut readback_ms) = (Vec::new(), Vec::new());
     let legend_of = |gpu: &Headless, work: &Camerawork, times: &[f32]| {
         // The corner it hides least in: judged on a few of the pictures it goes on.
         let every = times.len().div_ceil(8).max(1);
@@ -303,12 +303,13 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let scene = work.scene(t, |camera| scene_at(t, camera));
         let start = Instant::now();
         let Headless { ctx, renderer, .. } = gpu;
-        let (frame, _) = render_offscreen_with(ctx, renderer, &scene, width, height, |view| {
+        let (frame, split) = render_offscreen_with(ctx, renderer, &scene, width, height, |view| {
             if let Some(legend) = legend {
                 legend.paint(ctx, view, (width, height));
             }
         })?;
         frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        readback_ms.push(split.readback_ms);
         anyhow::Ok(frame)
     };
     if let Some(out) = &drawing.out {
@@ -364,12 +365,15 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         }
     }
     if drawing.timings {
-        let mut sorted = frame_ms.clone();
-        sorted.sort_by(f64::total_cmp);
-        let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+        let median = |times: &[f64]| {
+            let mut sorted = times.to_vec();
+            sorted.sort_by(f64::total_cmp);
+            sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
+        };
+        let (median, readback) = (median(&frame_ms), median(&readback_ms));
         println!(
             "framing {framing_ms:.0} ms; set-up {setup_ms:.0} ms; {} frames at {width}x{height}: first {:.1} ms, \
-             median {median:.1} ms",
+             median {median:.1} ms (of which reading back {readback:.1} ms)",
             frame_ms.len(),
             frame_ms.first().copied().unwrap_or(0.0)
         );
