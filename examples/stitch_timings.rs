@@ -1,5 +1,6 @@
 //! Stitches a built-in path's plan (the bundled library, `best`) onto CesiumMan or another character and prints the
-//! median stitching time with and without foot locking, and a checksum of the walk's poses to compare builds:
+//! median stitching time with and without foot locking, and a hash of the bits of the walk's poses to compare builds
+//! (equal hashes: the same walk to the last bit):
 //! `cargo run --release --example stitch_timings -- [--repeats 9] [--character FILE] [PATH]` (default: `long`).
 
 use std::path::{Path, PathBuf};
@@ -35,19 +36,13 @@ fn main() -> anyhow::Result<()> {
     for lock in [true, false] {
         let options = StitchOptions { lock_feet: lock, ..Default::default() };
         let mut ms = Vec::with_capacity(repeats);
-        let mut sum = 0.0f64;
+        let mut hash = 0u64;
         let cpu_before = cpu_ms()?;
         for _ in 0..repeats.max(1) {
             let started = Instant::now();
             let walk = stitch(&library, &plan, &character, &map, &options)?;
             ms.push(started.elapsed().as_secs_f64() * 1e3);
-            // The poses' sum, as a fingerprint: equal sums from two builds say their walks very likely agree.
-            sum = walk
-                .poses
-                .iter()
-                .flatten()
-                .map(|t| (t.translation.element_sum() + t.rotation.to_array().iter().sum::<f32>()) as f64)
-                .sum();
+            hash = bits_hash(&walk.poses);
         }
         // CPU time over all threads per stitch: what the stitch costs whatever else the machine is running.
         let cpu = (cpu_ms()? - cpu_before) / ms.len() as f64;
@@ -55,7 +50,7 @@ fn main() -> anyhow::Result<()> {
         ms.sort_by(f64::total_cmp);
         println!(
             "{path} onto {}, locking {lock}: median {:.1} ms of {} (min {:.1}, max {:.1}, first {first:.1}), CPU \
-             {cpu:.1} ms; poses sum {sum:.6}",
+             {cpu:.1} ms; poses hash {hash:016x}",
             character.path.display(),
             ms[ms.len() / 2],
             ms.len(),
@@ -64,6 +59,18 @@ fn main() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// FNV-1a over the bits of every translation, rotation and scale of every frame.
+fn bits_hash(poses: &[Vec<footfall::walk::character::Transform>]) -> u64 {
+    let mut hash = 0xcbf2_9ce4_8422_2325u64;
+    for t in poses.iter().flatten() {
+        let values = t.translation.to_array().into_iter().chain(t.rotation.to_array()).chain(t.scale.to_array());
+        for v in values {
+            hash = (hash ^ u64::from(v.to_bits())).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    hash
 }
 
 /// This process's user and system CPU time so far, ms (Linux: /proc/self/stat, in clock ticks of 10 ms).

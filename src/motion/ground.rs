@@ -93,7 +93,13 @@ impl GroundFrame {
 
     /// The same motion as a 3D rotation and translation (height unchanged).
     pub fn to_parent_3d(&self, local: Vec3) -> Vec3 {
-        yaw_rotation(self.yaw) * local + lift(self.origin, 0.0)
+        self.to_parent_3d_fn()(local)
+    }
+
+    /// [`Self::to_parent_3d`] for many points, its rotation made once.
+    pub fn to_parent_3d_fn(&self) -> impl Fn(Vec3) -> Vec3 + use<> {
+        let (rotation, origin) = (yaw_rotation(self.yaw), lift(self.origin, 0.0));
+        move |local| rotation * local + origin
     }
 
     /// Inverse of [`Self::to_parent_3d`].

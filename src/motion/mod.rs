@@ -1,7 +1,8 @@
 //! Captures → a library of steps: BVH parsing, units and up axes, forward kinematics, feet, contacts, steps
-//! normalised into their support foot's frame, mirroring, and the saved library; also the easing curve the layers
-//! above share. Depends on nothing else in the crate but [`crate::files`].
+//! normalised into their support foot's frame, mirroring, and the saved library; also the easing curve and the fast
+//! approximations the layers above share. Depends on nothing else in the crate but [`crate::files`].
 
+pub mod approx;
 pub mod bvh;
 pub mod clip;
 pub mod contact;

@@ -109,8 +109,15 @@ impl Adaptation {
 
     /// A 3D point of the step's frame (Y up), adapted at weight `w`: heights are kept.
     pub fn point(&self, p: Vec3, w: f32) -> Vec3 {
+        self.points_at(w)(p)
+    }
+
+    /// [`Self::point`] at weight `w` for many points: the scale and the turn's sine and cosine worked out once, for
+    /// every joint of a stitched frame.
+    pub fn points_at(&self, w: f32) -> impl Fn(Vec3) -> Vec3 + use<> {
         let (scale, turn) = self.at(w);
-        Quat::from_rotation_y(turn) * Vec3::new(p.x * scale, p.y, p.z * scale)
+        let turn = Quat::from_rotation_y(turn);
+        move |p| turn * Vec3::new(p.x * scale, p.y, p.z * scale)
     }
 }
 

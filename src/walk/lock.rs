@@ -85,24 +85,31 @@ pub fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints
         let heel = foot_skin_points(walk, character, f, walk.toes[s]);
         let guard = walk.toes[s].map(|toe| ToeGuard::new(walk, character, f, toe));
         let leg_and_below = character.node_and_below(u);
+        // What the leg's IK and the toe guard read: the leg and what hangs from it, and both hips (the body's right).
+        let mut needed = character.nodes_and_above(&[walk.legs[0][0], walk.legs[1][0]]);
+        needed.iter_mut().zip(&leg_and_below).for_each(|(n, below)| *n |= below);
         let (world_from_model, legs) = (walk.world_from_model, walk.legs);
         // Frame by frame, in parallel (each frame's lock and toes depend on that frame alone): the leg solved, then
         // its toe kept above the floor, on one set of world matrices kept up to date below what turned.
-        walk.poses.par_iter_mut().zip(&mut targets).zip(&ankle).for_each(|((pose, target), ankle)| {
-            let mut world = character.world_from_nodes(pose, world_from_model);
-            // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.
-            target.y = target.y.max(floor).max(ankle_height_for(world[f], &heel));
-            if target.distance(*ankle) >= 1e-5 {
-                let right = world[legs[1][0]].w_axis.truncate() - world[legs[0][0]].w_axis.truncate();
-                let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
-                let parent = character.nodes[u].parent.map_or(world_from_model, |p| world[p]);
-                set_leg(character, pose, parent, [u, l, f], solved);
-                character.update_world_below(&mut world, pose, world_from_model, &leg_and_below);
-            }
-            if let Some(guard) = &guard {
-                guard.guard(character, pose, &mut world);
-            }
-        });
+        let buffer = || vec![glam::Mat4::IDENTITY; character.nodes.len()];
+        walk.poses.par_iter_mut().zip(&mut targets).zip(&ankle).for_each_init(
+            buffer,
+            |world, ((pose, target), ankle)| {
+                character.world_from_some_nodes_into(pose, world_from_model, &needed, world);
+                // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.
+                target.y = target.y.max(floor).max(ankle_height_for(world[f], &heel));
+                if target.distance(*ankle) >= 1e-5 {
+                    let right = world[legs[1][0]].w_axis.truncate() - world[legs[0][0]].w_axis.truncate();
+                    let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
+                    let parent = character.nodes[u].parent.map_or(world_from_model, |p| world[p]);
+                    set_leg(character, pose, parent, [u, l, f], solved);
+                    character.update_world_below(world, pose, world_from_model, &leg_and_below);
+                }
+                if let Some(guard) = &guard {
+                    guard.guard(character, pose, world);
+                }
+            },
+        );
     }
 }
 

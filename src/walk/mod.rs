@@ -68,16 +68,20 @@ pub fn node_track(walk: &Walk, character: &Character, node: usize) -> Vec<Vec3> 
     track
 }
 
-/// World positions of each of `nodes` in every frame, from one pass over each frame's hierarchy, the frames in
-/// parallel.
+/// World positions of each of `nodes` in every frame, from one pass over each frame's hierarchy above them, the
+/// frames in parallel.
 pub fn node_tracks<const N: usize>(walk: &Walk, character: &Character, nodes: [usize; N]) -> [Vec<Vec3>; N] {
+    let needed = character.nodes_and_above(&nodes);
     let per_frame: Vec<[Vec3; N]> = walk
         .poses
         .par_iter()
-        .map(|pose| {
-            let world = character.world_from_nodes(pose, walk.world_from_model);
-            nodes.map(|node| world[node].w_axis.truncate())
-        })
+        .map_init(
+            || vec![Mat4::IDENTITY; character.nodes.len()],
+            |world, pose| {
+                character.world_from_some_nodes_into(pose, walk.world_from_model, &needed, world);
+                nodes.map(|node| world[node].w_axis.truncate())
+            },
+        )
         .collect();
     std::array::from_fn(|i| per_frame.iter().map(|p| p[i]).collect())
 }

@@ -71,22 +71,49 @@ impl<'a> PlanSampler<'a> {
 
 /// Where every joint of `source`'s skeleton is in the world at plan time `t_s`, playing `step` as `planned` places it.
 pub fn world_positions(source: &Source, step: &Step, planned: &PlannedStep, t_s: f32) -> Vec<Vec3> {
+    world_positions_with(&mut Scratch::default(), source, step, planned, t_s)
+}
+
+/// The buffers [`world_positions_with`] poses a frame in, kept from one frame to the next (four allocations a frame
+/// were a tenth of stitching's time).
+#[derive(Default)]
+pub struct Scratch {
+    rotations: Vec<Quat>,
+    translations: Vec<Vec3>,
+    positions: Vec<Vec3>,
+    world_rotations: Vec<Quat>,
+}
+
+/// [`world_positions`] in the buffers of `scratch`.
+pub fn world_positions_with(
+    scratch: &mut Scratch,
+    source: &Source,
+    step: &Step,
+    planned: &PlannedStep,
+    t_s: f32,
+) -> Vec<Vec3> {
     let n = step.frame_count();
     let f = ((t_s - planned.start_s) / planned.frame_time_s).clamp(0.0, n.saturating_sub(1) as f32);
     let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n.saturating_sub(1)));
     let u = f - f0 as f32;
     let joints = source.skeleton.joint_count();
-    let rotations: Vec<Quat> = (0..joints)
-        .map(|j| step.pose_rotations[f0 * joints + j].slerp(step.pose_rotations[f1 * joints + j], u))
-        .collect();
-    let mut translations = source.skeleton.rest_translations.clone();
+    let Scratch { rotations, translations, positions, world_rotations } = scratch;
+    rotations.clear();
+    rotations.extend(
+        (0..joints).map(|j| step.pose_rotations[f0 * joints + j].slerp(step.pose_rotations[f1 * joints + j], u)),
+    );
+    translations.clear();
+    translations.extend_from_slice(&source.skeleton.rest_translations);
     let tj = source.translating_joints.len();
     for (i, &j) in source.translating_joints.iter().enumerate() {
         translations[j] = step.pose_translations[f0 * tj + i].lerp(step.pose_translations[f1 * tj + i], u);
     }
-    let mut positions = vec![Vec3::ZERO; joints];
-    let mut world_rotations = vec![Quat::IDENTITY; joints];
-    pose_frame(&source.skeleton, &translations, &rotations, &mut positions, &mut world_rotations);
-    let w = Adaptation::weight(step, f);
-    positions.iter().map(|p| planned.world_from_step.to_parent_3d(planned.adapt.point(*p, w))).collect()
+    positions.clear();
+    positions.resize(joints, Vec3::ZERO);
+    world_rotations.clear();
+    world_rotations.resize(joints, Quat::IDENTITY);
+    pose_frame(&source.skeleton, translations, rotations, positions, world_rotations);
+    let (adapt, to_world) =
+        (planned.adapt.points_at(Adaptation::weight(step, f)), planned.world_from_step.to_parent_3d_fn());
+    positions.iter().map(|p| to_world(adapt(*p))).collect()
 }

@@ -28,7 +28,7 @@ use crate::walk::character::{Character, Transform};
 use crate::walk::lock::{footprint_times, lock_feet};
 use crate::walk::planted::planted_with_runs;
 use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
-use crate::walk::sample::{PlanSampler, world_positions};
+use crate::walk::sample::{PlanSampler, Scratch, world_positions_with};
 use crate::walk::turn::turn_in_place;
 use crate::walk::{Error, PlanMismatch, Walk};
 
@@ -147,8 +147,8 @@ fn stitch_chained(
     let world_from_model = located.last().map_or(Mat4::IDENTITY, |l| retargeters[&l.2.source].world_from_model);
     let raw: Vec<Vec<Transform>> = located
         .par_iter()
-        .map(|&(t, step_index, step, source)| {
-            let world_pos = world_positions(source, step, &plan.steps[step_index], t);
+        .map_init(Scratch::default, |scratch, &(t, step_index, step, source)| {
+            let world_pos = world_positions_with(scratch, source, step, &plan.steps[step_index], t);
             let retargeter = &retargeters[&step.source];
             // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
             let scale = retargeter.target_leg_m / leg_length(&world_pos, &source_maps[&step.source]).max(1e-3);

@@ -170,10 +170,14 @@ pub(crate) fn foot_skin_points(
 /// standing height put CesiumMan's heel 2 cm through the floor. `-inf` without points.
 pub(crate) fn ankle_height_for(world_from_foot: Mat4, points: &[(Vec3, f32)]) -> f32 {
     let ankle = world_from_foot.w_axis.y;
-    points
-        .iter()
-        .map(|(p, floor)| floor - (world_from_foot.transform_point3(*p).y - ankle))
-        .fold(f32::NEG_INFINITY, f32::max)
+    points.iter().map(|(p, floor)| floor - (height_of(&world_from_foot, *p) - ankle)).fold(f32::NEG_INFINITY, f32::max)
+}
+
+/// The height of `m.transform_point3(p)`, bit for bit: the same products summed in the same order (glam sums the
+/// columns' products from the first on, then adds the translation), for a third of the work. The skin checks run
+/// it for every point of a foot in every frame.
+fn height_of(m: &Mat4, p: Vec3) -> f32 {
+    m.w_axis.y + (m.z_axis.y * p.z + (m.y_axis.y * p.y + m.x_axis.y * p.x))
 }
 
 /// Bends the frame's toe up at its joint, by the least angle that keeps every point of its segment ahead of the
@@ -187,7 +191,7 @@ fn bend_toe(g: &ToeGuard, character: &Character, pose: &mut [Transform], world: 
     }
     let m = world[toe];
     let joint = m.w_axis.truncate();
-    let lowest = points.iter().map(|(p, floor)| m.transform_point3(*p).y - floor).fold(f32::INFINITY, f32::min);
+    let lowest = points.iter().map(|(p, floor)| height_of(&m, *p) - floor).fold(f32::INFINITY, f32::min);
     if lowest >= -1e-4 {
         return false;
     }
@@ -198,22 +202,8 @@ fn bend_toe(g: &ToeGuard, character: &Character, pose: &mut [Transform], world: 
         .or_else(|| level(joint - world[foot].w_axis.truncate()).try_normalize());
     let Some(along) = along else { return false };
     let across = Vec3::Y.cross(along);
-    let mut bend = 0.0f32;
-    for (p, floor) in points {
-        let v = m.transform_point3(*p) - joint;
-        let in_plane = v - across * v.dot(across);
-        let rho = in_plane.length();
-        if rho < 1e-4 {
-            continue;
-        }
-        let now = in_plane.y.atan2(in_plane.dot(along));
-        // A point that cannot rise to its floor on this circle is left to the ankle and the foot's turn.
-        let sine = (floor - joint.y) / rho;
-        if sine > 1.0 {
-            continue;
-        }
-        bend = bend.max(sine.max(-1.0).asin() - now);
-    }
+    let asks: Vec<Ask> = points.iter().filter_map(|&(p, floor)| Ask::of(&m, p, floor, across, along)).collect();
+    let bend = least_bend(&asks);
     let bend = bend.min(MOST_TOE_BEND_RAD);
     if bend <= 0.0 {
         return false;
@@ -227,10 +217,71 @@ fn bend_toe(g: &ToeGuard, character: &Character, pose: &mut [Transform], world: 
     true
 }
 
+/// What one point of a bending toe asks of the bend: where it is in the bend's plane about the joint, and the sine of
+/// the angle at which it would stand on its floor.
+#[derive(Clone, Copy, Debug)]
+struct Ask {
+    /// Ahead along the segment and up, from the joint, m.
+    ahead: f32,
+    up: f32,
+    /// Its floor's height above the joint over its distance from the joint, at most 1.
+    sine: f32,
+}
+
+impl Ask {
+    /// The ask of `point` (in the toe's frame `m`), standing height `floor`; `None` for a point at the joint or one
+    /// that cannot rise to its floor on its circle (left to the ankle and the foot's turn).
+    fn of(m: &Mat4, point: Vec3, floor: f32, across: Vec3, along: Vec3) -> Option<Self> {
+        let joint = m.w_axis.truncate();
+        let v = m.transform_point3(point) - joint;
+        let in_plane = v - across * v.dot(across);
+        let rho = in_plane.length();
+        if rho < 1e-4 {
+            return None;
+        }
+        let sine = (floor - joint.y) / rho;
+        (sine <= 1.0).then_some(Self { ahead: in_plane.dot(along), up: in_plane.y, sine })
+    }
+
+    /// The bend it asks for, rad (below zero where it already stands above its floor).
+    fn bend(&self) -> f32 {
+        self.sine.max(-1.0).asin() - self.up.atan2(self.ahead)
+    }
+}
+
+/// The least bend that stands every point on or above its floor: the most any asks, and at least 0. A bending toe has
+/// tens of points (65 on CesiumMan, in about a quarter of a walk's frames), and their arcsines and arctangents were
+/// most of the foot locks' time. So every ask is first estimated four at a time ([`crate::motion::approx::atan2_4`],
+/// the arcsine as the arctangent of the sine over its cosine, each within 10⁻⁶ rad), and only the asks within 10⁻⁴
+/// rad of the largest estimate are computed exactly: the one asking most is among them, so the bend is bit for bit
+/// the maximum of every exact ask.
+fn least_bend(asks: &[Ask]) -> f32 {
+    use crate::motion::approx::atan2_4;
+    use glam::Vec4;
+    const MARGIN_RAD: f32 = 1e-4;
+    let mut estimates = Vec::with_capacity(asks.len() + 3);
+    for chunk in asks.chunks(4) {
+        let (mut sine, mut up, mut ahead) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for (k, a) in chunk.iter().enumerate() {
+            (sine[k], up[k], ahead[k]) = (a.sine.max(-1.0), a.up, a.ahead);
+        }
+        let sine = Vec4::from_array(sine);
+        let cosine = ((1.0 - sine) * (1.0 + sine)).max(Vec4::ZERO).sqrt();
+        let estimate = atan2_4(sine, cosine) - atan2_4(Vec4::from_array(up), Vec4::from_array(ahead));
+        estimates.extend_from_slice(&estimate.to_array()[..chunk.len()]);
+    }
+    // An estimate that is not a number (from inputs the exact functions take and the estimate does not) is computed
+    // exactly too.
+    let most = estimates.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    let close = |e: f32| e.is_nan() || e >= most - MARGIN_RAD;
+    asks.iter().zip(&estimates).filter(|&(_, &e)| close(e)).map(|(a, _)| a.bend()).fold(0.0, f32::max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::walk::test_rig::walk_of;
+    use glam::Vec4;
 
     /// The test rig with a left toe 15 cm ahead of and 5 cm below its ankle.
     fn toed() -> Character {
@@ -238,6 +289,48 @@ mod tests {
         let rest = Transform { translation: Vec3::new(0.0, -0.05, 0.15), ..Transform::IDENTITY };
         c.nodes.push(crate::walk::character::Node { name: "ToeL".into(), parent: Some(3), rest });
         c
+    }
+
+    #[test]
+    fn the_least_bend_is_bit_for_bit_the_most_any_point_asks_exactly() {
+        // Points all round the joint at 1–20 cm, floors from far below to just within reach: asks of either sign,
+        // many within a hair of each other where the estimates alone could pick the wrong one.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let (mut bent, mut worst) = (0, 0.0f32);
+        for trial in 0..2_000 {
+            let n = 1 + trial % 70;
+            let asks: Vec<Ask> = (0..n)
+                .map(|_| {
+                    let (mut angle, rho) =
+                        (std::f32::consts::TAU * unit() - std::f32::consts::PI, 0.01 + 0.19 * unit());
+                    let mut sine = if trial % 3 == 0 { 0.999_99 + 1e-5 * unit() } else { 2.0 * unit() - 1.2 };
+                    if trial % 4 == 1 {
+                        // A toe clear of the floor: every point ahead, above where it would stand.
+                        (angle, sine) = (1.2 * unit() - 0.2, angle.sin().min(-0.3) - 0.1 * unit());
+                    }
+                    Ask { ahead: rho * angle.cos(), up: rho * angle.sin(), sine }
+                })
+                .collect();
+            let exact = asks.iter().map(Ask::bend).fold(0.0, f32::max);
+            let got = least_bend(&asks);
+            assert_eq!(got.to_bits(), exact.to_bits(), "trial {trial}: {got} against {exact}");
+            bent += usize::from(got > 0.0);
+            for a in &asks {
+                let sine = Vec4::splat(a.sine.max(-1.0));
+                let cosine = ((1.0 - sine) * (1.0 + sine)).max(Vec4::ZERO).sqrt();
+                let estimate = crate::motion::approx::atan2_4(sine, cosine)
+                    - crate::motion::approx::atan2_4(Vec4::splat(a.up), Vec4::splat(a.ahead));
+                worst = worst.max((estimate.x - a.bend()).abs());
+            }
+        }
+        assert!(bent > 500 && bent < 1_900, "{bent} of 2000 bent: both cases are tried");
+        assert!(worst < 1e-6, "an estimate {worst} rad off");
     }
 
     #[test]

@@ -12,12 +12,13 @@
 //! microunits apart straddle the margin's edge (the plans of every built-in path are identical, see
 //! docs/planning-scaling.md). Other seams are placed exactly, step by step.
 
-use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+use std::f32::consts::{PI, TAU};
 
 use glam::{Vec2, Vec4};
 
 use super::place::Stand;
 use super::{Asks, BeamFit, Node};
+use crate::motion::approx::atan2_4;
 use crate::motion::steps::Step;
 use crate::planning::features::StepFeatures;
 use crate::planning::path::SampledPath;
@@ -80,26 +81,6 @@ impl QuickPool {
     pub(super) fn bytes(&self) -> usize {
         self.chunks.len() * std::mem::size_of::<Chunk>() + self.steps.len() * std::mem::size_of::<usize>()
     }
-}
-
-/// `atan2(y, x)` in four lanes, to about 2·10⁻⁷ rad: reduced to an argument within tan(π/8) of 0 and its odd
-/// Taylor series to the 13th power.
-fn atan2_4(y: Vec4, x: Vec4) -> Vec4 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (small, large) = (ax.min(ay), ax.max(ay));
-    let a = Vec4::select(large.cmpgt(Vec4::ZERO), small / large, Vec4::ZERO);
-    let reduced = a.cmpgt(Vec4::splat(0.414_213_57));
-    let z = Vec4::select(reduced, (a - 1.0) / (a + 1.0), a);
-    let base = Vec4::select(reduced, Vec4::splat(FRAC_PI_4), Vec4::ZERO);
-    let z2 = z * z;
-    let series = z
-        * (1.0
-            + z2 * (-1.0 / 3.0
-                + z2 * (1.0 / 5.0 + z2 * (-1.0 / 7.0 + z2 * (1.0 / 9.0 + z2 * (-1.0 / 11.0 + z2 / 13.0))))));
-    let r = base + series;
-    let r = Vec4::select(ay.cmpgt(ax), FRAC_PI_2 - r, r);
-    let r = Vec4::select(x.cmplt(Vec4::ZERO), PI - r, r);
-    Vec4::select(y.cmplt(Vec4::ZERO), -r, r)
 }
 
 /// [`crate::motion::ground::wrap_angle`] in four lanes, to [−π, π) where it wraps to (−π, π]: at ±π (a step
@@ -256,28 +237,14 @@ impl BeamFit<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::motion::ground::wrap_angle;
 
     #[test]
     fn the_approximations_are_within_their_stated_errors() {
-        let mut worst = 0.0f32;
         for i in 0..=20_000 {
             let a = -PI + i as f32 * (2.0 * PI / 20_000.0);
-            let r = Vec4::new(1e-3, 0.7, 1.0, 250.0);
-            let (y, x) = (r * a.sin(), r * a.cos());
-            let got = atan2_4(y, x).to_array();
-            for k in 0..4 {
-                worst = worst.max(wrap_angle(got[k] - y[k].atan2(x[k])).abs());
-            }
             let wrapped = wrap_4(Vec4::new(a, a + TAU, a - 3.0 * TAU, a + 7.0 * TAU)).to_array();
             assert!(wrapped.iter().all(|w| (w - a).abs() < 1e-5 || (w - a).abs() > TAU - 1e-5), "{a}: {wrapped:?}");
         }
-        assert!(worst < 5e-7, "atan2 off by {worst} rad");
-        let axes = atan2_4(Vec4::new(0.0, 0.0, -1.0, 1.0), Vec4::new(0.0, -1.0, 0.0, 0.0)).to_array();
-        assert_eq!(axes[0], 0.0);
-        assert!(
-            (axes[1] - PI).abs() < 1e-6 && (axes[2] + FRAC_PI_2).abs() < 1e-6 && (axes[3] - FRAC_PI_2).abs() < 1e-6
-        );
         for i in 0..=1000 {
             let a = -0.3 + i as f32 * 0.0006;
             let (s, c) = small_sin_cos_4(Vec4::splat(a));

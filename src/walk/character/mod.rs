@@ -262,6 +262,46 @@ impl Character {
         out
     }
 
+    /// Per node, whether it is one of `nodes` or above one: the nodes whose world matrices place those.
+    pub fn nodes_and_above(&self, nodes: &[usize]) -> Vec<bool> {
+        let mut marked = vec![false; self.nodes.len()];
+        for &node in nodes {
+            let mut at = Some(node);
+            while let Some(n) = at.filter(|&n| n < marked.len() && !marked[n]) {
+                marked[n] = true;
+                at = self.nodes[n].parent;
+            }
+        }
+        marked
+    }
+
+    /// [`Self::world_from_nodes`] of the nodes marked in `needed` alone, which holds the parent of every node it
+    /// marks ([`Self::nodes_and_above`] gives such a set): the same products in the same order, so their matrices
+    /// are bit for bit the ones `world_from_nodes` gives; the others are left as the identity. Tracking an ankle
+    /// through a walk needs its five or six ancestors, not the arms and the head.
+    pub fn world_from_some_nodes(&self, pose: &[Transform], world_from_model: Mat4, needed: &[bool]) -> Vec<Mat4> {
+        let mut out = vec![Mat4::IDENTITY; self.nodes.len()];
+        self.world_from_some_nodes_into(pose, world_from_model, needed, &mut out);
+        out
+    }
+
+    /// [`Self::world_from_some_nodes`] into `out` (one matrix per node), whose unmarked matrices are left as they
+    /// were: a buffer kept from frame to frame saves an allocation per frame.
+    pub fn world_from_some_nodes_into(
+        &self,
+        pose: &[Transform],
+        world_from_model: Mat4,
+        needed: &[bool],
+        out: &mut [Mat4],
+    ) {
+        for (i, node) in self.nodes.iter().enumerate() {
+            if needed.get(i).copied().unwrap_or(false) {
+                let parent = node.parent.map_or(world_from_model, |p| out[p]);
+                out[i] = parent * pose[i].matrix();
+            }
+        }
+    }
+
     /// Brings `world` (from [`Self::world_from_nodes`] of `pose`) up to date after the local transforms of the nodes
     /// marked in `below` changed, those nodes being a whole subtree ([`Self::node_and_below`]): the same products in
     /// the same order, so the matrices are exactly the ones a new `world_from_nodes` would give.

@@ -253,24 +253,27 @@ impl BoneMap {
     /// numbered chains (`leg_joint_L_1` … `_5`) by depth; hips as the joint both upper legs hang from, chest as the
     /// one both arms hang from, spine between them, neck and head by name or as the chest's chain.
     pub fn find(joints: &Joints) -> Self {
+        // Each name's side and part, read once: reading them again for every role and rule was most of stitching's
+        // set-up (half a millisecond a capture, and a walk plays tens of captures).
+        let side: Vec<Option<Side>> = joints.names.iter().map(|n| side_of_name(n)).collect();
+        let part: Vec<String> = joints.names.iter().map(|n| part_of(n)).collect();
         let mut map = BoneMap::default();
-        for side in [Side::Left, Side::Right] {
-            let roles = [Role::leg(side), Role::arm(side)].concat();
-            let sided: Vec<usize> =
-                (0..joints.names.len()).filter(|&j| side_of_name(&joints.names[j]) == Some(side)).collect();
+        for limb_side in [Side::Left, Side::Right] {
+            let side = &side;
+            let roles = [Role::leg(limb_side), Role::arm(limb_side)].concat();
+            let sided: Vec<usize> = (0..joints.names.len()).filter(|&j| side[j] == Some(limb_side)).collect();
             for &(parts, slot) in &SIDED {
-                let found = sided.iter().copied().filter(|&j| parts.contains(&part_of(&joints.names[j]).as_str()));
+                let found = sided.iter().copied().filter(|&j| parts.contains(&part[j].as_str()));
                 if let Some(j) = found.min_by_key(|&j| joints.depth(j)) {
                     map.joints.insert(roles[slot], j);
                 }
             }
             // Numbered chains: the sided joints whose part starts with leg/arm, in depth order.
-            for (chain, limb) in [("leg", Role::leg(side)), ("arm", Role::arm(side))] {
+            for (chain, limb) in [("leg", Role::leg(limb_side)), ("arm", Role::arm(limb_side))] {
                 if map.joints.contains_key(&limb[2]) && map.joints.contains_key(&limb[1]) {
                     continue;
                 }
-                let mut members: Vec<usize> =
-                    sided.iter().copied().filter(|&j| part_of(&joints.names[j]).starts_with(chain)).collect();
+                let mut members: Vec<usize> = sided.iter().copied().filter(|&j| part[j].starts_with(chain)).collect();
                 members.sort_by_key(|&j| joints.depth(j));
                 let roles: &[Role] = match (chain, members.len()) {
                     ("leg", _) => &limb,
@@ -283,7 +286,7 @@ impl BoneMap {
             }
         }
         map.fix_by_structure(joints);
-        map.find_trunk(joints);
+        map.find_trunk(joints, &side, &part);
         map
     }
 
@@ -320,11 +323,13 @@ impl BoneMap {
         }
     }
 
-    fn find_trunk(&mut self, joints: &Joints) {
+    /// Hips, spine, chest, neck and head, from each joint's `side` and `part` (as [`side_of_name`] and `part_of` read
+    /// its name).
+    fn find_trunk(&mut self, joints: &Joints, side: &[Option<Side>], part: &[String]) {
         let named = |parts: &[&str]| {
             (0..joints.names.len())
-                .filter(|&j| side_of_name(&joints.names[j]).is_none())
-                .filter(|&j| parts.iter().any(|p| part_of(&joints.names[j]).contains(p)))
+                .filter(|&j| side[j].is_none())
+                .filter(|&j| parts.iter().any(|p| part[j].contains(p)))
                 .min_by_key(|&j| joints.depth(j))
         };
         if let (Some(l), Some(r)) = (self.get(Role::LeftUpperLeg), self.get(Role::RightUpperLeg))

@@ -10,15 +10,18 @@ use crate::walk::retarget::bonemap::{BoneMap, Role};
 use crate::walk::retarget::checks::{check_target, leg_length, require_legs};
 use crate::walk::retarget::error::RetargetError;
 
-/// A rotation taking the frame (`a_up`, `a_across`) onto (`b_up`, `b_across`).
-fn frame_alignment(a_up: Vec3, a_across: Vec3, b_up: Vec3, b_across: Vec3) -> Quat {
-    let basis = |up: Vec3, across: Vec3| {
-        let u = up.normalize_or(Vec3::Y);
-        let f = across.cross(u).normalize_or(u.any_orthonormal_vector());
-        let a = u.cross(f);
-        Mat3::from_cols(a, u, f)
-    };
-    Quat::from_mat3(&(basis(b_up, b_across) * basis(a_up, a_across).transpose())).normalize()
+/// The orthonormal frame of `up` and `across` (across made square to up).
+fn basis(up: Vec3, across: Vec3) -> Mat3 {
+    let u = up.normalize_or(Vec3::Y);
+    let f = across.cross(u).normalize_or(u.any_orthonormal_vector());
+    let a = u.cross(f);
+    Mat3::from_cols(a, u, f)
+}
+
+/// The rotation taking the frame (`a_up`, `a_across`) onto (`b_up`, `b_across`), the first given as
+/// `basis(a_up, a_across).transpose()`: a retargeter makes that once per bone, from the bind pose.
+fn aligned_from(from_frame: Mat3, b_up: Vec3, b_across: Vec3) -> Quat {
+    Quat::from_mat3(&(basis(b_up, b_across) * from_frame)).normalize()
 }
 
 /// A second axis for a bone's frame.
@@ -89,6 +92,8 @@ pub struct Retargeter {
     rest_matrices: Vec<Mat4>,
     rest_world_rotation: Vec<Quat>,
     rest_positions: Vec<Vec3>,
+    /// Per target node that follows, its bind-pose frame (transposed, as [`aligned_from`] takes it); else identity.
+    rest_frames: Vec<Mat3>,
     /// Where the character's model space sits: lifted so its bind pose stands on the floor.
     pub world_from_model: Mat4,
     /// Target hips node and source hips joint.
@@ -311,12 +316,22 @@ impl Retargeter {
             [g(target_map, u), g(target_map, l), g(target_map, f)]
         });
         let toes = [Side::Left, Side::Right].map(|side| target_map.get(Role::leg(side)[3]));
+        let rest_frames = follow
+            .iter()
+            .map(|f| {
+                f.map_or(Mat3::IDENTITY, |f| {
+                    let (tf, tt, ts) = f.target;
+                    basis(rest_positions[tt] - rest_positions[tf], ts.vector(&rest_positions)).transpose()
+                })
+            })
+            .collect();
         let ankle_height_m = [rest_positions[legs[0][2]].y, rest_positions[legs[1][2]].y];
         Ok(Self {
             follow,
             rest_matrices: rest.iter().map(Transform::matrix).collect(),
             rest,
             rest_world_rotation,
+            rest_frames,
             target_leg_m: leg_length(&rest_positions, target_map),
             rest_positions,
             world_from_model,
@@ -351,7 +366,6 @@ impl Retargeter {
                 continue;
             };
             let (sf, st, ss) = f.source;
-            let (tf, tt, ts) = f.target;
             let across = ss.vector(source_positions);
             let mut direction = source_positions[st] - source_positions[sf];
             if f.pitch != 0.0 {
@@ -363,7 +377,7 @@ impl Retargeter {
                 let turn = pitch_turn(pitch_of(direction), f.flat, f.pitch);
                 direction = Quat::from_axis_angle(pitch_axis(direction, across), turn) * direction;
             }
-            let align = frame_alignment(tp[tt] - tp[tf], ts.vector(tp), direction, across);
+            let align = aligned_from(self.rest_frames[i], direction, across);
             let rotation = (align * self.rest_world_rotation[i]).normalize();
             let (scale, rest_pos) = scale_translation(&rest_world);
             let position = if i == self.hips.0 { hips_world } else { rest_pos };
@@ -397,6 +411,11 @@ impl Retargeter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A rotation taking the frame (`a_up`, `a_across`) onto (`b_up`, `b_across`).
+    fn frame_alignment(a_up: Vec3, a_across: Vec3, b_up: Vec3, b_across: Vec3) -> Quat {
+        aligned_from(basis(a_up, a_across).transpose(), b_up, b_across)
+    }
 
     #[test]
     fn scale_translation_is_bit_for_bit_what_the_full_decomposition_gives() {
