@@ -1,6 +1,6 @@
 //! Stitches a built-in path's plan (the bundled library, `best`) onto CesiumMan or another character and prints the
-//! median stitching time with and without foot locking, and a hash of the bits of the walk's poses to compare builds
-//! (equal hashes: the same walk to the last bit):
+//! median stitching time with and without foot locking, the median time of measuring the walk's metrics, and hashes
+//! of the bits of the walk's poses and of its metrics to compare builds (equal hashes: the same walk to the last bit):
 //! `cargo run --release --example stitch_timings -- [--repeats 9] [--character FILE] [PATH]` (default: `long`).
 
 use std::path::{Path, PathBuf};
@@ -11,6 +11,7 @@ use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::PathFile;
 use footfall::planning::{Method, fit, prepare_library};
 use footfall::walk::character::Character;
+use footfall::walk::metrics::measure_walk;
 use footfall::walk::retarget::character_map;
 use footfall::walk::stitch::{StitchOptions, stitch};
 
@@ -35,27 +36,35 @@ fn main() -> anyhow::Result<()> {
     let map = character_map(&character, None)?;
     for lock in [true, false] {
         let options = StitchOptions { lock_feet: lock, ..Default::default() };
-        let mut ms = Vec::with_capacity(repeats);
-        let mut hash = 0u64;
+        let (mut ms, mut measuring_ms) = (Vec::with_capacity(repeats), Vec::with_capacity(repeats));
+        let (mut hash, mut metrics) = (0u64, String::new());
         let cpu_before = cpu_ms()?;
         for _ in 0..repeats.max(1) {
             let started = Instant::now();
             let walk = stitch(&library, &plan, &character, &map, &options)?;
             ms.push(started.elapsed().as_secs_f64() * 1e3);
             hash = bits_hash(&walk.poses);
+            // The metrics the viewer shows after every refit (`Session::stitch` measures each walk it stitches).
+            let started = Instant::now();
+            let m = measure_walk(&walk, &character, &path_file);
+            measuring_ms.push(started.elapsed().as_secs_f64() * 1e3);
+            metrics = format!("{m:?}");
         }
-        // CPU time over all threads per stitch: what the stitch costs whatever else the machine is running.
+        // CPU time over all threads per stitch and measure: what they cost whatever else the machine is running.
         let cpu = (cpu_ms()? - cpu_before) / ms.len() as f64;
+        measuring_ms.sort_by(f64::total_cmp);
+        let measuring = measuring_ms[measuring_ms.len() / 2];
         let first = ms[0];
         ms.sort_by(f64::total_cmp);
         println!(
             "{path} onto {}, locking {lock}: median {:.1} ms of {} (min {:.1}, max {:.1}, first {first:.1}), CPU \
-             {cpu:.1} ms; poses hash {hash:016x}",
+             {cpu:.1} ms with measuring (median {measuring:.1} ms); poses hash {hash:016x}, metrics hash {:016x}",
             character.path.display(),
             ms[ms.len() / 2],
             ms.len(),
             ms[0],
-            ms[ms.len() - 1]
+            ms[ms.len() - 1],
+            text_hash(&metrics)
         );
     }
     Ok(())
@@ -71,6 +80,11 @@ fn bits_hash(poses: &[Vec<footfall::walk::character::Transform>]) -> u64 {
         }
     }
     hash
+}
+
+/// FNV-1a over the bytes of `text` (the metrics as printed to the last digit).
+fn text_hash(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// This process's user and system CPU time so far, ms (Linux: /proc/self/stat, in clock ticks of 10 ms).

@@ -2,17 +2,17 @@
 //! IK, the hold faded in and out over a few frames at touchdown and lift-off, and no ankle goes below that height; then
 //! the toes are kept above the floor (`walk::toes`).
 
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
 use crate::motion::contact::Span;
 use crate::motion::feet::Side;
 use crate::planning::plan::Plan;
 use crate::walk::blend::fade_weight;
-use crate::walk::character::Character;
+use crate::walk::character::{Character, Transform};
 use crate::walk::ik::{set_leg, two_bone_ik};
 use crate::walk::toes::{ToeGuard, ankle_height_for, foot_skin_points};
-use crate::walk::{Walk, node_track};
+use crate::walk::{Walk, node_tracks};
 
 /// Per side, where the plan puts each of its footprints and from when to when, s: a step's support foot over the
 /// step, and the last step's landing foot from its end on.
@@ -30,10 +30,54 @@ pub fn footprint_times(plan: &Plan) -> [Vec<(f32, f32, glam::Vec2)>; 2] {
 /// Holds planted feet on the floor (ankle at its bind-pose height) on the plan's `footprints`, fading the hold in and
 /// out over `fade` frames, and lifts any ankle that would go below that height.
 pub fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints: &[Vec<(f32, f32, glam::Vec2)>; 2]) {
-    for side in [Side::Left, Side::Right] {
+    let [left, right] = node_tracks(walk, character, [walk.legs[0][2], walk.legs[1][2]]);
+    let holds = [(Side::Left, left), (Side::Right, right)]
+        .map(|(side, ankle)| Hold::new(walk, character, side, ankle, fade, &footprints[side.index()]));
+    // What the legs' IK and the toe guards read: the legs and what hangs from them, and the hips above.
+    let mut needed = character.nodes_and_above(&[walk.legs[0][0], walk.legs[1][0]]);
+    for hold in &holds {
+        needed.iter_mut().zip(&hold.leg_and_below).for_each(|(n, below)| *n |= below);
+    }
+    let world_from_model = walk.world_from_model;
+    // Frame by frame, in parallel (each frame's locks and toes depend on that frame alone), on one set of world
+    // matrices per frame kept up to date below what turned: the left leg solved and its toe kept above the floor,
+    // then the right (which nothing on the left moves), as when each side had a pass of its own.
+    let buffer = || vec![glam::Mat4::IDENTITY; character.nodes.len()];
+    walk.poses.par_iter_mut().enumerate().for_each_init(buffer, |world, (k, pose)| {
+        character.world_from_some_nodes_into(pose, world_from_model, &needed, world);
+        for hold in &holds {
+            hold.hold(character, k, pose, world, world_from_model);
+        }
+    });
+}
+
+/// One foot's lock over a walk: where its ankle is to be in every frame, and what its frames need to get it there.
+struct Hold {
+    /// Upper leg, lower leg, foot.
+    leg: [usize; 3],
+    /// Both upper legs, left and right: the body's right is from one to the other.
+    hips: [usize; 2],
+    floor: f32,
+    /// The ankle as stitched, and where it is held, per frame.
+    ankle: Vec<Vec3>,
+    targets: Vec<Vec3>,
+    heel: Vec<(Vec3, f32)>,
+    guard: Option<ToeGuard>,
+    leg_and_below: Vec<bool>,
+}
+
+impl Hold {
+    /// The lock of `side`'s foot, whose ankle goes through `ankle` as stitched, on the plan's `footprints` for it.
+    fn new(
+        walk: &Walk,
+        character: &Character,
+        side: Side,
+        ankle: Vec<Vec3>,
+        fade: usize,
+        footprints: &[(f32, f32, glam::Vec2)],
+    ) -> Self {
         let s = side.index();
-        let [u, l, f] = walk.legs[s];
-        let ankle = node_track(walk, character, f);
+        let [u, _, f] = walk.legs[s];
         let floor = walk.ankle_height_m[s];
         // Each stand's lock: on the plan's footprint, where stones, stances and keep-out ground were planned for.
         // The character's own ankle stands a few centimetres from the capture's (4.4 cm on CesiumMan, its legs and
@@ -43,7 +87,7 @@ pub fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints
             .map(|span| {
                 let mean = (span.start..span.end).map(|k| ankle[k]).sum::<Vec3>() / span.len().max(1) as f32;
                 let middle_s = walk.start_s + 0.5 * (span.start + span.end) as f32 / walk.fps;
-                let planned = footprints[s]
+                let planned = footprints
                     .iter()
                     .find(|(from, to, _)| (*from..=*to).contains(&middle_s))
                     .map(|&(_, _, p)| p)
@@ -82,34 +126,42 @@ pub fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints
                 *target = target.lerp(lock, w);
             }
         }
-        let heel = foot_skin_points(walk, character, f, walk.toes[s]);
-        let guard = walk.toes[s].map(|toe| ToeGuard::new(walk, character, f, toe));
-        let leg_and_below = character.node_and_below(u);
-        // What the leg's IK and the toe guard read: the leg and what hangs from it, and both hips (the body's right).
-        let mut needed = character.nodes_and_above(&[walk.legs[0][0], walk.legs[1][0]]);
-        needed.iter_mut().zip(&leg_and_below).for_each(|(n, below)| *n |= below);
-        let (world_from_model, legs) = (walk.world_from_model, walk.legs);
-        // Frame by frame, in parallel (each frame's lock and toes depend on that frame alone): the leg solved, then
-        // its toe kept above the floor, on one set of world matrices kept up to date below what turned.
-        let buffer = || vec![glam::Mat4::IDENTITY; character.nodes.len()];
-        walk.poses.par_iter_mut().zip(&mut targets).zip(&ankle).for_each_init(
-            buffer,
-            |world, ((pose, target), ankle)| {
-                character.world_from_some_nodes_into(pose, world_from_model, &needed, world);
-                // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.
-                target.y = target.y.max(floor).max(ankle_height_for(world[f], &heel));
-                if target.distance(*ankle) >= 1e-5 {
-                    let right = world[legs[1][0]].w_axis.truncate() - world[legs[0][0]].w_axis.truncate();
-                    let solved = two_bone_ik(world[u], world[l], world[f], *target, right);
-                    let parent = character.nodes[u].parent.map_or(world_from_model, |p| world[p]);
-                    set_leg(character, pose, parent, [u, l, f], solved);
-                    character.update_world_below(world, pose, world_from_model, &leg_and_below);
-                }
-                if let Some(guard) = &guard {
-                    guard.guard(character, pose, world);
-                }
-            },
-        );
+        Self {
+            leg: walk.legs[s],
+            hips: [walk.legs[0][0], walk.legs[1][0]],
+            floor,
+            ankle,
+            targets,
+            heel: foot_skin_points(walk, character, f, walk.toes[s]),
+            guard: walk.toes[s].map(|toe| ToeGuard::new(walk, character, f, toe)),
+            leg_and_below: character.node_and_below(u),
+        }
+    }
+
+    /// Frame `k`: the leg solved onto its target, then its toe kept above the floor; `world` (of `pose`) kept up to
+    /// date.
+    fn hold(
+        &self,
+        character: &Character,
+        k: usize,
+        pose: &mut [Transform],
+        world: &mut [Mat4],
+        world_from_model: Mat4,
+    ) {
+        let [u, l, f] = self.leg;
+        let (Some(&ankle), Some(&target)) = (self.ankle.get(k), self.targets.get(k)) else { return };
+        // The leg IK keeps the foot's orientation, so the height its heel needs is known before solving.
+        let target = Vec3 { y: target.y.max(self.floor).max(ankle_height_for(world[f], &self.heel)), ..target };
+        if target.distance(ankle) >= 1e-5 {
+            let right = world[self.hips[1]].w_axis.truncate() - world[self.hips[0]].w_axis.truncate();
+            let solved = two_bone_ik(world[u], world[l], world[f], target, right);
+            let parent = character.nodes[u].parent.map_or(world_from_model, |p| world[p]);
+            set_leg(character, pose, parent, [u, l, f], solved);
+            character.update_world_below(world, pose, world_from_model, &self.leg_and_below);
+        }
+        if let Some(guard) = &self.guard {
+            guard.guard(character, pose, world);
+        }
     }
 }
 
@@ -120,6 +172,7 @@ const FOOTPRINT_REACH_M: f32 = 0.15;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::walk::node_track;
     use crate::walk::test_rig::{legged, walk_of};
 
     /// The rig's hips sliding 5 mm a frame along x for 60 frames, the left foot marked planted over 20..40 and the

@@ -1,6 +1,7 @@
 //! How good a stitched walk is: foot skating, seam smoothness, path following and floor penetration.
 
 use glam::Vec3;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::planning::path::Path;
@@ -48,13 +49,13 @@ pub struct WalkMetrics {
 pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetrics {
     let frames = walk.poses.len();
     let worlds: Vec<Vec<glam::Mat4>> =
-        walk.poses.iter().map(|p| character.world_from_nodes(p, walk.world_from_model)).collect();
+        walk.poses.par_iter().map(|p| character.world_from_nodes(p, walk.world_from_model)).collect();
     let pos = |k: usize, node: usize| worlds[k][node].w_axis.truncate();
     let flat = |v: Vec3| Vec3::new(v.x, 0.0, v.z);
     // Skating inside planted spans.
     let (mut skate, mut skate_n) = (0.0f64, 0usize);
     let (mut slide, mut slide_n) = (0.0f64, 0usize);
-    let soles = soles(walk, character);
+    let soles = soles(walk, character, &worlds);
     let mut below = 0.0f32;
     for (s, sole) in soles.iter().enumerate() {
         let ankle = walk.legs[s][2];
@@ -87,6 +88,7 @@ pub fn measure_walk(walk: &Walk, character: &Character, path: &Path) -> WalkMetr
     }
     // Seams: the biggest joint move at a seam frame against the median of each frame's biggest move.
     let moves: Vec<f32> = (1..frames)
+        .into_par_iter()
         .map(|k| character.joints.iter().map(|&j| pos(k, j).distance(pos(k - 1, j))).fold(0.0, f32::max))
         .collect();
     let mut sorted = moves.clone();
@@ -141,8 +143,10 @@ fn unseen_feet(walk: &Walk, character: &Character, soles: &[Option<Vec<(f32, f32
 /// foot and the joints below it), its height above the floor, m, and how far that same vertex moved on the ground
 /// since the frame before, m. A foot rolling heel to toe touches the floor with one vertex after another, each still
 /// while it touches, so the lowest vertex's own motion is the slide; the ankle's is not (it swings forward while the
-/// ball stays put). Only the feet's vertices are skinned. `None` for a side without such vertices.
-fn soles(walk: &Walk, character: &Character) -> [Option<Vec<(f32, f32)>>; 2] {
+/// ball stays put). Only the feet's vertices are skinned, the frames in parallel (each frame's lowest vertex skinned
+/// again where it was a frame before); `worlds` are the walk's world matrices per frame. `None` for a side without
+/// such vertices.
+fn soles(walk: &Walk, character: &Character, worlds: &[Vec<glam::Mat4>]) -> [Option<Vec<(f32, f32)>>; 2] {
     let mut out = [None, None];
     for (s, slot) in out.iter_mut().enumerate() {
         let chain = character.node_and_below(walk.legs[s][2]);
@@ -157,29 +161,31 @@ fn soles(walk: &Walk, character: &Character) -> [Option<Vec<(f32, f32)>>; 2] {
         if carried.is_empty() {
             continue;
         }
-        let mut track = Vec::with_capacity(walk.poses.len());
-        let mut previous: Vec<Vec3> = Vec::new();
-        for pose in &walk.poses {
-            let world = character.world_from_nodes(pose, walk.world_from_model);
-            let matrices: Vec<glam::Mat4> =
-                character.joints.iter().zip(&character.inverse_bind).map(|(&j, inverse)| world[j] * *inverse).collect();
-            let skinned: Vec<Vec3> = carried
+        // The joints' skinning matrices of frame `world`, and a vertex where they put it, as the shader skins it.
+        let matrices = |world: &[glam::Mat4]| -> Vec<glam::Mat4> {
+            character.joints.iter().zip(&character.inverse_bind).map(|(&j, inverse)| world[j] * *inverse).collect()
+        };
+        let skin = |matrices: &[glam::Mat4], (p, joints, weights): &(Vec3, [u32; 4], [f32; 4])| -> Vec3 {
+            joints
                 .iter()
-                .map(|(p, joints, weights)| {
-                    joints
-                        .iter()
-                        .zip(weights)
-                        .filter_map(|(&j, &w)| matrices.get(j as usize).map(|m| m.transform_point3(*p) * w))
-                        .sum()
+                .zip(weights)
+                .filter_map(|(&j, &w)| matrices.get(j as usize).map(|m| m.transform_point3(*p) * w))
+                .sum()
+        };
+        let track = (0..walk.poses.len())
+            .into_par_iter()
+            .map(|k| {
+                let now = matrices(&worlds[k]);
+                let lowest = carried.iter().map(|v| skin(&now, v)).enumerate().min_by(|a, b| a.1.y.total_cmp(&b.1.y));
+                lowest.map_or((f32::INFINITY, 0.0), |(v, p)| {
+                    let moved = k.checked_sub(1).map_or(0.0, |before| {
+                        let q = skin(&matrices(&worlds[before]), &carried[v]);
+                        glam::Vec2::new(p.x - q.x, p.z - q.z).length()
+                    });
+                    (p.y, moved)
                 })
-                .collect();
-            let lowest = skinned.iter().enumerate().min_by(|a, b| a.1.y.total_cmp(&b.1.y));
-            track.push(lowest.map_or((f32::INFINITY, 0.0), |(v, p)| {
-                let moved = previous.get(v).map_or(0.0, |q| glam::Vec2::new(p.x - q.x, p.z - q.z).length());
-                (p.y, moved)
-            }));
-            previous = skinned;
-        }
+            })
+            .collect();
         *slot = Some(track);
     }
     out
