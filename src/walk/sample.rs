@@ -74,8 +74,8 @@ pub fn world_positions(source: &Source, step: &Step, planned: &PlannedStep, t_s:
     world_positions_with(&mut Scratch::default(), source, step, planned, t_s)
 }
 
-/// The buffers [`world_positions_with`] poses a frame in, kept from one frame to the next (four allocations a frame
-/// were a tenth of stitching's time).
+/// The buffers [`world_positions_with`] poses a frame in, kept from one frame to the next: allocations made afresh in
+/// every frame were about a tenth of stitching's instructions.
 #[derive(Default)]
 pub struct Scratch {
     rotations: Vec<Quat>,
