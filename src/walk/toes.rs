@@ -292,6 +292,41 @@ mod tests {
     }
 
     #[test]
+    fn a_height_is_bit_for_bit_the_transformed_points() {
+        for k in 0..500 {
+            let k = k as f32;
+            let m = Mat4::from_scale_rotation_translation(
+                Vec3::new(1.0 + 0.01 * k, 0.02, 1.7),
+                Quat::from_euler(glam::EulerRot::YXZ, 0.37 * k, -0.11 * k, 0.05 * k).normalize(),
+                Vec3::new(0.3 * k, -1.1 + 0.013 * k, 2.0),
+            );
+            let p = Vec3::new(0.07 * k - 9.0, 0.5 - 0.003 * k, 1.0 / (k + 1.0));
+            assert_eq!(height_of(&m, p).to_bits(), m.transform_point3(p).y.to_bits(), "{m} {p}");
+        }
+    }
+
+    #[test]
+    fn a_points_ask_is_its_place_in_the_bend_plane_and_the_sine_of_its_floor() {
+        // The toe joint 5 cm up, the segment along +x: the plane of the bend is x-y, and z is left out.
+        let m = Mat4::from_translation(Vec3::new(1.0, 0.05, 2.0));
+        let ask = |p: Vec3, floor: f32| Ask::of(&m, p, floor, Vec3::Y.cross(Vec3::X), Vec3::X);
+        let a = ask(Vec3::new(0.08, 0.01, 0.3), 0.02).expect("an ask");
+        assert!((a.ahead - 0.08).abs() < 1e-6 && (a.up - 0.01).abs() < 1e-6, "{a:?}");
+        let rho = Vec3::new(0.08, 0.01, 0.0).length();
+        assert!((a.sine - (0.02 - 0.05) / rho).abs() < 1e-6, "{a:?}");
+        // A point with its floor exactly as far above the joint as it is from it still has an ask (a bend to
+        // straight up); one with its floor farther, or at the joint itself, has none.
+        let up = ask(Vec3::new(0.0, 0.05, 0.0), 0.1).expect("its floor is just within reach");
+        assert_eq!(up.sine, 1.0);
+        assert!(ask(Vec3::new(0.05, 0.0, 0.0), 0.2).is_none());
+        assert!(ask(Vec3::new(5e-5, 0.0, 0.0), 0.0).is_none());
+        // Exactly 0.1 mm from a joint at the origin's x and z (so the distance is exact): it counts.
+        let at_origin = Mat4::from_translation(Vec3::new(0.0, 0.05, 0.0));
+        let near = Ask::of(&at_origin, Vec3::new(1e-4, 0.0, 0.0), 0.0, Vec3::Y.cross(Vec3::X), Vec3::X);
+        assert!(near.is_some(), "a point 0.1 mm from the joint counts");
+    }
+
+    #[test]
     fn the_least_bend_is_bit_for_bit_the_most_any_point_asks_exactly() {
         // Points all round the joint at 1–20 cm, floors from far below to just within reach: asks of either sign,
         // many within a hair of each other where the estimates alone could pick the wrong one.
