@@ -161,25 +161,29 @@ fn soles(walk: &Walk, character: &Character, worlds: &[Vec<glam::Mat4>]) -> [Opt
         if carried.is_empty() {
             continue;
         }
-        // The joints' skinning matrices of frame `world`, and a vertex where they put it, as the shader skins it.
-        let matrices = |world: &[glam::Mat4]| -> Vec<glam::Mat4> {
-            character.joints.iter().zip(&character.inverse_bind).map(|(&j, inverse)| world[j] * *inverse).collect()
-        };
-        let skin = |matrices: &[glam::Mat4], (p, joints, weights): &(Vec3, [u32; 4], [f32; 4])| -> Vec3 {
+        // Joint `j`'s skinning matrix in frame `world`, and a vertex where such matrices put it, as the shader skins it.
+        let skinning =
+            |world: &[glam::Mat4], j: usize| Some(world[*character.joints.get(j)?] * *character.inverse_bind.get(j)?);
+        fn skin(
+            matrix: impl Fn(usize) -> Option<glam::Mat4>,
+            (p, joints, weights): &(Vec3, [u32; 4], [f32; 4]),
+        ) -> Vec3 {
             joints
                 .iter()
                 .zip(weights)
-                .filter_map(|(&j, &w)| matrices.get(j as usize).map(|m| m.transform_point3(*p) * w))
+                .filter_map(|(&j, &w)| matrix(j as usize).map(|m| m.transform_point3(*p) * w))
                 .sum()
-        };
+        }
         let track = (0..walk.poses.len())
             .into_par_iter()
             .map(|k| {
-                let now = matrices(&worlds[k]);
-                let lowest = carried.iter().map(|v| skin(&now, v)).enumerate().min_by(|a, b| a.1.y.total_cmp(&b.1.y));
-                lowest.map_or((f32::INFINITY, 0.0), |(v, p)| {
+                // Every joint's matrix once for the frame's many vertices; the frame before's only for its lowest.
+                let now: Vec<glam::Mat4> = (0..character.joints.len()).map_while(|j| skinning(&worlds[k], j)).collect();
+                let now = |j: usize| now.get(j).copied();
+                let lowest = carried.iter().map(|v| skin(now, v)).enumerate().min_by(|a, b| a.1.y.total_cmp(&b.1.y));
+                lowest.map_or((f32::INFINITY, 0.0), |(v, p): (usize, Vec3)| {
                     let moved = k.checked_sub(1).map_or(0.0, |before| {
-                        let q = skin(&matrices(&worlds[before]), &carried[v]);
+                        let q = skin(|j| skinning(&worlds[before], j), &carried[v]);
                         glam::Vec2::new(p.x - q.x, p.z - q.z).length()
                     });
                     (p.y, moved)

@@ -87,6 +87,40 @@ pub fn node_tracks<const N: usize>(walk: &Walk, character: &Character, nodes: [u
 }
 
 #[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::walk::test_rig::{legged, walk_of};
+
+    #[test]
+    fn tracks_are_bit_for_bit_the_whole_hierarchys_from_the_nodes_above_alone() {
+        let c = legged();
+        let mut walk = walk_of(
+            &c,
+            30,
+            |k, p| {
+                for (j, t) in p.iter_mut().enumerate() {
+                    let (k, j) = (k as f32, j as f32);
+                    t.rotation =
+                        glam::Quat::from_euler(glam::EulerRot::YXZ, 0.1 * k + 0.3 * j, 0.2 - 0.05 * j, 0.01 * k)
+                            .normalize();
+                }
+                p[0].translation.x = 0.01 * k as f32;
+            },
+            [Vec::new(), Vec::new()],
+        );
+        walk.world_from_model = Mat4::from_translation(Vec3::new(0.5, -0.02, 3.0));
+        // The left ankle and the right knee: both legs' chains, not the right foot.
+        assert_eq!(c.nodes_and_above(&[3, 5]), [true, true, true, true, true, true, false]);
+        let [ankle, knee] = node_tracks(&walk, &c, [3, 5]);
+        for (k, pose) in walk.poses.iter().enumerate() {
+            let world = c.world_from_nodes(pose, walk.world_from_model);
+            assert_eq!(ankle[k], world[3].w_axis.truncate(), "frame {k}");
+            assert_eq!(knee[k], world[5].w_axis.truncate(), "frame {k}");
+        }
+    }
+}
+
+#[cfg(test)]
 pub(crate) mod test_rig {
     //! A small legged rig for the walk's unit tests: hips 0.9 m up, each leg's thigh and shin 0.427 m with the knee
     //! bent 0.15 m forwards (+z, the way the rig faces), so an ankle can be moved 0.3 m about without straightening

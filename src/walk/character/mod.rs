@@ -275,18 +275,11 @@ impl Character {
         marked
     }
 
-    /// [`Self::world_from_nodes`] of the nodes marked in `needed` alone, which holds the parent of every node it
-    /// marks ([`Self::nodes_and_above`] gives such a set): the same products in the same order, so their matrices
-    /// are bit for bit the ones `world_from_nodes` gives; the others are left as the identity. Tracking an ankle
-    /// through a walk needs its five or six ancestors, not the arms and the head.
-    pub fn world_from_some_nodes(&self, pose: &[Transform], world_from_model: Mat4, needed: &[bool]) -> Vec<Mat4> {
-        let mut out = vec![Mat4::IDENTITY; self.nodes.len()];
-        self.world_from_some_nodes_into(pose, world_from_model, needed, &mut out);
-        out
-    }
-
-    /// [`Self::world_from_some_nodes`] into `out` (one matrix per node), whose unmarked matrices are left as they
-    /// were: a buffer kept from frame to frame saves an allocation per frame.
+    /// [`Self::world_from_nodes`] of the nodes marked in `needed` alone, into `out` (one matrix per node), `needed`
+    /// holding the parent of every node it marks ([`Self::nodes_and_above`] gives such a set): the same products in
+    /// the same order, so their matrices are bit for bit the ones `world_from_nodes` gives; the others are left as
+    /// they were (a buffer kept from frame to frame saves an allocation per frame). Tracking an ankle through a walk
+    /// needs its five or six ancestors, not the arms and the head.
     pub fn world_from_some_nodes_into(
         &self,
         pose: &[Transform],
