@@ -42,7 +42,7 @@ pub fn lock_feet(walk: &mut Walk, character: &Character, fade: usize, footprints
     // Frame by frame, in parallel (each frame's locks and toes depend on that frame alone), on one set of world
     // matrices per frame kept up to date below what turned: the left leg solved and its toe kept above the floor,
     // then the right (which nothing on the left moves), as when each side had a pass of its own.
-    let buffer = || vec![glam::Mat4::IDENTITY; character.nodes.len()];
+    let buffer = || vec![Mat4::IDENTITY; character.nodes.len()];
     walk.poses.par_iter_mut().enumerate().for_each_init(buffer, |world, (k, pose)| {
         character.world_from_some_nodes_into(pose, world_from_model, &needed, world);
         for hold in &holds {

@@ -259,7 +259,6 @@ impl BoneMap {
         let part: Vec<String> = joints.names.iter().map(|n| part_of(n)).collect();
         let mut map = BoneMap::default();
         for limb_side in [Side::Left, Side::Right] {
-            let side = &side;
             let roles = [Role::leg(limb_side), Role::arm(limb_side)].concat();
             let sided: Vec<usize> = (0..joints.names.len()).filter(|&j| side[j] == Some(limb_side)).collect();
             for &(parts, slot) in &SIDED {
