@@ -102,30 +102,54 @@ fn main() -> anyhow::Result<()> {
             mean_skate(&mut steady())
         );
     }
-    // Each flight (frames with neither foot planted, at least 0.05 s) as a parabola fitted to the hips' height:
-    // a body in the air falls at g whatever its legs do.
-    let airborne: Vec<bool> =
-        (0..frames).map(|k| !walk.planted.iter().flatten().any(|p| (p.start..p.end).contains(&k))).collect();
-    let mut falls = Vec::new();
-    let mut k = 0;
-    while k < frames {
-        let start = k;
-        while k < frames && airborne[k] {
-            k += 1;
+    // Each running step's flight, as its capture has it: from the support toe's lift-off (2 cm above where it
+    // stood at the step's first frame) to the step's end, where the other foot lands. Over it a parabola is fitted to
+    // the stitched hips' height and, as the reference, to the capture's own pelvis over the same frames of its file:
+    // a body in the air falls at g whatever its legs do, so the two should agree. (The stitched walk's planted spans
+    // end when the ankle starts to rise, at heel-off, so frames with neither of them count the push-off as flight:
+    // fitted over those, the hips "fell" at 4.7 m/s² on walk-run-walk, a measure of the window, not of the walk.)
+    let mut falls: Vec<(f32, f32)> = Vec::new();
+    for s in &plan.steps {
+        let step = &library.steps[s.library_step];
+        if step.gait != footfall::motion::steps::Gait::Run {
+            continue;
         }
-        if k - start >= ((0.05 / dt).ceil() as usize).max(3) {
-            falls.push(fall_mps2(&track[start..k], dt));
+        let source = &library.sources[step.source];
+        let foot = source.feet.foot(step.support());
+        let toe = foot.toe.unwrap_or(foot.ankle);
+        let at = |k: usize| step.joint_positions(&source.skeleton, &source.translating_joints, k);
+        // A step joined part-way starts that many of its frames in.
+        let skipped = s.first_frame.saturating_sub(step.first_frame);
+        let stood = at(0)[toe].y;
+        let Some(lift) = (skipped..step.frame_count()).find(|&k| at(k)[toe].y > stood + 0.02) else { continue };
+        let (a, b) = (frame_of(s.start_s + (lift - skipped) as f32 * s.frame_time_s), frame_of(s.end_s()).min(frames));
+        let captured: Vec<Vec3> = (lift..step.frame_count()).map(|k| at(k)[source.feet.pelvis]).collect();
+        if b >= a + 4 && captured.len() >= 3 {
+            falls.push((fall_mps2(&track[a..b], dt), fall_mps2(&captured, s.frame_time_s)));
         }
-        k += 1;
     }
-    falls.sort_by(f32::total_cmp);
     if !falls.is_empty() {
+        let median = |mut v: Vec<f32>| {
+            v.sort_by(f32::total_cmp);
+            (v[v.len() / 2], v[0], v[v.len() - 1])
+        };
+        let (stitched, captured) =
+            (median(falls.iter().map(|f| f.0).collect()), median(falls.iter().map(|f| f.1).collect()));
+        let ratio = median(falls.iter().map(|f| f.0 / f.1).collect());
         println!(
-            "{} flights: the hips fall at {:.1} m/s² (median; {:.1} to {:.1}), g being 9.8",
+            "{} flights (the captures' own, toe-off to landing): the stitched hips fall at {:.1} m/s² (median; {:.1} \
+             to {:.1}), the captures' own pelvis over the same frames at {:.1} ({:.1} to {:.1}); stitched / captured \
+             {:.2} (median; {:.2} to {:.2})",
             falls.len(),
-            falls[falls.len() / 2],
-            falls[0],
-            falls[falls.len() - 1]
+            stitched.0,
+            stitched.1,
+            stitched.2,
+            captured.0,
+            captured.1,
+            captured.2,
+            ratio.0,
+            ratio.1,
+            ratio.2
         );
     }
     for &(i, t) in &changes {

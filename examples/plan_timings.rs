@@ -1,6 +1,6 @@
 //! Plans built-in paths with a library and prints each plan's median planning time and quality, and optionally
 //! writes the plans, to compare planners or builds: `cargo run --release --example plan_timings -- [--library
-//! LIB.fflib] [--method best] [--repeats 5] [--shortlist N] [--copies STEPS] [--dump DIR] [PATH...]` (default: every built-in path, the bundled
+//! LIB.fflib] [--method best] [--repeats 5] [--shortlist N] [--width N] [--wider N] [--candidates N] [--copies STEPS] [--dump DIR] [PATH...]` (default: every built-in path, the bundled
 //! captures).
 
 use std::path::PathBuf;
@@ -16,6 +16,8 @@ fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
     let mut shortlist = usize::MAX;
     let mut copies = None::<usize>;
+    // Search settings other than the method's own, to compare widths: (width, wider, candidates).
+    let (mut width, mut wider, mut candidates) = (None::<usize>, None::<usize>, None::<usize>);
     let (mut library_file, mut method, mut repeats, mut dump, mut paths) =
         (None::<PathBuf>, Method::BEST, 5usize, None::<PathBuf>, Vec::new());
     while let Some(a) = args.next() {
@@ -25,6 +27,9 @@ fn main() -> anyhow::Result<()> {
             "--repeats" => repeats = args.next().context("--repeats N")?.parse()?,
             "--shortlist" => shortlist = args.next().context("--shortlist N")?.parse()?,
             "--copies" => copies = Some(args.next().context("--copies STEPS")?.parse()?),
+            "--width" => width = Some(args.next().context("--width N")?.parse()?),
+            "--wider" => wider = Some(args.next().context("--wider N")?.parse()?),
+            "--candidates" => candidates = Some(args.next().context("--candidates N")?.parse()?),
             "--dump" => dump = Some(args.next().context("--dump DIR")?.into()),
             s if s.starts_with("--") => bail!("unknown option {s}"),
             s => paths.push(s.to_string()),
@@ -67,8 +72,7 @@ fn main() -> anyhow::Result<()> {
     println!("{} with {} steps, median of {repeats}", method.name(), library.steps.len());
     {
         // What every plan pays before it searches: the planner's tables (step features, pools, trees).
-        let options = if method == Method::BEST { BeamOptions::default() } else { BeamOptions::unadapted() };
-        let options = if shortlist != usize::MAX { BeamOptions { shortlist, ..options } } else { options };
+        let options = searched(method, shortlist, width, wider, candidates);
         let mut times_ms: Vec<f64> = (0..repeats.max(1))
             .map(|_| {
                 let started = Instant::now();
@@ -85,9 +89,8 @@ fn main() -> anyhow::Result<()> {
         let mut plan = None;
         for _ in 0..repeats.max(1) {
             let started = Instant::now();
-            let p = if shortlist != usize::MAX {
-                let options = if method == Method::BEST { BeamOptions::default() } else { BeamOptions::unadapted() };
-                BeamFit::new(&library, BeamOptions { shortlist, ..options }).fit(&path, method.name())
+            let p = if shortlist != usize::MAX || width.is_some() || wider.is_some() || candidates.is_some() {
+                BeamFit::new(&library, searched(method, shortlist, width, wider, candidates)).fit(&path, method.name())
             } else {
                 fit(&library, &path, method)?
             };
@@ -99,10 +102,11 @@ fn main() -> anyhow::Result<()> {
         let m = measure(&plan, &path, 0.0);
         let opt = |v: Option<f32>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
         println!(
-            "{name:>9}: {:8.2} ms  steps {:3}  path mean {:.4} max {:.4} final {:.3} m  heading {:.2} deg  seam {:.3} m  \
+            "{name:>9}: {:8.2} ms  steps {:3}  cost {:8.3}  path mean {:.4} max {:.4} final {:.3} m  heading {:.2} deg  seam {:.3} m  \
              keep-out {} stone {} stance {} facing end {} mean {}",
             times_ms[times_ms.len() / 2],
             plan.steps.len(),
+            plan.steps.iter().map(|s| s.cost.total).sum::<f32>(),
             m.mean_path_error_m,
             m.max_path_error_m,
             m.final_error_m,
@@ -119,4 +123,22 @@ fn main() -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The beam options of `method` with any of the search settings given on the command line in place of its own.
+fn searched(
+    method: Method,
+    shortlist: usize,
+    width: Option<usize>,
+    wider: Option<usize>,
+    candidates: Option<usize>,
+) -> BeamOptions {
+    let o = if method == Method::BEST { BeamOptions::default() } else { BeamOptions::unadapted() };
+    BeamOptions {
+        shortlist: if shortlist == usize::MAX { o.shortlist } else { shortlist },
+        width: width.unwrap_or(o.width),
+        wider: wider.unwrap_or(o.wider),
+        candidates: candidates.unwrap_or(o.candidates),
+        ..o
+    }
 }
