@@ -145,10 +145,11 @@ pub struct Assets {
 
 static CURRENT: OnceLock<Assets> = OnceLock::new();
 
-/// Sets where this process takes its defaults from: `flag` (`--assets`), else [`ENV_VAR`], else `./assets` and the
-/// built-in copies. A named folder that does not exist is an error naming it and how it was named.
-pub fn configure(flag: Option<&Path>) -> Result<&'static Assets, Error> {
-    let assets = Assets::locate(flag, std::env::var_os(ENV_VAR).map(PathBuf::from))?;
+/// Sets where this process takes its defaults from: the caller's folder (`named`: the folder and how the user named
+/// it, for messages: the command line's `--assets`), else [`ENV_VAR`], else `./assets` and the built-in copies. A
+/// named folder that does not exist is an error naming it and how it was named.
+pub fn configure(named: Option<(&Path, &'static str)>) -> Result<&'static Assets, Error> {
+    let assets = Assets::locate(named, std::env::var_os(ENV_VAR).map(PathBuf::from))?;
     Ok(CURRENT.get_or_init(|| assets))
 }
 
@@ -158,10 +159,10 @@ pub fn current() -> &'static Assets {
 }
 
 impl Assets {
-    /// Resolves the lookup order from the flag's and the environment's values.
-    pub fn locate(flag: Option<&Path>, env: Option<PathBuf>) -> Result<Self, Error> {
-        let chosen = match (flag, env.filter(|e| !e.as_os_str().is_empty())) {
-            (Some(dir), _) => Some(Chosen { dir: dir.to_path_buf(), how: "--assets" }),
+    /// Resolves the lookup order from the caller's folder (with how the user named it) and the environment's value.
+    pub fn locate(named: Option<(&Path, &'static str)>, env: Option<PathBuf>) -> Result<Self, Error> {
+        let chosen = match (named, env.filter(|e| !e.as_os_str().is_empty())) {
+            (Some((dir, how)), _) => Some(Chosen { dir: dir.to_path_buf(), how }),
             (None, Some(dir)) => Some(Chosen { dir, how: ENV_VAR }),
             (None, None) => None,
         };
@@ -429,10 +430,10 @@ mod tests {
         assert!(err.contains(&dir.path().join("mocap").display().to_string()) && err.contains(ENV_VAR), "{err}");
         std::fs::create_dir_all(dir.path().join("mocap/set")).expect("mkdir");
         assert_eq!(by_env.mocap().expect("found"), dir.path().join("mocap"));
-        // The flag wins over the environment.
-        let err = Assets::locate(Some(Path::new("/nonexistent")), Some(dir.path().into())).expect_err("missing");
-        let err = err.to_string();
-        assert!(err.contains("/nonexistent") && err.contains("--assets") && err.contains("mocap"), "{err}");
+        // The caller's folder wins over the environment, and is named as the caller says the user gave it.
+        let named = Some((Path::new("/nonexistent"), "the test"));
+        let err = Assets::locate(named, Some(dir.path().into())).expect_err("missing").to_string();
+        assert!(err.contains("/nonexistent") && err.contains("(given by the test)") && err.contains("mocap"), "{err}");
         // Without a named folder: ./assets where it holds the piece (the test runs in the repository), else built in.
         assert_eq!(implicit.mocap().expect("found"), Path::new("assets/mocap"));
         let elsewhere = Assets { chosen: None, here: dir.path().join("nothing") };

@@ -56,7 +56,8 @@ enum Command {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    footfall::assets::configure(cli.assets.as_deref())?;
+    // The core names the folder; which flag gave it is the command line's to say.
+    footfall::assets::configure(cli.assets.as_deref().map(|dir| (dir, "--assets")))?;
     match cli.command {
         Command::Extract(args) => cli::extract::run(args),
         Command::PlotSteps(args) => cli::plot_steps::run(args),
@@ -96,8 +97,9 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // One line: the library errors already name file, line and problem.
-            let message = format!("{e:#}").replace('\n', " ");
+            // One line: the library errors already name file, line and problem; the command line adds which of its
+            // flags would help.
+            let message = format!("{e:#}{}", cli::hints::hint(&e).unwrap_or_default()).replace('\n', " ");
             eprintln!("error: {message}");
             ExitCode::from(if cli::is_bad_input(&e) { 2 } else { 1 })
         }

@@ -84,7 +84,7 @@ pub enum ScriptCommand {
 
 /// A script action that could not be read.
 #[derive(Debug, thiserror::Error)]
-#[error("--script action {index} `{text}`: expected {expected}")]
+#[error("action {index} `{text}`: expected {expected}")]
 pub struct ScriptError {
     /// Its place in the script, from 1.
     index: usize,

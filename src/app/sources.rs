@@ -37,6 +37,11 @@ pub struct BuiltLibrary {
 }
 
 impl BuiltLibrary {
+    /// The steps, and the captures they came from.
+    pub fn library(&self) -> &Library {
+        &self.library
+    }
+
     /// One line on what it holds.
     pub fn summary(&self) -> &str {
         &self.summary

@@ -6,6 +6,7 @@ pub mod evaluate;
 pub mod experiment;
 pub mod extract;
 pub mod fit;
+pub mod hints;
 pub mod plot_steps;
 #[cfg(feature = "render")]
 pub mod render;

@@ -44,7 +44,10 @@ pub struct ViewArgs {
 /// Runs `footfall view` until its window is closed.
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     // Read first: a typo in the script is an error before any loading or a window.
-    let script = footfall::app::script::parse(args.script.as_deref().unwrap_or_default())?;
+    // The core says which action is wrong; the flag it came in is the command line's to name. A plain error, so the
+    // exit code stays 1 as before.
+    let script = footfall::app::script::parse(args.script.as_deref().unwrap_or_default())
+        .map_err(|e| anyhow::anyhow!("--script {e}"))?;
     let path = args.path.resolve()?;
     // Mirrored steps are appended, so the library serves every planner the viewer offers; the bundled running
     // captures join the walks where the path starts fast enough to run (`view --path jog`), as for fit and render.

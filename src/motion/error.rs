@@ -20,9 +20,74 @@ pub enum Error {
         /// What was missing.
         problem: FeetError,
     },
+    /// No length unit makes the skeleton's legs a person's, and none was given.
+    #[error("{}: cannot infer the length unit: the legs have length {leg}", path.display())]
+    UnknownUnits {
+        /// The capture.
+        path: PathBuf,
+        /// Pelvis to ankle, in the file's own unit.
+        leg: f32,
+    },
+    /// A saved step library that cannot be used.
+    #[error("{}: {problem}", path.display())]
+    Library {
+        /// The library file.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: LibraryFileError,
+    },
     /// A file that cannot be read, written or used.
     #[error(transparent)]
     File(#[from] FileError),
+}
+
+/// Why a saved library file cannot be used: another file, another format version, or damaged contents.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LibraryFileError {
+    /// The file does not start with a library's magic bytes.
+    #[error("not a footfall library")]
+    NotALibrary,
+    /// Written by a footfall with another format.
+    #[error("library format version {found}, expected {expected}")]
+    Version {
+        /// The file's version.
+        found: u32,
+        /// The version this footfall reads and writes.
+        expected: u32,
+    },
+    /// The contents do not decode.
+    #[error("corrupt library ({0})")]
+    Corrupt(String),
+    /// The steps and their gaits differ in number (a damaged or hand-made file, as are the cases below).
+    #[error("inconsistent library: {gaits} gaits for {steps} steps")]
+    GaitCount {
+        /// Gaits saved.
+        gaits: usize,
+        /// Steps saved.
+        steps: usize,
+    },
+    /// A capture's skeleton or feet name joints it does not have.
+    #[error("source {source_index} has an inconsistent skeleton")]
+    Skeleton {
+        /// The capture's index.
+        source_index: usize,
+    },
+    /// A step names a capture past the library's.
+    #[error("step {step} names source {source_index} of {sources}")]
+    StepSource {
+        /// The step's index.
+        step: usize,
+        /// The capture it names.
+        source_index: usize,
+        /// Captures in the library.
+        sources: usize,
+    },
+    /// A step's frames do not fit its own lengths or its capture's skeleton.
+    #[error("step {step} has inconsistent frame data")]
+    StepFrames {
+        /// The step's index.
+        step: usize,
+    },
 }
 
 impl Error {

@@ -95,7 +95,7 @@ pub enum FeetError {
     /// No joint looked like this side's foot.
     #[error(
         "no {side} foot joint found (expected a name like LeftFoot, LeftAnkle, L_Foot, Foot_L or foot.L); \
-         candidates: {candidates}; name it with --{side}-foot"
+         candidates: {candidates}"
     )]
     NotFound {
         /// "left" or "right".
@@ -449,8 +449,8 @@ mod tests {
     #[test]
     fn missing_feet_list_candidates_and_overrides_work() {
         let s = rig(&["pelvis", "thigh_a", "shin_a", "thigh_b", "shin_b"], &[None, Some(0), Some(1), Some(0), Some(3)]);
-        let e = find_feet(&s, &FeetOverride::default()).unwrap_err().to_string();
-        assert!(e.contains("shin_a") && e.contains("--left-foot"), "{e}");
+        let e = find_feet(&s, &FeetOverride::default()).unwrap_err();
+        assert!(matches!(&e, FeetError::NotFound { side: "left", candidates } if candidates.contains("shin_a")), "{e}");
         let o =
             FeetOverride { left_foot: Some("shin_a".into()), right_foot: Some("shin_b".into()), ..Default::default() };
         let feet = find_feet(&s, &o).unwrap();

@@ -6,7 +6,6 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::files::write_atomically;
-use crate::motion::Error;
 use crate::motion::contact::Span;
 use crate::motion::feet::{Feet, Side};
 use crate::motion::skeleton::Skeleton;
@@ -14,6 +13,7 @@ use crate::motion::steps::{Extraction, Gait, Step, StepParams, extract_steps};
 use crate::motion::take::{LoadOptions, Take};
 use crate::motion::units::Units;
 use crate::motion::warning::Warning;
+use crate::motion::{Error, LibraryFileError};
 
 /// First bytes of a saved library.
 pub const MAGIC: &[u8; 8] = b"FOOTFALL";
@@ -151,6 +151,11 @@ fn collect_listed(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
 
 /// Why a file that was read gave no step, where nothing has said so yet: a capture standing still or shuffling in
 /// place reads as nothing at all otherwise.
+/// A library file that cannot be used, and why.
+fn corrupt(path: &Path, problem: LibraryFileError) -> Error {
+    Error::Library { path: path.to_path_buf(), problem }
+}
+
 fn no_steps_warning(extraction: &Extraction, segments: &[Span], contacts: &[Vec<Span>; 2]) -> Option<Warning> {
     if !extraction.steps.is_empty() || segments.is_empty() {
         return None;
@@ -263,29 +268,16 @@ impl Library {
     /// Parses bytes written by [`Self::to_bytes`]; `path` labels errors.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, Error> {
         if bytes.len() < 12 || &bytes[..8] != MAGIC {
-            return Err(Error::input(
-                path,
-                "not a footfall library (expected a file written by `footfall extract --out`)",
-            ));
+            return Err(corrupt(path, LibraryFileError::NotALibrary));
         }
         let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
         if version != FORMAT_VERSION {
-            return Err(Error::input(
-                path,
-                format!(
-                    "library format version {version}, expected {FORMAT_VERSION}: rebuild it with `footfall extract --out`"
-                ),
-            ));
+            return Err(corrupt(path, LibraryFileError::Version { found: version, expected: FORMAT_VERSION }));
         }
-        let (sources, mut steps, gaits): (Vec<Source>, Vec<Step>, Vec<Gait>) = postcard::from_bytes(&bytes[12..])
-            .map_err(|e| {
-                Error::input(path, format!("corrupt library ({e}); rebuild it with `footfall extract --out`"))
-            })?;
+        let (sources, mut steps, gaits): (Vec<Source>, Vec<Step>, Vec<Gait>) =
+            postcard::from_bytes(&bytes[12..]).map_err(|e| corrupt(path, LibraryFileError::Corrupt(e.to_string())))?;
         if gaits.len() != steps.len() {
-            return Err(Error::input(
-                path,
-                format!("inconsistent library: {} gaits for {} steps", gaits.len(), steps.len()),
-            ));
+            return Err(corrupt(path, LibraryFileError::GaitCount { gaits: gaits.len(), steps: steps.len() }));
         }
         for (step, gait) in steps.iter_mut().zip(gaits) {
             step.gait = gait;
@@ -308,14 +300,14 @@ impl Library {
                 && feet.pelvis < n
                 && feet.feet.iter().all(|f| f.ankle < n && f.hip < n && f.toe.is_none_or(|t| t < n));
             if !joints_ok {
-                return Err(Error::input(path, format!("source {i} has an inconsistent skeleton")));
+                return Err(corrupt(path, LibraryFileError::Skeleton { source_index: i }));
             }
         }
         for (i, s) in self.steps.iter().enumerate() {
             let Some(source) = self.sources.get(s.source) else {
-                return Err(Error::input(
+                return Err(corrupt(
                     path,
-                    format!("step {i} names source {} of {}", s.source, self.sources.len()),
+                    LibraryFileError::StepSource { step: i, source_index: s.source, sources: self.sources.len() },
                 ));
             };
             let n = s.end_frame.saturating_sub(s.first_frame);
@@ -332,7 +324,7 @@ impl Library {
                 || source.translating_joints.iter().any(|&j| j >= joints)
                 || s.pose_rotations.len() != n * joints
             {
-                return Err(Error::input(path, format!("step {i} has inconsistent frame data")));
+                return Err(corrupt(path, LibraryFileError::StepFrames { step: i }));
             }
         }
         Ok(())

@@ -20,5 +20,5 @@ pub mod take;
 pub mod units;
 pub mod warning;
 
-pub use error::Error;
+pub use error::{Error, LibraryFileError};
 pub use warning::Warning;

@@ -108,10 +108,7 @@ impl Take {
             (Some(u), _) => (u, false),
             (None, Some(u)) => (u, true),
             (None, None) => {
-                return Err(Error::input(
-                    path,
-                    format!("cannot infer the length unit: the legs have length {leg}; pass --units"),
-                ));
+                return Err(Error::UnknownUnits { path: path.into(), leg });
             }
         };
         // A unit that makes no human leg reads every step at the wrong scale; the steps alone would not say why.

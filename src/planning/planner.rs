@@ -12,7 +12,7 @@ pub const PATH_TABLE_HZ: f32 = 240.0;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PlanError {
     /// Nothing to choose from.
-    #[error("the step library is empty: no captures gave any steps (check the files and --contact-speed)")]
+    #[error("the step library is empty: no captures gave any steps")]
     EmptyLibrary,
     /// Walking alternates feet, so both swing sides are needed.
     #[error(

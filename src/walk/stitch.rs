@@ -27,7 +27,7 @@ use crate::walk::blend::blend_seams;
 use crate::walk::character::{Character, Transform};
 use crate::walk::lock::{footprint_times, lock_feet};
 use crate::walk::planted::planted_with_runs;
-use crate::walk::retarget::{BoneMap, Joints, Retargeter, Role, leg_length};
+use crate::walk::retarget::{BoneMap, Joints, RetargetError, Retargeter, Role, leg_length};
 use crate::walk::sample::{PlanSampler, Scratch, world_positions_with};
 use crate::walk::turn::turn_in_place;
 use crate::walk::{Error, PlanMismatch, Walk};
@@ -185,15 +185,13 @@ fn stitch_chained(
         && let Some(side) = [Side::Left, Side::Right].into_iter().find(|s| walk.planted[s.index()].is_empty())
     {
         let ankle = &character.nodes[walk.legs[side.index()][2]].name;
-        return Err(Error::input(
-            &character.path,
-            format!(
-                "cannot be driven: its {} foot ('{ankle}') is never planted in the {} steps stitched onto it; \
-                 check which joints drive it with walk --print-bone-map, or give a bone map with --bone-map",
-                side.name(),
-                plan.steps.len()
-            ),
-        ));
+        return Err(RetargetError::NeverPlanted {
+            what: character.path.display().to_string(),
+            side: side.name(),
+            ankle: ankle.clone(),
+            steps: plan.steps.len(),
+        }
+        .into());
     }
     if options.lock_feet {
         lock_feet(&mut walk, character, (options.release_s * fps).round() as usize, &footprint_times(plan));

@@ -6,6 +6,7 @@ use glam::Vec3;
 
 use crate::walk::Error;
 use crate::walk::character::Character;
+use crate::walk::retarget::RetargetError;
 use crate::walk::{Walk, node_tracks};
 
 /// Under this part of the distance the hips travel, a foot is not walking: on a walk each foot goes as far as the
@@ -47,16 +48,14 @@ pub fn check_feet_travel(walk: &Walk, character: &Character) -> Result<(), Error
     let Some(&(side, foot_m, hips_m)) = idle.first() else { return Ok(()) };
     let names: Vec<String> =
         idle.iter().map(|&(s, ..)| format!("'{}'", character.node_label(walk.legs[s][2]))).collect();
-    Err(Error::input(
-        &character.path,
-        format!(
-            "cannot be driven: its foot joint {} travels {foot_m:.2} m while the hips travel {hips_m:.2} m (a foot \
-             must go at least a tenth as far): it is not the joint {} foot's mesh follows; check which joints drive \
-             the feet with walk --print-bone-map, or give a bone map with --bone-map",
-            names.join(" and "),
-            if idle.len() == 2 { "either" } else { ["the left", "the right"][side] }
-        ),
-    ))
+    Err(RetargetError::FeetStill {
+        what: character.path.display().to_string(),
+        joints: names.join(" and "),
+        foot_m,
+        hips_m,
+        which: if idle.len() == 2 { "either" } else { ["the left", "the right"][side] },
+    }
+    .into())
 }
 
 #[cfg(test)]
@@ -107,9 +106,12 @@ mod tests {
         let (c, walk) = standing_left_foot();
         let ([left, right], hips) = feet_and_hips_travel_m(&walk, &c);
         assert!(left < 1e-6 && (right - 5.0).abs() < 1e-3 && (hips - 5.0).abs() < 1e-3, "{left} {right} {hips}");
-        let err = check_feet_travel(&walk, &c).expect_err("the left foot never moves").to_string();
-        assert!(err.contains("'FootL' travels 0.00 m while the hips travel 5.00 m"), "{err}");
-        assert!(err.contains("standing.glb") && err.contains("--print-bone-map"), "{err}");
+        let err = check_feet_travel(&walk, &c).expect_err("the left foot never moves");
+        assert!(
+            matches!(&err, Error::Retarget(RetargetError::FeetStill { what, joints, foot_m, hips_m, which: "the left" })
+                if what.ends_with("standing.glb") && joints == "'FootL'" && *foot_m < 1e-6 && (hips_m - 5.0).abs() < 1e-3),
+            "{err}"
+        );
         let path = crate::planning::path::PathFile::builtin("line").expect("line");
         let m = measure_walk(&walk, &c, &path);
         // Skating on the planted left ankle would read exactly 0: the foot is not what is seen, so it is not a score.

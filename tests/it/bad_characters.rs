@@ -68,8 +68,12 @@ fn each_broken_character_is_refused_or_repaired_as_its_manifest_says() {
             (exit, loaded) => panic!("{}: expected exit {exit}, loaded {:?}", case.file, loaded.map(|c| c.warnings)),
         }
     }
-    let err = Character::load(&dir().join("missing_buffer.gltf")).expect_err("missing").to_string();
-    assert!(err.contains("missing: missing.bin"), "{err}");
+    let file = dir().join("missing_buffer.gltf");
+    let err = Character::load(&file).expect_err("missing");
+    assert_eq!(
+        (&err.path, err.message.as_str()),
+        (&file, "cannot read glTF: No such file or directory (os error 2) (missing: missing.bin)")
+    );
 }
 
 #[test]

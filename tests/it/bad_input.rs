@@ -4,7 +4,10 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+use footfall::motion::feet::FeetError;
 use footfall::motion::take::{LoadOptions, Take};
+
+use crate::common::{assert_line, only_stderr_line};
 
 struct Case {
     path: PathBuf,
@@ -67,8 +70,23 @@ fn the_cli_exits_2_with_one_line() {
 #[test]
 fn feet_not_found_lists_candidates() {
     let path = crate::common::root().join("tests/bvh_bad/no_feet.bvh");
-    let e = Take::load(&path, &LoadOptions::default()).unwrap_err().to_string();
-    assert!(e.contains("LeftPaw") && e.contains("LeftUpLeg") && e.contains("--left-foot"), "{e}");
+    let e = Take::load(&path, &LoadOptions::default()).unwrap_err();
+    let candidates = "Hips, LeftUpLeg, LeftLeg, LeftPaw, RightUpLeg, RightLeg, RightPaw";
+    assert!(
+        matches!(&e, footfall::motion::Error::Feet { path: p, problem: FeetError::NotFound { side: "left", candidates: c } }
+            if p == &path && c == candidates),
+        "{e}"
+    );
+    // The library says what is missing; the command line adds the flag that names the joint.
+    let out = Command::new(env!("CARGO_BIN_EXE_footfall")).arg("extract").arg(&path).output().unwrap();
+    assert_eq!(
+        only_stderr_line(&out),
+        format!(
+            "error: {}: no left foot joint found (expected a name like LeftFoot, LeftAnkle, L_Foot, Foot_L or foot.L); \
+             candidates: {candidates}; name it with --left-foot",
+            path.display()
+        )
+    );
     // Naming the joints makes the same file load.
     let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(["extract", "--left-foot", "LeftPaw", "--right-foot", "RightPaw", "--json"])
@@ -85,7 +103,7 @@ fn usage_errors_and_missing_files_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     let out = Command::new(bin).args(["extract", "no/such/file.bvh"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.bvh"));
+    assert_eq!(only_stderr_line(&out), "error: no/such/file.bvh: cannot read: No such file or directory (os error 2)");
     let out = Command::new(bin).arg("frobnicate").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
@@ -170,26 +188,46 @@ fn odd_inputs_say_what_they_are() {
     let file = dir.path().join("short.bvh");
     std::fs::write(&file, format!("{head}Frame Time:{time_line}\n{short}")).unwrap();
     let report = json(&[file.as_os_str()]);
-    let warnings = report["files"][0]["warnings"].to_string();
-    assert!(warnings.contains("0.33 s long, shorter than the 0.5 s"), "{warnings}");
+    assert_eq!(
+        report["files"][0]["warnings"],
+        serde_json::json!([
+            "the file is 0.33 s long, shorter than the 0.5 s a piece of motion needs: no steps come from it"
+        ])
+    );
     // Standing still for two seconds: read, and said to give no steps because no foot lifts.
     let still: String = std::iter::repeat_n(format!("{}\n", rows.lines().next().unwrap()), 60).collect();
     let head_still = head.replace("Frames: 10", "Frames: 60");
     let file_still = dir.path().join("still.bvh");
     std::fs::write(&file_still, format!("{head_still}Frame Time:{time_line}\n{still}")).unwrap();
-    let warnings = json(&[file_still.as_os_str()])["files"][0]["warnings"].to_string();
-    assert!(warnings.contains("no steps: neither foot lifts off"), "{warnings}");
+    assert_eq!(
+        json(&[file_still.as_os_str()])["files"][0]["warnings"],
+        serde_json::json!(["no steps: neither foot lifts off (both stay slower than --contact-speed throughout)"])
+    );
     let lib = dir.path().join("lib.fflib");
     let out = Command::new(bin).arg("extract").arg(&file).arg("--out").arg(&lib).output().unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not saved: no capture gave any steps"));
+    assert_line(
+        &String::from_utf8_lossy(&out.stderr),
+        &format!(
+            "error: {}: not saved: no capture gave any steps (each file's warnings above say why; check \
+             --contact-speed)",
+            lib.display()
+        ),
+    );
     assert!(!lib.exists());
 
     // Planning with one's own captures shows what reading them warned about, as extract does.
     let out =
         Command::new(bin).args(["fit", "--path", "line", "--units", "mm", "--library"]).arg(&walk).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("with the given unit mm the legs are 0.09 m long"), "{stderr}");
+    let in_mm = |file: &std::path::Path| {
+        format!(
+            "warning: {}: with the given unit mm the legs are 0.09 m long, where a person's are about 0.95 m; \
+             --units cm makes them 0.87 m: is the unit right?",
+            file.display()
+        )
+    };
+    assert_line(&stderr, &in_mm(&walk));
 
     let one = dir.path().join("one");
     std::fs::create_dir(&one).unwrap();
@@ -208,8 +246,15 @@ fn odd_inputs_say_what_they_are() {
     };
     let (code, stderr) = resynth(&[]);
     assert_eq!(code, Some(2), "{stderr}");
-    assert!(stderr.contains("needs at least two captures"), "{stderr}");
+    assert_line(
+        &stderr,
+        &format!(
+            "error: {}: left out, no steps remain to plan it with: each capture is planned with the others' steps, so \
+             resynthesis needs at least two captures that give steps",
+            one.join("walk.bvh").display()
+        ),
+    );
     // And resynthesis of one's own folder says what reading it warned about.
     let (_, stderr) = resynth(&["--units", "mm"]);
-    assert!(stderr.contains("with the given unit mm the legs are 0.09 m long"), "{stderr}");
+    assert_line(&stderr, &in_mm(&one.join("walk.bvh")));
 }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-use crate::common::root;
+use crate::common::{only_stderr_line, root};
 
 fn footfall(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_footfall")).args(args).current_dir(root()).output().expect("runs")
@@ -40,27 +40,44 @@ fn each_degenerate_path_gets_its_own_error_and_exit_code_2() {
 fn unknown_path_names_and_libraries_without_steps_exit_2() {
     let out = footfall(&["fit", "--library", "assets/mocap/cmu-03", "--path", "circle"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr_of(&out).contains("built-ins: line, spiral, long"), "{}", stderr_of(&out));
+    assert_eq!(
+        only_stderr_line(&out),
+        "error: circle: no such path file, and not a built-in path (built-ins: line, spiral, long, zigzag, stopgo, \
+         uturn, door, curb, puddles, stones, sidestep, backup, jog, run, walk-run-walk, sprint)"
+    );
     let out = footfall(&["fit", "--library", "tests/bvh_good_tiny.bvh", "--path", "line"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr_of(&out).contains("the step library is empty"), "{}", stderr_of(&out));
+    // The planner says the library is empty; the command line adds the flag that decides what a step is.
+    crate::common::assert_line(
+        &stderr_of(&out),
+        "error: the step library is empty: no captures gave any steps (check the files and --contact-speed)",
+    );
     let out = footfall(&["fit", "--path", "line", "--method", "magic"]);
     assert_eq!(out.status.code(), Some(2), "usage errors exit 2");
     // A mistyped data set is named back as the folder meant.
     let out = footfall(&["fit", "--library", "assets/mocap/cmu-3"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr_of(&out));
-    assert!(stderr_of(&out).contains("did you mean assets/mocap/cmu-03?"), "{}", stderr_of(&out));
+    assert_eq!(
+        only_stderr_line(&out),
+        "error: assets/mocap/cmu-3: cannot read: No such file or directory (os error 2); did you mean \
+         assets/mocap/cmu-03?"
+    );
     // An image under another format's name.
     let out = footfall(&["fit", "--library", "assets/mocap/cmu-03", "--plot", "fit.jpg"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr_of(&out));
-    assert!(stderr_of(&out).contains("--plot writes PNG"), "{}", stderr_of(&out));
+    assert_eq!(only_stderr_line(&out), "error: fit.jpg: --plot writes PNG: give a file ending in .png");
 }
 
 #[test]
 fn fit_walks_the_line_by_default_like_render_and_walk() {
     let out = footfall(&["fit", "--library", "assets/mocap/cmu-03"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("line"), "{}", String::from_utf8_lossy(&out.stdout));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        stdout.lines().next(),
+        Some("best on line (10.0 s, 10.0 m) with 10 library steps: 15 steps"),
+        "{stdout}"
+    );
 }
 
 #[test]
@@ -123,7 +140,11 @@ fn evaluate_and_experiment_say_what_reading_the_user_s_captures_warned_about() {
         ]);
         let err = stderr_of(&out);
         assert_eq!(out.status.code(), Some(0), "{command}: {err}");
-        let warned = err.lines().filter(|l| l.contains("007_03.bvh") && l.contains("dropped 1 frame")).count();
+        let warning = format!(
+            "warning: {}: dropped 1 frame(s) where the pelvis jumps (first: frame 0)",
+            dataset.join("007_03.bvh").display()
+        );
+        let warned = err.lines().filter(|l| *l == warning).count();
         assert_eq!(warned, 1, "{command}: the warning once, got:\n{err}");
     }
 }

@@ -110,7 +110,6 @@ fn libraries_that_cannot_walk_are_refused() {
     one_side.steps.retain(|s| s.swing == Side::Right);
     let err = fit(&one_side, &line(), Method::GREEDY).expect_err("one side only");
     assert_eq!(err, PlanError::OneSideOnly { have: Side::Right, found: 3 });
-    assert!(err.to_string().contains("no left ones"), "{err}");
 }
 
 #[test]

@@ -9,6 +9,8 @@ use footfall::app::sources::{LibrarySetup, bundled_characters, load_character};
 use footfall::assets::BUILT_IN;
 use footfall::motion::library::BuildOptions;
 
+use crate::common::only_stderr_line;
+
 fn footfall_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(args)
@@ -55,7 +57,14 @@ fn the_main_command_works_from_an_empty_folder() {
 fn the_walk_exports_from_an_empty_folder() {
     let empty = tempfile::tempdir().expect("temp dir");
     let stdout = ok(&footfall_in(empty.path(), &["walk", "--path", "line", "--out", "out/walk.glb"]));
-    assert!(stdout.contains("<built-in>/characters/CesiumMan.glb on line"), "{stdout}");
+    // The first line, but for how long stitching took.
+    let first = stdout.lines().next().unwrap_or_default();
+    let (said, timed) = first.rsplit_once(" in ").unwrap_or_default();
+    assert_eq!(
+        said,
+        "<built-in>/characters/CesiumMan.glb on line: 603 frames (10.0 s at 60 fps), stitched and retargeted"
+    );
+    assert!(timed.strip_suffix(" ms").is_some_and(|ms| ms.parse::<u32>().is_ok()), "{stdout}");
     assert!(std::fs::metadata(empty.path().join("out/walk.glb")).expect("a GLB").len() > 100_000);
 }
 
@@ -63,28 +72,37 @@ fn the_walk_exports_from_an_empty_folder() {
 fn a_named_assets_folder_that_is_not_there_says_where_it_looked() {
     let empty = tempfile::tempdir().expect("temp dir");
     let out = footfall_in(empty.path(), &["fit", "--path", "line", "--assets", "/nonexistent"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.starts_with("error: /nonexistent: no such folder (given by --assets)") && err.contains("mocap/"),
-        "{err}"
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    // The core names the folder and what it looked for; the command line says which flag named it.
+    assert_eq!(
+        only_stderr_line(&out),
+        "error: /nonexistent: no such folder (given by --assets); footfall looked there for mocap/ (the captures) and \
+         characters/CesiumMan.glb"
     );
-    assert_eq!(err.lines().count(), 1, "{err}");
     let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(["fit", "--path", "line"])
         .current_dir(empty.path())
         .env(footfall::assets::ENV_VAR, "/nowhere/assets")
         .output()
         .expect("runs");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("/nowhere/assets") && err.contains("FOOTFALL_ASSETS"), "{err}");
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        only_stderr_line(&out),
+        "error: /nowhere/assets: no such folder (given by FOOTFALL_ASSETS); footfall looked there for mocap/ (the \
+         captures) and characters/CesiumMan.glb"
+    );
     // A folder that is there but holds no captures: the place looked in is named.
     let dir = empty.path().to_str().expect("utf-8");
     let out = footfall_in(empty.path(), &["fit", "--path", "line", "--assets", dir]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains(&empty.path().join("mocap").display().to_string()) && err.contains("--assets"), "{err}");
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        only_stderr_line(&out),
+        format!(
+            "error: {}: no captures here: expected a folder of data sets, one subfolder of BVH files each (looked \
+             here as --assets names {dir})",
+            empty.path().join("mocap").display()
+        )
+    );
     // Given explicitly, a library needs no assets folder.
     let bandai = crate::common::root().join("assets/mocap/bandai");
     let bandai = bandai.to_str().expect("utf-8");
@@ -99,13 +117,13 @@ fn the_viewers_data_sets_and_characters_work_from_the_built_in_copies() {
     assert_eq!(names, ["bandai", "bandai-1", "cmu-03", "cmu-07", "cmu-131"]);
     assert!(setup.datasets().iter().all(|d| d.2), "all ticked by default");
     let built = setup.build().expect("builds");
-    assert!(built.summary().contains("from 52 file(s)"), "{}", built.summary());
+    assert_eq!(built.library().sources.len(), 52, "{}", built.summary());
     // Re-extraction with other parameters, one data set: as from a folder.
     let mut one = LibrarySetup::discover(&root, &[root.join("cmu-07")], BuildOptions::default());
     assert_eq!(one.chosen(), [root.join("cmu-07")]);
     one.options_mut().load.contact.speed_threshold_mps = 0.5;
     let rebuilt = one.build().expect("rebuilds");
-    assert!(rebuilt.summary().contains("from 12 file(s)"), "{}", rebuilt.summary());
+    assert_eq!(rebuilt.library().sources.len(), 12, "{}", rebuilt.summary());
     let characters = bundled_characters(&Path::new(BUILT_IN).join("characters"));
     assert_eq!(characters.len(), 1);
     assert!(load_character(&characters[0]).is_ok());

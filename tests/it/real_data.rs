@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
-use footfall::motion::Warning;
 use footfall::motion::feet::Side;
 use footfall::motion::ground::{ground, yaw_of};
 use footfall::motion::library::Library;
 use footfall::motion::units::Units;
+use footfall::motion::{LibraryFileError, Warning};
 
 fn assets() -> PathBuf {
     crate::common::mocap("")
@@ -232,11 +232,18 @@ fn saved_library_round_trips() {
     // A damaged file is refused with a clear error, never a panic.
     let mut bytes = std::fs::read(&path).unwrap();
     bytes.truncate(bytes.len() / 2);
-    let e = Library::from_bytes(&bytes, &path).unwrap_err().to_string();
-    assert!(e.contains("corrupt library"), "{e}");
+    let e = Library::from_bytes(&bytes, &path).unwrap_err();
+    assert!(
+        matches!(&e, footfall::motion::Error::Library { path: p, problem: LibraryFileError::Corrupt(_) } if p == &path),
+        "{e}"
+    );
     bytes[8] = 99;
-    let e = Library::from_bytes(&bytes, &path).unwrap_err().to_string();
-    assert!(e.contains("format version 99"), "{e}");
+    let e = Library::from_bytes(&bytes, &path).unwrap_err();
+    assert!(
+        matches!(&e, footfall::motion::Error::Library { problem: LibraryFileError::Version { found: 99, expected }, .. }
+            if *expected != 99),
+        "{e}"
+    );
 }
 
 /// `bvh` as a Z-up exporter writes it: the root's offset, translation and rotation turned +90° about X, so what

@@ -24,10 +24,11 @@ use footfall::motion::library::Library;
 use footfall::planning::path::PathFile;
 use footfall::planning::plan::Plan;
 use footfall::planning::{Method, fit};
+use footfall::walk::Error as WalkError;
 use footfall::walk::Walk;
 use footfall::walk::character::Character;
 use footfall::walk::metrics::{WalkMetrics, measure_walk};
-use footfall::walk::retarget::{Role, character_map};
+use footfall::walk::retarget::{RetargetError, Role, character_map};
 use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::{Mat4, Quat, Vec3};
 use rig_corpus::{Glb, ROLES, names, role};
@@ -721,17 +722,52 @@ fn a_rig_that_cannot_be_mapped_is_refused_naming_the_missing_roles() {
     let err = character_map(&c, None)
         .and_then(|map| stitch(lib, plan, &c, &map, &StitchOptions::default()).map(|_| ()))
         .expect_err("no legs to drive");
-    let text = err.to_string();
-    for role in ["LeftLowerLeg", "LeftFoot", "RightLowerLeg", "RightFoot"] {
-        assert!(text.contains(role), "{text}");
-    }
-    assert!(text.contains("unmappable.glb") && text.contains("--bone-map"), "{text}");
-    assert!(!text.contains(".bvh"), "the character's fault is named on the character, not a capture: {text}");
+    // The character's fault, named on the character (not a capture's `CaptureRetarget`).
+    assert!(
+        matches!(&err, WalkError::Retarget(RetargetError::NoLegs { what, missing, .. })
+            if what.ends_with("unmappable.glb")
+                && missing == &[Role::LeftLowerLeg, Role::LeftFoot, Role::RightLowerLeg, Role::RightFoot]),
+        "{err}"
+    );
     assert_eq!(ROLES.len(), 19);
 }
 
+// `walk` is built with the renderer (it can draw a GIF).
+#[cfg(feature = "render")]
+#[test]
+fn the_command_line_says_which_flag_maps_a_rig_it_cannot() {
+    let (mut g, n) = cesium();
+    for (k, key) in ["l_low", "l_foot", "l_toe", "r_low", "r_foot", "r_toe"].into_iter().enumerate() {
+        g.rename(n[role(key)], &format!("bone{k}"));
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("unmappable.glb");
+    g.write(&file);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["walk", "--library"])
+        .arg(root().join("assets/mocap/cmu-03"))
+        .args(["--path", "line", "--method", "greedy", "--out"])
+        .arg(dir.path().join("walk.glb"))
+        .arg("--character")
+        .arg(&file)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    // The library's error says what is missing; the command line adds the flag that gives a map.
+    let line = crate::common::only_stderr_line(&out);
+    let (_, said) = line.split_once("unmappable.glb: ").expect("the character named");
+    assert_eq!(
+        said,
+        "no legs found: missing LeftLowerLeg, LeftFoot, RightLowerLeg, RightFoot (joints: Z_UP, Armature, \
+         Skeleton_torso_joint_1, Skeleton_torso_joint_2, torso_joint_3, Skeleton_neck_joint_1, Skeleton_neck_joint_2, \
+         Skeleton_arm_joint_L__4_, Skeleton_arm_joint_L__3_, Skeleton_arm_joint_L__2_, Skeleton_arm_joint_R, \
+         Skeleton_arm_joint_R__2_, Skeleton_arm_joint_R__3_, leg_joint_L_1, bone0, bone1, bone2, leg_joint_R_1, bone3, \
+         bone4, bone5, Cesium_Man); give a bone map with --bone-map"
+    );
+}
+
 /// The error of stitching variant `name`, loaded as `label`.glb, with the bone map `map_json`.
-fn refused_with_map(name: &str, label: &str, map_json: &str) -> String {
+fn refused_with_map(name: &str, label: &str, map_json: &str) -> WalkError {
     let v = variants().into_iter().find(|v| v.name == name).expect("variant");
     let (g, _) = (v.make)();
     let (dir, c) = load(label, &g);
@@ -741,7 +777,7 @@ fn refused_with_map(name: &str, label: &str, map_json: &str) -> String {
     let (lib, plan) = planned();
     match stitch(lib, plan, &c, &map, &StitchOptions::default()) {
         Ok(_) => panic!("{name} with {map_json} walked"),
-        Err(e) => e.to_string(),
+        Err(e) => e,
     }
 }
 
@@ -750,9 +786,14 @@ fn a_foot_off_its_leg_far_from_where_the_leg_ends_is_refused_naming_the_joints()
     // A bone map that gives the feet to the pole targets (half a metre before the knees): no leg ends there.
     let err =
         refused_with_map("ik-feet", "poles", r#"{"names": {"left_foot": "PoleTargetL", "right_foot": "PoleTargetR"}}"#);
-    for name in ["poles.glb", "'PoleTargetL'", "'LowerLegL'", "'LowerLegL_end'", "--bone-map"] {
-        assert!(err.contains(name), "{name} missing from: {err}");
-    }
+    assert!(
+        matches!(&err, WalkError::Retarget(RetargetError::FootOffChain { what, side: "left", reason })
+            if what.ends_with("poles.glb")
+                && reason
+                    == "'PoleTargetL' is not below its lower leg 'LowerLegL' (an IK control?), and it stands 0.63 m \
+                        from 'LowerLegL_end', where that leg ends (0.28 m below the knee)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -763,7 +804,12 @@ fn a_rig_whose_legs_move_no_mesh_is_refused_with_its_reason() {
         "shoes",
         r#"{"names": {"left_foot": "FootL", "right_foot": "FootR"}}"#,
     );
-    assert!(err.contains("cannot be driven") && err.contains("'FootL'") && err.contains("shoes.glb"), "{err}");
+    assert!(
+        matches!(&err, WalkError::Retarget(RetargetError::Undriven { what, idle })
+            if what.ends_with("shoes.glb")
+                && idle == &[(Role::LeftFoot, "FootL".to_string()), (Role::RightFoot, "FootR".to_string())]),
+        "{err}"
+    );
 }
 
 #[test]
@@ -889,10 +935,14 @@ fn walk_prints_the_bone_map_it_used() {
     let out = walk_with_bone_map(&g, "mixamo.glb", &[]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
-    for line in ["left_foot", "mixamorig:LeftFoot", "hips", "mixamorig:Hips", "right_toe", "mixamorig:RightToeBase"] {
-        assert!(text.contains(line), "{line} missing from:\n{text}");
+    for line in [
+        "  left_foot        → mixamorig:LeftFoot",
+        "  hips             → mixamorig:Hips",
+        "  right_toe        → mixamorig:RightToeBase",
+        "  unmapped (keep their bind pose): left_shoulder, right_shoulder",
+    ] {
+        crate::common::assert_line(&text, line);
     }
-    assert!(text.contains("unmapped") && text.contains("left_shoulder"), "{text}");
 }
 
 // `walk` is built with the renderer (it can draw a GIF).
@@ -914,7 +964,12 @@ fn walk_on_the_robot_says_how_it_drives_its_feet_and_warns_once() {
     }
     let warnings: Vec<&str> = stderr.lines().filter(|l| l.starts_with("warning")).collect();
     assert_eq!(warnings.len(), 1, "{warnings:#?}");
-    assert!(warnings[0].contains("ROBOT.glb: 14 of its own animations animate morph target weights"), "{warnings:?}");
+    let (_, said) = warnings[0].split_once("ROBOT.glb: ").expect("the character named");
+    assert_eq!(
+        said,
+        "14 of its own animations animate morph target weights; footfall does not play them; 3 meshes have morph \
+         targets, drawn in their base shape"
+    );
     let metrics: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
     assert!(metrics["skin_below_floor_mm"].as_f64().is_some_and(|mm| mm < 3.0), "{metrics}");
     assert!(metrics["foot_skate_mm_per_frame"].as_f64().is_some(), "{metrics}");

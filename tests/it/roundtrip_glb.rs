@@ -516,9 +516,12 @@ fn compressed_files_are_refused_with_the_command_that_decompresses_them() {
         let (mut json, bin) = cesium_man_parts();
         require(&mut json, ext);
         let file = write_variant(dir.path(), &format!("{ext}.glb"), &glb_bytes(&json, &bin));
-        let err = Character::load(&file).expect_err("compressed meshes are refused").to_string();
-        assert!(err.contains(ext) && err.contains("npx @gltf-transform/cli copy"), "{err}");
-        assert!(err.contains(&format!("{ext}.glb")), "names the file: {err}");
+        let err = Character::load(&file).expect_err("compressed meshes are refused");
+        let said = format!(
+            "its meshes are compressed ({ext} in extensionsRequired), which footfall cannot decode; decompress it first \
+             with glTF-Transform: npx @gltf-transform/cli copy {ext}.glb uncompressed.glb"
+        );
+        assert_eq!((&err.path, &err.message), (&file, &said), "names the file and the command");
         let bytes = std::fs::read(&file).expect("reads");
         let err = Character::from_slice(&bytes, &file).expect_err("from bytes too").to_string();
         assert!(err.contains(ext), "{err}");
@@ -526,8 +529,14 @@ fn compressed_files_are_refused_with_the_command_that_decompresses_them() {
     let (mut json, bin) = cesium_man_parts();
     require(&mut json, "EXT_not_a_real_extension");
     let file = write_variant(dir.path(), "unknown.glb", &glb_bytes(&json, &bin));
-    let err = Character::load(&file).expect_err("an unknown required extension").to_string();
-    assert!(err.contains("EXT_not_a_real_extension"), "{err}");
+    let err = Character::load(&file).expect_err("an unknown required extension");
+    // The extensions it reads follow, as many as the glTF reader's features enable.
+    let (said, readable) = err.message.split_once("; expected none beyond ").unwrap_or_default();
+    assert_eq!(
+        (&err.path, said),
+        (&file, "requires the glTF extension EXT_not_a_real_extension, which footfall cannot read")
+    );
+    assert!(readable.starts_with("KHR_mesh_quantization, "), "{err}");
 }
 
 #[test]

@@ -75,7 +75,7 @@ fn the_library_panel_re_extracts_and_bad_sources_leave_the_session_as_it_was() {
     assert!(viewer.settle(120.0));
     let after = viewer.library().steps.len();
     assert!(after < before && after > 0, "{before} -> {after} steps");
-    assert!(viewer.library_summary().contains("mirrored"), "{}", viewer.library_summary());
+    assert!(viewer.library().steps.iter().any(|s| s.mirrored), "{}", viewer.library_summary());
     let plan_after = viewer.fitted().map(|f| f.plan().steps.clone()).expect("refitted");
     assert_ne!(plan_before, plan_after, "the walk was replanned on the new library");
     // No data set ticked: an error, and the library and walk stay.
@@ -85,14 +85,20 @@ fn the_library_panel_re_extracts_and_bad_sources_leave_the_session_as_it_was() {
     assert_eq!(viewer.library().steps.len(), after);
     assert!(viewer.error().is_some_and(|e| e.starts_with("library unchanged")), "{:?}", viewer.error());
     // A malformed capture: the rebuild fails naming the file, and the library stays.
-    let bad = crate::common::root().join("tests/bvh_bad/bad_channel_count.bvh");
+    let bad_file = crate::common::root().join("tests/bvh_bad/bad_channel_count.bvh");
     viewer.setup_mut().set_chosen(0, true);
-    viewer.add_capture(bad);
+    viewer.add_capture(bad_file.clone());
     assert!(viewer.settle(120.0));
     assert_eq!(viewer.library().steps.len(), after);
-    assert!(viewer.error().is_some_and(|e| e.contains("bad_channel_count.bvh")), "{:?}", viewer.error());
+    assert_eq!(
+        viewer.error(),
+        Some(
+            format!("library unchanged: {}:5: expected a channel count from 0 to 6, found '9'", bad_file.display())
+                .as_str()
+        )
+    );
     viewer.add_capture("no/such/folder".into());
-    assert!(viewer.error().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error());
+    assert_eq!(viewer.error(), Some("no/such/folder: no such file or folder"));
 }
 
 #[test]
@@ -115,7 +121,14 @@ fn the_character_can_be_switched_and_a_broken_one_is_refused() {
     // RiggedSimple loads but has no legs to map: the trial stitch fails, and RiggedFigure and its walk stay.
     viewer.choose_character(dir.join("assets/characters/RiggedSimple/RiggedSimple.gltf"));
     assert!(viewer.settle(60.0));
-    assert!(viewer.error().is_some_and(|e| e.contains("no legs found")), "{:?}", viewer.error());
+    let simple = dir.join("assets/characters/RiggedSimple/RiggedSimple.gltf");
+    // The library's words alone: the viewer has no --bone-map to name.
+    let said = format!(
+        "character unchanged: {}: no legs found: missing Hips, LeftUpperLeg, LeftLowerLeg, LeftFoot, RightUpperLeg, \
+         RightLowerLeg, RightFoot (joints: unnamed)",
+        simple.display()
+    );
+    assert_eq!(viewer.error(), Some(said.as_str()));
     assert_eq!(viewer.character_file(), figure);
     let f = viewer.fitted().expect("the old walk stays");
     assert!(std::sync::Arc::ptr_eq(f.character(), viewer.character()));
@@ -182,7 +195,15 @@ fn a_script_typo_is_an_error_before_any_window() {
         .expect("runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("--script action 3 `paly`: expected one of add X,Z"), "{stderr}");
+    // The core says which action is wrong; the command line names the flag it came in.
+    assert_eq!(
+        crate::common::only_stderr_line(&out),
+        "error: --script action 3 `paly`: expected one of add X,Z | play | pause | frame | camera \
+         YAW,PITCH,DIST[,X,Z] | time SECONDS | hover FOOTPRINT | numbers | only SECTION | wait FRAMES | drop FILE | \
+         path NAME | tool points|stance|start|circle|rectangle|stone | click X,Z | drag X,Z X,Z | keepout X,Z,R | \
+         rect X,Z,X,Z | stone X,Z[,left|right] | stance|start X,Z,DEG[,WIDTH] | facing I,DEG|none | select point \
+         I|region I|stone I|stance|start | delete | undo | redo | save FILE | screenshot FILE | quit"
+    );
 }
 
 #[test]
@@ -233,14 +254,29 @@ fn dropped_files_open_with_the_loaders_of_their_fields() {
     // Anything else says what the viewer opens, naming the file; a broken file of a known kind names its problem.
     viewer.drop_file(crate::common::root().join("Cargo.toml"));
     let e = viewer.error().unwrap_or_default().to_string();
-    assert!(e.contains("Cargo.toml") && e.contains("drop BVH files or folders"), "{e}");
+    assert_eq!(
+        e,
+        format!(
+            "{}: not a file the viewer opens; drop BVH files or folders of them (library), a glTF/GLB character or a \
+             path JSON file",
+            crate::common::root().join("Cargo.toml").display()
+        )
+    );
     let broken = dir.path().join("broken.json");
     std::fs::write(&broken, "{ not json").expect("write");
     viewer.drop_file(broken);
-    assert!(viewer.error().is_some_and(|e| e.contains("broken.json")), "{:?}", viewer.error());
+    let said = format!(
+        "{}: line 1, column 3: key must be a string; expected a path {{\"control_points\": [{{\"x\": .., \"z\": .., \
+         \"time_s\": ..}}, ..]}}",
+        dir.path().join("broken.json").display()
+    );
+    assert_eq!(viewer.error(), Some(said.as_str()));
     assert_eq!(viewer.state().points(), points, "the path stays");
     viewer.drop_file(dir.path().join("gone.bvh"));
-    assert!(viewer.error().is_some_and(|e| e.contains("no such file")), "{:?}", viewer.error());
+    assert_eq!(
+        viewer.error(),
+        Some(format!("{}: no such file or folder", dir.path().join("gone.bvh").display()).as_str())
+    );
 }
 
 #[test]
@@ -254,7 +290,7 @@ fn saves_never_replace_a_file_the_user_did_not_choose() {
     assert!(viewer.error().is_none(), "{:?}", viewer.error());
     let bytes = std::fs::read(&glb).expect("written");
     assert_eq!(&bytes[..4], b"glTF");
-    assert!(viewer.status().contains("walk.glb"), "{}", viewer.status());
+    assert_eq!(viewer.status(), format!("walk GLB written to {}", glb.display()));
     // Written by this session: saved again without asking.
     std::fs::write(&glb, "older").expect("write");
     viewer.save(SaveKind::Glb);

@@ -194,8 +194,13 @@ fn rigs_that_cannot_walk_say_why() {
     let err = err.to_string();
     assert_eq!(err.matches("bad.json").count(), 1, "the file named once: {err}");
     std::fs::write(&bad, r#"{"indices": {"hips": 99}}"#).expect("write");
-    let err = character_map(&cesium_man(), Some(&bad)).expect_err("index past the skin").to_string();
-    assert!(err.contains("past the skin"), "{err}");
+    let err = character_map(&cesium_man(), Some(&bad)).expect_err("index past the skin");
+    let skin = cesium_man().joints.len();
+    assert!(
+        matches!(&err, WalkError::BoneMap(BoneMapError::PastTheSkin { origin, role: Role::Hips, index: 99, joints })
+            if origin == &bad && *joints == skin),
+        "{err}"
+    );
     // CesiumMan in centimetres with no scale to metres: a figure 150 m tall, which walks with feet never planted.
     // The size says what is wrong; one scaled back to metres at a new root walks.
     for (scale, walks) in [(100.0, false), (0.01, false), (1.0, true)] {
@@ -256,11 +261,9 @@ fn exported_glb_reads_back_and_passes_the_khronos_validator() {
         .output()
         .expect("node runs");
     let report = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success() && report.contains("\"errors\":0"),
-        "{report}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let counts: serde_json::Value = serde_json::from_str(&report)
+        .unwrap_or_else(|e| panic!("{e}: {report}{}", String::from_utf8_lossy(&out.stderr)));
+    assert!(out.status.success() && counts["errors"] == 0, "{report}{}", String::from_utf8_lossy(&out.stderr));
 }
 
 fn skeleton_fk(walk: &footfall::walk::export::SkeletonWalk, frame: usize) -> Vec<Vec3> {
@@ -358,17 +361,17 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
             .args(args)
             .output()
             .expect("runs");
-        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+        (out.status.code(), crate::common::only_stderr_line(&out))
     };
     let (code, stderr) = run(&["--out", "w.glb", "--bvh", "./w.glb"]);
     assert_eq!(code, Some(2), "{stderr}");
-    assert!(stderr.contains("--out and --bvh both name w.glb"), "{stderr}");
+    assert_eq!(stderr, "error: --out and --bvh both name w.glb: give each output its own file");
     assert!(!dir.path().join("w.glb").exists());
     // A folder where the BVH should go: nothing is written, not even the GLB before it.
     std::fs::create_dir(dir.path().join("taken.bvh")).expect("a folder");
     let (code, stderr) = run(&["--out", "new/w.glb", "--bvh", "taken.bvh"]);
     assert_eq!(code, Some(2), "a folder given for a file is bad input: {stderr}");
-    assert!(stderr.contains("taken.bvh") && stderr.contains("is a folder"), "{stderr}");
+    assert_eq!(stderr, "error: taken.bvh: is a folder: give a file name in it (e.g. out/walk.png)");
     // No scratch file is left behind by the checks, nor the folder the GLB would have gone in.
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, vec![std::ffi::OsString::from("taken.bvh")], "{left:?}");
@@ -376,7 +379,7 @@ fn outputs_that_collide_or_cannot_be_written_are_refused_before_any_is_written()
     std::os::unix::fs::symlink(dir.path(), dir.path().join("here")).expect("a link");
     let (code, stderr) = run(&["--out", "here/w.glb", "--bvh", "taken.bvh/../w.glb"]);
     assert_eq!(code, Some(2), "{stderr}");
-    assert!(stderr.contains("both name"), "{stderr}");
+    assert_eq!(stderr, "error: --out and --bvh both name here/w.glb: give each output its own file");
 }
 
 /// For `nodes` of `character` over `walk`: the frames (per node) where one turns more than `limit_deg` in the world

@@ -499,7 +499,12 @@ fn an_impossible_course_says_which_constraint_and_why() {
     for w in &warnings {
         assert!(stderr.lines().any(|l| l == format!("warning: {w}")), "{w} in {stderr}");
     }
-    assert!(String::from_utf8_lossy(&out.stdout).contains("stones missed by up to"));
+    // The same plan as above, so the same miss, in the summary's words.
+    let missed = m.max_stone_error_m.expect("stones");
+    crate::common::assert_line(
+        &String::from_utf8_lossy(&out.stdout),
+        &format!("  stones missed by up to {missed:.3} m"),
+    );
 }
 
 #[test]

@@ -103,7 +103,7 @@ impl ViewerInputs {
     /// The bundled data sets named in `datasets` (subfolders of `assets/mocap`) and CesiumMan, over `points` one
     /// second apart: the viewer as tests and scripted pictures start it.
     pub fn bundled(assets: &std::path::Path, datasets: &[&str], points: Vec<Vec2>) -> Result<Self, JobError> {
-        let assets = crate::assets::Assets::locate(Some(assets), None)?;
+        let assets = crate::assets::Assets::locate(Some((assets, "the caller")), None)?;
         let mocap = assets.mocap()?;
         let chosen: Vec<PathBuf> = datasets.iter().map(|d| mocap.join(d)).collect();
         let setup = LibrarySetup::discover(&mocap, &chosen, Default::default());

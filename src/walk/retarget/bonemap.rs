@@ -206,6 +206,18 @@ pub enum BoneMapError {
         /// How many joints the skeleton has.
         joints: usize,
     },
+    /// A role is given a skin joint index past the skin's joints.
+    #[error("{}: {}: skin joint {index} is past the skin's {joints} joints", origin.display(), role.name())]
+    PastTheSkin {
+        /// The bone map file.
+        origin: PathBuf,
+        /// The role it was given for.
+        role: Role,
+        /// The index given.
+        index: usize,
+        /// How many joints the skin has.
+        joints: usize,
+    },
 }
 
 /// A skeleton as the mapper sees it.

@@ -7,7 +7,7 @@ use crate::walk::retarget::bonemap::Role;
 pub enum RetargetError {
     /// Some of the [`crate::walk::retarget::REQUIRED`] roles have no joint.
     #[error(
-        "{what}: no legs found: missing {} (joints: {}); give a bone map with --bone-map",
+        "{what}: no legs found: missing {} (joints: {})",
         role_list(.missing),
         joint_list(.joints)
     )]
@@ -21,8 +21,7 @@ pub enum RetargetError {
     },
     /// Required roles sit on nodes that move none of the character's mesh.
     #[error(
-        "{what}: cannot be driven: {} moves no part of its mesh (no skin's joint, none below it); give a bone map \
-         with --bone-map",
+        "{what}: cannot be driven: {} moves no part of its mesh (no skin's joint, none below it)",
         idle_list(.idle)
     )]
     Undriven {
@@ -32,10 +31,7 @@ pub enum RetargetError {
         idle: Vec<(Role, String)>,
     },
     /// A foot that is not below its lower leg (an IK control) cannot be hung on that leg's chain.
-    #[error(
-        "{what}: its {side} foot cannot be driven: {reason}; give a bone map with --bone-map whose feet are in the \
-         legs' chains"
-    )]
+    #[error("{what}: its {side} foot cannot be driven: {reason}")]
     FootOffChain {
         /// Which file.
         what: String,
@@ -43,6 +39,38 @@ pub enum RetargetError {
         side: &'static str,
         /// Which joints, and why (kept in one string: the error stays small).
         reason: String,
+    },
+    /// A foot that a walk of several steps never plants: it does not follow the captures (its leg is not the one the
+    /// mesh hangs from, or it moves in other units).
+    #[error(
+        "{what}: cannot be driven: its {side} foot ('{ankle}') is never planted in the {steps} steps stitched onto it"
+    )]
+    NeverPlanted {
+        /// Which file.
+        what: String,
+        /// Which side.
+        side: &'static str,
+        /// The foot's joint.
+        ankle: String,
+        /// Steps in the walk.
+        steps: usize,
+    },
+    /// Foot joints that stay behind while the hips travel: not the joints the feet's mesh follows.
+    #[error(
+        "{what}: cannot be driven: its foot joint {joints} travels {foot_m:.2} m while the hips travel {hips_m:.2} m \
+         (a foot must go at least a tenth as far): it is not the joint {which} foot's mesh follows"
+    )]
+    FeetStill {
+        /// Which file.
+        what: String,
+        /// The still joints, quoted (`'FootL' and 'FootR'`).
+        joints: String,
+        /// How far the first of them travels on the ground, m.
+        foot_m: f32,
+        /// How far the hips travel, m.
+        hips_m: f32,
+        /// Whose mesh: "either", "the left" or "the right".
+        which: &'static str,
     },
     /// The legs, in the rest pose and in the world, are no person's length: a file in other units.
     #[error(

@@ -2,7 +2,7 @@
 //! (`X.bonemap.json` beside `X.gltf`, or the one given).
 
 use crate::walk::character::Character;
-use crate::walk::retarget::bonemap::{BoneMap, BoneMapFile, Joints};
+use crate::walk::retarget::bonemap::{BoneMap, BoneMapError, BoneMapFile, Joints};
 
 /// The bone map of a character's nodes: found by name and structure, then `override_file` applied (its `indices`
 /// count the skin's joints, as a file of names cannot for a rig without names).
@@ -39,11 +39,11 @@ pub fn character_map(
         )
     })?;
     for (role, index) in parsed.indices.iter_mut() {
-        *index = *character.joints.get(*index).ok_or_else(|| {
-            crate::walk::Error::input(
-                file,
-                format!("{}: skin joint {index} is past the skin's {} joints", role.name(), character.joints.len()),
-            )
+        *index = *character.joints.get(*index).ok_or_else(|| BoneMapError::PastTheSkin {
+            origin: file.to_path_buf(),
+            role: *role,
+            index: *index,
+            joints: character.joints.len(),
         })?;
     }
     found.with_overrides(&parsed, &joints, file).map_err(crate::walk::Error::from)
@@ -52,6 +52,7 @@ pub fn character_map(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::walk::Error;
     use crate::walk::retarget::Role;
     use glam::Vec3;
 
@@ -90,8 +91,11 @@ mod tests {
         let err = character_map(&c, Some(&file)).expect_err("not a map").to_string();
         assert!(err.contains("bad.json") && err.contains("expected a bone map"), "{err}");
         std::fs::write(&file, "{\"indices\": {\"hips\": 99}}").expect("write");
-        let err = character_map(&c, Some(&file)).expect_err("past the joints").to_string();
-        assert!(err.contains("skin joint 99 is past the skin's 8 joints"), "{err}");
+        let err = character_map(&c, Some(&file)).expect_err("past the joints");
+        assert!(
+            matches!(err, Error::BoneMap(BoneMapError::PastTheSkin { role: Role::Hips, index: 99, joints: 8, .. })),
+            "{err}"
+        );
         let err = character_map(&c, Some(&dir.path().join("none.json"))).expect_err("missing").to_string();
         assert!(err.contains("none.json"), "{err}");
     }

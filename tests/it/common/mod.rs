@@ -68,3 +68,21 @@ fn cached(cache: &'static Cache, key: &str, make: impl FnOnce() -> Library) -> &
     };
     cell.get_or_init(make)
 }
+
+/// Asserts that `output` (a command's stdout or stderr) has a line that is exactly `expected`. The command line's
+/// words are what its user reads, so tests compare whole lines: a fragment would pass with the rest of the line
+/// wrong.
+#[track_caller]
+pub fn assert_line(output: &str, expected: &str) {
+    assert!(output.lines().any(|l| l == expected), "no line\n  {expected}\nin:\n{output}");
+}
+
+/// The one line a command printed on stderr (a failed command prints its error so), without the newline; panics
+/// where it printed none or more than one.
+#[track_caller]
+pub fn only_stderr_line(out: &std::process::Output) -> String {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line on stderr expected, got:\n{stderr}");
+    lines[0].to_string()
+}
