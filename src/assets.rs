@@ -306,7 +306,7 @@ pub fn build_library(
     paths: &[PathBuf],
     options: &BuildOptions,
     progress: &(dyn Fn(&Path) + Sync),
-) -> Result<(Library, Vec<String>), MotionError> {
+) -> Result<(Library, Vec<MotionError>), MotionError> {
     if !paths.iter().any(|p| is_built_in(p)) {
         return Library::build(paths, options, progress);
     }

@@ -134,7 +134,7 @@ impl LibrarySource {
         &self,
         options: &BuildOptions,
         progress: &(dyn Fn(&FsPath) + Sync),
-    ) -> Result<(Library, Vec<String>), Error> {
+    ) -> Result<(Library, Vec<crate::motion::Error>), Error> {
         match self {
             Self::Saved(file) => Ok((Library::load(file)?, Vec::new())),
             Self::Captures(files) => Ok(crate::assets::build_library(files, options, progress)?),

@@ -116,7 +116,8 @@ impl LibrarySetup {
             (None, true) => return Err(JobError::NoCaptures),
             _ => LibrarySource::captures(&chosen)?,
         };
-        let (library, mut notes) = source.load(&self.options, &|_| {})?;
+        let (library, skipped) = source.load(&self.options, &|_| {})?;
+        let mut notes: Vec<String> = skipped.iter().map(ToString::to_string).collect();
         if library.steps.is_empty() {
             return Err(JobError::NoSteps { files: library.sources.len() });
         }

@@ -16,7 +16,7 @@ pub fn hint(e: &anyhow::Error) -> Option<String> {
         return of_crate(e);
     }
     if let Some(e) = e.downcast_ref::<footfall::motion::Error>() {
-        return of_motion(e);
+        return motion_hint(e);
     }
     if let Some(e) = e.downcast_ref::<footfall::planning::Error>() {
         return of_planning(e);
@@ -29,14 +29,15 @@ pub fn hint(e: &anyhow::Error) -> Option<String> {
 
 fn of_crate(e: &footfall::Error) -> Option<String> {
     match e {
-        footfall::Error::Motion(e) => of_motion(e),
+        footfall::Error::Motion(e) => motion_hint(e),
         footfall::Error::Planning(e) => of_planning(e),
         footfall::Error::Walk(e) => of_walk(e),
         _ => None,
     }
 }
 
-fn of_motion(e: &footfall::motion::Error) -> Option<String> {
+/// The hint for a capture or library that cannot be read (a file `--skip-bad` passed over gets it too).
+pub fn motion_hint(e: &footfall::motion::Error) -> Option<String> {
     use footfall::motion::Error;
     match e {
         Error::Feet { problem: FeetError::NotFound { side, .. }, .. } => Some(format!("; name it with --{side}-foot")),
@@ -54,7 +55,7 @@ fn of_planning(e: &footfall::planning::Error) -> Option<String> {
     use footfall::planning::Error;
     match e {
         Error::Plan(PlanError::EmptyLibrary) => Some(" (check the files and --contact-speed)".into()),
-        Error::Motion(e) => of_motion(e),
+        Error::Motion(e) => motion_hint(e),
         _ => None,
     }
 }
@@ -64,7 +65,7 @@ fn of_walk(e: &footfall::walk::Error) -> Option<String> {
     match e {
         Error::Retarget(e) | Error::CaptureRetarget { source: e, .. } => of_retarget(e),
         Error::Planning(e) => of_planning(e),
-        Error::Motion(e) => of_motion(e),
+        Error::Motion(e) => motion_hint(e),
         _ => None,
     }
 }

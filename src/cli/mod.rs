@@ -290,7 +290,8 @@ impl ReadArgs {
     }
 }
 
-/// Loads or builds a library, with a progress bar over the captures on a terminal; with the files skipped.
+/// Loads or builds a library, with a progress bar over the captures on a terminal; with why each file skipped was,
+/// in the command line's words (its flag hints added).
 pub fn load_library(source: &LibrarySource, read: &ReadArgs) -> Result<(Library, Vec<String>), Error> {
     let bar = match source {
         LibrarySource::Captures(files) if std::io::stderr().is_terminal() => {
@@ -307,7 +308,9 @@ pub fn load_library(source: &LibrarySource, read: &ReadArgs) -> Result<(Library,
         bar.inc(1);
     });
     bar.finish_and_clear();
-    result
+    let (library, skipped) = result?;
+    let said = skipped.iter().map(|e| format!("{e}{}", hints::motion_hint(e).unwrap_or_default())).collect();
+    Ok((library, said))
 }
 
 /// `--mocap`, else the bundled data sets' folder.

@@ -182,7 +182,7 @@ impl Library {
         paths: &[PathBuf],
         options: &BuildOptions,
         progress: &(dyn Fn(&Path) + Sync),
-    ) -> Result<(Self, Vec<String>), Error> {
+    ) -> Result<(Self, Vec<Error>), Error> {
         let files = collect_bvh_files(paths)?;
         let results: Vec<FileResult> = files
             .par_iter()
@@ -198,15 +198,16 @@ impl Library {
         Self::from_results(results, options.skip_bad)
     }
 
-    /// Assembles per-file results, in the order given; fails on the first bad file unless `skip_bad`.
-    pub fn from_results(results: Vec<FileResult>, skip_bad: bool) -> Result<(Self, Vec<String>), Error> {
+    /// Assembles per-file results, in the order given; fails on the first bad file unless `skip_bad`, else returns
+    /// the errors of the files skipped (typed: the caller words them, with its own hints).
+    pub fn from_results(results: Vec<FileResult>, skip_bad: bool) -> Result<(Self, Vec<Error>), Error> {
         let mut library = Library::default();
         let mut skipped = Vec::new();
         for result in results {
             let (take, extraction) = match result.outcome {
                 Ok(ok) => ok,
                 Err(e) if skip_bad => {
-                    skipped.push(e.to_string());
+                    skipped.push(e);
                     continue;
                 }
                 Err(e) => return Err(e),

@@ -87,6 +87,22 @@ fn feet_not_found_lists_candidates() {
             path.display()
         )
     );
+    // Passed over with --skip-bad, the file's warning gets the same hint.
+    let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["fit", "--skip-bad", "--library"])
+        .arg(&path)
+        .arg(crate::common::mocap("cmu-03"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_line(
+        &String::from_utf8_lossy(&out.stderr),
+        &format!(
+            "warning: skipped {}: no left foot joint found (expected a name like LeftFoot, LeftAnkle, L_Foot, Foot_L \
+             or foot.L); candidates: {candidates}; name it with --left-foot",
+            path.display()
+        ),
+    );
     // Naming the joints makes the same file load.
     let out = Command::new(env!("CARGO_BIN_EXE_footfall"))
         .args(["extract", "--left-foot", "LeftPaw", "--right-foot", "RightPaw", "--json"])
