@@ -487,11 +487,11 @@ fn the_walk_is_refitted_on_what_the_path_asks_as_it_is_edited() {
     viewer.set_path_file(file.display().to_string());
     viewer.save_path_file();
     assert!(viewer.error().is_none(), "{:?}", viewer.error());
-    let edited = viewer.state().constraints().clone();
+    let edited = viewer.state().constraints();
     viewer.replace_path(&PathFile::builtin("line").expect("line"), viewer.now());
     assert!(viewer.state().constraints().is_empty());
     viewer.drop_file(file);
-    assert_eq!(viewer.state().constraints(), &edited);
+    assert_eq!(viewer.state().constraints(), edited);
     // The built-in course buttons load what a course asks, not just its points.
     viewer.replace_path(&PathFile::builtin("stones").expect("stones"), viewer.now());
     assert!(viewer.settle(120.0));

@@ -17,8 +17,8 @@ impl Viewer {
             }
         });
         ui.weak(s.tool.about());
-        let c = &s.constraints;
-        let facings = c.facing_rad.iter().filter(|f| f.is_some()).count();
+        let c = &s.asks;
+        let facings = (0..s.point_count()).filter(|&i| s.facing(i).is_some()).count();
         let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
         let mut summary = vec![
             plural(c.keep_out.len(), "keep-out region", "keep-out regions"),
@@ -39,23 +39,23 @@ impl Viewer {
                 ui.colored_label(WARN, text)
             };
         }
-        let mut walks_on = s.constraints.ends_under_way;
-        let hint = if s.constraints.stance.is_some() {
+        let mut walks_on = s.asks.ends_under_way;
+        let hint = if s.asks.stance.is_some() {
             "a walk that ends in a goal stance stops there"
         } else {
             "the walk goes on past the last point (a clip cut from a longer walk) instead of stopping"
         };
         let toggle =
-            ui.add_enabled(s.constraints.stance.is_none(), egui::Checkbox::new(&mut walks_on, "walk on past the end"));
+            ui.add_enabled(s.asks.stance.is_none(), egui::Checkbox::new(&mut walks_on, "walk on past the end"));
         if toggle.on_hover_text(hint).on_disabled_hover_text(hint).changed() {
             s.set_ends_under_way(walks_on, now);
         }
         let item = s.item.or(s.tool.end().filter(|&end| s.stance(end).is_some()).map(End::item));
         match (s.tool, item, s.selected) {
-            (Tool::Points, _, Some(i)) if i < s.points.len() => {
+            (Tool::Points, _, Some(i)) if i < s.point_count() => {
                 ui.horizontal_wrapped(|ui| {
                     ui.label(format!("point {i} faces"));
-                    match s.constraints.facing_at_point(i) {
+                    match s.facing(i) {
                         Some(yaw) => {
                             let mut deg = yaw.to_degrees();
                             let value = egui::DragValue::new(&mut deg).speed(1.0).suffix("°").fixed_decimals(0);
@@ -98,17 +98,17 @@ impl Viewer {
                     });
                     if end == End::Start {
                         ui.horizontal_wrapped(|ui| {
-                            let mut under_way = s.constraints.under_way;
+                            let mut under_way = s.asks.under_way;
                             let hint = "handed over mid-stride: the first step may be joined part-way";
                             if ui.checkbox(&mut under_way, "under way").on_hover_text(hint).changed() {
                                 s.set_under_way(under_way, now);
                             }
-                            if s.constraints.under_way {
+                            if s.asks.under_way {
                                 ui.label("in the air");
                                 for (side, name) in
                                     [(None, "either"), (Some(Side::Left), "left"), (Some(Side::Right), "right")]
                                 {
-                                    if ui.selectable_label(s.constraints.swinging == side, name).clicked() {
+                                    if ui.selectable_label(s.asks.swinging == side, name).clicked() {
                                         s.set_swinging(side, now);
                                     }
                                 }
@@ -121,7 +121,7 @@ impl Viewer {
                 }
             }
             (_, Some(Item::Region(i)), _) => {
-                if let Some(region) = s.constraints.keep_out.get(i).cloned() {
+                if let Some(region) = s.asks.keep_out.get(i).cloned() {
                     ui.horizontal_wrapped(|ui| {
                         ui.label(format!("keep-out {i}"));
                         match region {
@@ -146,7 +146,7 @@ impl Viewer {
                 }
             }
             (_, Some(Item::Stone(i)), _) => {
-                if let Some(stone) = s.constraints.stones.get(i).copied() {
+                if let Some(stone) = s.asks.stones.get(i).copied() {
                     ui.horizontal_wrapped(|ui| {
                         ui.label(format!("stone {i} for"));
                         for (side, name) in [(None, "either"), (Some(Side::Left), "left"), (Some(Side::Right), "right")]

@@ -47,7 +47,7 @@ impl Viewer {
             .resizable(true)
             .show(ui, |ui| {
                 ui.heading("footfall");
-                if self.state.points.len() < 2 {
+                if self.state.point_count() < 2 {
                     ui.label("click on the ground to add control points (two at least)");
                 } else {
                     ui.label(&self.status);
@@ -96,8 +96,8 @@ impl Viewer {
     fn path_ui(&mut self, ui: &mut egui::Ui) {
         let now = self.now();
         let s = &mut self.state;
-        ui.label(format!("{} control points, {:.1} s", s.points.len(), s.times_s().last().copied().unwrap_or(0.0)));
-        let mode = match s.timing {
+        ui.label(format!("{} control points, {:.1} s", s.point_count(), s.times_s().last().copied().unwrap_or(0.0)));
+        let mode = match s.timing() {
             Timing::Spacing(_) => 0,
             Timing::Speed(_) => 1,
             Timing::PerPoint => 2,
@@ -116,7 +116,7 @@ impl Viewer {
             };
             s.set_timing(timing, now);
         }
-        match s.timing {
+        match s.timing() {
             Timing::Spacing(mut v) => {
                 if ui.add(egui::Slider::new(&mut v, 0.3..=3.0).text("s apart")).changed() {
                     s.set_timing(Timing::Spacing(v), now);
@@ -127,7 +127,7 @@ impl Viewer {
                     s.set_timing(Timing::Speed(v), now);
                 }
             }
-            Timing::PerPoint => match s.selected.filter(|&i| i > 0 && i < s.points.len()) {
+            Timing::PerPoint => match s.selected.filter(|&i| i > 0 && i < s.point_count()) {
                 Some(i) => {
                     let mut gap = s.gap_s(i);
                     let t = s.times_s()[i];

@@ -6,38 +6,38 @@ use super::*;
 impl AppState {
     /// The world yaw of travel at point `i`: along the chord through its neighbours.
     pub fn travel_yaw(&self, i: usize) -> f32 {
-        let n = self.points.len();
+        let points = self.points();
+        let n = points.len();
         if n < 2 || i >= n {
             return 0.0;
         }
-        yaw_of(self.points[(i + 1).min(n - 1)] - self.points[i.saturating_sub(1)])
+        yaw_of(points[(i + 1).min(n - 1)] - points[i.saturating_sub(1)])
     }
 
     /// The facing shown at point `i`: the one asked, else along travel.
     pub fn shown_facing(&self, i: usize) -> f32 {
-        self.constraints.facing_at_point(i).unwrap_or_else(|| self.travel_yaw(i))
+        self.edited.facing(i).unwrap_or_else(|| self.travel_yaw(i))
     }
 
     /// Where the facing handle of point `i` is: the tip of its arrow.
     pub fn facing_handle(&self, i: usize) -> Option<Vec2> {
-        self.points.get(i).map(|p| *p + dir_of(self.shown_facing(i)) * FACING_HANDLE_M)
+        self.edited.position(i).map(|p| p + dir_of(self.shown_facing(i)) * FACING_HANDLE_M)
     }
 
     /// Asks point `i` to face world yaw `yaw_rad` (`None`: along travel); a run of changes is one undo step.
     pub fn set_facing(&mut self, i: usize, yaw_rad: Option<f32>, now: f64) {
-        if i >= self.points.len() || yaw_rad.is_some_and(|y| !y.is_finite()) {
+        if i >= self.edited.len() || yaw_rad.is_some_and(|y| !y.is_finite()) {
             return;
         }
         self.record_coalesced(EditKey::Facing(i), now);
-        self.constraints.facing_rad.resize(self.points.len(), None);
-        self.constraints.facing_rad[i] = yaw_rad;
+        self.edited.set_facing(i, yaw_rad);
     }
 
     /// The stance at `end`, if one is asked.
     pub fn stance(&self, end: End) -> Option<Stance> {
         match end {
-            End::Start => self.constraints.start,
-            End::Goal => self.constraints.stance,
+            End::Start => self.asks.start,
+            End::Goal => self.asks.stance,
         }
     }
 
@@ -48,15 +48,15 @@ impl AppState {
             return;
         }
         self.record(now);
-        *stance_slot(&mut self.constraints, end) = Some(stance_at(centre, yaw_rad, width_m.max(MIN_STANCE_WIDTH_M)));
+        *stance_slot(&mut self.asks, end) = Some(stance_at(centre, yaw_rad, width_m.max(MIN_STANCE_WIDTH_M)));
         match end {
             // A file's hand-over under way stays; without it no foot can be in the air.
-            End::Start if !self.constraints.under_way => self.constraints.swinging = None,
+            End::Start if !self.asks.under_way => self.asks.swinging = None,
             End::Start => {}
             // A walk that stands in a stance at its end does not walk on past it.
-            End::Goal => self.constraints.ends_under_way = false,
+            End::Goal => self.asks.ends_under_way = false,
         }
-        if let Some(point) = end_point(&mut self.points, end) {
+        if let Some(point) = end_point(&mut self.edited, end) {
             *point = centre;
         }
         self.item = Some(end.item());
@@ -73,65 +73,64 @@ impl AppState {
         let Some(s) = self.stance(end).filter(|_| width_m.is_finite()) else { return };
         self.record_coalesced(EditKey::StanceWidth(end), now);
         let width_m = width_m.max(MIN_STANCE_WIDTH_M);
-        *stance_slot(&mut self.constraints, end) = Some(stance_at(stance_centre(&s), s.facing_rad, width_m));
+        *stance_slot(&mut self.asks, end) = Some(stance_at(stance_centre(&s), s.facing_rad, width_m));
     }
 
     /// Turns the stance at `end` about its centre to face world yaw `yaw_rad`.
     pub fn set_stance_facing(&mut self, end: End, yaw_rad: f32, now: f64) {
         let Some(s) = self.stance(end).filter(|_| yaw_rad.is_finite()) else { return };
         self.record_coalesced(EditKey::StanceFacing(end), now);
-        *stance_slot(&mut self.constraints, end) =
-            Some(stance_at(stance_centre(&s), yaw_rad, s.left.distance(s.right)));
+        *stance_slot(&mut self.asks, end) = Some(stance_at(stance_centre(&s), yaw_rad, s.left.distance(s.right)));
     }
 
     /// Says whether the walk is handed over mid-stride at its start stance ([`Constraints::under_way`]); taken
     /// back, no foot is in the air there any more.
     pub fn set_under_way(&mut self, under_way: bool, now: f64) {
-        if self.constraints.start.is_none() || self.constraints.under_way == under_way {
+        if self.asks.start.is_none() || self.asks.under_way == under_way {
             return;
         }
         self.record(now);
-        self.constraints.under_way = under_way;
+        self.asks.under_way = under_way;
         if !under_way {
-            self.constraints.swinging = None;
+            self.asks.swinging = None;
         }
     }
 
     /// Names the foot in the air at a start stance under way, or none ([`Constraints::swinging`]).
     pub fn set_swinging(&mut self, swinging: Option<Side>, now: f64) {
-        let under_way = self.constraints.start.is_some() && self.constraints.under_way;
-        if (swinging.is_some() && !under_way) || self.constraints.swinging == swinging {
+        let under_way = self.asks.start.is_some() && self.asks.under_way;
+        if (swinging.is_some() && !under_way) || self.asks.swinging == swinging {
             return;
         }
         self.record(now);
-        self.constraints.swinging = swinging;
+        self.asks.swinging = swinging;
     }
 
     /// Says whether the walk goes on past the last point ([`Constraints::ends_under_way`]); a walk that ends in a
     /// goal stance stops there, so it is refused while there is one.
     pub fn set_ends_under_way(&mut self, walks_on: bool, now: f64) {
-        if (walks_on && self.constraints.stance.is_some()) || self.constraints.ends_under_way == walks_on {
+        if (walks_on && self.asks.stance.is_some()) || self.asks.ends_under_way == walks_on {
             return;
         }
         self.record(now);
-        self.constraints.ends_under_way = walks_on;
+        self.asks.ends_under_way = walks_on;
     }
 
     /// Adds a keep-out region and selects it.
     pub fn add_region(&mut self, region: Region, now: f64) {
         self.record(now);
-        self.constraints.keep_out.push(region);
-        self.item = Some(Item::Region(self.constraints.keep_out.len() - 1));
+        self.asks.keep_out.push(region);
+        self.item = Some(Item::Region(self.asks.keep_out.len() - 1));
         self.selected = None;
     }
 
     /// Sets disc `i`'s radius, m (at least [`MIN_RADIUS_M`]); a run of changes is one undo step.
     pub fn set_radius(&mut self, i: usize, radius_m: f32, now: f64) {
-        if !matches!(self.constraints.keep_out.get(i), Some(Region::Circle { .. })) || !radius_m.is_finite() {
+        if !matches!(self.asks.keep_out.get(i), Some(Region::Circle { .. })) || !radius_m.is_finite() {
             return;
         }
         self.record_coalesced(EditKey::Radius(i), now);
-        if let Some(Region::Circle { radius_m: r, .. }) = self.constraints.keep_out.get_mut(i) {
+        if let Some(Region::Circle { radius_m: r, .. }) = self.asks.keep_out.get_mut(i) {
             *r = radius_m.max(MIN_RADIUS_M);
         }
     }
@@ -139,22 +138,22 @@ impl AppState {
     /// Adds the next stone and selects it.
     pub fn add_stone(&mut self, position: Vec2, side: Option<Side>, now: f64) {
         self.record(now);
-        self.constraints.stones.push(Stone { position, side, facing_rad: None });
-        self.item = Some(Item::Stone(self.constraints.stones.len() - 1));
+        self.asks.stones.push(Stone { position, side, facing_rad: None });
+        self.item = Some(Item::Stone(self.asks.stones.len() - 1));
         self.selected = None;
     }
 
     /// Sets which foot must land on stone `i` (`None`: either).
     pub fn set_stone_side(&mut self, i: usize, side: Option<Side>, now: f64) {
-        if self.constraints.stones.get(i).is_some_and(|s| s.side != side) {
+        if self.asks.stones.get(i).is_some_and(|s| s.side != side) {
             self.record(now);
-            self.constraints.stones[i].side = side;
+            self.asks.stones[i].side = side;
         }
     }
 
     /// Deletes a region, a stone or a stance.
     pub fn delete_item(&mut self, item: Item, now: f64) {
-        let c = &self.constraints;
+        let c = &self.asks;
         let exists = match item {
             Item::Region(i) => i < c.keep_out.len(),
             Item::Stone(i) => i < c.stones.len(),
@@ -167,16 +166,16 @@ impl AppState {
         self.record(now);
         match item {
             Item::Region(i) => {
-                self.constraints.keep_out.remove(i);
+                self.asks.keep_out.remove(i);
             }
             Item::Stone(i) => {
-                self.constraints.stones.remove(i);
+                self.asks.stones.remove(i);
             }
-            Item::Stance => self.constraints.stance = None,
+            Item::Stance => self.asks.stance = None,
             Item::Start => {
-                self.constraints.start = None;
+                self.asks.start = None;
                 // Only a start stance under way has a foot in the air.
-                self.constraints.swinging = None;
+                self.asks.swinging = None;
             }
         }
         self.item = None;

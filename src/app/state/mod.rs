@@ -7,25 +7,16 @@ use glam::Vec2;
 use crate::motion::feet::Side;
 use crate::motion::ground::{dir_of, rotate, yaw_of};
 use crate::planning::footprint::{FootOutline, signed_distance_to_convex};
-use crate::planning::path::{Constraints, ControlPoint, MIN_STANCE_WIDTH_M, Path, PathError, Region, Stance, Stone};
+use crate::planning::path::{Constraints, MIN_STANCE_WIDTH_M, Path, PathError, Region, Stance, Stone};
 use crate::planning::plan::Plan;
 use crate::scene::build::{FACING_ARROW_M, Layers, STANCE_ARROW_M, STONE_MARK_M};
+use edited::EditedPath;
 
+pub use edited::{MIN_GAP_S, Timing};
 pub use tools::{
     DEFAULT_RADIUS_M, DEFAULT_SQUARE_M, DEFAULT_STANCE_WIDTH_M, End, FACING_HANDLE_M, Grab, Item, MIN_RADIUS_M,
     MIN_SIDE_M, Tool, rectangle, stance_at, stance_centre, stance_handle,
 };
-
-/// How control points are timed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Timing {
-    /// A fixed time between consecutive points, s (the report's one second).
-    Spacing(f32),
-    /// One speed for the whole path, m/s: times follow the distance between points.
-    Speed(f32),
-    /// Each point's own time after the one before it (the state keeps these gaps beside its points).
-    PerPoint,
-}
 
 /// Where `constraints` keep the stance at `end`.
 fn stance_slot(constraints: &mut Constraints, end: End) -> &mut Option<Stance> {
@@ -36,20 +27,18 @@ fn stance_slot(constraints: &mut Constraints, end: End) -> &mut Option<Stance> {
 }
 
 /// The control point the stance at `end` stands on.
-fn end_point(points: &mut [Vec2], end: End) -> Option<&mut Vec2> {
+fn end_point(edited: &mut EditedPath, end: End) -> Option<&mut Vec2> {
     match end {
-        End::Start => points.first_mut(),
-        End::Goal => points.last_mut(),
+        End::Start => edited.position_mut(0),
+        End::Goal => edited.last_mut(),
     }
 }
 
 /// What one undo step restores.
 #[derive(Clone, Debug, PartialEq)]
 struct Snapshot {
-    points: Vec<Vec2>,
-    gaps_s: Vec<f32>,
-    timing: Timing,
-    constraints: Constraints,
+    edited: EditedPath,
+    asks: Constraints,
 }
 
 /// Edits that repeat every frame while a value is dragged; a run of the same one within a second is one undo step.
@@ -63,23 +52,16 @@ enum EditKey {
     Radius(usize),
 }
 
-/// The shortest time between two control points, s.
-pub const MIN_GAP_S: f32 = 0.05;
-
 /// Everything the viewer edits and shows, apart from GPU and computed results.
 #[derive(Clone, Debug)]
 pub struct AppState {
-    /// Control points on the ground.
-    pub(super) points: Vec<Vec2>,
-    /// Their timing.
-    pub(super) timing: Timing,
-    /// Time from the point before to each point, s (the first is 0), used by [`Timing::PerPoint`] and kept in step
-    /// with every edit so switching to it keeps the walk's timing.
-    pub(super) gaps_s: Vec<f32>,
+    /// Control points on the ground, with their times and facings.
+    edited: EditedPath,
     /// Index of the selected point.
     pub(super) selected: Option<usize>,
-    /// What the path asks besides its points; `facing_rad` has one entry per point, kept in step with every edit.
-    pub(super) constraints: Constraints,
+    /// What the path asks besides its points: `facing_rad` stays empty, as each point carries its own facing
+    /// ([`AppState::constraints`] has them all).
+    pub(super) asks: Constraints,
     /// What a click on the ground makes.
     pub(super) tool: Tool,
     /// The selected region, stone or stance (a selected point is [`AppState::selected`]).
@@ -114,13 +96,9 @@ pub const LIVE_REFIT_S: f64 = 0.25;
 impl AppState {
     /// A state with `points`, one second apart.
     pub fn new(points: Vec<Vec2>) -> Self {
-        let gaps_s = (0..points.len()).map(|i| if i == 0 { 0.0 } else { 1.0 }).collect();
-        let constraints = Constraints { facing_rad: vec![None; points.len()], ..Constraints::default() };
         Self {
-            points,
-            timing: Timing::Spacing(1.0),
-            constraints,
-            gaps_s,
+            edited: EditedPath::new(points),
+            asks: Constraints::default(),
             selected: None,
             tool: Tool::Points,
             item: None,
@@ -138,13 +116,31 @@ impl AppState {
     }
 
     /// Control points on the ground.
-    pub fn points(&self) -> &[Vec2] {
-        &self.points
+    pub fn points(&self) -> Vec<Vec2> {
+        self.edited.positions().collect()
     }
 
-    /// What the path asks besides its points.
-    pub fn constraints(&self) -> &Constraints {
-        &self.constraints
+    /// Where control point `i` is.
+    pub fn point(&self, i: usize) -> Option<Vec2> {
+        self.edited.position(i)
+    }
+
+    pub fn point_count(&self) -> usize {
+        self.edited.len()
+    }
+
+    /// What the path asks besides its points, with one facing per point.
+    pub fn constraints(&self) -> Constraints {
+        Constraints { facing_rad: self.edited.facings(), ..self.asks.clone() }
+    }
+
+    /// The facing asked at point `i`, rad (`None`: along travel).
+    pub fn facing(&self, i: usize) -> Option<f32> {
+        self.edited.facing(i)
+    }
+
+    pub fn timing(&self) -> Timing {
+        self.edited.timing()
     }
 
     /// The selected region, stone or stance.
@@ -172,75 +168,57 @@ impl AppState {
 
     /// Time from point `i - 1` to point `i` under the current timing, s (0 for the first point).
     pub fn gap_s(&self, i: usize) -> f32 {
-        if i == 0 || i >= self.points.len() {
-            return 0.0;
-        }
-        let gap = match self.timing {
-            Timing::Spacing(s) => s,
-            Timing::Speed(v) => self.points[i].distance(self.points[i - 1]) / v.max(MIN_GAP_S),
-            Timing::PerPoint => self.gaps_s.get(i).copied().unwrap_or(1.0),
-        };
-        gap.max(MIN_GAP_S)
+        self.edited.gap_s(i)
     }
 
     /// Every point's time, s, the first at 0.
     pub fn times_s(&self) -> Vec<f32> {
-        let mut t = 0.0;
-        (0..self.points.len())
-            .map(|i| {
-                t += self.gap_s(i);
-                t
-            })
-            .collect()
+        self.edited.times_s()
     }
 
     /// The same state asking `constraints` (from a path file), with no undo step.
     pub fn with_constraints(mut self, constraints: Constraints) -> Self {
-        self.constraints = constraints;
-        self.constraints.facing_rad.resize(self.points.len(), None);
+        self.ask(constraints);
         self
+    }
+
+    /// Takes what `constraints` ask, each facing onto its point.
+    fn ask(&mut self, mut constraints: Constraints) {
+        self.edited.set_facings(&std::mem::take(&mut constraints.facing_rad));
+        self.asks = constraints;
     }
 
     /// The path the points make with what it asks, or why they make none.
     pub fn path(&self) -> Result<Path, PathError> {
-        let points = self.points.iter().zip(self.times_s()).map(|(&p, t)| ControlPoint { position: p, time_s: t });
-        let mut constraints = self.constraints.clone();
+        let mut constraints = self.constraints();
         // No facing anywhere is the file's "none asked", so a path drawn without them saves as it always did.
         if constraints.facing_rad.iter().all(Option::is_none) {
             constraints.facing_rad.clear();
         }
-        constraints.facing_rad.truncate(self.points.len());
-        Path::new("drawn", points.collect())?.with_constraints(constraints)
+        Path::new("drawn", self.edited.control_points())?.with_constraints(constraints)
     }
 
     fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            points: self.points.clone(),
-            gaps_s: self.gaps_s.clone(),
-            timing: self.timing,
-            constraints: self.constraints.clone(),
-        }
+        Snapshot { edited: self.edited.clone(), asks: self.asks.clone() }
     }
 
     fn restore(&mut self, s: Snapshot) -> Snapshot {
         let current = self.snapshot();
-        (self.points, self.gaps_s, self.timing, self.constraints) = (s.points, s.gaps_s, s.timing, s.constraints);
+        (self.edited, self.asks) = (s.edited, s.asks);
         self.item = None;
         current
     }
 
     /// The first and the last point, for [`Self::carry_stances`].
     fn ends(&self) -> (Option<Vec2>, Option<Vec2>) {
-        (self.points.first().copied(), self.points.last().copied())
+        (self.edited.position(0), self.edited.last())
     }
 
     /// Moves the stances with the end points when an edit moved those from `before` (first, last): the goal stance
     /// is where the walk ends and the start stance where it begins, so each stays where it was relative to its end.
     fn carry_stances(&mut self, before: (Option<Vec2>, Option<Vec2>)) {
         let (first, last) = self.ends();
-        for (was, now, stance) in
-            [(before.0, first, &mut self.constraints.start), (before.1, last, &mut self.constraints.stance)]
-        {
+        for (was, now, stance) in [(before.0, first, &mut self.asks.start), (before.1, last, &mut self.asks.stance)] {
             if let (Some(was), Some(now), Some(s)) = (was, now, stance) {
                 s.left += now - was;
                 s.right += now - was;
@@ -268,31 +246,20 @@ impl AppState {
     /// Sets how points are timed (one undo step per run of changes); switching to per-point times keeps the
     /// current ones.
     pub fn set_timing(&mut self, timing: Timing, now: f64) {
-        if timing == self.timing {
+        if timing == self.edited.timing() {
             return;
         }
         self.record_coalesced(EditKey::Timing, now);
-        if timing == Timing::PerPoint {
-            self.gaps_s = (0..self.points.len()).map(|i| self.gap_s(i)).collect();
-            if let Some(first) = self.gaps_s.first_mut() {
-                *first = 0.0;
-            }
-        }
-        self.timing = timing;
+        self.edited.set_timing(timing);
     }
 
     /// Sets the time from point `i - 1` to point `i`, s, switching to per-point timing.
     pub fn set_gap(&mut self, i: usize, gap_s: f32, now: f64) {
-        if i == 0 || i >= self.points.len() || !gap_s.is_finite() {
+        if i == 0 || i >= self.edited.len() || !gap_s.is_finite() {
             return;
         }
         self.record_coalesced(EditKey::Gap(i), now);
-        if self.timing != Timing::PerPoint {
-            self.gaps_s = (0..self.points.len()).map(|k| self.gap_s(k)).collect();
-            self.timing = Timing::PerPoint;
-        }
-        self.gaps_s.resize(self.points.len(), 1.0);
-        self.gaps_s[i] = gap_s.max(MIN_GAP_S);
+        self.edited.set_gap(i, gap_s);
     }
 
     /// Adds a point at the end; under per-point timing it is as far in time from the last point as that one is from
@@ -300,18 +267,8 @@ impl AppState {
     pub fn add_point(&mut self, p: Vec2, now: f64) {
         self.record(now);
         let before = self.ends();
-        let n = self.points.len();
-        let gap = match (n, self.timing) {
-            (0, _) => 0.0,
-            (_, Timing::Spacing(s)) => s,
-            (1, _) => 1.0,
-            _ => self.gaps_s.get(n - 1).copied().unwrap_or(1.0),
-        };
-        self.points.push(p);
-        self.gaps_s.resize(self.points.len() - 1, 1.0);
-        self.gaps_s.push(gap);
-        self.constraints.facing_rad.resize(self.points.len(), None);
-        self.selected = Some(self.points.len() - 1);
+        self.edited.push(p);
+        self.selected = Some(self.edited.len() - 1);
         self.item = None;
         self.carry_stances(before);
     }
@@ -320,14 +277,8 @@ impl AppState {
     /// [`Timing::Spacing`], others [`Timing::PerPoint`].
     pub fn replace_path(&mut self, points: Vec<Vec2>, times_s: &[f32], now: f64) {
         self.record(now);
-        self.gaps_s = (0..points.len())
-            .map(|i| if i == 0 { 0.0 } else { times_s.get(i).zip(times_s.get(i - 1)).map_or(1.0, |(b, a)| b - a) })
-            .collect();
-        let first = self.gaps_s.get(1).copied().unwrap_or(1.0);
-        let uniform = self.gaps_s.iter().skip(1).all(|g| (g - first).abs() < 1e-4);
-        self.timing = if uniform { Timing::Spacing(first) } else { Timing::PerPoint };
-        self.constraints = Constraints { facing_rad: vec![None; points.len()], ..Constraints::default() };
-        self.points = points;
+        self.edited = EditedPath::timed(points, times_s);
+        self.asks = Constraints::default();
         self.selected = None;
         self.item = None;
     }
@@ -337,8 +288,7 @@ impl AppState {
         let start = path.start_s();
         let times: Vec<f32> = path.points().iter().map(|p| p.time_s - start).collect();
         self.replace_path(path.points().iter().map(|p| p.position).collect(), &times, now);
-        self.constraints = path.constraints().clone();
-        self.constraints.facing_rad.resize(self.points.len(), None);
+        self.ask(path.constraints().clone());
     }
 
     /// Inserts a point into the segment nearest to it; the segment's time is split evenly, so later points keep
@@ -346,20 +296,14 @@ impl AppState {
     pub fn insert_point(&mut self, p: Vec2, now: f64) {
         let Some(after) = self.nearest_segment(p) else { return self.add_point(p, now) };
         self.record(now);
-        self.gaps_s.resize(self.points.len(), 1.0);
-        let half = self.gaps_s[after + 1] / 2.0;
-        self.gaps_s[after + 1] = half;
-        self.gaps_s.insert(after + 1, half);
-        self.points.insert(after + 1, p);
-        self.constraints.facing_rad.resize(self.points.len() - 1, None);
-        self.constraints.facing_rad.insert(after + 1, None);
+        self.edited.insert(after + 1, p);
         self.selected = Some(after + 1);
         self.item = None;
     }
 
     /// Starts dragging point `i` (one undo step for the whole drag).
     pub fn begin_drag(&mut self, i: usize, now: f64) {
-        if i < self.points.len() {
+        if i < self.edited.len() {
             self.record(now);
             self.selected = Some(i);
             self.item = None;
@@ -369,7 +313,7 @@ impl AppState {
     /// Moves point `i` during a drag (the first and the last carry their stances with them).
     pub fn drag_to(&mut self, i: usize, p: Vec2, now: f64) {
         let before = self.ends();
-        if let Some(q) = self.points.get_mut(i) {
+        if let Some(q) = self.edited.position_mut(i) {
             *q = p;
             self.carry_stances(before);
             self.mark_dirty(now);
@@ -378,18 +322,10 @@ impl AppState {
 
     /// Deletes point `i`.
     pub fn delete_point(&mut self, i: usize, now: f64) {
-        if i < self.points.len() {
+        if i < self.edited.len() {
             self.record(now);
-            self.gaps_s.resize(self.points.len(), 1.0);
-            // The next point takes over the removed one's gap, so every later point keeps its time.
-            let removed = self.gaps_s.remove(i);
-            if let Some(next) = self.gaps_s.get_mut(i) {
-                *next = if i == 0 { 0.0 } else { *next + removed };
-            }
             let before = self.ends();
-            self.points.remove(i);
-            self.constraints.facing_rad.resize(self.points.len() + 1, None);
-            self.constraints.facing_rad.remove(i);
+            self.edited.remove(i);
             self.selected = None;
             self.carry_stances(before);
         }
@@ -452,6 +388,7 @@ impl AppState {
 }
 
 mod asks;
+mod edited;
 mod tools;
 
 #[cfg(test)]

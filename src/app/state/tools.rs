@@ -203,12 +203,12 @@ impl AppState {
     /// Selects a region, stone or stance, with the tool that edits it.
     pub fn select_item(&mut self, item: Item) {
         let tool = match item {
-            Item::Region(i) => match self.constraints.keep_out.get(i) {
+            Item::Region(i) => match self.asks.keep_out.get(i) {
                 Some(Region::Circle { .. }) => Tool::Circle,
                 Some(Region::Polygon(_)) => Tool::Rectangle,
                 None => return,
             },
-            Item::Stone(i) if i < self.constraints.stones.len() => Tool::Stone,
+            Item::Stone(i) if i < self.asks.stones.len() => Tool::Stone,
             Item::Stone(_) => return,
             Item::Stance | Item::Start => match item.end().filter(|&end| self.stance(end).is_some()) {
                 Some(end) => end.tool(),
@@ -222,7 +222,7 @@ impl AppState {
 
     /// Selects control point `i`, with the points tool (which shows its facing handle).
     pub fn select_point(&mut self, i: usize) {
-        if i < self.points.len() {
+        if i < self.edited.len() {
             self.set_tool(Tool::Points);
             self.selected = Some(i);
         }
@@ -230,7 +230,7 @@ impl AppState {
 
     /// The region at `p`: inside it or within `radius_m` of its edge, the one `p` is deepest in first.
     pub fn pick_region(&self, p: Vec2, radius_m: f32) -> Option<usize> {
-        self.constraints
+        self.asks
             .keep_out
             .iter()
             .enumerate()
@@ -242,7 +242,7 @@ impl AppState {
 
     /// The stone at `p` (on its disc, or within `radius_m` of its centre), nearest first.
     pub fn pick_stone(&self, p: Vec2, radius_m: f32) -> Option<usize> {
-        self.constraints
+        self.asks
             .stones
             .iter()
             .enumerate()
@@ -290,8 +290,8 @@ impl AppState {
                 }
                 // A new stance faces along travel at its end; one moved elsewhere keeps its facing.
                 let at = match end {
-                    End::Start => (!self.points.is_empty()).then_some(0),
-                    End::Goal => self.points.len().checked_sub(1),
+                    End::Start => (!self.edited.is_empty()).then_some(0),
+                    End::Goal => self.edited.len().checked_sub(1),
                 };
                 let yaw = self.stance(end).map_or_else(|| at.map_or(0.0, |i| self.travel_yaw(i)), |s| s.facing_rad);
                 self.set_stance(end, p, yaw, self.stance_width_m(end), now);
@@ -299,7 +299,7 @@ impl AppState {
             }
             Tool::Circle | Tool::Rectangle => {
                 self.selected = None;
-                let rim = |i: usize| match self.constraints.keep_out.get(i) {
+                let rim = |i: usize| match self.asks.keep_out.get(i) {
                     Some(Region::Circle { centre, radius_m: r }) => Some(*centre + Vec2::new(*r, 0.0)),
                     _ => None,
                 };
@@ -316,11 +316,11 @@ impl AppState {
                 }
                 if self.tool == Tool::Circle {
                     self.add_region(Region::Circle { centre: p, radius_m: DEFAULT_RADIUS_M }, now);
-                    Some(Grab::Radius(self.constraints.keep_out.len() - 1))
+                    Some(Grab::Radius(self.asks.keep_out.len() - 1))
                 } else {
                     let half = Vec2::splat(0.5 * DEFAULT_SQUARE_M);
                     self.add_region(rectangle(p - half, p + half), now);
-                    Some(Grab::Corner(self.constraints.keep_out.len() - 1, p))
+                    Some(Grab::Corner(self.asks.keep_out.len() - 1, p))
                 }
             }
             Tool::Stone => {
@@ -328,25 +328,24 @@ impl AppState {
                 if let Some(i) = self.pick_stone(p, radius_m) {
                     self.record(now);
                     self.item = Some(Item::Stone(i));
-                    return Some(Grab::Stone(i, self.constraints.stones[i].position - p));
+                    return Some(Grab::Stone(i, self.asks.stones[i].position - p));
                 }
                 self.add_stone(p, None, now);
-                Some(Grab::Stone(self.constraints.stones.len() - 1, Vec2::ZERO))
+                Some(Grab::Stone(self.asks.stones.len() - 1, Vec2::ZERO))
             }
         }
     }
 
     /// Moves what `grab` holds to follow the pointer, now over ground point `p`.
     pub fn drag(&mut self, grab: &mut Grab, p: Vec2, now: f64) {
-        let c = &mut self.constraints;
+        let c = &mut self.asks;
         match grab {
             Grab::Point(i) => return self.drag_to(*i, p, now),
             Grab::Facing(i) => {
-                let Some(&at) = self.points.get(*i) else { return };
+                let Some(at) = self.edited.position(*i) else { return };
                 // Too near the point, the direction means nothing: the facing stays as it was.
                 if p.distance(at) > 0.05 {
-                    c.facing_rad.resize(self.points.len(), None);
-                    c.facing_rad[*i] = Some(yaw_of(p - at));
+                    self.edited.set_facing(*i, Some(yaw_of(p - at)));
                 }
             }
             Grab::Stance(end, offset) => {
@@ -354,7 +353,7 @@ impl AppState {
                 let by = p + *offset - stance_centre(s);
                 s.left += by;
                 s.right += by;
-                if let Some(point) = end_point(&mut self.points, *end) {
+                if let Some(point) = end_point(&mut self.edited, *end) {
                     *point += by;
                 }
             }
@@ -401,8 +400,7 @@ impl AppState {
         let found = match self.tool {
             Tool::Points => {
                 if let Some(i) = self.selected.filter(|&i| {
-                    self.constraints.facing_at_point(i).is_some()
-                        && self.facing_handle(i).is_some_and(|h| h.distance(p) <= radius_m)
+                    self.edited.facing(i).is_some() && self.facing_handle(i).is_some_and(|h| h.distance(p) <= radius_m)
                 }) {
                     self.set_facing(i, None, now);
                     return true;
@@ -421,8 +419,8 @@ impl AppState {
 
     /// The point within `radius_m` of `p`, nearest first.
     pub fn pick_point(&self, p: Vec2, radius_m: f32) -> Option<usize> {
-        self.points
-            .iter()
+        self.edited
+            .positions()
             .enumerate()
             .map(|(i, q)| (i, q.distance(p)))
             .filter(|&(_, d)| d <= radius_m)
@@ -468,9 +466,12 @@ impl AppState {
 
     /// The segment (index of its first point) nearest to `p`.
     pub fn nearest_segment(&self, p: Vec2) -> Option<usize> {
-        (0..self.points.len().saturating_sub(1))
-            .map(|i| {
-                let (a, b) = (self.points[i], self.points[i + 1]);
+        let points = self.points();
+        points
+            .windows(2)
+            .enumerate()
+            .map(|(i, ab)| {
+                let (a, b) = (ab[0], ab[1]);
                 let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-9)).clamp(0.0, 1.0);
                 (i, p.distance(a + (b - a) * t))
             })

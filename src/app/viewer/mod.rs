@@ -330,7 +330,7 @@ impl Viewer {
     /// Starts work that is due and takes in finished work; then advances playback by `dt_s`.
     pub fn update(&mut self, dt_s: f32) {
         let now = self.now();
-        if self.state.points.len() < 2
+        if self.state.point_count() < 2
             && let Some(before) = &mut self.frame_first
         {
             // Looking around an empty scene before drawing is not a view to keep: the first walk is still framed.
@@ -358,7 +358,7 @@ impl Viewer {
             match done {
                 Ok((file, loaded)) => {
                     // Only a walk stitched onto it proves a rig usable (its legs must map), so it is tried first.
-                    if self.state.points.len() < 2 {
+                    if self.state.point_count() < 2 {
                         self.adopt_character(file, loaded);
                     } else {
                         self.jobs.try_out((file, loaded));
@@ -373,7 +373,7 @@ impl Viewer {
             Some(Err(e)) => self.error = Some(format!("the file dialog failed: {e}; type the path in the field")),
             None => {}
         }
-        if self.state.refit_due(now) && self.state.points.len() < 2 {
+        if self.state.refit_due(now) && self.state.point_count() < 2 {
             // Nothing to plan yet: the panel says to add points; an error would only repeat it.
             self.state.start_refit();
             self.fitted = None;

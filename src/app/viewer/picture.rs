@@ -6,9 +6,9 @@ use super::*;
 impl Viewer {
     /// Points the camera at everything drawn.
     pub fn frame_all(&mut self) {
-        let mut points: Vec<Vec3> = self.state.points.iter().map(|p| Vec3::new(p.x, 0.0, p.y)).collect();
+        let mut points: Vec<Vec3> = self.state.points().iter().map(|p| Vec3::new(p.x, 0.0, p.y)).collect();
         let mut marks = Scene::default();
-        draw_constraints(&mut marks, &self.state.constraints, &[], None);
+        draw_constraints(&mut marks, &self.state.asks, &[], None);
         points.extend(marks.points());
         if let Some(f) = &self.fitted {
             points.extend(f.plan.footprints().iter().map(|p| Vec3::new(p.position.x, 0.0, p.position.y)));
@@ -106,7 +106,7 @@ impl Viewer {
         let mut scene = match &self.fitted {
             None => {
                 let mut scene = Scene { camera: self.camera, ..Default::default() };
-                scene.dots.extend(self.state.points.iter().map(|p| Dot {
+                scene.dots.extend(self.state.points().iter().map(|p| Dot {
                     position: Vec3::new(p.x, 0.0, p.y),
                     color: srgb(220, 30, 30, 1.0),
                     diameter_px: 9.0,
@@ -129,7 +129,7 @@ impl Viewer {
         if self.state.layers.constraints {
             let mut marks = Scene::default();
             let plan = self.fitted.as_ref().map(|f| &f.plan);
-            draw_constraints(&mut marks, &self.state.constraints, &self.state.points, plan);
+            draw_constraints(&mut marks, &self.state.constraints(), &self.state.points(), plan);
             self.edit_marks(&mut marks);
             // Under the path and the plan's marks, as `build_scene` draws them.
             scene.fills = marks.fills;
@@ -137,7 +137,7 @@ impl Viewer {
             scene.lines.splice(0..0, marks.lines);
             scene.dots.splice(0..0, marks.dots);
         }
-        if let Some(i) = self.state.selected.and_then(|i| self.state.points.get(i)) {
+        if let Some(i) = self.state.selected.and_then(|i| self.state.point(i)) {
             scene.dots.push(Dot {
                 position: Vec3::new(i.x, 0.0, i.y),
                 color: srgb(255, 200, 40, 1.0),
@@ -148,7 +148,7 @@ impl Viewer {
             && let Some(handle) = self.state.selected.and_then(|i| self.state.facing_handle(i))
         {
             // The handle to drag: solid where a facing is asked, hollow-looking grey where it follows travel.
-            let asked = self.state.selected.and_then(|i| self.state.constraints.facing_at_point(i)).is_some();
+            let asked = self.state.selected.and_then(|i| self.state.facing(i)).is_some();
             let color = if asked { crate::scene::build::facing_color() } else { srgb(120, 125, 130, 1.0) };
             scene.dots.push(Dot { position: Vec3::new(handle.x, 0.0, handle.y), color, diameter_px: 13.0 });
             if !asked {
@@ -169,8 +169,8 @@ impl Viewer {
         let yellow = srgb(255, 200, 40, 1.0);
         let ground = |p: glam::Vec2| Vec3::new(p.x, 0.0, p.y);
         if s.tool == Tool::Points
-            && let Some(i) = s.selected.filter(|&i| s.constraints.facing_at_point(i).is_none())
-            && let Some(&p) = s.points.get(i)
+            && let Some(i) = s.selected.filter(|&i| s.facing(i).is_none())
+            && let Some(p) = s.point(i)
         {
             marks.lines.extend(arrow(
                 p,
@@ -180,7 +180,7 @@ impl Viewer {
                 2.0,
             ));
         }
-        let c = &s.constraints;
+        let c = &s.asks;
         match s.item {
             Some(Item::Region(i)) => {
                 if let Some(r) = c.keep_out.get(i) {
