@@ -28,7 +28,8 @@ pub struct ExtractArgs {
 pub fn run(args: ExtractArgs) -> anyhow::Result<()> {
     super::check_outputs(&[("--out", args.out.as_deref())])?;
     let (library, skipped) = load_library(&LibrarySource::captures(&args.paths)?, &args.read)?;
-    let report = ExtractReport::new(&library, skipped);
+    // A script reading the JSON can show its user what the table and stderr show: the flag that helps included.
+    let report = ExtractReport::new(&library, skipped, &super::hints::warning_hint);
     if let Some(out) = &args.out {
         // Saved, a library without steps would only fail later, in whatever plans with it.
         if library.steps.is_empty() {

@@ -1,8 +1,9 @@
-//! What the user can do about an error, in the command line's words. The library's errors say what is wrong (the
-//! file, the line, the names); only the command line knows its flags, so it adds which one to use as it prints them.
+//! What the user can do about an error or a capture's warning, in the command line's words. The library's errors
+//! and warnings say what is wrong (the file, the line, the names, what the legs do); only the command line knows its
+//! flags, so it adds which one to use as it prints them.
 
-use footfall::motion::LibraryFileError;
 use footfall::motion::feet::FeetError;
+use footfall::motion::{LibraryFileError, Warning};
 use footfall::planning::PlanError;
 use footfall::walk::retarget::RetargetError;
 
@@ -49,6 +50,29 @@ pub fn motion_hint(e: &footfall::motion::Error) -> Option<String> {
         Error::Library { problem: LibraryFileError::Corrupt(_), .. } => Some(format!("; {REBUILD}")),
         _ => None,
     }
+}
+
+/// The hint to print after what reading a capture warned about (its own separator first), where a flag changes it.
+pub fn warning_hint(w: &Warning) -> Option<String> {
+    match w {
+        Warning::UnlikelyLegs { other: Some((units, _)), .. } => Some(format!(" (pass --units {units})")),
+        // Only an axis given warns so; left out, the legs choose it (or say they cannot).
+        Warning::LegsNotDown { .. } => Some(" (leave out --up to infer it from the legs)".into()),
+        Warning::ReadAsZUp => Some(" (--up y reads it as Y up)".into()),
+        Warning::UpUnclear { .. } => Some(": pass --up y or --up z to say which".into()),
+        Warning::NoLiftOff => Some(" (both stay slower than --contact-speed throughout)".into()),
+        // Listed rather than `_`, so a new warning is a decision here, not silently without a hint.
+        Warning::UnlikelyLegs { other: None, .. }
+        | Warning::NoToe(_)
+        | Warning::TooShort { .. }
+        | Warning::DroppedFrames { .. }
+        | Warning::NoStep { .. } => None,
+    }
+}
+
+/// A capture's warning as the command line prints it: the library's words and the hint.
+pub fn warning_words(w: &Warning) -> String {
+    format!("{w}{}", warning_hint(w).unwrap_or_default())
 }
 
 fn of_planning(e: &footfall::planning::Error) -> Option<String> {

@@ -162,14 +162,15 @@ impl LibraryArgs {
     }
 }
 
-/// Prints on stderr the files a library build skipped and what reading each capture warned about.
+/// Prints on stderr the files a library build skipped and what reading each capture warned about, with the flag
+/// hints.
 pub fn print_reading_warnings(library: &Library, skipped: &[String]) {
     for skipped in skipped {
         eprintln!("warning: skipped {skipped}");
     }
     for src in &library.sources {
         for warning in &src.warnings {
-            eprintln!("warning: {}: {warning}", src.path.display());
+            eprintln!("warning: {}: {}", src.path.display(), hints::warning_words(warning));
         }
     }
 }

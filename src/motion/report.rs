@@ -1,6 +1,8 @@
 //! Per-file, per-data-set and overall step statistics of a library, as `footfall extract` prints them.
 
-use serde::Serialize;
+use std::fmt;
+
+use serde::{Serialize, Serializer};
 
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
@@ -34,9 +36,31 @@ pub struct FileReport {
     pub mean_step_length_m: f32,
     /// Mean step duration, s.
     pub mean_step_duration_s: f32,
-    /// Warnings raised while reading, as their words in JSON.
-    #[serde(serialize_with = "crate::motion::warning::serialize_as_words")]
-    pub warnings: Vec<Warning>,
+    /// Warnings raised while reading, as their words (the caller's hint included) in JSON.
+    pub warnings: Vec<ReportedWarning>,
+}
+
+/// A warning as a report shows it: the library's words, then what the caller adds to them (a command line names the
+/// flag that helps; the library knows no flags).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportedWarning {
+    /// What reading the file found.
+    pub warning: Warning,
+    /// Appended to the warning's words, its own separator first.
+    pub hint: Option<String>,
+}
+
+impl fmt::Display for ReportedWarning {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{}{}", self.warning, self.hint.as_deref().unwrap_or_default())
+    }
+}
+
+impl Serialize for ReportedWarning {
+    /// As its words: a script that shows a report's warnings shows what the text report and stderr say.
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
 }
 
 /// Totals of one data set.
@@ -102,8 +126,8 @@ fn starts_and_stops<'a>(steps: impl Iterator<Item = &'a Step>) -> (usize, usize)
 }
 
 impl ExtractReport {
-    /// Summarises a library.
-    pub fn new(library: &Library, skipped: Vec<String>) -> Self {
+    /// Summarises a library; `hint` gives what to add to each warning's words, where the caller has something.
+    pub fn new(library: &Library, skipped: Vec<String>, hint: &dyn Fn(&Warning) -> Option<String>) -> Self {
         let files: Vec<FileReport> = library
             .sources
             .iter()
@@ -123,7 +147,11 @@ impl ExtractReport {
                     steps_right,
                     mean_step_length_m,
                     mean_step_duration_s,
-                    warnings: src.warnings.clone(),
+                    warnings: src
+                        .warnings
+                        .iter()
+                        .map(|w| ReportedWarning { warning: w.clone(), hint: hint(w) })
+                        .collect(),
                 }
             })
             .collect();
@@ -227,5 +255,29 @@ impl ExtractReport {
             let _ = writeln!(out, "skipped: {s}");
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_reported_warning_carries_the_callers_hint_after_the_words() {
+        #[derive(Serialize)]
+        struct Report {
+            warnings: Vec<ReportedWarning>,
+        }
+        let said = |warning, hint: Option<&str>| ReportedWarning { warning, hint: hint.map(Into::into) };
+        let report = Report {
+            warnings: vec![
+                said(Warning::ReadAsZUp, Some(" (try this)")),
+                said(Warning::DroppedFrames { count: 2, first: 7 }, None),
+            ],
+        };
+        assert_eq!(
+            serde_json::to_string(&report).expect("JSON"),
+            r#"{"warnings":["read as Z up: its legs point along -Z (try this)","dropped 2 frame(s) where the pelvis jumps (first: frame 7)"]}"#
+        );
     }
 }

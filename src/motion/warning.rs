@@ -1,10 +1,11 @@
 //! What reading a capture noticed that the user should know, as data: a test or a tool asks which warnings a file
-//! earned without reading sentences. `Display` gives the words `extract` prints and its `--json` carries.
+//! earned without reading sentences. `Display` says what was found, in the file's and the library's terms only: which
+//! option of a caller would change it is the caller's to add (the command line names its flags as it prints them).
 
 use std::fmt;
 
 use glam::Vec3;
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 use crate::motion::feet::Side;
 use crate::motion::units::{Units, UpAxis};
@@ -80,25 +81,25 @@ impl fmt::Display for Warning {
                      {typical_m} m"
                 )?;
                 if let Some((u, m)) = other {
-                    write!(f, "; --units {u} makes them {m:.2} m")?;
+                    write!(f, "; in {u} they are {m:.2} m")?;
                 }
                 write!(f, ": is the unit right?")
             }
             Warning::NoToe(side) => write!(f, "no {} toe joint found; contacts use the ankle alone", side.name()),
             Warning::LegsNotDown { up, legs } => write!(
                 f,
-                "read with --up {} the legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not down: is the up \
-                 axis right?",
-                up.name(),
+                "read with {} up, as given, the legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not down: is \
+                 the up axis right?",
+                up.name().to_uppercase(),
                 legs.x,
                 legs.y,
                 legs.z
             ),
-            Warning::ReadAsZUp => write!(f, "read as Z up: its legs point along -Z (--up y reads it as Y up)"),
+            Warning::ReadAsZUp => write!(f, "read as Z up: its legs point along -Z"),
             Warning::UpUnclear { legs } => write!(
                 f,
                 "read as Y up, though its legs point along ({:.2}, {:.2}, {:.2}) from the pelvis, not clearly down Y \
-                 or Z: pass --up y or --up z to say which",
+                 or Z",
                 legs.x, legs.y, legs.z
             ),
             Warning::TooShort { duration_s, min_s } => write!(
@@ -109,9 +110,7 @@ impl fmt::Display for Warning {
             Warning::DroppedFrames { count, first } => {
                 write!(f, "dropped {count} frame(s) where the pelvis jumps (first: frame {first})")
             }
-            Warning::NoLiftOff => {
-                write!(f, "no steps: neither foot lifts off (both stay slower than --contact-speed throughout)")
-            }
+            Warning::NoLiftOff => write!(f, "no steps: neither foot lifts off"),
             Warning::NoStep { lifts, cut_off, unsupported } => write!(
                 f,
                 "no steps: of its {lifts} lift-offs none is a step ({cut_off} cut off by the start or end, \
@@ -121,14 +120,56 @@ impl fmt::Display for Warning {
     }
 }
 
-/// Serialises warnings as their words, for reports (`extract --json`); a library saves them as data.
-pub fn serialize_as_words<S: Serializer>(warnings: &[Warning], serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_seq(warnings.iter().map(ToString::to_string))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One warning of each kind: the match fails to compile on a new one until it is listed here.
+    fn one_of_each() -> Vec<Warning> {
+        let legs = Vec3::new(0.0, -0.63, -0.63);
+        let all = vec![
+            Warning::UnlikelyLegs { units: Units::Mm, inferred: false, leg_m: 0.0866, typical_m: 0.95, other: None },
+            Warning::UnlikelyLegs {
+                units: Units::Mm,
+                inferred: false,
+                leg_m: 0.0866,
+                typical_m: 0.95,
+                other: Some((Units::Cm, 0.866)),
+            },
+            Warning::NoToe(Side::Left),
+            Warning::LegsNotDown { up: UpAxis::Z, legs },
+            Warning::ReadAsZUp,
+            Warning::UpUnclear { legs },
+            Warning::TooShort { duration_s: 0.1, min_s: 0.5 },
+            Warning::DroppedFrames { count: 1, first: 0 },
+            Warning::NoLiftOff,
+            Warning::NoStep { lifts: 3, cut_off: 2, unsupported: 1 },
+        ];
+        for w in &all {
+            match w {
+                Warning::UnlikelyLegs { .. }
+                | Warning::NoToe(_)
+                | Warning::LegsNotDown { .. }
+                | Warning::ReadAsZUp
+                | Warning::UpUnclear { .. }
+                | Warning::TooShort { .. }
+                | Warning::DroppedFrames { .. }
+                | Warning::NoLiftOff
+                | Warning::NoStep { .. } => {}
+            }
+        }
+        all
+    }
+
+    #[test]
+    fn no_warning_names_a_command_line_flag() {
+        // The library has no command line: a flag in its words would be wrong for the viewer and for a library
+        // user, and the command line would name it twice once it adds its own hint.
+        for w in one_of_each() {
+            let words = w.to_string();
+            assert!(!words.contains("--"), "{w:?} says '{words}'");
+        }
+    }
 
     #[test]
     fn a_wrong_unit_names_the_one_that_makes_a_person() {
@@ -138,40 +179,36 @@ mod tests {
         };
         assert_eq!(
             legs(Some((Units::Cm, 0.866))),
-            "with the given unit mm the legs are 0.09 m long, where a person's are about 0.95 m; --units cm makes \
-             them 0.87 m: is the unit right?"
+            "with the given unit mm the legs are 0.09 m long, where a person's are about 0.95 m; in cm they are 0.87 \
+             m: is the unit right?"
         );
-        assert!(legs(None).ends_with("about 0.95 m: is the unit right?"));
+        assert_eq!(
+            legs(None),
+            "with the given unit mm the legs are 0.09 m long, where a person's are about 0.95 m: is the unit right?"
+        );
     }
 
     #[test]
-    fn the_up_axis_and_the_missing_steps_read_as_before() {
+    fn the_up_axis_and_the_missing_steps_say_what_was_found() {
         assert_eq!(
             Warning::LegsNotDown { up: UpAxis::Y, legs: Vec3::new(0.0, 0.1, -0.9) }.to_string(),
-            "read with --up y the legs point along (0.00, 0.10, -0.90) from the pelvis, not down: is the up axis right?"
+            "read with Y up, as given, the legs point along (0.00, 0.10, -0.90) from the pelvis, not down: is the up \
+             axis right?"
+        );
+        assert_eq!(Warning::ReadAsZUp.to_string(), "read as Z up: its legs point along -Z");
+        assert_eq!(
+            Warning::UpUnclear { legs: Vec3::new(0.0, -0.63, -0.63) }.to_string(),
+            "read as Y up, though its legs point along (0.00, -0.63, -0.63) from the pelvis, not clearly down Y or Z"
         );
         assert_eq!(
             Warning::TooShort { duration_s: 1.0 / 3.0, min_s: 0.5 }.to_string(),
             "the file is 0.33 s long, shorter than the 0.5 s a piece of motion needs: no steps come from it"
         );
+        assert_eq!(Warning::NoLiftOff.to_string(), "no steps: neither foot lifts off");
         assert_eq!(
             Warning::NoStep { lifts: 3, cut_off: 2, unsupported: 1 }.to_string(),
             "no steps: of its 3 lift-offs none is a step (2 cut off by the start or end, 1 with the other foot off \
              the ground too)"
-        );
-    }
-
-    #[test]
-    fn reports_carry_the_words() {
-        #[derive(Serialize)]
-        struct Report {
-            #[serde(serialize_with = "serialize_as_words")]
-            warnings: Vec<Warning>,
-        }
-        let report = Report { warnings: vec![Warning::ReadAsZUp, Warning::DroppedFrames { count: 2, first: 7 }] };
-        assert_eq!(
-            serde_json::to_string(&report).expect("JSON"),
-            r#"{"warnings":["read as Z up: its legs point along -Z (--up y reads it as Y up)","dropped 2 frame(s) where the pelvis jumps (first: frame 7)"]}"#
         );
     }
 }

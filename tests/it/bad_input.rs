@@ -215,13 +215,18 @@ fn odd_inputs_say_what_they_are() {
     let head_still = head.replace("Frames: 10", "Frames: 60");
     let file_still = dir.path().join("still.bvh");
     std::fs::write(&file_still, format!("{head_still}Frame Time:{time_line}\n{still}")).unwrap();
+    // The library says no foot lifts; the command line adds the flag that sets how slow is still, in the JSON too.
     assert_eq!(
         json(&[file_still.as_os_str()])["files"][0]["warnings"],
         serde_json::json!(["no steps: neither foot lifts off (both stay slower than --contact-speed throughout)"])
     );
     let lib = dir.path().join("lib.fflib");
-    let out = Command::new(bin).arg("extract").arg(&file).arg("--out").arg(&lib).output().unwrap();
+    let out = Command::new(bin).arg("extract").arg(&file).arg(&file_still).arg("--out").arg(&lib).output().unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_line(
+        &String::from_utf8_lossy(&out.stdout),
+        "    warning: no steps: neither foot lifts off (both stay slower than --contact-speed throughout)",
+    );
     assert_line(
         &String::from_utf8_lossy(&out.stderr),
         &format!(
@@ -238,8 +243,8 @@ fn odd_inputs_say_what_they_are() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     let in_mm = |file: &std::path::Path| {
         format!(
-            "warning: {}: with the given unit mm the legs are 0.09 m long, where a person's are about 0.95 m; \
-             --units cm makes them 0.87 m: is the unit right?",
+            "warning: {}: with the given unit mm the legs are 0.09 m long, where a person's are about 0.95 m; in cm \
+             they are 0.87 m: is the unit right? (pass --units cm)",
             file.display()
         )
     };
@@ -273,4 +278,76 @@ fn odd_inputs_say_what_they_are() {
     // And resynthesis of one's own folder says what reading it warned about.
     let (_, stderr) = resynth(&["--units", "mm"]);
     assert_line(&stderr, &in_mm(&one.join("walk.bvh")));
+}
+
+/// What reading a capture warns about is the library's to say, and the flag that would change it the command line's:
+/// each warning that has one carries it where the command line prints it (stderr, extract's table and its JSON).
+#[test]
+fn capture_warnings_name_the_flag_that_helps() {
+    use footfall::motion::Warning;
+    use footfall::motion::units::UpAxis;
+    let bin = env!("CARGO_BIN_EXE_footfall");
+    let dir = tempfile::tempdir().unwrap();
+    // The tiny capture tipped forward about X: a quarter turn lays its legs along -Z, half that leaves them between.
+    let tiny = std::fs::read_to_string(crate::common::root().join("tests/bvh_good_tiny.bvh")).unwrap();
+    let tipped = |name: &str, degrees: f32| {
+        let (head, motion) = tiny.split_once("MOTION\n").unwrap();
+        let rows: String = motion
+            .lines()
+            .map(|l| {
+                let mut values: Vec<String> = l.split_whitespace().map(String::from).collect();
+                // The root's channels are X, Y, Z position then Z, X, Y rotation, and its Z rotation is 0.
+                if values.len() == 24 {
+                    values[4] = degrees.to_string();
+                    format!("{}\n", values.join(" "))
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect();
+        let file = dir.path().join(name);
+        std::fs::write(&file, format!("{head}MOTION\n{rows}")).unwrap();
+        file
+    };
+    let (z_up, unclear) = (tipped("z_up.bvh", 90.0), tipped("unclear.bvh", 45.0));
+    let y_up = tipped("y_up.bvh", 0.0);
+
+    // The library's warnings, typed: what the lines below word.
+    let warnings =
+        |file: &std::path::Path, up| Take::load(file, &LoadOptions { up, ..LoadOptions::default() }).unwrap().warnings;
+    assert!(warnings(&z_up, None).contains(&Warning::ReadAsZUp));
+    assert!(warnings(&unclear, None).iter().any(|w| matches!(w, Warning::UpUnclear { .. })));
+    assert!(warnings(&y_up, Some(UpAxis::Z)).iter().any(|w| matches!(w, Warning::LegsNotDown { up: UpAxis::Z, .. })));
+
+    let z_up_words = "read as Z up: its legs point along -Z (--up y reads it as Y up)";
+    let unclear_words = "read as Y up, though its legs point along (0.00, -0.63, -0.63) from the pelvis, not clearly \
+                         down Y or Z: pass --up y or --up z to say which";
+    let given_words = "read with Z up, as given, the legs point along (0.00, 0.00, 0.89) from the pelvis, not down: is \
+                       the up axis right? (leave out --up to infer it from the legs)";
+    let extract = |args: &[&std::ffi::OsStr]| {
+        let out = Command::new(bin).arg("extract").args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let table = extract(&[z_up.as_os_str(), unclear.as_os_str()]);
+    assert_line(&table, &format!("    warning: {z_up_words}"));
+    assert_line(&table, &format!("    warning: {unclear_words}"));
+    let report: serde_json::Value =
+        serde_json::from_str(&extract(&["--json".as_ref(), "--up".as_ref(), "z".as_ref(), y_up.as_os_str()])).unwrap();
+    let said: Vec<&str> =
+        report["files"][0]["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert!(said.contains(&given_words), "{said:?}");
+
+    // Planning with one's own captures prints the same words on stderr.
+    let out = Command::new(bin)
+        .args(["fit", "--path", "line", "--library"])
+        .arg(crate::common::mocap("cmu-03"))
+        .arg(&z_up)
+        .arg(&unclear)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert_line(&stderr, &format!("warning: {}: {z_up_words}", z_up.display()));
+    assert_line(&stderr, &format!("warning: {}: {unclear_words}", unclear.display()));
 }
