@@ -16,6 +16,7 @@ use crate::scene::build::{
     Layers, PATH_LINE_S, facing_color, footprint_color, keep_out_edge, keep_out_fill, path_color, path_line,
     root_color, running_path_color, running_stretches, stance_color, stone_edge, stone_fill,
 };
+use crate::scene::moving::PixelRect;
 use crate::scene::{Ground, Rgba, Scene};
 
 /// How an entry's swatch is drawn.
@@ -205,6 +206,8 @@ fn paint(painter: &egui::Painter, rect: Rect, mark: Mark) {
 pub struct LegendOverlay {
     painter: UiPainter,
     frame: UiFrame,
+    /// The pixels its box covers (`None`: not known, so anywhere).
+    covers: Option<PixelRect>,
 }
 
 impl LegendOverlay {
@@ -241,7 +244,23 @@ impl LegendOverlay {
             last = Some(UiFrame { jobs, pixels_per_point: output.pixels_per_point });
         }
         let frame = last.unwrap_or(UiFrame { jobs: Vec::new(), pixels_per_point: 1.0 });
-        Self { painter, frame }
+        let covers = egui.memory(|m| m.area_rect(egui::Id::unique("legend"))).map(|r| {
+            // In pixels, rounded outwards, with a pixel more for the box's anti-aliased edge and shadow.
+            let (x0, y0) =
+                ((r.min.x * frame.pixels_per_point - 1.0).floor(), (r.min.y * frame.pixels_per_point - 1.0).floor());
+            let (x1, y1) =
+                ((r.max.x * frame.pixels_per_point + 1.0).ceil(), (r.max.y * frame.pixels_per_point + 1.0).ceil());
+            let (x0, y0) = (x0.clamp(0.0, width as f32), y0.clamp(0.0, height as f32));
+            let (x1, y1) = (x1.clamp(x0, width as f32), y1.clamp(y0, height as f32));
+            PixelRect { x: x0 as u32, y: y0 as u32, width: (x1 - x0) as u32, height: (y1 - y0) as u32 }
+        });
+        Self { painter, frame, covers }
+    }
+
+    /// The pixels the legend covers, if known: a picture drawn in part ([`crate::scene::moving`]) must redraw the
+    /// legend wherever its part overlaps them.
+    pub fn covers(&self) -> Option<PixelRect> {
+        self.covers
     }
 
     /// Paints the legend over `view`, `size_px` wide and high.

@@ -11,9 +11,10 @@ use footfall::files::write_atomically;
 use footfall::planning::Method;
 use footfall::planning::path::Path;
 use footfall::planning::plan::Plan;
-use footfall::render::{Frame, Headless, animation, render_offscreen_with};
+use footfall::render::{Frame, Headless, animation, render_offscreen_part, render_offscreen_with};
 use footfall::scene::build::{Layers, Moment, PosedCharacter, build_scene};
 use footfall::scene::camera::OrbitCamera;
+use footfall::scene::moving::PixelRect;
 use footfall::scene::shot::{Camerawork, WalkShot};
 use footfall::session::{Session, prepare};
 use footfall::walk::Walk;
@@ -299,15 +300,26 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
             times.iter().step_by(every).map(|&t| work.scene(t, |camera| scene_at(t, camera))).collect();
         LegendOverlay::new(&gpu.ctx, &Legend::of(path, Some(plan), &drawing.layers), &scenes, width, height)
     };
-    let mut render = |gpu: &mut Headless, t: f32, work: &Camerawork, legend: &mut Option<LegendOverlay>| {
-        let scene = work.scene(t, |camera| scene_at(t, camera));
+    // A frame of `scene`, whole, or only its pixels `part` drawn over `background` (see the GIF's below).
+    let mut render = |gpu: &mut Headless,
+                      scene: &footfall::scene::Scene,
+                      legend: &mut Option<LegendOverlay>,
+                      part: Option<(PixelRect, &Frame)>| {
         let start = Instant::now();
         let Headless { ctx, renderer, .. } = gpu;
-        let (frame, split) = render_offscreen_with(ctx, renderer, &scene, width, height, |view| {
-            if let Some(legend) = legend {
-                legend.paint(ctx, view, (width, height));
+        let (frame, split) = match part {
+            Some((rect, background)) => {
+                let (drawn, split) = render_offscreen_part(ctx, renderer, scene, (width, height), rect)?;
+                let mut frame = background.clone();
+                frame.paste(&drawn, rect);
+                (frame, split)
             }
-        })?;
+            None => render_offscreen_with(ctx, renderer, scene, width, height, |view| {
+                if let Some(legend) = legend {
+                    legend.paint(ctx, view, (width, height));
+                }
+            })?,
+        };
         frame_ms.push(start.elapsed().as_secs_f64() * 1e3);
         readback_ms.push(split.readback_ms);
         anyhow::Ok(frame)
@@ -315,7 +327,8 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
     if let Some(out) = &drawing.out {
         let work = camerawork(&[time_s]);
         let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &[time_s]));
-        write_frame(&render(&mut gpu, time_s, &work, &mut legend)?, out)?;
+        let scene = work.scene(time_s, |camera| scene_at(time_s, camera));
+        write_frame(&render(&mut gpu, &scene, &mut legend, None)?, out)?;
         println!(
             "frame at {time_s:.2} s ({width}x{height}) written to {}: the character {:.0}% of its height",
             out.display(),
@@ -328,7 +341,8 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
         std::fs::create_dir_all(dir).map_err(|e| footfall::Error::write(dir, &e))?;
         for (k, &t) in times.iter().enumerate() {
-            write_frame(&render(&mut gpu, t, &work, &mut legend)?, &dir.join(format!("frame_{k:04}.png")))?;
+            let scene = work.scene(t, |camera| scene_at(t, camera));
+            write_frame(&render(&mut gpu, &scene, &mut legend, None)?, &dir.join(format!("frame_{k:04}.png")))?;
         }
         println!("{} frames at {fps} fps written to {}", times.len(), dir.display());
     }
@@ -337,8 +351,27 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let times = at(drawing.gif_frames(walk_s));
         let work = camerawork(&times);
         let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
-        let frames: Vec<Frame> =
-            times.iter().map(|&t| render(&mut gpu, t, &work, &mut legend)).collect::<anyhow::Result<_>>()?;
+        // Seen by a still camera, what does not move is drawn once, and each frame only round what does (the
+        // character, its shadows, the step under way): the same pixels in a tenth of the time or less. A frame whose
+        // part would reach under the legend, or that shows more than that changing, is drawn whole.
+        let still = work.track.is_none().then(|| work.scene(time_s, |camera| scene_at(time_s, camera)).still());
+        let covers = legend.as_ref().map(LegendOverlay::covers);
+        let background = match &still {
+            Some(scene) if covers.is_none_or(|c| c.is_some()) => Some(render(&mut gpu, scene, &mut legend, None)?),
+            _ => None,
+        };
+        let mut frames = Vec::with_capacity(times.len());
+        for &t in &times {
+            let scene = work.scene(t, |camera| scene_at(t, camera));
+            let part = match (&still, &background) {
+                (Some(still), Some(background)) if scene.moves_only_over(still) => scene
+                    .moving_rect(width, height)
+                    .filter(|rect| !covers.flatten().is_some_and(|c| c.overlaps(rect)))
+                    .map(|rect| (rect, background)),
+                _ => None,
+            };
+            frames.push(render(&mut gpu, &scene, &mut legend, part)?);
+        }
         let played_s = animation::delays_cs(frames.len(), fps).iter().map(|&d| f32::from(d)).sum::<f32>() / 100.0;
         let said = |file: &std::path::Path, bytes: &[u8], encode_s: f64| {
             println!(

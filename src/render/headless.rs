@@ -3,6 +3,7 @@
 use super::context::{GpuContext, RenderError};
 use super::renderer::Renderer;
 use crate::scene::Scene;
+use crate::scene::moving::PixelRect;
 
 /// The format headless frames are drawn in (sRGB, so the bytes read back are what a PNG stores).
 pub const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -77,6 +78,46 @@ pub fn render_offscreen_with(
     height: u32,
     overlay: impl FnOnce(&wgpu::TextureView),
 ) -> Result<(Frame, FrameTimings), RenderError> {
+    drawn_and_read(ctx, (width, height), |view| {
+        renderer.render_frame(view, (width, height), scene);
+        overlay(view);
+    })
+}
+
+/// The pixels `part` of a `width` × `height` picture of `scene`, drawn alone ([`Renderer::render_part`]) and read
+/// back as a frame of `part`'s size.
+pub fn render_offscreen_part(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    part: PixelRect,
+) -> Result<(Frame, FrameTimings), RenderError> {
+    drawn_and_read(ctx, (part.width, part.height), |view| {
+        renderer.render_part(view, (width, height), Some(part), scene)
+    })
+}
+
+impl Frame {
+    /// Writes `part` (a frame of `at`'s size) over this frame's pixels `at`; a part reaching past the edges is cut
+    /// at them.
+    pub fn paste(&mut self, part: &Frame, at: PixelRect) {
+        let columns = at.width.min(part.width).min(self.width.saturating_sub(at.x)) as usize;
+        let rows = at.height.min(part.height).min(self.height.saturating_sub(at.y));
+        for row in 0..rows {
+            let from = (row * part.width) as usize * 4;
+            let to = (((at.y + row) * self.width + at.x) as usize) * 4;
+            self.rgba8[to..to + 4 * columns].copy_from_slice(&part.rgba8[from..from + 4 * columns]);
+        }
+    }
+}
+
+/// A `width` × `height` texture of [`HEADLESS_FORMAT`], drawn into by `draw` and read back.
+fn drawn_and_read(
+    ctx: &GpuContext,
+    (width, height): (u32, u32),
+    draw: impl FnOnce(&wgpu::TextureView),
+) -> Result<(Frame, FrameTimings), RenderError> {
     let mut last = FrameTimings::default();
     {
         let max = ctx.device.limits().max_texture_dimension_2d;
@@ -96,8 +137,7 @@ pub fn render_offscreen_with(
         });
         let view = texture.create_view(&Default::default());
         let start = std::time::Instant::now();
-        renderer.render_frame(&view, (width, height), scene);
-        overlay(&view);
+        draw(&view);
         device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
         let rendered = std::time::Instant::now();
         last.render_ms = (rendered - start).as_secs_f64() * 1e3;
@@ -149,5 +189,27 @@ pub fn render_offscreen_with(
         buffer.unmap();
         last.readback_ms = rendered.elapsed().as_secs_f64() * 1e3;
         Ok((Frame { width, height, rgba8 }, last))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_part_is_pasted_at_its_place_and_cut_at_the_edges() {
+        let blank = |width, height, v| Frame { width, height, rgba8: vec![v; (width * height * 4) as usize] };
+        let mut frame = blank(6, 4, 0);
+        let mut part = blank(3, 2, 9);
+        part.rgba8[0] = 7;
+        frame.paste(&part, PixelRect { x: 2, y: 1, width: 3, height: 2 });
+        let at = |f: &Frame, x: u32, y: u32| f.rgba8[((y * 6 + x) * 4) as usize];
+        assert_eq!(at(&frame, 2, 1), 7, "the part's first pixel lands at its corner");
+        let around = [(3, 1), (4, 2), (1, 1), (5, 1), (2, 0), (2, 3)].map(|(x, y)| at(&frame, x, y));
+        assert_eq!(around, [9, 9, 0, 0, 0, 0]);
+        // Reaching past the right and bottom edges, only what is inside is written.
+        frame.paste(&blank(3, 3, 5), PixelRect { x: 4, y: 2, width: 3, height: 3 });
+        assert_eq!([(4, 2), (5, 3), (3, 2)].map(|(x, y)| at(&frame, x, y)), [5, 5, 9]);
+        assert_eq!(frame.rgba8.len(), 6 * 4 * 4);
     }
 }

@@ -9,5 +9,7 @@ pub mod pipelines;
 pub mod renderer;
 
 pub use context::{GpuContext, LAVAPIPE_INSTALL, RenderError};
-pub use headless::{Frame, FrameTimings, HEADLESS_FORMAT, Headless, render_offscreen, render_offscreen_with};
+pub use headless::{
+    Frame, FrameTimings, HEADLESS_FORMAT, Headless, render_offscreen, render_offscreen_part, render_offscreen_with,
+};
 pub use renderer::Renderer;

@@ -1,12 +1,28 @@
 //! The one draw path: [`Renderer::render_frame`] draws a [`Scene`] into any texture view, for the window and for
 //! headless PNG frames alike.
 
-use glam::Vec3;
+use glam::{Mat4, Vec3, Vec4};
 
 use super::context::GpuContext;
 use super::gpu_data::CameraUniform;
 use super::pipelines::{DEPTH_FORMAT, PASSES, Pass, Targets, uniform_entry};
 use crate::scene::Scene;
+use crate::scene::moving::PixelRect;
+
+/// Clip space of a `size` picture onto that of its pixels `part`: the part's centre to the middle, scaled so its
+/// edges are at ±1 (rows run down, clip space's y up).
+fn onto_part(size: (u32, u32), part: PixelRect) -> Mat4 {
+    let (w, h) = (size.0 as f32, size.1 as f32);
+    let (sx, sy) = (w / part.width.max(1) as f32, h / part.height.max(1) as f32);
+    let cx = (2 * part.x + part.width) as f32 / w - 1.0;
+    let cy = 1.0 - (2 * part.y + part.height) as f32 / h;
+    Mat4::from_cols(
+        Vec4::new(sx, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, sy, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 1.0, 0.0),
+        Vec4::new(-cx * sx, -cy * sy, 0.0, 1.0),
+    )
+}
 
 /// Samples per pixel wanted; 1 where the format cannot do 4.
 pub const MSAA_SAMPLES: u32 = 4;
@@ -110,14 +126,35 @@ impl Renderer {
 
     /// Draws `scene` into `target` (a view of a `size` texture of this renderer's format) and submits the work.
     pub fn render_frame(&mut self, target: &wgpu::TextureView, size: (u32, u32), scene: &Scene) {
+        self.render_part(target, size, None, scene);
+    }
+
+    /// Draws the pixels `part` of a `size` picture of `scene` (all of it for `None`) into `target`, a view of a
+    /// texture of `part`'s size: the same pixels the whole picture has there, since the camera is the whole
+    /// picture's with its clip space scaled and moved onto the part, and lines keep their widths in pixels.
+    pub fn render_part(
+        &mut self,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        part: Option<PixelRect>,
+        scene: &Scene,
+    ) {
         let size = (size.0.max(1), size.1.max(1));
-        self.ensure_targets(size);
+        let part = part.unwrap_or(PixelRect { x: 0, y: 0, width: size.0, height: size.1 });
+        let drawn = (part.width.max(1), part.height.max(1));
+        self.ensure_targets(drawn);
         let aspect = size.0 as f32 / size.1 as f32;
         let light = LIGHT_DIR.normalize();
         let camera = CameraUniform {
-            clip_from_world: scene.camera.clip_from_world(aspect).to_cols_array_2d(),
-            eye: scene.camera.eye().extend((0.5 * scene.camera.fov_y).tan()).to_array(),
-            viewport: [size.0 as f32, size.1 as f32, 1.0 / size.0 as f32, 1.0 / size.1 as f32],
+            clip_from_world: (onto_part(size, part) * scene.camera.clip_from_world(aspect)).to_cols_array_2d(),
+            // Lines pull themselves towards the eye by pixels' worth of metres, the tangent over the height drawn
+            // (`shaders/lines.wgsl`): scaled so a part's pixel is as many metres as the whole picture's.
+            eye: scene
+                .camera
+                .eye()
+                .extend((0.5 * scene.camera.fov_y).tan() * drawn.1 as f32 / size.1 as f32)
+                .to_array(),
+            viewport: [drawn.0 as f32, drawn.1 as f32, 1.0 / drawn.0 as f32, 1.0 / drawn.1 as f32],
             light: [light.x, light.y, light.z, AMBIENT],
         };
         self.queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&camera));

@@ -5,6 +5,7 @@
 pub mod build;
 pub mod camera;
 pub mod framing;
+pub mod moving;
 pub mod shot;
 
 use glam::{Vec2, Vec3};

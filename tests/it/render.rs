@@ -347,3 +347,68 @@ fn the_viewers_full_interface_over_the_scene() {
     );
     assert_snapshot_within("viewer_interface", &frame, (640, 360));
 }
+
+#[test]
+fn a_frame_drawn_round_what_moves_over_its_still_background_is_the_whole_frame() {
+    if skipped() {
+        return;
+    }
+    // The GIF of a still camera is drawn this way: the ground, path and footprints once, then each frame only the
+    // rectangle round the character, its shadows and the step under way (`Scene::moving_rect`).
+    let library = crate::common::build(&[assets().join("mocap")]);
+    let path = PathFile::builtin("line").expect("line");
+    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
+    let c = cesium_man();
+    let start = path.at(0.0);
+    let world_from_model = place_model(start.position, start.tangent, c.rest_facing_yaw(), c.rest_floor_m());
+    let moment = Moment {
+        path: Some(&path),
+        plan: Some(&plan),
+        character: Some(PosedCharacter { character: &c, pose: c.animated_pose(0, 0.5), world_from_model }),
+        time_s: 1.0,
+    };
+    let camera = OrbitCamera::new(Vec3::new(2.6, 0.4, 0.0), -1.1, 0.7, 5.5);
+    let scene = build_scene(&moment, &Layers::default(), camera);
+    let (width, height) = (480, 270);
+    let whole = render(&scene, width, height);
+    let still = scene.still();
+    assert!(scene.moves_only_over(&still));
+    let background = render(&still, width, height);
+    let rect = scene.moving_rect(width, height).expect("the character moves");
+    assert!(rect.width * rect.height * 4 < width * height, "{rect:?} is a small part of the picture");
+    let part = {
+        let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
+        let Headless { ctx, renderer, .. } = &mut *gpu;
+        footfall::render::render_offscreen_part(ctx, renderer, &scene, (width, height), rect).expect("renders").0
+    };
+    assert_eq!((part.width, part.height), (rect.width, rect.height));
+    let mut composed = background.clone();
+    composed.paste(&part, rect);
+    let differ = |a: &Frame, b: &Frame, by: u8| {
+        a.rgba8
+            .chunks_exact(4)
+            .zip(b.rgba8.chunks_exact(4))
+            .filter(|(p, q)| (0..3).any(|i| p[i].abs_diff(q[i]) > by))
+            .count()
+    };
+    // What moved is there: the character and its shadow change thousands of pixels of the background.
+    assert!(differ(&background, &whole, 20) > 1000, "{} pixels moved", differ(&background, &whole, 20));
+    // And drawn in part it is the whole frame's, but for an edge pixel or two where a triangle's rasterization
+    // rounds differently in the part's coordinates.
+    let off = differ(&composed, &whole, 2);
+    assert!(off <= 20, "{off} pixels of the composed frame differ from the whole one by more than 2 of 255");
+    let worst = composed.rgba8.iter().zip(&whole.rgba8).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+    eprintln!("drawn in part: {rect:?}, {off} pixels off by more than 2, worst channel {worst}");
+    if let Some(dir) = std::env::var_os("FOOTFALL_FRAME_DUMP") {
+        for (name, f) in [("part_whole", &whole), ("part_composed", &composed), ("part_background", &background)] {
+            image::save_buffer(
+                std::path::Path::new(&dir).join(format!("{name}.png")),
+                &f.rgba8,
+                f.width,
+                f.height,
+                image::ColorType::Rgba8,
+            )
+            .expect("writes");
+        }
+    }
+}
