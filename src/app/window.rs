@@ -214,9 +214,9 @@ impl WindowApp {
         let now = self.viewer.now();
         let step = 1.0 / 60.0;
         match key {
-            Key::Named(NamedKey::Space) => self.viewer.state.playing = !self.viewer.state.playing,
-            Key::Named(NamedKey::ArrowRight) => self.viewer.state.time_s += step,
-            Key::Named(NamedKey::ArrowLeft) => self.viewer.state.time_s = (self.viewer.state.time_s - step).max(0.0),
+            Key::Named(NamedKey::Space) => self.viewer.state.playback_mut().toggle(),
+            Key::Named(NamedKey::ArrowRight) => self.viewer.state.playback_mut().step(step),
+            Key::Named(NamedKey::ArrowLeft) => self.viewer.state.playback_mut().step(-step),
             Key::Named(NamedKey::Delete) | Key::Named(NamedKey::Backspace) => self.viewer.state.delete_selected(now),
             Key::Named(NamedKey::Escape) => self.viewer.state.set_tool(Tool::Points),
             Key::Character(c) if !self.ctrl && matches!(c.as_str(), "1" | "2" | "3" | "4" | "5" | "6") => {

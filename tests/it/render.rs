@@ -321,7 +321,7 @@ fn the_viewers_full_interface_over_the_scene() {
     if let Some(f) = viewer.fitted_mut() {
         f.plan_metrics_mut().runtime_ms = 10.0;
     }
-    viewer.state_mut().seek(2.0);
+    viewer.state_mut().playback_mut().seek(2.0);
     viewer.set_hovered(Some(3));
     viewer.set_step_numbers(true);
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());

@@ -212,22 +212,28 @@ impl Viewer {
 
     fn playback_ui(&mut self, ui: &mut egui::Ui) {
         let duration = self.duration_s();
-        let s = &mut self.state;
+        let p = self.state.playback_mut();
         ui.horizontal(|ui| {
-            if ui.button(if s.playing { "pause" } else { "play" }).clicked() {
-                s.playing = !s.playing;
+            if ui.button(if p.is_playing() { "pause" } else { "play" }).clicked() {
+                p.toggle();
             }
             if ui.button("<").on_hover_text("one frame back (←)").clicked() {
-                s.time_s = (s.time_s - 1.0 / 60.0).max(0.0);
+                p.step(-1.0 / 60.0);
             }
             if ui.button(">").on_hover_text("one frame on (→)").clicked() {
-                s.time_s += 1.0 / 60.0;
+                p.step(1.0 / 60.0);
             }
-            ui.checkbox(&mut s.looping, "loop");
+            let mut looping = p.looping();
+            ui.checkbox(&mut looping, "loop");
+            p.set_looping(looping);
         });
-        ui.add(egui::Slider::new(&mut s.time_s, 0.0..=duration.max(0.01)).fixed_decimals(2).text("time (s)"));
-        ui.add(egui::Slider::new(&mut s.playback_speed, 0.1..=3.0).text("speed"));
-        let l = &mut s.layers;
+        // The sliders edit copies: the values go back through playback, which refuses what it cannot play.
+        let (mut time_s, mut speed) = (p.time_s(), p.speed());
+        ui.add(egui::Slider::new(&mut time_s, 0.0..=duration.max(0.01)).fixed_decimals(2).text("time (s)"));
+        ui.add(egui::Slider::new(&mut speed, 0.1..=3.0).text("speed"));
+        p.seek(time_s);
+        p.set_speed(speed);
+        let l = &mut self.state.layers;
         egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
             ui.checkbox(&mut l.mesh, "character");
             ui.checkbox(&mut l.skeleton, "skeleton");

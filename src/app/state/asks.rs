@@ -1,7 +1,15 @@
 //! What the path asks, edited: facings at control points, the start and goal stances and how the walk begins and
 //! ends, keep-out regions and stones.
 
-use super::*;
+use glam::Vec2;
+
+use super::{
+    AppState, DEFAULT_STANCE_WIDTH_M, EditKey, End, FACING_HANDLE_M, Item, MIN_RADIUS_M, end_point, stance_at,
+    stance_centre, stance_slot,
+};
+use crate::motion::feet::Side;
+use crate::motion::ground::{dir_of, yaw_of};
+use crate::planning::path::{MIN_STANCE_WIDTH_M, Region, Stance, Stone};
 
 impl AppState {
     /// The world yaw of travel at point `i`: along the chord through its neighbours.
@@ -85,6 +93,8 @@ impl AppState {
 
     /// Says whether the walk is handed over mid-stride at its start stance ([`Constraints::under_way`]); taken
     /// back, no foot is in the air there any more.
+    ///
+    /// [`Constraints::under_way`]: crate::planning::path::Constraints::under_way
     pub fn set_under_way(&mut self, under_way: bool, now: f64) {
         if self.asks.start.is_none() || self.asks.under_way == under_way {
             return;
@@ -97,6 +107,8 @@ impl AppState {
     }
 
     /// Names the foot in the air at a start stance under way, or none ([`Constraints::swinging`]).
+    ///
+    /// [`Constraints::swinging`]: crate::planning::path::Constraints::swinging
     pub fn set_swinging(&mut self, swinging: Option<Side>, now: f64) {
         let under_way = self.asks.start.is_some() && self.asks.under_way;
         if (swinging.is_some() && !under_way) || self.asks.swinging == swinging {
@@ -108,6 +120,8 @@ impl AppState {
 
     /// Says whether the walk goes on past the last point ([`Constraints::ends_under_way`]); a walk that ends in a
     /// goal stance stops there, so it is refused while there is one.
+    ///
+    /// [`Constraints::ends_under_way`]: crate::planning::path::Constraints::ends_under_way
     pub fn set_ends_under_way(&mut self, walks_on: bool, now: f64) {
         if (walks_on && self.asks.stance.is_some()) || self.asks.ends_under_way == walks_on {
             return;
@@ -188,5 +202,56 @@ impl AppState {
             (None, Some(i)) => self.delete_point(i, now),
             (None, None) => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::state::tests::v;
+
+    #[test]
+    fn the_ends_of_the_walk_are_said_to_go_on_only_where_they_can() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(2.0, 0.0)]);
+        // Without a start stance there is nothing to hand over, and no foot to swing.
+        s.set_under_way(true, 1.0);
+        s.set_swinging(Some(Side::Left), 1.1);
+        assert!(!s.asks.under_way && s.asks.swinging.is_none());
+        s.set_stance(End::Start, v(0.0, 0.0), 0.0, 0.2, 2.0);
+        s.set_under_way(true, 2.1);
+        s.set_swinging(Some(Side::Left), 2.2);
+        assert!(s.asks.under_way && s.asks.swinging == Some(Side::Left));
+        assert!(s.path().is_ok_and(|p| p.constraints().swinging == Some(Side::Left)));
+        // Standing again, no foot is in the air; undo brings both back, one step each.
+        s.set_under_way(false, 2.3);
+        assert_eq!((s.asks.under_way, s.asks.swinging), (false, None));
+        assert!(s.undo(2.4));
+        assert_eq!((s.asks.under_way, s.asks.swinging), (true, Some(Side::Left)));
+        // Walking on past the end, until a goal stance is placed; with one it cannot be asked.
+        s.set_ends_under_way(true, 3.0);
+        assert!(s.path().is_ok_and(|p| p.constraints().ends_under_way));
+        s.set_stance(End::Goal, v(2.0, 0.0), 0.0, 0.2, 3.1);
+        assert!(!s.asks.ends_under_way);
+        s.set_ends_under_way(true, 3.2);
+        assert!(!s.asks.ends_under_way && s.path().is_ok());
+    }
+
+    #[test]
+    fn a_start_stance_removed_takes_its_swinging_foot_with_it() {
+        // A path file handed over under way, one foot in the air: without a start stance no foot can be.
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(1.0, 0.0)]);
+        s.set_stance(End::Start, v(0.0, 0.0), 0.0, 0.2, 1.0);
+        s.asks.under_way = true;
+        s.asks.swinging = Some(Side::Right);
+        assert!(s.path().is_ok());
+        s.delete_item(Item::Start, 2.0);
+        assert_eq!((s.asks.start, s.asks.swinging), (None, None));
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
+        // A start placed by hand where the walk is not under way is a standing one.
+        s.asks.swinging = Some(Side::Right);
+        s.asks.under_way = false;
+        s.set_stance(End::Start, v(0.0, 0.0), 0.0, 0.2, 3.0);
+        assert_eq!(s.asks.swinging, None);
+        assert!(s.path().is_ok(), "{:?}", s.path().err());
     }
 }

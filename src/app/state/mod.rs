@@ -1,18 +1,16 @@
 //! The viewer's state and its edits, with no window: path editing with undo, what the path asks (facings, a start
 //! and a goal stance, keep-out ground, stones) with the tools that draw it, picking, playback and refit scheduling,
-//! all unit tested.
+//! all unit tested. Each part is its own file: the path being edited (`edited`), the tools (`tools`, one kind a
+//! file), playback (`playback`); this one holds them together with undo and refits.
 
 use glam::Vec2;
 
-use crate::motion::feet::Side;
-use crate::motion::ground::{dir_of, rotate, yaw_of};
-use crate::planning::footprint::{FootOutline, signed_distance_to_convex};
-use crate::planning::path::{Constraints, MIN_STANCE_WIDTH_M, Path, PathError, Region, Stance, Stone};
-use crate::planning::plan::Plan;
-use crate::scene::build::{FACING_ARROW_M, Layers, STANCE_ARROW_M, STONE_MARK_M};
+use crate::planning::path::{Constraints, Path, PathError, Stance};
+use crate::scene::build::Layers;
 use edited::EditedPath;
 
 pub use edited::{MIN_GAP_S, Timing};
+pub use playback::Playback;
 pub use tools::{
     DEFAULT_RADIUS_M, DEFAULT_SQUARE_M, DEFAULT_STANCE_WIDTH_M, End, FACING_HANDLE_M, Grab, Item, MIN_RADIUS_M,
     MIN_SIDE_M, Tool, rectangle, stance_at, stance_centre, stance_handle,
@@ -32,6 +30,11 @@ fn end_point(edited: &mut EditedPath, end: End) -> Option<&mut Vec2> {
         End::Start => edited.position_mut(0),
         End::Goal => edited.last_mut(),
     }
+}
+
+/// The index of the least of `distances` that is at most `within`: what the pointer picks among things near it.
+fn nearest_within(distances: impl Iterator<Item = f32>, within: f32) -> Option<usize> {
+    distances.enumerate().filter(|&(_, d)| d <= within).min_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
 }
 
 /// What one undo step restores.
@@ -66,14 +69,7 @@ pub struct AppState {
     pub(super) tool: Tool,
     /// The selected region, stone or stance (a selected point is [`AppState::selected`]).
     pub(super) item: Option<Item>,
-    /// Playback time, s.
-    pub(super) time_s: f32,
-    /// Playing.
-    pub(super) playing: bool,
-    /// Playback rate (1 = real time).
-    pub(super) playback_speed: f32,
-    /// Start again at the end.
-    pub(super) looping: bool,
+    playback: Playback,
     /// What is drawn.
     // The viewer, built with the renderer only, is what reads it.
     #[cfg_attr(not(feature = "render"), allow(dead_code))]
@@ -102,10 +98,7 @@ impl AppState {
             selected: None,
             tool: Tool::Points,
             item: None,
-            time_s: 0.0,
-            playing: false,
-            playback_speed: 1.0,
-            looping: true,
+            playback: Playback::default(),
             layers: Layers::default(),
             dirty_since: Some(0.0),
             dirty_first: Some(0.0),
@@ -148,14 +141,13 @@ impl AppState {
         self.item
     }
 
-    /// Playback time, s.
-    pub fn time_s(&self) -> f32 {
-        self.time_s
+    /// Where playback is in the walk, and how it moves on.
+    pub fn playback(&self) -> &Playback {
+        &self.playback
     }
 
-    /// Moves playback to `time_s` (the viewer keeps it within the walk).
-    pub fn seek(&mut self, time_s: f32) {
-        self.time_s = time_s;
+    pub fn playback_mut(&mut self) -> &mut Playback {
+        &mut self.playback
     }
 
     /// A state with `points` at `times_s` (from a path file), with no undo history.
@@ -369,26 +361,12 @@ impl AppState {
         self.dirty_since = None;
         self.dirty_first = None;
     }
-
-    /// Advances playback by `dt_s` of wall time over a walk of `duration_s`.
-    pub fn advance(&mut self, dt_s: f32, duration_s: f32) {
-        if !self.playing || duration_s <= 0.0 {
-            return;
-        }
-        self.time_s += dt_s * self.playback_speed;
-        if self.time_s > duration_s {
-            if self.looping {
-                self.time_s = self.time_s.rem_euclid(duration_s);
-            } else {
-                self.time_s = duration_s;
-                self.playing = false;
-            }
-        }
-    }
 }
 
 mod asks;
 mod edited;
+mod footprints;
+mod playback;
 mod tools;
 
 #[cfg(test)]

@@ -304,7 +304,7 @@ impl Viewer {
 
     /// True while the picture changes by itself: playing, following, background work, a script or a file dialog.
     pub fn needs_frames(&self) -> bool {
-        (self.state.playing && self.fitted.is_some())
+        (self.state.playback().is_playing() && self.fitted.is_some())
             || self.follow
             || self.busy()
             || !self.script.is_empty()
@@ -421,14 +421,14 @@ impl Viewer {
             }
         }
         let duration = self.duration_s();
-        self.state.advance(dt_s, duration);
-        self.state.time_s = self.state.time_s.clamp(0.0, duration.max(0.0));
+        let playback = self.state.playback_mut();
+        playback.advance(dt_s, duration);
+        playback.keep_within(duration);
+        let time_s = playback.time_s();
         if self.follow
             && let Some(f) = &self.fitted
         {
-            let world = f
-                .character
-                .world_from_nodes(&f.walk.poses[f.walk.frame_at(self.state.time_s)], f.walk.world_from_model);
+            let world = f.character.world_from_nodes(&f.walk.poses[f.walk.frame_at(time_s)], f.walk.world_from_model);
             if let Some(hips) = f.walk.legs[0].first().and_then(|&j| world.get(j)) {
                 let hips = hips.w_axis.truncate();
                 self.camera.target = self.camera.target.lerp(Vec3::new(hips.x, 0.9, hips.z), 0.2);

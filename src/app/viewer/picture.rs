@@ -114,13 +114,13 @@ impl Viewer {
                 scene
             }
             Some(f) => {
-                let pose = f.walk.poses[f.walk.frame_at(self.state.time_s)].clone();
+                let pose = f.walk.poses[f.walk.frame_at(self.state.playback().time_s())].clone();
                 let posed = PosedCharacter { character: &f.character, pose, world_from_model: f.walk.world_from_model };
                 let moment = Moment {
                     path: Some(&f.path),
                     plan: Some(&f.plan),
                     character: Some(posed),
-                    time_s: self.state.time_s,
+                    time_s: self.state.playback().time_s(),
                 };
                 let layers = Layers { constraints: false, ..self.state.layers };
                 build_scene(&moment, &layers, self.camera)

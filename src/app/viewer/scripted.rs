@@ -15,8 +15,8 @@ impl Viewer {
         let now = self.now();
         match self.script.pop_front()? {
             ScriptCommand::Add(p) => self.state.add_point(p, now),
-            ScriptCommand::Play => self.state.playing = true,
-            ScriptCommand::Pause => self.state.playing = false,
+            ScriptCommand::Play => self.state.playback_mut().set_playing(true),
+            ScriptCommand::Pause => self.state.playback_mut().set_playing(false),
             ScriptCommand::Frame => self.frame_all(),
             ScriptCommand::Camera(yaw, pitch, distance, at) => {
                 let target = at.map_or(self.camera.target, |p| Vec3::new(p.x, 0.0, p.y));
@@ -24,7 +24,7 @@ impl Viewer {
                 self.camera = OrbitCamera::new(target, yaw.to_radians(), pitch.to_radians(), distance);
                 self.camera.shift_ndc_x = shift;
             }
-            ScriptCommand::Time(t) => self.state.time_s = t,
+            ScriptCommand::Time(t) => self.state.playback_mut().seek(t),
             ScriptCommand::Hover(k) => self.hovered = Some(k),
             ScriptCommand::Numbers => self.step_numbers = true,
             ScriptCommand::Only(name) => self.only_section = Some(name),
