@@ -335,33 +335,24 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
             100.0 * work.framing.body_share
         );
     }
-    if let Some(dir) = &drawing.out_dir {
-        let times = at(drawing.frames.unwrap_or(1));
-        let work = camerawork(&times);
-        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
-        std::fs::create_dir_all(dir).map_err(|e| footfall::Error::write(dir, &e))?;
-        for (k, &t) in times.iter().enumerate() {
-            let scene = work.scene(t, |camera| scene_at(t, camera));
-            write_frame(&render(&mut gpu, &scene, &mut legend, None)?, &dir.join(format!("frame_{k:04}.png")))?;
-        }
-        println!("{} frames at {fps} fps written to {}", times.len(), dir.display());
-    }
-    if drawing.gif.is_some() || drawing.apng.is_some() {
-        let walk_s = plan.duration_s().max(path.duration_s());
-        let times = at(drawing.gif_frames(walk_s));
-        let work = camerawork(&times);
-        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
-        // Seen by a still camera, what does not move is drawn once, and each frame only round what does (the
-        // character, its shadows, the step under way): the same pixels in a tenth of the time or less. A frame whose
-        // part would reach under the legend, or that shows more than that changing, is drawn whole.
-        let still = work.track.is_none().then(|| work.scene(time_s, |camera| scene_at(time_s, camera)).still());
+    // The frames at `times`, handed to `each` in order. Seen by a still camera, what does not move is drawn once,
+    // and each frame only round what does (the character, its shadows, the step under way): the same pixels, within
+    // a 255th where a triangle's edge rounds differently, in a tenth of the time or less. A frame whose part would
+    // reach under the legend, or that shows more than that changing, is drawn whole.
+    let mut sequence = |gpu: &mut Headless,
+                        times: &[f32],
+                        work: &Camerawork,
+                        legend: &mut Option<LegendOverlay>,
+                        each: &mut dyn FnMut(usize, Frame) -> anyhow::Result<()>|
+     -> anyhow::Result<()> {
+        let from_s = times.first().copied().unwrap_or(time_s);
+        let still = work.track.is_none().then(|| work.scene(from_s, |camera| scene_at(from_s, camera)).still());
         let covers = legend.as_ref().map(LegendOverlay::covers);
         let background = match &still {
-            Some(scene) if covers.is_none_or(|c| c.is_some()) => Some(render(&mut gpu, scene, &mut legend, None)?),
+            Some(scene) if covers.is_none_or(|c| c.is_some()) => Some(render(gpu, scene, legend, None)?),
             _ => None,
         };
-        let mut frames = Vec::with_capacity(times.len());
-        for &t in &times {
+        for (k, &t) in times.iter().enumerate() {
             let scene = work.scene(t, |camera| scene_at(t, camera));
             let part = match (&still, &background) {
                 (Some(still), Some(background)) if scene.moves_only_over(still) => scene
@@ -370,8 +361,30 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
                     .map(|rect| (rect, background)),
                 _ => None,
             };
-            frames.push(render(&mut gpu, &scene, &mut legend, part)?);
+            each(k, render(gpu, &scene, legend, part)?)?;
         }
+        Ok(())
+    };
+    if let Some(dir) = &drawing.out_dir {
+        let times = at(drawing.frames.unwrap_or(1));
+        let work = camerawork(&times);
+        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
+        std::fs::create_dir_all(dir).map_err(|e| footfall::Error::write(dir, &e))?;
+        sequence(&mut gpu, &times, &work, &mut legend, &mut |k, frame| {
+            Ok(write_frame(&frame, &dir.join(format!("frame_{k:04}.png")))?)
+        })?;
+        println!("{} frames at {fps} fps written to {}", times.len(), dir.display());
+    }
+    if drawing.gif.is_some() || drawing.apng.is_some() {
+        let walk_s = plan.duration_s().max(path.duration_s());
+        let times = at(drawing.gif_frames(walk_s));
+        let work = camerawork(&times);
+        let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &times));
+        let mut frames = Vec::with_capacity(times.len());
+        sequence(&mut gpu, &times, &work, &mut legend, &mut |_, frame| {
+            frames.push(frame);
+            Ok(())
+        })?;
         let played_s = animation::delays_cs(frames.len(), fps).iter().map(|&d| f32::from(d)).sum::<f32>() / 100.0;
         let said = |file: &std::path::Path, bytes: &[u8], encode_s: f64| {
             println!(

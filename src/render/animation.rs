@@ -86,7 +86,11 @@ impl Palette {
         frames.par_iter().for_each(|f| {
             for p in f.rgba8.chunks_exact(4) {
                 let key = key(p);
-                seen[key / 64].fetch_or(1 << (key % 64), Ordering::Relaxed);
+                let (word, bit) = (&seen[key / 64], 1 << (key % 64));
+                // Most pixels show a colour seen already: a load is far cheaper than an atomic write.
+                if word.load(Ordering::Relaxed) & bit == 0 {
+                    word.fetch_or(bit, Ordering::Relaxed);
+                }
             }
         });
         let keys: Vec<usize> = seen

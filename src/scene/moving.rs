@@ -22,7 +22,27 @@ pub struct PixelRect {
     pub height: u32,
 }
 
+/// Parts are whole multiples of this many pixels each way: of a few sizes, so the renderer keeps its targets from
+/// frame to frame (made anew for every size, they cost lavapipe more than drawing a small part).
+const SIZE_STEP_PX: u32 = 64;
+
 impl PixelRect {
+    /// This rectangle grown about its centre to whole multiples of `step` pixels each way (or the picture's whole
+    /// width or height), moved where it would reach past the edges of a `width` × `height` picture, and starting
+    /// on an even column and row: a rasterizer shades pixels in 2 × 2 blocks from the corner of what it draws and
+    /// takes screen-space derivatives (the grid's and the prints' anti-aliasing) within them, so a part drawn from
+    /// an odd pixel would shade its edges a little differently from the whole picture.
+    pub fn rounded_up(self, step: u32, width: u32, height: u32) -> PixelRect {
+        let grow = |start: u32, len: u32, whole: u32| {
+            let grown = len.div_ceil(step.max(1)).saturating_mul(step.max(1)).min(whole);
+            let start = start.saturating_sub(grown.saturating_sub(len) / 2).min(whole - grown) & !1;
+            (start, grown)
+        };
+        let (x, w) = grow(self.x, self.width, width);
+        let (y, h) = grow(self.y, self.height, height);
+        PixelRect { x, y, width: w, height: h }
+    }
+
     /// True if the two share a pixel.
     pub fn overlaps(&self, other: &PixelRect) -> bool {
         self.x < other.x + other.width
@@ -86,7 +106,7 @@ impl Scene {
         let mut points: Vec<Vec3> = self.meshes.iter().flat_map(|m| m.skinned_positions()).collect();
         points.extend(self.shadows.iter().flat_map(|s| disc(s.center, s.radius_m)));
         points.extend(self.footprints.iter().filter(|f| f.highlight).flat_map(|f| disc(f.position, FOOTPRINT_REACH_M)));
-        pixel_bounds(&self.camera, &points, width, height)
+        pixel_bounds(&self.camera, &points, width, height).map(|r| r.rounded_up(SIZE_STEP_PX, width, height))
     }
 }
 
@@ -191,6 +211,16 @@ mod tests {
         assert!(!inside(Vec3::new(2.0, 0.0, 0.0)), "{rect:?}");
         assert!(rect.width < w && rect.height < h);
         assert_eq!(Scene { camera, ..Scene::default() }.moving_rect(w, h), None, "nothing moves");
+    }
+
+    #[test]
+    fn a_rectangle_rounds_up_to_whole_steps_within_the_picture() {
+        let r = PixelRect { x: 100, y: 10, width: 70, height: 30 }.rounded_up(64, 960, 540);
+        assert_eq!(r, PixelRect { x: 70, y: 0, width: 128, height: 64 }, "grown about its centre, kept inside, even");
+        let edge = PixelRect { x: 930, y: 500, width: 30, height: 40 }.rounded_up(64, 961, 541);
+        assert_eq!(edge, PixelRect { x: 896, y: 476, width: 64, height: 64 }, "moved back from the corner, even");
+        let huge = PixelRect { x: 0, y: 0, width: 950, height: 530 }.rounded_up(64, 960, 540);
+        assert_eq!(huge, PixelRect { x: 0, y: 0, width: 960, height: 540 }, "no larger than the picture");
     }
 
     #[test]

@@ -393,22 +393,17 @@ fn a_frame_drawn_round_what_moves_over_its_still_background_is_the_whole_frame()
     };
     // What moved is there: the character and its shadow change thousands of pixels of the background.
     assert!(differ(&background, &whole, 20) > 1000, "{} pixels moved", differ(&background, &whole, 20));
-    // And drawn in part it is the whole frame's, but for an edge pixel or two where a triangle's rasterization
-    // rounds differently in the part's coordinates.
+    // And drawn in part it is the whole frame's, to a 255th where a triangle's edge rounds differently in the
+    // part's coordinates (measured on lavapipe: no pixel off by more than 1).
     let off = differ(&composed, &whole, 2);
-    assert!(off <= 20, "{off} pixels of the composed frame differ from the whole one by more than 2 of 255");
-    let worst = composed.rgba8.iter().zip(&whole.rgba8).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
-    eprintln!("drawn in part: {rect:?}, {off} pixels off by more than 2, worst channel {worst}");
     if let Some(dir) = std::env::var_os("FOOTFALL_FRAME_DUMP") {
         for (name, f) in [("part_whole", &whole), ("part_composed", &composed), ("part_background", &background)] {
-            image::save_buffer(
-                std::path::Path::new(&dir).join(format!("{name}.png")),
-                &f.rgba8,
-                f.width,
-                f.height,
-                image::ColorType::Rgba8,
-            )
-            .expect("writes");
+            let file = std::path::Path::new(&dir).join(format!("{name}.png"));
+            image::save_buffer(file, &f.rgba8, f.width, f.height, image::ColorType::Rgba8).expect("writes");
         }
     }
+    let worst = composed.rgba8.iter().zip(&whole.rgba8).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+    eprintln!("drawn in part: {rect:?}, {off} pixels off by more than 2, worst channel {worst}");
+    assert!(off <= 4, "{off} pixels of the composed frame differ from the whole one by more than 2 of 255");
+    assert_eq!((rect.x % 2, rect.y % 2), (0, 0), "a part starts on even pixels, as the rasterizer's 2x2 blocks do");
 }
