@@ -311,7 +311,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
             Some((rect, background)) => {
                 let (drawn, split) = render_offscreen_part(ctx, renderer, scene, (width, height), rect)?;
                 let mut frame = background.clone();
-                frame.paste(&drawn, rect);
+                frame.paste(&drawn, rect, 1);
                 (frame, split)
             }
             None => render_offscreen_with(ctx, renderer, scene, width, height, |view| {

@@ -99,15 +99,22 @@ pub fn render_offscreen_part(
 }
 
 impl Frame {
-    /// Writes `part` (a frame of `at`'s size) over this frame's pixels `at`; a part reaching past the edges is cut
-    /// at them.
-    pub fn paste(&mut self, part: &Frame, at: PixelRect) {
+    /// Writes `part` (a frame of `at`'s size) over this frame's pixels `at`, but for pixels within `keep_within`
+    /// (of 255, every channel) of what this frame shows there, which stay as they are; a part reaching past the
+    /// edges is cut at them. A part drawn alone can round a pixel of unchanged ground a 255th away from the whole
+    /// picture's; kept, the ground stays exactly as it was from frame to frame, which the encoders write once.
+    pub fn paste(&mut self, part: &Frame, at: PixelRect, keep_within: u8) {
         let columns = at.width.min(part.width).min(self.width.saturating_sub(at.x)) as usize;
         let rows = at.height.min(part.height).min(self.height.saturating_sub(at.y));
         for row in 0..rows {
             let from = (row * part.width) as usize * 4;
             let to = (((at.y + row) * self.width + at.x) as usize) * 4;
-            self.rgba8[to..to + 4 * columns].copy_from_slice(&part.rgba8[from..from + 4 * columns]);
+            let shown = self.rgba8[to..to + 4 * columns].chunks_exact_mut(4);
+            for (p, q) in shown.zip(part.rgba8[from..from + 4 * columns].chunks_exact(4)) {
+                if p.iter().zip(q).any(|(a, b)| a.abs_diff(*b) > keep_within) {
+                    p.copy_from_slice(q);
+                }
+            }
         }
     }
 }
@@ -202,14 +209,18 @@ mod tests {
         let mut frame = blank(6, 4, 0);
         let mut part = blank(3, 2, 9);
         part.rgba8[0] = 7;
-        frame.paste(&part, PixelRect { x: 2, y: 1, width: 3, height: 2 });
+        frame.paste(&part, PixelRect { x: 2, y: 1, width: 3, height: 2 }, 0);
         let at = |f: &Frame, x: u32, y: u32| f.rgba8[((y * 6 + x) * 4) as usize];
         assert_eq!(at(&frame, 2, 1), 7, "the part's first pixel lands at its corner");
         let around = [(3, 1), (4, 2), (1, 1), (5, 1), (2, 0), (2, 3)].map(|(x, y)| at(&frame, x, y));
         assert_eq!(around, [9, 9, 0, 0, 0, 0]);
         // Reaching past the right and bottom edges, only what is inside is written.
-        frame.paste(&blank(3, 3, 5), PixelRect { x: 4, y: 2, width: 3, height: 3 });
+        frame.paste(&blank(3, 3, 5), PixelRect { x: 4, y: 2, width: 3, height: 3 }, 0);
         assert_eq!([(4, 2), (5, 3), (3, 2)].map(|(x, y)| at(&frame, x, y)), [5, 5, 9]);
+        // Within the tolerance, what is shown stays: a pixel of 9s (and the one of 7, 9, 9, 9) against 8s is kept,
+        // one of 5s is written.
+        frame.paste(&blank(3, 2, 8), PixelRect { x: 2, y: 1, width: 3, height: 2 }, 1);
+        assert_eq!([(3, 1), (4, 2), (2, 1)].map(|(x, y)| at(&frame, x, y)), [9, 8, 7]);
         assert_eq!(frame.rgba8.len(), 6 * 4 * 4);
     }
 }

@@ -383,7 +383,7 @@ fn a_frame_drawn_round_what_moves_over_its_still_background_is_the_whole_frame()
     };
     assert_eq!((part.width, part.height), (rect.width, rect.height));
     let mut composed = background.clone();
-    composed.paste(&part, rect);
+    composed.paste(&part, rect, 1);
     let differ = |a: &Frame, b: &Frame, by: u8| {
         a.rgba8
             .chunks_exact(4)
