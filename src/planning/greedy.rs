@@ -157,34 +157,12 @@ impl<'a> GreedyFit<'a> {
 mod tests {
     use super::*;
     use crate::motion::ground::GroundFrame;
-    use crate::motion::steps::Footprint;
     use crate::planning::path::ControlPoint;
 
     /// A step of `swing` whose pelvis follows `root` (in its support foot's frame) at `frame_time_s`, landing the
     /// swing foot at `landing`.
     fn step(swing: Side, root: Vec<Vec2>, frame_time_s: f32, landing: Vec2) -> Step {
-        let n = root.len();
-        Step {
-            source: 0,
-            swing,
-            first_frame: 10,
-            touchdown_frame: 10 + n / 2,
-            end_frame: 10 + n,
-            frame_time_s,
-            starts_from_rest: false,
-            ends_at_rest: false,
-            capture_from_step: GroundFrame { origin: Vec2::ZERO, yaw: 0.0 },
-            floor_height_m: 0.0,
-            swing_start: Footprint { position: Vec2::new(-landing.x, landing.y), yaw: 0.0 },
-            swing_end: Footprint { position: landing, yaw: 0.0 },
-            root_height_m: vec![0.9; n],
-            root_heading: vec![0.0; n],
-            root,
-            pose_rotations: Vec::new(),
-            pose_translations: Vec::new(),
-            mirrored: false,
-            gait: crate::motion::steps::Gait::Walk,
-        }
+        Step::synthetic(swing, root, frame_time_s, landing)
     }
 
     fn library(steps: Vec<Step>) -> Library {

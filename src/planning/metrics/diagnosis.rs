@@ -222,3 +222,7 @@ pub fn constraint_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<W
     }
     out
 }
+
+#[cfg(test)]
+#[path = "diagnosis_tests.rs"]
+mod tests;

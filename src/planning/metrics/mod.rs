@@ -7,3 +7,7 @@ mod scoring;
 
 pub use diagnosis::*;
 pub use scoring::*;
+
+#[cfg(test)]
+#[path = "fixtures.rs"]
+mod fixtures;

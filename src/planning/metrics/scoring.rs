@@ -161,7 +161,7 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
         method: plan.method.clone(),
         steps: plan.steps.len(),
         mean_path_error_m: if count > 0 { (sum / count as f64) as f32 } else { f32::NAN },
-        max_path_error_m: max,
+        max_path_error_m: if count > 0 { max } else { f32::NAN },
         final_error_m,
         mean_heading_error_deg: if heading_count > 0 {
             (heading_sum / heading_count as f64).to_degrees() as f32
@@ -365,3 +365,7 @@ pub fn lag_stretches(plan: &Plan, path: &Path) -> Vec<LagStretch> {
     }
     out
 }
+
+#[cfg(test)]
+#[path = "scoring_tests.rs"]
+mod tests;
