@@ -225,9 +225,48 @@ mod tests {
 
     #[test]
     fn rectangles_overlap_only_where_they_share_a_pixel() {
+        // Columns and rows 10..20; on each side a neighbour that touches it and one that shares a line of pixels.
         let a = PixelRect { x: 10, y: 10, width: 10, height: 10 };
-        assert!(a.overlaps(&PixelRect { x: 19, y: 19, width: 5, height: 5 }));
-        assert!(!a.overlaps(&PixelRect { x: 20, y: 10, width: 5, height: 5 }), "touching at the edge");
-        assert!(!a.overlaps(&PixelRect { x: 0, y: 0, width: 10, height: 30 }));
+        let cases = [
+            (PixelRect { x: 3, y: 12, width: 7, height: 3 }, false, "touching on the left"),
+            (PixelRect { x: 3, y: 12, width: 8, height: 3 }, true, "sharing the leftmost column"),
+            (PixelRect { x: 20, y: 12, width: 7, height: 3 }, false, "touching on the right"),
+            (PixelRect { x: 19, y: 12, width: 7, height: 3 }, true, "sharing the rightmost column"),
+            (PixelRect { x: 12, y: 3, width: 3, height: 7 }, false, "touching above"),
+            (PixelRect { x: 12, y: 3, width: 3, height: 8 }, true, "sharing the top row"),
+            (PixelRect { x: 12, y: 20, width: 3, height: 7 }, false, "touching below"),
+            (PixelRect { x: 12, y: 19, width: 3, height: 7 }, true, "sharing the bottom row"),
+            (PixelRect { x: 2, y: 2, width: 30, height: 30 }, true, "round it"),
+            (PixelRect { x: 30, y: 30, width: 2, height: 2 }, false, "far off"),
+        ];
+        for (b, shared, what) in cases {
+            assert_eq!((a.overlaps(&b), b.overlaps(&a)), (shared, shared), "{what}: {b:?}");
+        }
+    }
+
+    #[test]
+    fn a_disc_is_bounded_by_the_octagon_round_it() {
+        let (centre, r) = (Vec2::new(2.0, -1.0), 0.4);
+        let corners: Vec<Vec3> = disc(centre, r).collect();
+        assert_eq!(corners.len(), 8);
+        for (k, c) in corners.iter().enumerate() {
+            let d = Vec2::new(c.x, c.z) - centre;
+            assert!((d.length() - r / (std::f32::consts::PI / 8.0).cos()).abs() < 1e-5, "corner {k} at {}", d.length());
+            let off = d.y.atan2(d.x) - k as f32 * std::f32::consts::FRAC_PI_4;
+            let off = (off + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
+            assert!(off.abs() < 1e-4, "corner {k} is {off} rad from every 45°");
+            assert_eq!(c.y, 0.0, "on the ground");
+        }
+        // Every point of the disc's rim is inside the octagon: on the centre's side of each of its edges.
+        let ground: Vec<Vec2> = corners.iter().map(|c| Vec2::new(c.x, c.z)).collect();
+        for k in 0..64 {
+            let a = k as f32 * std::f32::consts::TAU / 64.0;
+            let p = centre + Vec2::new(a.cos(), a.sin()) * r;
+            for i in 0..8 {
+                let (from, to) = (ground[i], ground[(i + 1) % 8]);
+                let side = |q: Vec2| (to - from).perp_dot(q - from);
+                assert!(side(p) * side(centre) >= -1e-6, "rim point {k} outside edge {i}");
+            }
+        }
     }
 }
