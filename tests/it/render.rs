@@ -151,33 +151,36 @@ fn cesium_man_walking_is_skinned_textured_and_lit() {
     assert!(figure > 300, "{figure} blue texture pixels");
 }
 
-#[test]
-fn the_walk_scene_from_real_data() {
-    if skipped() {
-        return;
-    }
-    let mocap = assets().join("mocap");
-    let library = crate::common::build(&[mocap]);
+/// The bundled library's greedy plan of `line` at 1 s, CesiumMan standing at its start in the first pose of its
+/// clip, seen by each camera (with the character where the flag says so).
+fn line_walk_scenes<const N: usize>(cameras: [(OrbitCamera, bool); N]) -> [Scene; N] {
+    let library = crate::common::build(&[assets().join("mocap")]);
     let path = PathFile::builtin("line").expect("line");
     let plan = fit(&library, &path, Method::GREEDY).expect("plan");
     let c = cesium_man();
     let start = path.at(0.0);
     let world_from_model = place_model(start.position, start.tangent, c.rest_facing_yaw(), c.rest_floor_m());
-    let moment = Moment {
-        path: Some(&path),
-        plan: Some(&plan),
-        character: Some(PosedCharacter { character: &c, pose: c.animated_pose(0, 0.5), world_from_model }),
-        time_s: 1.0,
-    };
-    let camera = OrbitCamera::new(Vec3::new(1.6, 0.3, 0.0), -1.1, 0.8, 4.2);
-    let scene = build_scene(&moment, &Layers::default(), camera);
+    cameras.map(|(camera, with_character)| {
+        let posed = PosedCharacter { character: &c, pose: c.animated_pose(0, 0.5), world_from_model };
+        let moment =
+            Moment { path: Some(&path), plan: Some(&plan), character: with_character.then_some(posed), time_s: 1.0 };
+        build_scene(&moment, &Layers::default(), camera)
+    })
+}
+
+#[test]
+fn the_walk_scene_from_real_data() {
+    if skipped() {
+        return;
+    }
+    let top = OrbitCamera::new(Vec3::new(2.2, 0.0, 0.0), -std::f32::consts::FRAC_PI_2, 1.5, 4.2);
+    let [scene, top] =
+        line_walk_scenes([(OrbitCamera::new(Vec3::new(1.6, 0.3, 0.0), -1.1, 0.8, 4.2), true), (top, false)]);
     assert_eq!(scene.footprints.iter().filter(|f| f.highlight).count(), 2, "the step under way at 1 s");
     let frame = render(&scene, 320, 180);
     assert_snapshot("orbit_walk_line", &frame);
     // Top view of the same path and footprints, no character.
-    let top = Moment { character: None, ..moment };
-    let camera = OrbitCamera::new(Vec3::new(2.2, 0.0, 0.0), -std::f32::consts::FRAC_PI_2, 1.5, 4.2);
-    let frame = render(&build_scene(&top, &Layers::default(), camera), 320, 180);
+    let frame = render(&top, 320, 180);
     assert_snapshot("top_path_footprints", &frame);
     let prints = count(&frame, |r, g, b| (r > 190 && (95..160).contains(&g) && b < 110) || (b > 150 && r < 120));
     assert!(prints > 150, "{prints} footprint pixels seen from above");
@@ -355,20 +358,7 @@ fn a_frame_drawn_round_what_moves_over_its_still_background_is_the_whole_frame()
     }
     // The GIF of a still camera is drawn this way: the ground, path and footprints once, then each frame only the
     // rectangle round the character, its shadows and the step under way (`Scene::moving_rect`).
-    let library = crate::common::build(&[assets().join("mocap")]);
-    let path = PathFile::builtin("line").expect("line");
-    let plan = fit(&library, &path, Method::GREEDY).expect("plan");
-    let c = cesium_man();
-    let start = path.at(0.0);
-    let world_from_model = place_model(start.position, start.tangent, c.rest_facing_yaw(), c.rest_floor_m());
-    let moment = Moment {
-        path: Some(&path),
-        plan: Some(&plan),
-        character: Some(PosedCharacter { character: &c, pose: c.animated_pose(0, 0.5), world_from_model }),
-        time_s: 1.0,
-    };
-    let camera = OrbitCamera::new(Vec3::new(2.6, 0.4, 0.0), -1.1, 0.7, 5.5);
-    let scene = build_scene(&moment, &Layers::default(), camera);
+    let [scene] = line_walk_scenes([(OrbitCamera::new(Vec3::new(2.6, 0.4, 0.0), -1.1, 0.7, 5.5), true)]);
     let (width, height) = (480, 270);
     let whole = render(&scene, width, height);
     let still = scene.still();
