@@ -202,6 +202,26 @@ fn paint(painter: &egui::Painter, rect: Rect, mark: Mark) {
     }
 }
 
+/// The pixels `frame`'s triangles reach in a `width` × `height` picture, each clipped to its own rectangle and
+/// rounded outwards by a pixel (their anti-aliased rims): the box, its shadow and its text. `None` for nothing drawn.
+fn painted_bounds(frame: &UiFrame, width: u32, height: u32) -> Option<PixelRect> {
+    let mut bounds = Rect::NOTHING;
+    for job in &frame.jobs {
+        if let egui::epaint::Primitive::Mesh(mesh) = &job.primitive {
+            let reach = mesh.vertices.iter().fold(Rect::NOTHING, |r, v| r.union(Rect::from_min_max(v.pos, v.pos)));
+            bounds = bounds.union(reach.intersect(job.clip_rect));
+        }
+    }
+    if !bounds.is_positive() {
+        return None;
+    }
+    let ppp = frame.pixels_per_point;
+    let (w, h) = (width as f32, height as f32);
+    let (x0, y0) = ((bounds.min.x * ppp - 1.0).floor().clamp(0.0, w), (bounds.min.y * ppp - 1.0).floor().clamp(0.0, h));
+    let (x1, y1) = ((bounds.max.x * ppp + 1.0).ceil().clamp(x0, w), (bounds.max.y * ppp + 1.0).ceil().clamp(y0, h));
+    Some(PixelRect { x: x0 as u32, y: y0 as u32, width: (x1 - x0) as u32, height: (y1 - y0) as u32 })
+}
+
 /// A legend tessellated once for pictures of one size, and painted over each of them.
 pub struct LegendOverlay {
     painter: UiPainter,
@@ -244,16 +264,7 @@ impl LegendOverlay {
             last = Some(UiFrame { jobs, pixels_per_point: output.pixels_per_point });
         }
         let frame = last.unwrap_or(UiFrame { jobs: Vec::new(), pixels_per_point: 1.0 });
-        let covers = egui.memory(|m| m.area_rect(egui::Id::unique("legend"))).map(|r| {
-            // In pixels, rounded outwards, with a pixel more for the box's anti-aliased edge and shadow.
-            let (x0, y0) =
-                ((r.min.x * frame.pixels_per_point - 1.0).floor(), (r.min.y * frame.pixels_per_point - 1.0).floor());
-            let (x1, y1) =
-                ((r.max.x * frame.pixels_per_point + 1.0).ceil(), (r.max.y * frame.pixels_per_point + 1.0).ceil());
-            let (x0, y0) = (x0.clamp(0.0, width as f32), y0.clamp(0.0, height as f32));
-            let (x1, y1) = (x1.clamp(x0, width as f32), y1.clamp(y0, height as f32));
-            PixelRect { x: x0 as u32, y: y0 as u32, width: (x1 - x0) as u32, height: (y1 - y0) as u32 }
-        });
+        let covers = painted_bounds(&frame, width, height);
         Self { painter, frame, covers }
     }
 

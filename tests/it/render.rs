@@ -397,3 +397,44 @@ fn a_frame_drawn_round_what_moves_over_its_still_background_is_the_whole_frame()
     assert!(off <= 4, "{off} pixels of the composed frame differ from the whole one by more than 2 of 255");
     assert_eq!((rect.x % 2, rect.y % 2), (0, 0), "a part starts on even pixels, as the rasterizer's 2x2 blocks do");
 }
+
+#[test]
+fn the_legend_says_which_pixels_it_covers() {
+    if skipped() {
+        return;
+    }
+    // A GIF drawn round what moves redraws the whole frame where its part would reach under the legend, so the
+    // pixels the legend says it covers must hold every pixel it paints.
+    use footfall::app::legend::{Legend, LegendOverlay};
+    let [scene] = line_walk_scenes([(OrbitCamera::new(Vec3::new(2.6, 0.4, 0.0), -1.1, 0.7, 5.5), true)]);
+    let (width, height) = (480, 270);
+    let line = PathFile::builtin("line").expect("line");
+    let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
+    let Headless { ctx, renderer, .. } = &mut *gpu;
+    let mut legend =
+        LegendOverlay::new(ctx, &Legend::of(&line, None, &Layers::default()), &[scene.clone()], width, height);
+    let covers = legend.covers().expect("the legend knows where it is");
+    let plain = footfall::render::render_offscreen(ctx, renderer, &scene, width, height).expect("renders").0;
+    let with = footfall::render::render_offscreen_with(ctx, renderer, &scene, width, height, |view| {
+        legend.paint(ctx, view, (width, height))
+    })
+    .expect("renders")
+    .0;
+    let (mut painted, mut outside) = (0, 0);
+    let (mut lo, mut hi) = ((u32::MAX, u32::MAX), (0, 0));
+    for (k, (a, b)) in plain.rgba8.chunks_exact(4).zip(with.rgba8.chunks_exact(4)).enumerate() {
+        if a != b {
+            painted += 1;
+            let (x, y) = ((k as u32) % width, (k as u32) / width);
+            (lo, hi) = ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)));
+            let inside =
+                (covers.x..covers.x + covers.width).contains(&x) && (covers.y..covers.y + covers.height).contains(&y);
+            outside += usize::from(!inside);
+        }
+    }
+    assert!(painted > 2000, "{painted} pixels painted by the legend");
+    assert_eq!(outside, 0, "{outside} of the legend's {painted} pixels lie outside {covers:?}: {lo:?} to {hi:?}");
+    // And it says no more than it needs: its box with a pixel or two round it.
+    let area = (covers.width * covers.height) as usize;
+    assert!(area < painted * 13 / 10, "{covers:?} ({area} pixels) for {painted} painted");
+}
