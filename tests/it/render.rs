@@ -411,8 +411,13 @@ fn the_legend_says_which_pixels_it_covers() {
     let line = PathFile::builtin("line").expect("line");
     let mut gpu = gpu().lock().unwrap_or_else(|p| p.into_inner());
     let Headless { ctx, renderer, .. } = &mut *gpu;
-    let mut legend =
-        LegendOverlay::new(ctx, &Legend::of(&line, None, &Layers::default()), &[scene.clone()], width, height);
+    let mut legend = LegendOverlay::new(
+        ctx,
+        &Legend::of(&line, None, &Layers::default()),
+        std::slice::from_ref(&scene),
+        width,
+        height,
+    );
     let covers = legend.covers().expect("the legend knows where it is");
     let plain = footfall::render::render_offscreen(ctx, renderer, &scene, width, height).expect("renders").0;
     let with = footfall::render::render_offscreen_with(ctx, renderer, &scene, width, height, |view| {
