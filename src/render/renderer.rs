@@ -140,13 +140,13 @@ impl Renderer {
         scene: &Scene,
     ) {
         let size = (size.0.max(1), size.1.max(1));
-        let part = part.unwrap_or(PixelRect { x: 0, y: 0, width: size.0, height: size.1 });
-        let drawn = (part.width.max(1), part.height.max(1));
+        let drawn = part.map_or(size, |p| (p.width.max(1), p.height.max(1)));
         self.ensure_targets(drawn);
         let aspect = size.0 as f32 / size.1 as f32;
         let light = LIGHT_DIR.normalize();
+        let whole = scene.camera.clip_from_world(aspect);
         let camera = CameraUniform {
-            clip_from_world: (onto_part(size, part) * scene.camera.clip_from_world(aspect)).to_cols_array_2d(),
+            clip_from_world: part.map_or(whole, |p| onto_part(size, p) * whole).to_cols_array_2d(),
             // Lines pull themselves towards the eye by pixels' worth of metres, the tangent over the height drawn
             // (`shaders/lines.wgsl`): scaled so a part's pixel is as many metres as the whole picture's.
             eye: scene
