@@ -163,13 +163,15 @@ pub fn measure(plan: &Plan, path: &Path, runtime_ms: f64) -> PlanMetrics {
         mean_path_error_m: if count > 0 { (sum / count as f64) as f32 } else { f32::NAN },
         max_path_error_m: if count > 0 { max } else { f32::NAN },
         final_error_m,
+        // Not measured (no frame where the path moves, a plan of one step or none) reads NaN, `null` in JSON: 0
+        // would say measured and zero.
         mean_heading_error_deg: if heading_count > 0 {
             (heading_sum / heading_count as f64).to_degrees() as f32
         } else {
-            0.0
+            f32::NAN
         },
-        mean_seam_jump_m: if jumps.is_empty() { 0.0 } else { jumps.iter().sum::<f32>() / jumps.len() as f32 },
-        max_seam_jump_m: jumps.iter().copied().fold(0.0, f32::max),
+        mean_seam_jump_m: if jumps.is_empty() { f32::NAN } else { jumps.iter().sum::<f32>() / jumps.len() as f32 },
+        max_seam_jump_m: if jumps.is_empty() { f32::NAN } else { jumps.iter().copied().fold(0.0, f32::max) },
         coverage: plan.duration_s() / path.duration_s(),
         reached_fraction,
         keep_out_violations: (!c.keep_out.is_empty()).then(|| keep_out_touches(plan, path).len()),

@@ -90,7 +90,12 @@ fn what_the_path_does_not_ask_is_not_scored_and_what_cannot_be_measured_is_not_z
     // No steps: no root to measure, so no error at all rather than a perfect one.
     let m = measure(&Plan::default(), &line(3), 0.0);
     assert!(m.mean_path_error_m.is_nan() && m.max_path_error_m.is_nan() && m.final_error_m.is_nan(), "{m:?}");
+    assert!(m.mean_heading_error_deg.is_nan() && m.mean_seam_jump_m.is_nan() && m.max_seam_jump_m.is_nan(), "{m:?}");
     assert_eq!((m.steps, m.reached_fraction, m.coverage), (0, 0.0, 0.0));
+    // One step: its heading is measured, but there is no seam to jump.
+    let m = measure(&on_the_line(1), &line(3), 0.0);
+    assert!(near(m.mean_heading_error_deg, 0.0), "{m:?}");
+    assert!(m.mean_seam_jump_m.is_nan() && m.max_seam_jump_m.is_nan(), "{m:?}");
 }
 
 /// Keep-out ground off the path's side, and on it round the footprint at (1, 0): a disc of 5 cm about its ankle, in
