@@ -7,15 +7,19 @@
 //! from the path against the whole plans'.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use anyhow::{Context, bail};
 use footfall::motion::library::{BuildOptions, Library};
 use footfall::planning::path::{ControlPoint, Path, PathFile};
-use footfall::planning::{Method, PlannerCache, prepare_library};
+use footfall::planning::plan::Plan;
+use footfall::planning::{Early, Method, PlannerCache, prepare_library};
 use footfall::session::{Rig, Session};
-use footfall::walk::stitch::StitchOptions;
+use footfall::walk::Walk;
+use footfall::walk::metrics::measure_walk;
+use footfall::walk::stitch::{StitchOptions, stitch};
 use glam::Vec2;
 
 fn percentile(values: &[f64], p: f64) -> f64 {
@@ -60,12 +64,15 @@ fn main() -> anyhow::Result<()> {
         library.steps.len()
     );
     println!(
-        "{:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12}",
-        "drag", "kept", "replan p50", "p95", "whole p50", "p95", "+stitch p50", "p95"
+        "{:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>12}",
+        "drag", "kept", "replan p50", "p95", "whole p50", "p95", "+stitch p50", "p95", "first p50", "p95"
     );
     let stitch_options = StitchOptions::default();
     for (label, i) in [("start", 1), ("middle", n / 2), ("end", n - 2)] {
         let (mut replan_ms, mut whole_ms, mut with_stitch_ms) = (Vec::new(), Vec::new(), Vec::new());
+        // When the first walk is there to show, as the viewer's refit shows it: the narrow search's plan stitched,
+        // and the final walk only where the wide search found a better plan.
+        let (mut first_ms, mut refined) = (Vec::new(), 0usize);
         let (mut kept, mut error_replan, mut error_whole) = (0usize, 0.0f32, 0.0f32);
         let mut before = path.clone();
         let mut previous =
@@ -75,9 +82,31 @@ fn main() -> anyhow::Result<()> {
             let after = moved(&path, i, Vec2::new(0.0, 0.05 * k as f32))?;
             let session = Session::new(&library, &after, method);
             let started = Instant::now();
-            let replanned = session.replan_cached(&planners, &library, Some((&previous, &before)), &mut |_| {})?;
+            let shown = Mutex::new(None::<(Plan, Walk, f64)>);
+            let cancelled = AtomicBool::new(false);
+            let first = |plan: &Plan| {
+                // The viewer shows its first walk before measuring it.
+                if let Ok(walk) = stitch(&library, plan, &rig.character, &rig.map, &stitch_options) {
+                    *shown.lock().unwrap_or_else(|e| e.into_inner()) =
+                        Some((plan.clone(), walk, started.elapsed().as_secs_f64() * 1e3));
+                }
+            };
+            let early = Early { first: &first, cancelled: &cancelled };
+            let replanned =
+                session.replan_early(&planners, &library, Some((&previous, &before)), Some(&early), &mut |_| {})?;
             let planned_ms = started.elapsed().as_secs_f64() * 1e3;
-            session.stitch(&replanned.plan, &rig.character, &rig.map, &stitch_options)?;
+            let shown = shown.into_inner().unwrap_or_else(|e| e.into_inner());
+            match shown {
+                Some((plan, walk, at_ms)) if plan == replanned.plan => {
+                    std::hint::black_box(measure_walk(&walk, &rig.character, &after));
+                    first_ms.push(at_ms);
+                }
+                _ => {
+                    session.stitch(&replanned.plan, &rig.character, &rig.map, &stitch_options)?;
+                    first_ms.push(shown.map_or(started.elapsed().as_secs_f64() * 1e3, |(_, _, at_ms)| at_ms));
+                    refined += 1;
+                }
+            }
             with_stitch_ms.push(started.elapsed().as_secs_f64() * 1e3);
             replan_ms.push(planned_ms);
             let started = Instant::now();
@@ -97,7 +126,7 @@ fn main() -> anyhow::Result<()> {
         }
         let m = moves as f32;
         println!(
-            "{label:>7} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>12.1} {:>12.1}   path mean {:.4} m replanned, {:.4} m whole",
+            "{label:>7} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>12.1} {:>12.1} {:>12.1} {:>12.1}   path mean {:.4} m replanned, {:.4} m whole; refined {refined} of {moves}",
             kept as f32 / m,
             percentile(&replan_ms, 0.5),
             percentile(&replan_ms, 0.95),
@@ -105,6 +134,8 @@ fn main() -> anyhow::Result<()> {
             percentile(&whole_ms, 0.95),
             percentile(&with_stitch_ms, 0.5),
             percentile(&with_stitch_ms, 0.95),
+            percentile(&first_ms, 0.5),
+            percentile(&first_ms, 0.95),
             error_replan / m,
             error_whole / m,
         );

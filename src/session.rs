@@ -13,8 +13,8 @@ use crate::motion::library::{BuildOptions, Library};
 use crate::planning::metrics::{PlanMetrics, lag_warnings, measure};
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
-use crate::planning::replan::{replan, replan_with};
-use crate::planning::{Method, PlannerCache, check_library, estimated_runtime_s, fit, prepare_library};
+use crate::planning::replan::{replan, replan_early};
+use crate::planning::{Early, Method, PlannerCache, check_library, estimated_runtime_s, fit, prepare_library};
 use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::{WalkMetrics, measure_walk};
@@ -241,6 +241,19 @@ impl<'a> Session<'a> {
         previous: Option<(&Plan, &Path)>,
         notes: &mut dyn FnMut(Note),
     ) -> Result<Planned, Error> {
+        self.replan_early(planners, shared, previous, None, notes)
+    }
+
+    /// As [`Session::replan_cached`], handing `early` the planner's first plan before its final one where it finds
+    /// one sooner ([`crate::planning::Planner::plan_after_early`]; make it [`Planned`] with [`Session::scored`]).
+    pub fn replan_early(
+        &self,
+        planners: &PlannerCache,
+        shared: &Arc<Library>,
+        previous: Option<(&Plan, &Path)>,
+        early: Option<&Early>,
+        notes: &mut dyn FnMut(Note),
+    ) -> Result<Planned, Error> {
         self.plan_by(notes, |s| {
             check_library(s.library)?;
             // Kept tables are only ever taken for the library they were made of.
@@ -249,11 +262,21 @@ impl<'a> Session<'a> {
             } else {
                 (s.method.spec().build)(s.library)
             };
-            match previous {
-                Some((plan, before)) => replan_with(&*planner, s.path, s.method, plan, before).map(|r| r.plan),
-                None => planner.plan(s.path),
+            match (previous, early) {
+                (Some((plan, before)), _) => {
+                    replan_early(&*planner, s.path, s.method, plan, before, early).map(|r| r.plan)
+                }
+                (None, Some(early)) => planner.plan_after_early(s.path, &[], early),
+                (None, None) => planner.plan(s.path),
             }
         })
+    }
+
+    /// `plan` of this session's path scored as [`Session::plan`] scores its own, `runtime_ms` its planning time.
+    pub fn scored(&self, plan: Plan, runtime_ms: f64) -> Planned {
+        let mut metrics = measure(&plan, self.path, runtime_ms);
+        metrics.warnings = lag_warnings(&plan, self.path, self.library);
+        Planned { plan, metrics }
     }
 
     fn plan_by(
@@ -272,7 +295,8 @@ impl<'a> Session<'a> {
         }
         let started = Instant::now();
         let plan = planner(self)?;
-        let mut metrics = measure(&plan, self.path, started.elapsed().as_secs_f64() * 1e3);
+        let planned = self.scored(plan, started.elapsed().as_secs_f64() * 1e3);
+        let plan = &planned.plan;
         if let Some(first) = plan.steps.first()
             && first.start_s < self.path.start_s() - 1e-3
         {
@@ -281,8 +305,7 @@ impl<'a> Session<'a> {
         if self.path.constraints().ends_under_way && plan.end_s() > self.path.end_s() + 1e-3 {
             notes(Note::WalksOnPastEnd { tail_s: plan.end_s() - self.path.end_s() });
         }
-        metrics.warnings = lag_warnings(&plan, self.path, self.library);
-        Ok(Planned { plan, metrics })
+        Ok(planned)
     }
 
     /// Stitches `plan` (made by [`Session::plan`]) onto `character` and scores the walk against the path.

@@ -1,5 +1,7 @@
 //! Planners: choose library steps that walk a path. Every planner returns a [`Plan`] scored by the shared metrics.
 
+use std::sync::atomic::AtomicBool;
+
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
 use crate::planning::path::Path;
@@ -41,6 +43,28 @@ pub trait Planner {
         let _ = kept;
         self.plan(path)
     }
+    /// As [`Self::plan_after`], handing `early` a first plan as soon as one is found, before the final one (which
+    /// may be the same plan); once `early.cancelled` is set the search gives up its refinement and returns the first
+    /// plan. Planners with nothing faster to offer plan as [`Self::plan_after`] and never call `early`.
+    fn plan_after_early(
+        &self,
+        path: &Path,
+        kept: &[crate::planning::plan::PlannedStep],
+        early: &Early,
+    ) -> Result<Plan, PlanError> {
+        let _ = early;
+        self.plan_after(path, kept)
+    }
+}
+
+/// What a caller that shows plans as they come gives a planner ([`Planner::plan_after_early`]): the viewer, so that
+/// a drag redraws the walk from the beam planner's narrow search (`long`: about a third of the whole plan's time)
+/// while the wide one is still refining it.
+pub struct Early<'a> {
+    /// Called once with the first plan, from the planner's threads.
+    pub first: &'a (dyn Fn(&Plan) + Sync),
+    /// Set when the final plan is no longer wanted (the path changed again): the refinement stops at its next step.
+    pub cancelled: &'a AtomicBool,
 }
 
 /// One registered planner: what the command line, the viewer and the reports know of it, and how to build it.

@@ -10,7 +10,7 @@
 use crate::motion::library::Library;
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
-use crate::planning::planner::{Method, PlanError, Planner, check_library};
+use crate::planning::planner::{Early, Method, PlanError, Planner, check_library};
 
 /// How long before the first change of the path the kept steps must end, s: a step and a half.
 pub const LOOK_AHEAD_S: f32 = 1.0;
@@ -81,13 +81,29 @@ pub fn replan_with(
     previous: &Plan,
     before: &Path,
 ) -> Result<Replanned, PlanError> {
+    replan_early(planner, path, method, previous, before, None)
+}
+
+/// As [`replan_with`], handing `early` a first plan before the final one where the planner finds one sooner
+/// ([`Planner::plan_after_early`]); a path unchanged since `before` gives the earlier plan at once, without it.
+pub fn replan_early(
+    planner: &dyn Planner,
+    path: &Path,
+    method: Method,
+    previous: &Plan,
+    before: &Path,
+    early: Option<&Early>,
+) -> Result<Replanned, PlanError> {
     let asks_targets = !path.constraints().stones.is_empty() || path.constraints().stance.is_some();
     let kept = match first_change_s(before, path) {
         _ if asks_targets || previous.method != method.name() => 0,
         None => return Ok(Replanned { plan: previous.clone(), kept: previous.steps.len() }),
         Some(change_s) => keepable(previous, change_s),
     };
-    let plan = planner.plan_after(path, &previous.steps[..kept])?;
+    let plan = match early {
+        Some(early) => planner.plan_after_early(path, &previous.steps[..kept], early)?,
+        None => planner.plan_after(path, &previous.steps[..kept])?,
+    };
     // What was kept, counted rather than assumed: a planner that cannot resume plans the whole path, which may or
     // may not begin with the same steps.
     let kept = plan.steps.iter().zip(&previous.steps[..kept]).take_while(|(a, b)| a == b).count();

@@ -72,3 +72,57 @@ fn an_unchanged_path_keeps_the_plan_and_one_changed_at_its_start_is_planned_whol
     assert_eq!(again.plan.steps.len(), whole.steps.len());
     assert!(again.plan.steps.iter().zip(&whole.steps).all(|(a, b)| a.library_step == b.library_step));
 }
+
+/// What a planner handed to `early` and what it returned, with `cancel_in_first` setting the cancel flag from the
+/// first plan's callback (as the viewer does when a newer edit comes while the planner refines).
+fn planned_early(
+    planner: &dyn footfall::planning::Planner,
+    path: &Path,
+    kept: &[footfall::planning::plan::PlannedStep],
+    cancel_in_first: bool,
+) -> (Vec<footfall::planning::plan::Plan>, footfall::planning::plan::Plan) {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let (firsts, cancelled) = (Mutex::new(Vec::new()), AtomicBool::new(false));
+    let first = |plan: &footfall::planning::plan::Plan| {
+        firsts.lock().expect("not poisoned").push(plan.clone());
+        if cancel_in_first {
+            cancelled.store(true, Ordering::Relaxed);
+        }
+    };
+    let early = footfall::planning::Early { first: &first, cancelled: &cancelled };
+    let plan = planner.plan_after_early(path, kept, &early).expect("plans");
+    (firsts.into_inner().expect("not poisoned"), plan)
+}
+
+#[test]
+fn the_first_plan_is_the_narrow_searchs_and_the_final_one_the_planners_own_unless_cancelled() {
+    use footfall::planning::{BeamFit, BeamOptions, Planner};
+    let library = library();
+    let path = PathFile::builtin("zigzag").expect("built in");
+    let planner = BeamFit::new(library, BeamOptions::default()).named("best");
+    let narrow = BeamFit::new(library, BeamOptions { wider: 0, ..BeamOptions::default() }).named("best");
+    let (narrow_plan, whole) = (narrow.plan(&path).expect("plans"), planner.plan(&path).expect("plans"));
+    assert_ne!(narrow_plan, whole, "on this path the wide search finds another plan, so the two can be told apart");
+    let (firsts, plan) = planned_early(&planner, &path, &[], false);
+    assert_eq!(firsts, std::slice::from_ref(&narrow_plan), "one first plan: the narrow search's");
+    assert_eq!(plan, whole, "the final plan is the one planning without a first plan gives");
+    // Cancelled once the first plan is out, the wide search gives up and the first plan is the answer.
+    let (firsts, plan) = planned_early(&planner, &path, &[], true);
+    assert_eq!((firsts.len(), &plan), (1, &narrow_plan));
+    // Planning on from kept steps, the first plan starts with them too.
+    let kept = &whole.steps[..whole.steps.len() / 2];
+    let (firsts, plan) = planned_early(&planner, &path, kept, false);
+    assert_eq!(plan, planner.plan_after(&path, kept).expect("plans"));
+    assert!(firsts.len() == 1 && firsts[0].steps.starts_with(kept), "the first plan keeps the kept steps");
+    // With a few seconds left to plan, a first plan would only delay the final one: none is handed on.
+    let kept = &whole.steps[..whole.steps.len() - 4];
+    let (firsts, plan) = planned_early(&planner, &path, kept, false);
+    assert!(firsts.is_empty(), "a first plan with {} s left", path.end_s() - kept[kept.len() - 1].end_s());
+    assert_eq!(plan, planner.plan_after(&path, kept).expect("plans"));
+    // A planner with nothing faster to offer never calls it.
+    let greedy = (Method::GREEDY.spec().build)(library);
+    let (firsts, plan) = planned_early(&*greedy, &path, &[], true);
+    assert!(firsts.is_empty());
+    assert_eq!(plan, fit(library, &path, Method::GREEDY).expect("plans"));
+}

@@ -546,3 +546,51 @@ fn the_door_course_is_edited_in_the_window_and_saved_with_what_it_asks() {
         chosen.len()
     );
 }
+
+#[test]
+fn a_drag_shows_the_first_walk_while_the_planner_refines_it_and_a_newer_edit_cancels_the_refinement() {
+    use footfall::app::viewer::Viewer;
+    use footfall::planning::plan::Plan;
+    let mut viewer = settled_viewer();
+    let settled = viewer.fitted().expect("walked").plan().clone();
+    // Dated a second back, so that the refit is due at the next update rather than after the debounce.
+    let drag = |viewer: &mut Viewer, dz: f32| {
+        let now = viewer.now() - 1.0;
+        let p = viewer.state().point(2).expect("point 2") + glam::Vec2::new(0.0, dz);
+        viewer.state_mut().begin_drag(2, now);
+        viewer.state_mut().drag_to(2, p, now);
+        viewer.state().path().expect("a path")
+    };
+    let shown_path = |viewer: &Viewer| viewer.fitted().map(|f| f.path().points().to_vec());
+    // Polls until a walk of `dragged` is shown while the planner is still at work: the first walk. Every walk shown
+    // meanwhile is the plan `before` (what was shown when the drag began).
+    let first_walk = |viewer: &mut Viewer, dragged: &footfall::planning::path::Path, before: &Plan| {
+        let until = viewer.now() + 120.0;
+        loop {
+            viewer.update(0.0);
+            let shown = shown_path(viewer).expect("a walk");
+            if shown == dragged.points() {
+                assert!(viewer.refitting(), "the final walk came before a first one");
+                assert!(viewer.status().ends_with(", refining…"), "{}", viewer.status());
+                return viewer.fitted().expect("shown").plan().clone();
+            }
+            assert!(viewer.fitted().map(|f| f.plan()) == Some(before), "a walk other than the one shown before");
+            assert!(viewer.now() < until, "no first walk of the dragged path in 120 s");
+            assert!(viewer.busy(), "the refit ended without a walk of the dragged path");
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+    };
+    // Near the start, so that most of the path is left to plan (a first walk is only sent then); by half a metre,
+    // where the wide search's final plan differs from the first walk, so that a refinement left to finish would show.
+    let dragged = drag(&mut viewer, 0.5);
+    let first = first_walk(&mut viewer, &dragged, &settled);
+    assert_ne!(first, settled);
+    // A newer edit while it refines: the refinement is cancelled, so no walk of the first drag is shown again, and
+    // the newer path is planned at once.
+    let dragged_again = drag(&mut viewer, 0.3);
+    let second = first_walk(&mut viewer, &dragged_again, &first);
+    assert_ne!(second, first);
+    assert!(viewer.settle(120.0));
+    assert!(!viewer.status().contains("refining"), "{}", viewer.status());
+    assert_eq!(shown_path(&viewer).expect("a walk"), dragged_again.points(), "the last edit's walk");
+}

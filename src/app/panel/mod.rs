@@ -197,7 +197,10 @@ impl Viewer {
         ui.label(format!("{}: {} steps, planned in {:.1} ms", p.method, p.steps, p.runtime_ms));
         ui.label(format!("path error {:.2} m mean, {:.2} m max", p.mean_path_error_m, p.max_path_error_m));
         ui.label(format!("heading error {:.0}°, reached {:.0}%", p.mean_heading_error_deg, 100.0 * p.reached_fraction));
-        ui.label(format!("foot skate {:.2} mm/frame", w.foot_skate_mm_per_frame));
+        match w {
+            Some(w) => ui.label(format!("foot skate {:.2} mm/frame", w.foot_skate_mm_per_frame)),
+            None => ui.weak("foot skate: measured once the plan is refined"),
+        };
         for warning in &p.warnings {
             ui.colored_label(WARN, warning.to_string());
         }

@@ -5,11 +5,15 @@
 //! fails). The refit carries the rig it tries, so a character loaded while it runs waits for the next refit.
 
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
 
 use super::fitted::Fitted;
 use crate::app::jobs::{Job, JobError, take_done};
 use crate::app::sources::BuiltLibrary;
 use crate::session::Rig;
+use crate::walk::metrics::WalkMetrics;
 
 /// Background work in flight and a character waiting for its trial.
 pub(super) struct Background {
@@ -20,8 +24,32 @@ pub(super) struct Background {
 
 /// A refit in flight, with the character on trial it walks (none: the current character).
 struct Refit {
-    job: Job<Result<Fitted, JobError>>,
+    job: Job<Result<Refined, JobError>>,
     trial: Option<Trial>,
+    /// Its first walk, sent before its answer where the planner has one sooner (never on trial: a character is
+    /// adopted by the final walk only).
+    first: Option<Receiver<Fitted>>,
+    /// True once the first walk was taken: the refit is only refining it, and a newer edit may cancel it.
+    first_taken: bool,
+    /// Set when its walk is no longer wanted.
+    cancelled: Arc<AtomicBool>,
+}
+
+/// A refit's answer.
+pub(super) enum Refined {
+    /// The final walk.
+    Walk(Box<Fitted>),
+    /// The final plan is the first walk's: its measures, which the first walk was sent without.
+    FirstStands(WalkMetrics),
+    /// Cancelled: nobody is listening.
+    Cancelled,
+}
+
+/// What a refit with no character on trial gets to send its first walk early (unmeasured) and to learn that it is
+/// no longer wanted.
+pub(super) struct FirstWalk {
+    pub(super) send: Sender<Fitted>,
+    pub(super) cancelled: Arc<AtomicBool>,
 }
 
 /// A loaded character not yet adopted: its file and rig.
@@ -37,8 +65,9 @@ enum CharacterSwitch {
     OnTrial(Trial),
 }
 
-/// A finished refit and the trial character it walked, if any.
-pub(super) type Refitted = (Result<Fitted, JobError>, Option<Trial>);
+/// A finished refit and the trial character it walked, if any: its walk, or the measures of the first walk it sent
+/// and the viewer took, which stands.
+pub(super) type Refitted = (Result<Refined, JobError>, Option<Trial>);
 
 impl Background {
     /// Nothing running.
@@ -90,11 +119,11 @@ impl Background {
     }
 
     /// Starts a refit on the character on trial if there is one, else on `current`: `spawn` makes the job from the
-    /// rig to walk.
+    /// rig to walk and, with no character on trial, the way to send a first walk early.
     pub(super) fn start_refit(
         &mut self,
         current: impl FnOnce() -> Rig,
-        spawn: impl FnOnce(Rig) -> Job<Result<Fitted, JobError>>,
+        spawn: impl FnOnce(Rig, Option<FirstWalk>) -> Job<Result<Refined, JobError>>,
     ) {
         let trial = match std::mem::replace(&mut self.character, CharacterSwitch::Idle) {
             CharacterSwitch::OnTrial(trial) => Some(trial),
@@ -104,14 +133,51 @@ impl Background {
             }
         };
         let rig = trial.as_ref().map_or_else(current, |(_, rig)| rig.clone());
-        self.refit = Some(Refit { job: spawn(rig), trial });
+        let cancelled = Arc::new(AtomicBool::new(false));
+        let (first, sender) = match trial {
+            Some(_) => (None, None),
+            None => {
+                let (send, first) = channel();
+                (Some(first), Some(FirstWalk { send, cancelled: Arc::clone(&cancelled) }))
+            }
+        };
+        self.refit = Some(Refit { job: spawn(rig, sender), trial, first, first_taken: false, cancelled });
     }
 
-    /// The refit's result and the trial character it walked, once it has ended.
+    /// The refit's first walk, once it has sent one.
+    pub(super) fn take_first(&mut self) -> Option<Fitted> {
+        let refit = self.refit.as_mut().filter(|r| !r.first_taken)?;
+        let first = refit.first.as_ref()?.try_recv().ok()?;
+        refit.first_taken = true;
+        Some(first)
+    }
+
+    /// True while a refit runs whose first walk was taken: it is only refining that walk.
+    pub(super) fn refining(&self) -> bool {
+        self.refit.as_ref().is_some_and(|r| r.first_taken)
+    }
+
+    /// Stops the refit in flight: its answer is not wanted (its thread stops at the planner's next step).
+    pub(super) fn cancel_refit(&mut self) {
+        if let Some(refit) = self.refit.take() {
+            refit.cancelled.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// The refit's result and the trial character it walked, once it has ended. Where its first walk stands and
+    /// was not taken yet, that walk, measured, is its answer.
     pub(super) fn take_refitted(&mut self) -> Option<Refitted> {
         let done = self.refit.as_ref()?.job.ended()?;
-        let trial = self.refit.take().and_then(|r| r.trial);
-        Some((done.and_then(|r| r), trial))
+        let refit = self.refit.take()?;
+        let done = match done.and_then(|r| r) {
+            Ok(Refined::FirstStands(metrics)) if !refit.first_taken => {
+                // Sent before the answer, so it is there.
+                let first = refit.first.and_then(|f| f.try_recv().ok()).ok_or(JobError::Lost);
+                first.map(|f| Refined::Walk(Box::new(Fitted { walk_metrics: Some(metrics), ..f })))
+            }
+            other => other,
+        };
+        Some((done, refit.trial))
     }
 }
 
@@ -141,7 +207,7 @@ mod tests {
         let mut walked = PathBuf::new();
         jobs.start_refit(
             || rig("current"),
-            |r| {
+            |r, _| {
                 walked = r.character.path.clone();
                 Job::spawn(|| Err(JobError::NothingToExport))
             },
@@ -186,7 +252,7 @@ mod tests {
         let (tx, rx) = std::sync::mpsc::channel::<()>();
         jobs.start_refit(
             || rig("current"),
-            |_| Job::spawn(move || rx.recv().map_err(|_| JobError::Lost).and(Err(JobError::NothingToExport))),
+            |_, _| Job::spawn(move || rx.recv().map_err(|_| JobError::Lost).and(Err(JobError::NothingToExport))),
         );
         jobs.try_out((PathBuf::from("second.glb"), rig("second")));
         tx.send(()).expect("the refit listens");

@@ -18,8 +18,9 @@ pub struct Fitted {
     pub(in crate::app) walk: Walk,
     /// How well it follows the path.
     pub(in crate::app) plan_metrics: PlanMetrics,
-    /// How clean the walk is.
-    pub(in crate::app) walk_metrics: WalkMetrics,
+    /// How clean the walk is; `None` for a first walk while the planner refines it (measuring the walk is a third
+    /// of showing it, and the refined walk may replace it).
+    pub(in crate::app) walk_metrics: Option<WalkMetrics>,
     /// The path it was planned on.
     pub(in crate::app) path: Path,
     /// The character it was stitched onto (the walk's poses are this rig's).

@@ -4,6 +4,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use glam::{Vec2, Vec3};
@@ -16,17 +17,19 @@ use crate::Error;
 use crate::motion::library::Library;
 use crate::planning::path::{Constraints, Path, PathFile, Region};
 use crate::planning::plan::Plan;
-use crate::planning::{Method, PlannerCache};
+use crate::planning::{Early, Method, PlannerCache};
 use crate::scene::build::{
     Layers, Moment, PosedCharacter, arrow, build_scene, draw_constraints, outline, region_shape,
 };
 use crate::scene::camera::OrbitCamera;
 use crate::scene::{Dot, FillShape, Polyline, Scene, srgb};
-use crate::session::{Planned, Rig, Session, Stitched};
+use crate::session::{Planned, Rig, Session};
+use crate::walk::Walk;
 use crate::walk::character::Character;
+use crate::walk::metrics::{WalkMetrics, measure_walk};
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::StitchOptions;
-use background::Background;
+use crate::walk::stitch::{StitchOptions, stitch};
+use background::{Background, FirstWalk, Refined};
 
 /// What the viewer starts with.
 pub struct ViewerInputs {
@@ -216,6 +219,10 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
 /// Plans and stitches the drawn path on a worker thread, planning on from the steps of `previous` (the last walk's
 /// plan and path, with this library and method) that end before the path changed. The session's only note here,
 /// that planning will be slow, is not shown: the status line already says `fitting…` until the walk lands.
+///
+/// With `first`, the planner's first plan (the beam planners' narrow search, a third of their time or less) is
+/// stitched and sent unmeasured as soon as it is found, and where the final plan is that one, the answer is its
+/// measures; a newer edit may cancel the refinement rather than wait for it.
 fn refit(
     library: Arc<Library>,
     planners: Arc<PlannerCache>,
@@ -223,19 +230,50 @@ fn refit(
     state: &AppState,
     method: Method,
     previous: Option<(Plan, Path)>,
-) -> Job<Result<Fitted, JobError>> {
+    first: Option<FirstWalk>,
+) -> Job<Result<Refined, JobError>> {
     let path = state.path();
     Job::spawn(move || {
         let path = path?;
         let session = Session::new(&library, &path, method);
+        let stitched = |plan: &Plan| stitch(&library, plan, &rig.character, &rig.map, &StitchOptions::default());
+        let fitted = |planned: Planned, walk: Walk, walk_metrics: Option<WalkMetrics>| {
+            let Planned { plan, metrics: plan_metrics } = planned;
+            let (path, character, library) = (path.clone(), rig.character.clone(), library.clone());
+            Fitted { plan, walk, plan_metrics, walk_metrics, path, character, library }
+        };
         // The planner's tables are kept from the last refit of this library (for thousands of steps, as long as
         // replanning after a drag).
         let previous = previous.as_ref().map(|(plan, before)| (plan, before));
-        let Planned { plan, metrics: plan_metrics } =
-            session.replan_cached(&planners, &library, previous, &mut |_| {})?;
-        let Stitched { walk, metrics: walk_metrics, .. } =
-            session.stitch(&plan, &rig.character, &rig.map, &StitchOptions::default())?;
-        Ok(Fitted { plan, walk, plan_metrics, walk_metrics, path, character: rig.character, library })
+        let started = Instant::now();
+        // The first walk sent, kept to be measured if it stands.
+        let sent = std::sync::Mutex::new(None::<(Plan, Walk)>);
+        let send_first = |plan: &Plan| {
+            let Some(first) = &first else { return };
+            // A first walk that fails to stitch is not sent: the final answer says why.
+            let Ok(walk) = stitched(plan) else { return };
+            let planned = session.scored(plan.clone(), started.elapsed().as_secs_f64() * 1e3);
+            if first.send.send(fitted(planned, walk.clone(), None)).is_ok() {
+                *sent.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some((plan.clone(), walk));
+            }
+        };
+        let never = AtomicBool::new(false);
+        let cancelled = first.as_ref().map_or(&never, |f| &*f.cancelled);
+        let early = Early { first: &send_first, cancelled };
+        let planned = session.replan_early(&planners, &library, previous, Some(&early), &mut |_| {})?;
+        if cancelled.load(Ordering::Relaxed) {
+            return Ok(Refined::Cancelled);
+        }
+        match sent.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
+            Some((plan, walk)) if plan == planned.plan => {
+                Ok(Refined::FirstStands(measure_walk(&walk, &rig.character, &path)))
+            }
+            _ => {
+                let walk = stitched(&planned.plan).map_err(Error::from)?;
+                let metrics = measure_walk(&walk, &rig.character, &path);
+                Ok(Refined::Walk(Box::new(fitted(planned, walk, Some(metrics)))))
+            }
+        }
     })
 }
 
@@ -378,7 +416,11 @@ impl Viewer {
             self.state.start_refit();
             self.fitted = None;
         }
-        // A rebuild in flight would make this refit stale at once, so it waits for the new library.
+        // A rebuild in flight would make this refit stale at once, so it waits for the new library. A refit that
+        // has shown its first walk and is only refining it is cancelled for the newer edit.
+        if self.state.refit_due(now) && self.jobs.refining() {
+            self.jobs.cancel_refit();
+        }
         if self.state.refit_due(now) && !self.jobs.refitting() && !self.jobs.rebuilding() {
             self.state.start_refit();
             let previous = self
@@ -389,33 +431,31 @@ impl Viewer {
             let current = || Rig { character: self.character.clone(), map: self.map.clone() };
             let (library, state, method) = (self.library.clone(), &self.state, self.method);
             let planners = Arc::clone(&self.planners);
-            self.jobs.start_refit(current, |rig| refit(library, planners, rig, state, method, previous));
+            self.jobs.start_refit(current, |rig, first| refit(library, planners, rig, state, method, previous, first));
+        }
+        if let Some(first) = self.jobs.take_first() {
+            self.show(first, false);
         }
         if let Some((done, trial)) = self.jobs.take_refitted() {
             let on_trial = trial.is_some();
             match done {
-                Ok(f) => {
+                Ok(Refined::Walk(f)) => {
                     if let Some((file, loaded)) = trial {
                         self.adopt_character(file, loaded);
                     }
-                    // The first walk is framed once, as `F` would, unless the user has moved the camera since the path
-                    // got its second point; later walks keep the camera where the user put it.
-                    let first = self.frame_first.take().is_some_and(|c| same_view(&c, &self.camera));
-                    let refocus = std::mem::take(&mut self.refocus);
-                    self.status = format!("{} steps, {:.1} s walk", f.plan.steps.len(), f.walk.duration_s());
-                    self.error = None;
-                    self.hovered = self.hovered.filter(|&k| k <= f.plan.steps.len());
-                    self.fitted = Some(f);
-                    if first || refocus {
-                        self.frame_all();
-                    }
-                    if first && !refocus {
-                        // A first walk is often a metre or two, which `F` fills the picture with, the character in
-                        // the foreground: it is centred, but the camera comes no closer than the view opened at.
-                        let opened = OrbitCamera::default().distance_m;
-                        self.camera.distance_m = self.camera.distance_m.max(opened);
-                    }
+                    self.show(*f, true);
                 }
+                // The first walk, already shown, is the final one.
+                Ok(Refined::FirstStands(metrics)) => {
+                    if let Some(f) = &mut self.fitted {
+                        f.walk_metrics = Some(metrics);
+                    }
+                    // Framed as it was shown; no later walk is.
+                    self.frame_first = None;
+                    self.refocus = false;
+                    self.status = self.status_of_walk(true);
+                }
+                Ok(Refined::Cancelled) => {}
                 Err(e) if on_trial => self.error = Some(format!("character unchanged: {e}")),
                 Err(e) => self.error = Some(e.to_string()),
             }
@@ -452,6 +492,41 @@ impl Viewer {
     /// The walk's length, s (0 before the first refit).
     pub fn duration_s(&self) -> f32 {
         self.fitted.as_ref().map_or(0.0, |f| f.walk.duration_s())
+    }
+
+    /// Shows a refit's walk: its first (`done` false, the planner still refining it) or its final one.
+    fn show(&mut self, f: Fitted, done: bool) {
+        // The first walk is framed once, as `F` would, unless the user has moved the camera since the path got its
+        // second point; later walks keep the camera where the user put it.
+        let first = self.frame_first.take().is_some_and(|c| same_view(&c, &self.camera));
+        let refocus = std::mem::take(&mut self.refocus);
+        self.error = None;
+        self.hovered = self.hovered.filter(|&k| k <= f.plan.steps.len());
+        self.fitted = Some(f);
+        self.status = self.status_of_walk(done);
+        if first || refocus {
+            self.frame_all();
+        }
+        if first && !refocus {
+            // A first walk is often a metre or two, which `F` fills the picture with, the character in the
+            // foreground: it is centred, but the camera comes no closer than the view opened at.
+            let opened = OrbitCamera::default().distance_m;
+            self.camera.distance_m = self.camera.distance_m.max(opened);
+        }
+        // The final walk, whose footprints may differ, is framed again unless the camera was moved meanwhile.
+        if !done {
+            if first {
+                self.frame_first = Some(self.camera);
+            }
+            self.refocus |= refocus;
+        }
+    }
+
+    /// The status line for the walk shown: `done` false while the planner is still refining it.
+    fn status_of_walk(&self, done: bool) -> String {
+        let Some(f) = &self.fitted else { return String::new() };
+        let refining = if done { "" } else { ", refining…" };
+        format!("{} steps, {:.1} s walk{refining}", f.plan.steps.len(), f.walk.duration_s())
     }
 
     fn adopt_character(&mut self, file: PathBuf, rig: Rig) {

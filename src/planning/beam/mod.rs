@@ -62,6 +62,7 @@ mod search;
 mod targets;
 
 use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use glam::Vec2;
 use rayon::prelude::*;
@@ -69,7 +70,7 @@ use rayon::prelude::*;
 use super::adapt::{AdaptLimits, Adaptation};
 use super::cost::CostWeights;
 use super::features::StepFeatures;
-use super::{PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
+use super::{Early, PATH_TABLE_HZ, PlanError, Planner, PlannerSpec};
 use crate::motion::feet::Side;
 use crate::motion::ground::GroundFrame;
 use crate::motion::library::Library;
@@ -341,28 +342,62 @@ impl<'a> BeamFit<'a> {
 
     /// Plans a walk along `path` from its start to its end, naming `method` in the plan.
     pub fn fit(&self, path: &Path, method: &str) -> Plan {
+        self.fit_early(path, method, None)
+    }
+
+    /// As [`Self::fit`], handing `early` the narrow search's plan as soon as it is found (see [`Early`]).
+    pub(super) fn fit_early(&self, path: &Path, method: &str, early: Option<&Early>) -> Plan {
         let table = path.sampled(PATH_TABLE_HZ);
         let asks = Asks::of(path);
         // The first steps do not depend on the width: placed once, for both searches.
         let first = self.first_steps(path, &table, &asks);
-        let chain = self.best_chain(path, &table, &asks, &first);
-        let mut steps: Vec<PlannedStep> = chain.iter().map(|n| self.planned(n)).collect();
-        record_lifted(&mut steps, self.library, path);
-        // Standing on the goal stance, the walk squares up to it in place (see `settle`).
-        let settle = Settle::onto_stance(&steps, path);
-        Plan { method: method.into(), path: path.name().into(), steps, settle }
+        let plan_of = |chain: &[Node]| {
+            let mut steps: Vec<PlannedStep> = chain.iter().map(|n| self.planned(n)).collect();
+            record_lifted(&mut steps, self.library, path);
+            // Standing on the goal stance, the walk squares up to it in place (see `settle`).
+            let settle = Settle::onto_stance(&steps, path);
+            Plan { method: method.into(), path: path.name().into(), steps, settle }
+        };
+        plan_of(&self.best_chain(path, &table, &asks, &first, early.map(|e| (e, &plan_of as _))))
     }
 
-    /// The cheaper of the two searches' plans from the `first` steps (see [`BeamOptions::wider`]).
-    fn best_chain(&self, path: &Path, table: &SampledPath, asks: &Asks, first: &[Node]) -> Vec<Node> {
+    /// The cheaper of the two searches' plans from the `first` steps (see [`BeamOptions::wider`]). With `early`, the
+    /// narrow search's plan is handed on as soon as it is found (made a plan by its second part), and the wide
+    /// search stops where the first part is cancelled, its plan then left out.
+    fn best_chain(
+        &self,
+        path: &Path,
+        table: &SampledPath,
+        asks: &Asks,
+        first: &[Node],
+        early: Option<(&Early, &PlanOf)>,
+    ) -> Vec<Node> {
         let (width, wider) = (self.options.width, self.options.wider);
-        let search = |w: usize| self.search(path, table, asks, first, w);
+        // A first plan delays the final one by what the caller does with it (stitching the whole walk); it pays only
+        // where enough path is left for the wide search to take longer than that.
+        let from_s = first.iter().map(|n| n.end_s).fold(f32::INFINITY, f32::min);
+        let early = early.filter(|_| path.end_s() - from_s >= EARLY_FROM_S);
+        let search = |w: usize, cancelled: Option<&AtomicBool>| self.search(path, table, asks, first, w, cancelled);
         if wider != 0 && wider != width {
-            // Side by side: the narrow search alone leaves a core idle between its few partial plans.
-            let ((score, chain), (wide_score, wide_chain)) = rayon::join(|| search(width), || search(wider));
+            let ((score, chain), (wide_score, wide_chain)) = match early {
+                // Side by side: the narrow search alone leaves a core idle between its few partial plans.
+                None => rayon::join(|| search(width, None), || search(wider, None)),
+                // The narrow search first, on every core, and what the caller does with its plan, so that it is
+                // there to show as soon as it can be (`long`: the narrow search takes about 8 ms; stitched beside the
+                // wide search, its walk took 49 ms to show, after it 28); then the wide search.
+                Some((early, plan_of)) => {
+                    let narrow = search(width, None);
+                    (early.first)(&plan_of(&narrow.1));
+                    (narrow, search(wider, Some(early.cancelled)))
+                }
+            };
             if wide_score < score { wide_chain } else { chain }
         } else {
-            search(width).1
+            let found = search(width, None).1;
+            if let Some((early, plan_of)) = early {
+                (early.first)(&plan_of(&found));
+            }
+            found
         }
     }
 
@@ -384,9 +419,22 @@ impl Planner for BeamFit<'_> {
     fn plan_after(&self, path: &Path, kept: &[PlannedStep]) -> Result<Plan, PlanError> {
         Ok(self.fit_after(path, kept, self.name))
     }
+
+    fn plan_after_early(&self, path: &Path, kept: &[PlannedStep], early: &Early) -> Result<Plan, PlanError> {
+        Ok(self.fit_after_early(path, kept, self.name, Some(early)))
+    }
 }
 
 // The working types of the search, shared by its parts.
+
+/// How much path must be left to plan for a first plan to be handed on early ([`Early`]), s. On `long` with the
+/// bundled library, a drag near the end leaves about 4 s: its walk took 33 ms to show planned and stitched once,
+/// and a first walk would have come at 21 ms but the final one at 49. A drag in the middle leaves 31 s: its first
+/// walk came at 29 ms, where the final one took 58.
+const EARLY_FROM_S: f32 = 8.0;
+
+/// Makes a search's chain of nodes a plan, for [`Early::first`].
+type PlanOf<'f> = dyn Fn(&[Node]) -> Plan + Sync + 'f;
 
 /// Where a partial plan stands after its last step.
 #[derive(Clone, Copy, Debug)]

@@ -3,6 +3,7 @@
 //! would from there.
 
 use super::{Asks, BeamFit, Node, Placed};
+use crate::planning::Early;
 use crate::planning::PATH_TABLE_HZ;
 use crate::planning::path::{Path, SampledPath};
 use crate::planning::plan::{Plan, PlannedStep};
@@ -13,19 +14,32 @@ impl BeamFit<'_> {
     /// with stones or a goal stance (whose targets a partial plan tracks and kept steps do not record), the whole
     /// path is planned.
     pub fn fit_after(&self, path: &Path, kept: &[PlannedStep], method: &str) -> Plan {
+        self.fit_after_early(path, kept, method, None)
+    }
+
+    /// As [`Self::fit_after`], handing `early` the narrow search's plan as soon as it is found (see [`Early`]).
+    pub(super) fn fit_after_early(
+        &self,
+        path: &Path,
+        kept: &[PlannedStep],
+        method: &str,
+        early: Option<&Early>,
+    ) -> Plan {
         let asks = Asks::of(path);
-        let Some(last) = kept.last() else { return self.fit(path, method) };
+        let Some(last) = kept.last() else { return self.fit_early(path, method, early) };
         if !asks.targets.is_empty() || last.library_step >= self.library.steps.len() {
-            return self.fit(path, method);
+            return self.fit_early(path, method, early);
         }
         let table = path.sampled(PATH_TABLE_HZ);
         let seed = self.resumed(last, kept.iter().map(|s| s.cost.total).sum(), &table);
-        let chain = self.best_chain(path, &table, &asks, &[seed]);
-        let mut steps = kept.to_vec();
-        // The chain starts with the seed, the last kept step.
-        steps.extend(chain.iter().skip(1).map(|n| self.planned(n)));
-        let settle = Settle::onto_stance(&steps, path);
-        Plan { method: method.into(), path: path.name().into(), steps, settle }
+        let plan_of = |chain: &[Node]| {
+            let mut steps = kept.to_vec();
+            // The chain starts with the seed, the last kept step.
+            steps.extend(chain.iter().skip(1).map(|n| self.planned(n)));
+            let settle = Settle::onto_stance(&steps, path);
+            Plan { method: method.into(), path: path.name().into(), steps, settle }
+        };
+        plan_of(&self.best_chain(path, &table, &asks, &[seed], early.map(|e| (e, &plan_of as _))))
     }
 
     /// The search's node for a step of an earlier plan, as the search left it there: where it ends and lands

@@ -1,6 +1,8 @@
 //! The search: the first steps the path's start allows, then partial plans extended step by step and pruned to
 //! the beam's width.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 
 use super::{Asks, BeamFit, Node, Seam};
@@ -129,7 +131,7 @@ impl BeamFit<'_> {
     }
 
     /// The cheapest plan a search keeping `width` partial plans finds from the `first` steps, its steps in order,
-    /// with its score (infinite where no plan reaches the end).
+    /// with its score (infinite where no plan reaches the end, or none and infinite once `cancelled` is set).
     pub(super) fn search(
         &self,
         path: &Path,
@@ -137,6 +139,7 @@ impl BeamFit<'_> {
         asks: &Asks,
         first: &[Node],
         width: usize,
+        cancelled: Option<&AtomicBool>,
     ) -> (f32, Vec<Node>) {
         let t0 = path.start_s();
         let ends_under_way = path.constraints().ends_under_way;
@@ -174,6 +177,9 @@ impl BeamFit<'_> {
             }));
             if open.is_empty() {
                 break;
+            }
+            if cancelled.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return (f32::INFINITY, Vec::new());
             }
             // Partial plans expand independently; collecting in order keeps the result the same on any thread count.
             let expanded: Vec<Vec<Node>> = open
