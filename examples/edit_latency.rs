@@ -1,10 +1,12 @@
 //! Edit-to-walk latency in the viewer's terms: drags of one control point of a built-in path near its start, middle
 //! and end, each drag a run of small moves, replanned after each move as the viewer's refit job does (planning on
-//! from the last walk's plan with the planner's tables kept from the last refit, [`Session::replan_cached`] and
-//! [`PlannerCache`]) and, for comparison, planned whole from nothing; then stitched onto CesiumMan.
+//! from the last walk's plan with the planner's tables kept from the last refit, [`Session::replan_early`] and
+//! [`PlannerCache`]: the narrow search's walk shown first where enough path is left, every walk shown before it is
+//! measured) and, for comparison, planned whole from nothing; then stitched onto CesiumMan.
 //! `cargo run --release --example edit_latency -- [--library LIB.fflib] [--moves 8] [PATH]` (default `long`, the
-//! bundled captures). Prints p50 / p95 of planning and of planning + stitching, and how far the replanned walks are
-//! from the path against the whole plans'.
+//! bundled captures). Prints p50 / p95 of planning, of the final walk (planned, stitched and measured) and of the
+//! first walk shown, how far the replanned walks are from the path against the whole plans', and how many moves the
+//! wide search refined.
 
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -65,7 +67,7 @@ fn main() -> anyhow::Result<()> {
     );
     println!(
         "{:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>12}",
-        "drag", "kept", "replan p50", "p95", "whole p50", "p95", "+stitch p50", "p95", "first p50", "p95"
+        "drag", "kept", "replan p50", "p95", "whole p50", "p95", "final p50", "p95", "first p50", "p95"
     );
     let stitch_options = StitchOptions::default();
     for (label, i) in [("start", 1), ("middle", n / 2), ("end", n - 2)] {
@@ -102,8 +104,10 @@ fn main() -> anyhow::Result<()> {
                     first_ms.push(at_ms);
                 }
                 _ => {
-                    session.stitch(&replanned.plan, &rig.character, &rig.map, &stitch_options)?;
+                    // The final walk is shown too before it is measured.
+                    let walk = stitch(&library, &replanned.plan, &rig.character, &rig.map, &stitch_options)?;
                     first_ms.push(shown.map_or(started.elapsed().as_secs_f64() * 1e3, |(_, _, at_ms)| at_ms));
+                    std::hint::black_box(measure_walk(&walk, &rig.character, &after));
                     refined += 1;
                 }
             }

@@ -26,10 +26,11 @@ pub(super) struct Background {
 struct Refit {
     job: Job<Result<Refined, JobError>>,
     trial: Option<Trial>,
-    /// Its first walk, sent before its answer where the planner has one sooner (never on trial: a character is
-    /// adopted by the final walk only).
-    first: Option<Receiver<Fitted>>,
-    /// True once the first walk was taken: the refit is only refining it, and a newer edit may cancel it.
+    /// Its first walk, sent unmeasured before its answer (never on trial: a character is adopted by the final walk
+    /// only), with whether the planner is still refining it.
+    first: Option<Receiver<(Fitted, bool)>>,
+    /// True once the first walk was taken: the refit is only refining or measuring it, and a newer edit may cancel
+    /// it.
     first_taken: bool,
     /// Set when its walk is no longer wanted.
     cancelled: Arc<AtomicBool>,
@@ -39,16 +40,16 @@ struct Refit {
 pub(super) enum Refined {
     /// The final walk.
     Walk(Box<Fitted>),
-    /// The final plan is the first walk's: its measures, which the first walk was sent without.
+    /// The final walk is the first one sent: its measures, which it was sent without.
     FirstStands(WalkMetrics),
     /// Cancelled: nobody is listening.
     Cancelled,
 }
 
-/// What a refit with no character on trial gets to send its first walk early (unmeasured) and to learn that it is
-/// no longer wanted.
+/// What a refit with no character on trial gets to send its first walk early (unmeasured, and whether it is still
+/// refining it) and to learn that it is no longer wanted.
 pub(super) struct FirstWalk {
-    pub(super) send: Sender<Fitted>,
+    pub(super) send: Sender<(Fitted, bool)>,
     pub(super) cancelled: Arc<AtomicBool>,
 }
 
@@ -144,15 +145,15 @@ impl Background {
         self.refit = Some(Refit { job: spawn(rig, sender), trial, first, first_taken: false, cancelled });
     }
 
-    /// The refit's first walk, once it has sent one.
-    pub(super) fn take_first(&mut self) -> Option<Fitted> {
+    /// The refit's first walk, once it has sent one, and whether it is still refining it.
+    pub(super) fn take_first(&mut self) -> Option<(Fitted, bool)> {
         let refit = self.refit.as_mut().filter(|r| !r.first_taken)?;
         let first = refit.first.as_ref()?.try_recv().ok()?;
         refit.first_taken = true;
         Some(first)
     }
 
-    /// True while a refit runs whose first walk was taken: it is only refining that walk.
+    /// True while a refit runs whose first walk was taken: it is only refining or measuring that walk.
     pub(super) fn refining(&self) -> bool {
         self.refit.as_ref().is_some_and(|r| r.first_taken)
     }
@@ -173,7 +174,7 @@ impl Background {
             Ok(Refined::FirstStands(metrics)) if !refit.first_taken => {
                 // Sent before the answer, so it is there.
                 let first = refit.first.and_then(|f| f.try_recv().ok()).ok_or(JobError::Lost);
-                first.map(|f| Refined::Walk(Box::new(Fitted { walk_metrics: Some(metrics), ..f })))
+                first.map(|(f, _)| Refined::Walk(Box::new(Fitted { walk_metrics: Some(metrics), ..f })))
             }
             other => other,
         };

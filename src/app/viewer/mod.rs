@@ -221,8 +221,9 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
 /// that planning will be slow, is not shown: the status line already says `fitting…` until the walk lands.
 ///
 /// With `first`, the planner's first plan (the beam planners' narrow search, a third of their time or less) is
-/// stitched and sent unmeasured as soon as it is found, and where the final plan is that one, the answer is its
-/// measures; a newer edit may cancel the refinement rather than wait for it.
+/// stitched and sent unmeasured as soon as it is found, and the final walk, where it is another, is sent unmeasured
+/// too; the answer is then the measures of the walk sent last. A newer edit may cancel the refinement or the
+/// measuring rather than wait for it.
 fn refit(
     library: Arc<Library>,
     planners: Arc<PlannerCache>,
@@ -253,7 +254,7 @@ fn refit(
             // A first walk that fails to stitch is not sent: the final answer says why.
             let Ok(walk) = stitched(plan) else { return };
             let planned = session.scored(plan.clone(), started.elapsed().as_secs_f64() * 1e3);
-            if first.send.send(fitted(planned, walk.clone(), None)).is_ok() {
+            if first.send.send((fitted(planned, walk.clone(), None), true)).is_ok() {
                 *sent.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some((plan.clone(), walk));
             }
         };
@@ -270,8 +271,14 @@ fn refit(
             }
             _ => {
                 let walk = stitched(&planned.plan).map_err(Error::from)?;
-                let metrics = measure_walk(&walk, &rig.character, &path);
-                Ok(Refined::Walk(Box::new(fitted(planned, walk, Some(metrics)))))
+                // Shown before it is measured (a third of the time to show it), where the viewer listens.
+                let Some(first) = &first else {
+                    let metrics = measure_walk(&walk, &rig.character, &path);
+                    return Ok(Refined::Walk(Box::new(fitted(planned, walk, Some(metrics)))));
+                };
+                let metrics_of = walk.clone();
+                first.send.send((fitted(planned, walk, None), false)).map_err(|_| JobError::Lost)?;
+                Ok(Refined::FirstStands(measure_walk(&metrics_of, &rig.character, &path)))
             }
         }
     })
@@ -433,8 +440,8 @@ impl Viewer {
             let planners = Arc::clone(&self.planners);
             self.jobs.start_refit(current, |rig, first| refit(library, planners, rig, state, method, previous, first));
         }
-        if let Some(first) = self.jobs.take_first() {
-            self.show(first, false);
+        if let Some((first, refining)) = self.jobs.take_first() {
+            self.show(first, !refining);
         }
         if let Some((done, trial)) = self.jobs.take_refitted() {
             let on_trial = trial.is_some();
@@ -494,7 +501,8 @@ impl Viewer {
         self.fitted.as_ref().map_or(0.0, |f| f.walk.duration_s())
     }
 
-    /// Shows a refit's walk: its first (`done` false, the planner still refining it) or its final one.
+    /// Shows a refit's walk: its first (`done` false, the planner still refining it) or its final one (measured or
+    /// not yet).
     fn show(&mut self, f: Fitted, done: bool) {
         // The first walk is framed once, as `F` would, unless the user has moved the camera since the path got its
         // second point; later walks keep the camera where the user put it.
