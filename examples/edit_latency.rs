@@ -87,6 +87,9 @@ fn main() -> anyhow::Result<()> {
             let shown = Mutex::new(None::<(Plan, Walk, f64)>);
             let cancelled = AtomicBool::new(false);
             let first = |plan: &Plan| {
+                if std::env::var("DBG").is_ok() {
+                    eprintln!("DBG first plan at {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
+                }
                 // The viewer shows its first walk before measuring it.
                 if let Ok(walk) = stitch(&library, plan, &rig.character, &rig.map, &stitch_options) {
                     *shown.lock().unwrap_or_else(|e| e.into_inner()) =

@@ -593,4 +593,13 @@ fn a_drag_shows_the_first_walk_while_the_planner_refines_it_and_a_newer_edit_can
     assert!(viewer.settle(120.0));
     assert!(!viewer.status().contains("refining"), "{}", viewer.status());
     assert_eq!(shown_path(&viewer).expect("a walk"), dragged_again.points(), "the last edit's walk");
+    // In the end the planner's own walk is shown, measured: here the wide search's, not the first walk.
+    let method = footfall::planning::Method::BEST;
+    let own = footfall::planning::replan::replan(viewer.library(), &dragged_again, method, &first, &dragged)
+        .expect("replans")
+        .plan;
+    assert_ne!(own, second, "on this drag the wide search refines the first walk");
+    let f = viewer.fitted().expect("a walk");
+    assert!(f.plan() == &own, "the walk shown is not the planner's own");
+    assert!(f.walk_metrics().is_some(), "the walk shown was not measured");
 }

@@ -199,7 +199,8 @@ impl Viewer {
         ui.label(format!("heading error {:.0}°, reached {:.0}%", p.mean_heading_error_deg, 100.0 * p.reached_fraction));
         match w {
             Some(w) => ui.label(format!("foot skate {:.2} mm/frame", w.foot_skate_mm_per_frame)),
-            None => ui.weak("foot skate: measuring…"),
+            None if self.refitting() => ui.weak("foot skate: measuring…"),
+            None => ui.weak("foot skate: not measured (the refit stopped)"),
         };
         for warning in &p.warnings {
             ui.colored_label(WARN, warning.to_string());

@@ -40,7 +40,7 @@ struct Refit {
 pub(super) enum Refined {
     /// The final walk.
     Walk(Box<Fitted>),
-    /// The final walk is the first one sent: its measures, which it was sent without.
+    /// The measures of the last walk sent, which it was sent without.
     FirstStands(WalkMetrics),
     /// Cancelled: nobody is listening.
     Cancelled,
@@ -145,12 +145,13 @@ impl Background {
         self.refit = Some(Refit { job: spawn(rig, sender), trial, first, first_taken: false, cancelled });
     }
 
-    /// The refit's first walk, once it has sent one, and whether it is still refining it.
+    /// The newest walk the refit has sent unmeasured (its first, or the refined one after it), and whether it is
+    /// still refining it.
     pub(super) fn take_first(&mut self) -> Option<(Fitted, bool)> {
-        let refit = self.refit.as_mut().filter(|r| !r.first_taken)?;
-        let first = refit.first.as_ref()?.try_recv().ok()?;
+        let refit = self.refit.as_mut()?;
+        let newest = refit.first.as_ref()?.try_iter().last()?;
         refit.first_taken = true;
-        Some(first)
+        Some(newest)
     }
 
     /// True while a refit runs whose first walk was taken: it is only refining or measuring that walk.
@@ -165,16 +166,19 @@ impl Background {
         }
     }
 
-    /// The refit's result and the trial character it walked, once it has ended. Where its first walk stands and
-    /// was not taken yet, that walk, measured, is its answer.
+    /// The refit's result and the trial character it walked, once it has ended. Its answer to a walk sent unmeasured
+    /// is that walk's measures: where that walk was not taken yet, it is the answer, measured.
     pub(super) fn take_refitted(&mut self) -> Option<Refitted> {
         let done = self.refit.as_ref()?.job.ended()?;
         let refit = self.refit.take()?;
         let done = match done.and_then(|r| r) {
-            Ok(Refined::FirstStands(metrics)) if !refit.first_taken => {
-                // Sent before the answer, so it is there.
-                let first = refit.first.and_then(|f| f.try_recv().ok()).ok_or(JobError::Lost);
-                first.map(|(f, _)| Refined::Walk(Box::new(Fitted { walk_metrics: Some(metrics), ..f })))
+            Ok(Refined::FirstStands(metrics)) => {
+                // Sent before the answer, so it is there unless it was taken.
+                match refit.first.and_then(|f| f.try_iter().last()) {
+                    Some((f, _)) => Ok(Refined::Walk(Box::new(Fitted { walk_metrics: Some(metrics), ..f }))),
+                    None if refit.first_taken => Ok(Refined::FirstStands(metrics)),
+                    None => Err(JobError::Lost),
+                }
             }
             other => other,
         };

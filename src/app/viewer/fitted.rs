@@ -50,6 +50,11 @@ impl Fitted {
         &mut self.plan_metrics
     }
 
+    /// How clean the walk is, once measured (a walk shown while the planner refines it is not yet).
+    pub fn walk_metrics(&self) -> Option<&WalkMetrics> {
+        self.walk_metrics.as_ref()
+    }
+
     /// The path it was planned on.
     pub fn path(&self) -> &Path {
         &self.path

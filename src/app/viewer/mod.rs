@@ -216,6 +216,9 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
     a.target == b.target && a.yaw == b.yaw && a.pitch == b.pitch && a.distance_m == b.distance_m
 }
 
+/// What the status line ends with while a shown walk is being refined.
+const REFINING: &str = ", refining…";
+
 /// Plans and stitches the drawn path on a worker thread, planning on from the steps of `previous` (the last walk's
 /// plan and path, with this library and method) that end before the path changed. The session's only note here,
 /// that planning will be slow, is not shown: the status line already says `fitting…` until the walk lands.
@@ -260,8 +263,9 @@ fn refit(
         };
         let never = AtomicBool::new(false);
         let cancelled = first.as_ref().map_or(&never, |f| &*f.cancelled);
-        let early = Early { first: &send_first, cancelled };
-        let planned = session.replan_early(&planners, &library, previous, Some(&early), &mut |_| {})?;
+        // Without a viewer listening early (a character on trial), the searches run side by side as for `fit`.
+        let early = first.as_ref().map(|_| Early { first: &send_first, cancelled });
+        let planned = session.replan_early(&planners, &library, previous, early.as_ref(), &mut |_| {})?;
         if cancelled.load(Ordering::Relaxed) {
             return Ok(Refined::Cancelled);
         }
@@ -419,9 +423,13 @@ impl Viewer {
             None => {}
         }
         if self.state.refit_due(now) && self.state.point_count() < 2 {
-            // Nothing to plan yet: the panel says to add points; an error would only repeat it.
+            // Nothing to plan yet: the panel says to add points; an error would only repeat it. A walk being refined
+            // or measured is not wanted either.
             self.state.start_refit();
             self.fitted = None;
+            if self.jobs.refining() {
+                self.jobs.cancel_refit();
+            }
         }
         // A rebuild in flight would make this refit stale at once, so it waits for the new library. A refit that
         // has shown its first walk and is only refining it is cancelled for the newer edit.
@@ -452,19 +460,22 @@ impl Viewer {
                     }
                     self.show(*f, true);
                 }
-                // The first walk, already shown, is the final one.
+                // The walk shown is the final one: its measures.
                 Ok(Refined::FirstStands(metrics)) => {
                     if let Some(f) = &mut self.fitted {
                         f.walk_metrics = Some(metrics);
                     }
-                    // Framed as it was shown; no later walk is.
-                    self.frame_first = None;
-                    self.refocus = false;
-                    self.status = self.status_of_walk(true);
+                    self.settle_shown();
                 }
                 Ok(Refined::Cancelled) => {}
                 Err(e) if on_trial => self.error = Some(format!("character unchanged: {e}")),
-                Err(e) => self.error = Some(e.to_string()),
+                Err(e) => {
+                    self.error = Some(e.to_string());
+                    // A first walk shown stays, no longer refined.
+                    if self.status.ends_with(REFINING) {
+                        self.settle_shown();
+                    }
+                }
             }
         }
         let duration = self.duration_s();
@@ -522,18 +533,23 @@ impl Viewer {
             self.camera.distance_m = self.camera.distance_m.max(opened);
         }
         // The final walk, whose footprints may differ, is framed again unless the camera was moved meanwhile.
-        if !done {
-            if first {
-                self.frame_first = Some(self.camera);
-            }
-            self.refocus |= refocus;
+        if !done && (first || refocus) {
+            self.frame_first = Some(self.camera);
+        }
+    }
+
+    /// The walk shown is the last of its refit: it was framed as it was shown, and no later walk is.
+    fn settle_shown(&mut self) {
+        self.frame_first = None;
+        if self.fitted.is_some() {
+            self.status = self.status_of_walk(true);
         }
     }
 
     /// The status line for the walk shown: `done` false while the planner is still refining it.
     fn status_of_walk(&self, done: bool) -> String {
         let Some(f) = &self.fitted else { return String::new() };
-        let refining = if done { "" } else { ", refining…" };
+        let refining = if done { "" } else { REFINING };
         format!("{} steps, {:.1} s walk{refining}", f.plan.steps.len(), f.walk.duration_s())
     }
 
