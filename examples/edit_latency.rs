@@ -21,7 +21,7 @@ use footfall::planning::{Early, Method, PlannerCache, prepare_library};
 use footfall::session::{Rig, Session};
 use footfall::walk::Walk;
 use footfall::walk::metrics::measure_walk;
-use footfall::walk::stitch::{StitchOptions, stitch};
+use footfall::walk::stitch::{Posed, StitchOptions, stitch_reusing};
 use glam::Vec2;
 
 fn percentile(values: &[f64], p: f64) -> f64 {
@@ -79,21 +79,22 @@ fn main() -> anyhow::Result<()> {
         let mut before = path.clone();
         let mut previous =
             Session::new(&library, &before, method).replan_cached(&planners, &library, None, &mut |_| {})?.plan;
+        // The last walk's poses before blending, which the viewer's refit takes for the frames of the kept steps.
+        let mut posed = stitch_reusing(&library, &previous, &rig.character, &rig.map, &stitch_options, None)?.1;
+        let (mut reused, mut frames) = (0usize, 0usize);
         for k in 1..=moves {
             // A drag sideways, 5 cm a move.
             let after = moved(&path, i, Vec2::new(0.0, 0.05 * k as f32))?;
             let session = Session::new(&library, &after, method);
             let started = Instant::now();
-            let shown = Mutex::new(None::<(Plan, Walk, f64)>);
+            let shown = Mutex::new(None::<(Plan, Walk, Posed, f64)>);
             let cancelled = AtomicBool::new(false);
             let first = |plan: &Plan| {
-                if std::env::var("DBG").is_ok() {
-                    eprintln!("DBG first plan at {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
-                }
                 // The viewer shows its first walk before measuring it.
-                if let Ok(walk) = stitch(&library, plan, &rig.character, &rig.map, &stitch_options) {
+                let stitched = stitch_reusing(&library, plan, &rig.character, &rig.map, &stitch_options, Some(&posed));
+                if let Ok((walk, posed)) = stitched {
                     *shown.lock().unwrap_or_else(|e| e.into_inner()) =
-                        Some((plan.clone(), walk, started.elapsed().as_secs_f64() * 1e3));
+                        Some((plan.clone(), walk, posed, started.elapsed().as_secs_f64() * 1e3));
                 }
             };
             let early = Early { first: &first, cancelled: &cancelled };
@@ -102,18 +103,33 @@ fn main() -> anyhow::Result<()> {
             let planned_ms = started.elapsed().as_secs_f64() * 1e3;
             let shown = shown.into_inner().unwrap_or_else(|e| e.into_inner());
             match shown {
-                Some((plan, walk, at_ms)) if plan == replanned.plan => {
+                Some((plan, walk, first_posed, at_ms)) if plan == replanned.plan => {
                     std::hint::black_box(measure_walk(&walk, &rig.character, &after));
                     first_ms.push(at_ms);
+                    posed = first_posed;
                 }
-                _ => {
-                    // The final walk is shown too before it is measured.
-                    let walk = stitch(&library, &replanned.plan, &rig.character, &rig.map, &stitch_options)?;
-                    first_ms.push(shown.map_or(started.elapsed().as_secs_f64() * 1e3, |(_, _, at_ms)| at_ms));
+                shown => {
+                    // The final walk is shown too before it is measured; it shares the kept steps with the first.
+                    let (at_ms, earlier) = match shown {
+                        Some((_, _, first_posed, at_ms)) => (Some(at_ms), first_posed),
+                        None => (None, posed),
+                    };
+                    let (walk, final_posed) = stitch_reusing(
+                        &library,
+                        &replanned.plan,
+                        &rig.character,
+                        &rig.map,
+                        &stitch_options,
+                        Some(&earlier),
+                    )?;
+                    first_ms.push(at_ms.unwrap_or(started.elapsed().as_secs_f64() * 1e3));
                     std::hint::black_box(measure_walk(&walk, &rig.character, &after));
                     refined += 1;
+                    posed = final_posed;
                 }
             }
+            reused += posed.reused();
+            frames += posed.frames();
             with_stitch_ms.push(started.elapsed().as_secs_f64() * 1e3);
             replan_ms.push(planned_ms);
             let started = Instant::now();
@@ -133,7 +149,7 @@ fn main() -> anyhow::Result<()> {
         }
         let m = moves as f32;
         println!(
-            "{label:>7} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>12.1} {:>12.1} {:>12.1} {:>12.1}   path mean {:.4} m replanned, {:.4} m whole; refined {refined} of {moves}",
+            "{label:>7} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>12.1} {:>12.1} {:>12.1} {:>12.1}   path mean {:.4} m replanned, {:.4} m whole; refined {refined} of {moves}; frames posed again {:.0} %",
             kept as f32 / m,
             percentile(&replan_ms, 0.5),
             percentile(&replan_ms, 0.95),
@@ -145,6 +161,7 @@ fn main() -> anyhow::Result<()> {
             percentile(&first_ms, 0.95),
             error_replan / m,
             error_whole / m,
+            100.0 * (1.0 - reused as f64 / frames.max(1) as f64),
         );
     }
     Ok(())

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
-use crate::planning::plan::Plan;
+use crate::planning::plan::{Plan, PlannedStep};
 use crate::planning::settle::last_feet;
 use crate::walk::blend::blend_seams;
 use crate::walk::character::{Character, Transform};
@@ -69,27 +69,101 @@ pub fn stitch(
     target_map: &BoneMap,
     options: &StitchOptions,
 ) -> Result<Walk, Error> {
-    crate::walk::retarget::check_target(character, target_map)?;
-    let feet = crate::walk::retarget::ik_feet(character, target_map)?;
-    let walk = if feet.iter().any(Option::is_some) {
-        let chained = crate::walk::retarget::Rechained::new(character, target_map, &feet);
-        let walk = stitch_chained(library, plan, &chained.character, &chained.map, options)?;
-        chained.walk_back(walk, character)
-    } else {
-        stitch_chained(library, plan, character, target_map, options)?
-    };
-    crate::walk::travel::check_feet_travel(&walk, character)?;
-    Ok(walk)
+    let inputs = Inputs { library, plan, options, earlier: None, keep: false };
+    stitch_with(inputs, character, target_map).map(|(walk, _)| walk)
 }
 
-/// [`stitch`] onto a character whose feet are below their lower legs.
-fn stitch_chained(
+/// The poses a stitch made of each frame before blending, with what they were made from, so that the next stitch
+/// of a plan that begins with the same steps (the viewer's refit after an edit, which keeps the steps before the
+/// change) poses only the frames after them ([`stitch_reusing`]). The caller keeps it with the library and the
+/// character it was made for: only the bone map and options are checked here.
+#[derive(Clone, Debug, Default)]
+pub struct Posed {
+    steps: Vec<PlannedStep>,
+    start_s: f32,
+    target_map: BoneMap,
+    options: Option<StitchOptions>,
+    step_of_frame: Vec<usize>,
+    raw: Vec<Vec<Transform>>,
+    reused: usize,
+}
+
+impl Posed {
+    /// How many of its frames were taken from the earlier stitch rather than posed.
+    pub fn reused(&self) -> usize {
+        self.reused
+    }
+
+    /// How many frames it holds.
+    pub fn frames(&self) -> usize {
+        self.raw.len()
+    }
+
+    /// The pose of frame `k` if a stitch of `plan` with these options poses it as this one did: the same step at
+    /// the same place in the plan, the walk starting at the same time, so at the same time in the step.
+    fn frame(
+        &self,
+        k: usize,
+        step_index: usize,
+        plan: &Plan,
+        target_map: &BoneMap,
+        options: &StitchOptions,
+    ) -> Option<&[Transform]> {
+        let same = self.options.as_ref() == Some(options)
+            && plan.steps.first().is_some_and(|s| s.start_s.to_bits() == self.start_s.to_bits())
+            && self.step_of_frame.get(k) == Some(&step_index)
+            && self.steps.get(step_index) == plan.steps.get(step_index)
+            && &self.target_map == target_map;
+        same.then(|| self.raw[k].as_slice())
+    }
+}
+
+/// As [`stitch`], posing only the frames whose step differs from `earlier`'s (made by a stitch of this library onto
+/// this character), and keeping this stitch's poses for the next. The walk is bit for bit [`stitch`]'s: a frame's
+/// pose before blending depends on its step and its time alone, and blending, locking and the rest are done again
+/// over the whole walk.
+pub fn stitch_reusing(
     library: &Library,
     plan: &Plan,
     character: &Character,
     target_map: &BoneMap,
     options: &StitchOptions,
-) -> Result<Walk, Error> {
+    earlier: Option<&Posed>,
+) -> Result<(Walk, Posed), Error> {
+    let inputs = Inputs { library, plan, options, earlier, keep: true };
+    let (walk, posed) = stitch_with(inputs, character, target_map)?;
+    Ok((walk, posed.unwrap_or_default()))
+}
+
+/// What a stitch is made from besides the character: the plan, its library and options, and the poses of an
+/// earlier stitch to take where they apply, keeping its own where `keep`.
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    library: &'a Library,
+    plan: &'a Plan,
+    options: &'a StitchOptions,
+    earlier: Option<&'a Posed>,
+    keep: bool,
+}
+
+/// [`stitch`] from `inputs`.
+fn stitch_with(inputs: Inputs, character: &Character, target_map: &BoneMap) -> Result<(Walk, Option<Posed>), Error> {
+    crate::walk::retarget::check_target(character, target_map)?;
+    let feet = crate::walk::retarget::ik_feet(character, target_map)?;
+    let (walk, posed) = if feet.iter().any(Option::is_some) {
+        let chained = crate::walk::retarget::Rechained::new(character, target_map, &feet);
+        let (walk, posed) = stitch_chained(inputs, &chained.character, &chained.map)?;
+        (chained.walk_back(walk, character), posed)
+    } else {
+        stitch_chained(inputs, character, target_map)?
+    };
+    crate::walk::travel::check_feet_travel(&walk, character)?;
+    Ok((walk, posed))
+}
+
+/// [`stitch_with`] onto a character whose feet are below their lower legs.
+fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -> Result<(Walk, Option<Posed>), Error> {
+    let Inputs { library, plan, options, earlier, keep } = inputs;
     let fps = options.fps.max(1.0);
     let (Some(first), Some(last)) = (plan.steps.first(), plan.steps.last()) else {
         return Err(PlanMismatch::NoSteps("stitch").into());
@@ -145,9 +219,15 @@ fn stitch_chained(
         return Err(e);
     }
     let world_from_model = located.last().map_or(Mat4::IDENTITY, |l| retargeters[&l.2.source].world_from_model);
+    let reused = std::sync::atomic::AtomicUsize::new(0);
     let raw: Vec<Vec<Transform>> = located
         .par_iter()
-        .map_init(Scratch::default, |scratch, &(t, step_index, step, source)| {
+        .enumerate()
+        .map_init(Scratch::default, |scratch, (k, &(t, step_index, step, source))| {
+            if let Some(pose) = earlier.and_then(|e| e.frame(k, step_index, plan, target_map, options)) {
+                reused.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                return pose.to_vec();
+            }
             let world_pos = world_positions_with(scratch, source, step, &plan.steps[step_index], t);
             let retargeter = &retargeters[&step.source];
             // Bone lengths are the source's own (its offsets may not be), so the leg ratio comes from this pose.
@@ -164,6 +244,15 @@ fn stitch_chained(
         .collect();
     let step_of_frame: Vec<usize> = located.iter().map(|l| l.1).collect();
     let seams: Vec<usize> = (1..frames).filter(|&k| step_of_frame[k] != step_of_frame[k - 1]).collect();
+    let posed = keep.then(|| Posed {
+        steps: plan.steps.clone(),
+        start_s: first.start_s,
+        target_map: target_map.clone(),
+        options: Some(*options),
+        step_of_frame: step_of_frame.clone(),
+        raw: raw.clone(),
+        reused: reused.into_inner(),
+    });
     let poses = blend_seams(raw, &seams, (options.blend_s * fps).round() as usize);
     let any = retargeters.values().next().ok_or(PlanMismatch::NoSteps("stitch"))?;
     let (legs, toes, ankle_height_m) = (any.legs, any.toes, any.ankle_height_m);
@@ -200,7 +289,7 @@ fn stitch_chained(
         let end_yaw = last_feet(&plan.steps).map(|f| f.map(|f| settle.turned(f).yaw));
         turn_in_place(&mut walk, character, hips, &settle, end_yaw);
     }
-    Ok(walk)
+    Ok((walk, posed))
 }
 
 /// Per side, the pitch of a source's foot→toe bone while that foot carries the body (the middle frame of each step

@@ -126,3 +126,34 @@ fn the_first_plan_is_the_narrow_searchs_and_the_final_one_the_planners_own_unles
     assert!(firsts.is_empty());
     assert_eq!(plan, fit(library, &path, Method::GREEDY).expect("plans"));
 }
+
+#[test]
+fn a_walk_restitched_after_an_edit_poses_only_what_changed_and_is_bit_for_bit_the_whole_stitch() {
+    use footfall::walk::character::Character;
+    use footfall::walk::retarget::character_map;
+    use footfall::walk::stitch::{StitchOptions, stitch, stitch_reusing};
+    let library = library();
+    let before = PathFile::builtin("zigzag").expect("built in");
+    let previous = fit(library, &before, Method::BEST).expect("plans");
+    let after = moved(&before, before.points().len() - 2, Vec2::new(0.0, 0.3));
+    let plan = replan(library, &after, Method::BEST, &previous, &before).expect("replans").plan;
+    // Both bundled rigs.
+    for rig in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
+        let character = Character::load(&crate::common::root().join("assets/characters").join(rig)).expect("loads");
+        let map = character_map(&character, None).expect("maps");
+        let options = StitchOptions::default();
+        let (_, posed) = stitch_reusing(library, &previous, &character, &map, &options, None).expect("stitches");
+        assert_eq!(posed.reused(), 0);
+        let (walk, posed) = stitch_reusing(library, &plan, &character, &map, &options, Some(&posed)).expect("stitches");
+        let whole = stitch(library, &plan, &character, &map, &options).expect("stitches");
+        assert!(walk.poses == whole.poses, "{rig}: the walk differs from the whole stitch");
+        assert_eq!((walk.seams.clone(), walk.planted.clone()), (whole.seams.clone(), whole.planted.clone()));
+        // The frames of the kept steps were taken, the rest posed.
+        let frames = whole.poses.len();
+        assert!(posed.reused() > frames / 2 && posed.reused() < frames, "{rig}: {} of {frames} reused", posed.reused());
+        // Other options pose everything again.
+        let other = StitchOptions { blend_s: 0.2, ..options };
+        let (_, again) = stitch_reusing(library, &plan, &character, &map, &other, Some(&posed)).expect("stitches");
+        assert_eq!(again.reused(), 0, "{rig}");
+    }
+}

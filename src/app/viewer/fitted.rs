@@ -27,6 +27,8 @@ pub struct Fitted {
     pub(in crate::app) character: Arc<Character>,
     /// The library it was planned with: the next refit keeps what it can of the plan while this is the library.
     pub(in crate::app) library: Arc<Library>,
+    /// The walk's poses before blending, which the next refit onto this character takes for the steps it keeps.
+    pub(in crate::app) posed: Option<Arc<crate::walk::stitch::Posed>>,
 }
 
 impl Fitted {

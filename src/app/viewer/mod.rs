@@ -28,7 +28,7 @@ use crate::walk::Walk;
 use crate::walk::character::Character;
 use crate::walk::metrics::{WalkMetrics, measure_walk};
 use crate::walk::retarget::BoneMap;
-use crate::walk::stitch::{StitchOptions, stitch};
+use crate::walk::stitch::{Posed, StitchOptions, stitch_reusing};
 use background::{Background, FirstWalk, Refined};
 
 /// What the viewer starts with.
@@ -216,6 +216,16 @@ fn same_view(a: &OrbitCamera, b: &OrbitCamera) -> bool {
     a.target == b.target && a.yaw == b.yaw && a.pitch == b.pitch && a.distance_m == b.distance_m
 }
 
+/// The last walk, for the next refit to keep what it can of.
+struct Previous {
+    plan: Plan,
+    /// The path it was planned on.
+    path: Path,
+    /// The character it was stitched onto, and its poses before blending.
+    character: Arc<Character>,
+    posed: Option<Arc<Posed>>,
+}
+
 /// What the status line ends with while a shown walk is being refined.
 const REFINING: &str = ", refining…";
 
@@ -233,55 +243,70 @@ fn refit(
     rig: Rig,
     state: &AppState,
     method: Method,
-    previous: Option<(Plan, Path)>,
+    previous: Option<Previous>,
     first: Option<FirstWalk>,
 ) -> Job<Result<Refined, JobError>> {
     let path = state.path();
     Job::spawn(move || {
         let path = path?;
         let session = Session::new(&library, &path, method);
-        let stitched = |plan: &Plan| stitch(&library, plan, &rig.character, &rig.map, &StitchOptions::default());
-        let fitted = |planned: Planned, walk: Walk, walk_metrics: Option<WalkMetrics>| {
+        // The last walk's poses are taken for the frames of the steps kept, where it was stitched onto this rig.
+        let mut earlier = previous
+            .as_ref()
+            .and_then(|p| p.posed.clone())
+            .filter(|_| previous.as_ref().is_some_and(|p| Arc::ptr_eq(&p.character, &rig.character)));
+        let stitched = |plan: &Plan, earlier: Option<&Posed>| {
+            stitch_reusing(&library, plan, &rig.character, &rig.map, &StitchOptions::default(), earlier)
+        };
+        let fitted = |planned: Planned, (walk, posed): (Walk, Posed), walk_metrics: Option<WalkMetrics>| {
             let Planned { plan, metrics: plan_metrics } = planned;
-            let (path, character, library) = (path.clone(), rig.character.clone(), library.clone());
-            Fitted { plan, walk, plan_metrics, walk_metrics, path, character, library }
+            let (path, character, library, posed) =
+                (path.clone(), rig.character.clone(), library.clone(), Arc::new(posed));
+            Fitted { plan, walk, plan_metrics, walk_metrics, path, character, library, posed: Some(posed) }
         };
         // The planner's tables are kept from the last refit of this library (for thousands of steps, as long as
         // replanning after a drag).
-        let previous = previous.as_ref().map(|(plan, before)| (plan, before));
+        let previous_plan = previous.as_ref().map(|p| (&p.plan, &p.path));
         let started = Instant::now();
         // The first walk sent, kept to be measured if it stands.
-        let sent = std::sync::Mutex::new(None::<(Plan, Walk)>);
+        let sent = std::sync::Mutex::new(None::<(Plan, Walk, Arc<Posed>)>);
         let send_first = |plan: &Plan| {
             let Some(first) = &first else { return };
             // A first walk that fails to stitch is not sent: the final answer says why.
-            let Ok(walk) = stitched(plan) else { return };
+            let Ok((walk, posed)) = stitched(plan, earlier.as_deref()) else { return };
             let planned = session.scored(plan.clone(), started.elapsed().as_secs_f64() * 1e3);
-            if first.send.send((fitted(planned, walk.clone(), None), true)).is_ok() {
-                *sent.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some((plan.clone(), walk));
+            let shown = fitted(planned, (walk.clone(), posed), None);
+            let posed = shown.posed.clone().unwrap_or_default();
+            if first.send.send((shown, true)).is_ok() {
+                *sent.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some((plan.clone(), walk, posed));
             }
         };
         let never = AtomicBool::new(false);
         let cancelled = first.as_ref().map_or(&never, |f| &*f.cancelled);
         // Without a viewer listening early (a character on trial), the searches run side by side as for `fit`.
         let early = first.as_ref().map(|_| Early { first: &send_first, cancelled });
-        let planned = session.replan_early(&planners, &library, previous, early.as_ref(), &mut |_| {})?;
+        let planned = session.replan_early(&planners, &library, previous_plan, early.as_ref(), &mut |_| {})?;
         if cancelled.load(Ordering::Relaxed) {
             return Ok(Refined::Cancelled);
         }
-        match sent.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
-            Some((plan, walk)) if plan == planned.plan => {
+        let sent = sent.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
+        match sent {
+            Some((plan, walk, _)) if plan == planned.plan => {
                 Ok(Refined::FirstStands(measure_walk(&walk, &rig.character, &path)))
             }
             _ => {
-                let walk = stitched(&planned.plan).map_err(Error::from)?;
+                // The first walk shares the kept steps with this one.
+                if let Some((_, _, posed)) = sent {
+                    earlier = Some(posed);
+                }
+                let (walk, posed) = stitched(&planned.plan, earlier.as_deref()).map_err(Error::from)?;
                 // Shown before it is measured (a third of the time to show it), where the viewer listens.
                 let Some(first) = &first else {
                     let metrics = measure_walk(&walk, &rig.character, &path);
-                    return Ok(Refined::Walk(Box::new(fitted(planned, walk, Some(metrics)))));
+                    return Ok(Refined::Walk(Box::new(fitted(planned, (walk, posed), Some(metrics)))));
                 };
                 let metrics_of = walk.clone();
-                first.send.send((fitted(planned, walk, None), false)).map_err(|_| JobError::Lost)?;
+                first.send.send((fitted(planned, (walk, posed), None), false)).map_err(|_| JobError::Lost)?;
                 Ok(Refined::FirstStands(measure_walk(&metrics_of, &rig.character, &path)))
             }
         }
@@ -442,7 +467,12 @@ impl Viewer {
                 .fitted
                 .as_ref()
                 .filter(|f| Arc::ptr_eq(&f.library, &self.library) && f.plan.method == self.method.name())
-                .map(|f| (f.plan.clone(), f.path.clone()));
+                .map(|f| Previous {
+                    plan: f.plan.clone(),
+                    path: f.path.clone(),
+                    character: f.character.clone(),
+                    posed: f.posed.clone(),
+                });
             let current = || Rig { character: self.character.clone(), map: self.map.clone() };
             let (library, state, method) = (self.library.clone(), &self.state, self.method);
             let planners = Arc::clone(&self.planners);
