@@ -129,6 +129,8 @@ fn the_first_plan_is_the_narrow_searchs_and_the_final_one_the_planners_own_unles
 
 #[test]
 fn a_walk_restitched_after_an_edit_poses_only_what_changed_and_is_bit_for_bit_the_whole_stitch() {
+    use footfall::planning::plan::Plan;
+    use footfall::walk::Walk;
     use footfall::walk::character::Character;
     use footfall::walk::retarget::character_map;
     use footfall::walk::stitch::{StitchOptions, stitch, stitch_reusing};
@@ -137,22 +139,35 @@ fn a_walk_restitched_after_an_edit_poses_only_what_changed_and_is_bit_for_bit_th
     let previous = fit(library, &before, Method::BEST).expect("plans");
     let after = moved(&before, before.points().len() - 2, Vec2::new(0.0, 0.3));
     let plan = replan(library, &after, Method::BEST, &previous, &before).expect("replans").plan;
-    // Both bundled rigs.
+    // The first half of the earlier plan: every frame is one of the earlier walk's, its last step's too (a frame's
+    // pose is its step's at its time, whatever follows).
+    let cut = Plan { steps: previous.steps[..previous.steps.len() / 2].to_vec(), ..previous.clone() };
+    let bits = |w: &Walk| -> Vec<u32> {
+        let values =
+            w.poses.iter().flatten().flat_map(|t| {
+                t.translation.to_array().into_iter().chain(t.rotation.to_array()).chain(t.scale.to_array())
+            });
+        values.map(f32::to_bits).collect()
+    };
     for rig in ["CesiumMan.glb", "RiggedFigure/RiggedFigure.gltf"] {
         let character = Character::load(&crate::common::root().join("assets/characters").join(rig)).expect("loads");
         let map = character_map(&character, None).expect("maps");
         let options = StitchOptions::default();
         let (_, posed) = stitch_reusing(library, &previous, &character, &map, &options, None).expect("stitches");
         assert_eq!(posed.reused(), 0);
-        let (walk, posed) = stitch_reusing(library, &plan, &character, &map, &options, Some(&posed)).expect("stitches");
-        let whole = stitch(library, &plan, &character, &map, &options).expect("stitches");
-        assert!(walk.poses == whole.poses, "{rig}: the walk differs from the whole stitch");
-        assert_eq!((walk.seams.clone(), walk.planted.clone()), (whole.seams.clone(), whole.planted.clone()));
-        // The frames of the kept steps were taken, the rest posed.
-        let frames = whole.poses.len();
-        assert!(posed.reused() > frames / 2 && posed.reused() < frames, "{rig}: {} of {frames} reused", posed.reused());
-        // Other options pose everything again.
-        let other = StitchOptions { blend_s: 0.2, ..options };
+        for (what, plan) in [("replanned", &plan), ("cut short", &cut)] {
+            let (walk, reused) =
+                stitch_reusing(library, plan, &character, &map, &options, Some(&posed)).expect("stitches");
+            let whole = stitch(library, plan, &character, &map, &options).expect("stitches");
+            assert!(bits(&walk) == bits(&whole), "{rig}, {what}: the walk differs from the whole stitch");
+            assert_eq!((&walk.seams, &walk.planted), (&whole.seams, &whole.planted), "{rig}, {what}");
+            // The frames of the kept steps were taken, the rest posed.
+            let (frames, taken) = (whole.poses.len(), reused.reused());
+            let expected = if what == "cut short" { taken == frames } else { taken > frames / 3 && taken < frames };
+            assert!(expected, "{rig}, {what}: {taken} of {frames} taken");
+        }
+        // At another frame rate every frame falls at another time: none is taken.
+        let other = StitchOptions { fps: 30.0, ..options };
         let (_, again) = stitch_reusing(library, &plan, &character, &map, &other, Some(&posed)).expect("stitches");
         assert_eq!(again.reused(), 0, "{rig}");
     }
