@@ -37,6 +37,10 @@ pub struct ViewArgs {
     /// JSON).
     #[arg(long)]
     pub script: Option<String>,
+    /// Print, as each refit ends, how long it took to show its first walk and its final one, and how long from the
+    /// edit to the first walk (ms).
+    #[arg(long)]
+    pub timings: bool,
     #[command(flatten)]
     pub read: ReadArgs,
 }
@@ -62,7 +66,8 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     let inputs =
         ViewerInputs::new(Arc::new(library), setup, rig, character_file, bundled_characters(&assets.characters()))
             .with_method(args.method)
-            .with_script(script);
+            .with_script(script)
+            .with_timings(args.timings);
     let inputs = if args.empty { inputs } else { inputs.with_path(&path) };
     footfall::app::window::run(inputs)?;
     Ok(())

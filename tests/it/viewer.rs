@@ -603,3 +603,29 @@ fn a_drag_shows_the_first_walk_while_the_planner_refines_it_and_a_newer_edit_can
     assert!(f.plan() == &own, "the walk shown is not the planner's own");
     assert!(f.walk_metrics().is_some(), "the walk shown was not measured");
 }
+
+#[test]
+fn view_timings_time_each_refit_from_its_start_and_from_the_edit() {
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    let line = footfall::planning::path::PathFile::builtin("line").expect("line");
+    let points = line.points().iter().map(|p| p.position).collect();
+    let assets = crate::common::root().join("assets");
+    let inputs = ViewerInputs::bundled(&assets, &["bandai"], points).expect("inputs").with_timings(true);
+    let mut viewer = Viewer::new(inputs);
+    assert!(viewer.settle(120.0), "first refit");
+    // An edit dated half a second back: the refit is due at once, and its first walk comes at least that long
+    // after the edit.
+    let now = viewer.now() - 0.5;
+    let p = viewer.state().point(2).expect("point 2") + glam::Vec2::new(0.0, 0.4);
+    viewer.state_mut().begin_drag(2, now);
+    viewer.state_mut().drag_to(2, p, now);
+    assert!(viewer.settle(120.0));
+    let times = viewer.refit_times();
+    assert_eq!(times.len(), 2, "{times:?}");
+    for t in times {
+        assert!(t.first_ms > 0.0 && t.first_ms <= t.final_ms, "{t:?}");
+    }
+    assert!(times[1].edit_to_first_ms >= times[1].first_ms + 500.0, "{:?}", times[1]);
+    // Not measured unless asked.
+    assert!(settled_viewer().refit_times().is_empty());
+}

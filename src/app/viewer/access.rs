@@ -16,6 +16,11 @@ impl Viewer {
         &self.library
     }
 
+    /// Every refit's times so far, where the viewer was made to measure them ([`super::ViewerInputs::with_timings`]).
+    pub fn refit_times(&self) -> &[super::RefitTimes] {
+        self.timings.as_deref().unwrap_or_default()
+    }
+
     /// Where the library comes from.
     pub fn setup(&self) -> &LibrarySetup {
         &self.setup

@@ -55,6 +55,8 @@ pub struct ViewerInputs {
     method: Method,
     /// Scripted actions, one per frame once background work is done (for tests and screenshots).
     script: Vec<ScriptCommand>,
+    /// Print each refit's times as it ends (`view --timings`).
+    timings: bool,
 }
 
 impl ViewerInputs {
@@ -80,6 +82,7 @@ impl ViewerInputs {
             constraints: Constraints::default(),
             method: Method::default(),
             script: Vec::new(),
+            timings: false,
         }
     }
 
@@ -100,6 +103,12 @@ impl ViewerInputs {
     /// The same, running `script` (one action per frame once background work is done).
     pub fn with_script(mut self, script: Vec<ScriptCommand>) -> Self {
         self.script = script;
+        self
+    }
+
+    /// The same, printing each refit's times to stderr as it ends where `timings` (`view --timings`).
+    pub fn with_timings(mut self, timings: bool) -> Self {
+        self.timings = timings;
         self
     }
 
@@ -209,6 +218,22 @@ pub struct Viewer {
     /// A file dialog open on a worker thread.
     dialog_job: Option<Job<Dialog>>,
     last_click: Option<(f64, Vec2)>,
+    /// Every refit's times, where they are measured (`view --timings`).
+    timings: Option<Vec<RefitTimes>>,
+    /// The refit in flight's: when its edit came and when it started, and when its first walk was shown, s.
+    refit_clock: Option<(f64, f64, Option<f64>)>,
+}
+
+/// How long a refit took to show its walks, ms: from when it started, and from the first edit it plans (which
+/// includes the wait for the hand to pause).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RefitTimes {
+    /// To the first walk shown.
+    pub first_ms: f64,
+    /// To the final walk, measured.
+    pub final_ms: f64,
+    /// From the edit to the first walk.
+    pub edit_to_first_ms: f64,
 }
 
 /// The same viewpoint: the lens shift follows the panel's width, so it does not count as a move.
@@ -354,6 +379,8 @@ impl Viewer {
             frame_first: Some(OrbitCamera::default()),
             rebuild_since: None,
             script: inputs.script.into(),
+            timings: inputs.timings.then(Vec::new),
+            refit_clock: None,
             script_wait: 0,
             clock: Instant::now(),
             jobs: Background::new(),
@@ -462,6 +489,7 @@ impl Viewer {
             self.jobs.cancel_refit();
         }
         if self.state.refit_due(now) && !self.jobs.refitting() && !self.jobs.rebuilding() {
+            self.refit_clock = Some((self.state.dirty_first.unwrap_or(now), now, None));
             self.state.start_refit();
             let previous = self
                 .fitted
@@ -480,8 +508,12 @@ impl Viewer {
         }
         if let Some((first, refining)) = self.jobs.take_first() {
             self.show(first, !refining);
+            if let Some((_, _, shown @ None)) = &mut self.refit_clock {
+                *shown = Some(now);
+            }
         }
         if let Some((done, trial)) = self.jobs.take_refitted() {
+            self.time_refit(now, done.is_ok());
             let on_trial = trial.is_some();
             match done {
                 Ok(Refined::Walk(f)) => {
@@ -566,6 +598,28 @@ impl Viewer {
         if !done && (first || refocus) {
             self.frame_first = Some(self.camera);
         }
+    }
+
+    /// Records (and prints) the times of the refit that ended at `now`, where they are measured and it gave a walk.
+    fn time_refit(&mut self, now: f64, walked: bool) {
+        let (Some(log), Some((edited, started, first)), true) = (&mut self.timings, self.refit_clock.take(), walked)
+        else {
+            return;
+        };
+        let first = first.unwrap_or(now);
+        let times = RefitTimes {
+            first_ms: (first - started) * 1e3,
+            final_ms: (now - started) * 1e3,
+            edit_to_first_ms: (first - edited) * 1e3,
+        };
+        eprintln!(
+            "refit {}: first walk after {:.1} ms, final walk after {:.1} ms ({:.1} ms from the edit to the first walk)",
+            log.len() + 1,
+            times.first_ms,
+            times.final_ms,
+            times.edit_to_first_ms
+        );
+        log.push(times);
     }
 
     /// The walk shown is the last of its refit: it was framed as it was shown, and no later walk is.
