@@ -81,10 +81,9 @@ fn refit(
         let stitched = |plan: &Plan, earlier: Option<&Posed>| {
             stitch_reusing(&library, plan, &rig.character, &rig.map, &StitchOptions::default(), earlier)
         };
-        let fitted = |planned: Planned, (walk, posed): (Walk, Posed), walk_metrics: Option<WalkMetrics>| {
+        let fitted = |planned: Planned, walk: Walk, posed: Arc<Posed>, walk_metrics: Option<WalkMetrics>| {
             let Planned { plan, metrics: plan_metrics } = planned;
-            let (path, character, library, posed) =
-                (path.clone(), rig.character.clone(), library.clone(), Arc::new(posed));
+            let (path, character, library) = (path.clone(), rig.character.clone(), library.clone());
             Fitted { plan, walk, plan_metrics, walk_metrics, path, character, library, posed: Some(posed) }
         };
         // The planner's tables are kept from the last refit of this library (for thousands of steps, as long as
@@ -98,9 +97,8 @@ fn refit(
             // A first walk that fails to stitch is not sent: the final answer says why.
             let Ok((walk, posed)) = stitched(plan, earlier.as_deref()) else { return };
             let planned = session.scored(plan.clone(), started.elapsed().as_secs_f64() * 1e3);
-            let shown = fitted(planned, (walk.clone(), posed), None);
-            let posed = shown.posed.clone().unwrap_or_default();
-            if first.send.send((shown, true)).is_ok() {
+            let posed = Arc::new(posed);
+            if first.send.send((fitted(planned, walk.clone(), Arc::clone(&posed), None), true)).is_ok() {
                 *sent.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some((plan.clone(), walk, posed));
             }
         };
@@ -123,13 +121,14 @@ fn refit(
                     earlier = Some(posed);
                 }
                 let (walk, posed) = stitched(&planned.plan, earlier.as_deref()).map_err(Error::from)?;
+                let posed = Arc::new(posed);
                 // Shown before it is measured (a third of the time to show it), where the viewer listens.
                 let Some(first) = &first else {
                     let metrics = measure_walk(&walk, &rig.character, &path);
-                    return Ok(Refined::Walk(Box::new(fitted(planned, (walk, posed), Some(metrics)))));
+                    return Ok(Refined::Walk(Box::new(fitted(planned, walk, posed, Some(metrics)))));
                 };
                 let metrics_of = walk.clone();
-                first.send.send((fitted(planned, (walk, posed), None), false)).map_err(|_| JobError::Lost)?;
+                first.send.send((fitted(planned, walk, posed, None), false)).map_err(|_| JobError::Lost)?;
                 Ok(Refined::FirstStands(measure_walk(&metrics_of, &rig.character, &path)))
             }
         }

@@ -430,7 +430,7 @@ impl Planner for BeamFit<'_> {
 /// How much path must be left to plan for a first plan to be handed on early ([`Early`]), s. On `long` with the
 /// bundled library, a drag near the end leaves about 4 s: its walk took 33 ms to show planned and stitched once,
 /// and a first walk would have come at 21 ms but the final one at 49. A drag in the middle leaves 31 s: its first
-/// walk came at 29 ms, where the final one took 58.
+/// walk came at 29 ms, where planning and stitching once had taken 58.
 const EARLY_FROM_S: f32 = 8.0;
 
 /// Makes a search's chain of nodes a plan, for [`Early::first`].
