@@ -5,7 +5,7 @@
 //! (`--fixed` first: the walking threshold at every pace, as before issue 31.)
 //!
 //! Each line: `{"file", "frames", "max_pace_mps", "left", "right", "steps", "walk", "run", "no_support", "cut_off",
-//! "step_speeds"}` (contacts as `[start, end)` frame pairs; max_pace_mps the pelvis's ground speed averaged as the
+//! "step_speeds", "step_durations", "step_gaits"}` (contacts as `[start, end)` frame pairs; max_pace_mps the pelvis's ground speed averaged as the
 //! contact detection averages it, its highest).
 
 use std::path::PathBuf;
@@ -49,6 +49,8 @@ fn main() -> anyhow::Result<()> {
             "no_support": x.no_support,
             "cut_off": x.cut_off,
             "step_speeds": x.steps.iter().map(|s| (s.speed_mps() * 100.0).round() / 100.0).collect::<Vec<_>>(),
+            "step_durations": x.steps.iter().map(|s| (s.duration_s() * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
+            "step_gaits": x.steps.iter().map(|s| s.gait.index()).collect::<Vec<_>>(),
         });
         println!("{line}");
     }

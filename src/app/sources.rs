@@ -14,6 +14,12 @@ use crate::session::{LibrarySource, Rig, prepare};
 pub struct LibrarySetup {
     /// Bundled data sets (subfolders of the mocap folder): name, folder, chosen.
     pub(super) datasets: Vec<(String, PathBuf, bool)>,
+    /// Bundled running data sets (subfolders of the running folder), as `datasets`: offered where no other library
+    /// was named, ticked where the library started with them, and by themselves once the path runs
+    /// ([`LibrarySetup::join_running`]).
+    pub(super) running: Vec<(String, PathBuf, bool)>,
+    /// True until the user ticks or unticks a running set: until then a path that runs ticks them all.
+    pub(super) running_auto: bool,
     /// Other BVH files or folders the user opened.
     pub(super) extra: Vec<PathBuf>,
     /// A saved library the session started from, used while nothing else is chosen.
@@ -61,6 +67,37 @@ impl LibrarySetup {
         }
     }
 
+    /// Bundled running data sets: name, folder, chosen.
+    pub fn running(&self) -> &[(String, PathBuf, bool)] {
+        &self.running
+    }
+
+    /// Ticks running data set `i`, or unticks it: the user's choice, which a path that runs no longer overrides.
+    pub fn set_running_chosen(&mut self, i: usize, on: bool) {
+        if let Some(d) = self.running.get_mut(i) {
+            d.2 = on;
+            self.running_auto = false;
+        }
+    }
+
+    /// The running data sets under `running_root` (each subfolder with BVH files in it), all ticked where `on`.
+    pub fn with_running(mut self, running_root: &Path, on: bool) -> Self {
+        let folders = crate::assets::list_datasets(running_root).unwrap_or_default();
+        self.running = folders.into_iter().map(|(name, f)| (name, f, on)).collect();
+        self
+    }
+
+    /// Ticks every running set where a path that runs asks for them: true if that changed the choice (the library
+    /// is then to be rebuilt). Not where the user has ticked or unticked one, nor where one is ticked already, nor
+    /// where none is offered (the library was named, or a saved one is used).
+    pub fn join_running(&mut self) -> bool {
+        if !self.running_auto || self.running.is_empty() || self.running.iter().any(|d| d.2) || self.saved.is_some() {
+            return false;
+        }
+        self.running.iter_mut().for_each(|d| d.2 = true);
+        true
+    }
+
     /// Other BVH files or folders the user opened.
     pub fn extra(&self) -> &[PathBuf] {
         &self.extra
@@ -95,16 +132,17 @@ impl LibrarySetup {
             .filter(|c| saved.as_ref() != Some(*c) && !same(c, mocap_root) && !datasets.iter().any(|d| same(c, &d.1)))
             .cloned()
             .collect();
-        let mut setup = Self { datasets, extra, saved, options };
+        let mut setup = Self { datasets, running: Vec::new(), running_auto: true, extra, saved, options };
         if setup.saved.is_some() {
             setup.datasets.iter_mut().for_each(|d| d.2 = false);
         }
         setup
     }
 
-    /// The BVH files and folders chosen now.
+    /// The BVH files and folders chosen now: walking sets, running sets, then the user's own.
     pub fn chosen(&self) -> Vec<PathBuf> {
-        self.datasets.iter().filter(|d| d.2).map(|d| d.1.clone()).chain(self.extra.iter().cloned()).collect()
+        let sets = self.datasets.iter().chain(&self.running);
+        sets.filter(|d| d.2).map(|d| d.1.clone()).chain(self.extra.iter().cloned()).collect()
     }
 
     /// Builds the library (the saved one when no captures are chosen), with its mirror image for the planners.
@@ -194,6 +232,31 @@ mod tests {
         let mut none = setup;
         none.datasets.iter_mut().for_each(|d| d.2 = false);
         assert!(matches!(none.build(), Err(JobError::NoCaptures)), "nothing chosen");
+    }
+
+    #[test]
+    fn a_path_that_runs_ticks_the_running_sets_unless_the_user_chose_them() {
+        let root = assets().join("mocap");
+        let running = assets().join("running");
+        let setup = LibrarySetup::discover(&root, &[root.join("bandai")], BuildOptions::default())
+            .with_running(&running, false);
+        let names: Vec<&str> = setup.running().iter().map(|d| d.0.as_str()).collect();
+        assert_eq!(names, ["bandai-run"]);
+        assert_eq!(setup.chosen(), [root.join("bandai")], "offered unticked");
+        let mut auto = setup.clone();
+        assert!(auto.join_running());
+        assert_eq!(auto.chosen(), [root.join("bandai"), running.join("bandai-run")], "walks first, as fit reads them");
+        assert!(!auto.join_running(), "ticked already: nothing to rebuild");
+        // Unticked by hand, or ticked and unticked: the user's choice stands.
+        let mut user = setup.clone();
+        user.set_running_chosen(0, false);
+        assert!(!user.join_running() && user.chosen().len() == 1);
+        // A saved library, or one named on the command line (no running sets offered), is left alone.
+        let mut saved = setup.clone();
+        saved.saved = Some(assets().join("x.fflib"));
+        assert!(!saved.join_running());
+        let mut named = LibrarySetup::discover(&root, &[root.join("bandai")], BuildOptions::default());
+        assert!(!named.join_running() && named.running().is_empty());
     }
 
     #[test]

@@ -61,6 +61,15 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     // The data-set panel lists the bundled sets even when --library names others; none where there are none.
     let mocap = if chosen.is_empty() { assets.mocap()? } else { assets.mocap().unwrap_or_default() };
     let setup = LibrarySetup::discover(&mocap, chosen, args.read.build_options());
+    // The bundled running sets are offered where no library is named, ticked where the path started fast enough
+    // to take them in; a path drawn to run later ticks them too.
+    let setup = match (chosen.is_empty(), assets.running()) {
+        (true, Ok(running)) => {
+            let has_runs = library.steps.iter().any(|s| s.gait == footfall::motion::steps::Gait::Run);
+            setup.with_running(&running, has_runs)
+        }
+        _ => setup,
+    };
     let rig = args.character.load()?;
     let character_file = rig.character.path.clone();
     let inputs =

@@ -629,3 +629,43 @@ fn view_timings_time_each_refit_from_its_start_and_from_the_edit() {
     // Not measured unless asked.
     assert!(settled_viewer().refit_times().is_empty());
 }
+
+#[test]
+fn a_path_drawn_to_run_takes_the_bundled_running_captures_into_the_library_and_is_run() {
+    use footfall::app::viewer::{Viewer, ViewerInputs};
+    use footfall::motion::steps::Gait;
+    use footfall::planning::path::PathFile;
+    use footfall::planning::warning::Warning;
+    let line = PathFile::builtin("line").expect("line");
+    let points = line.points().iter().map(|p| p.position).collect();
+    let inputs = ViewerInputs::bundled(&crate::common::root().join("assets"), &["bandai"], points).expect("inputs");
+    let mut viewer = Viewer::new(inputs);
+    assert!(viewer.settle(120.0), "first refit");
+    // Offered, unticked, and not taken in for a walk: the walking library plans walks exactly as before.
+    let running: Vec<(String, bool)> = viewer.setup().running().iter().map(|d| (d.0.clone(), d.2)).collect();
+    assert_eq!(running, [("bandai-run".to_string(), false)]);
+    let runs = |v: &Viewer| v.library().steps.iter().filter(|s| s.gait == Gait::Run).count();
+    assert_eq!(runs(&viewer), 0);
+    let walking = viewer.library().steps.len();
+    // The jog button: the running sets are ticked by themselves and the jog is run, with no warning of walking
+    // where the path runs.
+    let jog = PathFile::builtin("jog").expect("jog");
+    viewer.replace_path(&jog, viewer.now());
+    assert!(viewer.settle(120.0), "the rebuild and the refit");
+    assert!(viewer.setup().running()[0].2, "ticked");
+    assert!(runs(&viewer) > 100, "{} running steps of {}", runs(&viewer), viewer.library().steps.len());
+    let fitted = viewer.fitted().expect("fitted");
+    assert_eq!(fitted.path().end_s(), jog.end_s(), "the jog planned");
+    let gaits: Vec<Gait> = fitted.plan().steps.iter().map(|p| viewer.library().steps[p.library_step].gait).collect();
+    assert!(gaits.iter().all(|&g| g == Gait::Run), "{gaits:?}");
+    let warnings = &fitted.plan_metrics().warnings;
+    let walks_where_it_runs = |w: &Warning| matches!(w, Warning::WalksWhereItRuns { .. });
+    assert!(!warnings.iter().any(walks_where_it_runs), "{warnings:?}");
+    // Unticked by hand, they stay out even for a path that runs: the warning says what the walking library does.
+    viewer.setup_mut().set_running_chosen(0, false);
+    viewer.library_changed();
+    assert!(viewer.settle(120.0));
+    assert_eq!((runs(&viewer), viewer.library().steps.len()), (0, walking));
+    let warnings = &viewer.fitted().expect("refitted").plan_metrics().warnings;
+    assert!(warnings.iter().any(walks_where_it_runs), "{warnings:?}");
+}

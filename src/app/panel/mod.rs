@@ -123,7 +123,7 @@ impl Viewer {
                 }
             }
             Timing::Speed(mut v) => {
-                if ui.add(egui::Slider::new(&mut v, 0.2..=2.5).text("m/s")).changed() {
+                if ui.add(egui::Slider::new(&mut v, 0.2..=5.0).text("m/s")).changed() {
                     s.set_timing(Timing::Speed(v), now);
                 }
             }
@@ -145,7 +145,7 @@ impl Viewer {
             },
         }
         ui.horizontal_wrapped(|ui| {
-            for name in crate::planning::path::BUILTIN_NAMES {
+            for name in crate::planning::path::all_builtin_names() {
                 if ui.button(name).clicked()
                     && let Some(path) = crate::planning::path::PathFile::builtin(name)
                 {

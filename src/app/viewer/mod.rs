@@ -113,7 +113,12 @@ impl ViewerInputs {
         let assets = crate::assets::Assets::locate(Some((assets, "the caller")), None)?;
         let mocap = assets.mocap()?;
         let chosen: Vec<PathBuf> = datasets.iter().map(|d| mocap.join(d)).collect();
+        // The running sets are offered unticked: a path that runs ticks them (`Viewer::join_running`).
         let setup = LibrarySetup::discover(&mocap, &chosen, Default::default());
+        let setup = match assets.running() {
+            Ok(running) => setup.with_running(&running, false),
+            Err(_) => setup,
+        };
         let built = setup.build()?;
         let character_file = assets.character()?;
         let rig = load_character(&character_file)?;

@@ -12,6 +12,7 @@ use crate::Error;
 use crate::app::jobs::{Job, JobError};
 use crate::app::state::AppState;
 use crate::motion::library::Library;
+use crate::motion::steps::Gait;
 use crate::planning::path::Path;
 use crate::planning::plan::Plan;
 use crate::planning::{Early, Method, PlannerCache};
@@ -138,6 +139,24 @@ fn refit(
 impl Viewer {
     /// Starts the refit that is due (cancelling one that only refines a walk already shown) and takes in the walks
     /// and answers of the one in flight.
+    /// Where the drawn path runs (past [`crate::planning::gait::RUN_FROM_MPS`] somewhere) and the library has no
+    /// running step, ticks the bundled running sets and starts rebuilding the library at once, as `fit` and `render`
+    /// take them in for such a path; the refit then waits for the new library. True if it did. A library the user
+    /// named, or running sets the user has ticked or unticked, are left as they are.
+    fn join_running(&mut self, now: f64) -> bool {
+        let offered = self.setup.running_auto && self.setup.running.iter().any(|d| !d.2);
+        if !offered || self.rebuild_since.is_some() || self.library.steps.iter().any(|s| s.gait == Gait::Run) {
+            return false;
+        }
+        let runs = self.state.path().is_ok_and(|p| crate::assets::needs_running(&p));
+        if !runs || !self.setup.join_running() {
+            return false;
+        }
+        self.status = "the path runs: the bundled running captures join the library…".into();
+        self.rebuild_since = Some(now - super::REBUILD_DEBOUNCE_S);
+        true
+    }
+
     pub(super) fn refits(&mut self, now: f64) {
         if self.state.refit_due(now) && self.state.point_count() < 2 {
             // Nothing to plan yet: the panel says to add points; an error would only repeat it. A walk being refined
@@ -152,6 +171,9 @@ impl Viewer {
         // has shown its first walk and is only refining it is cancelled for the newer edit.
         if self.state.refit_due(now) && self.jobs.refining() {
             self.jobs.cancel_refit();
+        }
+        if self.state.refit_due(now) && !self.jobs.refitting() && !self.jobs.rebuilding() && self.join_running(now) {
+            return;
         }
         if self.state.refit_due(now) && !self.jobs.refitting() && !self.jobs.rebuilding() {
             self.refit_clock = Some((self.state.dirty_first.unwrap_or(now), now, None));

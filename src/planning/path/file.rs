@@ -30,7 +30,7 @@ pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sides
 
 /// The paths at a run's pace (issue 31): a jog, a run round a corner, a walk that breaks into a run and back, a
 /// sprint. The planner takes running steps on them where the library has some (assets/running). [`PathFile::builtin`]
-/// accepts them beside [`BUILTIN_NAMES`]; the viewer, whose library is the walking one, does not offer them.
+/// accepts them beside [`BUILTIN_NAMES`]; the viewer offers them after those, its library taking in the running captures for them.
 pub const PACE_NAMES: [&str; 4] = ["jog", "run", "walk-run-walk", "sprint"];
 
 /// The walking paths, then the courses: the built-in paths the viewer offers. [`PathFile::builtin`] accepts these
