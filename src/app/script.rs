@@ -147,7 +147,17 @@ fn parse_one(index: usize, text: &str) -> Result<ScriptCommand, ScriptError> {
         ["wait", n] => ScriptCommand::Wait(n.parse().map_err(|_| fail("wait FRAMES, a whole number"))?),
         // A dropped file's name may have spaces in it; it is the rest of the action.
         ["drop", file @ ..] if !file.is_empty() => ScriptCommand::Drop(PathBuf::from(file.join(" "))),
-        ["path", name @ ..] if !name.is_empty() => ScriptCommand::Path(name.join(" ")),
+        ["path", name @ ..] if !name.is_empty() => {
+            // A mistyped built-in is an error here, before the window opens, not a message in its panel.
+            let name = name.join(" ");
+            let known = crate::planning::path::PathFile::builtin(&name).is_some()
+                || name.ends_with(".json")
+                || std::path::Path::new(&name).is_file();
+            if !known {
+                return Err(fail("path NAME, a built-in path (line, spiral, jog, …), or a path file FILE.json"));
+            }
+            ScriptCommand::Path(name)
+        }
         ["tool", name] => ScriptCommand::Tool(
             Tool::from_name(name).ok_or_else(|| fail("tool points|stance|start|circle|rectangle|stone"))?,
         ),
@@ -304,6 +314,7 @@ mod tests {
             "drag 1,2",
             "click 1,NaN",
             "path",
+            "path jgo",
         ] {
             let e = parse(bad).expect_err(bad);
             assert_eq!((e.index, e.text.as_str()), (1, bad), "{e}");

@@ -129,7 +129,8 @@ pub fn print_note(note: Note) {
 /// Where steps come from, for the commands that plan.
 #[derive(Args, Clone)]
 pub struct LibraryArgs {
-    /// A saved library, or BVH files or folders; default: the bundled assets/mocap.
+    /// A saved library, or BVH files or folders; default: the bundled assets/mocap, with the bundled running
+    /// captures (assets/running) beside them where the path runs past 2.1 m/s somewhere.
     #[arg(long, num_args = 1..)]
     pub library: Vec<PathBuf>,
 }
@@ -147,6 +148,8 @@ impl LibraryArgs {
             return self.load(read);
         }
         let assets = footfall::assets::current();
+        // Said, since the library is then not the one `extract` and a walking path use.
+        eprintln!("note: the path runs past 2.1 m/s: the bundled running captures join the walking ones");
         self.load_from(LibrarySource::captures(&[assets.mocap()?, assets.running()?])?, read)
     }
 

@@ -276,11 +276,12 @@ impl fmt::Display for LagCause {
             ),
             LagCause::TooFast { path_mps, library_mps } => write!(
                 f,
-                "the path moves at {path_mps:.2} m/s there but the library's fastest step makes {library_mps:.2} m/s"
+                "the path moves at {path_mps:.2} m/s there, faster than nine in ten of the library's steps as \
+                 captured (up to {library_mps:.2} m/s)"
             ),
             LagCause::TooSharp { path_rad_s, library_rad_s } => write!(
                 f,
-                "the path turns {:.0} deg/s there but the library's sharpest step turns {:.0} deg/s",
+                "the path turns {:.0} deg/s there, sharper than nine in ten of the library's steps (up to {:.0} deg/s)",
                 path_rad_s.to_degrees(),
                 library_rad_s.to_degrees()
             ),
@@ -307,7 +308,8 @@ impl fmt::Display for Warning {
                 if *library_runs {
                     "no running step was taken there"
                 } else {
-                    "the library has no running steps (the bundled ones are in assets/running)"
+                    "the library has no running steps (without --library, the bundled running captures join the \
+                     default one where the path runs)"
                 }
             ),
             Warning::KeepOut { index, region, times_s, deepest_m, crossing, stride } => {
@@ -457,8 +459,8 @@ mod tests {
         let lag = |cause| Warning::Lag { from_s: 1.04, to_s: 3.0, worst_m: 0.734, cause }.to_string();
         assert_eq!(
             lag(LagCause::TooFast { path_mps: 2.5, library_mps: 1.61 }),
-            "1.0-3.0 s: up to 0.73 m off the path: the path moves at 2.50 m/s there but the library's fastest step \
-             makes 1.61 m/s"
+            "1.0-3.0 s: up to 0.73 m off the path: the path moves at 2.50 m/s there, faster than nine in ten of the \
+             library's steps as captured (up to 1.61 m/s)"
         );
         let disc = Region::Circle { centre: Vec2::new(2.0, 0.0), radius_m: 0.5 };
         let crossing = Crossing { from_s: 1.0, to_s: 2.0, across_m: 1.0 };
@@ -521,7 +523,8 @@ mod tests {
         assert_eq!(
             gait.to_string(),
             "0.0-4.0 s: walking where the path moves at up to 3.00 m/s (steps walked at up to 2.50 m/s), past the 2.2 \
-             m/s anyone walks: the library has no running steps (the bundled ones are in assets/running)"
+             m/s anyone walks: the library has no running steps (without --library, the bundled running captures \
+             join the default one where the path runs)"
         );
         assert_eq!(
             Warning::NoSquareUp { off_m: f32::INFINITY, reach_m: 0.1 }.to_string(),

@@ -21,6 +21,7 @@ use rayon::prelude::*;
 
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
+use crate::motion::steps::Gait;
 use crate::planning::plan::{Plan, PlannedStep};
 use crate::planning::settle::last_feet;
 use crate::walk::blend::blend_seams;
@@ -219,6 +220,7 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
         return Err(e);
     }
     let world_from_model = located.last().map_or(Mat4::IDENTITY, |l| retargeters[&l.2.source].world_from_model);
+    let touchdowns = running_touchdowns(library, plan, &retargeters, &source_maps);
     let reused = std::sync::atomic::AtomicUsize::new(0);
     let raw: Vec<Vec<Transform>> = located
         .par_iter()
@@ -238,7 +240,19 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
             let support_ankle = world_pos[source_maps[&step.source].get(Role::leg(step.support())[2]).unwrap_or(0)];
             let offset = (world_pos[retargeter.source_hips()] - support_ankle) * scale;
             let ankle_rest = retargeter.ankle_height_m[step.support().index()];
-            let hips = Vec3::new(support_ankle.x + offset.x, ankle_rest + offset.y, support_ankle.z + offset.z);
+            let hips_y = match touchdowns[step_index] {
+                // A running step's support foot is down only for its first fifth of a second, then rises behind
+                // the body and swings through the flight: measured from that ankle in the air, the hips sank by as
+                // much as it rose (a sprint onto CesiumMan ran crouched, its hips at a median 0.33 m against a
+                // walk's 0.61 m). So they keep their height above that ankle as it landed, scaled by the legs'
+                // ratio, and the capture's own rise and fall about it unscaled: the flight's timing is the
+                // capture's, so its fall keeps gravity's.
+                Some(Touchdown { ankle_y, hips_y }) => {
+                    ankle_rest + (hips_y - ankle_y) * scale + (world_pos[retargeter.source_hips()].y - hips_y)
+                }
+                None => ankle_rest + offset.y,
+            };
+            let hips = Vec3::new(support_ankle.x + offset.x, hips_y, support_ankle.z + offset.z);
             retargeter.pose(character, &world_pos, hips)
         })
         .collect();
@@ -290,6 +304,36 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
         turn_in_place(&mut walk, character, hips, &settle, end_yaw);
     }
     Ok((walk, posed))
+}
+
+/// A running step's support ankle and source hips, height above the capture's floor at the step's first frame, as
+/// that foot lands, m.
+#[derive(Clone, Copy)]
+struct Touchdown {
+    ankle_y: f32,
+    hips_y: f32,
+}
+
+/// For each step of `plan`, where it runs, its [`Touchdown`]; `None` for a walking step, whose support foot is down
+/// all through it.
+fn running_touchdowns(
+    library: &Library,
+    plan: &Plan,
+    retargeters: &HashMap<usize, Retargeter>,
+    maps: &HashMap<usize, BoneMap>,
+) -> Vec<Option<Touchdown>> {
+    let mut scratch = Scratch::default();
+    plan.steps
+        .iter()
+        .map(|planned| {
+            let step = library.steps.get(planned.library_step).filter(|s| s.gait == Gait::Run)?;
+            let (source, retargeter, map) =
+                (library.sources.get(step.source)?, retargeters.get(&step.source)?, maps.get(&step.source)?);
+            let at = world_positions_with(&mut scratch, source, step, planned, planned.start_s);
+            let ankle = at.get(map.get(Role::leg(step.support())[2])?)?;
+            Some(Touchdown { ankle_y: ankle.y, hips_y: at.get(retargeter.source_hips())?.y })
+        })
+        .collect()
 }
 
 /// Per side, the pitch of a source's foot→toe bone while that foot carries the body (the middle frame of each step

@@ -104,8 +104,19 @@ fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_
     let m = footfall::walk::metrics::measure_walk(&walk, &rig.character, &line(&[3.5; 4]));
     assert!(m.foot_skate_mm_per_frame < 0.1, "{m:?}");
     // Walking steps are planted as before, by what the blended motion does.
-    let walk = fit(both, &line(&[1.2; 4]), Method::BEST).expect("plans");
-    assert!(footfall::walk::stitch::stitch(both, &walk, &rig.character, &rig.map, &options).is_ok());
+    let plan = fit(both, &line(&[1.2; 4]), Method::BEST).expect("plans");
+    let walked = footfall::walk::stitch::stitch(both, &plan, &rig.character, &rig.map, &options).expect("stitches");
+    // Upright at a run as at a walk: the hips' height measured from the support ankle in the air sank the runner
+    // into a crouch (a median 0.59 of the walk's onto CesiumMan).
+    let hips_m = |w: &footfall::walk::Walk| {
+        let mut y: Vec<f32> = (0..w.poses.len())
+            .map(|k| rig.character.world_from_nodes(&w.poses[k], w.world_from_model)[w.legs[0][0]].w_axis.y)
+            .collect();
+        y.sort_by(f32::total_cmp);
+        y[y.len() / 2]
+    };
+    let (run_m, walk_m) = (hips_m(&walk), hips_m(&walked));
+    assert!((run_m / walk_m - 1.0).abs() < 0.1, "hips at a median {run_m:.3} m running, {walk_m:.3} m walking");
 }
 
 #[test]

@@ -653,6 +653,7 @@ fn a_path_drawn_to_run_takes_the_bundled_running_captures_into_the_library_and_i
     viewer.replace_path(&jog, viewer.now());
     assert!(viewer.settle(120.0), "the rebuild and the refit");
     assert!(viewer.setup().running()[0].2, "ticked");
+    assert!(viewer.status().ends_with(" s run"), "a run is called one: {}", viewer.status());
     assert!(runs(&viewer) > 100, "{} running steps of {}", runs(&viewer), viewer.library().steps.len());
     let fitted = viewer.fitted().expect("fitted");
     assert_eq!(fitted.path().end_s(), jog.end_s(), "the jog planned");

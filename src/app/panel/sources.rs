@@ -78,7 +78,9 @@ impl Viewer {
         if changed {
             self.library_changed();
         }
-        ui.horizontal(|ui| {
+        // Wrapped: the line grows with the build time appended after a rebuild, and a panel widened by it would move
+        // the picture beside it.
+        ui.horizontal_wrapped(|ui| {
             ui.label(&self.library_summary);
             if self.rebuilding() || self.rebuild_since.is_some() {
                 ui.spinner();

@@ -91,9 +91,9 @@ const REACH_QUANTILE: f32 = 0.9;
 /// What a library's steps can do: the speed and turn rate of its faster and sharper steps (90th percentile).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LibraryReach {
-    /// Fastest root progress of any step, m/s.
+    /// Root progress of its faster steps as captured, m/s: nine in ten make at most this.
     pub speed_mps: f32,
-    /// Fastest body turn of any step, rad/s.
+    /// Body turn of its sharper steps, rad/s: nine in ten turn at most this fast.
     pub turn_rate: f32,
 }
 
