@@ -20,6 +20,8 @@ pub struct LibrarySetup {
     pub(super) running: Vec<(String, PathBuf, bool)>,
     /// True until the user ticks or unticks a running set: until then a path that runs ticks them all.
     pub(super) running_auto: bool,
+    /// True from [`LibrarySetup::join_running`] ticking them until a library built with them lands or fails.
+    pub(super) running_joining: bool,
     /// Other BVH files or folders the user opened.
     pub(super) extra: Vec<PathBuf>,
     /// A saved library the session started from, used while nothing else is chosen.
@@ -95,7 +97,24 @@ impl LibrarySetup {
             return false;
         }
         self.running.iter_mut().for_each(|d| d.2 = true);
+        self.running_joining = true;
         true
+    }
+
+    /// After a rebuild: where it had ticked the running sets by itself and failed, unticks them and stops ticking them
+    /// (true: it did), so the next rebuild the user asks for is not refused for them too.
+    pub(super) fn rebuilt(&mut self, ok: bool) -> bool {
+        let undo = std::mem::take(&mut self.running_joining) && !ok;
+        if undo {
+            self.running.iter_mut().for_each(|d| d.2 = false);
+            self.running_auto = false;
+        }
+        undo
+    }
+
+    /// True while the running sets ticked by [`Self::join_running`] wait for their library.
+    pub fn running_joining(&self) -> bool {
+        self.running_joining
     }
 
     /// Other BVH files or folders the user opened.
@@ -132,7 +151,8 @@ impl LibrarySetup {
             .filter(|c| saved.as_ref() != Some(*c) && !same(c, mocap_root) && !datasets.iter().any(|d| same(c, &d.1)))
             .cloned()
             .collect();
-        let mut setup = Self { datasets, running: Vec::new(), running_auto: true, extra, saved, options };
+        let mut setup =
+            Self { datasets, running: Vec::new(), running_auto: true, running_joining: false, extra, saved, options };
         if setup.saved.is_some() {
             setup.datasets.iter_mut().for_each(|d| d.2 = false);
         }
@@ -247,6 +267,11 @@ mod tests {
         assert!(auto.join_running());
         assert_eq!(auto.chosen(), [root.join("bandai"), running.join("bandai-run")], "walks first, as fit reads them");
         assert!(!auto.join_running(), "ticked already: nothing to rebuild");
+        // Built: they stay. A failed build with them unticks them, and they are not ticked again.
+        let mut failed = auto.clone();
+        assert!(!auto.rebuilt(true) && auto.running()[0].2);
+        assert!(failed.rebuilt(false) && !failed.running()[0].2 && !failed.join_running());
+        assert!(!auto.rebuilt(false), "a later failure is not the join's");
         // Unticked by hand, or ticked and unticked: the user's choice stands.
         let mut user = setup.clone();
         user.set_running_chosen(0, false);

@@ -149,7 +149,8 @@ impl LibraryArgs {
         }
         let assets = footfall::assets::current();
         // Said, since the library is then not the one `extract` and a walking path use.
-        eprintln!("note: the path runs past 2.1 m/s: the bundled running captures join the walking ones");
+        let run_from = footfall::planning::gait::RUN_FROM_MPS;
+        eprintln!("note: the path runs past {run_from} m/s: the bundled running captures join the walking ones");
         self.load_from(LibrarySource::captures(&[assets.mocap()?, assets.running()?])?, read)
     }
 

@@ -329,8 +329,10 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let mut legend = drawing.legend.then(|| legend_of(&gpu, &work, &[time_s]));
         let scene = work.scene(time_s, |camera| scene_at(time_s, camera));
         write_frame(&render(&mut gpu, &scene, &mut legend, None)?, out)?;
+        // The moment shown: past either end of the walk, its first or last frame (warned about above).
+        let shown_s = time_s.clamp(walk.start_s, walk.start_s + walk.duration_s());
         println!(
-            "frame at {time_s:.2} s ({width}x{height}) written to {}: the character {:.0}% of its height",
+            "frame at {shown_s:.2} s ({width}x{height}) written to {}: the character {:.0}% of its height",
             out.display(),
             100.0 * work.framing.body_share
         );

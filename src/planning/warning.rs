@@ -308,8 +308,8 @@ impl fmt::Display for Warning {
                 if *library_runs {
                     "no running step was taken there"
                 } else {
-                    "the library has no running steps (without --library, the bundled running captures join the \
-                     default one where the path runs)"
+                    "the library has no running steps (the bundled running captures join the default library where \
+                     the path runs: leave out --library, or in the viewer tick them in the library panel)"
                 }
             ),
             Warning::KeepOut { index, region, times_s, deepest_m, crossing, stride } => {
@@ -523,8 +523,8 @@ mod tests {
         assert_eq!(
             gait.to_string(),
             "0.0-4.0 s: walking where the path moves at up to 3.00 m/s (steps walked at up to 2.50 m/s), past the 2.2 \
-             m/s anyone walks: the library has no running steps (without --library, the bundled running captures \
-             join the default one where the path runs)"
+             m/s anyone walks: the library has no running steps (the bundled running captures join the default \
+             library where the path runs: leave out --library, or in the viewer tick them in the library panel)"
         );
         assert_eq!(
             Warning::NoSquareUp { off_m: f32::INFINITY, reach_m: 0.1 }.to_string(),

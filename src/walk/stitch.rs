@@ -326,7 +326,8 @@ fn running_touchdowns(
     plan.steps
         .iter()
         .map(|planned| {
-            let step = library.steps.get(planned.library_step).filter(|s| s.gait == Gait::Run)?;
+            let step =
+                library.steps.get(planned.library_step).filter(|s| s.gait == Gait::Run && s.frame_count() > 0)?;
             let (source, retargeter, map) =
                 (library.sources.get(step.source)?, retargeters.get(&step.source)?, maps.get(&step.source)?);
             let at = world_positions_with(&mut scratch, source, step, planned, planned.start_s);

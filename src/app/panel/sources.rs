@@ -11,13 +11,16 @@ impl Viewer {
             }
         });
         if !self.setup.running.is_empty() {
-            let tip = "running and dashing captures: ticked by themselves once the path runs past 2.1 m/s";
+            let tip = format!(
+                "running and dashing captures: ticked by themselves once the path runs past {} m/s",
+                crate::planning::gait::RUN_FROM_MPS
+            );
             ui.horizontal_wrapped(|ui| {
                 ui.label("running");
                 for i in 0..self.setup.running.len() {
                     let (name, on) = (self.setup.running[i].0.clone(), self.setup.running[i].2);
                     let mut ticked = on;
-                    if ui.checkbox(&mut ticked, name).on_hover_text(tip).changed() {
+                    if ui.checkbox(&mut ticked, name).on_hover_text(&tip).changed() {
                         self.setup.set_running_chosen(i, ticked);
                         changed = true;
                     }

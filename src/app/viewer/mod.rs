@@ -326,17 +326,25 @@ impl Viewer {
         if self.rebuild_since.is_some_and(|t| now - t >= REBUILD_DEBOUNCE_S) && !self.jobs.rebuilding() {
             self.rebuild_since = None;
             let setup = self.setup.clone();
-            self.status = "extracting steps…".into();
+            self.status = if setup.running_joining() {
+                "the path runs: extracting steps with the bundled running captures…".into()
+            } else {
+                "extracting steps…".into()
+            };
             self.jobs.start_rebuild(Job::spawn(move || setup.build()));
         }
         if let Some(done) = self.jobs.take_rebuilt() {
             match done {
                 Ok(built) => {
+                    self.setup.rebuilt(true);
                     self.library = built.library;
                     self.library_summary = format!("{}, built in {:.0} ms", built.summary, built.build_ms);
                     self.library_notes = built.notes;
                     self.error = None;
                     self.state.mark_dirty(now);
+                }
+                Err(e) if self.setup.rebuilt(false) => {
+                    self.error = Some(format!("library unchanged: the bundled running captures could not join: {e}"));
                 }
                 Err(e) => self.error = Some(format!("library unchanged: {e}")),
             }

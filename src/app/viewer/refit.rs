@@ -137,26 +137,28 @@ fn refit(
 }
 
 impl Viewer {
-    /// Starts the refit that is due (cancelling one that only refines a walk already shown) and takes in the walks
-    /// and answers of the one in flight.
     /// Where the drawn path runs (past [`crate::planning::gait::RUN_FROM_MPS`] somewhere) and the library has no
-    /// running step, ticks the bundled running sets and starts rebuilding the library at once, as `fit` and `render`
-    /// take them in for such a path; the refit then waits for the new library. True if it did. A library the user
-    /// named, or running sets the user has ticked or unticked, are left as they are.
+    /// running step, ticks the bundled running sets and has the library rebuilt at once (or by the rebuild already
+    /// due), as `fit` and `render` take them in for such a path; the refit then waits for the new library. True if
+    /// it did. A library the user named, or running sets the user has ticked or unticked, are left as they are.
     fn join_running(&mut self, now: f64) -> bool {
         let offered = self.setup.running_auto && self.setup.running.iter().any(|d| !d.2);
-        if !offered || self.rebuild_since.is_some() || self.library.steps.iter().any(|s| s.gait == Gait::Run) {
+        if !offered || self.library.steps.iter().any(|s| s.gait == Gait::Run) {
             return false;
         }
         let runs = self.state.path().is_ok_and(|p| crate::assets::needs_running(&p));
         if !runs || !self.setup.join_running() {
             return false;
         }
-        self.status = "the path runs: the bundled running captures join the library…".into();
-        self.rebuild_since = Some(now - super::REBUILD_DEBOUNCE_S);
+        // A rebuild already due takes the ticks in when it starts (it builds from the setup then).
+        if self.rebuild_since.is_none() {
+            self.rebuild_since = Some(now - super::REBUILD_DEBOUNCE_S);
+        }
         true
     }
 
+    /// Starts the refit that is due (cancelling one that only refines a walk already shown) and takes in the walks
+    /// and answers of the one in flight.
     pub(super) fn refits(&mut self, now: f64) {
         if self.state.refit_due(now) && self.state.point_count() < 2 {
             // Nothing to plan yet: the panel says to add points; an error would only repeat it. A walk being refined
