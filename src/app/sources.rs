@@ -103,7 +103,7 @@ impl LibrarySetup {
 
     /// After a rebuild: where it had ticked the running sets by itself and failed, unticks them and stops ticking them
     /// (true: it did), so the next rebuild the user asks for is not refused for them too.
-    pub(super) fn rebuilt(&mut self, ok: bool) -> bool {
+    pub fn rebuilt(&mut self, ok: bool) -> bool {
         let undo = std::mem::take(&mut self.running_joining) && !ok;
         if undo {
             self.running.iter_mut().for_each(|d| d.2 = false);
