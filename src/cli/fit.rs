@@ -7,7 +7,7 @@ use anyhow::Context;
 use clap::Args;
 use footfall::motion::steps::Gait;
 use footfall::planning::Method;
-use footfall::planning::gait::gait_changes;
+use footfall::planning::gait::{gait_changes, gait_counts};
 use footfall::planning::metrics::PlanMetrics;
 use footfall::planning::path::Path;
 use footfall::session::{Planned, Session, prepare};
@@ -121,8 +121,8 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     // as before.
     let runs = library.steps.iter().any(|s| s.gait == Gait::Run);
     let gaits = runs.then(|| {
-        let count = |g: Gait| plan.steps.iter().filter(|s| library.steps[s.library_step].gait == g).count();
-        (count(Gait::Walk), count(Gait::Run), gait_changes(&plan, &library))
+        let [walk, run] = gait_counts(&plan, &library);
+        (walk, run, gait_changes(&plan, &library))
     });
     if args.json {
         let mut json = serde_json::to_string_pretty(&metrics).context("encoding the metrics")?;

@@ -90,6 +90,15 @@ pub fn gait_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning
     out
 }
 
+/// How many of the plan's steps walk and how many run, by [`Gait::index`] (steps missing from `library` in neither).
+pub fn gait_counts(plan: &Plan, library: &Library) -> [usize; 2] {
+    let mut counts = [0; 2];
+    for s in plan.steps.iter().filter_map(|s| library.steps.get(s.library_step)) {
+        counts[s.gait.index()] += 1;
+    }
+    counts
+}
+
 /// How many times the plan's gait changes from one step to the next.
 pub fn gait_changes(plan: &Plan, library: &Library) -> usize {
     let gaits: Vec<Gait> =

@@ -195,12 +195,10 @@ impl Viewer {
         let Some(f) = &self.fitted else { return };
         let (p, w) = (&f.plan_metrics, &f.walk_metrics);
         ui.label(format!("{}: {} steps, planned in {:.1} ms", p.method, p.steps, p.runtime_ms));
-        let gait_of = |s: &crate::planning::plan::PlannedStep| f.library.steps.get(s.library_step).map(|s| s.gait);
-        let running = f.plan.steps.iter().filter(|s| gait_of(s) == Some(crate::motion::steps::Gait::Run)).count();
+        let [walking, running] = crate::planning::gait::gait_counts(&f.plan, &f.library);
         if running > 0 {
             // Only where the walk runs: a walk's panel reads as before.
             let changes = crate::planning::gait::gait_changes(&f.plan, &f.library);
-            let walking = f.plan.steps.len() - running;
             ui.label(format!("steps walked {walking}, run {running}; {changes} gait change(s)"));
         }
         ui.label(format!("path error {:.2} m mean, {:.2} m max", p.mean_path_error_m, p.max_path_error_m));

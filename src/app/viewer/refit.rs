@@ -291,15 +291,14 @@ impl Viewer {
     fn status_of_walk(&self, done: bool) -> String {
         let Some(f) = &self.fitted else { return String::new() };
         let refining = if done { "" } else { REFINING };
-        let steps = f.plan.steps.len();
-        let running =
-            f.plan.steps.iter().filter(|p| f.library.steps.get(p.library_step).is_some_and(|s| s.gait == Gait::Run));
-        let (running, duration_s) = (running.count(), f.walk.duration_s());
+        let (steps, duration_s) = (f.plan.steps.len(), f.walk.duration_s());
         // Said the way the walk goes: a run is not called a walk, and a walk that breaks into a run says how much.
-        match running {
-            0 => format!("{steps} steps, {duration_s:.1} s walk{refining}"),
-            r if r == steps => format!("{steps} steps, {duration_s:.1} s run{refining}"),
-            r => format!("{steps} steps ({} walking, {r} running), {duration_s:.1} s{refining}", steps - r),
+        match crate::planning::gait::gait_counts(&f.plan, &f.library) {
+            [_, 0] => format!("{steps} steps, {duration_s:.1} s walk{refining}"),
+            [0, _] => format!("{steps} steps, {duration_s:.1} s run{refining}"),
+            [walking, running] => {
+                format!("{steps} steps ({walking} walking, {running} running), {duration_s:.1} s{refining}")
+            }
         }
     }
 }
