@@ -44,6 +44,9 @@ pub struct ResynthArgs {
     /// Under way, let the first step swing either foot (not the one the capture has in the air).
     #[arg(long)]
     pub either_foot: bool,
+    /// Ask each capture's own cadence (steps per second), which the path alone does not carry.
+    #[arg(long)]
+    pub ask_cadence: bool,
     /// Average the pelvis track over this many seconds before placing control points (0: as captured).
     #[arg(long, default_value_t = 0.0)]
     pub smooth_s: f32,
@@ -87,6 +90,7 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         standing_start: args.standing_start,
         stop_at_end: args.stop_at_end,
         either_foot: args.either_foot,
+        ask_cadence: args.ask_cadence,
         smooth_s: args.smooth_s,
         beam: (args.adapt_scale != 1.0
             || args.no_turn_about
@@ -141,7 +145,7 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
         figures.push((what, file));
     }
     let settings = format!(
-        "{} captures, method `{}`, control points {}{}{}{}{}{}, stitched onto {}; {:.1} s in all.",
+        "{} captures, method `{}`, control points {}{}{}{}{}{}{}, stitched onto {}; {:.1} s in all.",
         results.len(),
         options.method.name(),
         options.spacing.describe(),
@@ -162,6 +166,7 @@ pub fn run(args: ResynthArgs) -> anyhow::Result<()> {
             ", walking on past the end where the capture ends walking"
         },
         if options.trim_to_steps { ", trimmed to the captured steps" } else { "" },
+        if options.ask_cadence { ", each asking its capture's own cadence" } else { "" },
         if options.smooth_s > 0.0 { format!(", track averaged over {} s", options.smooth_s) } else { String::new() },
         // The beam's settings apply to the best planner only (`resynth` plans the others as `fit` does).
         [

@@ -130,3 +130,37 @@ fn a_run_resynthesized_from_its_flight_first_swings_the_foot_that_lands_first() 
     // planner started it half a stride out of step (footprints 0.94 m off; in step, 0.16 m).
     assert_eq!(truth.swinging, Some(footfall::motion::feet::Side::Right));
 }
+
+#[test]
+fn a_cadence_the_path_asks_sets_how_long_the_steps_last() {
+    use footfall::planning::path::{Constraints, PathFile};
+    let (_, both) = libraries();
+    let run = line(&[3.0; 6]);
+    let mean_step_s = |plan: &footfall::planning::plan::Plan| {
+        // Whole steps within the path: the first and last may be cut by its ends.
+        let inner = &plan.steps[1..plan.steps.len() - 1];
+        inner.iter().map(|s| s.end_s() - s.start_s).sum::<f32>() / inner.len() as f32
+    };
+    let free = fit(both, &run, Method::BEST).expect("plans");
+    for spm in [150.0f32, 200.0] {
+        let asked = Constraints { cadence_hz: Some(spm / 60.0), ..Constraints::default() };
+        let plan = fit(both, &run.clone().with_constraints(asked).expect("valid"), Method::BEST).expect("plans");
+        let (step_s, asked_s) = (mean_step_s(&plan), 60.0 / spm);
+        assert!(
+            (step_s / asked_s - 1.0).abs() < 0.03,
+            "{spm} steps a minute: steps of {step_s:.3} s, not {asked_s:.3}"
+        );
+        // Asked none, the steps are a tenth or more off either (0.44 s: the captures' stride over the path's speed).
+        assert!((mean_step_s(&free) / asked_s - 1.0).abs() > 0.09, "{}", mean_step_s(&free));
+        assert!(gaits(both, &plan).iter().all(|&g| g == Gait::Run), "{:?}", gaits(both, &plan));
+    }
+    // A path file asks it in steps a minute, and keeps it when saved; one no one walks or runs at is refused.
+    let text = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 3, "z": 0}], "cadence_spm": 180}"#;
+    let origin = std::path::Path::new("cadence.json");
+    let path = PathFile::parse(text, origin).and_then(|f| f.to_path(origin)).expect("a path asking a cadence");
+    assert_eq!(path.constraints().cadence_hz, Some(3.0));
+    assert_eq!(PathFile::from_path(&path).cadence_spm, Some(180.0));
+    let fast = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 3, "z": 0}], "cadence_spm": 900}"#;
+    let e = PathFile::parse(fast, origin).and_then(|f| f.to_path(origin)).expect_err("900 steps a minute");
+    assert!(e.to_string().contains("cadence_spm 900"), "{e}");
+}

@@ -705,8 +705,9 @@ fn the_schema_knows_every_key_the_parser_writes_and_no_other() {
     }
     let mut written_keys = std::collections::BTreeSet::new();
     keys(&written, &mut written_keys);
-    // A walk that goes on past its end has no goal stance, so that key comes from a path of its own.
-    let walking_on = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}], "ends_under_way": true}"#;
+    // A walk that goes on past its end has no goal stance, so that key comes from a path of its own (with a cadence).
+    let walking_on =
+        r#"{"control_points": [{"x": 0, "z": 0}, {"x": 1, "z": 0}], "ends_under_way": true, "cadence_spm": 170}"#;
     let walking_on = PathFile::parse(walking_on, FsPath::new("on.json")).expect("parses");
     walking_on.to_path(FsPath::new("on.json")).expect("valid");
     let walking_on = serde_json::to_value(&walking_on).expect("JSON");

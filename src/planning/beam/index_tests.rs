@@ -52,7 +52,7 @@ pub(in crate::planning::beam) fn on_the_spiral(
     let fit = BeamFit::new(&library, BeamOptions { shortlist: 1, ..BeamOptions::default() });
     let path = PathFile::builtin("spiral").ok_or("no built-in spiral")?;
     let table = path.sampled(PATH_TABLE_HZ);
-    let asks = Asks { targets: Vec::new(), keep_out: Vec::new(), end_s: path.end_s() };
+    let asks = Asks { targets: Vec::new(), keep_out: Vec::new(), end_s: path.end_s(), cadence_hz: None };
     for (t, seam) in seams(&table) {
         check(&fit, &table, &asks, t, seam);
     }

@@ -549,6 +549,8 @@ struct Asks<'p> {
     keep_out: Vec<Fence<'p>>,
     /// When the path ends, s.
     end_s: f32,
+    /// The cadence it asks, steps per second.
+    cadence_hz: Option<f32>,
 }
 
 impl<'p> Asks<'p> {
@@ -557,6 +559,7 @@ impl<'p> Asks<'p> {
             targets: targets::of_path(path),
             keep_out: path.constraints().keep_out.iter().map(Fence::new).collect(),
             end_s: path.end_s(),
+            cadence_hz: path.constraints().cadence_hz,
         }
     }
 }

@@ -84,7 +84,14 @@ impl BeamFit<'_> {
         };
         let chord = path.position(t + d).distance(stand.here) / d;
         let (limits, max_pivot) = (stand.limits, stand.max_pivot);
-        let time_scale = if chord > 1e-3 { speed / chord } else { limits.time_scale.1 };
+        let time_scale = match asks.cadence_hz {
+            // A cadence asked sets the step's time, and its stride then follows the path: warped to the path's
+            // speed instead, a step's time is its stride over that speed, which the cadence term alone could only
+            // choose among (a 3 m/s run asked 150 or 200 steps a minute kept steps of 0.44 s).
+            Some(hz) => 1.0 / (hz * f.duration_s.max(1e-3)),
+            None if chord > 1e-3 => speed / chord,
+            None => limits.time_scale.1,
+        };
         let time_scale = time_scale.clamp(limits.time_scale.0, limits.time_scale.1);
         let end_s = t + (f.last_root_s - skipped_s) * time_scale;
         let target = path.position(end_s);
@@ -164,6 +171,10 @@ impl BeamFit<'_> {
             + w.foot_yaw * pivot_rad.abs()
             - w.duration * d * adapt.time_scale
             + asked;
+        if let Some(hz) = asks.cadence_hz {
+            // The whole step's time as adapted, however much of it is on the path: a cadence is how often feet land.
+            fixed += w.cadence * (f.duration_s * adapt.time_scale * hz).max(1e-3).ln().abs();
+        }
         if let Some((root, velocity, trailing)) = seam.previous {
             // Where part of the pivot is eased in, the step starts turned back by what is still to come of it.
             let w0 = Adaptation::weight(step, from_frame as f32);

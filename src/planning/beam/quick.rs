@@ -150,13 +150,15 @@ impl BeamFit<'_> {
     }
 
     /// True if [`Self::quick_estimates`] holds for steps placed on `stand`: a seam after a step, joined at the next
-    /// step's first frame, with nothing to aim at, nothing fenced, no turn-about, and limits the series cover.
+    /// step's first frame, with nothing to aim at, no cadence asked, nothing fenced, no turn-about, and limits the
+    /// series cover.
     pub(super) fn quick_holds(&self, stand: &Stand, asks: &Asks) -> bool {
         let seam = &stand.seam;
         seam.previous.is_some()
             && seam.phase == 0
             && seam.turn_about.is_none()
             && asks.targets.is_empty()
+            && asks.cadence_hz.is_none()
             && !stand.fenced
             && stand.max_pivot <= 0.3
             && stand.limits.bend_rad <= 0.3

@@ -172,7 +172,15 @@ pub struct Constraints {
     pub keep_out: Vec<Region>,
     /// Places the feet must land, in order.
     pub stones: Vec<Stone>,
+    /// How often the feet land, steps (of either foot) per second: the beam planners prefer steps that, as adapted,
+    /// last its inverse ([`crate::planning::CostWeights::cadence`]). A path sets where the pelvis goes, not how often
+    /// the feet land, and at one pace people's cadence differs by style (a dash's steps 0.28–0.31 s, an easy run's
+    /// 0.37–0.47 s); `None`: whatever fits the path best.
+    pub cadence_hz: Option<f32>,
 }
+
+/// The cadences a path may ask, steps per second: 30 to 300 steps a minute, from a slow shuffle to a sprint.
+pub const CADENCE_RANGE_HZ: std::ops::RangeInclusive<f32> = 0.5..=5.0;
 
 impl Constraints {
     /// True when it asks nothing.
@@ -183,6 +191,7 @@ impl Constraints {
             && !self.ends_under_way
             && self.keep_out.is_empty()
             && self.stones.is_empty()
+            && self.cadence_hz.is_none()
     }
 
     /// The facing asked at control point `i`, if any.
@@ -206,6 +215,11 @@ impl Constraints {
             {
                 return Err(PathError::FacingNotFinite { index });
             }
+        }
+        if let Some(hz) = self.cadence_hz
+            && !CADENCE_RANGE_HZ.contains(&hz)
+        {
+            return Err(PathError::BadCadence { steps_per_minute: 60.0 * hz });
         }
         if self.swinging.is_some() && !(self.under_way && self.start.is_some()) {
             return Err(PathError::BadStance {

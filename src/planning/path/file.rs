@@ -30,7 +30,8 @@ pub const COURSE_NAMES: [&str; 6] = ["door", "curb", "puddles", "stones", "sides
 
 /// The paths at a run's pace (issue 31): a jog, a run round a corner, a walk that breaks into a run and back, a
 /// sprint. The planner takes running steps on them where the library has some (assets/running). [`PathFile::builtin`]
-/// accepts them beside [`BUILTIN_NAMES`]; the viewer offers them after those, its library taking in the running captures for them.
+/// accepts them beside [`BUILTIN_NAMES`]; the viewer offers them after those, its library taking in the running
+/// captures for them.
 pub const PACE_NAMES: [&str; 4] = ["jog", "run", "walk-run-walk", "sprint"];
 
 /// The walking paths, then the courses: the built-in paths the viewer offers. [`PathFile::builtin`] accepts these
@@ -187,6 +188,9 @@ pub struct PathFile {
     /// The walk goes on past the last point instead of stopping there ([`Constraints::ends_under_way`]).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub ends_under_way: bool,
+    /// How often the feet land, steps of either foot a minute ([`Constraints::cadence_hz`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cadence_spm: Option<f32>,
 }
 
 impl PathFile {
@@ -296,6 +300,7 @@ impl PathFile {
             ends_under_way: self.ends_under_way,
             keep_out,
             stones,
+            cadence_hz: self.cadence_spm.map(|spm| spm / 60.0),
         })
     }
 
@@ -353,6 +358,7 @@ impl PathFile {
             keep_out,
             stones,
             ends_under_way: c.ends_under_way,
+            cadence_spm: c.cadence_hz.map(|hz| hz * 60.0),
         }
     }
 

@@ -11,7 +11,7 @@ mod file;
 mod sampled;
 pub mod spline;
 
-pub use constraints::{Constraints, MIN_STANCE_WIDTH_M, Region, Stance, Stone};
+pub use constraints::{CADENCE_RANGE_HZ, Constraints, MIN_STANCE_WIDTH_M, Region, Stance, Stone};
 pub use file::{
     BUILTIN_NAMES, COURSE_NAMES, FileCircle, FilePoint, FileRegion, FileSide, FileStance, FileStone, FileXZ,
     PACE_NAMES, PathFile, WALKING_NAMES, all_builtin_names,
@@ -139,6 +139,15 @@ pub enum PathError {
         index: usize,
         /// Index of the last point.
         last: usize,
+    },
+    /// A cadence outside [`CADENCE_RANGE_HZ`].
+    #[error(
+        "cadence_spm {steps_per_minute} is not a cadence people walk or run at: expected 30 to 300 steps a minute \
+         (a walk about 100-120, a run 150-200)"
+    )]
+    BadCadence {
+        /// What was asked, steps per minute.
+        steps_per_minute: f32,
     },
     /// A stance that cannot be stood in.
     #[error("the stance on the {point} control point cannot be used: {reason}")]

@@ -108,6 +108,9 @@ pub struct ResynthOptions {
     pub smooth_s: f32,
     /// The beam planner's settings for `best`, where not its defaults (to measure what the adaptation limits cost).
     pub beam: Option<BeamOptions>,
+    /// Ask each capture's own cadence ([`GroundTruth::cadence_hz`]), as a user who knows the style would: what the
+    /// path alone does not say.
+    pub ask_cadence: bool,
 }
 
 /// A capture as ground truth: its longest continuous piece, on the clock of the path made from it.
@@ -136,6 +139,12 @@ pub struct GroundTruth {
 }
 
 impl GroundTruth {
+    /// How often its feet land, steps per second: its own (whole) steps over their time; `None` without any.
+    pub fn cadence_hz(&self) -> Option<f32> {
+        let time_s: f32 = self.plan.steps.iter().map(|s| s.end_s() - s.start_s).sum();
+        (time_s > 0.0).then(|| self.plan.steps.len() as f32 / time_s)
+    }
+
     /// Duration of the piece, s (first to last frame).
     pub fn duration_s(&self) -> f32 {
         self.root.len().saturating_sub(1) as f32 * self.frame_time_s
@@ -486,6 +495,13 @@ fn resynth_one(
         (options.no_start_stance, options.standing_start, options.stop_at_end, options.either_foot),
         &file_stem(&src.path),
     )?;
+    let path = match truth.cadence_hz().filter(|_| options.ask_cadence) {
+        Some(hz) => {
+            let asked = Constraints { cadence_hz: Some(hz), ..path.constraints().clone() };
+            path.with_constraints(asked).map_err(|e| Error::input(&src.path, format!("its cadence: {e}")))?
+        }
+        None => path,
+    };
     let library = leave_out(planning, source);
     if library.steps.is_empty() {
         return Err(Error::input(
