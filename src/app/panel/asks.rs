@@ -50,6 +50,17 @@ impl Viewer {
         if toggle.on_hover_text(hint).on_disabled_hover_text(hint).changed() {
             s.set_ends_under_way(walks_on, now);
         }
+        ui.horizontal(|ui| {
+            let (mut asked, mut spm) = (s.asks.cadence_hz.is_some(), s.asks.cadence_hz.map_or(170.0, |hz| 60.0 * hz));
+            let tip = "how often the feet land, steps a minute: each step is timed to it (a walk about 110, a run \
+                       150-200); unticked, the steps' own rhythm at the path's speed";
+            let ticked = ui.checkbox(&mut asked, "cadence").on_hover_text(tip).changed();
+            let value = egui::DragValue::new(&mut spm).range(30.0..=300.0).speed(1.0).suffix(" steps/min");
+            let dragged = ui.add_enabled(asked, value).changed();
+            if ticked || dragged {
+                s.set_cadence(asked.then_some(spm / 60.0), now);
+            }
+        });
         let item = s.item.or(s.tool.end().filter(|&end| s.stance(end).is_some()).map(End::item));
         match (s.tool, item, s.selected) {
             (Tool::Points, _, Some(i)) if i < s.point_count() => {

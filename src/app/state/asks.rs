@@ -130,6 +130,19 @@ impl AppState {
         self.asks.ends_under_way = walks_on;
     }
 
+    /// Asks how often the feet land, steps per second ([`Constraints::cadence_hz`]), or nothing (one undo step per
+    /// run of changes, as a slider is dragged); a cadence no one walks or runs at is refused.
+    ///
+    /// [`Constraints::cadence_hz`]: crate::planning::path::Constraints::cadence_hz
+    pub fn set_cadence(&mut self, cadence_hz: Option<f32>, now: f64) {
+        let known = cadence_hz.is_none_or(|hz| crate::planning::path::CADENCE_RANGE_HZ.contains(&hz));
+        if !known || self.asks.cadence_hz == cadence_hz {
+            return;
+        }
+        self.record_coalesced(EditKey::Cadence, now);
+        self.asks.cadence_hz = cadence_hz;
+    }
+
     /// Adds a keep-out region and selects it.
     pub fn add_region(&mut self, region: Region, now: f64) {
         self.record(now);
@@ -234,6 +247,23 @@ mod tests {
         assert!(!s.asks.ends_under_way);
         s.set_ends_under_way(true, 3.2);
         assert!(!s.asks.ends_under_way && s.path().is_ok());
+    }
+
+    #[test]
+    fn a_cadence_is_asked_in_one_undo_step_per_drag_and_refused_out_of_range() {
+        let mut s = AppState::new(vec![v(0.0, 0.0), v(3.0, 0.0)]);
+        s.set_cadence(Some(2.8), 1.0);
+        s.set_cadence(Some(3.0), 1.1);
+        assert!(s.path().is_ok_and(|p| p.constraints().cadence_hz == Some(3.0)));
+        // 900 steps a minute: no one runs at it, and the last cadence stays.
+        s.set_cadence(Some(15.0), 1.2);
+        assert_eq!(s.asks.cadence_hz, Some(3.0));
+        // The drag was one change: one undo takes it all back.
+        assert!(s.undo(5.0));
+        assert_eq!(s.asks.cadence_hz, None);
+        assert!(s.redo(5.1));
+        s.set_cadence(None, 6.0);
+        assert!(s.path().is_ok_and(|p| p.constraints().cadence_hz.is_none()));
     }
 
     #[test]

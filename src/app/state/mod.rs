@@ -53,6 +53,7 @@ enum EditKey {
     StanceWidth(End),
     StanceFacing(End),
     Radius(usize),
+    Cadence,
 }
 
 /// Everything the viewer edits and shows, apart from GPU and computed results.
