@@ -93,12 +93,18 @@ impl LibrarySetup {
     /// is then to be rebuilt). Not where the user has ticked or unticked one, nor where one is ticked already, nor
     /// where none is offered (the library was named, or a saved one is used).
     pub fn join_running(&mut self) -> bool {
-        if !self.running_auto || self.running.is_empty() || self.running.iter().any(|d| d.2) || self.saved.is_some() {
+        if !self.offers_running() {
             return false;
         }
         self.running.iter_mut().for_each(|d| d.2 = true);
         self.running_joining = true;
         true
+    }
+
+    /// True where [`Self::join_running`] would tick the running sets: offered, none ticked, the user has not chosen, and
+    /// no saved library stands in.
+    pub fn offers_running(&self) -> bool {
+        self.running_auto && !self.running.is_empty() && !self.running.iter().any(|d| d.2) && self.saved.is_none()
     }
 
     /// After a rebuild: where it had ticked the running sets by itself and failed, unticks them and stops ticking them

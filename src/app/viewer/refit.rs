@@ -142,8 +142,8 @@ impl Viewer {
     /// due), as `fit` and `render` take them in for such a path; the refit then waits for the new library. True if
     /// it did. A library the user named, or running sets the user has ticked or unticked, are left as they are.
     fn join_running(&mut self, now: f64) -> bool {
-        let offered = self.setup.running_auto && self.setup.running.iter().any(|d| !d.2);
-        if !offered || self.library.steps.iter().any(|s| s.gait == Gait::Run) {
+        // Checked before the path is made and sampled for its pace: most refits are of walks that cannot join.
+        if !self.setup.offers_running() || self.library.steps.iter().any(|s| s.gait == Gait::Run) {
             return false;
         }
         let runs = self.state.path().is_ok_and(|p| crate::assets::needs_running(&p));

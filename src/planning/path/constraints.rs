@@ -172,8 +172,9 @@ pub struct Constraints {
     pub keep_out: Vec<Region>,
     /// Places the feet must land, in order.
     pub stones: Vec<Stone>,
-    /// How often the feet land, steps (of either foot) per second: the beam planners prefer steps that, as adapted,
-    /// last its inverse ([`crate::planning::CostWeights::cadence`]). A path sets where the pelvis goes, not how often
+    /// How often the feet land, steps (of either foot) per second: the beam planners warp each step's time to its
+    /// inverse, within the warp's limits, and pay [`crate::planning::CostWeights::cadence`] where those keep a step
+    /// from it. A path sets where the pelvis goes, not how often
     /// the feet land, and at one pace people's cadence differs by style (a dash's steps 0.28–0.31 s, an easy run's
     /// 0.37–0.47 s); `None`: whatever fits the path best.
     pub cadence_hz: Option<f32>,
