@@ -108,7 +108,9 @@ fn main() -> anyhow::Result<()> {
     // a body in the air falls at g whatever its legs do, so the two should agree. (The stitched walk's planted spans
     // end when the ankle starts to rise, at heel-off, so frames with neither of them count the push-off as flight:
     // fitted over those, the hips "fell" at 4.7 m/s² on walk-run-walk, a measure of the window, not of the walk.)
-    let mut falls: Vec<(f32, f32)> = Vec::new();
+    // The capture's own fall is also fitted on its own clock: a step warped in time falls at g over the square of
+    // its warp on the plan's clock, which is what the stitched walk would show if it kept the capture's heights.
+    let mut falls: Vec<(f32, f32, f32)> = Vec::new();
     for s in &plan.steps {
         let step = &library.steps[s.library_step];
         if step.gait != footfall::motion::steps::Gait::Run {
@@ -125,7 +127,11 @@ fn main() -> anyhow::Result<()> {
         let (a, b) = (frame_of(s.start_s + (lift - skipped) as f32 * s.frame_time_s), frame_of(s.end_s()).min(frames));
         let captured: Vec<Vec3> = (lift..step.frame_count()).map(|k| at(k)[source.feet.pelvis]).collect();
         if b >= a + 4 && captured.len() >= 3 {
-            falls.push((fall_mps2(&track[a..b], dt), fall_mps2(&captured, s.frame_time_s)));
+            falls.push((
+                fall_mps2(&track[a..b], dt),
+                fall_mps2(&captured, s.frame_time_s),
+                fall_mps2(&captured, step.frame_time_s),
+            ));
         }
     }
     if !falls.is_empty() {
@@ -136,6 +142,8 @@ fn main() -> anyhow::Result<()> {
         let (stitched, captured) =
             (median(falls.iter().map(|f| f.0).collect()), median(falls.iter().map(|f| f.1).collect()));
         let ratio = median(falls.iter().map(|f| f.0 / f.1).collect());
+        let (own, own_ratio) =
+            (median(falls.iter().map(|f| f.2).collect()), median(falls.iter().map(|f| f.0 / f.2).collect()));
         println!(
             "{} flights (the captures' own, toe-off to landing): the stitched hips fall at {:.1} m/s² (median; {:.1} \
              to {:.1}), the captures' own pelvis over the same frames at {:.1} ({:.1} to {:.1}); stitched / captured \
@@ -150,6 +158,11 @@ fn main() -> anyhow::Result<()> {
             ratio.0,
             ratio.1,
             ratio.2
+        );
+        println!(
+            "on the captures' own clock (unwarped) their pelvis falls at {:.1} m/s² (median; {:.1} to {:.1}); stitched / \
+             that {:.2} (median; {:.2} to {:.2})",
+            own.0, own.1, own.2, own_ratio.0, own_ratio.1, own_ratio.2
         );
     }
     for &(i, t) in &changes {

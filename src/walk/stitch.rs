@@ -245,10 +245,12 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
                 // the body and swings through the flight: measured from that ankle in the air, the hips sank by as
                 // much as it rose (a sprint onto CesiumMan ran crouched, its hips at a median 0.33 m against a
                 // walk's 0.61 m). So they keep their height above that ankle as it landed, scaled by the legs'
-                // ratio, and the capture's own rise and fall about it unscaled: the flight's timing is the
-                // capture's, so its fall keeps gravity's.
-                Some(Touchdown { ankle_y, hips_y }) => {
-                    ankle_rest + (hips_y - ankle_y) * scale + (world_pos[retargeter.source_hips()].y - hips_y)
+                // ratio, and the capture's own rise and fall about it unscaled by the legs (a body in the air falls
+                // at g whatever its size) but by the square of the step's time warp, so that a flight warped to
+                // last longer rises higher and its fall keeps gravity's (a sprint's steps sped up to 0.8 of their
+                // time fell at 1.33 g on the capture's clock; now 0.86, as the other paces).
+                Some(Touchdown { ankle_y, hips_y, gravity }) => {
+                    ankle_rest + (hips_y - ankle_y) * scale + (world_pos[retargeter.source_hips()].y - hips_y) * gravity
                 }
                 None => ankle_rest + offset.y,
             };
@@ -312,6 +314,10 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
 struct Touchdown {
     ankle_y: f32,
     hips_y: f32,
+    /// What the capture's rise and fall is scaled by so that it keeps gravity's pull on the plan's clock: the square
+    /// of the step's time warp (a flight warped to last 1.2 times as long rises 1.44 times as high, as a body
+    /// thrown for that long does).
+    gravity: f32,
 }
 
 /// For each step of `plan`, where it runs, its [`Touchdown`]; `None` for a walking step, whose support foot is down
@@ -332,7 +338,8 @@ fn running_touchdowns(
                 (library.sources.get(step.source)?, retargeters.get(&step.source)?, maps.get(&step.source)?);
             let at = world_positions_with(&mut scratch, source, step, planned, planned.start_s);
             let ankle = at.get(map.get(Role::leg(step.support())[2])?)?;
-            Some(Touchdown { ankle_y: ankle.y, hips_y: at.get(retargeter.source_hips())?.y })
+            let warp = planned.adapt.time_scale;
+            Some(Touchdown { ankle_y: ankle.y, hips_y: at.get(retargeter.source_hips())?.y, gravity: warp * warp })
         })
         .collect()
 }

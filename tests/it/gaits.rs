@@ -120,6 +120,57 @@ fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_
 }
 
 #[test]
+fn a_run_slowed_in_time_rises_and_falls_further_as_a_longer_flight_does() {
+    // A flight warped to last s times as long falls at g / s² unless its heights are scaled by s²: a sprint's steps
+    // sped up to 0.8 of their time fell at 1.33 times the captures' own g on their own clock, before.
+    let (_, both) = libraries();
+    let rig = footfall::session::Rig::from_file(&crate::common::character_file("CesiumMan.glb"), None, &mut |_| {})
+        .expect("CesiumMan loads");
+    let run = fit(both, &line(&[3.5; 4]), Method::BEST).expect("plans");
+    let retimed = |warp: f32| {
+        let mut plan = run.clone();
+        let mut start_s = run.steps[0].start_s;
+        for s in &mut plan.steps {
+            let mut adapt = s.adapt;
+            adapt.time_scale = warp;
+            *s = footfall::planning::plan::PlannedStep::place_adapted(
+                both,
+                s.library_step,
+                s.world_from_step,
+                start_s,
+                s.cost,
+                adapt,
+            );
+            start_s = s.end_s();
+        }
+        plan
+    };
+    // The hips' rise and fall within each step's middle (away from the seams' blends), median over the steps.
+    let swing = |warp: f32| {
+        let plan = retimed(warp);
+        let options = footfall::walk::stitch::StitchOptions::default();
+        let walk = footfall::walk::stitch::stitch(both, &plan, &rig.character, &rig.map, &options).expect("stitches");
+        let hips =
+            |k: usize| rig.character.world_from_nodes(&walk.poses[k], walk.world_from_model)[walk.legs[0][0]].w_axis.y;
+        let frame = |t: f32| (((t - walk.start_s) * walk.fps).round() as usize).min(walk.poses.len() - 1);
+        let mut ranges: Vec<f32> = plan.steps[1..plan.steps.len() - 1]
+            .iter()
+            .map(|s| {
+                let (a, b) = (frame(s.start_s), frame(s.end_s()));
+                let (a, b) = (a + (b - a) / 6, b - (b - a) / 6);
+                let y: Vec<f32> = (a..b).map(hips).collect();
+                y.iter().copied().fold(f32::MIN, f32::max) - y.iter().copied().fold(f32::MAX, f32::min)
+            })
+            .collect();
+        ranges.sort_by(f32::total_cmp);
+        ranges[ranges.len() / 2]
+    };
+    let (captured, slowed) = (swing(1.0), swing(1.2));
+    assert!(captured > 0.01, "the hips rise and fall {captured:.3} m in a run");
+    assert!((slowed / captured - 1.44).abs() < 0.15, "slowed 1.2 times: {slowed:.4} m against {captured:.4} m");
+}
+
+#[test]
 fn a_run_resynthesized_from_its_flight_first_swings_the_foot_that_lands_first() {
     let (_, both) = libraries();
     let source =

@@ -216,13 +216,13 @@ impl StepTree {
         };
         let Some(root) = self.nodes.first() else { return Vec::new() };
         let mut queue = std::collections::BinaryHeap::new();
-        queue.push(Visit(place_at(root.rep, &mut top, &mut placed), 0));
-        while let Some(Visit(_, n)) = queue.pop() {
+        queue.push(Visit(place_at(root.rep, &mut top, &mut placed), 0, bound.lower(&root.bounds)));
+        while let Some(Visit(_, n, lower)) = queue.pop() {
             if top.full() && placed.len() >= budget {
                 break;
             }
             let node = &self.nodes[n as usize];
-            if top.full() && bound.lower(&node.bounds) >= top.worst {
+            if top.full() && lower >= top.worst {
                 continue;
             }
             match node.children {
@@ -236,7 +236,8 @@ impl StepTree {
                     for c in [a, b] {
                         let node = &self.nodes[c as usize];
                         let e = place_at(node.rep, &mut top, &mut placed);
-                        queue.push(Visit(0.5 * (e + bound.lower(&node.bounds)), c));
+                        let lower = bound.lower(&node.bounds);
+                        queue.push(Visit(0.5 * (e + lower), c, lower));
                     }
                 }
                 None => {
@@ -305,8 +306,9 @@ impl Top {
     }
 }
 
-/// A node to visit, ordered so that a max-heap pops the least estimate first (ties: the earlier node).
-struct Visit(f32, u32);
+/// A node to visit, ordered so that a max-heap pops the least estimate first (ties: the earlier node), with its
+/// bound, worked out once (a bound costs about an exact placement, and it was taken twice: a fifth of the search).
+struct Visit(f32, u32, f32);
 
 impl PartialEq for Visit {
     fn eq(&self, other: &Self) -> bool {
