@@ -109,6 +109,17 @@ impl LibrarySource {
     /// What the command line's library inputs name: one saved library, else BVH files and folders, the bundled
     /// captures where there are none.
     pub fn of(inputs: &[PathBuf]) -> Result<Self, Error> {
+        use crate::motion::LibraryFileError;
+        let library_error = |path: &PathBuf, problem| crate::motion::Error::Library { path: path.clone(), problem };
+        // Read as a capture, a library beside other inputs, or a file named as a library that is none, failed on its
+        // first line as a BVH ("not a text file", "expected HIERARCHY"), which says nothing of what went wrong.
+        if let Some(saved) = inputs.iter().find(|p| inputs.len() > 1 && Library::is_library_file(p)) {
+            return Err(library_error(saved, LibraryFileError::NotAlone { others: inputs.len() - 1 }).into());
+        }
+        let named_library = |p: &PathBuf| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("fflib"));
+        if let Some(fake) = inputs.iter().find(|p| p.is_file() && named_library(p) && !Library::is_library_file(p)) {
+            return Err(library_error(fake, LibraryFileError::NotALibrary).into());
+        }
         match inputs {
             [one] if Library::is_library_file(one) => Ok(Self::Saved(one.clone())),
             _ => Self::captures(inputs),

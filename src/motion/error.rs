@@ -47,6 +47,15 @@ pub enum LibraryFileError {
     /// The file does not start with a library's magic bytes.
     #[error("not a footfall library")]
     NotALibrary,
+    /// Given with other library inputs: a saved library is read alone, and the others would be read as captures.
+    #[error(
+        "a saved library is given alone, here with {others} other input(s); to plan from it and other captures, \
+         extract their captures into one library (`footfall extract DIR... --out mixed.fflib`)"
+    )]
+    NotAlone {
+        /// How many other inputs came with it.
+        others: usize,
+    },
     /// Written by a footfall with another format.
     #[error("library format version {found}, expected {expected}")]
     Version {

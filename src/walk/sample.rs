@@ -93,8 +93,17 @@ pub fn world_positions_with(
     t_s: f32,
 ) -> Vec<Vec3> {
     let n = step.frame_count();
-    let f = ((t_s - planned.start_s) / planned.frame_time_s).clamp(0.0, n.saturating_sub(1) as f32);
-    let (f0, f1) = (f.floor() as usize, (f.floor() as usize + 1).min(n.saturating_sub(1)));
+    // A step lasts its frames' count of frame times, but its last frame is one frame time before its end, where the
+    // next step's first frame is: past that frame the motion is carried on at its last frame's pace (extrapolated
+    // from the last two), not held. Held, every seam stood still for a capture frame (33 ms at Bandai's 30 fps) and
+    // a flight stopped falling just before it landed.
+    let f = ((t_s - planned.start_s) / planned.frame_time_s).clamp(0.0, n as f32);
+    let (f0, f1) = if n >= 2 && f > (n - 1) as f32 {
+        (n - 2, n - 1)
+    } else {
+        let f0 = (f.floor() as usize).min(n.saturating_sub(1));
+        (f0, (f0 + 1).min(n.saturating_sub(1)))
+    };
     let u = f - f0 as f32;
     let joints = source.skeleton.joint_count();
     let Scratch { rotations, translations, positions, world_rotations } = scratch;

@@ -351,3 +351,36 @@ fn capture_warnings_name_the_flag_that_helps() {
     assert_line(&stderr, &format!("warning: {}: {z_up_words}", z_up.display()));
     assert_line(&stderr, &format!("warning: {}: {unclear_words}", unclear.display()));
 }
+
+#[test]
+fn a_saved_library_beside_other_inputs_or_a_file_named_as_one_says_so() {
+    // Both were read as BVH captures and failed on their first line ("not a text file", "expected HIERARCHY").
+    let bin = env!("CARGO_BIN_EXE_footfall");
+    let dir = tempfile::tempdir().unwrap();
+    let lib = dir.path().join("walks.fflib");
+    let capture = crate::common::mocap("bandai").join("dataset-2_walk_normal_001.bvh");
+    let out = Command::new(bin).arg("extract").arg(&capture).arg("--out").arg(&lib).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let fit = |inputs: &[&std::path::Path]| {
+        let out = Command::new(bin).args(["fit", "--path", "line", "--library"]).args(inputs).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stdout));
+        crate::common::only_stderr_line(&out)
+    };
+    assert_eq!(
+        fit(&[&lib, &capture]),
+        format!(
+            "error: {}: a saved library is given alone, here with 1 other input(s); to plan from it and other \
+             captures, extract their captures into one library (`footfall extract DIR... --out mixed.fflib`)",
+            lib.display()
+        )
+    );
+    let fake = dir.path().join("fake.fflib");
+    std::fs::write(&fake, "hello\n").unwrap();
+    assert_eq!(
+        fit(&[&fake]),
+        format!(
+            "error: {}: not a footfall library (expected a file written by `footfall extract --out`)",
+            fake.display()
+        )
+    );
+}

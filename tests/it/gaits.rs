@@ -171,6 +171,38 @@ fn a_run_slowed_in_time_rises_and_falls_further_as_a_longer_flight_does() {
 }
 
 #[test]
+fn a_run_exported_as_bvh_stands_on_a_walking_pose_of_its_skeleton() {
+    // A runner never stands flat-footed, so a running capture's lowest stance is on the balls of the feet; taken
+    // as the BVH export's standing pose, it floated the whole export (walk-run-walk's walking part 0.12 m up).
+    use footfall::walk::export::standing_source;
+    let (_, both) = libraries();
+    let ankles_m = |source: usize| {
+        let c = standing_source(both, source).expect("stands");
+        let world = c.world_from_nodes(&c.rest_pose(), glam::Mat4::IDENTITY);
+        let feet = &both.sources[source].feet;
+        [footfall::motion::feet::Side::Left, footfall::motion::feet::Side::Right]
+            .map(|side| world[feet.foot(side).ankle].w_axis.y)
+    };
+    let runs_only = |source: usize| both.steps_of(source).all(|s| s.gait == Gait::Run);
+    let walking = (0..both.sources.len()).find(|&s| !runs_only(s)).expect("a walk");
+    let running: Vec<usize> = (0..both.sources.len()).filter(|&s| runs_only(s)).collect();
+    assert!(!running.is_empty());
+    let walk_m = ankles_m(walking);
+    for s in running {
+        let run_m = ankles_m(s);
+        for side in 0..2 {
+            assert!(
+                (run_m[side] - walk_m[side]).abs() < 0.015,
+                "{}: ankle {side} stands {:.3} m up, a walk's {:.3} m",
+                both.sources[s].path.display(),
+                run_m[side],
+                walk_m[side]
+            );
+        }
+    }
+}
+
+#[test]
 fn a_run_resynthesized_from_its_flight_first_swings_the_foot_that_lands_first() {
     let (_, both) = libraries();
     let source =

@@ -115,6 +115,24 @@ fn locked_feet_stay_put_and_seams_are_smooth() {
     }
 }
 
+#[test]
+fn the_body_does_not_stand_still_where_a_step_ends() {
+    // A step's last frame is a frame time before its end, where the next step's first is. Held there, the hips of
+    // a 30 fps capture stood still for two of the walk's 60 fps frames at every seam, then caught up in the blend:
+    // on `line` the frame before each of its 16 seams moved under 0.3 of a median frame's motion.
+    let c = cesium_man();
+    let (walk, _) = walk_on(&c, "line", true);
+    // The left hip joint: it rides with the pelvis.
+    let hips = footfall::walk::node_track(&walk, &c, walk.legs[0][0]);
+    let moved = |k: usize| glam::Vec2::new(hips[k].x - hips[k - 1].x, hips[k].z - hips[k - 1].z).length();
+    let mut motion: Vec<f32> = (1..hips.len()).map(moved).collect();
+    motion.sort_by(f32::total_cmp);
+    let median = motion[motion.len() / 2];
+    let stills: Vec<usize> = walk.seams.iter().copied().filter(|&k| k >= 2 && moved(k - 1) < 0.3 * median).collect();
+    assert!(walk.seams.len() > 5, "{} seams", walk.seams.len());
+    assert!(stills.is_empty(), "the hips stand still before the seams at frames {stills:?} (median motion {median})");
+}
+
 /// No skin goes through the floor. The joints did not (at most 0.2 mm under their standing heights), but the toe
 /// segment's skin reaches 15 cm ahead of CesiumMan's toe joint and went 64 mm under on `spiral` with the whole
 /// library at toe-off (67 frames more than 2 cm under), and the heel 22 mm at heel strike on `line`, where the foot

@@ -18,6 +18,7 @@ use crate::files::write_atomically;
 use crate::motion::feet::Side;
 use crate::motion::library::Library;
 use crate::motion::skeleton::Skeleton;
+use crate::motion::steps::Gait;
 use crate::motion::take::Take;
 use crate::planning::plan::Plan;
 use crate::walk::Walk;
@@ -104,28 +105,64 @@ pub fn standing_source(library: &Library, source: usize) -> Result<Character, Er
         .get(source)
         .ok_or(PlanMismatch::SourcePastLibrary { index: source, sources: library.sources.len() })?;
     let skeleton = &src.skeleton;
+    let mut character = Character::from_skeleton(skeleton, &src.path.display().to_string());
+    let Some((step, f)) = lowest_stance(library, source) else { return Ok(character) };
+    let translations = step.local_translations(skeleton, &src.translating_joints, f);
+    let rotations = step.local_rotations(skeleton.joint_count(), f);
+    // A runner never stands flat-footed: its lowest stance is on the balls of the feet, and that pose's ankle
+    // heights, taken as where the feet stand, floated the BVH export's whole walk (its lowest foot 11-15 cm up on
+    // jog and sprint, against a few millimetres on a walk). So a source that only runs takes its pose from a walking
+    // source of the same skeleton, on its own bone lengths, its floor put at 0.
+    let runs_only = library.steps_of(source).all(|s| s.gait == Gait::Run);
+    let other = runs_only
+        .then(|| {
+            (0..library.sources.len())
+                .filter(|&o| {
+                    library.sources[o].skeleton.names == skeleton.names
+                        && library.steps_of(o).any(|s| s.gait == Gait::Walk)
+                })
+                .find_map(|o| lowest_stance(library, o).map(|l| (o, l)))
+        })
+        .flatten();
+    match other {
+        Some((o, (other_step, other_f))) => {
+            let rotations = other_step.local_rotations(library.sources[o].skeleton.joint_count(), other_f);
+            let mut translations = translations;
+            let mut positions = vec![Vec3::ZERO; skeleton.joint_count()];
+            let mut world = vec![Quat::IDENTITY; skeleton.joint_count()];
+            crate::motion::kinematics::pose_frame(skeleton, &translations, rotations, &mut positions, &mut world);
+            let floor = src.feet.floor_joints().map(|j| positions[j].y).fold(f32::INFINITY, f32::min);
+            for (j, t) in translations.iter_mut().enumerate() {
+                if skeleton.parents[j].is_none() && floor.is_finite() {
+                    t.y -= floor;
+                }
+            }
+            set_rest(&mut character, &translations, rotations);
+        }
+        None => set_rest(&mut character, &translations, rotations),
+    }
+    Ok(character)
+}
+
+/// The frame of `source`'s steps with both feet lowest: the frame whose highest ankle or toe is lowest, among frames
+/// with none under the support foot's floor (a step's first frame may have the heel of the foot about to swing
+/// already up, and foot locking would then plant that foot high for the whole walk; subject 03 steps down from
+/// boxes, so its other foot may stand on lower ground).
+fn lowest_stance(library: &Library, source: usize) -> Option<(&crate::motion::steps::Step, usize)> {
+    let src = library.sources.get(source)?;
     let feet: Vec<usize> = src.feet.floor_joints().collect();
-    // Both feet flat on the support foot's floor: the frame whose highest ankle or toe is lowest, among frames with
-    // none under that floor (a step's first frame may have the heel of the foot about to swing already up, and foot
-    // locking would then plant that foot high for the whole walk; subject 03 steps down from boxes, so its other foot
-    // may stand on lower ground).
-    let standing = library
+    library
         .steps_of(source)
         .filter(|s| !s.mirrored)
         .flat_map(|s| (0..s.frame_count()).map(move |f| (s, f)))
         .filter_map(|(s, f)| {
-            let p = s.joint_positions(skeleton, &src.translating_joints, f);
+            let p = s.joint_positions(&src.skeleton, &src.translating_joints, f);
             let heights = feet.iter().map(|&j| p[j].y);
             let lowest = heights.clone().fold(f32::INFINITY, f32::min);
             (lowest > -0.01).then(|| (s, f, heights.fold(f32::NEG_INFINITY, f32::max)))
         })
-        .min_by(|a, b| a.2.total_cmp(&b.2));
-    let mut character = Character::from_skeleton(skeleton, &src.path.display().to_string());
-    if let Some((step, f, _)) = standing {
-        let translations = step.local_translations(skeleton, &src.translating_joints, f);
-        set_rest(&mut character, &translations, step.local_rotations(skeleton.joint_count(), f));
-    }
-    Ok(character)
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(s, f, _)| (s, f))
 }
 
 /// A BVH file's skeleton as a character standing on the floor: its bind pose is the first frame with both feet
