@@ -99,6 +99,7 @@ fn of_retarget(e: &RetargetError) -> Option<String> {
     Some(match e {
         RetargetError::NoLegs { .. } | RetargetError::Undriven { .. } => format!("; {BONE_MAP}"),
         RetargetError::FootOffChain { .. } => format!("; {BONE_MAP} whose feet are in the legs' chains"),
+        RetargetError::NeverPlanted { walked_mps: Some(_), .. } => return None,
         RetargetError::NeverPlanted { .. } => {
             format!("; check which joints drive it with walk --print-bone-map, or {BONE_MAP}")
         }

@@ -12,7 +12,7 @@ use crate::motion::library::Library;
 use crate::motion::steps::Gait;
 use crate::planning::path::{Path, SampledPath};
 use crate::planning::plan::Plan;
-use crate::planning::warning::Warning;
+use crate::planning::warning::{CADENCE_WARNING, Warning};
 
 /// A walk becomes a run where the path passes this, m/s.
 pub const RUN_FROM_MPS: f32 = 2.1;
@@ -87,7 +87,34 @@ pub fn gait_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning
         }
     }
     flush(&mut stretch);
+    out.extend(ends_running(plan, path, library, &table));
+    out.extend(cadence_missed(plan, path));
     out
+}
+
+/// Where the plan stops at the path's end on a running step and no running step of `library` comes to rest (the
+/// bundled running captures have none of 2,082): the walk ends mid-stride, frozen with a leg kicked up behind.
+fn ends_running(plan: &Plan, path: &Path, library: &Library, table: &SampledPath) -> Option<Warning> {
+    let last = library.steps.get(plan.steps.last()?.library_step)?;
+    let stops = library.steps.iter().any(|s| s.gait == Gait::Run && s.ends_at_rest);
+    if path.constraints().ends_under_way || last.gait != Gait::Run || stops {
+        return None;
+    }
+    let from = (path.end_s() - 1.0).max(path.start_s());
+    Some(Warning::EndsRunning { pace_mps: pace_mps(table, from, path.end_s()) })
+}
+
+/// Where the path asks a cadence and the plan's whole steps keep off it by more than [`CADENCE_WARNING`].
+fn cadence_missed(plan: &Plan, path: &Path) -> Option<Warning> {
+    let asked_hz = path.constraints().cadence_hz?;
+    let (first, last) = (plan.steps.first()?, plan.steps.last()?);
+    let time_s = last.end_s() - first.start_s;
+    if plan.steps.len() < 2 || time_s <= 0.0 {
+        return None;
+    }
+    let planned_hz = plan.steps.len() as f32 / time_s;
+    ((planned_hz / asked_hz - 1.0).abs() > CADENCE_WARNING)
+        .then_some(Warning::CadenceMissed { asked_spm: asked_hz * 60.0, planned_spm: planned_hz * 60.0 })
 }
 
 /// How many of the plan's steps walk and how many run, by [`Gait::index`] (steps missing from `library` in neither).

@@ -147,6 +147,9 @@ pub enum FacingCause {
     },
 }
 
+/// How far a plan's cadence may be from the one its path asks before it is warned about (a tenth).
+pub const CADENCE_WARNING: f32 = 0.1;
+
 /// One way a plan falls short of its path.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Warning {
@@ -175,6 +178,19 @@ pub enum Warning {
         limit_mps: f32,
         /// Whether the library has running steps (none was taken there), or none at all.
         library_runs: bool,
+    },
+    /// The walk stops at the end of the path while running, and no running step of the library comes to rest: it
+    /// stops mid-stride.
+    EndsRunning {
+        /// The pace of the path's last second, m/s.
+        pace_mps: f32,
+    },
+    /// The path asks a cadence the plan's steps keep off by more than [`CADENCE_WARNING`].
+    CadenceMissed {
+        /// The cadence asked, steps a minute.
+        asked_spm: f32,
+        /// The plan's, steps a minute (its steps over their time).
+        planned_spm: f32,
     },
     /// Footprints that touch a keep-out region.
     KeepOut {
@@ -311,6 +327,17 @@ impl fmt::Display for Warning {
                     "the library has no running steps (the bundled running captures join the default library where \
                      the path runs: leave out --library, or in the viewer tick them in the library panel)"
                 }
+            ),
+            Warning::EndsRunning { pace_mps } => write!(
+                f,
+                "the path stops dead at {pace_mps:.2} m/s, a run, and none of the library's running steps comes to \
+                 rest: the walk ends mid-stride; let the path slow to a walk before its end (its last control points \
+                 closer together, or the last one held a second or two)"
+            ),
+            Warning::CadenceMissed { asked_spm, planned_spm } => write!(
+                f,
+                "the path asks {asked_spm:.0} steps a minute and the plan steps {planned_spm:.0}: the steps' time can be \
+                 warped only so far (0.8-1.25 by default), so at this pace the library's steps cannot keep that rhythm"
             ),
             Warning::KeepOut { index, region, times_s, deepest_m, crossing, stride } => {
                 let times: Vec<String> = times_s.iter().map(|t| format!("{t:.1} s")).collect();

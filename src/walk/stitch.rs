@@ -295,6 +295,7 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
             side: side.name(),
             ankle: ankle.clone(),
             steps: plan.steps.len(),
+            walked_mps: fastest_walk_mps(library, plan).filter(|&v| v > crate::planning::gait::WALK_LIMIT_MPS),
         }
         .into());
     }
@@ -306,6 +307,15 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
         turn_in_place(&mut walk, character, hips, &settle, end_yaw);
     }
     Ok((walk, posed))
+}
+
+/// The plan's fastest walking step, root start to end over its time, m/s; none without walking steps.
+fn fastest_walk_mps(library: &Library, plan: &Plan) -> Option<f32> {
+    plan.steps
+        .iter()
+        .filter(|s| library.steps.get(s.library_step).is_some_and(|c| c.gait == Gait::Walk))
+        .filter_map(|s| Some(s.root.first()?.distance(*s.root.last()?) / (s.end_s() - s.start_s).max(1e-3)))
+        .reduce(f32::max)
 }
 
 /// A running step's support ankle and source hips, height above the capture's floor at the step's first frame, as

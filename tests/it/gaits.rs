@@ -65,6 +65,21 @@ fn a_run_s_pace_is_run_and_a_walk_s_walked() {
 }
 
 #[test]
+fn a_run_that_stops_dead_is_warned_to_end_mid_stride() {
+    // None of the running captures comes to rest: a path that stops at a run ends frozen mid-stride.
+    let (_, both) = libraries();
+    let ends_running = |path: &Path| {
+        let plan = fit(both, path, Method::BEST).expect("plans");
+        lag_warnings(&plan, path, both).into_iter().find(|w| matches!(w, Warning::EndsRunning { .. }))
+    };
+    let warned = ends_running(&line(&[3.5; 4])).expect("a warning");
+    assert!(matches!(warned, Warning::EndsRunning { pace_mps } if (pace_mps - 3.5).abs() < 0.3), "{warned:?}");
+    assert!(warned.to_string().contains("let the path slow to a walk before its end"), "{warned}");
+    // Slowing to a walk first, it ends on a walking step: nothing to warn about.
+    assert_eq!(ends_running(&line(&[3.5, 3.5, 3.5, 1.2, 1.2, 1.2])), None);
+}
+
+#[test]
 fn a_run_walked_for_want_of_running_steps_is_warned_about() {
     let (walks, both) = libraries();
     let path = line(&[3.5; 4]);
@@ -236,7 +251,19 @@ fn a_cadence_the_path_asks_sets_how_long_the_steps_last() {
         // Asked none, the steps are a tenth or more off either (0.44 s: the captures' stride over the path's speed).
         assert!((mean_step_s(&free) / asked_s - 1.0).abs() > 0.09, "{}", mean_step_s(&free));
         assert!(gaits(both, &plan).iter().all(|&g| g == Gait::Run), "{:?}", gaits(both, &plan));
+        let missed = |w: &Warning| matches!(w, Warning::CadenceMissed { .. });
+        assert!(!lag_warnings(&plan, &run, both).iter().any(missed), "{spm} is kept");
     }
+    // A cadence past what the warp can reach is planned as near as it goes, and said so.
+    let asked = Constraints { cadence_hz: Some(5.0), ..Constraints::default() };
+    let fast = run.clone().with_constraints(asked).expect("valid");
+    let plan = fit(both, &fast, Method::BEST).expect("plans");
+    let warnings = lag_warnings(&plan, &fast, both);
+    assert!(
+        warnings.iter().any(|w| matches!(w, Warning::CadenceMissed { asked_spm, planned_spm }
+            if *asked_spm == 300.0 && *planned_spm < 270.0)),
+        "{warnings:?}"
+    );
     // A path file asks it in steps a minute, and keeps it when saved; one no one walks or runs at is refused.
     let text = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 3, "z": 0}], "cadence_spm": 180}"#;
     let origin = std::path::Path::new("cadence.json");
@@ -246,4 +273,19 @@ fn a_cadence_the_path_asks_sets_how_long_the_steps_last() {
     let fast = r#"{"control_points": [{"x": 0, "z": 0}, {"x": 3, "z": 0}], "cadence_spm": 900}"#;
     let e = PathFile::parse(fast, origin).and_then(|f| f.to_path(origin)).expect_err("900 steps a minute");
     assert!(e.to_string().contains("cadence_spm 900"), "{e}");
+}
+
+#[test]
+fn a_run_walked_that_no_foot_stays_down_in_says_the_plan_is_why_not_the_rig() {
+    // It said "give a bone map with --bone-map", though CesiumMan walks every walking path.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_footfall"))
+        .args(["walk", "--path", "run", "--json", "--library"])
+        .arg(crate::common::root().join("assets/mocap"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    let error = stderr.lines().find(|l| l.starts_with("error:")).expect("an error");
+    assert!(error.contains("is never planted") && error.contains("a run walked for want of running steps"), "{error}");
+    assert!(!error.contains("--bone-map"), "{error}");
 }

@@ -24,6 +24,10 @@ use serde::{Deserialize, Serialize};
 use crate::motion::ground::{wrap_angle, yaw_of};
 use spline::{Segment, hermite, monotone_slopes};
 
+/// The fastest a path may move between two control points, m/s: four times a sprinter's top speed (12.4 m/s), so
+/// only a slip of the keyboard or the mouse is refused.
+pub const MAX_SPEED_MPS: f32 = 50.0;
+
 /// Farthest a control point may be from the origin, m: a day's walk, and far inside f32's exact range.
 pub const MAX_REACH_M: f32 = 100_000.0;
 /// Longest a path may last, s: planners tabulate it at 240 Hz (3 hours is 2.6 M samples, 41 MB).
@@ -100,6 +104,23 @@ pub enum PathError {
         z: f32,
         /// Its time.
         time_s: f32,
+    },
+    /// Two consecutive points further apart than anyone moves in the time between them (3 m in a microsecond planned
+    /// as a walk of NaN root jumps and a coverage of 440,000).
+    #[error(
+        "control points {} and {index} are {distance_m} m apart in {gap_s} s ({:.0} m/s); a path moves at most {} m/s \
+         (space their times further apart)",
+        index - 1,
+        distance_m / gap_s,
+        MAX_SPEED_MPS
+    )]
+    TooFast {
+        /// Index of the second point.
+        index: usize,
+        /// How far it is from the one before, m.
+        distance_m: f32,
+        /// How long after it, s.
+        gap_s: f32,
     },
     /// Two consecutive points at the same place.
     #[error(
@@ -217,6 +238,10 @@ impl Path {
                 }
                 if p.position.distance(previous.position) < 1e-4 {
                     return Err(PathError::RepeatedPoint { index, x, z });
+                }
+                let (distance_m, gap_s) = (p.position.distance(previous.position), time_s - previous.time_s);
+                if distance_m > MAX_SPEED_MPS * gap_s {
+                    return Err(PathError::TooFast { index, distance_m, gap_s });
                 }
             }
         }
@@ -537,5 +562,9 @@ mod tests {
             Err(PathError::TimeNotIncreasing { index: 1, .. })
         ));
         assert!(matches!(Path::new("a", vec![p(0.0, 0.0), p(f32::NAN, 1.0)]), Err(PathError::NotFinite { .. })));
+        // 3 m in a microsecond is refused; a sprint (12 m in a second) is not.
+        assert!(matches!(Path::new("a", vec![p(0.0, 0.0), p(3.0, 1e-6)]), Err(PathError::TooFast { index: 1, .. })));
+        assert!(Path::new("a", vec![p(0.0, 0.0), p(12.0, 1.0)]).is_ok());
+        assert!(Path::new("a", vec![p(0.0, 0.0), p(49.0, 1.0)]).is_ok());
     }
 }

@@ -43,7 +43,12 @@ pub enum RetargetError {
     /// A foot that a walk of several steps never plants: it does not follow the captures (its leg is not the one the
     /// mesh hangs from, or it moves in other units).
     #[error(
-        "{what}: cannot be driven: its {side} foot ('{ankle}') is never planted in the {steps} steps stitched onto it"
+        "{what}: cannot be driven: its {side} foot ('{ankle}') is never planted in the {steps} steps stitched onto \
+         it{}",
+        walked_mps.map_or(String::new(), |v| format!(
+            ", and the plan walks at up to {v:.2} m/s, past where any walker's feet stay down: a run walked for want \
+             of running steps (plan it with running captures: leave out --library, or add them to it)"
+        ))
     )]
     NeverPlanted {
         /// Which file.
@@ -54,6 +59,9 @@ pub enum RetargetError {
         ankle: String,
         /// Steps in the walk.
         steps: usize,
+        /// The plan's fastest walking step, m/s, where it walks past [`crate::planning::gait::WALK_LIMIT_MPS`]:
+        /// then the plan, not the rig, is why.
+        walked_mps: Option<f32>,
     },
     /// Foot joints that stay behind while the hips travel: not the joints the feet's mesh follows.
     #[error(
