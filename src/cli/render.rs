@@ -94,7 +94,8 @@ pub struct RenderArgs {
     /// Frame size.
     #[arg(long, default_value = "960x540")]
     pub size: Size,
-    /// Camera as YAW_DEG,PITCH_DEG,DISTANCE_M around the scene's centre; default: everything framed.
+    /// Camera as YAW_DEG,PITCH_DEG,DISTANCE_M about what the framed view centres on, 0.9 m up (with --follow it goes
+    /// on following); default: everything framed.
     #[arg(long)]
     pub camera: Option<CameraArg>,
     /// Centre the camera on the character instead of the whole walk; in a sequence or GIF it follows the character
@@ -283,7 +284,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let start = Instant::now();
         let mut work = view.camerawork(&first, times, drawing.follow, map.get(Role::Hips), aspect);
         if let Some(CameraArg(yaw, pitch, dist)) = drawing.camera {
-            work.fixed(OrbitCamera::new(work.camera.target, yaw.to_radians(), pitch.to_radians(), dist));
+            work.angled(yaw.to_radians(), pitch.to_radians(), dist);
         }
         framing_ms += start.elapsed().as_secs_f64() * 1e3;
         work

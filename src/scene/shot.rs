@@ -41,6 +41,9 @@ pub struct WalkShot<'a> {
     pub plan: &'a Plan,
 }
 
+/// How high above the ground a camera given by its angles orbits, m: about a standing person's middle.
+pub const ORBIT_HEIGHT_M: f32 = 0.9;
+
 /// How far a travelling camera's grid reaches, as a multiple of the camera's distance from its target.
 pub const TRAVELLING_GRID_FADE: f32 = 1.6;
 
@@ -71,6 +74,27 @@ impl Camerawork {
     /// A camera given instead of the framed one: fixed, nothing faded.
     pub fn fixed(&mut self, camera: OrbitCamera) {
         (self.camera, self.fade, self.track) = (camera, None, None);
+    }
+
+    /// The framed camera turned to `yaw` and `pitch` (rad) at `distance_m` about what it looks at: fixed unless it
+    /// travels (the follow shot, which goes on following), nothing faded where fixed. What it looks at is where its
+    /// line of sight crosses [`ORBIT_HEIGHT_M`]: the framing re-centres its target in the picture, which for a long
+    /// walk seen from far off may put it metres below the ground, and a near camera orbiting that point looked up
+    /// at the ground from under it.
+    pub fn angled(&mut self, yaw: f32, pitch: f32, distance_m: f32) {
+        let (eye, target) = (self.camera.eye(), self.camera.target);
+        let sight = target - eye;
+        let target = if sight.y.abs() > 1e-4 {
+            eye + sight * ((ORBIT_HEIGHT_M - eye.y) / sight.y)
+        } else {
+            Vec3::new(target.x, ORBIT_HEIGHT_M, target.z)
+        };
+        let camera = OrbitCamera::new(target, yaw, pitch, distance_m);
+        if self.track.is_some() {
+            self.camera = camera;
+        } else {
+            self.fixed(camera);
+        }
     }
 
     /// The scene at plan time `t_s`, as `build` makes it for a camera, seen by this camerawork: its camera, its fade,

@@ -187,6 +187,48 @@ fn a_short_walk_is_framed_whole_head_and_feet() {
 }
 
 #[test]
+fn a_camera_given_by_its_angles_looks_down_on_the_ground_and_sees_the_character() {
+    // It orbited the framing's target, which the framing had re-centred metres below the ground for a long walk:
+    // `--camera=90,10,4` on `jog` showed the ground as a ceiling over an empty sky.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("side.png");
+    ok(&footfall(&[
+        "render",
+        "--path",
+        "jog",
+        "--time",
+        "0",
+        "--camera=90,10,4",
+        "--size",
+        "320x180",
+        "--out",
+        arg(&png),
+    ]));
+    let frame = image::open(&png).expect("PNG written").to_rgb8();
+    let (w, h) = (frame.width(), frame.height());
+    // The sky is a pale blue-grey (blue above red), the ground a beige (red above blue).
+    let bluish = |y: u32| {
+        (0..w)
+            .filter(|&x| {
+                let [r, _, b] = frame.get_pixel(x, y).0;
+                b > r
+            })
+            .count() as u32
+    };
+    assert!(bluish(0) > w * 9 / 10, "the top row is sky: {} of {w} bluish", bluish(0));
+    assert!(bluish(h - 1) < w / 10, "the bottom row is ground: {} of {w} bluish", bluish(h - 1));
+    // The character stands at the path's start, near the picture's middle: saturated colours there.
+    let coloured = (0..w)
+        .flat_map(|x| (0..h).map(move |y| (x, y)))
+        .filter(|&(x, y)| {
+            let [r, g, b] = frame.get_pixel(x, y).0;
+            r.max(g).max(b) - r.min(g).min(b) > 60
+        })
+        .count();
+    assert!(coloured > 40, "the character is seen: {coloured} coloured pixels");
+}
+
+#[test]
 fn the_legend_takes_a_clear_corner_and_leaves_the_rest_of_the_picture_alone() {
     let dir = tempfile::tempdir().expect("temp dir");
     let (plain, legend) = (dir.path().join("plain.png"), dir.path().join("legend.png"));
