@@ -60,7 +60,7 @@ impl Legend {
             if !running_stretches(&path_line(path), PATH_LINE_S).is_empty() {
                 entries.push((Mark::Line(running_path_color(), 2.5), "path at a run's pace"));
             }
-            entries.push((Mark::Dot(path_color()), "control point (1 s apart)"));
+            entries.push((Mark::Dot(path_color()), control_point_label(path)));
         }
         if layers.root_path {
             entries.push((Mark::Line(root_color(), 2.0), "pelvis track"));
@@ -280,6 +280,19 @@ impl LegendOverlay {
     }
 }
 
+/// The control points' entry, with how far apart in time they mostly are (the median gap) where that is the
+/// report's second or a resynthesised capture's half second: a drawn path of points a quarter of a second apart was
+/// labelled a second apart. The built-in paths' few longer gaps (door's last, 1.1 and 1.3 s) leave it a second.
+fn control_point_label(path: &Path) -> &'static str {
+    let mut gaps: Vec<f32> = path.points().windows(2).map(|w| w[1].time_s - w[0].time_s).collect();
+    gaps.sort_by(f32::total_cmp);
+    match gaps.get(gaps.len() / 2) {
+        Some(g) if (g - 1.0).abs() < 0.1 => "control point (1 s apart)",
+        Some(g) if (g - 0.5).abs() < 0.05 => "control point (0.5 s apart)",
+        _ => "control point",
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,6 +323,18 @@ mod tests {
         assert!(!Legend::of(&line, Some(&walked), &Layers::default()).labels().contains(&"running step (forefoot)"));
         let bare = Layers { footprints: false, root_path: false, constraints: false, ..Layers::default() };
         assert_eq!(Legend::of(&door, None, &bare).labels(), ["path", "control point (1 s apart)"]);
+        // Points a quarter of a second apart are not called a second apart.
+        let quick = crate::planning::path::Path::new(
+            "quick",
+            (0..5)
+                .map(|i| crate::planning::path::ControlPoint {
+                    position: glam::Vec2::new(i as f32 * 0.3, 0.0),
+                    time_s: i as f32 * 0.25,
+                })
+                .collect(),
+        )
+        .expect("a path");
+        assert_eq!(Legend::of(&quick, None, &bare).labels(), ["path", "control point"]);
     }
 
     #[test]

@@ -52,20 +52,26 @@ impl fmt::Display for PlanReport<'_> {
         let (m, path) = (self.metrics, self.path);
         writeln!(
             f,
-            "{} on {} ({:.1} s, {:.1} m) with {} library steps: {} steps",
+            "{} on {} ({:.1} s, {:.1} m) with {} library steps: {} step{}",
             m.method,
             path.name(),
             path.duration_s(),
             path.length_m(),
             self.library_steps,
-            m.steps
+            m.steps,
+            if m.steps == 1 { "" } else { "s" }
         )?;
         writeln!(
             f,
             "  path error mean {:.3} m, max {:.3} m; final error {:.3} m; heading error {:.1} deg",
             m.mean_path_error_m, m.max_path_error_m, m.final_error_m, m.mean_heading_error_deg
         )?;
-        writeln!(f, "  root jump between steps mean {:.3} m, max {:.3} m", m.mean_seam_jump_m, m.max_seam_jump_m)?;
+        if m.mean_seam_jump_m.is_finite() {
+            writeln!(f, "  root jump between steps mean {:.3} m, max {:.3} m", m.mean_seam_jump_m, m.max_seam_jump_m)?;
+        } else {
+            // One step has no seam: NaN said nothing (the JSON says null).
+            writeln!(f, "  root jump between steps: none, one step")?;
+        }
         writeln!(
             f,
             "  coverage {:.2}, reached {:.0}% of the path; planned in {:.2} ms",

@@ -63,6 +63,8 @@ pub enum LagCause {
         path_mps: f32,
         /// The library's fast steps' speed, m/s.
         library_mps: f32,
+        /// Whether that is its running steps' (where the path runs), not all its steps'.
+        running: bool,
     },
     /// The path turns faster than the library's sharp steps.
     TooSharp {
@@ -290,10 +292,11 @@ impl fmt::Display for LagCause {
                  along it), and no step fits over or beside it ({stride}): the walk keeps off it and falls behind",
                 region.describe()
             ),
-            LagCause::TooFast { path_mps, library_mps } => write!(
+            LagCause::TooFast { path_mps, library_mps, running } => write!(
                 f,
-                "the path moves at {path_mps:.2} m/s there, faster than nine in ten of the library's steps as \
-                 captured (up to {library_mps:.2} m/s)"
+                "the path moves at {path_mps:.2} m/s there, faster than nine in ten of the library's {}steps as \
+                 captured (up to {library_mps:.2} m/s)",
+                if *running { "running " } else { "" }
             ),
             LagCause::TooSharp { path_rad_s, library_rad_s } => write!(
                 f,
@@ -485,7 +488,7 @@ mod tests {
     fn a_lag_says_when_how_far_and_why() {
         let lag = |cause| Warning::Lag { from_s: 1.04, to_s: 3.0, worst_m: 0.734, cause }.to_string();
         assert_eq!(
-            lag(LagCause::TooFast { path_mps: 2.5, library_mps: 1.61 }),
+            lag(LagCause::TooFast { path_mps: 2.5, library_mps: 1.61, running: false }),
             "1.0-3.0 s: up to 0.73 m off the path: the path moves at 2.50 m/s there, faster than nine in ten of the \
              library's steps as captured (up to 1.61 m/s)"
         );

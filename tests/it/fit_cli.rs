@@ -148,3 +148,17 @@ fn evaluate_and_experiment_say_what_reading_the_user_s_captures_warned_about() {
         assert_eq!(warned, 1, "{command}: the warning once, got:\n{err}");
     }
 }
+
+#[test]
+fn a_plan_of_one_step_reports_no_seam_rather_than_nan() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("one.json");
+    std::fs::write(&path, r#"{"control_points": [{"x": 0, "z": 0, "time_s": 0}, {"x": 0.4, "z": 0, "time_s": 0.6}]}"#)
+        .expect("written");
+    let out = footfall(&["fit", "--path", path.to_str().expect("utf-8")]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(stdout.lines().next().is_some_and(|l| l.ends_with(": 1 step")), "{stdout}");
+    crate::common::assert_line(&stdout, "  root jump between steps: none, one step");
+    assert!(!stdout.contains("NaN"), "{stdout}");
+}

@@ -80,6 +80,26 @@ fn a_run_that_stops_dead_is_warned_to_end_mid_stride() {
 }
 
 #[test]
+fn a_path_faster_than_any_run_is_compared_with_the_running_steps() {
+    // Nine in ten of all the steps of a mostly running library make less than its runs do: an 8 m/s path was said
+    // to be faster than "up to 3.16 m/s" where the running steps reach 4.
+    use footfall::planning::warning::LagCause;
+    let (_, both) = libraries();
+    let path = line(&[8.0; 4]);
+    let plan = fit(both, &path, Method::BEST).expect("plans");
+    let warnings = lag_warnings(&plan, &path, both);
+    let runs_reach = footfall::planning::metrics::LibraryReach::of_gait(both, Gait::Run).speed_mps;
+    assert!(
+        warnings
+            .iter()
+            .any(|w| matches!(w, Warning::Lag { cause: LagCause::TooFast { library_mps, running: true, .. }, .. }
+            if *library_mps == runs_reach)),
+        "{warnings:?}"
+    );
+    assert!(runs_reach > footfall::planning::metrics::LibraryReach::of_gait(both, Gait::Walk).speed_mps);
+}
+
+#[test]
 fn a_run_walked_for_want_of_running_steps_is_warned_about() {
     let (walks, both) = libraries();
     let path = line(&[3.5; 4]);

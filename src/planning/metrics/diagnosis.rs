@@ -56,6 +56,10 @@ pub fn lag_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning>
 /// One warning per lagging stretch, naming the time span and the likely reason.
 fn stretch_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning> {
     let reach = LibraryReach::of(library);
+    // Where the path runs, what the running steps reach: with 1,857 running steps beside 403 walking ones, nine in
+    // ten of all of them make 3.16 m/s, which an 8 m/s path was said to be faster than, where the runs make 4.0.
+    let runs = library.steps.iter().any(|s| s.gait == crate::motion::steps::Gait::Run);
+    let run_reach = runs.then(|| LibraryReach::of_gait(library, crate::motion::steps::Gait::Run));
     let crossings: Vec<(usize, Crossing)> = path
         .constraints()
         .keep_out
@@ -70,10 +74,14 @@ fn stretch_warnings(plan: &Plan, path: &Path, library: &Library) -> Vec<Warning>
             // A walk held up by ground it may not step on falls behind from where the path reaches that ground: the
             // region is the reason, not the steps.
             let blocking = crossings.iter().find(|(_, c)| s.from_s <= c.to_s + LAG_MERGE_GAP_S && s.to_s >= c.from_s);
+            let (reach, running) = match run_reach {
+                Some(r) if s.path_speed_mps >= crate::planning::gait::RUN_FROM_MPS => (r, true),
+                _ => (reach, false),
+            };
             let cause = if let Some(&(index, crossing)) = blocking {
                 LagCause::KeepOut { index, region: path.constraints().keep_out[index].clone(), crossing, stride }
             } else if s.path_speed_mps > reach.speed_mps {
-                LagCause::TooFast { path_mps: s.path_speed_mps, library_mps: reach.speed_mps }
+                LagCause::TooFast { path_mps: s.path_speed_mps, library_mps: reach.speed_mps, running }
             } else if s.path_turn_rate > reach.turn_rate {
                 LagCause::TooSharp { path_rad_s: s.path_turn_rate, library_rad_s: reach.turn_rate }
             } else {

@@ -42,7 +42,7 @@ fn a_lag_on_a_path_faster_than_the_library_blames_its_speed() {
     let slow = library(vec![forward(0.25, 0.5)]);
     let w = lag_warnings(&off_from_1_to_1_9_s(0.6), &line(3), &slow);
     assert!(
-        matches!(lags(&w)[..], [Warning::Lag { cause: LagCause::TooFast { path_mps, library_mps }, .. }]
+        matches!(lags(&w)[..], [Warning::Lag { cause: LagCause::TooFast { path_mps, library_mps, running: false }, .. }]
             if (path_mps - 1.0).abs() < 1e-3 && (library_mps - 0.5).abs() < 1e-3),
         "{w:?}"
     );

@@ -100,8 +100,17 @@ pub struct LibraryReach {
 impl LibraryReach {
     /// Measures `library`.
     pub fn of(library: &Library) -> Self {
+        Self::of_steps(library.steps.iter())
+    }
+
+    /// Measures `library`'s steps of one gait (zero where it has none).
+    pub fn of_gait(library: &Library, gait: crate::motion::steps::Gait) -> Self {
+        Self::of_steps(library.steps.iter().filter(|s| s.gait == gait))
+    }
+
+    fn of_steps<'s>(steps: impl Iterator<Item = &'s crate::motion::steps::Step>) -> Self {
         let (mut speeds, mut turns) = (Vec::new(), Vec::new());
-        for s in &library.steps {
+        for s in steps {
             let (Some(a), Some(b)) = (s.root.first(), s.root.last()) else { continue };
             let (Some(ha), Some(hb)) = (s.root_heading.first(), s.root_heading.last()) else { continue };
             let d = s.duration_s().max(1e-3);
