@@ -242,17 +242,19 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
             let ankle_rest = retargeter.ankle_height_m[step.support().index()];
             let hips_y = match touchdowns[step_index] {
                 // A running step's support foot is down only for its first fifth of a second, then rises behind
-                // the body and swings through the flight: measured from that ankle in the air, the hips sank by as
-                // much as it rose (a sprint onto CesiumMan ran crouched, its hips at a median 0.33 m against a
-                // walk's 0.61 m). So they keep their height above that ankle as it landed, scaled by the legs'
-                // ratio, and the capture's own rise and fall about it unscaled by the legs (a body in the air falls
-                // at g whatever its size) but by the square of the step's time warp, so that a flight warped to
-                // last longer rises higher and its fall keeps gravity's (a sprint's steps sped up to 0.8 of their
-                // time fell at 1.33 g on the capture's clock; now 0.86, as the other paces).
-                Some(Touchdown { ankle_y, hips_y, gravity }) => {
+                // the body and swings through the flight. While it is down the hips stand on it as a walk's do
+                // (measured from that ankle, at the character's ankle height, scaled by the legs). Once it lifts,
+                // measured from the rising ankle the hips sank by as much as it rose (a sprint onto CesiumMan ran
+                // crouched, its hips at a median 0.33 m against a walk's 0.61 m); so from then on they keep their
+                // height above that ankle as it lifted, scaled by the legs' ratio, and the capture's own rise and
+                // fall about it unscaled by the legs (a body in the air falls at g whatever its size) but by the
+                // square of the step's time warp, so that a flight warped to last longer rises higher and its fall
+                // keeps gravity's (a sprint's steps sped up to 0.8 of their time fell at 1.33 g on the capture's
+                // clock; now 0.97, as the other paces).
+                Some(Touchdown { lift_s, ankle_y, hips_y, gravity }) if t >= lift_s => {
                     ankle_rest + (hips_y - ankle_y) * scale + (world_pos[retargeter.source_hips()].y - hips_y) * gravity
                 }
-                None => ankle_rest + offset.y,
+                _ => ankle_rest + offset.y,
             };
             let hips = Vec3::new(support_ankle.x + offset.x, hips_y, support_ankle.z + offset.z);
             retargeter.pose(character, &world_pos, hips)
@@ -322,6 +324,8 @@ fn fastest_walk_mps(library: &Library, plan: &Plan) -> Option<f32> {
 /// that foot lands, m.
 #[derive(Clone, Copy)]
 struct Touchdown {
+    /// When its support foot lifts, on the plan's clock, s.
+    lift_s: f32,
     ankle_y: f32,
     hips_y: f32,
     /// What the capture's rise and fall is scaled by so that it keeps gravity's pull on the plan's clock: the square
@@ -346,10 +350,12 @@ fn running_touchdowns(
                 library.steps.get(planned.library_step).filter(|s| s.gait == Gait::Run && s.frame_count() > 0)?;
             let (source, retargeter, map) =
                 (library.sources.get(step.source)?, retargeters.get(&step.source)?, maps.get(&step.source)?);
-            let at = world_positions_with(&mut scratch, source, step, planned, planned.start_s);
+            let contact = crate::walk::planted::run_contact_frames(library, planned.library_step);
+            let lift_s = planned.start_s + contact.min(step.frame_count() - 1) as f32 * planned.frame_time_s;
+            let at = world_positions_with(&mut scratch, source, step, planned, lift_s);
             let ankle = at.get(map.get(Role::leg(step.support())[2])?)?;
-            let warp = planned.adapt.time_scale;
-            Some(Touchdown { ankle_y: ankle.y, hips_y: at.get(retargeter.source_hips())?.y, gravity: warp * warp })
+            let (hips_y, warp) = (at.get(retargeter.source_hips())?.y, planned.adapt.time_scale);
+            Some(Touchdown { lift_s, ankle_y: ankle.y, hips_y, gravity: warp * warp })
         })
         .collect()
 }
@@ -364,10 +370,19 @@ fn flat_foot_pitch(library: &Library, source: usize, map: &BoneMap) -> [Option<f
         let mut pitches: Vec<f32> = library
             .steps
             .iter()
-            .filter(|s| s.source == source && s.support() == side && !s.mirrored && s.frame_count() > 0)
+            .enumerate()
+            .filter(|(_, s)| s.source == source && s.support() == side && !s.mirrored && s.frame_count() > 0)
             .take(15)
-            .map(|s| {
-                let p = s.joint_positions(&src.skeleton, &src.translating_joints, s.frame_count() / 2);
+            .map(|(i, s)| {
+                // The middle of the foot's time on the ground: a walking step's middle frame, a running step's
+                // contact's (its middle frame is in the flight, the foot behind the body and pointing down; taken as
+                // flat, it turned a runner's planted feet toes-up and lifted them off the floor, the ankle 2.6 cm
+                // above its height in a walk and the toes 6 cm).
+                let down = match s.gait {
+                    Gait::Run => crate::walk::planted::run_contact_frames(library, i).min(s.frame_count()) / 2,
+                    Gait::Walk => s.frame_count() / 2,
+                };
+                let p = s.joint_positions(&src.skeleton, &src.translating_joints, down);
                 crate::walk::retarget::pitch_of(p[toe] - p[foot])
             })
             .filter(|p| p.is_finite())

@@ -152,6 +152,21 @@ fn a_run_stitches_with_each_support_foot_planted_as_its_step_begins_and_neither_
     };
     let (run_m, walk_m) = (hips_m(&walk), hips_m(&walked));
     assert!((run_m / walk_m - 1.0).abs() < 0.1, "hips at a median {run_m:.3} m running, {walk_m:.3} m walking");
+    // On the floor at a run as at a walk: the feet's flat pitch came from the middle of each running step, in its
+    // flight, the foot pointing down behind the body; taken as flat, it turned planted feet toes-up and stood their
+    // ankles 2.6 cm higher than a walk's (the toes 6 cm).
+    let planted_ankle_m = |w: &footfall::walk::Walk| {
+        let mut y: Vec<f32> = (0..2)
+            .flat_map(|side| {
+                w.planted[side].iter().flat_map(move |span| (span.start..span.end).map(move |k| (side, k)))
+            })
+            .map(|(side, k)| rig.character.world_from_nodes(&w.poses[k], w.world_from_model)[w.legs[side][2]].w_axis.y)
+            .collect();
+        y.sort_by(f32::total_cmp);
+        y[y.len() / 2]
+    };
+    let (run_m, walk_m) = (planted_ankle_m(&walk), planted_ankle_m(&walked));
+    assert!((run_m - walk_m).abs() < 0.01, "planted ankles at a median {run_m:.3} m running, {walk_m:.3} m walking");
 }
 
 #[test]
