@@ -284,7 +284,7 @@ pub fn draw(shot: &Shot, drawing: &Drawing) -> anyhow::Result<()> {
         let start = Instant::now();
         let mut work = view.camerawork(&first, times, drawing.follow, map.get(Role::Hips), aspect);
         if let Some(CameraArg(yaw, pitch, dist)) = drawing.camera {
-            work.angled(yaw.to_radians(), pitch.to_radians(), dist);
+            work.angled(yaw.to_radians(), pitch.to_radians(), dist, drawing.follow);
         }
         framing_ms += start.elapsed().as_secs_f64() * 1e3;
         work

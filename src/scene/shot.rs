@@ -76,21 +76,23 @@ impl Camerawork {
         (self.camera, self.fade, self.track) = (camera, None, None);
     }
 
-    /// The framed camera turned to `yaw` and `pitch` (rad) at `distance_m` about what it looks at: fixed unless it
-    /// travels (the follow shot, which goes on following), nothing faded where fixed. What it looks at is where its
-    /// line of sight crosses [`ORBIT_HEIGHT_M`]: the framing re-centres its target in the picture, which for a long
-    /// walk seen from far off may put it metres below the ground, and a near camera orbiting that point looked up
-    /// at the ground from under it.
-    pub fn angled(&mut self, yaw: f32, pitch: f32, distance_m: f32) {
+    /// The framed camera turned to `yaw` and `pitch` (rad) at `distance_m` about what it looks at. A follow shot
+    /// (`follow`) frames the character, so it orbits its target, and goes on following where it travels. Any other
+    /// is fixed, nothing faded, and looks at where the framed line of sight crosses [`ORBIT_HEIGHT_M`]: the framing
+    /// re-centres its target in the picture, which for a long walk seen from far off may put it metres below the
+    /// ground, and a near camera orbiting that point looked up at the ground from under it.
+    pub fn angled(&mut self, yaw: f32, pitch: f32, distance_m: f32, follow: bool) {
         let (eye, target) = (self.camera.eye(), self.camera.target);
         let sight = target - eye;
-        let target = if sight.y.abs() > 1e-4 {
+        let target = if follow {
+            target
+        } else if sight.y.abs() > 1e-4 {
             eye + sight * ((ORBIT_HEIGHT_M - eye.y) / sight.y)
         } else {
             Vec3::new(target.x, ORBIT_HEIGHT_M, target.z)
         };
         let camera = OrbitCamera::new(target, yaw, pitch, distance_m);
-        if self.track.is_some() {
+        if follow && self.track.is_some() {
             self.camera = camera;
         } else {
             self.fixed(camera);

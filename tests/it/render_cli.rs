@@ -229,6 +229,27 @@ fn a_camera_given_by_its_angles_looks_down_on_the_ground_and_sees_the_character(
 }
 
 #[test]
+fn a_follow_shot_given_its_angles_keeps_following() {
+    // With --camera the follow shot was fixed where it started, and a runner left the picture.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let seq = dir.path().join("seq");
+    let args = ["render", "--path", "jog", "--time", "2", "--follow", "--camera=-90,8,4", "--size", "320x180"];
+    ok(&footfall(&[&args[..], &["--frames", "4", "--fps", "1", "--out-dir", arg(&seq)]].concat()));
+    // Measured: 189-208 coloured pixels in each of the 4 frames; fixed, 191, 87, 35 and 35.
+    for k in 0..4 {
+        let frame = image::open(seq.join(format!("frame_{k:04}.png"))).expect("frame").to_rgb8();
+        let coloured = frame
+            .pixels()
+            .filter(|p| {
+                let [r, g, b] = p.0;
+                r.max(g).max(b) - r.min(g).min(b) > 60
+            })
+            .count();
+        assert!(coloured > 120, "frame {k}: the runner is seen in {coloured} coloured pixels");
+    }
+}
+
+#[test]
 fn the_legend_takes_a_clear_corner_and_leaves_the_rest_of_the_picture_alone() {
     let dir = tempfile::tempdir().expect("temp dir");
     let (plain, legend) = (dir.path().join("plain.png"), dir.path().join("legend.png"));
