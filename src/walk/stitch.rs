@@ -220,7 +220,7 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
         return Err(e);
     }
     let world_from_model = located.last().map_or(Mat4::IDENTITY, |l| retargeters[&l.2.source].world_from_model);
-    let touchdowns = running_touchdowns(library, plan, &retargeters, &source_maps);
+    let liftoffs = running_liftoffs(library, plan, &retargeters, &source_maps);
     let reused = std::sync::atomic::AtomicUsize::new(0);
     let raw: Vec<Vec<Transform>> = located
         .par_iter()
@@ -240,7 +240,7 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
             let support_ankle = world_pos[source_maps[&step.source].get(Role::leg(step.support())[2]).unwrap_or(0)];
             let offset = (world_pos[retargeter.source_hips()] - support_ankle) * scale;
             let ankle_rest = retargeter.ankle_height_m[step.support().index()];
-            let hips_y = match touchdowns[step_index] {
+            let hips_y = match liftoffs[step_index] {
                 // A running step's support foot is down only for its first fifth of a second, then rises behind
                 // the body and swings through the flight. While it is down the hips stand on it as a walk's do
                 // (measured from that ankle, at the character's ankle height, scaled by the legs). Once it lifts,
@@ -250,8 +250,8 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
                 // fall about it unscaled by the legs (a body in the air falls at g whatever its size) but by the
                 // square of the step's time warp, so that a flight warped to last longer rises higher and its fall
                 // keeps gravity's (a sprint's steps sped up to 0.8 of their time fell at 1.33 g on the capture's
-                // clock; now 0.97, as the other paces).
-                Some(Touchdown { lift_s, ankle_y, hips_y, gravity }) if t >= lift_s => {
+                // clock; every path's flights now fall at 0.90-1.08 of the captures' own).
+                Some(Liftoff { lift_s, ankle_y, hips_y, gravity }) if t >= lift_s => {
                     ankle_rest + (hips_y - ankle_y) * scale + (world_pos[retargeter.source_hips()].y - hips_y) * gravity
                 }
                 _ => ankle_rest + offset.y,
@@ -320,10 +320,10 @@ fn fastest_walk_mps(library: &Library, plan: &Plan) -> Option<f32> {
         .reduce(f32::max)
 }
 
-/// A running step's support ankle and source hips, height above the capture's floor at the step's first frame, as
-/// that foot lands, m.
+/// A running step's support ankle and source hips as that foot lifts off: their heights above the capture's floor,
+/// m, and when, from which on the hips follow the capture's rise and fall.
 #[derive(Clone, Copy)]
-struct Touchdown {
+struct Liftoff {
     /// When its support foot lifts, on the plan's clock, s.
     lift_s: f32,
     ankle_y: f32,
@@ -334,14 +334,14 @@ struct Touchdown {
     gravity: f32,
 }
 
-/// For each step of `plan`, where it runs, its [`Touchdown`]; `None` for a walking step, whose support foot is down
+/// For each step of `plan`, where it runs, its [`Liftoff`]; `None` for a walking step, whose support foot is down
 /// all through it.
-fn running_touchdowns(
+fn running_liftoffs(
     library: &Library,
     plan: &Plan,
     retargeters: &HashMap<usize, Retargeter>,
     maps: &HashMap<usize, BoneMap>,
-) -> Vec<Option<Touchdown>> {
+) -> Vec<Option<Liftoff>> {
     let mut scratch = Scratch::default();
     plan.steps
         .iter()
@@ -355,7 +355,7 @@ fn running_touchdowns(
             let at = world_positions_with(&mut scratch, source, step, planned, lift_s);
             let ankle = at.get(map.get(Role::leg(step.support())[2])?)?;
             let (hips_y, warp) = (at.get(retargeter.source_hips())?.y, planned.adapt.time_scale);
-            Some(Touchdown { lift_s, ankle_y: ankle.y, hips_y, gravity: warp * warp })
+            Some(Liftoff { lift_s, ankle_y: ankle.y, hips_y, gravity: warp * warp })
         })
         .collect()
 }
