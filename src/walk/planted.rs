@@ -29,28 +29,16 @@ pub fn find_planted(walk: &Walk, character: &Character) -> [Vec<Span>; 2] {
 /// ([`find_planted`]) in walking steps, and in running steps taken from the steps themselves. A running foot is
 /// down for a fifth of a second right at the seam, where blending moves it, so on the blended walk its contacts
 /// are not found at all (`jog`: no planted frame); each running step's support foot is planted from the step's
-/// start for as long as it is down in its own capture ([`run_contact_frames`]), and no foot is planted in the flight
-/// after. `step_of_frame` gives each of the walk's frames its plan step.
+/// start for as long as it is down in its own capture (`running`, from [`run_contacts_until_s`]), and no foot is
+/// planted in the flight after. `step_of_frame` gives each of the walk's frames its plan step.
 pub fn planted_with_runs(
     walk: &Walk,
     character: &Character,
-    library: &Library,
     plan: &Plan,
+    running: &[Option<f32>],
     step_of_frame: &[usize],
 ) -> [Vec<Span>; 2] {
     let found = find_planted(walk, character);
-    // Per plan step, where it is a running one, until when its support foot is down, s.
-    let running: Vec<Option<f32>> = plan
-        .steps
-        .iter()
-        .map(|s| {
-            let step = library.steps.get(s.library_step).filter(|l| l.gait == Gait::Run)?;
-            // A step joined part-way (a walk under way) has spent that much of its contact already.
-            let spent = s.first_frame.saturating_sub(step.first_frame);
-            let down = run_contact_frames(library, s.library_step).saturating_sub(spent);
-            Some(s.start_s + down as f32 * s.frame_time_s)
-        })
-        .collect();
     if running.iter().all(Option::is_none) {
         return found;
     }
@@ -68,6 +56,22 @@ pub fn planted_with_runs(
         }
         spans_of(&down)
     })
+}
+
+/// Per step of `plan`, where it is a running one, until when its support foot is down on the plan's clock, s
+/// ([`run_contact_frames`]): what [`planted_with_runs`] plants, and where the stitcher's hips stop standing on that
+/// foot, worked out once for both.
+pub fn run_contacts_until_s(library: &Library, plan: &Plan) -> Vec<Option<f32>> {
+    plan.steps
+        .iter()
+        .map(|s| {
+            let step = library.steps.get(s.library_step).filter(|l| l.gait == Gait::Run)?;
+            // A step joined part-way (a walk under way) has spent that much of its contact already.
+            let spent = s.first_frame.saturating_sub(step.first_frame);
+            let down = run_contact_frames(library, s.library_step).saturating_sub(spent);
+            Some(s.start_s + down as f32 * s.frame_time_s)
+        })
+        .collect()
 }
 
 /// Frames library step `index`'s support foot is down from the step's first frame, found on the step's own motion

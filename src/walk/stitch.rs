@@ -220,7 +220,8 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
         return Err(e);
     }
     let world_from_model = located.last().map_or(Mat4::IDENTITY, |l| retargeters[&l.2.source].world_from_model);
-    let liftoffs = running_liftoffs(library, plan, &retargeters, &source_maps);
+    let contacts_until_s = crate::walk::planted::run_contacts_until_s(library, plan);
+    let liftoffs = running_liftoffs(library, plan, &contacts_until_s, &retargeters, &source_maps);
     let reused = std::sync::atomic::AtomicUsize::new(0);
     let raw: Vec<Vec<Transform>> = located
         .par_iter()
@@ -285,7 +286,7 @@ fn stitch_chained(inputs: Inputs, character: &Character, target_map: &BoneMap) -
         ankle_height_m,
         start_s: first.start_s,
     };
-    walk.planted = planted_with_runs(&walk, character, library, plan, &step_of_frame);
+    walk.planted = planted_with_runs(&walk, character, plan, &contacts_until_s, &step_of_frame);
     // A foot never planted in a walk of several steps is not following the captures (its leg is not the one the
     // mesh hangs from, or it moves in other units); measuring it would report 0 skate for a broken walk.
     if plan.steps.len() > 1
@@ -339,19 +340,22 @@ struct Liftoff {
 fn running_liftoffs(
     library: &Library,
     plan: &Plan,
+    contacts_until_s: &[Option<f32>],
     retargeters: &HashMap<usize, Retargeter>,
     maps: &HashMap<usize, BoneMap>,
 ) -> Vec<Option<Liftoff>> {
     let mut scratch = Scratch::default();
     plan.steps
         .iter()
-        .map(|planned| {
+        .zip(contacts_until_s)
+        .map(|(planned, until_s)| {
             let step =
                 library.steps.get(planned.library_step).filter(|s| s.gait == Gait::Run && s.frame_count() > 0)?;
             let (source, retargeter, map) =
                 (library.sources.get(step.source)?, retargeters.get(&step.source)?, maps.get(&step.source)?);
-            let contact = crate::walk::planted::run_contact_frames(library, planned.library_step);
-            let lift_s = planned.start_s + contact.min(step.frame_count() - 1) as f32 * planned.frame_time_s;
+            // Where the foot is never seen lifting, its last frame.
+            let last_s = planned.start_s + (step.frame_count() - 1) as f32 * planned.frame_time_s;
+            let lift_s = (*until_s)?.min(last_s);
             let at = world_positions_with(&mut scratch, source, step, planned, lift_s);
             let ankle = at.get(map.get(Role::leg(step.support())[2])?)?;
             let (hips_y, warp) = (at.get(retargeter.source_hips())?.y, planned.adapt.time_scale);

@@ -186,6 +186,17 @@ fn a_short_walk_is_framed_whole_head_and_feet() {
     assert_eq!(touching, 0, "{touching} marked pixels on the picture's edge");
 }
 
+/// Pixels of saturated colour: the character's stripes and the footprints, not the grey ground or pale sky.
+fn coloured_pixels(frame: &image::RgbImage) -> usize {
+    frame
+        .pixels()
+        .filter(|p| {
+            let [r, g, b] = p.0;
+            r.max(g).max(b) - r.min(g).min(b) > 60
+        })
+        .count()
+}
+
 #[test]
 fn a_camera_given_by_its_angles_looks_down_on_the_ground_and_sees_the_character() {
     // It orbited the framing's target, which the framing had re-centred metres below the ground for a long walk:
@@ -218,13 +229,7 @@ fn a_camera_given_by_its_angles_looks_down_on_the_ground_and_sees_the_character(
     assert!(bluish(0) > w * 9 / 10, "the top row is sky: {} of {w} bluish", bluish(0));
     assert!(bluish(h - 1) < w / 10, "the bottom row is ground: {} of {w} bluish", bluish(h - 1));
     // The character stands at the path's start, near the picture's middle: saturated colours there.
-    let coloured = (0..w)
-        .flat_map(|x| (0..h).map(move |y| (x, y)))
-        .filter(|&(x, y)| {
-            let [r, g, b] = frame.get_pixel(x, y).0;
-            r.max(g).max(b) - r.min(g).min(b) > 60
-        })
-        .count();
+    let coloured = coloured_pixels(&frame);
     assert!(coloured > 40, "the character is seen: {coloured} coloured pixels");
 }
 
@@ -238,13 +243,7 @@ fn a_follow_shot_given_its_angles_keeps_following() {
     // Measured: 189-208 coloured pixels in each of the 4 frames; fixed, 191, 87, 35 and 35.
     for k in 0..4 {
         let frame = image::open(seq.join(format!("frame_{k:04}.png"))).expect("frame").to_rgb8();
-        let coloured = frame
-            .pixels()
-            .filter(|p| {
-                let [r, g, b] = p.0;
-                r.max(g).max(b) - r.min(g).min(b) > 60
-            })
-            .count();
+        let coloured = coloured_pixels(&frame);
         assert!(coloured > 120, "frame {k}: the runner is seen in {coloured} coloured pixels");
     }
 }
